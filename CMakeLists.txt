@@ -1,0 +1,92 @@
+# texbench: benchmarking and conformance suite for texturing techniques.
+cmake_minimum_required(VERSION 3.20)
+project(texbench VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 17)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+option(TB_WERROR "Treat warnings as errors (CI)" OFF)
+set(TB_WARN -Wall -Wextra)
+if(TB_WERROR)
+  list(APPEND TB_WARN -Werror)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+# OpenImageIO through pkg-config: Debian's CMake package names a missing
+# /usr/include/opencv4 (../shared/TOOLCHAIN.md).
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(Vulkan REQUIRED)
+find_package(Threads REQUIRED)           # must precede glslang (TOOLCHAIN.md)
+find_package(glslang CONFIG REQUIRED)
+find_program(GLAD_EXE glad REQUIRED)
+
+# GL loader generated at build time by glad2 (python3-glad); --reproducible
+# keeps it from fetching specifications.
+set(GLAD_DIR ${CMAKE_BINARY_DIR}/glad)
+set(GLAD_EXTS GL_ARB_texture_filter_anisotropic,GL_EXT_texture_filter_anisotropic,GL_ARB_seamless_cube_map,GL_ARB_timer_query,GL_ARB_shading_language_420pack,GL_ARB_separate_shader_objects,GL_ARB_explicit_attrib_location,GL_ARB_uniform_buffer_object,GL_KHR_debug,GL_ARB_texture_non_power_of_two)
+add_custom_command(
+  OUTPUT ${GLAD_DIR}/src/gl.c ${GLAD_DIR}/include/glad/gl.h
+  COMMAND ${GLAD_EXE} --api gl:compatibility=4.5 --extensions ${GLAD_EXTS}
+          --out-path ${GLAD_DIR} --reproducible --quiet c
+  COMMENT "Generating the GL loader with glad2")
+add_library(tb_glad STATIC ${GLAD_DIR}/src/gl.c)
+target_include_directories(tb_glad PUBLIC ${GLAD_DIR}/include)
+set_target_properties(tb_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+execute_process(COMMAND git rev-parse --short HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE TB_GIT_COMMIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT TB_GIT_COMMIT)
+  set(TB_GIT_COMMIT unknown)
+endif()
+
+# The library: harness, render interface, backends, reference, verifier,
+# reports and techniques. The binary and the tests link it.
+add_library(tb_core STATIC
+  bench/render.c
+  bench/spirv.c
+  bench/backend_null.c
+  bench/backend_gl.c
+  bench/gl_context.c
+  bench/backend_vk.c
+  bench/ref/sample.c
+  bench/ref/raster.c
+  bench/ref/mathx.c
+  bench/verify.c
+  bench/stats.c
+  bench/image.cpp
+  bench/options.c
+  bench/harness.c
+  bench/environment.c
+  reports/json.c
+  reports/summary.c
+  techniques/registry.c
+  techniques/filters.c
+  techniques/selftest.c
+)
+target_include_directories(tb_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/bench)
+target_compile_options(tb_core PRIVATE $<$<COMPILE_LANGUAGE:C>:${TB_WARN}>)
+target_compile_definitions(tb_core PUBLIC
+  TB_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders"
+  TB_GOLDEN_DIR="${CMAKE_SOURCE_DIR}/golden"
+  TB_VERSION="${PROJECT_VERSION}"
+  TB_GIT_COMMIT="${TB_GIT_COMMIT}"
+  _POSIX_C_SOURCE=200809L)
+target_link_libraries(tb_core PUBLIC
+  tb_glad PkgConfig::OSMESA PkgConfig::EGL PkgConfig::CJSON PkgConfig::OIIO
+  Vulkan::Vulkan glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits
+  Threads::Threads m ${CMAKE_DL_LIBS})
+
+add_executable(texbench bench/main.c)
+target_compile_options(texbench PRIVATE ${TB_WARN})
+target_link_libraries(texbench PRIVATE tb_core)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,311 @@
+/* backend_null.c - a backend that draws nothing, for testing the harness on
+ * any machine (sokol_gfx's dummy backend).
+ *
+ * Objects get ids and are checked like real ones; textures keep what was
+ * uploaded so reads return it; a target holds the colour of its last clear,
+ * and draws leave it unchanged. Capabilities are a fixed, plausible set.
+ */
+#include "render.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#define NULL_MAX_OBJECTS 256
+
+typedef struct null_texture {
+	bool used;
+	tb_texture_desc desc;
+	uint8_t *data[6][TB_MAX_LEVELS];
+} null_texture;
+
+typedef struct null_target {
+	bool used;
+	int width, height;
+	uint8_t *rgba;
+} null_target;
+
+typedef struct null_state {
+	null_texture tex[NULL_MAX_OBJECTS];
+	null_target target[NULL_MAX_OBJECTS];
+	uint32_t next_id;
+	uint32_t pass_target;
+} null_state;
+
+static null_state *st(tb_device *dev)
+{
+	return dev->impl;
+}
+
+static bool null_open(tb_device *dev, const tb_device_opts *opts)
+{
+	(void)opts;
+	dev->impl = calloc(1, sizeof(null_state));
+	if (!dev->impl)
+		return tb__device_fail(dev, "null backend: out of memory");
+	tb_caps *c = &dev->caps;
+	strcpy(c->api, "null");
+	strcpy(c->api_version, "1");
+	strcpy(c->renderer, "texbench null backend (draws nothing)");
+	strcpy(c->vendor, "texbench");
+	strcpy(c->driver, "null");
+	strcpy(c->device_type, "none");
+	c->max_texture_size = 16384;
+	c->max_cube_size = 16384;
+	c->max_anisotropy = 16;
+	c->max_lod_bias = 16;
+	c->npot = true;
+	c->seamless_cube = true;
+	strcpy(c->timestamps_note, "no GPU: no timestamps");
+	return true;
+}
+
+static void free_texture(null_texture *t)
+{
+	for (int f = 0; f < 6; f++)
+		for (int l = 0; l < TB_MAX_LEVELS; l++)
+			free(t->data[f][l]);
+	memset(t, 0, sizeof *t);
+}
+
+static void null_close(tb_device *dev)
+{
+	null_state *s = st(dev);
+	for (int i = 0; i < NULL_MAX_OBJECTS; i++) {
+		free_texture(&s->tex[i]);
+		free(s->target[i].rgba);
+	}
+	free(s);
+	dev->impl = NULL;
+}
+
+/* Ids 1..NULL_MAX_OBJECTS index the slot arrays directly. */
+static uint32_t take_slot(tb_device *dev, bool *used_flags, size_t stride)
+{
+	for (uint32_t i = 0; i < NULL_MAX_OBJECTS; i++) {
+		bool *u = (bool *)((char *)used_flags + i * stride);
+		if (!*u) {
+			*u = true;
+			return i + 1;
+		}
+	}
+	tb__device_fail(dev, "null backend: more than %d live objects", NULL_MAX_OBJECTS);
+	return 0;
+}
+
+static null_texture *get_tex(tb_device *dev, uint32_t id)
+{
+	if (id == 0 || id > NULL_MAX_OBJECTS || !st(dev)->tex[id - 1].used) {
+		tb__device_fail(dev, "null backend: texture %u does not exist", id);
+		return NULL;
+	}
+	return &st(dev)->tex[id - 1];
+}
+
+static uint32_t null_texture_create(tb_device *dev, const tb_texture_desc *desc)
+{
+	null_state *s = st(dev);
+	uint32_t id = take_slot(dev, &s->tex[0].used, sizeof s->tex[0]);
+	if (id)
+		s->tex[id - 1].desc = *desc;
+	return id;
+}
+
+static bool check_face_level(tb_device *dev, const null_texture *t, int face, int level)
+{
+	int faces = t->desc.type == TB_TEXTURE_CUBE ? 6 : 1;
+	if (face < 0 || face >= faces || level < 0 || level >= t->desc.levels)
+		return tb__device_fail(dev, "null backend: face %d level %d out of range (faces 0..%d, levels 0..%d)",
+				       face, level, faces - 1, t->desc.levels - 1);
+	return true;
+}
+
+static size_t level_bytes(const null_texture *t, int level)
+{
+	return (size_t)tb_level_size(t->desc.width, level) * (size_t)tb_level_size(t->desc.height, level) * 4;
+}
+
+static bool null_texture_upload(tb_device *dev, uint32_t id, int face, int level, const uint8_t *rgba)
+{
+	null_texture *t = get_tex(dev, id);
+	if (!t || !check_face_level(dev, t, face, level))
+		return false;
+	size_t n = level_bytes(t, level);
+	if (!t->data[face][level] && !(t->data[face][level] = malloc(n)))
+		return tb__device_fail(dev, "null backend: out of memory");
+	memcpy(t->data[face][level], rgba, n);
+	return true;
+}
+
+static bool null_texture_generate_mipmaps(tb_device *dev, uint32_t id)
+{
+	(void)id;
+	return tb__device_fail(dev, "null backend: generate mipmaps is not implemented (it draws nothing)");
+}
+
+static bool null_texture_read(tb_device *dev, uint32_t id, int face, int level, uint8_t *rgba)
+{
+	null_texture *t = get_tex(dev, id);
+	if (!t || !check_face_level(dev, t, face, level))
+		return false;
+	if (!t->data[face][level])
+		return tb__device_fail(dev, "null backend: texture %u face %d level %d was never uploaded", id, face,
+				       level);
+	memcpy(rgba, t->data[face][level], level_bytes(t, level));
+	return true;
+}
+
+static void null_texture_destroy(tb_device *dev, uint32_t id)
+{
+	if (id && id <= NULL_MAX_OBJECTS)
+		free_texture(&st(dev)->tex[id - 1]);
+}
+
+/* Samplers, buffers and programs have no state here: any non-zero id. */
+static uint32_t null_new_id(tb_device *dev)
+{
+	return ++st(dev)->next_id;
+}
+
+static uint32_t null_sampler_create(tb_device *dev, const tb_sampler_desc *desc)
+{
+	(void)desc;
+	return null_new_id(dev);
+}
+
+static uint32_t null_buffer_create(tb_device *dev, const tb_buffer_desc *desc)
+{
+	(void)desc;
+	return null_new_id(dev);
+}
+
+static uint32_t null_program_create(tb_device *dev, const tb_program_desc *desc, const char *vs, const char *fs)
+{
+	(void)desc, (void)vs, (void)fs;
+	return null_new_id(dev);
+}
+
+static void null_forget(tb_device *dev, uint32_t id)
+{
+	(void)dev, (void)id;
+}
+
+static uint32_t null_target_create(tb_device *dev, const tb_target_desc *desc)
+{
+	null_state *s = st(dev);
+	int w = desc->width, h = desc->height;
+	if (desc->texture.id) {
+		null_texture *t = get_tex(dev, desc->texture.id);
+		if (!t)
+			return 0;
+		w = tb_level_size(t->desc.width, desc->level);
+		h = tb_level_size(t->desc.height, desc->level);
+	}
+	uint32_t id = take_slot(dev, &s->target[0].used, sizeof s->target[0]);
+	if (!id)
+		return 0;
+	null_target *tg = &s->target[id - 1];
+	tg->width = w;
+	tg->height = h;
+	tg->rgba = calloc((size_t)w * (size_t)h, 4);
+	if (!tg->rgba) {
+		tg->used = false;
+		tb__device_fail(dev, "null backend: out of memory for a %dx%d target", w, h);
+		return 0;
+	}
+	return id;
+}
+
+static null_target *get_target(tb_device *dev, uint32_t id)
+{
+	if (id == 0 || id > NULL_MAX_OBJECTS || !st(dev)->target[id - 1].used) {
+		tb__device_fail(dev, "null backend: target %u does not exist", id);
+		return NULL;
+	}
+	return &st(dev)->target[id - 1];
+}
+
+static bool null_target_read(tb_device *dev, uint32_t id, uint8_t *rgba)
+{
+	null_target *t = get_target(dev, id);
+	if (!t)
+		return false;
+	memcpy(rgba, t->rgba, (size_t)t->width * (size_t)t->height * 4);
+	return true;
+}
+
+static void null_target_destroy(tb_device *dev, uint32_t id)
+{
+	if (id && id <= NULL_MAX_OBJECTS) {
+		null_target *t = &st(dev)->target[id - 1];
+		free(t->rgba);
+		memset(t, 0, sizeof *t);
+	}
+}
+
+static bool null_frame_begin(tb_device *dev)
+{
+	(void)dev;
+	return true;
+}
+
+static bool null_pass_begin(tb_device *dev, uint32_t target, const float clear[4])
+{
+	null_target *t = get_target(dev, target);
+	if (!t)
+		return false;
+	uint8_t c[4];
+	for (int i = 0; i < 4; i++) {
+		float v = clear[i] < 0 ? 0 : clear[i] > 1 ? 1 : clear[i];
+		c[i] = (uint8_t)(v * 255.0f + 0.5f);
+	}
+	for (size_t i = 0; i < (size_t)t->width * (size_t)t->height; i++)
+		memcpy(&t->rgba[i * 4], c, 4);
+	st(dev)->pass_target = target;
+	return true;
+}
+
+static bool null_draw(tb_device *dev, const tb_draw_desc *desc)
+{
+	(void)desc;
+	if (!st(dev)->pass_target)
+		return tb__device_fail(dev, "null backend: draw outside a pass");
+	return true;
+}
+
+static bool null_pass_end(tb_device *dev)
+{
+	st(dev)->pass_target = 0;
+	return true;
+}
+
+static bool null_frame_end(tb_device *dev, double *gpu_ms)
+{
+	(void)dev;
+	*gpu_ms = -1;
+	return true;
+}
+
+const tb_backend_ops tb__null_ops = {
+	.name = "null",
+	.open = null_open,
+	.close = null_close,
+	.texture_create = null_texture_create,
+	.texture_upload = null_texture_upload,
+	.texture_generate_mipmaps = null_texture_generate_mipmaps,
+	.texture_read = null_texture_read,
+	.texture_destroy = null_texture_destroy,
+	.sampler_create = null_sampler_create,
+	.sampler_destroy = null_forget,
+	.buffer_create = null_buffer_create,
+	.buffer_destroy = null_forget,
+	.program_create = null_program_create,
+	.program_destroy = null_forget,
+	.target_create = null_target_create,
+	.target_read = null_target_read,
+	.target_destroy = null_target_destroy,
+	.frame_begin = null_frame_begin,
+	.pass_begin = null_pass_begin,
+	.draw = null_draw,
+	.pass_end = null_pass_end,
+	.frame_end = null_frame_end,
+};

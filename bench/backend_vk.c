@@ -1,0 +1,1296 @@
+/* backend_vk.c - the Vulkan backend: headless, plain C, one graphics queue.
+ *
+ * Why it looks like this:
+ * - One render pass (RGBA8 colour and D32 depth, both cleared) serves every
+ *   target, with a framebuffer per target. Render passes exist on every
+ *   Vulkan version and driver, so there is a single path (no dynamic
+ *   rendering) and every pipeline is compatible with every target.
+ * - One layout convention: every colour image (textures and the targets' own
+ *   images) rests in SHADER_READ_ONLY_OPTIMAL between operations; transfers
+ *   and the render pass move it away and back. The render pass's external
+ *   dependencies order each pass after earlier sampling, transfers and passes,
+ *   and later sampling and transfers after it, so a texture rendered into can
+ *   be sampled (or mipmapped) later in the same frame.
+ * - Uploads and readbacks use their own command buffer, submitted and waited
+ *   at once; they are refused inside a frame, where their order against the
+ *   frame's recorded commands would differ from GL's. Mipmap generation inside
+ *   a frame is recorded into the frame (dynamic cube maps).
+ * - Per draw, the uniforms are copied into a host-visible ring and a fresh
+ *   descriptor set is written, from pools reset at every frame_begin.
+ * - Objects live in small growable pools indexed by handle id (0 invalid).
+ */
+#include "render.h"
+
+#include <vulkan/vulkan.h>
+
+#include <ctype.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define RING_BYTES (4u << 20)
+#define SETS_PER_POOL 1024u
+#define COLOR_FORMAT VK_FORMAT_R8G8B8A8_UNORM
+#define DEPTH_FORMAT VK_FORMAT_D32_SFLOAT
+#define SHADER_READ VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL
+#define TRANSFER_SRC VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL
+#define TRANSFER_DST VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL
+
+typedef struct {
+	VkBuffer buf;
+	VkDeviceMemory mem;
+	void *map;
+	VkDeviceSize size;
+} vk_buf;
+
+/* Every pooled type starts with `used`. */
+typedef struct {
+	bool used;
+	VkImage image;
+	VkDeviceMemory mem;
+	VkImageView view; /* all levels and layers, 2D or cube */
+	int w, h, levels, layers;
+} vk_tex;
+
+typedef struct {
+	bool used;
+	VkSampler smp;
+} vk_smp;
+
+typedef struct {
+	bool used;
+	vk_buf b;
+} vk_bufobj;
+
+typedef struct {
+	bool used;
+	VkPipeline pipe;
+} vk_prog;
+
+typedef struct {
+	bool used;
+	int w, h, face, level;
+	uint32_t tex; /* 0: the colour image is `own` */
+	vk_tex own;
+	VkImage depth;
+	VkDeviceMemory depth_mem;
+	VkImageView color_view, depth_view;
+	VkFramebuffer fb;
+} vk_target;
+
+typedef struct {
+	char *v; /* v[0] unused; slot i holds the object with id i */
+	uint32_t n;
+	size_t size;
+	const char *what;
+} pool;
+
+typedef struct {
+	VkInstance inst;
+	VkPhysicalDevice phys;
+	VkDevice dev;
+	VkQueue queue;
+	uint32_t qfam, timestamp_bits;
+	VkPhysicalDeviceProperties props;
+	VkPhysicalDeviceMemoryProperties mem;
+	bool anisotropy, custom_border;
+	VkCommandPool cmd_pool;
+	VkCommandBuffer frame_cb, once_cb;
+	VkFence fence;
+	VkQueryPool queries; /* 2 timestamps, or none */
+	VkRenderPass pass;
+	VkDescriptorSetLayout set_layout;
+	VkPipelineLayout pipe_layout;
+	VkDescriptorPool *pools;
+	uint32_t npools, cur_pool;
+	vk_buf ring, staging;
+	VkDeviceSize ring_used;
+	vk_tex dummy; /* 1x1, bound to unused texture slots */
+	VkSampler default_smp;
+	bool in_frame;
+	uint32_t pass_target; /* target of the open pass, 0 when none */
+	pool textures, samplers, buffers, programs, targets;
+} vk_state;
+
+/* --- helpers -------------------------------------------------------------- */
+
+static const char *res_name(VkResult r)
+{
+	switch (r) {
+#define R(x) \
+	case x: \
+		return #x;
+		R(VK_NOT_READY) R(VK_TIMEOUT) R(VK_INCOMPLETE) R(VK_ERROR_OUT_OF_HOST_MEMORY)
+		R(VK_ERROR_OUT_OF_DEVICE_MEMORY) R(VK_ERROR_INITIALIZATION_FAILED) R(VK_ERROR_DEVICE_LOST)
+		R(VK_ERROR_MEMORY_MAP_FAILED) R(VK_ERROR_LAYER_NOT_PRESENT) R(VK_ERROR_EXTENSION_NOT_PRESENT)
+		R(VK_ERROR_FEATURE_NOT_PRESENT) R(VK_ERROR_INCOMPATIBLE_DRIVER) R(VK_ERROR_TOO_MANY_OBJECTS)
+		R(VK_ERROR_FORMAT_NOT_SUPPORTED) R(VK_ERROR_FRAGMENTED_POOL) R(VK_ERROR_OUT_OF_POOL_MEMORY)
+		R(VK_ERROR_UNKNOWN)
+#undef R
+	default:
+		return "VkResult";
+	}
+}
+
+/* True on VK_SUCCESS; else records "<what>: <VkResult name> (<number>)". */
+static bool ok(tb_device *dev, VkResult r, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static bool ok(tb_device *dev, VkResult r, const char *fmt, ...)
+{
+	if (r == VK_SUCCESS)
+		return true;
+	char what[256];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(what, sizeof what, fmt, ap);
+	va_end(ap);
+	return tb__device_fail(dev, "%s: %s (%d)", what, res_name(r), (int)r);
+}
+
+static void *slot_find(pool *p, uint32_t id)
+{
+	char *s = id && id < p->n ? p->v + id * p->size : NULL;
+	return s && *(bool *)s ? s : NULL;
+}
+
+static void *slot_get(tb_device *dev, pool *p, uint32_t id)
+{
+	void *s = slot_find(p, id);
+	if (!s)
+		tb__device_fail(dev, "%s %u is not a live handle", p->what, id);
+	return s;
+}
+
+static void *slot_new(tb_device *dev, pool *p, uint32_t *id)
+{
+	uint32_t i = 1;
+	while (i < p->n && *(bool *)(p->v + i * p->size))
+		i++;
+	if (i >= p->n) {
+		uint32_t m = p->n ? p->n * 2 : 16;
+		char *v = realloc(p->v, m * p->size);
+		if (!v) {
+			tb__device_fail(dev, "%s: out of memory for %u handles", p->what, m);
+			return NULL;
+		}
+		memset(v + p->n * p->size, 0, (m - p->n) * p->size);
+		p->v = v;
+		p->n = m;
+	}
+	char *s = p->v + i * p->size;
+	memset(s, 0, p->size);
+	*(bool *)s = true;
+	*id = i;
+	return s;
+}
+
+static bool alloc_mem(tb_device *dev, VkMemoryRequirements req, VkMemoryPropertyFlags want, VkDeviceMemory *mem,
+		      const char *what)
+{
+	vk_state *v = dev->impl;
+	for (uint32_t i = 0; i < v->mem.memoryTypeCount; i++)
+		if ((req.memoryTypeBits & (1u << i)) && (v->mem.memoryTypes[i].propertyFlags & want) == want) {
+			VkMemoryAllocateInfo ai = { VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO, NULL, req.size, i };
+			return ok(dev, vkAllocateMemory(v->dev, &ai, NULL, mem), "vkAllocateMemory for %s (%llu bytes)",
+				  what, (unsigned long long)req.size);
+		}
+	return tb__device_fail(dev, "%s: no memory type with flags 0x%x among types 0x%x", what, (unsigned)want,
+			       req.memoryTypeBits);
+}
+
+/* A host-visible, coherent, mapped buffer; on failure the caller frees it. */
+static bool buf_new(tb_device *dev, VkDeviceSize size, VkBufferUsageFlags usage, vk_buf *b, const char *what)
+{
+	vk_state *v = dev->impl;
+	VkBufferCreateInfo ci = { .sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO, .size = size, .usage = usage };
+	VkMemoryRequirements req;
+	if (!ok(dev, vkCreateBuffer(v->dev, &ci, NULL, &b->buf), "vkCreateBuffer for %s", what))
+		return false;
+	vkGetBufferMemoryRequirements(v->dev, b->buf, &req);
+	if (!alloc_mem(dev, req, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT, &b->mem,
+		       what) ||
+	    !ok(dev, vkBindBufferMemory(v->dev, b->buf, b->mem, 0), "vkBindBufferMemory for %s", what) ||
+	    !ok(dev, vkMapMemory(v->dev, b->mem, 0, VK_WHOLE_SIZE, 0, &b->map), "vkMapMemory for %s", what))
+		return false;
+	b->size = size;
+	return true;
+}
+
+static void buf_free(vk_state *v, vk_buf *b)
+{
+	vkDestroyBuffer(v->dev, b->buf, NULL);
+	vkFreeMemory(v->dev, b->mem, NULL);
+	*b = (vk_buf){ 0 };
+}
+
+static bool image_new(tb_device *dev, const VkImageCreateInfo *ci, VkImage *img, VkDeviceMemory *mem, const char *what)
+{
+	vk_state *v = dev->impl;
+	VkMemoryRequirements req;
+	if (!ok(dev, vkCreateImage(v->dev, ci, NULL, img), "vkCreateImage for %s (%ux%u)", what, ci->extent.width,
+		ci->extent.height))
+		return false;
+	vkGetImageMemoryRequirements(v->dev, *img, &req);
+	return alloc_mem(dev, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, mem, what) &&
+	       ok(dev, vkBindImageMemory(v->dev, *img, *mem, 0), "vkBindImageMemory for %s", what);
+}
+
+static bool view_new(tb_device *dev, VkImage img, VkImageViewType type, VkFormat format, VkImageSubresourceRange range,
+		     VkImageView *view, const char *what)
+{
+	vk_state *v = dev->impl;
+	VkImageViewCreateInfo ci = { .sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO, .image = img, .viewType = type,
+				     .format = format, .subresourceRange = range };
+	return ok(dev, vkCreateImageView(v->dev, &ci, NULL, view), "vkCreateImageView for %s", what);
+}
+
+static VkImageSubresourceRange color_range(int level, int levels, int layer, int layers)
+{
+	return (VkImageSubresourceRange){ VK_IMAGE_ASPECT_COLOR_BIT, (uint32_t)level, (uint32_t)levels,
+					  (uint32_t)layer, (uint32_t)layers };
+}
+
+/* The accesses and stages a layout stands for. SHADER_READ as a source also
+ * covers the colour writes of a render pass that ended in it. */
+static void layout_scope(VkImageLayout l, bool src, VkAccessFlags *access, VkPipelineStageFlags *stage)
+{
+	switch (l) {
+	case TRANSFER_SRC:
+		*access = src ? 0 : VK_ACCESS_TRANSFER_READ_BIT;
+		*stage = VK_PIPELINE_STAGE_TRANSFER_BIT;
+		break;
+	case TRANSFER_DST:
+		*access = VK_ACCESS_TRANSFER_WRITE_BIT;
+		*stage = VK_PIPELINE_STAGE_TRANSFER_BIT;
+		break;
+	case SHADER_READ:
+		*access = src ? VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT : VK_ACCESS_SHADER_READ_BIT;
+		*stage = VK_PIPELINE_STAGE_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT |
+			 (src ? VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT : 0);
+		break;
+	default:
+		*access = 0;
+		*stage = VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT;
+	}
+}
+
+static void barrier(VkCommandBuffer cb, VkImage img, VkImageSubresourceRange range, VkImageLayout from, VkImageLayout to)
+{
+	VkImageMemoryBarrier b = { .sType = VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER, .oldLayout = from,
+				   .newLayout = to, .srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED,
+				   .dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED, .image = img,
+				   .subresourceRange = range };
+	VkPipelineStageFlags src, dst;
+	layout_scope(from, true, &b.srcAccessMask, &src);
+	layout_scope(to, false, &b.dstAccessMask, &dst);
+	vkCmdPipelineBarrier(cb, src, dst, 0, 0, NULL, 0, NULL, 1, &b);
+}
+
+static VkCommandBuffer once_begin(tb_device *dev, const char *what)
+{
+	vk_state *v = dev->impl;
+	VkCommandBufferBeginInfo bi = { .sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO,
+					.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT };
+	return ok(dev, vkBeginCommandBuffer(v->once_cb, &bi), "vkBeginCommandBuffer for %s", what) ? v->once_cb
+												  : VK_NULL_HANDLE;
+}
+
+static bool submit_wait(tb_device *dev, VkCommandBuffer cb, const char *what)
+{
+	vk_state *v = dev->impl;
+	VkSubmitInfo si = { .sType = VK_STRUCTURE_TYPE_SUBMIT_INFO, .commandBufferCount = 1, .pCommandBuffers = &cb };
+	return ok(dev, vkEndCommandBuffer(cb), "vkEndCommandBuffer for %s", what) &&
+	       ok(dev, vkQueueSubmit(v->queue, 1, &si, v->fence), "vkQueueSubmit for %s", what) &&
+	       ok(dev, vkWaitForFences(v->dev, 1, &v->fence, VK_TRUE, UINT64_MAX), "vkWaitForFences for %s", what) &&
+	       ok(dev, vkResetFences(v->dev, 1, &v->fence), "vkResetFences for %s", what);
+}
+
+static bool outside_frame(tb_device *dev, const char *what)
+{
+	vk_state *v = dev->impl;
+	return !v->in_frame ||
+	       tb__device_fail(dev, "%s: not allowed between frame_begin and frame_end on Vulkan", what);
+}
+
+static bool staging_fit(tb_device *dev, VkDeviceSize size)
+{
+	vk_state *v = dev->impl;
+	if (v->staging.size >= size)
+		return true;
+	buf_free(v, &v->staging);
+	if (buf_new(dev, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, &v->staging,
+		    "staging buffer"))
+		return true;
+	buf_free(v, &v->staging);
+	return false;
+}
+
+/* --- textures ------------------------------------------------------------- */
+
+static void tex_free(vk_state *v, vk_tex *t)
+{
+	vkDestroyImageView(v->dev, t->view, NULL);
+	vkDestroyImage(v->dev, t->image, NULL);
+	vkFreeMemory(v->dev, t->mem, NULL);
+	t->view = VK_NULL_HANDLE;
+	t->image = VK_NULL_HANDLE;
+	t->mem = VK_NULL_HANDLE;
+}
+
+/* An RGBA8 image, cleared to zero and left in SHADER_READ (the convention). */
+static bool tex_init(tb_device *dev, vk_tex *t, int w, int h, int levels, bool cube, const char *what)
+{
+	*t = (vk_tex){ t->used, .w = w, .h = h, .levels = levels, .layers = cube ? 6 : 1 };
+	VkImageCreateInfo ci = { .sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO,
+				 .flags = cube ? VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT : 0,
+				 .imageType = VK_IMAGE_TYPE_2D, .format = COLOR_FORMAT,
+				 .extent = { (uint32_t)w, (uint32_t)h, 1 }, .mipLevels = (uint32_t)levels,
+				 .arrayLayers = (uint32_t)t->layers, .samples = VK_SAMPLE_COUNT_1_BIT,
+				 .tiling = VK_IMAGE_TILING_OPTIMAL,
+				 .usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
+					  VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT,
+				 .initialLayout = VK_IMAGE_LAYOUT_UNDEFINED };
+	VkImageSubresourceRange all = color_range(0, levels, 0, t->layers);
+	if (!image_new(dev, &ci, &t->image, &t->mem, what) ||
+	    !view_new(dev, t->image, cube ? VK_IMAGE_VIEW_TYPE_CUBE : VK_IMAGE_VIEW_TYPE_2D, COLOR_FORMAT, all,
+		      &t->view, what))
+		return false;
+	VkCommandBuffer cb = once_begin(dev, what);
+	if (!cb)
+		return false;
+	barrier(cb, t->image, all, VK_IMAGE_LAYOUT_UNDEFINED, TRANSFER_DST);
+	vkCmdClearColorImage(cb, t->image, TRANSFER_DST, &(VkClearColorValue){ .float32 = { 0 } }, 1, &all);
+	barrier(cb, t->image, all, TRANSFER_DST, SHADER_READ);
+	return submit_wait(dev, cb, what);
+}
+
+static void vk_texture_destroy(tb_device *dev, uint32_t id)
+{
+	vk_state *v = dev->impl;
+	vk_tex *t = slot_find(&v->textures, id);
+	if (t) {
+		tex_free(v, t);
+		t->used = false;
+	}
+}
+
+static uint32_t vk_texture_create(tb_device *dev, const tb_texture_desc *d)
+{
+	vk_state *v = dev->impl;
+	char what[160];
+	uint32_t id = 0;
+	vk_tex *t = slot_new(dev, &v->textures, &id);
+	snprintf(what, sizeof what, "texture '%s'", d->label ? d->label : "");
+	if (t && !tex_init(dev, t, d->width, d->height, d->levels, d->type == TB_TEXTURE_CUBE, what)) {
+		vk_texture_destroy(dev, id);
+		return 0;
+	}
+	return id;
+}
+
+static bool check_sub(tb_device *dev, const vk_tex *t, int face, int level, const char *what)
+{
+	if (face >= 0 && face < t->layers && level >= 0 && level < t->levels)
+		return true;
+	return tb__device_fail(dev, "%s: face %d level %d out of range (%d faces, %d levels)", what, face, level,
+			       t->layers, t->levels);
+}
+
+static bool vk_texture_upload(tb_device *dev, uint32_t id, int face, int level, const uint8_t *rgba)
+{
+	vk_state *v = dev->impl;
+	vk_tex *t = slot_get(dev, &v->textures, id);
+	if (!t || !check_sub(dev, t, face, level, "texture upload") || !outside_frame(dev, "texture upload"))
+		return false;
+	uint32_t w = (uint32_t)tb_level_size(t->w, level), h = (uint32_t)tb_level_size(t->h, level);
+	if (!staging_fit(dev, (VkDeviceSize)w * h * 4))
+		return false;
+	memcpy(v->staging.map, rgba, (size_t)w * h * 4);
+	VkCommandBuffer cb = once_begin(dev, "texture upload");
+	if (!cb)
+		return false;
+	VkImageSubresourceRange r = color_range(level, 1, face, 1);
+	VkBufferImageCopy c = { .imageSubresource = { VK_IMAGE_ASPECT_COLOR_BIT, (uint32_t)level, (uint32_t)face, 1 },
+				.imageExtent = { w, h, 1 } };
+	barrier(cb, t->image, r, SHADER_READ, TRANSFER_DST);
+	vkCmdCopyBufferToImage(cb, v->staging.buf, t->image, TRANSFER_DST, 1, &c);
+	barrier(cb, t->image, r, TRANSFER_DST, SHADER_READ);
+	return submit_wait(dev, cb, "texture upload");
+}
+
+static bool image_read(tb_device *dev, VkImage img, int face, int level, int w, int h, uint8_t *rgba, const char *what)
+{
+	vk_state *v = dev->impl;
+	size_t bytes = (size_t)w * (size_t)h * 4;
+	if (!outside_frame(dev, what) || !staging_fit(dev, bytes))
+		return false;
+	VkCommandBuffer cb = once_begin(dev, what);
+	if (!cb)
+		return false;
+	VkImageSubresourceRange r = color_range(level, 1, face, 1);
+	VkBufferImageCopy c = { .imageSubresource = { VK_IMAGE_ASPECT_COLOR_BIT, (uint32_t)level, (uint32_t)face, 1 },
+				.imageExtent = { (uint32_t)w, (uint32_t)h, 1 } };
+	VkMemoryBarrier host = { VK_STRUCTURE_TYPE_MEMORY_BARRIER, NULL, VK_ACCESS_TRANSFER_WRITE_BIT,
+				 VK_ACCESS_HOST_READ_BIT };
+	barrier(cb, img, r, SHADER_READ, TRANSFER_SRC);
+	vkCmdCopyImageToBuffer(cb, img, TRANSFER_SRC, v->staging.buf, 1, &c);
+	barrier(cb, img, r, TRANSFER_SRC, SHADER_READ);
+	vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &host, 0, NULL, 0,
+			     NULL);
+	if (!submit_wait(dev, cb, what))
+		return false;
+	memcpy(rgba, v->staging.map, bytes);
+	return true;
+}
+
+static bool vk_texture_read(tb_device *dev, uint32_t id, int face, int level, uint8_t *rgba)
+{
+	vk_state *v = dev->impl;
+	vk_tex *t = slot_get(dev, &v->textures, id);
+	return t && check_sub(dev, t, face, level, "texture read") &&
+	       image_read(dev, t->image, face, level, tb_level_size(t->w, level), tb_level_size(t->h, level), rgba,
+			  "texture read");
+}
+
+/* A linear blit chain, level by level; inside a frame it is recorded there. */
+static bool vk_texture_generate_mipmaps(tb_device *dev, uint32_t id)
+{
+	vk_state *v = dev->impl;
+	vk_tex *t = slot_get(dev, &v->textures, id);
+	VkFormatProperties fp;
+	VkFormatFeatureFlags need = VK_FORMAT_FEATURE_BLIT_SRC_BIT | VK_FORMAT_FEATURE_BLIT_DST_BIT |
+				    VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT;
+	if (!t)
+		return false;
+	vkGetPhysicalDeviceFormatProperties(v->phys, COLOR_FORMAT, &fp);
+	if ((fp.optimalTilingFeatures & need) != need)
+		return tb__device_fail(dev, "generate mipmaps: R8G8B8A8_UNORM lacks linear blits here (features 0x%x)",
+				       (unsigned)fp.optimalTilingFeatures);
+	if (v->pass_target)
+		return tb__device_fail(dev, "generate mipmaps: not allowed inside a pass");
+	VkCommandBuffer cb = v->in_frame ? v->frame_cb : once_begin(dev, "generate mipmaps");
+	if (!cb)
+		return false;
+	uint32_t layers = (uint32_t)t->layers;
+	barrier(cb, t->image, color_range(0, 1, 0, t->layers), SHADER_READ, TRANSFER_SRC);
+	for (int i = 1; i < t->levels; i++) {
+		VkImageSubresourceRange r = color_range(i, 1, 0, t->layers);
+		VkImageBlit b = {
+			.srcSubresource = { VK_IMAGE_ASPECT_COLOR_BIT, (uint32_t)i - 1, 0, layers },
+			.srcOffsets = { { 0, 0, 0 }, { tb_level_size(t->w, i - 1), tb_level_size(t->h, i - 1), 1 } },
+			.dstSubresource = { VK_IMAGE_ASPECT_COLOR_BIT, (uint32_t)i, 0, layers },
+			.dstOffsets = { { 0, 0, 0 }, { tb_level_size(t->w, i), tb_level_size(t->h, i), 1 } },
+		};
+		barrier(cb, t->image, r, SHADER_READ, TRANSFER_DST);
+		vkCmdBlitImage(cb, t->image, TRANSFER_SRC, t->image, TRANSFER_DST, 1, &b, VK_FILTER_LINEAR);
+		barrier(cb, t->image, r, TRANSFER_DST, TRANSFER_SRC);
+	}
+	barrier(cb, t->image, color_range(0, t->levels, 0, t->layers), TRANSFER_SRC, SHADER_READ);
+	return v->in_frame || submit_wait(dev, cb, "generate mipmaps");
+}
+
+/* --- samplers and buffers ------------------------------------------------- */
+
+static VkSamplerAddressMode wrap_mode(tb_wrap w)
+{
+	switch (w) {
+	case TB_WRAP_CLAMP_TO_EDGE:
+		return VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+	case TB_WRAP_CLAMP_TO_BORDER:
+		return VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
+	case TB_WRAP_MIRRORED_REPEAT:
+		return VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT;
+	default:
+		return VK_SAMPLER_ADDRESS_MODE_REPEAT;
+	}
+}
+
+static bool is_color(const float *c, float r, float g, float b, float a)
+{
+	return c[0] == r && c[1] == g && c[2] == b && c[3] == a;
+}
+
+static bool sampler_make(tb_device *dev, const tb_sampler_desc *d, VkSampler *out)
+{
+	vk_state *v = dev->impl;
+	const float *c = d->border_color;
+	float bias_max = v->props.limits.maxSamplerLodBias;
+	VkSamplerCustomBorderColorCreateInfoEXT custom = {
+		.sType = VK_STRUCTURE_TYPE_SAMPLER_CUSTOM_BORDER_COLOR_CREATE_INFO_EXT,
+		.customBorderColor.float32 = { c[0], c[1], c[2], c[3] }, .format = COLOR_FORMAT,
+	};
+	VkSamplerCreateInfo ci = {
+		.sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO,
+		.magFilter = d->mag_filter == TB_FILTER_NEAREST ? VK_FILTER_NEAREST : VK_FILTER_LINEAR,
+		.minFilter = d->min_filter == TB_FILTER_NEAREST ? VK_FILTER_NEAREST : VK_FILTER_LINEAR,
+		.mipmapMode = d->mip_filter == TB_MIP_LINEAR ? VK_SAMPLER_MIPMAP_MODE_LINEAR
+							     : VK_SAMPLER_MIPMAP_MODE_NEAREST,
+		.addressModeU = wrap_mode(d->wrap_s), .addressModeV = wrap_mode(d->wrap_t),
+		.addressModeW = wrap_mode(d->wrap_r),
+		.mipLodBias = d->lod_bias > bias_max ? bias_max : d->lod_bias < -bias_max ? -bias_max : d->lod_bias,
+		.anisotropyEnable = v->anisotropy && d->max_anisotropy > 1, .maxAnisotropy = d->max_anisotropy,
+		.minLod = d->min_lod, .maxLod = d->max_lod, .borderColor = VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK,
+	};
+	if (d->mip_filter == TB_MIP_NONE) {
+		/* No mipmapping, the spec's way: nearest mip mode with maxLod 0.25.
+		 * Clamping keeps lambda's sign, so the mag/min choice stays GL's. */
+		ci.minLod = d->min_lod < 0.25f ? d->min_lod : 0.25f;
+		ci.maxLod = d->max_lod < 0.25f ? d->max_lod : 0.25f;
+	}
+	if (ci.maxLod < ci.minLod)
+		ci.maxLod = ci.minLod;
+	if (ci.addressModeU == VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER ||
+	    ci.addressModeV == VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER ||
+	    ci.addressModeW == VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER) {
+		if (is_color(c, 0, 0, 0, 1))
+			ci.borderColor = VK_BORDER_COLOR_FLOAT_OPAQUE_BLACK;
+		else if (is_color(c, 1, 1, 1, 1))
+			ci.borderColor = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE;
+		else if (!is_color(c, 0, 0, 0, 0)) {
+			if (!v->custom_border)
+				return tb__device_fail(dev,
+						       "sampler: border colour (%g, %g, %g, %g) needs "
+						       "VK_EXT_custom_border_color, which this device lacks",
+						       c[0], c[1], c[2], c[3]);
+			ci.borderColor = VK_BORDER_COLOR_FLOAT_CUSTOM_EXT;
+			ci.pNext = &custom;
+		}
+	}
+	return ok(dev, vkCreateSampler(v->dev, &ci, NULL, out), "vkCreateSampler");
+}
+
+static void vk_sampler_destroy(tb_device *dev, uint32_t id)
+{
+	vk_state *v = dev->impl;
+	vk_smp *s = slot_find(&v->samplers, id);
+	if (s) {
+		vkDestroySampler(v->dev, s->smp, NULL);
+		s->used = false;
+	}
+}
+
+static uint32_t vk_sampler_create(tb_device *dev, const tb_sampler_desc *d)
+{
+	vk_state *v = dev->impl;
+	uint32_t id = 0;
+	vk_smp *s = slot_new(dev, &v->samplers, &id);
+	if (s && !sampler_make(dev, d, &s->smp)) {
+		s->used = false;
+		return 0;
+	}
+	return id;
+}
+
+static void vk_buffer_destroy(tb_device *dev, uint32_t id)
+{
+	vk_state *v = dev->impl;
+	vk_bufobj *b = slot_find(&v->buffers, id);
+	if (b) {
+		buf_free(v, &b->b);
+		b->used = false;
+	}
+}
+
+static uint32_t vk_buffer_create(tb_device *dev, const tb_buffer_desc *d)
+{
+	vk_state *v = dev->impl;
+	char what[160];
+	uint32_t id = 0;
+	vk_bufobj *b = slot_new(dev, &v->buffers, &id);
+	snprintf(what, sizeof what, "buffer '%s'", d->label ? d->label : "");
+	if (!b)
+		return 0;
+	if (!buf_new(dev, d->size,
+		     d->type == TB_BUFFER_INDEX ? VK_BUFFER_USAGE_INDEX_BUFFER_BIT : VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+		     &b->b, what)) {
+		vk_buffer_destroy(dev, id);
+		return 0;
+	}
+	memcpy(b->b.map, d->data, d->size);
+	return id;
+}
+
+/* --- programs ------------------------------------------------------------- */
+
+/* The source with `defines` inserted after the #version line and a #line
+ * directive that keeps the compiler's line numbers those of the file. */
+static char *with_defines(const char *src, const char *defines)
+{
+	const char *ver = strstr(src, "#version");
+	const char *eol = ver ? strchr(ver, '\n') : NULL;
+	size_t head = eol ? (size_t)(eol + 1 - src) : 0, n = strlen(src) + strlen(defines) + 32;
+	int line = 1;
+	for (size_t i = 0; i < head; i++)
+		line += src[i] == '\n';
+	char *out = malloc(n);
+	if (out)
+		snprintf(out, n, "%.*s%s\n#line %d\n%s", (int)head, src, defines, line, src + head);
+	return out;
+}
+
+static void vk_program_destroy(tb_device *dev, uint32_t id)
+{
+	vk_state *v = dev->impl;
+	vk_prog *p = slot_find(&v->programs, id);
+	if (p) {
+		vkDestroyPipeline(v->dev, p->pipe, NULL);
+		p->used = false;
+	}
+}
+
+static uint32_t vk_program_create(tb_device *dev, const tb_program_desc *d, const char *vs_src, const char *fs_src)
+{
+	vk_state *v = dev->impl;
+	const char *srcs[2] = { vs_src, fs_src };
+	VkShaderModule mods[2] = { VK_NULL_HANDLE, VK_NULL_HANDLE };
+	VkPipelineShaderStageCreateInfo stages[2];
+	VkVertexInputAttributeDescription attrs[TB_MAX_ATTRIBS];
+	static const VkFormat formats[4] = { VK_FORMAT_R32_SFLOAT, VK_FORMAT_R32G32_SFLOAT, VK_FORMAT_R32G32B32_SFLOAT,
+					     VK_FORMAT_R32G32B32A32_SFLOAT };
+	uint32_t id = 0, nattr = 0;
+	char err[TB_ERR_LEN];
+	VkPipeline pipe = VK_NULL_HANDLE;
+	for (int i = 0; i < 2; i++) {
+		char *text = d->defines ? with_defines(srcs[i], d->defines) : NULL;
+		size_t words = 0;
+		uint32_t *spv = NULL;
+		if (d->defines && !text)
+			snprintf(err, sizeof err, "out of memory");
+		else
+			spv = tb__glsl_to_spirv(i ? 'f' : 'v', text ? text : srcs[i], true, &words, err, sizeof err);
+		free(text);
+		if (!spv) {
+			tb__device_fail(dev, "program '%s/%s': %s", d->technique, d->name, err);
+			goto done;
+		}
+		VkShaderModuleCreateInfo mi = { .sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO,
+						.codeSize = words * sizeof *spv, .pCode = spv };
+		VkResult r = vkCreateShaderModule(v->dev, &mi, NULL, &mods[i]);
+		free(spv);
+		if (!ok(dev, r, "vkCreateShaderModule for program '%s/%s'", d->technique, d->name))
+			goto done;
+		stages[i] = (VkPipelineShaderStageCreateInfo){
+			.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+			.stage = i ? VK_SHADER_STAGE_FRAGMENT_BIT : VK_SHADER_STAGE_VERTEX_BIT, .module = mods[i],
+			.pName = "main",
+		};
+	}
+	for (; nattr < TB_MAX_ATTRIBS && d->attribs[nattr].components; nattr++) {
+		const tb_vertex_attrib *a = &d->attribs[nattr];
+		if (a->components < 1 || a->components > 4 || a->location < 0 || a->offset < 0) {
+			tb__device_fail(dev, "program '%s/%s': attribute %u has %d components at location %d offset %d",
+					d->technique, d->name, nattr, a->components, a->location, a->offset);
+			goto done;
+		}
+		attrs[nattr] = (VkVertexInputAttributeDescription){ (uint32_t)a->location, 0, formats[a->components - 1],
+								    (uint32_t)a->offset };
+	}
+	VkVertexInputBindingDescription binding = { 0, (uint32_t)d->stride, VK_VERTEX_INPUT_RATE_VERTEX };
+	VkPipelineVertexInputStateCreateInfo vi = { .sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO,
+						    .vertexBindingDescriptionCount = nattr ? 1 : 0,
+						    .pVertexBindingDescriptions = &binding,
+						    .vertexAttributeDescriptionCount = nattr,
+						    .pVertexAttributeDescriptions = attrs };
+	VkPipelineInputAssemblyStateCreateInfo ia = {
+		.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO,
+		.topology = d->primitive == TB_PRIM_TRIANGLE_STRIP ? VK_PRIMITIVE_TOPOLOGY_TRIANGLE_STRIP
+								   : VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST,
+	};
+	VkPipelineViewportStateCreateInfo vp = { .sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
+						 .viewportCount = 1, .scissorCount = 1 };
+	VkPipelineRasterizationStateCreateInfo rs = { .sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO,
+						      .polygonMode = VK_POLYGON_MODE_FILL,
+						      .cullMode = VK_CULL_MODE_NONE,
+						      .frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE, .lineWidth = 1 };
+	VkPipelineMultisampleStateCreateInfo ms = { .sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
+						    .rasterizationSamples = VK_SAMPLE_COUNT_1_BIT };
+	VkPipelineDepthStencilStateCreateInfo ds = { .sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO,
+						     .depthTestEnable = d->depth_test,
+						     .depthWriteEnable = d->depth_test,
+						     .depthCompareOp = VK_COMPARE_OP_LESS };
+	/* As glBlendFunc(SRC_ALPHA, ONE_MINUS_SRC_ALPHA): alpha blends alike. */
+	VkPipelineColorBlendAttachmentState att = { .blendEnable = d->blend == TB_BLEND_ALPHA,
+						    .srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA,
+						    .dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA,
+						    .colorBlendOp = VK_BLEND_OP_ADD,
+						    .srcAlphaBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA,
+						    .dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA,
+						    .alphaBlendOp = VK_BLEND_OP_ADD, .colorWriteMask = 0xf };
+	VkPipelineColorBlendStateCreateInfo cb = { .sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
+						   .attachmentCount = 1, .pAttachments = &att };
+	VkDynamicState dyn[2] = { VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR };
+	VkPipelineDynamicStateCreateInfo dy = { .sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO,
+						.dynamicStateCount = 2, .pDynamicStates = dyn };
+	VkGraphicsPipelineCreateInfo pi = { .sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, .stageCount = 2,
+					    .pStages = stages, .pVertexInputState = &vi, .pInputAssemblyState = &ia,
+					    .pViewportState = &vp, .pRasterizationState = &rs,
+					    .pMultisampleState = &ms, .pDepthStencilState = &ds,
+					    .pColorBlendState = &cb, .pDynamicState = &dy, .layout = v->pipe_layout,
+					    .renderPass = v->pass };
+	if (!ok(dev, vkCreateGraphicsPipelines(v->dev, VK_NULL_HANDLE, 1, &pi, NULL, &pipe),
+		"vkCreateGraphicsPipelines for program '%s/%s'", d->technique, d->name))
+		goto done;
+	vk_prog *p = slot_new(dev, &v->programs, &id);
+	if (p)
+		p->pipe = pipe;
+	else
+		vkDestroyPipeline(v->dev, pipe, NULL);
+done:
+	for (int i = 0; i < 2; i++)
+		vkDestroyShaderModule(v->dev, mods[i], NULL);
+	return id;
+}
+
+/* --- targets -------------------------------------------------------------- */
+
+static void vk_target_destroy(tb_device *dev, uint32_t id)
+{
+	vk_state *v = dev->impl;
+	vk_target *t = slot_find(&v->targets, id);
+	if (!t)
+		return;
+	vkDestroyFramebuffer(v->dev, t->fb, NULL);
+	vkDestroyImageView(v->dev, t->color_view, NULL);
+	vkDestroyImageView(v->dev, t->depth_view, NULL);
+	vkDestroyImage(v->dev, t->depth, NULL);
+	vkFreeMemory(v->dev, t->depth_mem, NULL);
+	tex_free(v, &t->own);
+	t->used = false;
+}
+
+static uint32_t vk_target_create(tb_device *dev, const tb_target_desc *d)
+{
+	vk_state *v = dev->impl;
+	vk_tex *tex = NULL;
+	uint32_t id = 0;
+	if (d->texture.id &&
+	    (!(tex = slot_get(dev, &v->textures, d->texture.id)) || !check_sub(dev, tex, d->face, d->level, "render target")))
+		return 0;
+	vk_target *t = slot_new(dev, &v->targets, &id);
+	if (!t)
+		return 0;
+	t->tex = d->texture.id;
+	t->face = tex ? d->face : 0;
+	t->level = tex ? d->level : 0;
+	t->w = tex ? tb_level_size(tex->w, d->level) : d->width;
+	t->h = tex ? tb_level_size(tex->h, d->level) : d->height;
+	if (!tex && !tex_init(dev, &t->own, t->w, t->h, 1, false, "render target"))
+		goto fail;
+	VkImageCreateInfo ci = { .sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO, .imageType = VK_IMAGE_TYPE_2D,
+				 .format = DEPTH_FORMAT, .extent = { (uint32_t)t->w, (uint32_t)t->h, 1 },
+				 .mipLevels = 1, .arrayLayers = 1, .samples = VK_SAMPLE_COUNT_1_BIT,
+				 .tiling = VK_IMAGE_TILING_OPTIMAL,
+				 .usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT };
+	if (!image_new(dev, &ci, &t->depth, &t->depth_mem, "render target depth") ||
+	    !view_new(dev, tex ? tex->image : t->own.image, VK_IMAGE_VIEW_TYPE_2D, COLOR_FORMAT,
+		      color_range(t->level, 1, t->face, 1), &t->color_view, "render target") ||
+	    !view_new(dev, t->depth, VK_IMAGE_VIEW_TYPE_2D, DEPTH_FORMAT,
+		      (VkImageSubresourceRange){ VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1 }, &t->depth_view,
+		      "render target depth"))
+		goto fail;
+	VkImageView views[2] = { t->color_view, t->depth_view };
+	VkFramebufferCreateInfo fi = { .sType = VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO, .renderPass = v->pass,
+				       .attachmentCount = 2, .pAttachments = views, .width = (uint32_t)t->w,
+				       .height = (uint32_t)t->h, .layers = 1 };
+	if (ok(dev, vkCreateFramebuffer(v->dev, &fi, NULL, &t->fb), "vkCreateFramebuffer for a %dx%d target", t->w,
+	       t->h))
+		return id;
+fail:
+	vk_target_destroy(dev, id);
+	return 0;
+}
+
+static bool vk_target_read(tb_device *dev, uint32_t id, uint8_t *rgba)
+{
+	vk_state *v = dev->impl;
+	vk_target *t = slot_get(dev, &v->targets, id);
+	vk_tex *tex = t && t->tex ? slot_get(dev, &v->textures, t->tex) : t ? &t->own : NULL;
+	return tex && image_read(dev, tex->image, t->face, t->level, t->w, t->h, rgba, "target read");
+}
+
+/* --- frames --------------------------------------------------------------- */
+
+static bool vk_frame_begin(tb_device *dev)
+{
+	vk_state *v = dev->impl;
+	VkCommandBufferBeginInfo bi = { .sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO,
+					.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT };
+	if (v->in_frame)
+		return tb__device_fail(dev, "frame begin: a frame is already open");
+	for (uint32_t i = 0; i < v->npools; i++)
+		if (!ok(dev, vkResetDescriptorPool(v->dev, v->pools[i], 0), "vkResetDescriptorPool"))
+			return false;
+	v->cur_pool = 0;
+	v->ring_used = 0;
+	if (!ok(dev, vkBeginCommandBuffer(v->frame_cb, &bi), "vkBeginCommandBuffer for a frame"))
+		return false;
+	if (v->queries) {
+		vkCmdResetQueryPool(v->frame_cb, v->queries, 0, 2);
+		vkCmdWriteTimestamp(v->frame_cb, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, v->queries, 0);
+	}
+	v->in_frame = true;
+	return true;
+}
+
+static bool vk_pass_begin(tb_device *dev, uint32_t id, const float c[4])
+{
+	vk_state *v = dev->impl;
+	vk_target *t = slot_get(dev, &v->targets, id);
+	if (!t)
+		return false;
+	if (!v->in_frame || v->pass_target)
+		return tb__device_fail(dev, "pass begin: needs an open frame and no open pass");
+	VkClearValue clear[2] = { { .color.float32 = { 0, 0, 0, 0 } }, { .depthStencil = { 1, 0 } } };
+	if (c)
+		memcpy(clear[0].color.float32, c, sizeof clear[0].color.float32);
+	VkRect2D area = { { 0, 0 }, { (uint32_t)t->w, (uint32_t)t->h } };
+	VkRenderPassBeginInfo bi = { .sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO, .renderPass = v->pass,
+				     .framebuffer = t->fb, .renderArea = area, .clearValueCount = 2,
+				     .pClearValues = clear };
+	/* Positive height: NDC y = -1 is image row 0, the readback's first row. */
+	VkViewport vp = { 0, 0, (float)t->w, (float)t->h, 0, 1 };
+	vkCmdBeginRenderPass(v->frame_cb, &bi, VK_SUBPASS_CONTENTS_INLINE);
+	vkCmdSetViewport(v->frame_cb, 0, 1, &vp);
+	vkCmdSetScissor(v->frame_cb, 0, 1, &area);
+	v->pass_target = id;
+	return true;
+}
+
+/* A descriptor set from this frame's pools, adding a pool when they are full. */
+static VkDescriptorSet set_alloc(tb_device *dev)
+{
+	vk_state *v = dev->impl;
+	for (;;) {
+		bool fresh = v->cur_pool == v->npools;
+		if (fresh) {
+			VkDescriptorPoolSize sizes[2] = {
+				{ VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, SETS_PER_POOL },
+				{ VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, SETS_PER_POOL * TB_MAX_TEXTURES },
+			};
+			VkDescriptorPoolCreateInfo ci = { .sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO,
+							  .maxSets = SETS_PER_POOL, .poolSizeCount = 2,
+							  .pPoolSizes = sizes };
+			VkDescriptorPool *p = realloc(v->pools, (v->npools + 1) * sizeof *p);
+			if (!p) {
+				tb__device_fail(dev, "draw: out of memory for descriptor pools");
+				return VK_NULL_HANDLE;
+			}
+			v->pools = p;
+			if (!ok(dev, vkCreateDescriptorPool(v->dev, &ci, NULL, &p[v->npools]), "vkCreateDescriptorPool"))
+				return VK_NULL_HANDLE;
+			v->npools++;
+		}
+		VkDescriptorSetAllocateInfo ai = { .sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO,
+						   .descriptorPool = v->pools[v->cur_pool], .descriptorSetCount = 1,
+						   .pSetLayouts = &v->set_layout };
+		VkDescriptorSet set = VK_NULL_HANDLE;
+		VkResult r = vkAllocateDescriptorSets(v->dev, &ai, &set);
+		if (r == VK_SUCCESS)
+			return set;
+		if (fresh || (r != VK_ERROR_OUT_OF_POOL_MEMORY && r != VK_ERROR_FRAGMENTED_POOL)) {
+			ok(dev, r, "vkAllocateDescriptorSets");
+			return VK_NULL_HANDLE;
+		}
+		v->cur_pool++;
+	}
+}
+
+static bool vk_draw(tb_device *dev, const tb_draw_desc *d)
+{
+	vk_state *v = dev->impl;
+	VkDescriptorImageInfo img[TB_MAX_TEXTURES];
+	if (!v->pass_target)
+		return tb__device_fail(dev, "draw: no open pass");
+	vk_prog *p = slot_get(dev, &v->programs, d->program.id);
+	vk_bufobj *vb = p ? slot_get(dev, &v->buffers, d->vertices.id) : NULL;
+	vk_bufobj *ib = vb && d->indices.id ? slot_get(dev, &v->buffers, d->indices.id) : NULL;
+	if (!vb || (d->indices.id && !ib))
+		return false;
+	if (d->first < 0 || d->count < 0 || (ib && ((VkDeviceSize)d->first + (VkDeviceSize)d->count) * 4 > ib->b.size))
+		return tb__device_fail(dev, "draw: indices %d + %d out of range", d->first, d->count);
+	for (int i = 0; i < TB_MAX_TEXTURES; i++) {
+		const tb_binding *b = &d->textures[i];
+		vk_tex *t = b->texture.id ? slot_get(dev, &v->textures, b->texture.id) : &v->dummy;
+		vk_smp *s = b->sampler.id ? slot_get(dev, &v->samplers, b->sampler.id) : NULL;
+		if (!t || (b->sampler.id && !s))
+			return false;
+		img[i] = (VkDescriptorImageInfo){ s ? s->smp : v->default_smp, t->view, SHADER_READ };
+	}
+	VkDeviceSize align = v->props.limits.minUniformBufferOffsetAlignment;
+	VkDeviceSize off = (v->ring_used + align - 1) / align * align;
+	if (off + TB_MAX_UNIFORM_BYTES > v->ring.size)
+		return tb__device_fail(dev, "draw: the %u-byte uniform ring is full: too many draws in one frame",
+				       RING_BYTES);
+	if (d->uniforms_size)
+		memcpy((char *)v->ring.map + off, d->uniforms, d->uniforms_size);
+	v->ring_used = off + d->uniforms_size;
+	VkDescriptorSet set = set_alloc(dev);
+	if (!set)
+		return false;
+	/* The whole block size is bound: the shader may declare more than the C struct fills. */
+	VkDescriptorBufferInfo ubo = { v->ring.buf, off, TB_MAX_UNIFORM_BYTES };
+	VkWriteDescriptorSet w[2] = {
+		{ .sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = set, .dstBinding = 0,
+		  .descriptorCount = 1, .descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, .pBufferInfo = &ubo },
+		{ .sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = set,
+		  .dstBinding = 1, /* rolls over bindings 1..TB_MAX_TEXTURES */
+		  .descriptorCount = TB_MAX_TEXTURES, .descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+		  .pImageInfo = img },
+	};
+	VkCommandBuffer cb = v->frame_cb;
+	VkDeviceSize zero = 0;
+	vkUpdateDescriptorSets(v->dev, 2, w, 0, NULL);
+	vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, p->pipe);
+	vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, v->pipe_layout, 0, 1, &set, 0, NULL);
+	vkCmdBindVertexBuffers(cb, 0, 1, &vb->b.buf, &zero);
+	if (ib) {
+		vkCmdBindIndexBuffer(cb, ib->b.buf, 0, VK_INDEX_TYPE_UINT32);
+		vkCmdDrawIndexed(cb, (uint32_t)d->count, 1, (uint32_t)d->first, 0, 0);
+	} else
+		vkCmdDraw(cb, (uint32_t)d->count, 1, (uint32_t)d->first, 0);
+	return true;
+}
+
+static bool vk_pass_end(tb_device *dev)
+{
+	vk_state *v = dev->impl;
+	if (!v->pass_target)
+		return tb__device_fail(dev, "pass end: no open pass");
+	vkCmdEndRenderPass(v->frame_cb); /* leaves the colour image in SHADER_READ */
+	v->pass_target = 0;
+	return true;
+}
+
+static bool vk_frame_end(tb_device *dev, double *gpu_ms)
+{
+	vk_state *v = dev->impl;
+	uint64_t ts[2];
+	if (!v->in_frame || v->pass_target)
+		return tb__device_fail(dev, "frame end: needs an open frame with its pass ended");
+	if (v->queries)
+		vkCmdWriteTimestamp(v->frame_cb, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, v->queries, 1);
+	v->in_frame = false;
+	if (!submit_wait(dev, v->frame_cb, "a frame"))
+		return false;
+	if (!v->queries)
+		return true;
+	if (!ok(dev,
+		vkGetQueryPoolResults(v->dev, v->queries, 0, 2, sizeof ts, ts, sizeof ts[0],
+				      VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
+		"vkGetQueryPoolResults"))
+		return false;
+	uint64_t mask = v->timestamp_bits >= 64 ? ~0ull : (1ull << v->timestamp_bits) - 1;
+	*gpu_ms = (double)((ts[1] - ts[0]) & mask) * v->props.limits.timestampPeriod / 1e6;
+	return true;
+}
+
+/* --- open and close ------------------------------------------------------- */
+
+static void vk_close(tb_device *dev)
+{
+	vk_state *v = dev->impl;
+	if (!v)
+		return;
+	if (v->dev) {
+		vkDeviceWaitIdle(v->dev);
+		for (uint32_t i = 1; i < v->targets.n; i++)
+			vk_target_destroy(dev, i);
+		for (uint32_t i = 1; i < v->textures.n; i++)
+			vk_texture_destroy(dev, i);
+		for (uint32_t i = 1; i < v->samplers.n; i++)
+			vk_sampler_destroy(dev, i);
+		for (uint32_t i = 1; i < v->buffers.n; i++)
+			vk_buffer_destroy(dev, i);
+		for (uint32_t i = 1; i < v->programs.n; i++)
+			vk_program_destroy(dev, i);
+		for (uint32_t i = 0; i < v->npools; i++)
+			vkDestroyDescriptorPool(v->dev, v->pools[i], NULL);
+		tex_free(v, &v->dummy);
+		vkDestroySampler(v->dev, v->default_smp, NULL);
+		buf_free(v, &v->ring);
+		buf_free(v, &v->staging);
+		vkDestroyPipelineLayout(v->dev, v->pipe_layout, NULL);
+		vkDestroyDescriptorSetLayout(v->dev, v->set_layout, NULL);
+		vkDestroyRenderPass(v->dev, v->pass, NULL);
+		vkDestroyQueryPool(v->dev, v->queries, NULL);
+		vkDestroyFence(v->dev, v->fence, NULL);
+		vkDestroyCommandPool(v->dev, v->cmd_pool, NULL);
+		vkDestroyDevice(v->dev, NULL);
+	}
+	if (v->inst)
+		vkDestroyInstance(v->inst, NULL);
+	free(v->targets.v);
+	free(v->textures.v);
+	free(v->samplers.v);
+	free(v->buffers.v);
+	free(v->programs.v);
+	free(v->pools);
+	free(v);
+	dev->impl = NULL;
+}
+
+/* NULL: the first; digits: an index; else a case-insensitive name substring. */
+static bool device_matches(const char *want, uint32_t index, const char *name)
+{
+	if (!want || !want[0])
+		return true;
+	if (strspn(want, "0123456789") == strlen(want))
+		return strtoul(want, NULL, 10) == index;
+	for (const char *s = name; *s; s++) {
+		size_t i = 0;
+		while (want[i] && s[i] && tolower((unsigned char)s[i]) == tolower((unsigned char)want[i]))
+			i++;
+		if (!want[i])
+			return true;
+	}
+	return false;
+}
+
+static bool has_extension(VkPhysicalDevice phys, const char *name)
+{
+	uint32_t n = 0;
+	bool found = false;
+	vkEnumerateDeviceExtensionProperties(phys, NULL, &n, NULL);
+	VkExtensionProperties *e = calloc(n ? n : 1, sizeof *e);
+	if (e && vkEnumerateDeviceExtensionProperties(phys, NULL, &n, e) >= 0)
+		for (uint32_t i = 0; i < n && !found; i++)
+			found = strcmp(e[i].extensionName, name) == 0;
+	free(e);
+	return found;
+}
+
+static bool has_layer(const char *name)
+{
+	VkLayerProperties l[64];
+	uint32_t n = 64;
+	if (vkEnumerateInstanceLayerProperties(&n, l) < 0)
+		return false;
+	for (uint32_t i = 0; i < n; i++)
+		if (strcmp(l[i].layerName, name) == 0)
+			return true;
+	return false;
+}
+
+static bool pick_device(tb_device *dev, const char *want)
+{
+	vk_state *v = dev->impl;
+	VkPhysicalDevice phys[16];
+	uint32_t n = 16;
+	char list[256] = "";
+	VkResult r = vkEnumeratePhysicalDevices(v->inst, &n, phys);
+	if (r < 0)
+		return ok(dev, r, "vkEnumeratePhysicalDevices");
+	if (n == 0)
+		return tb__device_fail(dev, "no Vulkan physical device (is mesa-vulkan-drivers installed?)");
+	for (uint32_t i = 0; i < n; i++) {
+		VkPhysicalDeviceProperties p;
+		vkGetPhysicalDeviceProperties(phys[i], &p);
+		size_t len = strlen(list);
+		snprintf(list + len, sizeof list - len, "%s%u: %.60s", i ? ", " : "", i, p.deviceName);
+		if (!v->phys && device_matches(want, i, p.deviceName))
+			v->phys = phys[i];
+	}
+	return v->phys || tb__device_fail(dev, "no Vulkan device matches '%s' (found %s)", want, list);
+}
+
+static bool open_device(tb_device *dev, const tb_device_opts *opts)
+{
+	vk_state *v = dev->impl;
+	uint32_t loader = VK_API_VERSION_1_0;
+	if (vkEnumerateInstanceVersion(&loader) != VK_SUCCESS || loader < VK_API_VERSION_1_1)
+		return tb__device_fail(dev, "the Vulkan loader offers version %u.%u; 1.1 is needed",
+				       VK_API_VERSION_MAJOR(loader), VK_API_VERSION_MINOR(loader));
+	const char *layer = "VK_LAYER_KHRONOS_validation";
+	bool validate = opts->debug && has_layer(layer);
+	uint32_t api = loader < VK_API_VERSION_1_3 ? loader : VK_API_VERSION_1_3;
+	VkApplicationInfo app = { .sType = VK_STRUCTURE_TYPE_APPLICATION_INFO, .pApplicationName = "texbench",
+				  .apiVersion = api };
+	VkInstanceCreateInfo ici = { .sType = VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO, .pApplicationInfo = &app,
+				     .enabledLayerCount = validate ? 1 : 0, .ppEnabledLayerNames = &layer };
+	VkResult r = vkCreateInstance(&ici, NULL, &v->inst);
+	if (r == VK_ERROR_INCOMPATIBLE_DRIVER)
+		return tb__device_fail(dev, "no Vulkan driver: vkCreateInstance: VK_ERROR_INCOMPATIBLE_DRIVER (%d) "
+					    "(is mesa-vulkan-drivers installed?)",
+				       (int)r);
+	if (!ok(dev, r, "vkCreateInstance") || !pick_device(dev, opts->device))
+		return false;
+	vkGetPhysicalDeviceProperties(v->phys, &v->props);
+	vkGetPhysicalDeviceMemoryProperties(v->phys, &v->mem);
+	const VkPhysicalDeviceProperties *p = &v->props;
+	if (p->apiVersion < VK_API_VERSION_1_1)
+		return tb__device_fail(dev, "Vulkan device '%s' offers version %u.%u; 1.1 is needed", p->deviceName,
+				       VK_API_VERSION_MAJOR(p->apiVersion), VK_API_VERSION_MINOR(p->apiVersion));
+
+	VkQueueFamilyProperties qf[16];
+	uint32_t nq = 16;
+	vkGetPhysicalDeviceQueueFamilyProperties(v->phys, &nq, qf);
+	for (v->qfam = 0; v->qfam < nq && !(qf[v->qfam].queueFlags & VK_QUEUE_GRAPHICS_BIT); v->qfam++)
+		;
+	if (v->qfam == nq)
+		return tb__device_fail(dev, "Vulkan device '%s' has no graphics queue", p->deviceName);
+	v->timestamp_bits = qf[v->qfam].timestampValidBits;
+
+	VkPhysicalDeviceCustomBorderColorFeaturesEXT border = {
+		.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_CUSTOM_BORDER_COLOR_FEATURES_EXT
+	};
+	bool border_ext = has_extension(v->phys, VK_EXT_CUSTOM_BORDER_COLOR_EXTENSION_NAME);
+	VkPhysicalDeviceFeatures2 f2 = { .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2,
+					 .pNext = border_ext ? &border : NULL };
+	vkGetPhysicalDeviceFeatures2(v->phys, &f2);
+	v->anisotropy = f2.features.samplerAnisotropy;
+	v->custom_border = border_ext && border.customBorderColors;
+	border = (VkPhysicalDeviceCustomBorderColorFeaturesEXT){
+		.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_CUSTOM_BORDER_COLOR_FEATURES_EXT, .customBorderColors = VK_TRUE
+	};
+	f2 = (VkPhysicalDeviceFeatures2){ .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2,
+					  .pNext = v->custom_border ? &border : NULL,
+					  .features.samplerAnisotropy = v->anisotropy };
+	float prio = 1;
+	const char *ext = VK_EXT_CUSTOM_BORDER_COLOR_EXTENSION_NAME;
+	VkDeviceQueueCreateInfo qi = { .sType = VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO,
+				       .queueFamilyIndex = v->qfam, .queueCount = 1, .pQueuePriorities = &prio };
+	VkDeviceCreateInfo dci = { .sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, .pNext = &f2,
+				   .queueCreateInfoCount = 1, .pQueueCreateInfos = &qi,
+				   .enabledExtensionCount = v->custom_border ? 1 : 0,
+				   .ppEnabledExtensionNames = &ext };
+	if (!ok(dev, vkCreateDevice(v->phys, &dci, NULL, &v->dev), "vkCreateDevice for '%s'", p->deviceName))
+		return false;
+	vkGetDeviceQueue(v->dev, v->qfam, 0, &v->queue);
+
+	VkFormatProperties fp;
+	vkGetPhysicalDeviceFormatProperties(v->phys, DEPTH_FORMAT, &fp);
+	if (!(fp.optimalTilingFeatures & VK_FORMAT_FEATURE_DEPTH_STENCIL_ATTACHMENT_BIT))
+		return tb__device_fail(dev, "Vulkan device '%s' cannot render to D32_SFLOAT depth", p->deviceName);
+
+	VkCommandPoolCreateInfo cpi = { .sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO,
+					.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT,
+					.queueFamilyIndex = v->qfam };
+	VkCommandBuffer cbs[2];
+	VkCommandBufferAllocateInfo cai = { .sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO,
+					    .level = VK_COMMAND_BUFFER_LEVEL_PRIMARY, .commandBufferCount = 2 };
+	VkFenceCreateInfo fci = { .sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO };
+	bool timestamps = p->limits.timestampComputeAndGraphics && v->timestamp_bits;
+	VkQueryPoolCreateInfo qpi = { .sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO,
+				      .queryType = VK_QUERY_TYPE_TIMESTAMP, .queryCount = 2 };
+	if (!ok(dev, vkCreateCommandPool(v->dev, &cpi, NULL, &v->cmd_pool), "vkCreateCommandPool") ||
+	    !(cai.commandPool = v->cmd_pool) ||
+	    !ok(dev, vkAllocateCommandBuffers(v->dev, &cai, cbs), "vkAllocateCommandBuffers") ||
+	    !ok(dev, vkCreateFence(v->dev, &fci, NULL, &v->fence), "vkCreateFence") ||
+	    (timestamps && !ok(dev, vkCreateQueryPool(v->dev, &qpi, NULL, &v->queries), "vkCreateQueryPool")))
+		return false;
+	v->frame_cb = cbs[0];
+	v->once_cb = cbs[1];
+
+	/* The render pass: its external dependencies order passes against
+	 * sampling and transfers before and after (see the top of the file). */
+	VkAttachmentDescription att[2] = {
+		{ 0, COLOR_FORMAT, VK_SAMPLE_COUNT_1_BIT, VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE,
+		  VK_ATTACHMENT_LOAD_OP_DONT_CARE, VK_ATTACHMENT_STORE_OP_DONT_CARE, VK_IMAGE_LAYOUT_UNDEFINED,
+		  SHADER_READ },
+		{ 0, DEPTH_FORMAT, VK_SAMPLE_COUNT_1_BIT, VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_DONT_CARE,
+		  VK_ATTACHMENT_LOAD_OP_DONT_CARE, VK_ATTACHMENT_STORE_OP_DONT_CARE, VK_IMAGE_LAYOUT_UNDEFINED,
+		  VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL },
+	};
+	VkAttachmentReference cref = { 0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL };
+	VkAttachmentReference dref = { 1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL };
+	VkSubpassDescription sub = { .pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS, .colorAttachmentCount = 1,
+				     .pColorAttachments = &cref, .pDepthStencilAttachment = &dref };
+	VkPipelineStageFlags frag = VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
+				    VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT |
+				    VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+	VkPipelineStageFlags shaders = VK_PIPELINE_STAGE_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT |
+				       VK_PIPELINE_STAGE_TRANSFER_BIT;
+	VkSubpassDependency deps[2] = {
+		{ VK_SUBPASS_EXTERNAL, 0, frag | shaders, frag,
+		  VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
+			  VK_ACCESS_TRANSFER_WRITE_BIT,
+		  VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT |
+			  VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+		  0 },
+		{ 0, VK_SUBPASS_EXTERNAL, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, shaders,
+		  VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT,
+		  VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT, 0 },
+	};
+	VkRenderPassCreateInfo rpi = { .sType = VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO, .attachmentCount = 2,
+				       .pAttachments = att, .subpassCount = 1, .pSubpasses = &sub,
+				       .dependencyCount = 2, .pDependencies = deps };
+	VkDescriptorSetLayoutBinding bind[1 + TB_MAX_TEXTURES];
+	for (uint32_t i = 0; i <= TB_MAX_TEXTURES; i++)
+		bind[i] = (VkDescriptorSetLayoutBinding){
+			i, i ? VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER : VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1,
+			VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, NULL
+		};
+	VkDescriptorSetLayoutCreateInfo sli = { .sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO,
+						.bindingCount = 1 + TB_MAX_TEXTURES, .pBindings = bind };
+	VkPipelineLayoutCreateInfo pli = { .sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO,
+					   .setLayoutCount = 1, .pSetLayouts = &v->set_layout };
+	tb_sampler_desc sd = tb_sampler_desc_defaults(&(tb_sampler_desc){ 0 });
+	if (!ok(dev, vkCreateRenderPass(v->dev, &rpi, NULL, &v->pass), "vkCreateRenderPass") ||
+	    !ok(dev, vkCreateDescriptorSetLayout(v->dev, &sli, NULL, &v->set_layout), "vkCreateDescriptorSetLayout") ||
+	    !ok(dev, vkCreatePipelineLayout(v->dev, &pli, NULL, &v->pipe_layout), "vkCreatePipelineLayout") ||
+	    !buf_new(dev, RING_BYTES + TB_MAX_UNIFORM_BYTES, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &v->ring,
+		     "uniform ring") ||
+	    !tex_init(dev, &v->dummy, 1, 1, 1, false, "dummy texture") || !sampler_make(dev, &sd, &v->default_smp))
+		return false;
+
+	tb_caps *c = &dev->caps;
+	snprintf(c->api, sizeof c->api, "Vulkan");
+	snprintf(c->api_version, sizeof c->api_version, "%u.%u.%u", VK_API_VERSION_MAJOR(p->apiVersion),
+		 VK_API_VERSION_MINOR(p->apiVersion), VK_API_VERSION_PATCH(p->apiVersion));
+	snprintf(c->renderer, sizeof c->renderer, "%.127s", p->deviceName);
+	snprintf(c->vendor, sizeof c->vendor, "0x%04x", p->vendorID);
+	if ((api >= VK_API_VERSION_1_2 && p->apiVersion >= VK_API_VERSION_1_2) ||
+	    has_extension(v->phys, VK_KHR_DRIVER_PROPERTIES_EXTENSION_NAME)) {
+		VkPhysicalDeviceDriverProperties dp = { .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES };
+		VkPhysicalDeviceProperties2 p2 = { .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, .pNext = &dp };
+		vkGetPhysicalDeviceProperties2(v->phys, &p2);
+		snprintf(c->driver, sizeof c->driver, "%.60s %.60s", dp.driverName, dp.driverInfo);
+	} else
+		snprintf(c->driver, sizeof c->driver, "driverVersion 0x%08x", p->driverVersion);
+	static const char *types[] = { "other", "integrated-gpu", "discrete-gpu", "virtual-gpu", "cpu" };
+	snprintf(c->device_type, sizeof c->device_type, "%s",
+		 (unsigned)p->deviceType < 5 ? types[p->deviceType] : "other");
+	c->glsl_version = 450;
+	c->max_texture_size = (int)p->limits.maxImageDimension2D;
+	c->max_cube_size = (int)p->limits.maxImageDimensionCube;
+	c->max_anisotropy = v->anisotropy ? p->limits.maxSamplerAnisotropy : 1;
+	c->max_lod_bias = p->limits.maxSamplerLodBias;
+	c->subtexel_bits = (int)p->limits.subTexelPrecisionBits;
+	c->mipmap_bits = (int)p->limits.mipmapPrecisionBits;
+	c->npot = c->seamless_cube = c->seamless_always = true;
+	c->timestamps = c->timestamps_trusted = timestamps;
+	if (timestamps)
+		snprintf(c->timestamps_note, sizeof c->timestamps_note,
+			 "vkCmdWriteTimestamp around the frame, period %g ns, %u valid bits",
+			 (double)p->limits.timestampPeriod, v->timestamp_bits);
+	else
+		snprintf(c->timestamps_note, sizeof c->timestamps_note, "no timestamps on the graphics queue");
+	return true;
+}
+
+static bool vk_open(tb_device *dev, const tb_device_opts *opts)
+{
+	vk_state *v = calloc(1, sizeof *v);
+	if (!v)
+		return tb__device_fail(dev, "out of memory");
+	v->textures = (pool){ .size = sizeof(vk_tex), .what = "texture" };
+	v->samplers = (pool){ .size = sizeof(vk_smp), .what = "sampler" };
+	v->buffers = (pool){ .size = sizeof(vk_bufobj), .what = "buffer" };
+	v->programs = (pool){ .size = sizeof(vk_prog), .what = "program" };
+	v->targets = (pool){ .size = sizeof(vk_target), .what = "target" };
+	dev->impl = v;
+	if (open_device(dev, opts))
+		return true;
+	vk_close(dev);
+	return false;
+}
+
+const tb_backend_ops tb__vk_ops = {
+	.name = "vk", .open = vk_open, .close = vk_close, .texture_create = vk_texture_create,
+	.texture_upload = vk_texture_upload, .texture_generate_mipmaps = vk_texture_generate_mipmaps,
+	.texture_read = vk_texture_read, .texture_destroy = vk_texture_destroy, .sampler_create = vk_sampler_create,
+	.sampler_destroy = vk_sampler_destroy, .buffer_create = vk_buffer_create, .buffer_destroy = vk_buffer_destroy,
+	.program_create = vk_program_create, .program_destroy = vk_program_destroy, .target_create = vk_target_create,
+	.target_read = vk_target_read, .target_destroy = vk_target_destroy, .frame_begin = vk_frame_begin,
+	.pass_begin = vk_pass_begin, .draw = vk_draw, .pass_end = vk_pass_end, .frame_end = vk_frame_end,
+};

@@ -1,0 +1,77 @@
+/* environment.c - what the results were measured on: CPU, cores, kernel,
+ * driver environment variables (llvmpipe's speed follows LP_NUM_THREADS),
+ * texbench version and commit, time and command line. */
+#include "reports/report.h"
+
+#include <stdlib.h>
+#include <string.h>
+#include <sys/utsname.h>
+#include <time.h>
+#include <unistd.h>
+
+extern char **environ;
+
+static void cpu_model(char *out, size_t outlen)
+{
+	snprintf(out, outlen, "unknown");
+	FILE *f = fopen("/proc/cpuinfo", "r");
+	if (!f)
+		return;
+	char line[512];
+	while (fgets(line, sizeof line, f))
+		if (strncmp(line, "model name", 10) == 0) {
+			const char *colon = strchr(line, ':');
+			if (colon) {
+				snprintf(out, outlen, "%s", colon + 2);
+				out[strcspn(out, "\n")] = 0;
+			}
+			break;
+		}
+	fclose(f);
+}
+
+/* Variables that change what a driver does or how fast. */
+static bool driver_variable(const char *name)
+{
+	static const char *const prefixes[] = { "LP_", "GALLIUM_", "MESA_", "VK_", "LIBGL_", "EGL_", "__GL",
+						"__EGL", "DRI_", "NIR_", "RADV_", "ANV_", "NVIDIA_", "TB_" };
+	for (size_t i = 0; i < sizeof prefixes / sizeof prefixes[0]; i++)
+		if (strncmp(name, prefixes[i], strlen(prefixes[i])) == 0)
+			return true;
+	return false;
+}
+
+cJSON *tb_json_environment(int argc, char **argv)
+{
+	cJSON *o = cJSON_CreateObject();
+	char buf[512];
+	cpu_model(buf, sizeof buf);
+	cJSON_AddStringToObject(o, "cpu", buf);
+	cJSON_AddNumberToObject(o, "cores", (double)sysconf(_SC_NPROCESSORS_ONLN));
+	struct utsname u;
+	if (uname(&u) == 0) {
+		snprintf(buf, sizeof buf, "%s %s %s", u.sysname, u.release, u.machine);
+		cJSON_AddStringToObject(o, "kernel", buf);
+	}
+	const char *lp = getenv("LP_NUM_THREADS");
+	cJSON_AddStringToObject(o, "LP_NUM_THREADS", lp ? lp : "unset (llvmpipe uses one thread per core)");
+	cJSON *vars = cJSON_AddObjectToObject(o, "driver_variables");
+	for (char **e = environ; e && *e; e++) {
+		const char *eq = strchr(*e, '=');
+		if (!eq || !driver_variable(*e))
+			continue;
+		snprintf(buf, sizeof buf, "%.*s", (int)(eq - *e), *e);
+		cJSON_AddStringToObject(vars, buf, eq + 1);
+	}
+	cJSON_AddStringToObject(o, "texbench_version", TB_VERSION);
+	cJSON_AddStringToObject(o, "texbench_commit", TB_GIT_COMMIT);
+	time_t now = time(NULL);
+	struct tm tmv;
+	gmtime_r(&now, &tmv);
+	strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tmv);
+	cJSON_AddStringToObject(o, "time", buf);
+	cJSON *cmd = cJSON_AddArrayToObject(o, "command");
+	for (int i = 0; i < argc; i++)
+		cJSON_AddItemToArray(cmd, cJSON_CreateString(argv[i]));
+	return o;
+}

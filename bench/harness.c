@@ -1,0 +1,730 @@
+/* harness.c - case lists, the per-case run (timing, verification, images),
+ * the crash-isolating runner, and goldens. See harness.h. */
+#include "harness.h"
+
+#include <errno.h>
+#include <fnmatch.h>
+#include <math.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "image.h"
+#include "reports/report.h"
+
+tb_run_config tb_run_config_defaults(void)
+{
+	return (tb_run_config){
+		.backends = { "gl", "vk" },
+		.backend_count = 2,
+		.width = 256,
+		.height = 256,
+		.warmup = 5,
+		.time_cap = 2,
+		.out_dir = "results",
+	};
+}
+
+static double now_s(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* --- case lists ------------------------------------------------------------- */
+
+static bool add_case(tb_case_list *list, const tb_technique *t, const char *opts, char *err, size_t errlen)
+{
+	if (list->count == list->capacity) {
+		int cap = list->capacity ? list->capacity * 2 : 64;
+		tb_case *items = realloc(list->items, (size_t)cap * sizeof *items);
+		if (!items) {
+			snprintf(err, errlen, "out of memory building the case list");
+			return false;
+		}
+		list->items = items;
+		list->capacity = cap;
+	}
+	tb_case *c = &list->items[list->count];
+	c->tech = t;
+	if (!tb_params_parse(t, opts, &c->params, err, errlen))
+		return false;
+	tb_case_name(t, &c->params, c->name, sizeof c->name);
+	for (int i = 0; i < list->count; i++)
+		if (strcmp(list->items[i].name, c->name) == 0)
+			return true; /* already listed */
+	list->count++;
+	return true;
+}
+
+static bool add_defaults(tb_case_list *list, const tb_technique *t, char *err, size_t errlen)
+{
+	for (const char *const *s = t->cases; s && *s; s++)
+		if (!add_case(list, t, *s, err, errlen))
+			return false;
+	return true;
+}
+
+static void technique_names(char *out, size_t outlen)
+{
+	int n;
+	const tb_technique *const *all = tb_techniques(&n);
+	size_t used = 0;
+	out[0] = 0;
+	for (int i = 0; i < n && used < outlen; i++)
+		used += (size_t)snprintf(out + used, outlen - used, "%s%s", i ? ", " : "", all[i]->name);
+}
+
+bool tb_cases_build(tb_case_list *list, char **specs, int nspecs, char **globs, int nglobs, char *err,
+		    size_t errlen)
+{
+	memset(list, 0, sizeof *list);
+	tb_case_list all = { 0 };
+	bool ok = true;
+	if (nspecs == 0) {
+		int n;
+		const tb_technique *const *techs = tb_techniques(&n);
+		for (int i = 0; i < n && ok; i++)
+			if (!techs[i]->hidden)
+				ok = add_defaults(&all, techs[i], err, errlen);
+	}
+	for (int i = 0; i < nspecs && ok; i++) {
+		char name[64];
+		const char *colon = strchr(specs[i], ':');
+		size_t len = colon ? (size_t)(colon - specs[i]) : strlen(specs[i]);
+		snprintf(name, sizeof name, "%.*s", (int)len, specs[i]);
+		const tb_technique *t = tb_technique_find(name);
+		if (!t) {
+			char names[256];
+			technique_names(names, sizeof names);
+			snprintf(err, errlen, "unknown technique '%s' (techniques: %s)", name, names);
+			ok = false;
+		} else if (!colon) {
+			ok = add_defaults(&all, t, err, errlen);
+		} else {
+			ok = add_case(&all, t, colon + 1, err, errlen);
+		}
+	}
+	for (int g = 0; g < nglobs && ok; g++) {
+		bool any = false;
+		for (int i = 0; i < all.count; i++)
+			any |= fnmatch(globs[g], all.items[i].name, 0) == 0;
+		if (!any) {
+			snprintf(err, errlen, "--case '%s' matches no case (see `texbench list`)", globs[g]);
+			ok = false;
+		}
+	}
+	if (!ok) {
+		tb_cases_free(&all);
+		return false;
+	}
+	if (nglobs == 0) {
+		*list = all;
+		return true;
+	}
+	for (int i = 0; i < all.count; i++) {
+		bool keep = false;
+		for (int g = 0; g < nglobs && !keep; g++)
+			keep = fnmatch(globs[g], all.items[i].name, 0) == 0;
+		if (keep)
+			all.items[list->count++] = all.items[i];
+	}
+	list->items = all.items;
+	list->capacity = all.capacity;
+	return true;
+}
+
+void tb_cases_free(tb_case_list *list)
+{
+	free(list->items);
+	memset(list, 0, sizeof *list);
+}
+
+/* --- one case ------------------------------------------------------------------ */
+
+static void fail_case(tb_case_result *r, tb_status s, const char *reason)
+{
+	r->status = s;
+	snprintf(r->reason, sizeof r->reason, "%s", reason[0] ? reason : "no reason given");
+}
+
+static tb_status status_of(tb_result res)
+{
+	return res == TB_NOT_SUPPORTED ? TB_STATUS_NOT_SUPPORTED : TB_STATUS_INTERNAL_ERROR;
+}
+
+static bool make_dirs(const char *path)
+{
+	char buf[TB_PATH_LEN];
+	snprintf(buf, sizeof buf, "%s", path);
+	for (char *p = buf + 1; *p; p++)
+		if (*p == '/') {
+			*p = 0;
+			if (mkdir(buf, 0755) != 0 && errno != EEXIST)
+				return false;
+			*p = '/';
+		}
+	return mkdir(buf, 0755) == 0 || errno == EEXIST;
+}
+
+/* "gl:egl" -> "gl_egl": backend names in file paths. */
+static void path_safe(const char *in, char *out, size_t outlen)
+{
+	snprintf(out, outlen, "%s", in);
+	for (char *p = out; *p; p++)
+		if (*p == ':' || *p == '/')
+			*p = '_';
+}
+
+static void save_images(const tb_run_config *cfg, tb_case_result *r, int w, int h, const uint8_t *rendered,
+			const uint8_t *reference, const uint8_t *mask)
+{
+	char be[64], dir[512], err[TB_ERR_LEN];
+	path_safe(r->backend, be, sizeof be);
+	snprintf(dir, sizeof dir, "%s/images/%s", cfg->out_dir, be);
+	if (!make_dirs(dir)) {
+		snprintf(r->reason + strlen(r->reason), sizeof r->reason - strlen(r->reason),
+			 "; images not kept: cannot create '%s': %s", dir, strerror(errno));
+		return;
+	}
+	const char *kind[3] = { "rendered", "reference", "mask" };
+	const uint8_t *px[3] = { rendered, reference, mask };
+	for (int i = 0; i < 3; i++) {
+		char *path = r->images[r->image_count];
+		snprintf(path, TB_PATH_LEN, "%s/%s.%s.png", dir, r->c->name, kind[i]);
+		if (tb_image_write_png(path, w, h, px[i], true, err, sizeof err))
+			r->image_count++;
+		else
+			snprintf(r->reason + strlen(r->reason), sizeof r->reason - strlen(r->reason), "; %s", err);
+	}
+}
+
+uint8_t *tb_case_reference(const tb_case *c, int w, int h, char *err, size_t errlen)
+{
+	tb_case_env env = { .width = w, .height = h };
+	void *state = NULL;
+	uint8_t *px = NULL;
+	tb_ref_target *ref = NULL;
+	if (c->tech->prepare(&state, &c->params, &env) != TB_OK)
+		goto out;
+	ref = tb_ref_target_create(w, h);
+	px = ref ? malloc((size_t)w * (size_t)h * 4) : NULL;
+	if (!px) {
+		snprintf(env.reason, sizeof env.reason, "out of memory for a %dx%d reference", w, h);
+		goto out;
+	}
+	if (c->tech->reference(state, ref, &env) != TB_OK) {
+		free(px);
+		px = NULL;
+		goto out;
+	}
+	tb_ref_target_rgba8(ref, px);
+out:
+	if (!px)
+		snprintf(err, errlen, "%s: %s", c->name, env.reason);
+	tb_ref_target_destroy(ref);
+	if (state)
+		c->tech->release(state);
+	return px;
+}
+
+/* Timed frames: adaptive unless cfg->frames is set. */
+static bool time_frames(const tb_run_config *cfg, tb_device *dev, const tb_case *c, void *state, tb_target target,
+			tb_case_env *env, tb_case_result *r)
+{
+	int cap = cfg->frames > 0 ? cfg->frames : 100000;
+	double *cpu = malloc((size_t)cap * sizeof *cpu), *gpu = malloc((size_t)cap * sizeof *gpu);
+	bool ok = cpu && gpu;
+	if (!ok)
+		snprintf(env->reason, sizeof env->reason, "out of memory for %d frame times", cap);
+	for (int i = 0; ok && i < cfg->warmup; i++) {
+		double g;
+		ok = tb_frame_begin(dev) && c->tech->draw(state, dev, target, env) == TB_OK && tb_frame_end(dev, &g);
+	}
+	int n = 0, ngpu = 0;
+	double start = now_s();
+	while (ok && n < cap) {
+		double g, t0 = now_s();
+		ok = tb_frame_begin(dev) && c->tech->draw(state, dev, target, env) == TB_OK && tb_frame_end(dev, &g);
+		double t1 = now_s();
+		if (!ok)
+			break;
+		cpu[n++] = (t1 - t0) * 1e3;
+		if (g >= 0)
+			gpu[ngpu++] = g;
+		if (cfg->frames > 0)
+			continue;
+		if (t1 - start >= cfg->time_cap)
+			break;
+		if (n >= 10 && (n & 7) == 0) {
+			tb_stats s;
+			tb_stats_compute(cpu, n, &s);
+			if (tb_stats_converged(&s, 0.02))
+				break;
+		}
+	}
+	if (!ok && !env->reason[0])
+		snprintf(env->reason, sizeof env->reason, "%s", tb_device_error(dev));
+	if (n > 0)
+		r->has_frame = tb_stats_compute(cpu, n, &r->frame_ms);
+	if (ngpu > 0 && ngpu == n)
+		r->has_gpu = tb_stats_compute(gpu, ngpu, &r->gpu_ms);
+	free(cpu);
+	free(gpu);
+	return ok;
+}
+
+void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_case_result *r)
+{
+	memset(r, 0, sizeof *r);
+	r->c = c;
+	r->backend = dev->backend_name;
+	r->status = TB_STATUS_INTERNAL_ERROR;
+	int w = cfg->width, h = cfg->height;
+	size_t bytes = (size_t)w * (size_t)h * 4;
+	tb_case_env env = { .width = w, .height = h, .caps = tb_device_caps(dev) };
+	void *state = NULL;
+	bool created = false;
+	tb_target target = { 0 };
+	tb_ref_target *ref = NULL;
+	uint8_t *rendered = malloc(bytes), *refpx = malloc(bytes), *mask = malloc(bytes);
+	if (!rendered || !refpx || !mask) {
+		fail_case(r, TB_STATUS_INTERNAL_ERROR, "out of memory for the case's images");
+		goto out;
+	}
+	tb_result res = c->tech->prepare(&state, &c->params, &env);
+	if (res != TB_OK) {
+		state = NULL;
+		fail_case(r, status_of(res), env.reason);
+		goto out;
+	}
+	res = c->tech->create(state, dev, &env);
+	created = true;
+	if (res != TB_OK) {
+		fail_case(r, status_of(res), env.reason);
+		goto out;
+	}
+	target = tb_make_target(dev, &(tb_target_desc){ .width = w, .height = h });
+	if (!target.id) {
+		fail_case(r, TB_STATUS_INTERNAL_ERROR, tb_device_error(dev));
+		goto out;
+	}
+	if (!time_frames(cfg, dev, c, state, target, &env, r)) {
+		fail_case(r, TB_STATUS_INTERNAL_ERROR, env.reason);
+		goto out;
+	}
+	if (!tb_target_read(dev, target, rendered)) {
+		fail_case(r, TB_STATUS_INTERNAL_ERROR, tb_device_error(dev));
+		goto out;
+	}
+	double t0 = now_s();
+	ref = tb_ref_target_create(w, h);
+	if (!ref || c->tech->reference(state, ref, &env) != TB_OK) {
+		fail_case(r, TB_STATUS_INTERNAL_ERROR, ref ? env.reason : "out of memory for the reference");
+		goto out;
+	}
+	tb_ref_target_rgba8(ref, refpx);
+	double t1 = now_s();
+	tb_verify_profile strict = tb_verify_strict(env.caps), relaxed = tb_verify_relaxed(env.caps);
+	tb_verify(ref, refpx, rendered, &strict, &relaxed, mask, &r->verify);
+	double t2 = now_s();
+	r->ref_ms = (t1 - t0) * 1e3;
+	r->verify_ms = (t2 - t1) * 1e3;
+	r->verified = true;
+	r->status = r->verify.status;
+	if (r->status != TB_STATUS_PASS) {
+		snprintf(r->reason, sizeof r->reason, "%d of %d pixels fail the relaxed profile, %d pass only it",
+			 r->verify.failed_pixels, r->verify.total_pixels, r->verify.warned_pixels);
+		save_images(cfg, r, w, h, rendered, refpx, mask);
+	}
+out:
+	tb_ref_target_destroy(ref);
+	tb_destroy_target(dev, target);
+	if (state) {
+		if (created)
+			c->tech->destroy(state, dev);
+		c->tech->release(state);
+	}
+	free(rendered);
+	free(refpx);
+	free(mask);
+}
+
+/* --- the runner --------------------------------------------------------------- */
+
+typedef struct run_state {
+	const tb_run_config *cfg;
+	const tb_case_list *list;
+	FILE *jsonl;
+	cJSON *cases, *backends;
+	int done, total;
+	double start;
+	bool tty;
+	int counts[TB_STATUS_COUNT];
+} run_state;
+
+static void progress(run_state *rs, const char *backend, const char *name)
+{
+	if (!rs->tty)
+		return;
+	fprintf(stderr, "\r\033[K[%d/%d] %s %s  %.1fs", rs->done + 1, rs->total, backend, name, now_s() - rs->start);
+	fflush(stderr);
+}
+
+static void record(run_state *rs, cJSON *result)
+{
+	char *line = cJSON_PrintUnformatted(result);
+	if (line && rs->jsonl) {
+		fprintf(rs->jsonl, "%s\n", line);
+		fflush(rs->jsonl);
+	}
+	free(line);
+	const cJSON *st = cJSON_GetObjectItemCaseSensitive(result, "status");
+	tb_status s = cJSON_IsString(st) ? tb_status_from_name(st->valuestring) : TB_STATUS_COUNT;
+	if (s < TB_STATUS_COUNT)
+		rs->counts[s]++;
+	cJSON_AddItemToArray(rs->cases, result);
+	rs->done++;
+}
+
+/* A result for a case that could not report itself (crash, timeout, no
+ * backend). */
+static void record_status(run_state *rs, const tb_case *c, const char *backend, tb_status s, const char *reason)
+{
+	tb_case_result r = { .c = c, .backend = backend };
+	fail_case(&r, s, reason);
+	record(rs, tb_json_case(&r));
+}
+
+static bool write_line(int fd, const char *tag, const char *text)
+{
+	size_t n = strlen(text);
+	char *buf = malloc(n + 4);
+	if (!buf)
+		return false;
+	int len = snprintf(buf, n + 4, "%s %s\n", tag, text);
+	ssize_t off = 0;
+	while (off < len) {
+		ssize_t k = write(fd, buf + off, (size_t)(len - off));
+		if (k <= 0 && errno != EINTR)
+			break;
+		if (k > 0)
+			off += k;
+	}
+	free(buf);
+	return off == len;
+}
+
+static void send_json(int fd, const char *tag, cJSON *obj)
+{
+	char *text = cJSON_PrintUnformatted(obj);
+	if (text)
+		write_line(fd, tag, text);
+	free(text);
+	cJSON_Delete(obj);
+}
+
+static cJSON *backend_entry(const char *name, const tb_caps *caps, const char *reason)
+{
+	cJSON *b = cJSON_CreateObject();
+	cJSON_AddStringToObject(b, "name", name);
+	cJSON_AddBoolToObject(b, "started", caps != NULL);
+	if (reason)
+		cJSON_AddStringToObject(b, "reason", reason);
+	cJSON_AddItemToObject(b, "caps", caps ? tb_json_caps(caps) : cJSON_CreateNull());
+	return b;
+}
+
+/* --device picks a Vulkan device; the other backends take none. */
+static tb_device *open_device(const tb_run_config *cfg, const char *backend, char *err, size_t errlen)
+{
+	tb_device_opts o = { .shader_dir = cfg->shader_dir };
+	if (strcmp(backend, "vk") == 0)
+		o.device = cfg->device;
+	return tb_device_open(backend, &o, err, errlen);
+}
+
+/* The child: open the backend, run cases from `first`, report on fd. */
+static void child_main(const tb_run_config *cfg, const tb_case_list *list, const char *backend, int first, int fd)
+{
+	char err[TB_ERR_LEN];
+	tb_device *dev = open_device(cfg, backend, err, sizeof err);
+	if (!dev) {
+		send_json(fd, "B", backend_entry(backend, NULL, err));
+		return;
+	}
+	send_json(fd, "B", backend_entry(backend, tb_device_caps(dev), NULL));
+	for (int i = first; i < list->count; i++) {
+		char idx[16];
+		snprintf(idx, sizeof idx, "%d", i);
+		write_line(fd, "S", idx);
+		tb_case_result r;
+		tb_run_case(cfg, dev, &list->items[i], &r);
+		send_json(fd, "R", tb_json_case(&r));
+	}
+	tb_device_close(dev);
+}
+
+/* Reads one line from fd into *buf (grown as needed); waits at most
+ * timeout_s. Returns 1 on a line, 0 at end of file, -1 on timeout. */
+static int read_line(int fd, char **buf, size_t *cap, size_t *have, double timeout_s)
+{
+	for (;;) {
+		char *nl = *have ? memchr(*buf, '\n', *have) : NULL;
+		if (nl)
+			return 1;
+		struct pollfd p = { .fd = fd, .events = POLLIN };
+		int pr = poll(&p, 1, (int)(timeout_s * 1000));
+		if (pr == 0)
+			return -1;
+		if (pr < 0 && errno == EINTR)
+			continue;
+		if (*have + 65536 > *cap) {
+			size_t ncap = (*cap + 65536) * 2;
+			char *nb = realloc(*buf, ncap);
+			if (!nb)
+				return 0;
+			*buf = nb;
+			*cap = ncap;
+		}
+		ssize_t k = read(fd, *buf + *have, *cap - *have);
+		if (k < 0 && errno == EINTR)
+			continue;
+		if (k <= 0)
+			return 0;
+		*have += (size_t)k;
+	}
+}
+
+static void describe_exit(int wstatus, char *out, size_t outlen)
+{
+	if (WIFSIGNALED(wstatus))
+		snprintf(out, outlen, "the process died from signal %d (%s)", WTERMSIG(wstatus),
+			 strsignal(WTERMSIG(wstatus)));
+	else
+		snprintf(out, outlen, "the process exited with status %d before reporting", WEXITSTATUS(wstatus));
+}
+
+/* Runs all cases of one backend, restarting the child after a crash or a
+ * timeout. */
+static void run_backend(run_state *rs, const char *backend)
+{
+	const tb_case_list *list = rs->list;
+	bool have_backend = false;
+	int first = 0;
+	while (first < list->count) {
+		int fds[2];
+		if (pipe(fds) != 0) {
+			for (int i = first; i < list->count; i++)
+				record_status(rs, &list->items[i], backend, TB_STATUS_INTERNAL_ERROR, "pipe() failed");
+			return;
+		}
+		fflush(NULL);
+		pid_t pid = fork();
+		if (pid == 0) {
+			close(fds[0]);
+			child_main(rs->cfg, list, backend, first, fds[1]);
+			close(fds[1]);
+			_exit(0);
+		}
+		close(fds[1]);
+		char *buf = NULL;
+		size_t cap = 0, have = 0;
+		int current = -1;
+		bool timed_out = false;
+		for (;;) {
+			double limit = current >= 0 ? rs->cfg->timeout : rs->cfg->timeout + 60;
+			int got = read_line(fds[0], &buf, &cap, &have, limit);
+			if (got < 0) {
+				timed_out = true;
+				kill(pid, SIGKILL);
+				break;
+			}
+			if (got == 0)
+				break;
+			char *nl = memchr(buf, '\n', have);
+			*nl = 0;
+			if (buf[0] == 'S') {
+				current = atoi(buf + 2);
+				progress(rs, backend, list->items[current].name);
+			} else if (buf[0] == 'R' && current >= 0) {
+				cJSON *res = cJSON_Parse(buf + 2);
+				if (res)
+					record(rs, res);
+				else
+					record_status(rs, &list->items[current], backend, TB_STATUS_INTERNAL_ERROR,
+						      "the child's result line is not valid JSON");
+				first = current + 1;
+				current = -1;
+			} else if (buf[0] == 'B') {
+				cJSON *b = cJSON_Parse(buf + 2);
+				const cJSON *started = cJSON_GetObjectItemCaseSensitive(b, "started");
+				if (b && !cJSON_IsTrue(started)) {
+					/* The backend cannot start: every case is NOT_SUPPORTED, with its reason. */
+					const cJSON *why = cJSON_GetObjectItemCaseSensitive(b, "reason");
+					for (int i = first; i < list->count; i++)
+						record_status(rs, &list->items[i], backend, TB_STATUS_NOT_SUPPORTED,
+							      cJSON_IsString(why) ? why->valuestring : "backend cannot start");
+					first = list->count;
+				}
+				if (b && !have_backend) {
+					cJSON_AddItemToArray(rs->backends, b);
+					have_backend = true;
+				} else {
+					cJSON_Delete(b);
+				}
+			}
+			size_t used = (size_t)(nl - buf) + 1;
+			memmove(buf, buf + used, have - used);
+			have -= used;
+		}
+		free(buf);
+		close(fds[0]);
+		int wstatus = 0;
+		waitpid(pid, &wstatus, 0);
+		if (current >= 0) {
+			char why[256];
+			if (timed_out)
+				snprintf(why, sizeof why, "no result within %.0f s: killed", rs->cfg->timeout);
+			else
+				describe_exit(wstatus, why, sizeof why);
+			record_status(rs, &list->items[current], backend,
+				      timed_out ? TB_STATUS_TIMEOUT : TB_STATUS_CRASH, why);
+			first = current + 1;
+		} else if (first < list->count) {
+			/* Died between cases (or while opening the device). */
+			char why[256];
+			describe_exit(wstatus, why, sizeof why);
+			for (int i = first; i < list->count; i++)
+				record_status(rs, &list->items[i], backend, TB_STATUS_INTERNAL_ERROR, why);
+			first = list->count;
+		}
+	}
+}
+
+/* In-process run, for debugging with gdb (no crash isolation). */
+static void run_backend_inline(run_state *rs, const char *backend)
+{
+	char err[TB_ERR_LEN];
+	const tb_run_config *cfg = rs->cfg;
+	tb_device *dev = open_device(cfg, backend, err, sizeof err);
+	cJSON_AddItemToArray(rs->backends, backend_entry(backend, dev ? tb_device_caps(dev) : NULL, dev ? NULL : err));
+	for (int i = 0; i < rs->list->count; i++) {
+		const tb_case *c = &rs->list->items[i];
+		progress(rs, backend, c->name);
+		if (!dev) {
+			record_status(rs, c, backend, TB_STATUS_NOT_SUPPORTED, err);
+			continue;
+		}
+		tb_case_result r;
+		tb_run_case(cfg, dev, c, &r);
+		record(rs, tb_json_case(&r));
+	}
+	tb_device_close(dev);
+}
+
+int tb_run(const tb_run_config *cfg, const tb_case_list *list)
+{
+	char path[TB_PATH_LEN], err[TB_ERR_LEN];
+	if (!make_dirs(cfg->out_dir)) {
+		fprintf(stderr, "texbench: cannot create the output folder '%s': %s\n", cfg->out_dir, strerror(errno));
+		return 1;
+	}
+	run_state rs = { .cfg = cfg, .list = list, .cases = cJSON_CreateArray(), .backends = cJSON_CreateArray(),
+			 .total = list->count * cfg->backend_count, .start = now_s(), .tty = isatty(2) };
+	snprintf(path, sizeof path, "%s/results.jsonl", cfg->out_dir);
+	rs.jsonl = fopen(path, "w");
+	if (!rs.jsonl)
+		fprintf(stderr, "texbench: cannot write '%s': %s (results kept in memory)\n", path, strerror(errno));
+	for (int b = 0; b < cfg->backend_count; b++)
+		(cfg->no_fork ? run_backend_inline : run_backend)(&rs, cfg->backends[b]);
+	if (rs.tty)
+		fprintf(stderr, "\r\033[K");
+	if (rs.jsonl)
+		fclose(rs.jsonl);
+	cJSON *envj = tb_json_environment(cfg->argc, cfg->argv);
+	snprintf(path, sizeof path, "%s/results.json", cfg->out_dir);
+	bool written = tb_json_write_results(path, envj, rs.backends, rs.cases, err, sizeof err);
+	if (!cfg->quiet)
+		tb_summary_print(stdout, rs.cases);
+	if (written)
+		printf("results: %s\n", path);
+	else
+		fprintf(stderr, "texbench: %s\n", err);
+	cJSON_Delete(envj);
+	cJSON_Delete(rs.cases);
+	cJSON_Delete(rs.backends);
+	bool bad = rs.counts[TB_STATUS_FAIL] || rs.counts[TB_STATUS_CRASH] || rs.counts[TB_STATUS_TIMEOUT];
+	return bad || !written ? 1 : 0;
+}
+
+/* --- goldens ------------------------------------------------------------------- */
+
+int tb_golden(const tb_case_list *list, const char *golden_dir, bool update, int w, int h)
+{
+	int bad = 0, written = 0, same = 0;
+	char err[TB_ERR_LEN];
+	for (int i = 0; i < list->count; i++) {
+		const tb_case *c = &list->items[i];
+		char dir[512], path[TB_PATH_LEN];
+		snprintf(dir, sizeof dir, "%s/%s", golden_dir, c->tech->name);
+		snprintf(path, sizeof path, "%s/%s.png", dir, c->name);
+		uint8_t *px = tb_case_reference(c, w, h, err, sizeof err);
+		if (!px) {
+			fprintf(stderr, "golden: %s\n", err);
+			bad++;
+			continue;
+		}
+		if (update) {
+			if (make_dirs(dir) && tb_image_write_png(path, w, h, px, true, err, sizeof err)) {
+				written++;
+			} else {
+				fprintf(stderr, "golden: cannot write '%s': %s\n", path, err);
+				bad++;
+			}
+			free(px);
+			continue;
+		}
+		tb_image gold = { 0 };
+		if (!tb_image_load(path, &gold, err, sizeof err)) {
+			fprintf(stderr, "golden: %s (run `texbench golden --update` after checking the reference)\n", err);
+			bad++;
+		} else if (gold.width != w || gold.height != h) {
+			fprintf(stderr, "golden: '%s' is %dx%d, the reference is %dx%d\n", path, gold.width, gold.height, w,
+				h);
+			bad++;
+		} else {
+			/* Goldens are stored upright (row 0 = top); the reference's row 0 is the bottom. */
+			int diff = 0, maxd = 0;
+			for (int y = 0; y < h; y++)
+				for (int x = 0; x < w * 4; x++) {
+					int a = px[(size_t)y * (size_t)w * 4 + (size_t)x];
+					int b = gold.rgba[(size_t)(h - 1 - y) * (size_t)w * 4 + (size_t)x];
+					int d = abs(a - b);
+					maxd = d > maxd ? d : maxd;
+					diff += d > 1;
+				}
+			if (diff) {
+				fprintf(stderr, "golden: %s: %d channel values differ by more than 1 (max %d) from '%s'\n",
+					c->name, diff, maxd, path);
+				bad++;
+			} else {
+				same++;
+			}
+		}
+		tb_image_free(&gold);
+		free(px);
+	}
+	if (update)
+		printf("golden: wrote %d reference images to %s, %d failed\n", written, golden_dir, bad);
+	else
+		printf("golden: %d of %d cases match their golden images\n", same, list->count);
+	return bad ? 1 : 0;
+}

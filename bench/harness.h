@@ -1,0 +1,94 @@
+/* harness.h - runs cases: times frames, verifies, reports.
+ *
+ * Each backend's cases run in a child process (deqp-runner style): the
+ * child opens the device and runs case after case, sending a line per case
+ * start and a JSON line per result through a pipe. A crash or a hang costs
+ * only the case it happened in: the parent records CRASH or TIMEOUT, starts
+ * a new child at the next case, and has appended every finished result to
+ * DIR/results.jsonl as it arrived.
+ *
+ *   tb_run_config cfg = tb_run_config_defaults();
+ *   tb_case_list list;  tb_cases_build(&list, specs, nspecs, globs, nglobs, err, sizeof err);
+ *   int exit_code = tb_run(&cfg, &list);
+ */
+#ifndef TB_HARNESS_H
+#define TB_HARNESS_H
+
+#include "stats.h"
+#include "technique.h"
+#include "verify.h"
+
+#define TB_MAX_BACKENDS 8
+#define TB_CASE_NAME_LEN 256
+#define TB_PATH_LEN 1024
+
+typedef struct tb_case {
+	const tb_technique *tech;
+	tb_params params;
+	char name[TB_CASE_NAME_LEN];
+} tb_case;
+
+typedef struct tb_case_list {
+	int count, capacity;
+	tb_case *items;
+} tb_case_list;
+
+typedef struct tb_run_config {
+	const char *backends[TB_MAX_BACKENDS];
+	int backend_count;
+	int width, height;      /* default 256x256 */
+	int frames;             /* 0: adaptive (CI of the median within 2%, or the time cap) */
+	int warmup;             /* default 5 */
+	double time_cap;        /* seconds of timed frames per case, default 2 */
+	double timeout;         /* seconds before a case is TIMEOUT, default 60 + time_cap */
+	const char *out_dir;    /* default "results" */
+	const char *shader_dir; /* override folder searched before the built-in shaders */
+	const char *device;     /* vk: NAME or INDEX */
+	bool no_fork;           /* run in-process (debugging) */
+	bool quiet;             /* no summary table */
+	int argc;               /* the command line, recorded in results.json */
+	char **argv;
+} tb_run_config;
+
+/* One finished case, as the child measured it. */
+typedef struct tb_case_result {
+	const tb_case *c;
+	const char *backend;
+	tb_status status;
+	char reason[TB_ERR_LEN];
+	bool has_frame, has_gpu;
+	tb_stats frame_ms, gpu_ms;
+	bool verified;
+	tb_verify_result verify;
+	double ref_ms, verify_ms;
+	int image_count;
+	char images[3][TB_PATH_LEN];
+} tb_case_result;
+
+tb_run_config tb_run_config_defaults(void);
+
+/* Builds the case list: the option strings in specs ("filters:min=linear",
+ * or just "filters" for its default cases), or every default case of every
+ * technique that is not hidden when nspecs == 0; then keeps the cases whose
+ * name matches one of the globs (all when nglobs == 0). False with a
+ * message naming the bad spec or the glob that matched nothing. */
+bool tb_cases_build(tb_case_list *list, char **specs, int nspecs, char **globs, int nglobs, char *err,
+		    size_t errlen);
+void tb_cases_free(tb_case_list *list);
+
+/* Runs every case on every backend; returns the exit status: 0 when nothing
+ * failed, 1 when a case FAILed, crashed or timed out. */
+int tb_run(const tb_run_config *cfg, const tb_case_list *list);
+
+/* Runs one case on an open device (the child's work, also used by tests). */
+void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_case_result *r);
+
+/* Reference image of a case at w x h as RGBA8 (row 0 = bottom); malloc'd,
+ * NULL with the reason in err. */
+uint8_t *tb_case_reference(const tb_case *c, int w, int h, char *err, size_t errlen);
+
+/* `texbench golden [--update]`: compares (or rewrites) golden/<technique>/
+ * <case>.png with the reference. Returns the exit status. */
+int tb_golden(const tb_case_list *list, const char *golden_dir, bool update, int w, int h);
+
+#endif

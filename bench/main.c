@@ -1,0 +1,231 @@
+/* main.c - the texbench command line: list, run, golden. */
+#include <errno.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "harness.h"
+
+static const char usage[] =
+	"usage: texbench list [--all]\n"
+	"       texbench run [options] [TECHNIQUE[:OPTION=VALUE...]]...\n"
+	"       texbench golden [--update] [--case GLOB]... [--size WxH]\n"
+	"       texbench --help | --version\n"
+	"\n"
+	"run options:\n"
+	"  --backend LIST    comma-separated backends: gl, gl:egl, vk, null (default gl,vk)\n"
+	"  --case GLOB       run the cases whose dotted name matches (repeatable),\n"
+	"                    e.g. 'filters.min_linear_mipmap_linear.*'\n"
+	"  --size WxH        render target size (default 256x256)\n"
+	"  --frames N        exactly N timed frames (default: until the 95%% CI of the\n"
+	"                    median is within 2%% of it, or the time cap)\n"
+	"  --warmup N        untimed frames before timing (default 5)\n"
+	"  --time-cap S      seconds of timed frames per case (default 2)\n"
+	"  --timeout S       seconds before a case is a TIMEOUT (default 60 + time cap)\n"
+	"  --out DIR         results folder (default results)\n"
+	"  --device N        Vulkan device: index or part of its name\n"
+	"  --shader-dir DIR  folder searched for shaders before the built-in ones\n"
+	"  --no-fork         run in-process (no crash isolation; for debuggers)\n"
+	"  --quiet           no summary table\n"
+	"\n"
+	"A TECHNIQUE alone runs its default cases; with options it runs that one case,\n"
+	"e.g. filters:min=linear_mipmap_linear:wrap=repeat. `texbench list` shows them.\n"
+	"Exit status: 0 nothing failed, 1 a case FAILed, crashed or timed out, 2 usage error.\n";
+
+static int usage_error(const char *fmt, const char *a, const char *b)
+{
+	fprintf(stderr, "texbench: ");
+	fprintf(stderr, fmt, a, b);
+	fprintf(stderr, "\n(see texbench --help)\n");
+	return 2;
+}
+
+static bool parse_int(const char *s, int lo, int hi, int *out)
+{
+	char *end;
+	errno = 0;
+	long v = strtol(s, &end, 10);
+	if (errno || end == s || *end || v < lo || v > hi)
+		return false;
+	*out = (int)v;
+	return true;
+}
+
+static bool parse_seconds(const char *s, double *out)
+{
+	char *end;
+	double v = strtod(s, &end);
+	if (end == s || *end || !(v > 0 && v <= 86400))
+		return false;
+	*out = v;
+	return true;
+}
+
+static bool parse_size(const char *s, int *w, int *h)
+{
+	char buf[64];
+	snprintf(buf, sizeof buf, "%s", s);
+	char *x = strchr(buf, 'x');
+	if (!x)
+		return false;
+	*x = 0;
+	return parse_int(buf, 8, 8192, w) && parse_int(x + 1, 8, 8192, h);
+}
+
+static int cmd_list(int argc, char **argv)
+{
+	bool all = argc > 2 && strcmp(argv[2], "--all") == 0;
+	if (argc > 2 && !all)
+		return usage_error("list: unknown argument '%s' (allowed: --all)%s", argv[2], "");
+	int n;
+	const tb_technique *const *techs = tb_techniques(&n);
+	for (int i = 0; i < n; i++) {
+		const tb_technique *t = techs[i];
+		if (t->hidden && !all)
+			continue;
+		printf("%s%s - %s\n  options:\n", t->name, t->hidden ? " (hidden: not in the default suite)" : "",
+		       t->summary);
+		for (int k = 0; k < t->option_count; k++) {
+			const tb_option *o = &t->options[k];
+			printf("    %-11s default %-22s %s\n", o->name, o->def, o->help ? o->help : "");
+			printf("    %-11s values  %s\n", "", o->allowed ? o->allowed : "(any)");
+		}
+		printf("  cases:\n");
+		tb_case_list list;
+		char err[TB_ERR_LEN];
+		char *spec = (char *)t->name;
+		if (!tb_cases_build(&list, &spec, 1, NULL, 0, err, sizeof err)) {
+			printf("    (cannot list: %s)\n", err);
+			continue;
+		}
+		for (int c = 0; c < list.count; c++)
+			printf("    %s\n", list.items[c].name);
+		tb_cases_free(&list);
+	}
+	return 0;
+}
+
+/* Options shared by run and golden; returns 0 to continue, or an exit code. */
+typedef struct cli {
+	tb_run_config cfg;
+	char *globs[64];
+	int nglobs;
+	char *specs[64];
+	int nspecs;
+	bool update;
+	char backend_list[256];
+} cli;
+
+static int parse_backends(cli *c, const char *arg)
+{
+	snprintf(c->backend_list, sizeof c->backend_list, "%s", arg);
+	c->cfg.backend_count = 0;
+	for (char *save = NULL, *tok = strtok_r(c->backend_list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+		if (!tb_backend_find(tok))
+			return usage_error("--backend: unknown backend '%s' (allowed: %s)", tok, tb_backend_names());
+		if (c->cfg.backend_count == TB_MAX_BACKENDS)
+			return usage_error("--backend: more than 8 backends in '%s'%s", arg, "");
+		c->cfg.backends[c->cfg.backend_count++] = tok;
+	}
+	if (c->cfg.backend_count == 0)
+		return usage_error("--backend: empty list '%s' (allowed: %s)", arg, tb_backend_names());
+	return 0;
+}
+
+static int parse_cli(cli *c, int argc, char **argv, bool golden)
+{
+	c->cfg = tb_run_config_defaults();
+	c->cfg.argc = argc;
+	c->cfg.argv = argv;
+	for (int i = 2; i < argc; i++) {
+		const char *a = argv[i];
+		const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+		bool takes = a[0] == '-' && strcmp(a, "--update") && strcmp(a, "--no-fork") && strcmp(a, "--quiet");
+		if (takes && !v)
+			return usage_error("option '%s' needs a value%s", a, "");
+		int rc = 0;
+		if (strcmp(a, "--case") == 0) {
+			if (c->nglobs == 64)
+				return usage_error("too many --case options (at most 64)%s%s", "", "");
+			c->globs[c->nglobs++] = argv[++i];
+		} else if (strcmp(a, "--size") == 0) {
+			if (!parse_size(v, &c->cfg.width, &c->cfg.height))
+				return usage_error("--size: bad value '%s' (expected WxH, each 8..8192, e.g. 256x256)%s",
+						   v, "");
+			i++;
+		} else if (golden && strcmp(a, "--update") == 0) {
+			c->update = true;
+		} else if (golden) {
+			return usage_error("golden: unknown argument '%s' (allowed: --update, --case GLOB, --size WxH)%s",
+					   a, "");
+		} else if (strcmp(a, "--backend") == 0) {
+			rc = parse_backends(c, argv[++i]);
+		} else if (strcmp(a, "--frames") == 0) {
+			if (!parse_int(v, 1, 1000000, &c->cfg.frames))
+				return usage_error("--frames: bad value '%s' (expected an integer 1..1000000)%s", v, "");
+			i++;
+		} else if (strcmp(a, "--warmup") == 0) {
+			if (!parse_int(v, 0, 100000, &c->cfg.warmup))
+				return usage_error("--warmup: bad value '%s' (expected an integer 0..100000)%s", v, "");
+			i++;
+		} else if (strcmp(a, "--time-cap") == 0) {
+			if (!parse_seconds(v, &c->cfg.time_cap))
+				return usage_error("--time-cap: bad value '%s' (expected seconds > 0)%s", v, "");
+			i++;
+		} else if (strcmp(a, "--timeout") == 0) {
+			if (!parse_seconds(v, &c->cfg.timeout))
+				return usage_error("--timeout: bad value '%s' (expected seconds > 0)%s", v, "");
+			i++;
+		} else if (strcmp(a, "--out") == 0) {
+			c->cfg.out_dir = argv[++i];
+		} else if (strcmp(a, "--device") == 0) {
+			c->cfg.device = argv[++i];
+		} else if (strcmp(a, "--shader-dir") == 0) {
+			c->cfg.shader_dir = argv[++i];
+		} else if (strcmp(a, "--no-fork") == 0) {
+			c->cfg.no_fork = true;
+		} else if (strcmp(a, "--quiet") == 0) {
+			c->cfg.quiet = true;
+		} else if (a[0] == '-') {
+			return usage_error("run: unknown option '%s'%s", a, "");
+		} else {
+			if (c->nspecs == 64)
+				return usage_error("too many technique arguments (at most 64)%s%s", "", "");
+			c->specs[c->nspecs++] = argv[i];
+		}
+		if (rc)
+			return rc;
+	}
+	if (c->cfg.timeout == 0)
+		c->cfg.timeout = 60 + c->cfg.time_cap;
+	return 0;
+}
+
+int main(int argc, char **argv)
+{
+	if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+		fputs(usage, argc < 2 ? stderr : stdout);
+		return argc < 2 ? 2 : 0;
+	}
+	if (strcmp(argv[1], "--version") == 0) {
+		printf("texbench %s (commit %s)\n", TB_VERSION, TB_GIT_COMMIT);
+		return 0;
+	}
+	if (strcmp(argv[1], "list") == 0)
+		return cmd_list(argc, argv);
+	bool golden = strcmp(argv[1], "golden") == 0;
+	if (!golden && strcmp(argv[1], "run") != 0)
+		return usage_error("unknown command '%s' (allowed: list, run, golden, --help, --version)%s", argv[1], "");
+	static cli c;
+	int rc = parse_cli(&c, argc, argv, golden);
+	if (rc)
+		return rc;
+	tb_case_list list;
+	char err[TB_ERR_LEN];
+	if (!tb_cases_build(&list, c.specs, c.nspecs, c.globs, c.nglobs, err, sizeof err))
+		return usage_error("%s%s", err, "");
+	rc = golden ? tb_golden(&list, TB_GOLDEN_DIR, c.update, c.cfg.width, c.cfg.height) : tb_run(&c.cfg, &list);
+	tb_cases_free(&list);
+	return rc;
+}

@@ -1,0 +1,405 @@
+/* raster.c - the reference rasterizer (see raster.h).
+ *
+ * Plain, exact and slow-enough-to-read: double-precision edge functions at
+ * pixel centres with a top-left rule, near/far clipping in clip space,
+ * perspective-correct varyings, shading per 2x2 quad so derivatives are
+ * taken as GPUs take them.
+ */
+#include "raster.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { MODE_CAPTURE, MODE_SHADE, MODE_OVERRIDE };
+
+/* The maximum LOD bias the reference assumes (llvmpipe, lavapipe and most
+ * GPUs report 16; the verifier clamps with the device's own value). */
+#define REF_MAX_LOD_BIAS 16.0f
+
+tb_ref_target *tb_ref_target_create(int width, int height)
+{
+	if (width <= 0 || height <= 0)
+		return NULL;
+	tb_ref_target *t = calloc(1, sizeof *t);
+	if (!t)
+		return NULL;
+	size_t n = (size_t)width * (size_t)height;
+	t->width = width;
+	t->height = height;
+	t->color = calloc(n * 4, sizeof *t->color);
+	t->depth = calloc(n, sizeof *t->depth);
+	t->pixels = calloc(n, sizeof *t->pixels);
+	if (!t->color || !t->depth || !t->pixels) {
+		tb_ref_target_destroy(t);
+		return NULL;
+	}
+	tb_ref_clear(t, (float[4]){ 0, 0, 0, 0 });
+	return t;
+}
+
+void tb_ref_target_destroy(tb_ref_target *t)
+{
+	if (!t)
+		return;
+	free(t->color);
+	free(t->depth);
+	free(t->pixels);
+	free(t);
+}
+
+void tb_ref_clear(tb_ref_target *t, const float rgba[4])
+{
+	size_t n = (size_t)t->width * (size_t)t->height;
+	memcpy(t->clear, rgba, sizeof t->clear);
+	for (size_t i = 0; i < n; i++) {
+		memcpy(&t->color[i * 4], rgba, 4 * sizeof(float));
+		t->depth[i] = 1.0f;
+	}
+	memset(t->pixels, 0, n * sizeof *t->pixels);
+	t->draws = 0;
+}
+
+void tb_ref_target_rgba8(const tb_ref_target *t, uint8_t *out)
+{
+	size_t n = (size_t)t->width * (size_t)t->height * 4;
+	for (size_t i = 0; i < n; i++) {
+		float c = t->color[i];
+		c = c < 0 ? 0 : c > 1 ? 1 : c;
+		out[i] = (uint8_t)lrintf(c * 255.0f);
+	}
+}
+
+/* --- lookups ----------------------------------------------------------------- */
+
+static tb_ref_lookup *next_lookup(tb_ref_frag *f)
+{
+	if (f->next >= TB_REF_MAX_LOOKUPS)
+		return NULL;
+	return &f->pixel->lookup[f->next++];
+}
+
+/* Face coordinates of r on a given face (Table 8.19), for derivatives that
+ * stay on the face the centre selected. */
+static void face_st(int face, const float r[3], float st[2])
+{
+	float sc, tc, ma;
+	switch (face) {
+	case 0: sc = -r[2]; tc = -r[1]; ma = r[0]; break;
+	case 1: sc = r[2]; tc = -r[1]; ma = r[0]; break;
+	case 2: sc = r[0]; tc = r[2]; ma = r[1]; break;
+	case 3: sc = r[0]; tc = -r[2]; ma = r[1]; break;
+	case 4: sc = r[0]; tc = -r[1]; ma = r[2]; break;
+	default: sc = -r[0]; tc = -r[1]; ma = r[2]; break;
+	}
+	ma = fabsf(ma);
+	if (ma == 0)
+		ma = 1e-30f;
+	st[0] = (sc / ma + 1) * 0.5f;
+	st[1] = (tc / ma + 1) * 0.5f;
+}
+
+/* Texel-space derivatives of a lookup: 2D directly, cube on the centre's face. */
+void tb_ref_lookup_texel_derivs(const tb_ref_lookup *l, int w, int h, float d[4])
+{
+	if (!l->cube) {
+		d[0] = l->ddx[0] * w;
+		d[1] = l->ddx[1] * h;
+		d[2] = l->ddy[0] * w;
+		d[3] = l->ddy[1] * h;
+		return;
+	}
+	float s0, t0, st[2], sx[2], sy[2];
+	int face = tb_ref_cube_face(l->coord, &s0, &t0);
+	float rx[3], ry[3];
+	for (int i = 0; i < 3; i++) {
+		rx[i] = l->coord[i] + l->ddx[i];
+		ry[i] = l->coord[i] + l->ddy[i];
+	}
+	face_st(face, l->coord, st);
+	face_st(face, rx, sx);
+	face_st(face, ry, sy);
+	d[0] = (sx[0] - st[0]) * w;
+	d[1] = (sx[1] - st[1]) * h;
+	d[2] = (sy[0] - st[0]) * w;
+	d[3] = (sy[1] - st[1]) * h;
+}
+
+static void shade_lookup(const tb_ref_draw_desc *draw, const tb_ref_lookup *l, float out[4])
+{
+	const tb_ref_texture *tex = draw->textures[l->unit];
+	const tb_sampler_desc *s = &draw->samplers[l->unit];
+	int w = tex->image[0][0].width, h = tex->image[0][0].height;
+	float d[4];
+	tb_ref_lookup_texel_derivs(l, w, h, d);
+	float px = sqrtf(d[0] * d[0] + d[1] * d[1]), py = sqrtf(d[2] * d[2] + d[3] * d[3]);
+	float pmax = fmaxf(px, py), pmin = fminf(px, py);
+	/* Anisotropy after the specification's example: N taps along the major
+	 * axis at lambda = log2(Pmax / N). */
+	int taps = 1;
+	if (s->max_anisotropy > 1 && pmin > 0) {
+		float n = ceilf(pmax / pmin);
+		taps = (int)fminf(n, floorf(s->max_anisotropy));
+		if (taps < 1)
+			taps = 1;
+	}
+	float rho = taps > 1 ? pmax / (float)taps : tb_ref_rho(d[0], d[1], d[2], d[3]);
+	float lambda = tb_ref_lambda(log2f(rho), s->lod_bias, l->bias, REF_MAX_LOD_BIAS, s->min_lod, s->max_lod);
+	if (l->cube) {
+		tb_ref_sample_cube(tex, s, l->coord, lambda, draw->rounding, out);
+		return;
+	}
+	if (taps == 1) {
+		tb_ref_sample_2d(tex, s, l->coord, lambda, draw->rounding, out);
+		return;
+	}
+	const float *axis = px >= py ? l->ddx : l->ddy;
+	float acc[4] = { 0, 0, 0, 0 };
+	for (int k = 0; k < taps; k++) {
+		float off = ((float)k + 0.5f) / (float)taps - 0.5f, c[4];
+		float st[2] = { l->coord[0] + axis[0] * off, l->coord[1] + axis[1] * off };
+		tb_ref_sample_2d(tex, s, st, lambda, draw->rounding, c);
+		for (int i = 0; i < 4; i++)
+			acc[i] += c[i] / (float)taps;
+	}
+	memcpy(out, acc, sizeof acc);
+}
+
+static void lookup(tb_ref_frag *f, int unit, bool cube, const float *coord, float bias, float out[4])
+{
+	out[0] = out[1] = out[2] = out[3] = 0;
+	if (f->mode == MODE_OVERRIDE) {
+		if (f->next < TB_REF_MAX_LOOKUPS)
+			memcpy(out, f->override[f->next], 4 * sizeof(float));
+		f->next++;
+		return;
+	}
+	tb_ref_lookup *l = next_lookup(f);
+	if (!l || unit < 0 || unit >= TB_MAX_TEXTURES || !f->draw->textures[unit])
+		return;
+	if (f->mode == MODE_CAPTURE) {
+		l->unit = unit;
+		l->cube = cube;
+		l->bias = bias;
+		memset(l->coord, 0, sizeof l->coord);
+		memcpy(l->coord, coord, (cube ? 3 : 2) * sizeof(float));
+		return;
+	}
+	shade_lookup(f->draw, l, out);
+}
+
+void tb_ref_texture_2d(tb_ref_frag *f, int unit, const float st[2], float bias, float out[4])
+{
+	lookup(f, unit, false, st, bias, out);
+}
+
+void tb_ref_texture_cube(tb_ref_frag *f, int unit, const float r[3], float bias, float out[4])
+{
+	lookup(f, unit, true, r, bias, out);
+}
+
+void tb_ref_shade_override(const tb_ref_target *t, int x, int y, const float (*lookup_colors)[4], float out[4])
+{
+	tb_ref_pixel px = t->pixels[(size_t)y * (size_t)t->width + (size_t)x];
+	tb_ref_frag f = { .x = x, .y = y, .mode = MODE_OVERRIDE, .pixel = &px, .draw = &t->draw[px.draw],
+			  .override = lookup_colors };
+	memcpy(f.var, px.var, sizeof f.var);
+	f.draw->fs(f.draw->uniforms, &f, out);
+}
+
+void tb_ref_lookup_size(const tb_ref_target *t, const tb_ref_pixel *px, int k, int *w, int *h)
+{
+	const tb_ref_texture *tex = t->draw[px->draw].textures[px->lookup[k].unit];
+	*w = tex ? tex->image[0][0].width : 1;
+	*h = tex ? tex->image[0][0].height : 1;
+}
+
+/* --- triangles ------------------------------------------------------------------ */
+
+typedef struct {
+	double x, y;  /* window coordinates */
+	float z;      /* NDC depth */
+	float iw;     /* 1 / w */
+	float var[TB_REF_MAX_VARYINGS];
+} screen_vertex;
+
+/* Clips a polygon against one plane a*z + b*w >= 0 in clip space. */
+static int clip_plane(const tb_ref_vertex_out *in, int n, tb_ref_vertex_out *out, float a, float b, int varyings)
+{
+	int m = 0;
+	for (int i = 0; i < n; i++) {
+		const tb_ref_vertex_out *p = &in[i], *q = &in[(i + 1) % n];
+		float dp = a * p->clip[2] + b * p->clip[3], dq = a * q->clip[2] + b * q->clip[3];
+		if (dp >= 0)
+			out[m++] = *p;
+		if ((dp >= 0) != (dq >= 0)) {
+			float s = dp / (dp - dq);
+			tb_ref_vertex_out *o = &out[m++];
+			for (int k = 0; k < 4; k++)
+				o->clip[k] = p->clip[k] + s * (q->clip[k] - p->clip[k]);
+			for (int k = 0; k < varyings; k++)
+				o->var[k] = p->var[k] + s * (q->var[k] - p->var[k]);
+		}
+	}
+	return m;
+}
+
+static screen_vertex to_screen(const tb_ref_target *t, const tb_ref_vertex_out *v, int varyings)
+{
+	screen_vertex s;
+	float iw = 1.0f / v->clip[3];
+	s.x = ((double)v->clip[0] * iw + 1.0) * 0.5 * t->width;
+	s.y = ((double)v->clip[1] * iw + 1.0) * 0.5 * t->height;
+	s.z = v->clip[2] * iw;
+	s.iw = iw;
+	for (int k = 0; k < varyings; k++)
+		s.var[k] = v->var[k] * iw;
+	return s;
+}
+
+/* Top-left rule in a y-up window, for a counter-clockwise triangle: an edge
+ * owns the centres on it when it is a left edge (going down) or a top edge
+ * (horizontal, going left). */
+static bool owns_edge(const screen_vertex *a, const screen_vertex *b)
+{
+	double dx = b->x - a->x, dy = b->y - a->y;
+	return dy < 0 || (dy == 0 && dx < 0);
+}
+
+static double edge(const screen_vertex *a, const screen_vertex *b, double px, double py)
+{
+	return (b->x - a->x) * (py - a->y) - (b->y - a->y) * (px - a->x);
+}
+
+static void blend_write(const tb_ref_draw_desc *d, float *dst, const float src[4])
+{
+	if (d->blend == TB_BLEND_ALPHA) {
+		float a = src[3];
+		for (int i = 0; i < 3; i++)
+			dst[i] = src[i] * a + dst[i] * (1 - a);
+		dst[3] = a + dst[3] * (1 - a);
+	} else {
+		memcpy(dst, src, 4 * sizeof(float));
+	}
+}
+
+static void raster_triangle(tb_ref_target *t, int draw_index, const screen_vertex *v0, const screen_vertex *v1,
+			    const screen_vertex *v2)
+{
+	const tb_ref_draw_desc *d = &t->draw[draw_index];
+	double area = edge(v0, v1, v2->x, v2->y);
+	if (fabs(area) < 1e-12)
+		return;
+	if (area < 0) { /* make it counter-clockwise */
+		const screen_vertex *tmp = v1;
+		v1 = v2;
+		v2 = tmp;
+		area = -area;
+	}
+	const screen_vertex *vv[3] = { v0, v1, v2 };
+	bool owns[3] = { owns_edge(v1, v2), owns_edge(v2, v0), owns_edge(v0, v1) };
+	double minx = fmin(v0->x, fmin(v1->x, v2->x)), maxx = fmax(v0->x, fmax(v1->x, v2->x));
+	double miny = fmin(v0->y, fmin(v1->y, v2->y)), maxy = fmax(v0->y, fmax(v1->y, v2->y));
+	int x0 = (int)fmax(0, floor(minx)) & ~1, x1 = (int)fmin(t->width - 1, ceil(maxx));
+	int y0 = (int)fmax(0, floor(miny)) & ~1, y1 = (int)fmin(t->height - 1, ceil(maxy));
+	for (int qy = y0; qy <= y1; qy += 2)
+		for (int qx = x0; qx <= x1; qx += 2) {
+			bool cov[4], any = false;
+			float var[4][TB_REF_MAX_VARYINGS], z[4];
+			tb_ref_pixel rec[4];
+			memset(rec, 0, sizeof rec);
+			for (int k = 0; k < 4; k++) {
+				double px = qx + (k & 1) + 0.5, py = qy + (k >> 1) + 0.5;
+				double e[3] = { edge(v1, v2, px, py), edge(v2, v0, px, py), edge(v0, v1, px, py) };
+				cov[k] = true;
+				for (int i = 0; i < 3; i++)
+					if (e[i] < 0 || (e[i] == 0 && !owns[i]))
+						cov[k] = false;
+				any |= cov[k];
+				double l[3] = { e[0] / area, e[1] / area, e[2] / area };
+				double pw = l[0] * vv[0]->iw + l[1] * vv[1]->iw + l[2] * vv[2]->iw;
+				if (pw == 0)
+					pw = 1e-30;
+				for (int i = 0; i < d->varyings; i++)
+					var[k][i] = (float)((l[0] * vv[0]->var[i] + l[1] * vv[1]->var[i] +
+							     l[2] * vv[2]->var[i]) / pw);
+				z[k] = (float)(l[0] * vv[0]->z + l[1] * vv[1]->z + l[2] * vv[2]->z);
+			}
+			if (!any)
+				continue;
+			/* Capture every quad pixel's coordinates (helpers included). */
+			for (int k = 0; k < 4; k++) {
+				tb_ref_frag f = { .x = qx + (k & 1), .y = qy + (k >> 1), .mode = MODE_CAPTURE,
+						  .pixel = &rec[k], .draw = d };
+				memcpy(f.var, var[k], sizeof f.var);
+				float ignored[4];
+				d->fs(d->uniforms, &f, ignored);
+				rec[k].lookups = (uint8_t)(f.next < TB_REF_MAX_LOOKUPS ? f.next : TB_REF_MAX_LOOKUPS);
+			}
+			/* Derivatives within the quad (fine: the pixel's own row / column). */
+			for (int k = 0; k < 4; k++) {
+				int row = k & 2, col = k & 1;
+				for (int j = 0; j < rec[k].lookups; j++)
+					for (int c = 0; c < 3; c++) {
+						rec[k].lookup[j].ddx[c] =
+							rec[row | 1].lookup[j].coord[c] - rec[row].lookup[j].coord[c];
+						rec[k].lookup[j].ddy[c] =
+							rec[2 | col].lookup[j].coord[c] - rec[col].lookup[j].coord[c];
+					}
+			}
+			for (int k = 0; k < 4; k++) {
+				int x = qx + (k & 1), y = qy + (k >> 1);
+				if (x >= t->width || y >= t->height)
+					continue;
+				size_t idx = (size_t)y * (size_t)t->width + (size_t)x;
+				tb_ref_pixel *px = &t->pixels[idx];
+				rec[k].recorded = 1;
+				rec[k].draw = (uint8_t)draw_index;
+				memcpy(rec[k].var, var[k], sizeof rec[k].var);
+				if (!cov[k] || (d->depth_test && !(z[k] < t->depth[idx] * 2 - 1))) {
+					if (!px->recorded) /* keep helpers for the verifier's edge pixels */
+						*px = rec[k];
+					continue;
+				}
+				tb_ref_frag f = { .x = x, .y = y, .mode = MODE_SHADE, .pixel = &rec[k], .draw = d };
+				memcpy(f.var, var[k], sizeof f.var);
+				float c[4];
+				d->fs(d->uniforms, &f, c);
+				blend_write(d, &t->color[idx * 4], c);
+				if (d->depth_test)
+					t->depth[idx] = z[k] * 0.5f + 0.5f;
+				rec[k].covered = 1;
+				*px = rec[k];
+			}
+		}
+}
+
+bool tb_ref_draw(tb_ref_target *t, const tb_ref_draw_desc *desc)
+{
+	if (t->draws >= TB_REF_MAX_DRAWS || !desc->vs || !desc->fs || !desc->vertices || desc->count % 3 != 0 ||
+	    desc->varyings > TB_REF_MAX_VARYINGS)
+		return false;
+	int di = t->draws++;
+	tb_ref_draw_desc *d = &t->draw[di];
+	*d = *desc;
+	for (int i = 0; i < TB_MAX_TEXTURES; i++)
+		d->samplers[i] = tb_sampler_desc_defaults(&desc->samplers[i]);
+	for (int tri = 0; tri < d->count; tri += 3) {
+		tb_ref_vertex_out in[3], a[8], b[8];
+		for (int k = 0; k < 3; k++) {
+			uint32_t vi = d->indices ? d->indices[tri + k] : (uint32_t)(tri + k);
+			memset(&in[k], 0, sizeof in[k]);
+			d->vs(d->uniforms, d->vertices + (size_t)vi * (size_t)d->floats_per_vertex, &in[k]);
+		}
+		int n = clip_plane(in, 3, a, 1, 1, d->varyings);   /* near: z + w >= 0 */
+		n = clip_plane(a, n, b, -1, 1, d->varyings);       /* far: w - z >= 0 */
+		if (n < 3)
+			continue;
+		screen_vertex sv[8];
+		for (int k = 0; k < n; k++)
+			sv[k] = to_screen(t, &b[k], d->varyings);
+		for (int k = 1; k + 1 < n; k++)
+			raster_triangle(t, di, &sv[0], &sv[k], &sv[k + 1]);
+	}
+	return true;
+}

@@ -1,0 +1,121 @@
+/* raster.h - the reference rasterizer: a technique's geometry drawn on the
+ * CPU with the technique's C version of its shaders.
+ *
+ * Triangles are clipped against the near and far planes, rasterized at pixel
+ * centres with perspective-correct varyings, and shaded per 2x2 pixel quad
+ * as GPUs do: every pixel of a quad the triangle touches runs the fragment
+ * shader once to capture its texture coordinates (helper pixels included),
+ * derivatives are the differences within the quad, then the covered pixels
+ * run again and sample with the resulting LOD. For each pixel the target
+ * keeps the sampling inputs (coordinates, derivatives, bias, draw) the
+ * lookup verifier needs (bench/verify.h).
+ *
+ *   tb_ref_target *t = tb_ref_target_create(256, 256);
+ *   tb_ref_clear(t, clear_rgba);
+ *   tb_ref_draw(t, &(tb_ref_draw_desc){ .vs = my_vs, .fs = my_fs, ... });
+ *   tb_ref_target_rgba8(t, pixels);     // row 0 = NDC y = -1, like readbacks
+ *   tb_ref_target_destroy(t);
+ *
+ * Ownership: the target copies each draw description (not the data it
+ * points to: vertices, uniforms and textures must outlive the target).
+ */
+#ifndef TB_REF_RASTER_H
+#define TB_REF_RASTER_H
+
+#include "sample.h"
+
+#define TB_REF_MAX_VARYINGS 16
+#define TB_REF_MAX_LOOKUPS 2
+#define TB_REF_MAX_DRAWS 16
+
+typedef struct tb_ref_vertex_out {
+	float clip[4];
+	float var[TB_REF_MAX_VARYINGS];
+} tb_ref_vertex_out;
+
+/* What one texture lookup of a fragment used. */
+typedef struct tb_ref_lookup {
+	int unit;
+	bool cube;
+	float coord[3];        /* s,t (2D) or the direction r (cube) */
+	float ddx[3], ddy[3];  /* their derivatives within the pixel's quad */
+	float bias;            /* the shader's bias argument */
+} tb_ref_lookup;
+
+typedef struct tb_ref_frag tb_ref_frag;
+
+typedef void (*tb_ref_vs_fn)(const void *uniforms, const float *vertex, tb_ref_vertex_out *out);
+/* Reads frag->var, calls tb_ref_texture_2d / _cube, writes out (RGBA). */
+typedef void (*tb_ref_fs_fn)(const void *uniforms, tb_ref_frag *frag, float out[4]);
+
+typedef struct tb_ref_draw_desc {
+	tb_ref_vs_fn vs;
+	tb_ref_fs_fn fs;
+	const void *uniforms;
+	const float *vertices;     /* floats_per_vertex floats each */
+	int floats_per_vertex;
+	const uint32_t *indices;   /* NULL: vertices in order */
+	int count;                 /* vertices or indices; a multiple of 3 */
+	int varyings;              /* how many of var[] the vertex shader writes */
+	bool depth_test;           /* LESS */
+	tb_blend blend;
+	const tb_ref_texture *textures[TB_MAX_TEXTURES]; /* unit i = binding 1 + i */
+	tb_sampler_desc samplers[TB_MAX_TEXTURES];       /* defaults filled by tb_ref_draw */
+	tb_ref_rounding rounding;  /* NEAREST_MIPMAP rule for the reference image */
+} tb_ref_draw_desc;
+
+/* Per-pixel record. */
+typedef struct tb_ref_pixel {
+	uint8_t covered;   /* a draw wrote this pixel */
+	uint8_t recorded;  /* the lookups below are valid (covered or a helper) */
+	uint8_t lookups;
+	uint8_t draw;      /* index of the draw that wrote (or touched) it */
+	float var[TB_REF_MAX_VARYINGS]; /* the varyings it was shaded with */
+	tb_ref_lookup lookup[TB_REF_MAX_LOOKUPS];
+} tb_ref_pixel;
+
+typedef struct tb_ref_target {
+	int width, height;
+	float *color;        /* RGBA float, width * height * 4 */
+	float *depth;
+	tb_ref_pixel *pixels;
+	float clear[4];
+	int draws;
+	tb_ref_draw_desc draw[TB_REF_MAX_DRAWS];
+} tb_ref_target;
+
+struct tb_ref_frag {
+	float var[TB_REF_MAX_VARYINGS];
+	int x, y;
+	/* private to the rasterizer and the verifier */
+	int mode;            /* capture, shade, or override */
+	int next;            /* lookup counter within one invocation */
+	tb_ref_pixel *pixel;
+	const tb_ref_draw_desc *draw;
+	const float (*override)[4]; /* override mode: the colour each lookup returns */
+};
+
+tb_ref_target *tb_ref_target_create(int width, int height);
+void tb_ref_target_destroy(tb_ref_target *t);
+void tb_ref_clear(tb_ref_target *t, const float rgba[4]);
+/* Draws; false when the description is invalid or there are too many draws. */
+bool tb_ref_draw(tb_ref_target *t, const tb_ref_draw_desc *desc);
+/* Colours as RGBA8 (round to nearest), row 0 = NDC y = -1. */
+void tb_ref_target_rgba8(const tb_ref_target *t, uint8_t *out);
+
+/* For fragment shaders: a lookup in the texture bound at `unit`. */
+void tb_ref_texture_2d(tb_ref_frag *f, int unit, const float st[2], float bias, float out[4]);
+void tb_ref_texture_cube(tb_ref_frag *f, int unit, const float r[3], float bias, float out[4]);
+
+/* For the verifier: rerun a pixel's fragment shader with each lookup k
+ * returning lookup_colors[k]. */
+void tb_ref_shade_override(const tb_ref_target *t, int x, int y, const float (*lookup_colors)[4], float out[4]);
+
+/* Texel-space derivatives {du/dx, dv/dx, du/dy, dv/dy} of a lookup for a
+ * level-0 size w x h (cube: on the face the coordinate selects). */
+void tb_ref_lookup_texel_derivs(const tb_ref_lookup *l, int w, int h, float d[4]);
+
+/* The level-0 size (in texels) of the texture a lookup used. */
+void tb_ref_lookup_size(const tb_ref_target *t, const tb_ref_pixel *px, int k, int *w, int *h);
+
+#endif

@@ -1,0 +1,726 @@
+/* sample.c - spec-exact texture sampling on the CPU (../shared/SPEC.md).
+ *
+ * One small pure function per rule (wrap, texel, filter, rho, lambda, level
+ * selection, cube face, seamless edge texel), composed into the exact lookups
+ * of the reference renderer and into the ranges of results the lookup
+ * verifier accepts. Nothing allocates; the only state is the test-only
+ * tb__ref_defect_wrap switch. Linear blends use the lerp form a + f (b - a),
+ * which returns equal inputs exactly (three equal corner texels give that
+ * value) and is shared by the exact and the range paths, so an exact sample
+ * is bit-identical to the corner of its own degenerate range.
+ */
+#include "sample.h"
+
+#include <math.h>
+
+int tb__ref_defect_wrap;
+
+/* Texel indices saturate here so index arithmetic cannot overflow. */
+#define IDX_LIMIT (1 << 29)
+/* Most quads (or texels) a level range visits before it falls back to a
+ * coarser sound superset (the whole level, or [0,1]). */
+#define RANGE_VISIT_CAP 16384
+
+/* RGBA8 to float, c / 255 (folded at compile time, correctly rounded). */
+#define U1(i) (float)(i) / 255.0f
+#define U4(i) U1(i), U1(i + 1), U1(i + 2), U1(i + 3)
+#define U16(i) U4(i), U4(i + 4), U4(i + 8), U4(i + 12)
+#define U64(i) U16(i), U16(i + 16), U16(i + 32), U16(i + 48)
+static const float unorm8[256] = { U64(0), U64(64), U64(128), U64(192) };
+
+static int clampi(int x, int lo, int hi)
+{
+	return x < lo ? lo : x > hi ? hi : x;
+}
+
+/* floor(x) as an index, saturated; NaN gives 0. */
+static int ifloor(float x)
+{
+	if (isnan(x))
+		return 0;
+	if (x <= -(float)IDX_LIMIT)
+		return -IDX_LIMIT;
+	if (x >= (float)IDX_LIMIT)
+		return IDX_LIMIT;
+	return (int)floorf(x);
+}
+
+/* frac(x) in [0,1]; non-finite x gives 0. */
+static float fracf(float x)
+{
+	float f = x - floorf(x);
+	return f >= 0.0f && f <= 1.0f ? f : 0.0f;
+}
+
+static int modi(int a, int n)
+{
+	int m = a % n;
+	return m < 0 ? m + n : m;
+}
+
+static float lerpf(float a, float b, float f)
+{
+	return a + f * (b - a);
+}
+
+static void copy4(float out[4], const float in[4])
+{
+	for (int k = 0; k < 4; k++)
+		out[k] = in[k];
+}
+
+static void bilerp(const float t00[4], const float t10[4], const float t01[4], const float t11[4], float a, float b,
+		   float out[4])
+{
+	for (int k = 0; k < 4; k++)
+		out[k] = lerpf(lerpf(t00[k], t10[k], a), lerpf(t01[k], t11[k], a), b);
+}
+
+static int top_level(const tb_ref_texture *tex)
+{
+	int n = tex->levels < TB_MAX_LEVELS ? tex->levels : TB_MAX_LEVELS;
+	return n > 1 ? n - 1 : 0;
+}
+
+/* --- single rules ------------------------------------------------------ */
+
+int tb_ref_wrap(tb_wrap mode, int i, int size)
+{
+	if (size <= 0)
+		return -1;
+	switch (mode) {
+	case TB_WRAP_CLAMP_TO_EDGE:
+		return clampi(i, 0, size - 1);
+	case TB_WRAP_CLAMP_TO_BORDER: /* clamp(i, -1, N); -1 and N are the border */
+		return i < 0 || i >= size ? -1 : i;
+	case TB_WRAP_MIRRORED_REPEAT: {
+		int a = modi(i, 2 * size) - size;
+		int m = a >= 0 ? a : tb__ref_defect_wrap ? -a : -(1 + a);
+		return (size - 1) - m;
+	}
+	case TB_WRAP_REPEAT:
+	default:
+		return modi(i, size);
+	}
+}
+
+static void read_texel(const tb_ref_image *img, int i, int j, float out[4])
+{
+	const uint8_t *p = img->rgba + ((size_t)j * (size_t)img->width + (size_t)i) * 4;
+	for (int k = 0; k < 4; k++)
+		out[k] = unorm8[p[k]];
+}
+
+void tb_ref_texel(const tb_ref_image *img, const tb_sampler_desc *s, int i, int j, float out[4])
+{
+	int wi = tb_ref_wrap(s->wrap_s, i, img->width);
+	int wj = tb_ref_wrap(s->wrap_t, j, img->height);
+	if (wi < 0 || wj < 0 || !img->rgba)
+		copy4(out, s->border_color);
+	else
+		read_texel(img, wi, wj, out);
+}
+
+void tb_ref_filter_level(const tb_ref_image *img, const tb_sampler_desc *s, tb_filter filter, float u, float v,
+			 float out[4])
+{
+	if (filter == TB_FILTER_NEAREST) {
+		tb_ref_texel(img, s, ifloor(u), ifloor(v), out);
+		return;
+	}
+	float x = u - 0.5f, y = v - 0.5f;
+	int i0 = ifloor(x), j0 = ifloor(y);
+	float t00[4], t10[4], t01[4], t11[4];
+	tb_ref_texel(img, s, i0, j0, t00);
+	tb_ref_texel(img, s, i0 + 1, j0, t10);
+	tb_ref_texel(img, s, i0, j0 + 1, t01);
+	tb_ref_texel(img, s, i0 + 1, j0 + 1, t11);
+	bilerp(t00, t10, t01, t11, fracf(x), fracf(y), out);
+}
+
+float tb_ref_rho(float dudx, float dvdx, float dudy, float dvdy)
+{
+	return fmaxf(sqrtf(dudx * dudx + dvdx * dvdx), sqrtf(dudy * dudy + dvdy * dvdy));
+}
+
+void tb_ref_rho_bounds(float dudx, float dvdx, float dudy, float dvdy, bool vulkan_upper, float *lo, float *hi)
+{
+	float ux = fabsf(dudx), vx = fabsf(dvdx), uy = fabsf(dudy), vy = fabsf(dvdy);
+	*lo = fmaxf(fmaxf(ux, vx), fmaxf(uy, vy));
+	*hi = fmaxf(ux + vx, uy + vy) * (vulkan_upper ? sqrtf(2.0f) : 1.0f);
+}
+
+float tb_ref_lambda(float log2_rho, float bias_texobj, float bias_shader, float max_lod_bias, float min_lod,
+		    float max_lod)
+{
+	float m = fabsf(max_lod_bias);
+	float bias = fminf(fmaxf(bias_texobj + bias_shader, -m), m);
+	/* rho = 0 gives log2 = -inf, hence min_lod; fmaxf also maps NaN there. */
+	return fminf(fmaxf(log2_rho + bias, min_lod), max_lod);
+}
+
+int tb_ref_nearest_level(float lambda, int levels, tb_ref_rounding rounding)
+{
+	int q = levels > 1 ? levels - 1 : 0;
+	float x = lambda + 0.5f;
+	if (rounding == TB_REF_ROUND_FLOOR) {
+		if (!(x >= 1.0f))
+			return 0;
+		return x >= (float)q ? q : (int)floorf(x);
+	}
+	if (!(lambda > 0.5f))
+		return 0;
+	return x > (float)q ? q : (int)ceilf(x) - 1;
+}
+
+/* --- lookups through one source: a 2D level or a cube face's level ------- */
+
+/* Where texels come from: a plain image with the sampler's wraps, or a cube
+ * face with seamless edges. Cube faces without seamless filtering come here
+ * as plain images with a CLAMP_TO_EDGE sampler. */
+typedef struct source {
+	const tb_ref_texture *tex;
+	const tb_sampler_desc *s;
+	int face;
+	bool seamless;
+} source;
+
+/* Seamless filtering of a cube face: NEAREST clamps to the edge, LINEAR
+ * takes the texels one past the edge from the neighbouring faces. */
+static void seamless_filter(const tb_ref_texture *tex, int face, int level, tb_filter filter, float u, float v,
+			    float out[4])
+{
+	const tb_ref_image *img = &tex->image[face][level];
+	int w = img->width, h = img->height;
+	if (filter == TB_FILTER_NEAREST) {
+		tb_ref_cube_texel_seamless(tex, face, level, clampi(ifloor(u), 0, w - 1), clampi(ifloor(v), 0, h - 1),
+					   out);
+		return;
+	}
+	float x = u - 0.5f, y = v - 0.5f;
+	int i0 = clampi(ifloor(x), -1, w - 1), j0 = clampi(ifloor(y), -1, h - 1);
+	float t00[4], t10[4], t01[4], t11[4];
+	tb_ref_cube_texel_seamless(tex, face, level, i0, j0, t00);
+	tb_ref_cube_texel_seamless(tex, face, level, i0 + 1, j0, t10);
+	tb_ref_cube_texel_seamless(tex, face, level, i0, j0 + 1, t01);
+	tb_ref_cube_texel_seamless(tex, face, level, i0 + 1, j0 + 1, t11);
+	bilerp(t00, t10, t01, t11, fracf(x), fracf(y), out);
+}
+
+static void level_sample(const source *c, int level, tb_filter filter, const float st[2], float out[4])
+{
+	const tb_ref_image *img = &c->tex->image[c->face][level];
+	float u = st[0] * (float)img->width, v = st[1] * (float)img->height;
+	if (c->seamless)
+		seamless_filter(c->tex, c->face, level, filter, u, v, out);
+	else
+		tb_ref_filter_level(img, c->s, filter, u, v, out);
+}
+
+/* Magnification when lambda <= 0, else the min filter and its mip mode. */
+static void mip_sample(const source *c, const float st[2], float lambda, tb_ref_rounding rounding, float out[4])
+{
+	const tb_sampler_desc *s = c->s;
+	int q = top_level(c->tex);
+	if (!(lambda > 0.0f)) {
+		level_sample(c, 0, s->mag_filter, st, out);
+		return;
+	}
+	switch (s->mip_filter) {
+	case TB_MIP_NEAREST:
+		level_sample(c, tb_ref_nearest_level(lambda, q + 1, rounding), s->min_filter, st, out);
+		return;
+	case TB_MIP_LINEAR: {
+		if (lambda >= (float)q) {
+			level_sample(c, q, s->min_filter, st, out);
+			return;
+		}
+		int d1 = (int)floorf(lambda);
+		float f = lambda - (float)d1, t2[4];
+		level_sample(c, d1, s->min_filter, st, out);
+		if (f > 0.0f) {
+			level_sample(c, d1 + 1, s->min_filter, st, t2);
+			for (int k = 0; k < 4; k++)
+				out[k] = lerpf(out[k], t2[k], f);
+		}
+		return;
+	}
+	default:
+		level_sample(c, 0, s->min_filter, st, out);
+		return;
+	}
+}
+
+void tb_ref_sample_2d(const tb_ref_texture *tex, const tb_sampler_desc *s, const float st[2], float lambda,
+		      tb_ref_rounding rounding, float out[4])
+{
+	source c = { tex, s, 0, false };
+	mip_sample(&c, st, lambda, rounding, out);
+}
+
+/* --- cube maps ----------------------------------------------------------- */
+
+/* Table 8.19: sc, tc and |ma| of r for a given face. */
+static void face_coords(int face, const float r[3], float *sc, float *tc, float *ma)
+{
+	switch (face) {
+	case 0: *sc = -r[2]; *tc = -r[1]; *ma = r[0]; break;
+	case 1: *sc = r[2]; *tc = -r[1]; *ma = -r[0]; break;
+	case 2: *sc = r[0]; *tc = r[2]; *ma = r[1]; break;
+	case 3: *sc = r[0]; *tc = -r[2]; *ma = -r[1]; break;
+	case 4: *sc = r[0]; *tc = -r[1]; *ma = r[2]; break;
+	default: *sc = -r[0]; *tc = -r[1]; *ma = -r[2]; break;
+	}
+}
+
+/* The inverse: the direction through (sc, tc) of a face, |ma| = 1. */
+static void face_dir(int face, float sc, float tc, float r[3])
+{
+	switch (face) {
+	case 0: r[0] = 1; r[1] = -tc; r[2] = -sc; break;
+	case 1: r[0] = -1; r[1] = -tc; r[2] = sc; break;
+	case 2: r[0] = sc; r[1] = 1; r[2] = tc; break;
+	case 3: r[0] = sc; r[1] = -1; r[2] = -tc; break;
+	case 4: r[0] = sc; r[1] = -tc; r[2] = 1; break;
+	default: r[0] = -sc; r[1] = -tc; r[2] = -1; break;
+	}
+}
+
+int tb_ref_cube_face(const float r[3], float *s, float *t)
+{
+	float ax = fabsf(r[0]), ay = fabsf(r[1]), az = fabsf(r[2]);
+	int face;
+	if (az >= ay && az >= ax)
+		face = r[2] >= 0 ? 4 : 5;
+	else if (ay >= ax)
+		face = r[1] >= 0 ? 2 : 3;
+	else
+		face = r[0] >= 0 ? 0 : 1;
+	float sc, tc, ma;
+	face_coords(face, r, &sc, &tc, &ma);
+	if (!(ma > 0)) { /* the zero vector (or NaN): the face centre */
+		*s = *t = 0.5f;
+		return face;
+	}
+	*s = (sc / ma + 1.0f) * 0.5f;
+	*t = (tc / ma + 1.0f) * 0.5f;
+	return face;
+}
+
+/* A texel one past an edge of a face (one axis out of range): project the
+ * direction of its centre onto the face it falls on. The texel centre lies
+ * less than half a texel from the neighbour's texel centre along the edge,
+ * so the index found is robust to rounding. */
+static void cube_edge_texel(const tb_ref_texture *tex, int face, int level, int i, int j, float out[4])
+{
+	const tb_ref_image *img = &tex->image[face][level];
+	float r[3], s, t;
+	face_dir(face, (float)(2 * i + 1) / (float)img->width - 1.0f, (float)(2 * j + 1) / (float)img->height - 1.0f,
+		 r);
+	int f2 = tb_ref_cube_face(r, &s, &t);
+	const tb_ref_image *n = &tex->image[f2][level];
+	read_texel(n, clampi(ifloor(s * (float)n->width), 0, n->width - 1),
+		   clampi(ifloor(t * (float)n->height), 0, n->height - 1), out);
+}
+
+void tb_ref_cube_texel_seamless(const tb_ref_texture *tex, int face, int level, int i, int j, float out[4])
+{
+	const tb_ref_image *img = &tex->image[face][level];
+	int w = img->width, h = img->height;
+	i = clampi(i, -1, w);
+	j = clampi(j, -1, h);
+	bool iout = i < 0 || i >= w, jout = j < 0 || j >= h;
+	if (!iout && !jout) {
+		read_texel(img, i, j, out);
+	} else if (!iout || !jout) {
+		cube_edge_texel(tex, face, level, i, j, out);
+	} else { /* corner: the average of the three texels sharing it */
+		int ci = clampi(i, 0, w - 1), cj = clampi(j, 0, h - 1);
+		float a[4], b[4], c[4];
+		read_texel(img, ci, cj, a);
+		cube_edge_texel(tex, face, level, i, cj, b);
+		cube_edge_texel(tex, face, level, ci, j, c);
+		for (int k = 0; k < 4; k++)
+			out[k] = a[k] + ((b[k] - a[k]) + (c[k] - a[k])) / 3.0f;
+	}
+}
+
+/* Faces without seamless filtering clamp to their own edges. */
+static tb_sampler_desc clamped(const tb_sampler_desc *s)
+{
+	tb_sampler_desc c = *s;
+	c.wrap_s = c.wrap_t = c.wrap_r = TB_WRAP_CLAMP_TO_EDGE;
+	return c;
+}
+
+void tb_ref_sample_cube(const tb_ref_texture *tex, const tb_sampler_desc *s, const float r[3], float lambda,
+			tb_ref_rounding rounding, float out[4])
+{
+	float st[2];
+	tb_sampler_desc cs = clamped(s);
+	source c = { tex, &cs, tb_ref_cube_face(r, &st[0], &st[1]), s->seamless_cube };
+	mip_sample(&c, st, lambda, rounding, out);
+}
+
+/* --- ranges for the verifier --------------------------------------------- */
+
+static void range_empty(float lo[4], float hi[4])
+{
+	for (int k = 0; k < 4; k++) {
+		lo[k] = INFINITY;
+		hi[k] = -INFINITY;
+	}
+}
+
+/* Plain compares: colours are never NaN here, and libm's fminf is a call. */
+static float minf(float a, float b)
+{
+	return b < a ? b : a;
+}
+
+static float maxf(float a, float b)
+{
+	return b > a ? b : a;
+}
+
+static void range_add(float lo[4], float hi[4], const float c[4])
+{
+	for (int k = 0; k < 4; k++) {
+		lo[k] = minf(lo[k], c[k]);
+		hi[k] = maxf(hi[k], c[k]);
+	}
+}
+
+static void range_union(float lo[4], float hi[4], const float lo2[4], const float hi2[4])
+{
+	for (int k = 0; k < 4; k++) {
+		lo[k] = minf(lo[k], lo2[k]);
+		hi[k] = maxf(hi[k], hi2[k]);
+	}
+}
+
+/* Indices one axis visits: texels a..b (NEAREST) or quad origins a..b
+ * (LINEAR), the weight at quad a starting at w_lo and at quad b ending at
+ * w_hi (interior quads take all of [0,1]). Runs the wrap cannot tell apart
+ * are cut short: constant quads past a clamped edge, more than one period
+ * of a repeat; widening a weight range there is always sound. */
+typedef struct axis {
+	int a, b;
+	float w_lo, w_hi;
+} axis;
+
+static axis axis_range(tb_wrap mode, int n, bool linear, float c0, float c1)
+{
+	axis x;
+	if (c1 < c0) {
+		float t = c0;
+		c0 = c1;
+		c1 = t;
+	}
+	if (linear) {
+		c0 -= 0.5f;
+		c1 -= 0.5f;
+	}
+	x.a = ifloor(c0);
+	x.b = ifloor(c1);
+	x.w_lo = linear ? fracf(c0) : 0.0f;
+	x.w_hi = linear ? fracf(c1) : 1.0f;
+	int lo, hi;
+	switch (mode) {
+	case TB_WRAP_CLAMP_TO_EDGE: /* quads -1 and n-1 are constant */
+		lo = linear ? -1 : 0;
+		hi = n - 1;
+		break;
+	case TB_WRAP_CLAMP_TO_BORDER: /* quads -2 and n are all border */
+		lo = linear ? -2 : -1;
+		hi = n;
+		break;
+	case TB_WRAP_MIRRORED_REPEAT:
+		if (x.b - x.a + 1 > 2 * n) {
+			x.a = 0;
+			x.b = linear ? 2 * n - 1 : n - 1;
+			x.w_lo = 0.0f;
+			x.w_hi = 1.0f;
+		}
+		return x;
+	default: /* REPEAT */
+		if (x.b - x.a + 1 > n) {
+			x.a = 0;
+			x.b = n - 1;
+			x.w_lo = 0.0f;
+			x.w_hi = 1.0f;
+		}
+		return x;
+	}
+	if (x.a < lo || x.a > hi) {
+		x.a = clampi(x.a, lo, hi);
+		x.w_lo = 0.0f;
+	}
+	if (x.b < lo || x.b > hi) {
+		x.b = clampi(x.b, lo, hi);
+		x.w_hi = 1.0f;
+	}
+	return x;
+}
+
+/* Sound superset when an interval is too wide to visit: every texel of the
+ * level (plus the border colour), or [0,1] when the level is large too. */
+static void range_whole(const source *c, const tb_ref_image *img, float lo[4], float hi[4])
+{
+	bool border = !c->seamless &&
+		      (c->s->wrap_s == TB_WRAP_CLAMP_TO_BORDER || c->s->wrap_t == TB_WRAP_CLAMP_TO_BORDER);
+	if (!c->seamless && img->rgba && (long)img->width * img->height <= RANGE_VISIT_CAP) {
+		float t[4];
+		for (int j = 0; j < img->height; j++)
+			for (int i = 0; i < img->width; i++) {
+				read_texel(img, i, j, t);
+				range_add(lo, hi, t);
+			}
+	} else {
+		for (int k = 0; k < 4; k++) {
+			lo[k] = fminf(lo[k], 0.0f);
+			hi[k] = fmaxf(hi[k], 1.0f);
+		}
+	}
+	if (border)
+		range_add(lo, hi, c->s->border_color);
+}
+
+/* Texels of row j, columns i0 .. i0+n-1, each fetched once. */
+static void load_row(const source *c, const tb_ref_image *img, int level, const int *wi, int i0, int n, int j,
+		     float (*row)[4])
+{
+	if (c->seamless) {
+		for (int k = 0; k < n; k++)
+			tb_ref_cube_texel_seamless(c->tex, c->face, level, i0 + k, j, row[k]);
+		return;
+	}
+	int wj = tb_ref_wrap(c->s->wrap_t, j, img->height);
+	const uint8_t *base = wj >= 0 && img->rgba ? img->rgba + (size_t)wj * (size_t)img->width * 4 : NULL;
+	for (int k = 0; k < n; k++) {
+		if (!base || wi[k] < 0) {
+			copy4(row[k], c->s->border_color);
+			continue;
+		}
+		const uint8_t *p = base + (size_t)wi[k] * 4;
+		for (int ch = 0; ch < 4; ch++)
+			row[k][ch] = unorm8[p[ch]];
+	}
+}
+
+/* Quads (or texels) a strip of columns visits at a time. */
+#define STRIP 32
+
+static void level_range(const source *c, int level, const tb_ref_image *img, tb_filter filter, float u0, float u1,
+			float v0, float v1, float lo[4], float hi[4])
+{
+	bool linear = filter != TB_FILTER_NEAREST;
+	axis x = axis_range(c->seamless ? TB_WRAP_CLAMP_TO_EDGE : c->s->wrap_s, img->width, linear, u0, u1);
+	axis y = axis_range(c->seamless ? TB_WRAP_CLAMP_TO_EDGE : c->s->wrap_t, img->height, linear, v0, v1);
+	range_empty(lo, hi);
+	if ((long)(x.b - x.a + 1) * (long)(y.b - y.a + 1) > RANGE_VISIT_CAP) {
+		range_whole(c, img, lo, hi);
+		return;
+	}
+	int wi[STRIP + 1], extra = linear ? 1 : 0;
+	float rows[2][STRIP + 1][4], r[4];
+	for (int sa = x.a; sa <= x.b; sa += STRIP) {
+		int sb = x.b - sa < STRIP ? x.b : sa + STRIP - 1, n = sb - sa + 1 + extra;
+		if (!c->seamless)
+			for (int k = 0; k < n; k++)
+				wi[k] = tb_ref_wrap(c->s->wrap_s, sa + k, img->width);
+		float(*r0)[4] = rows[0], (*r1)[4] = rows[1], (*tmp)[4];
+		load_row(c, img, level, wi, sa, n, y.a, r0);
+		for (int j = y.a; j <= y.b; j++) {
+			if (!linear) {
+				if (j > y.a)
+					load_row(c, img, level, wi, sa, n, j, r0);
+				for (int k = 0; k < n; k++)
+					range_add(lo, hi, r0[k]);
+				continue;
+			}
+			load_row(c, img, level, wi, sa, n, j + 1, r1);
+			float b0 = j == y.a ? y.w_lo : 0.0f, b1 = j == y.b ? y.w_hi : 1.0f;
+			for (int i = sa; i <= sb; i++) {
+				const float *t00 = r0[i - sa], *t10 = r0[i - sa + 1];
+				const float *t01 = r1[i - sa], *t11 = r1[i - sa + 1];
+				float a0 = i == x.a ? x.w_lo : 0.0f, a1 = i == x.b ? x.w_hi : 1.0f;
+				/* bilinear in (alpha, beta): extremes at the weight corners */
+				bilerp(t00, t10, t01, t11, a0, b0, r);
+				range_add(lo, hi, r);
+				if (a1 != a0) {
+					bilerp(t00, t10, t01, t11, a1, b0, r);
+					range_add(lo, hi, r);
+				}
+				if (b1 != b0) {
+					bilerp(t00, t10, t01, t11, a0, b1, r);
+					range_add(lo, hi, r);
+					if (a1 != a0) {
+						bilerp(t00, t10, t01, t11, a1, b1, r);
+						range_add(lo, hi, r);
+					}
+				}
+			}
+			tmp = r0;
+			r0 = r1;
+			r1 = tmp;
+		}
+	}
+}
+
+void tb_ref_level_range(const tb_ref_image *img, const tb_sampler_desc *s, tb_filter filter, float u0, float u1,
+			float v0, float v1, float lo[4], float hi[4])
+{
+	source c = { NULL, s, 0, false };
+	level_range(&c, 0, img, filter, u0, u1, v0, v1, lo, hi);
+}
+
+static void lookup_level_range(const source *c, int level, tb_filter filter, const float st[4], float lo[4],
+			       float hi[4])
+{
+	const tb_ref_image *img = &c->tex->image[c->face][level];
+	float w = (float)img->width, h = (float)img->height;
+	level_range(c, level, img, filter, st[0] * w, st[1] * w, st[2] * h, st[3] * h, lo, hi);
+}
+
+/* Level 0's range under the mag filter, kept for the minifying branch. */
+typedef struct memo {
+	bool valid;
+	tb_filter filter;
+	float lo[4], hi[4];
+} memo;
+
+static void memo_level_range(const source *c, int level, tb_filter filter, const float st[4], const memo *m,
+			     float lo[4], float hi[4])
+{
+	if (m->valid && level == 0 && filter == m->filter) {
+		copy4(lo, m->lo);
+		copy4(hi, m->hi);
+	} else {
+		lookup_level_range(c, level, filter, st, lo, hi);
+	}
+}
+
+/* st = {s0, s1, t0, t1}; the result is added to lo/hi. */
+static void lookup_range(const source *c, const float st[4], float l0, float l1, float lo[4], float hi[4])
+{
+	const tb_sampler_desc *s = c->s;
+	int q = top_level(c->tex);
+	float rlo[4], rhi[4];
+	memo m = { .valid = false };
+	if (!(l0 <= l1)) {
+		if (l1 < l0) {
+			float t = l0;
+			l0 = l1;
+			l1 = t;
+		} else { /* NaN: every lambda */
+			l0 = -INFINITY;
+			l1 = INFINITY;
+		}
+	}
+	if (l0 <= 0.0f) {
+		lookup_level_range(c, 0, s->mag_filter, st, m.lo, m.hi);
+		m.valid = true;
+		m.filter = s->mag_filter;
+		range_union(lo, hi, m.lo, m.hi);
+	}
+	if (!(l1 > 0.0f))
+		return;
+	float a = fmaxf(l0, 0.0f); /* minification: lambda in (max(l0, 0), l1] */
+	switch (s->mip_filter) {
+	case TB_MIP_NEAREST: {
+		int d0 = tb_ref_nearest_level(a, q + 1, TB_REF_ROUND_GL);
+		int d1 = tb_ref_nearest_level(l1, q + 1, TB_REF_ROUND_GL);
+		int f0 = tb_ref_nearest_level(a, q + 1, TB_REF_ROUND_FLOOR);
+		int f1 = tb_ref_nearest_level(l1, q + 1, TB_REF_ROUND_FLOOR);
+		for (int d = d0 < f0 ? d0 : f0; d <= (d1 > f1 ? d1 : f1); d++) {
+			memo_level_range(c, d, s->min_filter, st, &m, rlo, rhi);
+			range_union(lo, hi, rlo, rhi);
+		}
+		return;
+	}
+	case TB_MIP_LINEAR: {
+		if (a >= (float)q) {
+			memo_level_range(c, q, s->min_filter, st, &m, rlo, rhi);
+			range_union(lo, hi, rlo, rhi);
+			return;
+		}
+		/* segments [k, k+1]: blend of level ranges, linear in the
+		 * fraction, so its extremes lie at the fraction's ends */
+		float plo[4], phi[4];
+		int k = (int)floorf(a);
+		memo_level_range(c, k, s->min_filter, st, &m, plo, phi);
+		for (; k < q; k++) {
+			float f0 = fmaxf(a, (float)k) - (float)k, f1 = fminf(l1, (float)(k + 1)) - (float)k;
+			memo_level_range(c, k + 1, s->min_filter, st, &m, rlo, rhi);
+			for (int ch = 0; ch < 4; ch++) {
+				lo[ch] = minf(lo[ch], minf(lerpf(plo[ch], rlo[ch], f0), lerpf(plo[ch], rlo[ch], f1)));
+				hi[ch] = maxf(hi[ch], maxf(lerpf(phi[ch], rhi[ch], f0), lerpf(phi[ch], rhi[ch], f1)));
+			}
+			copy4(plo, rlo);
+			copy4(phi, rhi);
+			if (l1 <= (float)(k + 1))
+				break;
+		}
+		if (l1 >= (float)q) /* lambda >= q samples level q alone */
+			range_union(lo, hi, plo, phi);
+		return;
+	}
+	default:
+		memo_level_range(c, 0, s->min_filter, st, &m, rlo, rhi);
+		range_union(lo, hi, rlo, rhi);
+		return;
+	}
+}
+
+void tb_ref_lookup_range(const tb_ref_texture *tex, const tb_sampler_desc *s, float s0, float s1, float t0,
+			 float t1, float lambda0, float lambda1, float lo[4], float hi[4])
+{
+	source c = { tex, s, 0, false };
+	float st[4] = { s0, s1, t0, t1 };
+	range_empty(lo, hi);
+	lookup_range(&c, st, lambda0, lambda1, lo, hi);
+}
+
+/* Every face the box r +- dir_tol reaches, with a superset of its (s,t):
+ * face f is reachable iff some point of the box has its major coordinate
+ * at least as large as both others' magnitudes, and x/y over a box with
+ * y > 0 takes its extremes at the corners. */
+void tb_ref_lookup_range_cube(const tb_ref_texture *tex, const tb_sampler_desc *s, const float r[3], float dir_tol,
+			      float lambda0, float lambda1, float lo[4], float hi[4])
+{
+	float tol = fabsf(dir_tol), bl[3], bh[3], minabs[3];
+	for (int k = 0; k < 3; k++) {
+		bl[k] = r[k] - tol;
+		bh[k] = r[k] + tol;
+		minabs[k] = bl[k] <= 0.0f && bh[k] >= 0.0f ? 0.0f : fminf(fabsf(bl[k]), fabsf(bh[k]));
+	}
+	tb_sampler_desc cs = clamped(s);
+	range_empty(lo, hi);
+	for (int face = 0; face < 6; face++) {
+		int ax = face / 2, o1 = (ax + 1) % 3, o2 = (ax + 2) % 3;
+		float mmax = face % 2 ? -bl[ax] : bh[ax], mmin = face % 2 ? -bh[ax] : bl[ax];
+		if (!(mmax > 0.0f) || mmax < minabs[o1] || mmax < minabs[o2])
+			continue;
+		float st[4] = { 0.0f, 1.0f, 0.0f, 1.0f };
+		if (mmin > 0.0f) {
+			float smin = INFINITY, smax = -INFINITY, tmin = INFINITY, tmax = -INFINITY;
+			for (int n = 0; n < 8; n++) {
+				float p[3] = { n & 1 ? bh[0] : bl[0], n & 2 ? bh[1] : bl[1], n & 4 ? bh[2] : bl[2] };
+				float sc, tc, ma;
+				face_coords(face, p, &sc, &tc, &ma);
+				float ps = (sc / ma + 1.0f) * 0.5f, pt = (tc / ma + 1.0f) * 0.5f;
+				smin = fminf(smin, ps);
+				smax = fmaxf(smax, ps);
+				tmin = fminf(tmin, pt);
+				tmax = fmaxf(tmax, pt);
+			}
+			st[0] = fminf(fmaxf(smin, 0.0f), 1.0f);
+			st[1] = fminf(fmaxf(smax, 0.0f), 1.0f);
+			st[2] = fminf(fmaxf(tmin, 0.0f), 1.0f);
+			st[3] = fminf(fmaxf(tmax, 0.0f), 1.0f);
+		}
+		source c = { tex, &cs, face, s->seamless_cube };
+		lookup_range(&c, st, lambda0, lambda1, lo, hi);
+	}
+}

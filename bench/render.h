@@ -1,0 +1,260 @@
+/* render.h - the render interface every technique draws through.
+ *
+ * One ops table per backend (gl, gl:egl, vk, null); techniques call the
+ * tb_* wrappers below and never GL or Vulkan directly. Descriptions are
+ * zero-initialised structs where 0 means "default"; the defaults are filled
+ * in one place (tb_texture_desc_defaults, tb_sampler_desc_defaults, ... in
+ * render.c), shared by every backend and by the CPU reference.
+ *
+ *   tb_device *dev = tb_device_open("vk", &(tb_device_opts){0}, err, sizeof err);
+ *   tb_texture tex = tb_make_texture(dev, &(tb_texture_desc){ .width = 64, .height = 64 });
+ *   tb_texture_upload(dev, tex, 0, 0, pixels);       // face 0, level 0, RGBA8
+ *   ...
+ *   tb_device_close(dev);
+ *
+ * Ownership: whoever creates destroys; destroying an invalid (id 0) handle is a
+ * no-op. A failed create returns id 0 and leaves the reason in tb_device_error().
+ *
+ * Conventions shared by all backends and the reference:
+ * - Texel data: RGBA8, tightly packed, row 0 is t = 0 (the first row in memory
+ *   is sampled at the smallest t), level sizes max(1, size >> k).
+ * - Cube faces are indexed +X, -X, +Y, -Y, +Z, -Z (0..5), as GL and Vulkan do.
+ * - Clip space is GL's (z in [-1, 1]); the Vulkan shaders remap z under
+ *   #ifdef VULKAN. Readback row 0 is the row at NDC y = -1 on every backend.
+ * - Shaders: shaders/<technique>/<name>.vert|frag, GLSL 450, uniform block at
+ *   binding 0 (std140), textures at bindings 1..TB_MAX_TEXTURES.
+ */
+#ifndef TB_RENDER_H
+#define TB_RENDER_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#define TB_MAX_LEVELS 16
+#define TB_MAX_TEXTURES 4
+#define TB_MAX_ATTRIBS 8
+#define TB_MAX_UNIFORM_BYTES 4096
+#define TB_ERR_LEN 512
+
+/* Handles: 0 is invalid. Backends own the id space of each type. */
+typedef struct { uint32_t id; } tb_texture;
+typedef struct { uint32_t id; } tb_sampler;
+typedef struct { uint32_t id; } tb_buffer;
+typedef struct { uint32_t id; } tb_program;
+typedef struct { uint32_t id; } tb_target;
+
+typedef enum { TB_TEXTURE_DEFAULT = 0, TB_TEXTURE_2D, TB_TEXTURE_CUBE } tb_texture_type;
+typedef enum { TB_FILTER_DEFAULT = 0, TB_FILTER_NEAREST, TB_FILTER_LINEAR } tb_filter;
+/* Mip filter: NONE gives the plain NEAREST / LINEAR min filters. */
+typedef enum { TB_MIP_DEFAULT = 0, TB_MIP_NONE, TB_MIP_NEAREST, TB_MIP_LINEAR } tb_mip_filter;
+typedef enum {
+	TB_WRAP_DEFAULT = 0,
+	TB_WRAP_REPEAT,
+	TB_WRAP_CLAMP_TO_EDGE,
+	TB_WRAP_CLAMP_TO_BORDER,
+	TB_WRAP_MIRRORED_REPEAT,
+} tb_wrap;
+typedef enum { TB_BUFFER_DEFAULT = 0, TB_BUFFER_VERTEX, TB_BUFFER_INDEX } tb_buffer_type;
+typedef enum { TB_PRIM_DEFAULT = 0, TB_PRIM_TRIANGLES, TB_PRIM_TRIANGLE_STRIP } tb_primitive;
+typedef enum { TB_BLEND_DEFAULT = 0, TB_BLEND_NONE, TB_BLEND_ALPHA } tb_blend;
+
+typedef struct tb_texture_desc {
+	tb_texture_type type; /* default 2D */
+	int width, height;    /* required; cube: width == height */
+	int levels;           /* 0: the full chain down to 1x1 */
+	const char *label;
+} tb_texture_desc;
+
+typedef struct tb_sampler_desc {
+	tb_filter mag_filter;     /* default LINEAR */
+	tb_filter min_filter;     /* default LINEAR */
+	tb_mip_filter mip_filter; /* default NONE */
+	tb_wrap wrap_s, wrap_t, wrap_r; /* default REPEAT */
+	float border_color[4];    /* default transparent black (0,0,0,0) */
+	float lod_bias;           /* sampler (texture object) bias, default 0 */
+	float min_lod;            /* default 0 */
+	float max_lod;            /* 0 means default 1000 */
+	float max_anisotropy;     /* 0 means 1 (off) */
+	bool seamless_cube;       /* cube maps only; Vulkan is always seamless */
+} tb_sampler_desc;
+
+typedef struct tb_buffer_desc {
+	tb_buffer_type type; /* default VERTEX */
+	const void *data;
+	size_t size;
+	const char *label;
+} tb_buffer_desc;
+
+typedef struct tb_vertex_attrib {
+	int location; /* shader location */
+	int components; /* 1..4 floats; 0 ends the list */
+	int offset;   /* bytes into the vertex */
+} tb_vertex_attrib;
+
+typedef struct tb_program_desc {
+	const char *technique; /* shaders/<technique>/<name>.vert|frag */
+	const char *name;
+	tb_vertex_attrib attribs[TB_MAX_ATTRIBS];
+	int stride;            /* bytes per vertex */
+	tb_primitive primitive; /* default TRIANGLES */
+	bool depth_test;       /* LESS, with depth writes */
+	tb_blend blend;        /* default NONE */
+	const char *defines;   /* extra "#define ..." lines, may be NULL */
+} tb_program_desc;
+
+/* A render target: its own RGBA8 colour image, or one face and level of a
+ * texture (e.g. a cube face for dynamic environment maps). Every target has
+ * a depth buffer. */
+typedef struct tb_target_desc {
+	int width, height;     /* ignored with a texture: the level's size is used */
+	tb_texture texture;    /* 0: the target owns its colour image */
+	int face, level;
+} tb_target_desc;
+
+typedef struct tb_binding {
+	tb_texture texture;
+	tb_sampler sampler;
+} tb_binding;
+
+typedef struct tb_draw_desc {
+	tb_program program;
+	tb_buffer vertices;
+	tb_buffer indices;     /* 0: non-indexed; else uint32 indices */
+	int first, count;      /* vertices or indices */
+	const void *uniforms;  /* copied at draw time into the binding-0 block */
+	size_t uniforms_size;  /* <= TB_MAX_UNIFORM_BYTES */
+	tb_binding textures[TB_MAX_TEXTURES]; /* binding 1 + i */
+} tb_draw_desc;
+
+/* What a backend can do; filled by the backend at open. */
+typedef struct tb_caps {
+	char api[32];            /* "OpenGL" or "Vulkan" or "null" */
+	char api_version[64];    /* "4.5 core", "1.3.230" */
+	char renderer[128];
+	char vendor[128];
+	char driver[128];        /* driver name and version */
+	char device_type[32];    /* "cpu", "discrete-gpu", ... when known */
+	int glsl_version;        /* 450, 330, ... ; 0 when not GLSL-based */
+	int max_texture_size;
+	int max_cube_size;
+	float max_anisotropy;    /* 1 when anisotropic filtering is absent */
+	float max_lod_bias;
+	int subtexel_bits;       /* Vulkan limits; GL: a fixed profile of 8 */
+	int mipmap_bits;         /* Vulkan limits; GL: a fixed profile of 6 */
+	bool npot;
+	bool seamless_cube;      /* can be switched on (GL) or is always on (VK) */
+	bool seamless_always;    /* Vulkan: cube sampling is always seamless */
+	bool timestamps;         /* GPU timing exists */
+	bool timestamps_trusted; /* and can be believed (not GL_TIME_ELAPSED on llvmpipe) */
+	char timestamps_note[128];
+} tb_caps;
+
+typedef struct tb_device_opts {
+	const char *shader_dir; /* default: TB_SHADER_DIR compiled in */
+	const char *device;     /* vk: device NAME substring or INDEX; NULL: first */
+	bool debug;             /* validation layers / debug output when available */
+} tb_device_opts;
+
+typedef struct tb_device tb_device;
+
+/* The ops table a backend fills (designated initializers, NULL = absent).
+ * Every op reports failure by returning 0 / false and writing the reason
+ * with tb__device_fail(). Descriptions arrive with their defaults filled. */
+typedef struct tb_backend_ops {
+	const char *name;
+	bool (*open)(tb_device *dev, const tb_device_opts *opts);
+	void (*close)(tb_device *dev);
+
+	uint32_t (*texture_create)(tb_device *dev, const tb_texture_desc *desc);
+	bool (*texture_upload)(tb_device *dev, uint32_t tex, int face, int level, const uint8_t *rgba);
+	bool (*texture_generate_mipmaps)(tb_device *dev, uint32_t tex);
+	bool (*texture_read)(tb_device *dev, uint32_t tex, int face, int level, uint8_t *rgba);
+	void (*texture_destroy)(tb_device *dev, uint32_t tex);
+
+	uint32_t (*sampler_create)(tb_device *dev, const tb_sampler_desc *desc);
+	void (*sampler_destroy)(tb_device *dev, uint32_t smp);
+
+	uint32_t (*buffer_create)(tb_device *dev, const tb_buffer_desc *desc);
+	void (*buffer_destroy)(tb_device *dev, uint32_t buf);
+
+	/* Sources are complete GLSL 450 texts as loaded from shaders/; the backend
+	 * adapts (GL) or compiles them to SPIR-V (Vulkan). */
+	uint32_t (*program_create)(tb_device *dev, const tb_program_desc *desc, const char *vs_src, const char *fs_src);
+	void (*program_destroy)(tb_device *dev, uint32_t prog);
+
+	uint32_t (*target_create)(tb_device *dev, const tb_target_desc *desc);
+	bool (*target_read)(tb_device *dev, uint32_t target, uint8_t *rgba);
+	void (*target_destroy)(tb_device *dev, uint32_t target);
+
+	/* A frame: frame_begin, then passes of draws, then frame_end, which
+	 * submits, waits for completion (finish) and returns the GPU time of the
+	 * frame in ms, or a negative value when there is none to trust. */
+	bool (*frame_begin)(tb_device *dev);
+	bool (*pass_begin)(tb_device *dev, uint32_t target, const float clear_rgba[4]);
+	bool (*draw)(tb_device *dev, const tb_draw_desc *desc);
+	bool (*pass_end)(tb_device *dev);
+	bool (*frame_end)(tb_device *dev, double *gpu_ms);
+} tb_backend_ops;
+
+struct tb_device {
+	const tb_backend_ops *ops;
+	void *impl;              /* the backend's own state */
+	tb_caps caps;
+	char backend_name[32];
+	char error[TB_ERR_LEN];  /* last error */
+	const char *shader_dir;
+};
+
+/* Registry of backends ("gl", "gl:egl", "vk", "null"). */
+const tb_backend_ops *tb_backend_find(const char *name);
+const char *tb_backend_names(void); /* "gl, gl:egl, vk, null" */
+
+/* Opens a backend; on failure returns NULL and writes the reason to err. */
+tb_device *tb_device_open(const char *backend, const tb_device_opts *opts, char *err, size_t errlen);
+void tb_device_close(tb_device *dev);
+const char *tb_device_error(const tb_device *dev);
+const tb_caps *tb_device_caps(const tb_device *dev);
+
+/* The defaults, in one place. */
+tb_texture_desc tb_texture_desc_defaults(const tb_texture_desc *desc);
+tb_sampler_desc tb_sampler_desc_defaults(const tb_sampler_desc *desc);
+tb_buffer_desc tb_buffer_desc_defaults(const tb_buffer_desc *desc);
+tb_program_desc tb_program_desc_defaults(const tb_program_desc *desc);
+int tb_texture_levels(const tb_texture_desc *filled); /* levels after defaults */
+int tb_level_size(int size0, int level);              /* max(1, size0 >> level) */
+
+/* Wrappers techniques call. */
+tb_texture tb_make_texture(tb_device *dev, const tb_texture_desc *desc);
+bool tb_texture_upload(tb_device *dev, tb_texture tex, int face, int level, const uint8_t *rgba);
+bool tb_texture_generate_mipmaps(tb_device *dev, tb_texture tex);
+bool tb_texture_read(tb_device *dev, tb_texture tex, int face, int level, uint8_t *rgba);
+void tb_destroy_texture(tb_device *dev, tb_texture tex);
+tb_sampler tb_make_sampler(tb_device *dev, const tb_sampler_desc *desc);
+void tb_destroy_sampler(tb_device *dev, tb_sampler smp);
+tb_buffer tb_make_buffer(tb_device *dev, const tb_buffer_desc *desc);
+void tb_destroy_buffer(tb_device *dev, tb_buffer buf);
+tb_program tb_make_program(tb_device *dev, const tb_program_desc *desc);
+void tb_destroy_program(tb_device *dev, tb_program prog);
+tb_target tb_make_target(tb_device *dev, const tb_target_desc *desc);
+bool tb_target_read(tb_device *dev, tb_target target, uint8_t *rgba);
+void tb_destroy_target(tb_device *dev, tb_target target);
+bool tb_frame_begin(tb_device *dev);
+bool tb_pass_begin(tb_device *dev, tb_target target, const float clear_rgba[4]);
+bool tb_draw(tb_device *dev, const tb_draw_desc *desc);
+bool tb_pass_end(tb_device *dev);
+bool tb_frame_end(tb_device *dev, double *gpu_ms);
+
+/* For backends: record the reason of a failure (printf-style). Returns false. */
+bool tb__device_fail(tb_device *dev, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* Reads shaders/<technique>/<name>.<ext> into a malloc'd string (caller
+ * frees); NULL with the reason in dev->error when missing. */
+char *tb__load_shader(tb_device *dev, const char *technique, const char *name, const char *ext);
+
+/* Compiles GLSL to SPIR-V with glslang (bench/spirv.c). stage: 'v' or 'f'.
+ * vulkan: target Vulkan 1.1 (defines VULKAN) or else OpenGL SPIR-V. Returns
+ * malloc'd words (caller frees) or NULL with the log in err. */
+uint32_t *tb__glsl_to_spirv(char stage, const char *src, bool vulkan, size_t *word_count, char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,280 @@
+/* verify.c - fast colour threshold, then the per-pixel lookup verifier
+ * (see verify.h for the method). */
+#include "verify.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const status_names[TB_STATUS_COUNT] = {
+	[TB_STATUS_PASS] = "PASS",
+	[TB_STATUS_QUALITY_WARNING] = "QUALITY_WARNING",
+	[TB_STATUS_FAIL] = "FAIL",
+	[TB_STATUS_NOT_SUPPORTED] = "NOT_SUPPORTED",
+	[TB_STATUS_INTERNAL_ERROR] = "INTERNAL_ERROR",
+	[TB_STATUS_CRASH] = "CRASH",
+	[TB_STATUS_TIMEOUT] = "TIMEOUT",
+};
+
+const char *tb_status_name(tb_status s)
+{
+	return s < TB_STATUS_COUNT ? status_names[s] : "UNKNOWN";
+}
+
+tb_status tb_status_from_name(const char *name)
+{
+	for (int i = 0; i < TB_STATUS_COUNT; i++)
+		if (strcmp(status_names[i], name) == 0)
+			return (tb_status)i;
+	return TB_STATUS_COUNT;
+}
+
+tb_verify_profile tb_verify_strict(const tb_caps *caps)
+{
+	bool vk = strcmp(caps->api, "Vulkan") == 0;
+	return (tb_verify_profile){
+		.name = "strict",
+		.subtexel_bits = caps->subtexel_bits > 0 ? caps->subtexel_bits : 8,
+		.lod_bits = caps->mipmap_bits > 0 ? caps->mipmap_bits : 6,
+		.color_bits = 7, /* 8-bit framebuffer, minus one */
+		.vulkan_rho = vk,
+		.max_lod_bias = caps->max_lod_bias > 0 ? caps->max_lod_bias : 2,
+	};
+}
+
+tb_verify_profile tb_verify_relaxed(const tb_caps *caps)
+{
+	tb_verify_profile p = tb_verify_strict(caps);
+	p.name = "relaxed";
+	p.subtexel_bits = 4;
+	p.lod_bits = 4;
+	p.color_bits = 6;
+	p.vulkan_rho = true;
+	return p;
+}
+
+static bool sampler_is_linear(const tb_sampler_desc *s)
+{
+	return s->mag_filter == TB_FILTER_LINEAR || s->min_filter == TB_FILTER_LINEAR || s->mip_filter == TB_MIP_LINEAR;
+}
+
+static bool within(const float lo[4], const float hi[4], const uint8_t px[4], float thr)
+{
+	for (int c = 0; c < 4; c++) {
+		float v = px[c] / 255.0f;
+		if (v < lo[c] - thr || v > hi[c] + thr)
+			return false;
+	}
+	return true;
+}
+
+/* The LOD interval of lookup k of the pixel at (x, y): rho bounds over the
+ * pixel and its recorded neighbours (GPUs may take derivatives from either
+ * row or column of the quad, coarse or fine), anisotropy's lower end, the
+ * bias, the LOD precision, then the sampler's clamps. */
+static void lod_interval(const tb_ref_target *ref, int x, int y, int k, const tb_verify_profile *p, float *l0,
+			 float *l1)
+{
+	const tb_ref_pixel *px = &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x];
+	const tb_ref_lookup *l = &px->lookup[k];
+	const tb_sampler_desc *s = &ref->draw[px->draw].samplers[l->unit];
+	int w, h;
+	tb_ref_lookup_size(ref, px, k, &w, &h);
+	float rlo = INFINITY, rhi = 0;
+	for (int dy = -1; dy <= 1; dy++)
+		for (int dx = -1; dx <= 1; dx++) {
+			int nx = x + dx, ny = y + dy;
+			if (nx < 0 || ny < 0 || nx >= ref->width || ny >= ref->height)
+				continue;
+			const tb_ref_pixel *q = &ref->pixels[(size_t)ny * (size_t)ref->width + (size_t)nx];
+			if (!q->recorded || q->draw != px->draw || q->lookups <= k || q->lookup[k].unit != l->unit)
+				continue;
+			float d[4], lo, hi;
+			tb_ref_lookup_texel_derivs(&q->lookup[k], w, h, d);
+			tb_ref_rho_bounds(d[0], d[1], d[2], d[3], p->vulkan_rho, &lo, &hi);
+			if (s->max_anisotropy > 1) {
+				float px_ = hypotf(d[0], d[1]), py_ = hypotf(d[2], d[3]);
+				float pmax = fmaxf(px_, py_), pmin = fminf(px_, py_);
+				float n = pmin > 0 ? fminf(ceilf(pmax / pmin) + 1, s->max_anisotropy) : s->max_anisotropy;
+				lo = fminf(lo, pmax / n);
+			}
+			rlo = fminf(rlo, lo);
+			rhi = fmaxf(rhi, hi);
+		}
+	float bias = s->lod_bias + l->bias;
+	bias = fmaxf(-p->max_lod_bias, fminf(p->max_lod_bias, bias));
+	float prec = ldexpf(1.0f, -p->lod_bits);
+	*l0 = fmaxf(s->min_lod, fminf(s->max_lod, log2f(rlo) + bias - prec));
+	*l1 = fmaxf(s->min_lod, fminf(s->max_lod, log2f(rhi) + bias + prec));
+}
+
+/* Colour range of lookup k of the record at (x, y). widen: extra
+ * coordinate slack in pixels (1 when judging a neighbour's pixel). */
+static bool lookup_range(const tb_ref_target *ref, int x, int y, int k, const tb_verify_profile *p, float widen,
+			 float lo[4], float hi[4])
+{
+	const tb_ref_pixel *px = &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x];
+	const tb_ref_lookup *l = &px->lookup[k];
+	const tb_ref_draw_desc *d = &ref->draw[px->draw];
+	const tb_ref_texture *tex = d->textures[l->unit];
+	const tb_sampler_desc *s = &d->samplers[l->unit];
+	if (!tex)
+		return false;
+	int w, h;
+	tb_ref_lookup_size(ref, px, k, &w, &h);
+	float l0, l1;
+	lod_interval(ref, x, y, k, p, &l0, &l1);
+	/* Coordinate slack: the sub-texel precision, float interpolation error
+	 * growing with the coordinate's magnitude, the anisotropic footprint
+	 * along the major axis, and any extra pixel steps. */
+	float step = ldexpf(1.0f, -p->subtexel_bits);
+	float foot = widen + (s->max_anisotropy > 1 ? 0.5f : 0.0f);
+	float tol[3];
+	for (int c = 0; c < 3; c++) {
+		float size = c == 0 ? (float)w : (float)h;
+		tol[c] = step / size + fabsf(l->coord[c]) * 1e-5f + foot * (fabsf(l->ddx[c]) + fabsf(l->ddy[c]));
+	}
+	if (l->cube) {
+		float tmax = fmaxf(tol[0], fmaxf(tol[1], tol[2]));
+		tb_ref_lookup_range_cube(tex, s, l->coord, tmax, l0, l1, lo, hi);
+	} else {
+		tb_ref_lookup_range(tex, s, l->coord[0] - tol[0], l->coord[0] + tol[0], l->coord[1] - tol[1],
+				    l->coord[1] + tol[1], l0, l1, lo, hi);
+	}
+	return true;
+}
+
+/* Does the fragment shader of the record at (x, y), fed with any colours its
+ * lookups may return, give the rendered pixel? */
+static bool record_allows(const tb_ref_target *ref, int x, int y, const uint8_t rendered[4],
+			  const tb_verify_profile *p, float widen)
+{
+	const tb_ref_pixel *px = &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x];
+	const tb_ref_draw_desc *d = &ref->draw[px->draw];
+	float lo[TB_REF_MAX_LOOKUPS][4], hi[TB_REF_MAX_LOOKUPS][4];
+	bool linear = false;
+	for (int k = 0; k < px->lookups; k++) {
+		if (!lookup_range(ref, x, y, k, p, widen, lo[k], hi[k]))
+			return false;
+		linear |= sampler_is_linear(&d->samplers[px->lookup[k].unit]);
+	}
+	float olo[4] = { INFINITY, INFINITY, INFINITY, INFINITY }, ohi[4] = { -INFINITY, -INFINITY, -INFINITY, -INFINITY };
+	for (int corner = 0; corner < (1 << px->lookups); corner++) {
+		float in[TB_REF_MAX_LOOKUPS][4], out[4];
+		for (int k = 0; k < px->lookups; k++)
+			memcpy(in[k], (corner >> k) & 1 ? hi[k] : lo[k], sizeof in[k]);
+		tb_ref_shade_override(ref, x, y, (const float(*)[4])in, out);
+		for (int c = 0; c < 4; c++) {
+			float v = fmaxf(0, fminf(1, out[c]));
+			olo[c] = fminf(olo[c], v);
+			ohi[c] = fmaxf(ohi[c], v);
+		}
+	}
+	float thr = ldexpf(1.0f, -(p->color_bits - (linear ? 1 : 0)));
+	return within(olo, ohi, rendered, thr);
+}
+
+static bool pixel_ok(const tb_ref_target *ref, int x, int y, const uint8_t rendered[4], const tb_verify_profile *p)
+{
+	const tb_ref_pixel *px = &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x];
+	if (px->covered && record_allows(ref, x, y, rendered, p, 0))
+		return true;
+	/* On a silhouette either rasterizer may own the pixel. */
+	bool edge = false;
+	for (int dy = -1; dy <= 1 && !edge; dy++)
+		for (int dx = -1; dx <= 1; dx++) {
+			int nx = x + dx, ny = y + dy;
+			if (nx >= 0 && ny >= 0 && nx < ref->width && ny < ref->height &&
+			    ref->pixels[(size_t)ny * (size_t)ref->width + (size_t)nx].covered != px->covered) {
+				edge = true;
+				break;
+			}
+		}
+	if (!edge)
+		return false;
+	float thr = ldexpf(1.0f, -p->color_bits);
+	if (within(ref->clear, ref->clear, rendered, thr))
+		return true;
+	for (int dy = -1; dy <= 1; dy++)
+		for (int dx = -1; dx <= 1; dx++) {
+			int nx = x + dx, ny = y + dy;
+			if ((dx || dy) && nx >= 0 && ny >= 0 && nx < ref->width && ny < ref->height &&
+			    ref->pixels[(size_t)ny * (size_t)ref->width + (size_t)nx].covered &&
+			    record_allows(ref, nx, ny, rendered, p, 1))
+				return true;
+		}
+	return false;
+}
+
+/* TB_VERIFY_DEBUG=N prints the first N rejected pixels with what the
+ * verifier allowed: the tool for telling a driver's rule from ours. */
+static void debug_pixel(const tb_ref_target *ref, int x, int y, const uint8_t *r, const uint8_t *expect,
+			const tb_verify_profile *p, const char *what)
+{
+	static int budget = -1;
+	if (budget < 0) {
+		const char *e = getenv("TB_VERIFY_DEBUG");
+		budget = e ? atoi(e) : 0;
+	}
+	if (budget <= 0)
+		return;
+	budget--;
+	const tb_ref_pixel *px = &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x];
+	fprintf(stderr, "verify: %s pixel (%d,%d) covered %d rendered %d,%d,%d,%d reference %d,%d,%d,%d\n", what, x, y,
+		px->covered, r[0], r[1], r[2], r[3], expect[0], expect[1], expect[2], expect[3]);
+	for (int k = 0; k < px->lookups; k++) {
+		const tb_ref_lookup *l = &px->lookup[k];
+		float l0, l1, lo[4], hi[4];
+		lod_interval(ref, x, y, k, p, &l0, &l1);
+		lookup_range(ref, x, y, k, p, 0, lo, hi);
+		fprintf(stderr, "  lookup %d coord %.5f,%.5f ddx %.5f,%.5f ddy %.5f,%.5f lambda [%.3f, %.3f]\n"
+			"  allowed [%.1f..%.1f] [%.1f..%.1f] [%.1f..%.1f] [%.1f..%.1f]\n",
+			k, l->coord[0], l->coord[1], l->ddx[0], l->ddx[1], l->ddy[0], l->ddy[1], l0, l1, lo[0] * 255,
+			hi[0] * 255, lo[1] * 255, hi[1] * 255, lo[2] * 255, hi[2] * 255, lo[3] * 255, hi[3] * 255);
+	}
+}
+
+void tb_verify(const tb_ref_target *ref, const uint8_t *ref_rgba8, const uint8_t *rendered,
+	       const tb_verify_profile *strict, const tb_verify_profile *relaxed, uint8_t *mask,
+	       tb_verify_result *out)
+{
+	memset(out, 0, sizeof *out);
+	out->total_pixels = ref->width * ref->height;
+	float fast = ldexpf(1.0f, -strict->color_bits);
+	for (int y = 0; y < ref->height; y++)
+		for (int x = 0; x < ref->width; x++) {
+			size_t i = ((size_t)y * (size_t)ref->width + (size_t)x) * 4;
+			const uint8_t *r = &rendered[i];
+			bool pass = true;
+			for (int c = 0; c < 4; c++)
+				if (fabsf((float)r[c] - (float)ref_rgba8[i + c]) / 255.0f > fast)
+					pass = false;
+			uint8_t colour[4] = { 0, 0, 0, 255 };
+			if (pass) {
+				out->fast_path_pixels++;
+			} else if (pixel_ok(ref, x, y, r, strict)) {
+				/* strict lookup pass */
+			} else if (pixel_ok(ref, x, y, r, relaxed)) {
+				debug_pixel(ref, x, y, r, &ref_rgba8[i], strict, "warned");
+				out->warned_pixels++;
+				colour[0] = colour[1] = 255;
+			} else {
+				debug_pixel(ref, x, y, r, &ref_rgba8[i], relaxed, "failed");
+				out->failed_pixels++;
+				colour[0] = 255;
+			}
+			if (mask)
+				memcpy(&mask[i], colour, 4);
+		}
+	if (out->failed_pixels) {
+		out->status = TB_STATUS_FAIL;
+		out->profile = relaxed->name;
+	} else if (out->warned_pixels) {
+		out->status = TB_STATUS_QUALITY_WARNING;
+		out->profile = relaxed->name;
+	} else {
+		out->status = TB_STATUS_PASS;
+		out->profile = strict->name;
+	}
+}

@@ -1,0 +1,72 @@
+/* verify.h - the judgment of a rendered image against the CPU reference
+ * (../shared/SPEC.md, "How a result is judged", after dEQP).
+ *
+ * 1. Fast path: a pixel within the colour threshold of the reference image
+ *    passes.
+ * 2. Otherwise the lookup verifier rebuilds the set of results the rules
+ *    allow for that pixel from the reference's per-pixel record: coordinate
+ *    intervals from the sub-texel precision, LOD intervals from the rho
+ *    bounds over the pixel and its 8 neighbours widened by the LOD
+ *    precision, every candidate level and both NEAREST_MIPMAP roundings,
+ *    anisotropy between log2(Pmax/N) and log2(Pmax); the fragment shader is
+ *    rerun with each lookup at the corners of its colour range (valid for
+ *    shaders monotonic in each lookup, which texturing shaders are).
+ * 3. Pixels on a silhouette may be covered by one rasterizer and not the
+ *    other: there the clear colour is also accepted.
+ *
+ * Two profiles: strict (the device's precision, PASS) and relaxed
+ * (QUALITY_WARNING when only it passes); neither: FAIL.
+ *
+ *   tb_verify_result r;
+ *   tb_verify(ref, ref_rgba8, rendered, &tb_verify_strict(caps), &relaxed, mask, &r);
+ */
+#ifndef TB_VERIFY_H
+#define TB_VERIFY_H
+
+#include "ref/raster.h"
+
+typedef enum {
+	TB_STATUS_PASS = 0,
+	TB_STATUS_QUALITY_WARNING,
+	TB_STATUS_FAIL,
+	TB_STATUS_NOT_SUPPORTED,
+	TB_STATUS_INTERNAL_ERROR,
+	TB_STATUS_CRASH,
+	TB_STATUS_TIMEOUT,
+	TB_STATUS_COUNT
+} tb_status;
+
+const char *tb_status_name(tb_status s);
+/* TB_STATUS_COUNT when the name is unknown. */
+tb_status tb_status_from_name(const char *name);
+
+typedef struct tb_verify_profile {
+	const char *name;      /* "strict" or "relaxed" */
+	int subtexel_bits;     /* coordinate precision */
+	int lod_bits;          /* LOD precision */
+	int color_bits;        /* colour threshold = 2^-color_bits (one less for linear filtering) */
+	bool vulkan_rho;       /* allow rho up to sqrt(2) times the sum (Vulkan) */
+	float max_lod_bias;
+} tb_verify_profile;
+
+/* Profiles for a device: strict from its precision bits, relaxed 4/4. */
+tb_verify_profile tb_verify_strict(const tb_caps *caps);
+tb_verify_profile tb_verify_relaxed(const tb_caps *caps);
+
+typedef struct tb_verify_result {
+	tb_status status;         /* PASS, QUALITY_WARNING or FAIL */
+	int total_pixels;
+	int failed_pixels;        /* failing the relaxed profile */
+	int warned_pixels;        /* passing only the relaxed profile */
+	int fast_path_pixels;     /* passed by the colour threshold alone */
+	const char *profile;      /* the profile that decided */
+} tb_verify_result;
+
+/* Judges `rendered` (RGBA8, row 0 = NDC y = -1) against the reference.
+ * mask (optional, RGBA8 of the same size): black where a pixel passed,
+ * yellow where only the relaxed profile passed, red where it failed. */
+void tb_verify(const tb_ref_target *ref, const uint8_t *ref_rgba8, const uint8_t *rendered,
+	       const tb_verify_profile *strict, const tb_verify_profile *relaxed, uint8_t *mask,
+	       tb_verify_result *out);
+
+#endif

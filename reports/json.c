@@ -1,0 +1,116 @@
+/* json.c - results as JSON through cJSON (schema in report.h). */
+#include "report.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static cJSON *stats_json(bool has, const tb_stats *s)
+{
+	if (!has)
+		return cJSON_CreateNull();
+	cJSON *o = cJSON_CreateObject();
+	cJSON_AddNumberToObject(o, "median", s->median);
+	cJSON_AddNumberToObject(o, "p5", s->p5);
+	cJSON_AddNumberToObject(o, "p95", s->p95);
+	cJSON_AddNumberToObject(o, "p99", s->p99);
+	cJSON_AddNumberToObject(o, "mean", s->mean);
+	cJSON_AddNumberToObject(o, "sd", s->sd);
+	cJSON_AddNumberToObject(o, "mad", s->mad);
+	cJSON_AddNumberToObject(o, "cv", s->cv);
+	cJSON_AddNumberToObject(o, "n", s->n);
+	cJSON *ci = cJSON_AddArrayToObject(o, "ci95");
+	cJSON_AddItemToArray(ci, cJSON_CreateNumber(s->ci95[0]));
+	cJSON_AddItemToArray(ci, cJSON_CreateNumber(s->ci95[1]));
+	return o;
+}
+
+cJSON *tb_json_case(const tb_case_result *r)
+{
+	const tb_case *c = r->c;
+	cJSON *o = cJSON_CreateObject();
+	cJSON_AddStringToObject(o, "case", c->name);
+	cJSON_AddStringToObject(o, "technique", c->tech->name);
+	cJSON_AddStringToObject(o, "backend", r->backend);
+	cJSON *params = cJSON_AddObjectToObject(o, "params");
+	for (int i = 0; i < c->params.count; i++)
+		cJSON_AddStringToObject(params, c->params.defs[i].name, c->params.value[i]);
+	cJSON_AddStringToObject(o, "status", tb_status_name(r->status));
+	cJSON_AddStringToObject(o, "reason", r->reason);
+	cJSON_AddItemToObject(o, "frame_ms", stats_json(r->has_frame, &r->frame_ms));
+	cJSON_AddItemToObject(o, "gpu_ms", stats_json(r->has_gpu, &r->gpu_ms));
+	if (r->verified) {
+		cJSON *v = cJSON_AddObjectToObject(o, "verify");
+		cJSON_AddStringToObject(v, "profile", r->verify.profile);
+		cJSON_AddNumberToObject(v, "failed_pixels", r->verify.failed_pixels);
+		cJSON_AddNumberToObject(v, "warned_pixels", r->verify.warned_pixels);
+		cJSON_AddNumberToObject(v, "fast_path_pixels", r->verify.fast_path_pixels);
+		cJSON_AddNumberToObject(v, "total_pixels", r->verify.total_pixels);
+	} else {
+		cJSON_AddNullToObject(o, "verify");
+	}
+	cJSON *img = cJSON_AddObjectToObject(o, "images");
+	static const char *const kinds[3] = { "rendered", "reference", "mask" };
+	for (int i = 0; i < r->image_count; i++)
+		cJSON_AddStringToObject(img, kinds[i], r->images[i]);
+	cJSON_AddNumberToObject(o, "ref_ms", r->ref_ms);
+	cJSON_AddNumberToObject(o, "verify_ms", r->verify_ms);
+	return o;
+}
+
+cJSON *tb_json_caps(const tb_caps *c)
+{
+	cJSON *o = cJSON_CreateObject();
+	cJSON_AddStringToObject(o, "api", c->api);
+	cJSON_AddStringToObject(o, "api_version", c->api_version);
+	cJSON_AddStringToObject(o, "renderer", c->renderer);
+	cJSON_AddStringToObject(o, "vendor", c->vendor);
+	cJSON_AddStringToObject(o, "driver", c->driver);
+	cJSON_AddStringToObject(o, "device_type", c->device_type);
+	cJSON_AddNumberToObject(o, "glsl_version", c->glsl_version);
+	cJSON_AddNumberToObject(o, "max_texture_size", c->max_texture_size);
+	cJSON_AddNumberToObject(o, "max_cube_size", c->max_cube_size);
+	cJSON_AddNumberToObject(o, "max_anisotropy", c->max_anisotropy);
+	cJSON_AddNumberToObject(o, "max_lod_bias", c->max_lod_bias);
+	cJSON_AddNumberToObject(o, "subtexel_bits", c->subtexel_bits);
+	cJSON_AddNumberToObject(o, "mipmap_bits", c->mipmap_bits);
+	cJSON_AddBoolToObject(o, "npot", c->npot);
+	cJSON_AddBoolToObject(o, "seamless_cube", c->seamless_cube);
+	cJSON_AddBoolToObject(o, "seamless_always", c->seamless_always);
+	cJSON_AddBoolToObject(o, "timestamps", c->timestamps);
+	cJSON_AddBoolToObject(o, "timestamps_trusted", c->timestamps_trusted);
+	cJSON_AddStringToObject(o, "timestamps_note", c->timestamps_note);
+	return o;
+}
+
+bool tb_json_write_results(const char *path, const cJSON *environment, const cJSON *backends, const cJSON *cases,
+			   char *err, size_t errlen)
+{
+	cJSON *doc = cJSON_CreateObject();
+	cJSON_AddStringToObject(doc, "schema", "texbench-results/1");
+	cJSON *tb = cJSON_AddObjectToObject(doc, "texbench");
+	cJSON_AddStringToObject(tb, "version", TB_VERSION);
+	cJSON_AddStringToObject(tb, "commit", TB_GIT_COMMIT);
+	cJSON_AddItemReferenceToObject(doc, "environment", (cJSON *)environment);
+	cJSON_AddItemReferenceToObject(doc, "backends", (cJSON *)backends);
+	cJSON_AddItemReferenceToObject(doc, "cases", (cJSON *)cases);
+	char *text = cJSON_Print(doc);
+	cJSON_Delete(doc);
+	bool ok = false;
+	FILE *f = text ? fopen(path, "w") : NULL;
+	if (!text)
+		snprintf(err, errlen, "cannot format '%s': out of memory", path);
+	else if (!f)
+		snprintf(err, errlen, "cannot write '%s': %s", path, strerror(errno));
+	else if (fputs(text, f) < 0 || fputc('\n', f) < 0)
+		snprintf(err, errlen, "cannot write '%s': %s", path, strerror(errno));
+	else
+		ok = true;
+	if (f && fclose(f) != 0 && ok) {
+		snprintf(err, errlen, "cannot write '%s': %s", path, strerror(errno));
+		ok = false;
+	}
+	free(text);
+	return ok;
+}

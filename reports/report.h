@@ -1,0 +1,32 @@
+/* report.h - results as JSON (through cJSON) and the summary table.
+ *
+ * Schema "texbench-results/1": { schema, texbench {version, commit},
+ * environment, backends [{name, started, reason, caps}], cases [{case,
+ * technique, backend, params, status, reason, frame_ms, gpu_ms, verify,
+ * images, ref_ms, verify_ms}] }. frame_ms / gpu_ms: {median, p5, p95, p99,
+ * mean, sd, mad, cv, n, ci95: [lo, hi]} or null.
+ *
+ * Ownership: every tb_json_* returns a new cJSON tree the caller deletes.
+ */
+#ifndef TB_REPORT_H
+#define TB_REPORT_H
+
+#include <cjson/cJSON.h>
+#include <stdio.h>
+
+#include "bench/harness.h"
+
+cJSON *tb_json_case(const tb_case_result *r);
+cJSON *tb_json_caps(const tb_caps *caps);
+/* bench/environment.c: CPU, cores, driver variables, versions, command line. */
+cJSON *tb_json_environment(int argc, char **argv);
+
+/* Writes the whole results document (takes ownership of nothing). */
+bool tb_json_write_results(const char *path, const cJSON *environment, const cJSON *backends, const cJSON *cases,
+			   char *err, size_t errlen);
+
+/* The short table at the end of a run: one row per case and backend, then
+ * the status counts. */
+void tb_summary_print(FILE *out, const cJSON *cases);
+
+#endif

@@ -1,0 +1,52 @@
+/* summary.c - the short table printed at the end of a run. */
+#include "report.h"
+
+#include <string.h>
+
+static double number(const cJSON *o, const char *key)
+{
+	const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
+	return cJSON_IsNumber(v) ? v->valuedouble : -1;
+}
+
+static const char *text(const cJSON *o, const char *key)
+{
+	const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
+	return cJSON_IsString(v) ? v->valuestring : "";
+}
+
+void tb_summary_print(FILE *out, const cJSON *cases)
+{
+	int counts[TB_STATUS_COUNT] = { 0 };
+	fprintf(out, "%-64s %-7s %-15s %9s %9s %6s %9s\n", "case", "backend", "status", "median_ms", "gpu_ms",
+		"n", "check_ms");
+	const cJSON *c;
+	cJSON_ArrayForEach(c, cases)
+	{
+		const cJSON *fm = cJSON_GetObjectItemCaseSensitive(c, "frame_ms");
+		const cJSON *gm = cJSON_GetObjectItemCaseSensitive(c, "gpu_ms");
+		const char *status = text(c, "status");
+		tb_status s = tb_status_from_name(status);
+		if (s < TB_STATUS_COUNT)
+			counts[s]++;
+		char med[16] = "-", gpu[16] = "-", n[16] = "-", chk[16] = "-";
+		if (cJSON_IsObject(fm)) {
+			snprintf(med, sizeof med, "%.3f", number(fm, "median"));
+			snprintf(n, sizeof n, "%d", (int)number(fm, "n"));
+		}
+		if (cJSON_IsObject(gm))
+			snprintf(gpu, sizeof gpu, "%.3f", number(gm, "median"));
+		if (cJSON_IsObject(cJSON_GetObjectItemCaseSensitive(c, "verify")))
+			snprintf(chk, sizeof chk, "%.1f", number(c, "ref_ms") + number(c, "verify_ms"));
+		fprintf(out, "%-64s %-7s %-15s %9s %9s %6s %9s\n", text(c, "case"), text(c, "backend"), status, med, gpu,
+			n, chk);
+		const char *reason = text(c, "reason");
+		if (s != TB_STATUS_PASS && reason[0])
+			fprintf(out, "    %s\n", reason);
+	}
+	fprintf(out, "\n");
+	for (int i = 0; i < TB_STATUS_COUNT; i++)
+		if (counts[i])
+			fprintf(out, "%s %d  ", tb_status_name((tb_status)i), counts[i]);
+	fprintf(out, "(check_ms: reference + verification time of the case)\n");
+}

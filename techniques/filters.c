@@ -1,0 +1,353 @@
+/* filters.c - texture filtering: magnification and minification filters
+ * (the six GL min filters), wrap modes, anisotropy and LOD bias.
+ *
+ * Views:
+ *   floor   - a plane receding to the horizon with one tile repeated 20x20:
+ *             magnification at the bottom, strong minification and
+ *             anisotropy toward the horizon (mip selection and aliasing show).
+ *   closeup - a screen-filling quad magnifying a tiny texture whose texels
+ *             all differ, with coordinates from -0.25 to 1.25 so every wrap
+ *             mode shows on all four sides.
+ * Texture content diagnoses one thing at a time: level 0 has a unique
+ * colour per texel over a checker, every further level is its own tint (a
+ * wrong level, or no mipmaps, changes the colour), uploaded level by level
+ * so the GPU and the reference hold the same chain.
+ * Requires: the render interface only; anisotropy and bias within the
+ * device's limits (else NOT_SUPPORTED).
+ */
+#include "bench/ref/mathx.h"
+#include "bench/technique.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const tb_option options[] = {
+	{ .name = "view", .def = "floor", .allowed = "floor|closeup", .omit_default = true,
+	  .help = "floor receding to the horizon, or a magnified close-up" },
+	{ .name = "min", .def = "linear_mipmap_linear", .case_prefix = "min_",
+	  .allowed = "nearest|linear|nearest_mipmap_nearest|linear_mipmap_nearest|nearest_mipmap_linear|linear_mipmap_linear",
+	  .help = "minification filter" },
+	{ .name = "mag", .def = "linear", .allowed = "nearest|linear", .case_prefix = "mag_",
+	  .help = "magnification filter" },
+	{ .name = "wrap", .def = "repeat", .allowed = "repeat|clamp_to_edge|clamp_to_border|mirrored_repeat",
+	  .help = "wrap mode on s and t (the border is transparent black)" },
+	{ .name = "tex", .def = "pot", .allowed = "pot|npot",
+	  .help = "power-of-two (128x128, close-up 8x8) or non-power-of-two (100x60, close-up 7x5) texture" },
+	{ .name = "aniso", .def = "1", .allowed = "1|2|4|8|16", .case_prefix = "aniso", .omit_default = true,
+	  .help = "maximum anisotropy" },
+	{ .name = "bias", .def = "0", .case_prefix = "bias_", .omit_default = true,
+	  .help = "LOD bias, a number in [-4, 4]" },
+	{ .name = "bias_stage", .def = "sampler", .allowed = "sampler|shader", .case_prefix = "in_",
+	  .omit_default = true, .help = "where the bias is applied: sampler object or texture() argument" },
+};
+
+static const char *const cases[] = {
+	"min=nearest:mag=nearest",
+	"min=linear",
+	"min=nearest_mipmap_nearest:mag=nearest",
+	"min=linear_mipmap_nearest:tex=npot",
+	"min=nearest_mipmap_linear",
+	"min=linear_mipmap_linear",
+	"min=linear_mipmap_linear:tex=npot",
+	"min=linear_mipmap_linear:wrap=clamp_to_edge",
+	"min=linear_mipmap_linear:wrap=clamp_to_border:tex=npot",
+	"min=linear_mipmap_linear:wrap=mirrored_repeat",
+	"min=linear_mipmap_linear:aniso=16",
+	"min=linear_mipmap_linear:aniso=16:tex=npot",
+	"min=linear_mipmap_linear:bias=1.5",
+	"min=linear_mipmap_linear:bias=-1.5:bias_stage=shader",
+	"view=closeup:min=linear:mag=nearest",
+	"view=closeup:min=linear:mag=linear:tex=npot",
+	"view=closeup:min=linear:mag=linear:wrap=clamp_to_edge",
+	"view=closeup:min=linear:mag=linear:wrap=clamp_to_border",
+	"view=closeup:min=linear:mag=nearest:wrap=mirrored_repeat:tex=npot",
+	"view=closeup:min=linear:mag=linear:wrap=mirrored_repeat",
+	NULL,
+};
+
+/* std140 twin of the Params block in shaders/filters/floor.*. */
+typedef struct uniforms {
+	float mvp[16];
+	float shader_bias;
+	float pad[3];
+} uniforms;
+
+#define FLOATS_PER_VERTEX 5
+
+typedef struct state {
+	uniforms u;
+	float vertices[4 * FLOATS_PER_VERTEX];
+	uint32_t indices[6];
+	int width, height, levels;
+	uint8_t *level_data[TB_MAX_LEVELS];
+	tb_ref_texture ref_tex;
+	tb_sampler_desc sampler;
+	float clear[4];
+	float aniso, bias;
+	/* GPU side */
+	tb_texture tex;
+	tb_sampler smp;
+	tb_buffer vbuf, ibuf;
+	tb_program prog;
+} state;
+
+static tb_filter filter_of(const char *v)
+{
+	return strcmp(v, "nearest") == 0 ? TB_FILTER_NEAREST : TB_FILTER_LINEAR;
+}
+
+static tb_wrap wrap_of(const char *v)
+{
+	if (strcmp(v, "clamp_to_edge") == 0)
+		return TB_WRAP_CLAMP_TO_EDGE;
+	if (strcmp(v, "clamp_to_border") == 0)
+		return TB_WRAP_CLAMP_TO_BORDER;
+	if (strcmp(v, "mirrored_repeat") == 0)
+		return TB_WRAP_MIRRORED_REPEAT;
+	return TB_WRAP_REPEAT;
+}
+
+/* The six GL min filters as (min, mip) pairs. */
+static void min_of(const char *v, tb_filter *min, tb_mip_filter *mip)
+{
+	*min = strncmp(v, "linear", 6) == 0 ? TB_FILTER_LINEAR : TB_FILTER_NEAREST;
+	const char *m = strstr(v, "_mipmap_");
+	*mip = !m ? TB_MIP_NONE : strcmp(m, "_mipmap_linear") == 0 ? TB_MIP_LINEAR : TB_MIP_NEAREST;
+}
+
+/* Level 0: unique colour per texel over an 8-texel checker; level k > 0: its
+ * own tint over a 2-texel checker, unlike any filtered version of level 0. */
+static void fill_level(uint8_t *px, int w, int h, int level)
+{
+	static const uint8_t tint[][3] = { { 230, 40, 40 }, { 40, 200, 60 }, { 50, 80, 230 }, { 230, 210, 40 },
+					   { 210, 50, 210 }, { 40, 210, 210 }, { 240, 240, 240 }, { 240, 140, 30 } };
+	for (int j = 0; j < h; j++)
+		for (int i = 0; i < w; i++) {
+			uint8_t *p = &px[((size_t)j * (size_t)w + (size_t)i) * 4];
+			if (level == 0) {
+				bool on = ((i / 8) + (j / 8)) & 1;
+				p[0] = (uint8_t)(30 + i * 200 / (w > 1 ? w - 1 : 1));
+				p[1] = (uint8_t)(30 + j * 200 / (h > 1 ? h - 1 : 1));
+				p[2] = on ? 230 : 25;
+			} else {
+				const uint8_t *c = tint[(level - 1) % 8];
+				float k = (((i / 2) + (j / 2)) & 1) ? 1.0f : 0.55f;
+				for (int ch = 0; ch < 3; ch++)
+					p[ch] = (uint8_t)(c[ch] * k);
+			}
+			p[3] = 255;
+		}
+}
+
+static void closeup_level(uint8_t *px, int w, int h, int level)
+{
+	if (level > 0) {
+		fill_level(px, w, h, level);
+		return;
+	}
+	for (int j = 0; j < h; j++)
+		for (int i = 0; i < w; i++) {
+			uint8_t *p = &px[((size_t)j * (size_t)w + (size_t)i) * 4];
+			p[0] = (uint8_t)(i * 255 / (w > 1 ? w - 1 : 1));
+			p[1] = (uint8_t)(j * 255 / (h > 1 ? h - 1 : 1));
+			p[2] = ((i + j) & 1) ? 255 : 0;
+			p[3] = 255;
+		}
+}
+
+static void set_vertex(float *v, float x, float y, float z, float s, float t)
+{
+	v[0] = x, v[1] = y, v[2] = z, v[3] = s, v[4] = t;
+}
+
+static void release(void *sp)
+{
+	state *s = sp;
+	if (!s)
+		return;
+	for (int i = 0; i < TB_MAX_LEVELS; i++)
+		free(s->level_data[i]);
+	free(s);
+}
+
+static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
+{
+	char *end;
+	float bias = strtof(tb_param(p, "bias"), &end);
+	if (*end || !(bias >= -4 && bias <= 4)) {
+		snprintf(env->reason, sizeof env->reason, "filters: option 'bias' has value '%s', expected a number in [-4, 4]",
+			 tb_param(p, "bias"));
+		return TB_ERROR;
+	}
+	state *s = calloc(1, sizeof *s);
+	if (!s) {
+		snprintf(env->reason, sizeof env->reason, "filters: out of memory");
+		return TB_ERROR;
+	}
+	bool closeup = tb_param_is(p, "view", "closeup"), npot = tb_param_is(p, "tex", "npot");
+	s->width = closeup ? (npot ? 7 : 8) : (npot ? 100 : 128);
+	s->height = closeup ? (npot ? 5 : 8) : (npot ? 60 : 128);
+	s->levels = tb_texture_desc_defaults(&(tb_texture_desc){ .width = s->width, .height = s->height }).levels;
+	s->ref_tex.type = TB_TEXTURE_2D;
+	s->ref_tex.levels = s->levels;
+	for (int k = 0; k < s->levels; k++) {
+		int w = tb_level_size(s->width, k), h = tb_level_size(s->height, k);
+		s->level_data[k] = malloc((size_t)w * (size_t)h * 4);
+		if (!s->level_data[k]) {
+			release(s);
+			snprintf(env->reason, sizeof env->reason, "filters: out of memory");
+			return TB_ERROR;
+		}
+		(closeup ? closeup_level : fill_level)(s->level_data[k], w, h, k);
+		s->ref_tex.image[0][k] = (tb_ref_image){ w, h, s->level_data[k] };
+	}
+	tb_sampler_desc sd = { .mag_filter = filter_of(tb_param(p, "mag")) };
+	min_of(tb_param(p, "min"), &sd.min_filter, &sd.mip_filter);
+	sd.wrap_s = sd.wrap_t = sd.wrap_r = wrap_of(tb_param(p, "wrap"));
+	s->aniso = strtof(tb_param(p, "aniso"), NULL);
+	sd.max_anisotropy = s->aniso;
+	s->bias = bias;
+	if (tb_param_is(p, "bias_stage", "shader"))
+		s->u.shader_bias = bias;
+	else
+		sd.lod_bias = bias;
+	s->sampler = tb_sampler_desc_defaults(&sd);
+
+	if (closeup) {
+		memcpy(s->u.mvp, tb_mat4_identity().m, sizeof s->u.mvp);
+		set_vertex(&s->vertices[0], -1, -1, 0, -0.25f, -0.25f);
+		set_vertex(&s->vertices[5], 1, -1, 0, 1.25f, -0.25f);
+		set_vertex(&s->vertices[10], 1, 1, 0, 1.25f, 1.25f);
+		set_vertex(&s->vertices[15], -1, 1, 0, -0.25f, 1.25f);
+	} else {
+		const float half = 40, tiles = 20;
+		tb_mat4 proj = tb_mat4_perspective(60, (float)env->width / (float)env->height, 0.1f, 200);
+		tb_mat4 view = tb_mat4_look_at((float[3]){ 0, 1.5f, 0 }, (float[3]){ 0, 0.5f, -6 }, (float[3]){ 0, 1, 0 });
+		memcpy(s->u.mvp, tb_mat4_mul(proj, view).m, sizeof s->u.mvp);
+		set_vertex(&s->vertices[0], -half, 0, 0, 0, 0);
+		set_vertex(&s->vertices[5], half, 0, 0, tiles, 0);
+		set_vertex(&s->vertices[10], half, 0, -2 * half, tiles, tiles);
+		set_vertex(&s->vertices[15], -half, 0, -2 * half, 0, tiles);
+	}
+	memcpy(s->indices, (uint32_t[6]){ 0, 1, 2, 0, 2, 3 }, sizeof s->indices);
+	memcpy(s->clear, (float[4]){ 0.2f, 0.3f, 0.5f, 1.0f }, sizeof s->clear);
+	*out = s;
+	return TB_OK;
+}
+
+static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
+{
+	state *s = sp;
+	const tb_caps *caps = tb_device_caps(dev);
+	if (s->aniso > caps->max_anisotropy) {
+		snprintf(env->reason, sizeof env->reason, "anisotropy %g asked, the device's maximum is %g", s->aniso,
+			 caps->max_anisotropy);
+		return TB_NOT_SUPPORTED;
+	}
+	if (fabsf(s->bias) > caps->max_lod_bias) {
+		snprintf(env->reason, sizeof env->reason, "LOD bias %g asked, the device's maximum is %g", s->bias,
+			 caps->max_lod_bias);
+		return TB_NOT_SUPPORTED;
+	}
+	if (!caps->npot && ((s->width & (s->width - 1)) || (s->height & (s->height - 1)))) {
+		snprintf(env->reason, sizeof env->reason, "non-power-of-two texture %dx%d: the device has no NPOT support",
+			 s->width, s->height);
+		return TB_NOT_SUPPORTED;
+	}
+	s->tex = tb_make_texture(dev, &(tb_texture_desc){ .width = s->width, .height = s->height, .label = "filters" });
+	if (!s->tex.id)
+		goto fail;
+	for (int k = 0; k < s->levels; k++)
+		if (!tb_texture_upload(dev, s->tex, 0, k, s->level_data[k]))
+			goto fail;
+	s->smp = tb_make_sampler(dev, &s->sampler);
+	s->vbuf = tb_make_buffer(dev, &(tb_buffer_desc){ .data = s->vertices, .size = sizeof s->vertices });
+	s->ibuf = tb_make_buffer(dev, &(tb_buffer_desc){ .type = TB_BUFFER_INDEX, .data = s->indices,
+						      .size = sizeof s->indices });
+	s->prog = tb_make_program(dev, &(tb_program_desc){
+					       .technique = "filters",
+					       .name = "floor",
+					       .attribs = { { .location = 0, .components = 3, .offset = 0 },
+							    { .location = 1, .components = 2, .offset = 12 } },
+					       .stride = FLOATS_PER_VERTEX * sizeof(float),
+				       });
+	if (!s->smp.id || !s->vbuf.id || !s->ibuf.id || !s->prog.id)
+		goto fail;
+	return TB_OK;
+fail:
+	snprintf(env->reason, sizeof env->reason, "%s", tb_device_error(dev));
+	return TB_ERROR;
+}
+
+static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *env)
+{
+	state *s = sp;
+	bool ok = tb_pass_begin(dev, target, s->clear) &&
+		  tb_draw(dev, &(tb_draw_desc){ .program = s->prog, .vertices = s->vbuf, .indices = s->ibuf,
+						.count = 6, .uniforms = &s->u, .uniforms_size = sizeof s->u,
+						.textures = { { s->tex, s->smp } } }) &&
+		  tb_pass_end(dev);
+	if (!ok)
+		snprintf(env->reason, sizeof env->reason, "%s", tb_device_error(dev));
+	return ok ? TB_OK : TB_ERROR;
+}
+
+/* C twins of shaders/filters/floor.vert and floor.frag. */
+static void floor_vs(const void *up, const float *v, tb_ref_vertex_out *out)
+{
+	const uniforms *u = up;
+	tb_mat4 m;
+	memcpy(m.m, u->mvp, sizeof m.m);
+	tb_mat4_apply(m, v, 1, out->clip);
+	out->var[0] = v[3];
+	out->var[1] = v[4];
+}
+
+static void floor_fs(const void *up, tb_ref_frag *f, float out[4])
+{
+	const uniforms *u = up;
+	tb_ref_texture_2d(f, 0, f->var, u->shader_bias, out);
+}
+
+static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
+{
+	state *s = sp;
+	tb_ref_clear(ref, s->clear);
+	bool ok = tb_ref_draw(ref, &(tb_ref_draw_desc){ .vs = floor_vs, .fs = floor_fs, .uniforms = &s->u,
+							 .vertices = s->vertices, .floats_per_vertex = FLOATS_PER_VERTEX,
+							 .indices = s->indices, .count = 6, .varyings = 2,
+							 .textures = { &s->ref_tex }, .samplers = { s->sampler } });
+	if (!ok)
+		snprintf(env->reason, sizeof env->reason, "filters: the reference rejected the draw");
+	return ok ? TB_OK : TB_ERROR;
+}
+
+static void destroy(void *sp, tb_device *dev)
+{
+	state *s = sp;
+	tb_destroy_program(dev, s->prog);
+	tb_destroy_buffer(dev, s->ibuf);
+	tb_destroy_buffer(dev, s->vbuf);
+	tb_destroy_sampler(dev, s->smp);
+	tb_destroy_texture(dev, s->tex);
+	s->prog = (tb_program){ 0 };
+	s->ibuf = s->vbuf = (tb_buffer){ 0 };
+	s->smp = (tb_sampler){ 0 };
+	s->tex = (tb_texture){ 0 };
+}
+
+const tb_technique tb_technique_filters = {
+	.name = "filters",
+	.summary = "magnification/minification filters, wrap modes, anisotropy and LOD bias on a receding floor",
+	.options = options,
+	.option_count = sizeof options / sizeof options[0],
+	.cases = cases,
+	.prepare = prepare,
+	.create = create,
+	.draw = draw,
+	.reference = reference,
+	.destroy = destroy,
+	.release = release,
+};

@@ -1,0 +1,27 @@
+/* registry.c - the explicit list of techniques (no constructor tricks).
+ * A new technique adds one extern line and one entry. */
+#include "bench/technique.h"
+
+#include <string.h>
+
+extern const tb_technique tb_technique_filters;
+extern const tb_technique tb_technique_selftest;
+
+static const tb_technique *const all[] = {
+	&tb_technique_filters,
+	&tb_technique_selftest,
+};
+
+const tb_technique *const *tb_techniques(int *count)
+{
+	*count = (int)(sizeof all / sizeof all[0]);
+	return all;
+}
+
+const tb_technique *tb_technique_find(const char *name)
+{
+	for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
+		if (strcmp(all[i]->name, name) == 0)
+			return all[i];
+	return NULL;
+}

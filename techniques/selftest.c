@@ -1,0 +1,116 @@
+/* selftest.c - a technique that misbehaves on purpose, to test the harness:
+ * statuses, crash and timeout isolation, reporting. Hidden from the default
+ * suite; run it with `texbench run selftest:behaviour=crash --backend null`.
+ *
+ * It clears the target to a colour the reference also clears to, so it
+ * passes on every backend; each other behaviour plants one fault:
+ *   fail        - the render clears to another colour than the reference
+ *   crash       - the draw dereferences a null pointer (SIGSEGV)
+ *   hang        - the draw never returns (TIMEOUT)
+ *   error       - create fails (INTERNAL_ERROR, never FAIL)
+ *   unsupported - create reports NOT_SUPPORTED
+ *   slow        - each frame sleeps `ms` milliseconds (timing tests)
+ */
+#include "bench/technique.h"
+
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static const tb_option options[] = {
+	{ .name = "behaviour", .def = "pass", .allowed = "pass|fail|crash|hang|error|unsupported|slow",
+	  .help = "the fault to plant" },
+	{ .name = "ms", .def = "1", .case_prefix = "ms", .omit_default = true,
+	  .help = "frame time in milliseconds for behaviour=slow" },
+};
+
+static const char *const cases[] = { "behaviour=pass", "behaviour=fail", NULL };
+
+typedef struct state {
+	const char *behaviour;
+	double ms;
+} state;
+
+static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
+{
+	state *s = calloc(1, sizeof *s);
+	if (!s) {
+		snprintf(env->reason, sizeof env->reason, "selftest: out of memory");
+		return TB_ERROR;
+	}
+	s->behaviour = tb_param(p, "behaviour");
+	s->ms = atof(tb_param(p, "ms"));
+	*out = s;
+	return TB_OK;
+}
+
+static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
+{
+	state *s = sp;
+	(void)dev;
+	if (strcmp(s->behaviour, "error") == 0) {
+		snprintf(env->reason, sizeof env->reason, "selftest: planted create failure");
+		return TB_ERROR;
+	}
+	if (strcmp(s->behaviour, "unsupported") == 0) {
+		snprintf(env->reason, sizeof env->reason, "selftest: planted missing feature");
+		return TB_NOT_SUPPORTED;
+	}
+	return TB_OK;
+}
+
+static const float pass_colour[4] = { 0.25f, 0.5f, 0.75f, 1.0f };
+static const float fail_colour[4] = { 0.75f, 0.5f, 0.25f, 1.0f };
+
+static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *env)
+{
+	state *s = sp;
+	if (strcmp(s->behaviour, "crash") == 0)
+		raise(SIGSEGV);
+	while (strcmp(s->behaviour, "hang") == 0)
+		nanosleep(&(struct timespec){ 1, 0 }, NULL);
+	if (strcmp(s->behaviour, "slow") == 0) {
+		long ns = (long)(s->ms * 1e6);
+		nanosleep(&(struct timespec){ ns / 1000000000L, ns % 1000000000L }, NULL);
+	}
+	const float *c = strcmp(s->behaviour, "fail") == 0 ? fail_colour : pass_colour;
+	if (!tb_pass_begin(dev, target, c) || !tb_pass_end(dev)) {
+		snprintf(env->reason, sizeof env->reason, "%s", tb_device_error(dev));
+		return TB_ERROR;
+	}
+	return TB_OK;
+}
+
+static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
+{
+	(void)sp, (void)env;
+	tb_ref_clear(ref, pass_colour);
+	return TB_OK;
+}
+
+static void destroy(void *sp, tb_device *dev)
+{
+	(void)sp, (void)dev;
+}
+
+static void release(void *sp)
+{
+	free(sp);
+}
+
+const tb_technique tb_technique_selftest = {
+	.name = "selftest",
+	.summary = "harness self-test: plants a failure, crash, hang or error on purpose",
+	.options = options,
+	.option_count = sizeof options / sizeof options[0],
+	.cases = cases,
+	.hidden = true,
+	.prepare = prepare,
+	.create = create,
+	.draw = draw,
+	.reference = reference,
+	.destroy = destroy,
+	.release = release,
+};

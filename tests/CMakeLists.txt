@@ -1,0 +1,38 @@
+# Tests: unit tests of the reference, statistics and image I/O; the
+# backends against exact expectations; the verifier and its negative
+# controls; the harness on the null backend; goldens; a short conformance
+# run on gl and vk.
+set(TB_TEST_FLAGS ${TB_WARN})
+
+function(tb_test name)
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.c) # DEVGUARD
+    return()
+  endif()
+  add_executable(${name} ${name}.c)
+  target_compile_options(${name} PRIVATE ${TB_TEST_FLAGS})
+  target_link_libraries(${name} PRIVATE tb_core)
+endfunction()
+
+tb_test(test_ref)
+tb_test(test_stats)
+tb_test(test_image)
+tb_test(test_backend)
+tb_test(test_verify)
+
+add_test(NAME ref COMMAND test_ref)
+add_test(NAME stats COMMAND test_stats)
+add_test(NAME image COMMAND test_image)
+add_test(NAME verify COMMAND test_verify)
+foreach(be null gl gl:egl vk)
+  string(REPLACE ":" "_" tname ${be})
+  add_test(NAME backend_${tname} COMMAND test_backend ${be})
+  set_tests_properties(backend_${tname} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()
+
+set(TB_BIN $<TARGET_FILE:texbench>)
+add_test(NAME harness_null COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/harness_null.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/harness_null)
+add_test(NAME cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh ${TB_BIN})
+add_test(NAME golden COMMAND ${TB_BIN} golden)
+add_test(NAME negative_controls COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/negative_controls.sh ${TB_BIN} ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/negative)
+add_test(NAME conformance COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/conformance.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/conformance)
+set_tests_properties(conformance negative_controls PROPERTIES TIMEOUT 600)

@@ -1,0 +1,677 @@
+/* test_backend.c - conformance of one render backend to render.h.
+ *
+ *   test_backend <backend-name>      e.g. gl, gl:egl, vk
+ *
+ * Opens the backend through tb_device_open and checks, with exact
+ * comparisons, what every technique relies on: caps, uploads and reads of
+ * every level and face, the row conventions (readback row 0 = NDC y = -1,
+ * texture row 0 = t = 0), clears, depth test, alpha blending, wrap modes,
+ * rendering into a cube face, mipmap generation and error messages. Every
+ * check keeps going after a failure. Exit 0: all passed; 1: a check failed;
+ * 77: the backend cannot open here (ctest skips). Shaders:
+ * shaders/test_backend/. The null backend (caps.api "null") draws and
+ * compiles nothing: it gets the object, upload/read and error checks only.
+ */
+#include "render.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int checks, failures;
+static const char *section = "";
+
+static bool check(bool ok, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+static bool check(bool ok, const char *fmt, ...)
+{
+	checks++;
+	if (!ok) {
+		failures++;
+		va_list ap;
+		va_start(ap, fmt);
+		printf("FAIL [%s] ", section);
+		vprintf(fmt, ap);
+		printf("\n");
+		va_end(ap);
+	}
+	return ok;
+}
+
+static void begin(const char *name)
+{
+	section = name;
+	printf("-- %s\n", name);
+}
+
+/* --- data helpers --------------------------------------------------------- */
+
+static uint32_t rng_state;
+
+static uint8_t rnd(void)
+{
+	rng_state = rng_state * 1664525u + 1013904223u;
+	return (uint8_t)(rng_state >> 24);
+}
+
+static uint8_t *pattern(int w, int h, uint32_t seed)
+{
+	uint8_t *p = malloc((size_t)w * h * 4);
+	rng_state = seed * 2654435761u + 1;
+	for (size_t i = 0; i < (size_t)w * h * 4; i++)
+		p[i] = rnd();
+	return p;
+}
+
+static uint8_t *solid(int w, int h, const uint8_t rgba[4])
+{
+	uint8_t *p = malloc((size_t)w * h * 4);
+	for (size_t i = 0; i < (size_t)w * h; i++)
+		memcpy(p + 4 * i, rgba, 4);
+	return p;
+}
+
+/* Compares two images; reports the first differing pixel and the count.
+ * tol: allowed difference per channel; channels: how many to compare. */
+static bool same_image(const uint8_t *got, const uint8_t *want, int w, int h, int tol, int channels,
+		       const char *what)
+{
+	int bad = 0, fx = -1, fy = -1;
+	for (int y = 0; y < h; y++)
+		for (int x = 0; x < w; x++) {
+			const uint8_t *g = got + 4 * ((size_t)y * w + x), *e = want + 4 * ((size_t)y * w + x);
+			for (int c = 0; c < channels; c++)
+				if (abs(g[c] - e[c]) > tol) {
+					if (!bad++) {
+						fx = x;
+						fy = y;
+					}
+					break;
+				}
+		}
+	if (bad) {
+		const uint8_t *g = got + 4 * ((size_t)fy * w + fx), *e = want + 4 * ((size_t)fy * w + fx);
+		return check(false, "%s: %d of %d pixels differ; first at (%d,%d) row %d: got %d,%d,%d,%d want %d,%d,%d,%d",
+			     what, bad, w * h, fx, fy, fy, g[0], g[1], g[2], g[3], e[0], e[1], e[2], e[3]);
+	}
+	return check(true, "%s", what);
+}
+
+static bool same_solid(const uint8_t *got, int w, int h, const uint8_t rgba[4], int tol, int channels,
+		       const char *what)
+{
+	uint8_t *want = solid(w, h, rgba);
+	bool ok = same_image(got, want, w, h, tol, channels, what);
+	free(want);
+	return ok;
+}
+
+/* The uniform block of shaders/test_backend/quad.*, std140. */
+typedef struct params {
+	float color_mul[4];
+	float color_add[4];
+	float xform[4];
+	float depth[4];
+} params;
+
+static params textured(void)
+{
+	return (params){ { 1, 1, 1, 1 }, { 0, 0, 0, 0 }, { 1, 1, 0, 0 }, { 0, 0, 0, 0 } };
+}
+
+static params flat(int r, int g, int b, int a)
+{
+	return (params){ { 0, 0, 0, 0 }, { r / 255.f, g / 255.f, b / 255.f, a / 255.f }, { 1, 1, 0, 0 }, { 0, 0, 0, 0 } };
+}
+
+/* Everything the drawing checks share. */
+typedef struct fixture {
+	tb_device *dev;
+	tb_buffer quad;      /* 4 vertices, strip order, uv 0..1 */
+	tb_buffer quad_wide; /* the same with uv -0.5..1.5 */
+	tb_buffer quad_idx;  /* two triangles over quad */
+	tb_program strip, tris, depth, blend;
+	tb_sampler nearest;
+	tb_texture tex64;    /* 64x64 pattern, one level */
+	uint8_t *tex64_data;
+} fixture;
+
+static bool draw_quad(fixture *f, tb_program prog, tb_buffer vb, bool indexed, const params *u, tb_texture tex,
+		      tb_sampler smp)
+{
+	tb_draw_desc d = {
+		.program = prog,
+		.vertices = vb,
+		.indices = indexed ? f->quad_idx : (tb_buffer){ 0 },
+		.first = 0,
+		.count = indexed ? 6 : 4,
+		.uniforms = u,
+		.uniforms_size = sizeof *u,
+	};
+	d.textures[0] = (tb_binding){ tex, smp };
+	return check(tb_draw(f->dev, &d), "draw: %s", tb_device_error(f->dev));
+}
+
+static bool frame_end(fixture *f)
+{
+	double ms = -2;
+	bool ok = check(tb_frame_end(f->dev, &ms), "frame end: %s", tb_device_error(f->dev));
+	const tb_caps *c = tb_device_caps(f->dev);
+	if (c->timestamps_trusted)
+		check(ms >= 0, "frame end: timestamps trusted but gpu_ms = %g", ms);
+	else
+		check(ms < 0, "frame end: timestamps not trusted but gpu_ms = %g (want negative)", ms);
+	return ok;
+}
+
+static tb_program make_prog(tb_device *dev, tb_primitive prim, bool depth, tb_blend blend)
+{
+	tb_program_desc d = {
+		.technique = "test_backend",
+		.name = "quad",
+		.attribs = { { .location = 0, .components = 2, .offset = 0 }, { .location = 1, .components = 2, .offset = 8 } },
+		.stride = 16,
+		.primitive = prim,
+		.depth_test = depth,
+		.blend = blend,
+	};
+	tb_program p = tb_make_program(dev, &d);
+	check(p.id != 0, "program test_backend/quad: %s", tb_device_error(dev));
+	return p;
+}
+
+/* --- checks --------------------------------------------------------------- */
+
+static void check_caps(tb_device *dev)
+{
+	begin("caps");
+	const tb_caps *c = tb_device_caps(dev);
+	printf("   api %s %s, renderer '%s', vendor '%s', driver '%s', device type '%s', glsl %d\n", c->api,
+	       c->api_version, c->renderer, c->vendor, c->driver, c->device_type, c->glsl_version);
+	printf("   max texture %d, cube %d, anisotropy %g, lod bias %g, subtexel %d, mipmap %d bits\n",
+	       c->max_texture_size, c->max_cube_size, (double)c->max_anisotropy, (double)c->max_lod_bias,
+	       c->subtexel_bits, c->mipmap_bits);
+	printf("   npot %d, seamless %d (always %d), timestamps %d (trusted %d: %s)\n", c->npot, c->seamless_cube,
+	       c->seamless_always, c->timestamps, c->timestamps_trusted, c->timestamps_note);
+	check(c->api[0] != 0, "caps.api is empty");
+	check(c->api_version[0] != 0, "caps.api_version is empty");
+	check(c->renderer[0] != 0, "caps.renderer is empty");
+	check(c->driver[0] != 0, "caps.driver is empty");
+	check(c->max_texture_size >= 64, "caps.max_texture_size %d < 64", c->max_texture_size);
+	check(c->max_cube_size >= 64, "caps.max_cube_size %d < 64", c->max_cube_size);
+	check(c->max_anisotropy >= 1, "caps.max_anisotropy %g < 1", (double)c->max_anisotropy);
+	check(c->max_lod_bias > 0, "caps.max_lod_bias %g <= 0", (double)c->max_lod_bias);
+	check(c->subtexel_bits > 0 && c->mipmap_bits > 0, "caps subtexel %d / mipmap %d bits", c->subtexel_bits,
+	      c->mipmap_bits);
+	check(c->npot, "caps.npot is false");
+	check(!c->seamless_always || c->seamless_cube, "caps.seamless_always without seamless_cube");
+	check(!c->timestamps_trusted || c->timestamps, "caps.timestamps_trusted without timestamps");
+}
+
+/* Uploads every face and level, reads every one back. */
+static void check_upload_read(tb_device *dev, tb_texture_type type, int w, int h)
+{
+	tb_texture_desc desc = { .type = type, .width = w, .height = h, .label = "upload" };
+	int levels = tb_texture_desc_defaults(&desc).levels;
+	int faces = type == TB_TEXTURE_CUBE ? 6 : 1;
+	tb_texture tex = tb_make_texture(dev, &desc);
+	if (!check(tex.id != 0, "make %dx%d texture: %s", w, h, tb_device_error(dev)))
+		return;
+	for (int f = 0; f < faces; f++)
+		for (int l = 0; l < levels; l++) {
+			uint8_t *p = pattern(tb_level_size(w, l), tb_level_size(h, l), (uint32_t)(100 + 16 * f + l));
+			check(tb_texture_upload(dev, tex, f, l, p), "upload face %d level %d: %s", f, l,
+			      tb_device_error(dev));
+			free(p);
+		}
+	for (int f = 0; f < faces; f++)
+		for (int l = 0; l < levels; l++) {
+			int lw = tb_level_size(w, l), lh = tb_level_size(h, l);
+			uint8_t *want = pattern(lw, lh, (uint32_t)(100 + 16 * f + l));
+			uint8_t *got = calloc((size_t)lw * lh, 4);
+			char what[96];
+			snprintf(what, sizeof what, "%s %dx%d face %d level %d (%dx%d) read back",
+				 type == TB_TEXTURE_CUBE ? "cube" : "2D", w, h, f, l, lw, lh);
+			if (check(tb_texture_read(dev, tex, f, l, got), "%s: %s", what, tb_device_error(dev)))
+				same_image(got, want, lw, lh, 0, 4, what);
+			free(want);
+			free(got);
+		}
+	/* Out-of-range arguments fail with a reason. */
+	uint8_t *p = pattern(w, h, 1);
+	dev->error[0] = 0;
+	check(!tb_texture_upload(dev, tex, 0, levels, p), "upload of level %d (of %d) succeeded", levels, levels);
+	check(tb_device_error(dev)[0] != 0, "failed upload of level %d left no message", levels);
+	dev->error[0] = 0;
+	check(!tb_texture_upload(dev, tex, faces, 0, p), "upload of face %d (of %d) succeeded", faces, faces);
+	check(tb_device_error(dev)[0] != 0, "failed upload of face %d left no message", faces);
+	printf("   out of range upload says: %s\n", tb_device_error(dev));
+	free(p);
+	tb_destroy_texture(dev, tex);
+}
+
+/* A texel-aligned NEAREST quad reads back as the texture, byte for byte. */
+static void check_exact_quad(fixture *f)
+{
+	begin("texel-aligned quad");
+	tb_device *dev = f->dev;
+	tb_target t = tb_make_target(dev, &(tb_target_desc){ .width = 64, .height = 64 });
+	if (!check(t.id != 0, "make 64x64 target: %s", tb_device_error(dev)))
+		return;
+	uint8_t *got = calloc(64 * 64, 4);
+	params u = textured();
+	static const float clear[4] = { 0, 0, 0, 0 };
+	for (int indexed = 0; indexed < 2; indexed++) {
+		check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+		check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+		draw_quad(f, indexed ? f->tris : f->strip, f->quad, indexed, &u, f->tex64, f->nearest);
+		check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+		frame_end(f);
+		memset(got, 0, 64 * 64 * 4);
+		if (check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
+			same_image(got, f->tex64_data, 64, 64, 0, 4,
+				   indexed ? "indexed triangles == texture (row 0 = NDC y -1 = t 0)"
+					   : "triangle strip == texture (row 0 = NDC y -1 = t 0)");
+	}
+	free(got);
+	tb_destroy_target(dev, t);
+}
+
+static void check_clear(fixture *f)
+{
+	begin("clear");
+	tb_device *dev = f->dev;
+	tb_target t = tb_make_target(dev, &(tb_target_desc){ .width = 16, .height = 8 });
+	if (!check(t.id != 0, "make 16x8 target: %s", tb_device_error(dev)))
+		return;
+	const uint8_t want[4] = { 10, 200, 30, 255 };
+	const float clear[4] = { 10 / 255.f, 200 / 255.f, 30 / 255.f, 1 };
+	check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+	check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+	check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+	frame_end(f);
+	uint8_t got[16 * 8 * 4];
+	if (check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
+		same_solid(got, 16, 8, want, 0, 4, "16x8 target cleared to 10,200,30,255");
+	tb_destroy_target(dev, t);
+}
+
+static void check_depth(fixture *f)
+{
+	begin("depth test");
+	tb_device *dev = f->dev;
+	tb_target t = tb_make_target(dev, &(tb_target_desc){ .width = 32, .height = 32 });
+	if (!check(t.id != 0, "make 32x32 target: %s", tb_device_error(dev)))
+		return;
+	static const float clear[4] = { 0, 0, 0, 1 };
+	params a = flat(255, 0, 0, 255), b = flat(0, 255, 0, 255), c = flat(0, 0, 255, 255);
+	b.depth[0] = 0.5f;  /* behind a: rejected */
+	c.depth[0] = -0.5f; /* in front of a, left half only */
+	c.xform[0] = 0.5f;
+	c.xform[2] = -0.5f;
+	check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+	check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+	draw_quad(f, f->depth, f->quad, true, &a, f->tex64, f->nearest);
+	draw_quad(f, f->depth, f->quad, true, &b, f->tex64, f->nearest);
+	draw_quad(f, f->depth, f->quad, true, &c, f->tex64, f->nearest);
+	check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+	frame_end(f);
+	uint8_t got[32 * 32 * 4], want[32 * 32 * 4];
+	for (int y = 0; y < 32; y++)
+		for (int x = 0; x < 32; x++) {
+			uint8_t *p = want + 4 * (y * 32 + x);
+			p[0] = x < 16 ? 0 : 255;
+			p[1] = 0;
+			p[2] = x < 16 ? 255 : 0;
+			p[3] = 255;
+		}
+	if (check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
+		same_image(got, want, 32, 32, 0, 4, "z 0 red, z 0.5 green rejected, z -0.5 blue on the left half");
+	/* A new pass clears depth to 1: a far quad draws everywhere. */
+	params far = flat(0, 255, 0, 255);
+	far.depth[0] = 0.9f;
+	check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+	check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+	draw_quad(f, f->depth, f->quad, true, &far, f->tex64, f->nearest);
+	check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+	frame_end(f);
+	const uint8_t green[4] = { 0, 255, 0, 255 };
+	if (check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
+		same_solid(got, 32, 32, green, 0, 4, "depth cleared to 1 by the next pass (z 0.9 draws)");
+	tb_destroy_target(dev, t);
+}
+
+static void check_blend(fixture *f)
+{
+	begin("alpha blend");
+	tb_device *dev = f->dev;
+	tb_target t = tb_make_target(dev, &(tb_target_desc){ .width = 8, .height = 8 });
+	if (!check(t.id != 0, "make 8x8 target: %s", tb_device_error(dev)))
+		return;
+	static const float clear[4] = { 1, 0, 0, 1 };
+	params u = flat(0, 255, 0, 102); /* alpha 0.4 */
+	check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+	check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+	draw_quad(f, f->blend, f->quad, false, &u, f->tex64, f->nearest);
+	check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+	frame_end(f);
+	uint8_t got[8 * 8 * 4];
+	const uint8_t want[4] = { 153, 102, 0, 0 };
+	if (check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
+		same_solid(got, 8, 8, want, 1, 3, "green at alpha 0.4 over red: rgb 153,102,0 (+-1, alpha not checked)");
+	tb_destroy_target(dev, t);
+}
+
+/* 1024 draws in one frame, each one pixel with its own uniforms: the
+ * per-draw uniform memory outlives the draw and is not overwritten. */
+static void check_many_draws(fixture *f)
+{
+	begin("uniforms per draw");
+	tb_device *dev = f->dev;
+	tb_target t = tb_make_target(dev, &(tb_target_desc){ .width = 32, .height = 32 });
+	if (!check(t.id != 0, "make 32x32 target: %s", tb_device_error(dev)))
+		return;
+	static const float clear[4] = { 0, 0, 0, 0 };
+	uint8_t got[32 * 32 * 4], want[32 * 32 * 4];
+	check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+	check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+	int failed = 0;
+	for (int y = 0; y < 32; y++)
+		for (int x = 0; x < 32; x++) {
+			uint8_t *w = want + 4 * (y * 32 + x);
+			w[0] = (uint8_t)(x * 8);
+			w[1] = (uint8_t)(y * 8);
+			w[2] = (uint8_t)((x + y) * 4);
+			w[3] = 255;
+			params u = flat(w[0], w[1], w[2], w[3]);
+			u.xform[0] = u.xform[1] = 1 / 32.f;
+			u.xform[2] = -1 + (2 * x + 1) / 32.f;
+			u.xform[3] = -1 + (2 * y + 1) / 32.f;
+			tb_draw_desc d = { .program = f->strip, .vertices = f->quad, .count = 4, .uniforms = &u,
+					   .uniforms_size = sizeof u };
+			d.textures[0] = (tb_binding){ f->tex64, f->nearest };
+			if (!tb_draw(dev, &d) && !failed++)
+				check(false, "draw %d: %s", y * 32 + x, tb_device_error(dev));
+		}
+	check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+	frame_end(f);
+	if (check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
+		same_image(got, want, 32, 32, 0, 4, "1024 one-pixel draws, each with its own colour");
+	tb_destroy_target(dev, t);
+}
+
+/* Texel index after wrapping, -1 for the border colour. */
+static int wrap_index(tb_wrap mode, int i, int n)
+{
+	int k = i >= 0 ? i / n : -((-i + n - 1) / n), r = i - k * n;
+	switch (mode) {
+	case TB_WRAP_REPEAT: return r;
+	case TB_WRAP_CLAMP_TO_EDGE: return i < 0 ? 0 : i >= n ? n - 1 : i;
+	case TB_WRAP_CLAMP_TO_BORDER: return i < 0 || i >= n ? -1 : i;
+	case TB_WRAP_MIRRORED_REPEAT: return k % 2 == 0 ? r : n - 1 - r;
+	default: return 0;
+	}
+}
+
+static const char *wrap_name(tb_wrap w)
+{
+	switch (w) {
+	case TB_WRAP_REPEAT: return "REPEAT";
+	case TB_WRAP_CLAMP_TO_EDGE: return "CLAMP_TO_EDGE";
+	case TB_WRAP_CLAMP_TO_BORDER: return "CLAMP_TO_BORDER";
+	case TB_WRAP_MIRRORED_REPEAT: return "MIRRORED_REPEAT";
+	default: return "?";
+	}
+}
+
+/* uv -0.5..1.5 over a 4x4 texture drawn on 16x16 pixels: texel coordinates
+ * (x - 3.5) / 2, never on a texel edge, so NEAREST has one answer. */
+static void check_wrap(fixture *f)
+{
+	begin("wrap modes");
+	tb_device *dev = f->dev;
+	tb_texture tex = tb_make_texture(dev, &(tb_texture_desc){ .width = 4, .height = 4, .levels = 1, .label = "wrap" });
+	tb_target t = tb_make_target(dev, &(tb_target_desc){ .width = 16, .height = 16 });
+	if (!check(tex.id && t.id, "make 4x4 texture and 16x16 target: %s", tb_device_error(dev)))
+		return;
+	uint8_t *texels = pattern(4, 4, 7);
+	check(tb_texture_upload(dev, tex, 0, 0, texels), "upload: %s", tb_device_error(dev));
+	static const tb_wrap modes[][2] = {
+		{ TB_WRAP_REPEAT, TB_WRAP_MIRRORED_REPEAT },
+		{ TB_WRAP_CLAMP_TO_EDGE, TB_WRAP_CLAMP_TO_BORDER },
+		{ TB_WRAP_MIRRORED_REPEAT, TB_WRAP_REPEAT },
+		{ TB_WRAP_CLAMP_TO_BORDER, TB_WRAP_CLAMP_TO_EDGE },
+	};
+	const uint8_t border[4] = { 255, 0, 255, 255 };
+	static const float clear[4] = { 0, 0, 0, 0 };
+	for (size_t m = 0; m < sizeof modes / sizeof modes[0]; m++) {
+		tb_sampler smp = tb_make_sampler(dev, &(tb_sampler_desc){
+			.mag_filter = TB_FILTER_NEAREST, .min_filter = TB_FILTER_NEAREST,
+			.wrap_s = modes[m][0], .wrap_t = modes[m][1], .border_color = { 1, 0, 1, 1 } });
+		if (!check(smp.id != 0, "make sampler: %s", tb_device_error(dev)))
+			continue;
+		params u = textured();
+		check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+		check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+		draw_quad(f, f->strip, f->quad_wide, false, &u, tex, smp);
+		check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+		frame_end(f);
+		uint8_t got[16 * 16 * 4], want[16 * 16 * 4];
+		for (int y = 0; y < 16; y++)
+			for (int x = 0; x < 16; x++) {
+				int fi = x - 4 < 0 ? (x - 4 - 1) / 2 : (x - 4) / 2; /* floor((x - 3.5) / 2) */
+				int fj = y - 4 < 0 ? (y - 4 - 1) / 2 : (y - 4) / 2;
+				int i = wrap_index(modes[m][0], fi, 4), j = wrap_index(modes[m][1], fj, 4);
+				memcpy(want + 4 * (y * 16 + x), i < 0 || j < 0 ? border : texels + 4 * (j * 4 + i), 4);
+			}
+		char what[96];
+		snprintf(what, sizeof what, "wrap s %s, t %s (border 255,0,255,255)", wrap_name(modes[m][0]),
+			 wrap_name(modes[m][1]));
+		if (check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
+			same_image(got, want, 16, 16, 0, 4, what);
+		tb_destroy_sampler(dev, smp);
+	}
+	free(texels);
+	tb_destroy_target(dev, t);
+	tb_destroy_texture(dev, tex);
+}
+
+/* Drawing into cube faces changes those faces and levels only. */
+static void check_cube_target(fixture *f)
+{
+	begin("render into cube faces");
+	tb_device *dev = f->dev;
+	tb_texture cube = tb_make_texture(dev, &(tb_texture_desc){ .type = TB_TEXTURE_CUBE, .width = 64, .height = 64,
+								  .levels = 2, .label = "cube target" });
+	if (!check(cube.id != 0, "make 64x64 cube: %s", tb_device_error(dev)))
+		return;
+	for (int face = 0; face < 6; face++)
+		for (int l = 0; l < 2; l++) {
+			uint8_t *p = pattern(64 >> l, 64 >> l, (uint32_t)(500 + 16 * face + l));
+			check(tb_texture_upload(dev, cube, face, l, p), "upload face %d level %d: %s", face, l,
+			      tb_device_error(dev));
+			free(p);
+		}
+	tb_target a = tb_make_target(dev, &(tb_target_desc){ .texture = cube, .face = 3, .level = 0 });
+	tb_target b = tb_make_target(dev, &(tb_target_desc){ .texture = cube, .face = 4, .level = 1 });
+	if (!check(a.id && b.id, "make targets on cube faces 3/0 and 4/1: %s", tb_device_error(dev)))
+		return;
+	static const float clear[4] = { 0, 0, 0, 0 };
+	params tx = textured(), fl = flat(51, 102, 153, 255);
+	check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+	check(tb_pass_begin(dev, a, clear), "pass begin face 3: %s", tb_device_error(dev));
+	draw_quad(f, f->tris, f->quad, true, &tx, f->tex64, f->nearest);
+	check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+	check(tb_pass_begin(dev, b, clear), "pass begin face 4 level 1: %s", tb_device_error(dev));
+	draw_quad(f, f->strip, f->quad, false, &fl, f->tex64, f->nearest);
+	check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+	frame_end(f);
+	uint8_t *got = calloc(64 * 64, 4);
+	if (check(tb_texture_read(dev, cube, 3, 0, got), "read face 3 level 0: %s", tb_device_error(dev)))
+		same_image(got, f->tex64_data, 64, 64, 0, 4, "face 3 level 0 after drawing the texture into it");
+	memset(got, 0, 64 * 64 * 4);
+	if (check(tb_target_read(dev, a, got), "target read face 3: %s", tb_device_error(dev)))
+		same_image(got, f->tex64_data, 64, 64, 0, 4, "target read of face 3 == texture read of face 3");
+	const uint8_t col[4] = { 51, 102, 153, 255 };
+	if (check(tb_texture_read(dev, cube, 4, 1, got), "read face 4 level 1: %s", tb_device_error(dev)))
+		same_solid(got, 32, 32, col, 0, 4, "face 4 level 1 after a flat 51,102,153,255 quad");
+	for (int face = 0; face < 6; face++)
+		for (int l = 0; l < 2; l++) {
+			if ((face == 3 && l == 0) || (face == 4 && l == 1))
+				continue;
+			uint8_t *want = pattern(64 >> l, 64 >> l, (uint32_t)(500 + 16 * face + l));
+			char what[64];
+			snprintf(what, sizeof what, "face %d level %d untouched", face, l);
+			if (check(tb_texture_read(dev, cube, face, l, got), "read face %d level %d: %s", face, l,
+				  tb_device_error(dev)))
+				same_image(got, want, 64 >> l, 64 >> l, 0, 4, what);
+			free(want);
+		}
+	free(got);
+	tb_destroy_target(dev, a);
+	tb_destroy_target(dev, b);
+	tb_destroy_texture(dev, cube);
+}
+
+static void check_mipmaps(tb_device *dev)
+{
+	begin("generate mipmaps");
+	const uint8_t col[4] = { 40, 80, 120, 200 };
+	tb_texture tex = tb_make_texture(dev, &(tb_texture_desc){ .width = 37, .height = 20, .label = "mip solid" });
+	int levels = tb_texture_desc_defaults(&(tb_texture_desc){ .width = 37, .height = 20 }).levels;
+	if (check(tex.id != 0, "make 37x20 texture: %s", tb_device_error(dev))) {
+		uint8_t *p = solid(37, 20, col);
+		check(tb_texture_upload(dev, tex, 0, 0, p), "upload: %s", tb_device_error(dev));
+		free(p);
+		check(tb_texture_generate_mipmaps(dev, tex), "generate mipmaps: %s", tb_device_error(dev));
+		uint8_t got[37 * 20 * 4];
+		for (int l = 1; l < levels; l++) {
+			int w = tb_level_size(37, l), h = tb_level_size(20, l);
+			char what[80];
+			snprintf(what, sizeof what, "level %d (%dx%d) of a solid 40,80,120,200 level 0", l, w, h);
+			if (check(tb_texture_read(dev, tex, 0, l, got), "read level %d: %s", l, tb_device_error(dev)))
+				same_solid(got, w, h, col, 0, 4, what);
+		}
+		tb_destroy_texture(dev, tex);
+	}
+	/* 2x2: the 1x1 level is the exact average (every pairwise sum even). */
+	const uint8_t quad[16] = { 0, 0, 0, 255, 40, 80, 120, 255, 80, 160, 240, 255, 120, 240, 0, 255 };
+	const uint8_t avg[4] = { 60, 120, 90, 255 };
+	tex = tb_make_texture(dev, &(tb_texture_desc){ .width = 2, .height = 2, .label = "mip 2x2" });
+	if (check(tex.id != 0, "make 2x2 texture: %s", tb_device_error(dev))) {
+		check(tb_texture_upload(dev, tex, 0, 0, quad), "upload: %s", tb_device_error(dev));
+		check(tb_texture_generate_mipmaps(dev, tex), "generate mipmaps: %s", tb_device_error(dev));
+		uint8_t got[4] = { 0 };
+		if (check(tb_texture_read(dev, tex, 0, 1, got), "read level 1: %s", tb_device_error(dev)))
+			same_solid(got, 1, 1, avg, 0, 4, "1x1 level of a 2x2 = the average 60,120,90,255");
+		tb_destroy_texture(dev, tex);
+	}
+}
+
+/* compiles: the backend compiles shaders (the null backend only loads them). */
+static void check_shader_errors(tb_device *dev, bool compiles)
+{
+	begin("shader errors");
+	tb_program p = tb_make_program(dev, &(tb_program_desc){ .technique = "test_backend", .name = "no_such_shader" });
+	check(p.id == 0, "a program with missing shader files was created");
+	check(strstr(tb_device_error(dev), "no_such_shader.vert") != NULL,
+	      "missing shader: message does not name no_such_shader.vert: '%s'", tb_device_error(dev));
+	printf("   missing shader says: %s\n", tb_device_error(dev));
+	tb_destroy_program(dev, p);
+	if (!compiles)
+		return;
+	p = tb_make_program(dev, &(tb_program_desc){
+		.technique = "test_backend", .name = "broken",
+		.attribs = { { .location = 0, .components = 2, .offset = 0 } }, .stride = 8 });
+	check(p.id == 0, "a program whose shader does not compile was created");
+	check(strstr(tb_device_error(dev), "broken") != NULL, "compile error: message does not name the shader: '%s'",
+	      tb_device_error(dev));
+	check(strstr(tb_device_error(dev), "undeclared_value") != NULL,
+	      "compile error: message has no compiler log naming undeclared_value: '%s'", tb_device_error(dev));
+	printf("   broken shader says: %s\n", tb_device_error(dev));
+	tb_destroy_program(dev, p);
+}
+
+int main(int argc, char **argv)
+{
+	if (argc != 2) {
+		fprintf(stderr, "usage: test_backend <backend> (one of %s)\n", tb_backend_names());
+		return 2;
+	}
+	char err[TB_ERR_LEN];
+	tb_device *dev = tb_device_open(argv[1], &(tb_device_opts){ 0 }, err, sizeof err);
+	if (!dev) {
+		printf("SKIP: %s\n", err);
+		return 77;
+	}
+	printf("test_backend %s\n", argv[1]);
+	check_caps(dev);
+	begin("upload and read");
+	check_upload_read(dev, TB_TEXTURE_2D, 37, 20);
+	check_upload_read(dev, TB_TEXTURE_CUBE, 16, 16);
+
+	fixture f = { .dev = dev };
+	begin("setup");
+	static const float quad[] = { -1, -1, 0, 0, 1, -1, 1, 0, -1, 1, 0, 1, 1, 1, 1, 1 };
+	static const float wide[] = { -1, -1, -0.5f, -0.5f, 1, -1, 1.5f, -0.5f, -1, 1, -0.5f, 1.5f, 1, 1, 1.5f, 1.5f };
+	static const uint32_t idx[] = { 0, 1, 2, 2, 1, 3 };
+	f.quad = tb_make_buffer(dev, &(tb_buffer_desc){ .data = quad, .size = sizeof quad, .label = "quad" });
+	f.quad_wide = tb_make_buffer(dev, &(tb_buffer_desc){ .data = wide, .size = sizeof wide, .label = "quad wide" });
+	f.quad_idx = tb_make_buffer(dev, &(tb_buffer_desc){ .type = TB_BUFFER_INDEX, .data = idx, .size = sizeof idx,
+							    .label = "quad indices" });
+	check(f.quad.id && f.quad_wide.id && f.quad_idx.id, "make buffers: %s", tb_device_error(dev));
+	f.strip = make_prog(dev, TB_PRIM_TRIANGLE_STRIP, false, TB_BLEND_NONE);
+	f.tris = make_prog(dev, TB_PRIM_TRIANGLES, false, TB_BLEND_NONE);
+	f.depth = make_prog(dev, TB_PRIM_TRIANGLES, true, TB_BLEND_NONE);
+	f.blend = make_prog(dev, TB_PRIM_TRIANGLE_STRIP, false, TB_BLEND_ALPHA);
+	f.nearest = tb_make_sampler(dev, &(tb_sampler_desc){ .mag_filter = TB_FILTER_NEAREST,
+							      .min_filter = TB_FILTER_NEAREST,
+							      .wrap_s = TB_WRAP_CLAMP_TO_EDGE,
+							      .wrap_t = TB_WRAP_CLAMP_TO_EDGE });
+	check(f.nearest.id != 0, "make sampler: %s", tb_device_error(dev));
+	tb_sampler every = tb_make_sampler(dev, &(tb_sampler_desc){
+		.mag_filter = TB_FILTER_LINEAR, .min_filter = TB_FILTER_LINEAR, .mip_filter = TB_MIP_LINEAR,
+		.wrap_s = TB_WRAP_CLAMP_TO_BORDER, .wrap_t = TB_WRAP_MIRRORED_REPEAT, .wrap_r = TB_WRAP_CLAMP_TO_EDGE,
+		.border_color = { 0.25f, 0.5f, 0.75f, 1 }, .lod_bias = 0.5f, .min_lod = 0.5f, .max_lod = 4,
+		.max_anisotropy = 16, .seamless_cube = tb_device_caps(dev)->seamless_cube });
+	check(every.id != 0, "make a sampler with every field set: %s", tb_device_error(dev));
+	tb_destroy_sampler(dev, every);
+	f.tex64 = tb_make_texture(dev, &(tb_texture_desc){ .width = 64, .height = 64, .levels = 1, .label = "tex64" });
+	f.tex64_data = pattern(64, 64, 42);
+	check(f.tex64.id != 0 && tb_texture_upload(dev, f.tex64, 0, 0, f.tex64_data), "64x64 texture: %s",
+	      tb_device_error(dev));
+	bool draws = strcmp(tb_device_caps(dev)->api, "null") != 0;
+	bool ready = f.quad.id && f.quad_wide.id && f.quad_idx.id && f.strip.id && f.tris.id && f.depth.id &&
+		     f.blend.id && f.nearest.id && f.tex64.id;
+	if (!draws) {
+		printf("-- drawing, mipmap and compile checks skipped: the null backend draws nothing\n");
+	} else if (ready) {
+		check_exact_quad(&f);
+		check_clear(&f);
+		check_depth(&f);
+		check_blend(&f);
+		check_many_draws(&f);
+		check_wrap(&f);
+		check_cube_target(&f);
+	} else {
+		check(false, "setup failed: drawing checks skipped");
+	}
+	if (draws)
+		check_mipmaps(dev);
+	check_shader_errors(dev, draws);
+
+	tb_destroy_texture(dev, f.tex64);
+	tb_destroy_sampler(dev, f.nearest);
+	tb_destroy_program(dev, f.strip);
+	tb_destroy_program(dev, f.tris);
+	tb_destroy_program(dev, f.depth);
+	tb_destroy_program(dev, f.blend);
+	tb_destroy_buffer(dev, f.quad);
+	tb_destroy_buffer(dev, f.quad_wide);
+	tb_destroy_buffer(dev, f.quad_idx);
+	free(f.tex64_data);
+	tb_device_close(dev);
+	printf("test_backend %s: %d checks, %d failed\n", argv[1], checks, failures);
+	return failures ? 1 : 0;
+}
