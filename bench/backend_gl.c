@@ -774,16 +774,16 @@ static char *adapt_source(tb_device *dev, const char *file, const char *src, con
 	if (s->glsl < src_version) {
 		int target = s->glsl;
 		if (target < 330) {
-			tb__device_fail(dev, "shader %s: GLSL %d, the context has only %d", file, src_version, s->glsl);
+			tb__device_unsupported(dev, "shader %s: GLSL %d, the context has only %d", file, src_version, s->glsl);
 			return NULL;
 		}
 		if (target < 420 && !s->has_420pack) {
-			tb__device_fail(dev, "shader %s: needs GL_ARB_shading_language_420pack (layout(binding)) on GLSL %d",
+			tb__device_unsupported(dev, "shader %s: needs GL_ARB_shading_language_420pack (layout(binding)) on GLSL %d",
 					file, target);
 			return NULL;
 		}
 		if (target < 410 && !s->has_sso) {
-			tb__device_fail(dev, "shader %s: needs GL_ARB_separate_shader_objects (layout(location) on "
+			tb__device_unsupported(dev, "shader %s: needs GL_ARB_separate_shader_objects (layout(location) on "
 					"varyings) on GLSL %d", file, target);
 			return NULL;
 		}

@@ -464,7 +464,7 @@ static bool vk_texture_generate_mipmaps(tb_device *dev, uint32_t id)
 		return false;
 	vkGetPhysicalDeviceFormatProperties(v->phys, COLOR_FORMAT, &fp);
 	if ((fp.optimalTilingFeatures & need) != need)
-		return tb__device_fail(dev, "generate mipmaps: R8G8B8A8_UNORM lacks linear blits here (features 0x%x)",
+		return tb__device_unsupported(dev, "generate mipmaps: R8G8B8A8_UNORM lacks linear blits here (features 0x%x)",
 				       (unsigned)fp.optimalTilingFeatures);
 	if (v->pass_target)
 		return tb__device_fail(dev, "generate mipmaps: not allowed inside a pass");
@@ -548,7 +548,7 @@ static bool sampler_make(tb_device *dev, const tb_sampler_desc *d, VkSampler *ou
 			ci.borderColor = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE;
 		else if (!is_color(c, 0, 0, 0, 0)) {
 			if (!v->custom_border)
-				return tb__device_fail(dev,
+				return tb__device_unsupported(dev,
 						       "sampler: border colour (%g, %g, %g, %g) needs "
 						       "VK_EXT_custom_border_color, which this device lacks",
 						       c[0], c[1], c[2], c[3]);

@@ -305,8 +305,11 @@ void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_
 		fail_case(r, status_of(res), env.reason);
 		goto out;
 	}
+	dev->error_unsupported = false;
 	res = c->tech->create(state, dev, &env);
 	created = true;
+	if (res == TB_ERROR && tb_device_error_unsupported(dev))
+		res = TB_NOT_SUPPORTED; /* the device lacks a feature the case needs */
 	if (res != TB_OK) {
 		fail_case(r, status_of(res), env.reason);
 		goto out;
@@ -445,7 +448,7 @@ static cJSON *backend_entry(const char *name, const tb_caps *caps, const char *r
 /* --device picks a Vulkan device; the other backends take none. */
 static tb_device *open_device(const tb_run_config *cfg, const char *backend, char *err, size_t errlen)
 {
-	tb_device_opts o = { .shader_dir = cfg->shader_dir };
+	tb_device_opts o = { .shader_dir = cfg->shader_dir, .defines = cfg->defines };
 	if (strcmp(backend, "vk") == 0)
 		o.device = cfg->device;
 	return tb_device_open(backend, &o, err, errlen);

@@ -44,6 +44,7 @@ typedef struct tb_run_config {
 	const char *out_dir;    /* default "results" */
 	const char *shader_dir; /* override folder searched before the built-in shaders */
 	const char *device;     /* vk: NAME or INDEX */
+	const char *defines;    /* "#define" lines for every program (--define) */
 	bool no_fork;           /* run in-process (debugging) */
 	bool quiet;             /* no summary table */
 	int argc;               /* the command line, recorded in results.json */

@@ -10,7 +10,7 @@
 static const char usage[] =
 	"usage: texbench list [--all]\n"
 	"       texbench run [options] [TECHNIQUE[:OPTION=VALUE...]]...\n"
-	"       texbench golden [--update] [--case GLOB]... [--size WxH]\n"
+	"       texbench golden [--update] [--dir DIR] [--case GLOB]... [--size WxH]\n"
 	"       texbench --help | --version\n"
 	"\n"
 	"run options:\n"
@@ -26,6 +26,7 @@ static const char usage[] =
 	"  --out DIR         results folder (default results)\n"
 	"  --device N        Vulkan device: index or part of its name\n"
 	"  --shader-dir DIR  folder searched for shaders before the built-in ones\n"
+	"  --define NAME     #define NAME in every shader (repeatable; planted defects)\n"
 	"  --no-fork         run in-process (no crash isolation; for debuggers)\n"
 	"  --quiet           no summary table\n"
 	"\n"
@@ -114,7 +115,9 @@ typedef struct cli {
 	char *specs[64];
 	int nspecs;
 	bool update;
+	const char *golden_dir;
 	char backend_list[256];
+	char defines[1024];
 } cli;
 
 static int parse_backends(cli *c, const char *arg)
@@ -141,7 +144,12 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 	for (int i = 2; i < argc; i++) {
 		const char *a = argv[i];
 		const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-		bool takes = a[0] == '-' && strcmp(a, "--update") && strcmp(a, "--no-fork") && strcmp(a, "--quiet");
+		static const char *const with_value[] = { "--case", "--size", "--backend", "--frames", "--warmup",
+							  "--time-cap", "--timeout", "--out", "--device", "--define",
+							  "--shader-dir", "--dir" };
+		bool takes = false;
+		for (size_t k = 0; k < sizeof with_value / sizeof with_value[0]; k++)
+			takes |= strcmp(a, with_value[k]) == 0;
 		if (takes && !v)
 			return usage_error("option '%s' needs a value%s", a, "");
 		int rc = 0;
@@ -156,9 +164,11 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 			i++;
 		} else if (golden && strcmp(a, "--update") == 0) {
 			c->update = true;
+		} else if (golden && strcmp(a, "--dir") == 0) {
+			c->golden_dir = argv[++i];
 		} else if (golden) {
-			return usage_error("golden: unknown argument '%s' (allowed: --update, --case GLOB, --size WxH)%s",
-					   a, "");
+			return usage_error("golden: unknown argument '%s' (allowed: --update, --dir DIR, --case GLOB, "
+					   "--size WxH)%s", a, "");
 		} else if (strcmp(a, "--backend") == 0) {
 			rc = parse_backends(c, argv[++i]);
 		} else if (strcmp(a, "--frames") == 0) {
@@ -181,6 +191,15 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 			c->cfg.out_dir = argv[++i];
 		} else if (strcmp(a, "--device") == 0) {
 			c->cfg.device = argv[++i];
+		} else if (strcmp(a, "--define") == 0) {
+			size_t used = strlen(c->defines);
+			if (strspn(v, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_") != strlen(v) || !v[0])
+				return usage_error("--define: bad name '%s' (expected letters, digits and _)%s", v, "");
+			if (used + strlen(v) + 16 > sizeof c->defines)
+				return usage_error("--define: too many defines (at '%s')%s", v, "");
+			snprintf(c->defines + used, sizeof c->defines - used, "#define %s 1\n", v);
+			c->cfg.defines = c->defines;
+			i++;
 		} else if (strcmp(a, "--shader-dir") == 0) {
 			c->cfg.shader_dir = argv[++i];
 		} else if (strcmp(a, "--no-fork") == 0) {
@@ -225,7 +244,8 @@ int main(int argc, char **argv)
 	char err[TB_ERR_LEN];
 	if (!tb_cases_build(&list, c.specs, c.nspecs, c.globs, c.nglobs, err, sizeof err))
 		return usage_error("%s%s", err, "");
-	rc = golden ? tb_golden(&list, TB_GOLDEN_DIR, c.update, c.cfg.width, c.cfg.height) : tb_run(&c.cfg, &list);
+	rc = golden ? tb_golden(&list, c.golden_dir ? c.golden_dir : TB_GOLDEN_DIR, c.update, c.cfg.width, c.cfg.height)
+		    : tb_run(&c.cfg, &list);
 	tb_cases_free(&list);
 	return rc;
 }

@@ -45,7 +45,23 @@ bool tb__device_fail(tb_device *dev, const char *fmt, ...)
 	va_start(ap, fmt);
 	vsnprintf(dev->error, sizeof dev->error, fmt, ap);
 	va_end(ap);
+	dev->error_unsupported = false;
 	return false;
+}
+
+bool tb__device_unsupported(tb_device *dev, const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(dev->error, sizeof dev->error, fmt, ap);
+	va_end(ap);
+	dev->error_unsupported = true;
+	return false;
+}
+
+bool tb_device_error_unsupported(const tb_device *dev)
+{
+	return dev->error_unsupported;
 }
 
 tb_device *tb_device_open(const char *backend, const tb_device_opts *opts, char *err, size_t errlen)
@@ -65,6 +81,7 @@ tb_device *tb_device_open(const char *backend, const tb_device_opts *opts, char 
 	}
 	dev->ops = ops;
 	dev->shader_dir = o.shader_dir;
+	dev->defines = o.defines;
 	snprintf(dev->backend_name, sizeof dev->backend_name, "%s", backend);
 	/* Fixed precision profile unless the backend knows better (Vulkan). */
 	dev->caps.subtexel_bits = 8;
@@ -124,11 +141,6 @@ tb_texture_desc tb_texture_desc_defaults(const tb_texture_desc *desc)
 	if (d.levels > TB_MAX_LEVELS)
 		d.levels = TB_MAX_LEVELS;
 	return d;
-}
-
-int tb_texture_levels(const tb_texture_desc *filled)
-{
-	return filled->levels;
 }
 
 tb_sampler_desc tb_sampler_desc_defaults(const tb_sampler_desc *desc)
@@ -299,8 +311,17 @@ tb_program tb_make_program(tb_device *dev, const tb_program_desc *desc)
 	char *vs = tb__load_shader(dev, d.technique, d.name, "vert");
 	char *fs = vs ? tb__load_shader(dev, d.technique, d.name, "frag") : NULL;
 	uint32_t id = 0;
+	char *defines = NULL;
+	if (dev->defines) { /* the device's defines, then the program's own */
+		size_t n = strlen(dev->defines) + (d.defines ? strlen(d.defines) : 0) + 2;
+		defines = malloc(n);
+		if (defines)
+			snprintf(defines, n, "%s\n%s", dev->defines, d.defines ? d.defines : "");
+		d.defines = defines;
+	}
 	if (vs && fs)
 		id = dev->ops->program_create(dev, &d, vs, fs);
+	free(defines);
 	free(vs);
 	free(fs);
 	return (tb_program){ id };

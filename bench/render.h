@@ -23,6 +23,13 @@
  *   #ifdef VULKAN. Readback row 0 is the row at NDC y = -1 on every backend.
  * - Shaders: shaders/<technique>/<name>.vert|frag, GLSL 450, uniform block at
  *   binding 0 (std140), textures at bindings 1..TB_MAX_TEXTURES.
+ * - Call order, checked by every backend with a message: frame_begin, then
+ *   passes (pass_begin, draws, pass_end), then frame_end. Object creation,
+ *   uploads and reads happen outside a frame (Vulkan submits them at once);
+ *   mipmap generation outside a pass. A draw must not sample the texture it
+ *   renders into. Blending is (SRC_ALPHA, ONE_MINUS_SRC_ALPHA) on all four
+ *   channels. One GL device per process (the GL loader's pointers are
+ *   global); several Vulkan devices are fine.
  */
 #ifndef TB_RENDER_H
 #define TB_RENDER_H
@@ -153,6 +160,7 @@ typedef struct tb_caps {
 typedef struct tb_device_opts {
 	const char *shader_dir; /* default: TB_SHADER_DIR compiled in */
 	const char *device;     /* vk: device NAME substring or INDEX; NULL: first */
+	const char *defines;    /* "#define ..." lines added to every program (tests' planted defects) */
 	bool debug;             /* validation layers / debug output when available */
 } tb_device_opts;
 
@@ -203,7 +211,9 @@ struct tb_device {
 	tb_caps caps;
 	char backend_name[32];
 	char error[TB_ERR_LEN];  /* last error */
+	bool error_unsupported;  /* it was a missing feature */
 	const char *shader_dir;
+	const char *defines;     /* from tb_device_opts */
 };
 
 /* Registry of backends ("gl", "gl:egl", "vk", "null"). */
@@ -221,7 +231,6 @@ tb_texture_desc tb_texture_desc_defaults(const tb_texture_desc *desc);
 tb_sampler_desc tb_sampler_desc_defaults(const tb_sampler_desc *desc);
 tb_buffer_desc tb_buffer_desc_defaults(const tb_buffer_desc *desc);
 tb_program_desc tb_program_desc_defaults(const tb_program_desc *desc);
-int tb_texture_levels(const tb_texture_desc *filled); /* levels after defaults */
 int tb_level_size(int size0, int level);              /* max(1, size0 >> level) */
 
 /* Wrappers techniques call. */
@@ -247,6 +256,11 @@ bool tb_frame_end(tb_device *dev, double *gpu_ms);
 
 /* For backends: record the reason of a failure (printf-style). Returns false. */
 bool tb__device_fail(tb_device *dev, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* The same for a failure caused by a feature the device lacks: the harness
+ * reports the case NOT_SUPPORTED (with the reason) instead of an error. */
+bool tb__device_unsupported(tb_device *dev, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* True when the last failure came from tb__device_unsupported. */
+bool tb_device_error_unsupported(const tb_device *dev);
 
 /* Reads shaders/<technique>/<name>.<ext> into a malloc'd string (caller
  * frees); NULL with the reason in dev->error when missing. */

@@ -3,9 +3,11 @@
 #include "verify.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 static const char *const status_names[TB_STATUS_COUNT] = {
 	[TB_STATUS_PASS] = "PASS",
@@ -51,6 +53,8 @@ tb_verify_profile tb_verify_relaxed(const tb_caps *caps)
 	p.lod_bits = 4;
 	p.color_bits = 6;
 	p.vulkan_rho = true;
+	p.aniso_extra_texels = 1;
+	p.aniso_finer_levels = 3;
 	return p;
 }
 
@@ -93,12 +97,12 @@ static void lod_interval(const tb_ref_target *ref, int x, int y, int k, const tb
 			float d[4], lo, hi;
 			tb_ref_lookup_texel_derivs(&q->lookup[k], w, h, d);
 			tb_ref_rho_bounds(d[0], d[1], d[2], d[3], p->vulkan_rho, &lo, &hi);
-			if (s->max_anisotropy > 1) {
-				float px_ = hypotf(d[0], d[1]), py_ = hypotf(d[2], d[3]);
-				float pmax = fmaxf(px_, py_), pmin = fminf(px_, py_);
-				float n = pmin > 0 ? fminf(ceilf(pmax / pmin) + 1, s->max_anisotropy) : s->max_anisotropy;
-				lo = fminf(lo, pmax / n);
-			}
+			/* Anisotropy: lambda = log2(Pmax / N) with N up to the maximum
+			 * anisotropy (Vulkan's eta), Pmax estimated as loosely as rho.
+			 * The relaxed profile accepts levels a few finer (more taps
+			 * than the maximum, as llvmpipe takes near the horizon). */
+			if (s->max_anisotropy > 1)
+				lo = ldexpf(lo / s->max_anisotropy, -p->aniso_finer_levels);
 			rlo = fminf(rlo, lo);
 			rhi = fmaxf(rhi, hi);
 		}
@@ -130,10 +134,16 @@ static bool lookup_range(const tb_ref_target *ref, int x, int y, int k, const tb
 	 * along the major axis, and any extra pixel steps. */
 	float step = ldexpf(1.0f, -p->subtexel_bits);
 	float foot = widen + (s->max_anisotropy > 1 ? 0.5f : 0.0f);
+	/* The anisotropic filter itself is implementation-defined (Vulkan lets
+	 * it replace even magnification): the relaxed profile accepts a
+	 * footprint one level-0 texel wider, as elliptical (EWA) filters with a
+	 * unit-radius minimum take. */
+	float aniso_texels = s->max_anisotropy > 1 ? p->aniso_extra_texels : 0;
 	float tol[3];
 	for (int c = 0; c < 3; c++) {
 		float size = c == 0 ? (float)w : (float)h;
-		tol[c] = step / size + fabsf(l->coord[c]) * 1e-5f + foot * (fabsf(l->ddx[c]) + fabsf(l->ddy[c]));
+		tol[c] = (step + aniso_texels) / size + fabsf(l->coord[c]) * 1e-5f +
+			 foot * (fabsf(l->ddx[c]) + fabsf(l->ddy[c]));
 	}
 	if (l->cube) {
 		float tmax = fmaxf(tol[0], fmaxf(tol[1], tol[2]));
@@ -180,6 +190,9 @@ static bool pixel_ok(const tb_ref_target *ref, int x, int y, const uint8_t rende
 	const tb_ref_pixel *px = &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x];
 	if (px->covered && record_allows(ref, x, y, rendered, p, 0))
 		return true;
+	float thr = ldexpf(1.0f, -p->color_bits);
+	if (!px->covered && within(ref->clear, ref->clear, rendered, thr))
+		return true;
 	/* On a silhouette either rasterizer may own the pixel. */
 	bool edge = false;
 	for (int dy = -1; dy <= 1 && !edge; dy++)
@@ -193,7 +206,6 @@ static bool pixel_ok(const tb_ref_target *ref, int x, int y, const uint8_t rende
 		}
 	if (!edge)
 		return false;
-	float thr = ldexpf(1.0f, -p->color_bits);
 	if (within(ref->clear, ref->clear, rendered, thr))
 		return true;
 	for (int dy = -1; dy <= 1; dy++)
@@ -212,14 +224,13 @@ static bool pixel_ok(const tb_ref_target *ref, int x, int y, const uint8_t rende
 static void debug_pixel(const tb_ref_target *ref, int x, int y, const uint8_t *r, const uint8_t *expect,
 			const tb_verify_profile *p, const char *what)
 {
-	static int budget = -1;
+	static _Atomic int budget = -1;
 	if (budget < 0) {
 		const char *e = getenv("TB_VERIFY_DEBUG");
 		budget = e ? atoi(e) : 0;
 	}
-	if (budget <= 0)
+	if (budget-- <= 0)
 		return;
-	budget--;
 	const tb_ref_pixel *px = &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x];
 	fprintf(stderr, "verify: %s pixel (%d,%d) covered %d rendered %d,%d,%d,%d reference %d,%d,%d,%d\n", what, x, y,
 		px->covered, r[0], r[1], r[2], r[3], expect[0], expect[1], expect[2], expect[3]);
@@ -235,38 +246,83 @@ static void debug_pixel(const tb_ref_target *ref, int x, int y, const uint8_t *r
 	}
 }
 
+typedef struct band {
+	const tb_ref_target *ref;
+	const uint8_t *ref_rgba8, *rendered;
+	const tb_verify_profile *strict, *relaxed;
+	uint8_t *mask;
+	int first, step; /* rows first, first + step, ... */
+	tb_verify_result counts;
+} band;
+
+static void *verify_band(void *arg)
+{
+	band *b = arg;
+	const tb_ref_target *ref = b->ref;
+	float fast = ldexpf(1.0f, -b->strict->color_bits);
+	for (int y = b->first; y < ref->height; y += b->step)
+		for (int x = 0; x < ref->width; x++) {
+			size_t i = ((size_t)y * (size_t)ref->width + (size_t)x) * 4;
+			const uint8_t *r = &b->rendered[i];
+			bool pass = true;
+			for (int c = 0; c < 4; c++)
+				if (fabsf((float)r[c] - (float)b->ref_rgba8[i + c]) / 255.0f > fast)
+					pass = false;
+			uint8_t colour[4] = { 0, 0, 0, 255 };
+			if (pass) {
+				b->counts.fast_path_pixels++;
+			} else if (pixel_ok(ref, x, y, r, b->strict)) {
+				/* strict lookup pass */
+			} else if (pixel_ok(ref, x, y, r, b->relaxed)) {
+				debug_pixel(ref, x, y, r, &b->ref_rgba8[i], b->strict, "warned");
+				b->counts.warned_pixels++;
+				colour[0] = colour[1] = 255;
+			} else {
+				debug_pixel(ref, x, y, r, &b->ref_rgba8[i], b->relaxed, "failed");
+				b->counts.failed_pixels++;
+				colour[0] = 255;
+			}
+			if (b->mask)
+				memcpy(&b->mask[i], colour, 4);
+		}
+	return NULL;
+}
+
+/* Pixels are independent: interleaved rows (the hard ones cluster near
+ * horizons) run on every core. */
+#define MAX_BANDS 8
+
 void tb_verify(const tb_ref_target *ref, const uint8_t *ref_rgba8, const uint8_t *rendered,
 	       const tb_verify_profile *strict, const tb_verify_profile *relaxed, uint8_t *mask,
 	       tb_verify_result *out)
 {
 	memset(out, 0, sizeof *out);
 	out->total_pixels = ref->width * ref->height;
-	float fast = ldexpf(1.0f, -strict->color_bits);
-	for (int y = 0; y < ref->height; y++)
-		for (int x = 0; x < ref->width; x++) {
-			size_t i = ((size_t)y * (size_t)ref->width + (size_t)x) * 4;
-			const uint8_t *r = &rendered[i];
-			bool pass = true;
-			for (int c = 0; c < 4; c++)
-				if (fabsf((float)r[c] - (float)ref_rgba8[i + c]) / 255.0f > fast)
-					pass = false;
-			uint8_t colour[4] = { 0, 0, 0, 255 };
-			if (pass) {
-				out->fast_path_pixels++;
-			} else if (pixel_ok(ref, x, y, r, strict)) {
-				/* strict lookup pass */
-			} else if (pixel_ok(ref, x, y, r, relaxed)) {
-				debug_pixel(ref, x, y, r, &ref_rgba8[i], strict, "warned");
-				out->warned_pixels++;
-				colour[0] = colour[1] = 255;
-			} else {
-				debug_pixel(ref, x, y, r, &ref_rgba8[i], relaxed, "failed");
-				out->failed_pixels++;
-				colour[0] = 255;
-			}
-			if (mask)
-				memcpy(&mask[i], colour, 4);
-		}
+	long cores = sysconf(_SC_NPROCESSORS_ONLN);
+	int n = cores < 1 ? 1 : cores > MAX_BANDS ? MAX_BANDS : (int)cores;
+	if (n > ref->height)
+		n = ref->height;
+	band bands[MAX_BANDS];
+	pthread_t threads[MAX_BANDS];
+	bool started[MAX_BANDS] = { false };
+	for (int k = 0; k < n; k++) {
+		bands[k] = (band){ .ref = ref, .ref_rgba8 = ref_rgba8, .rendered = rendered, .strict = strict,
+				   .relaxed = relaxed, .mask = mask, .first = k, .step = n };
+		if (k > 0)
+			started[k] = pthread_create(&threads[k], NULL, verify_band, &bands[k]) == 0;
+	}
+	verify_band(&bands[0]);
+	for (int k = 1; k < n; k++) {
+		if (started[k])
+			pthread_join(threads[k], NULL);
+		else
+			verify_band(&bands[k]); /* no thread: do it here */
+	}
+	for (int k = 0; k < n; k++) {
+		out->fast_path_pixels += bands[k].counts.fast_path_pixels;
+		out->warned_pixels += bands[k].counts.warned_pixels;
+		out->failed_pixels += bands[k].counts.failed_pixels;
+	}
 	if (out->failed_pixels) {
 		out->status = TB_STATUS_FAIL;
 		out->profile = relaxed->name;

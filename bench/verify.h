@@ -47,6 +47,8 @@ typedef struct tb_verify_profile {
 	int color_bits;        /* colour threshold = 2^-color_bits (one less for linear filtering) */
 	bool vulkan_rho;       /* allow rho up to sqrt(2) times the sum (Vulkan) */
 	float max_lod_bias;
+	float aniso_extra_texels; /* wider anisotropic footprint accepted, in level-0 texels */
+	int aniso_finer_levels;   /* levels finer than log2(Pmax / max anisotropy) accepted */
 } tb_verify_profile;
 
 /* Profiles for a device: strict from its precision bits, relaxed 4/4. */

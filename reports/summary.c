@@ -18,6 +18,8 @@ static const char *text(const cJSON *o, const char *key)
 void tb_summary_print(FILE *out, const cJSON *cases)
 {
 	int counts[TB_STATUS_COUNT] = { 0 };
+	double worst_check = -1;
+	const char *worst_case = "";
 	fprintf(out, "%-64s %-7s %-15s %9s %9s %6s %9s\n", "case", "backend", "status", "median_ms", "gpu_ms",
 		"n", "check_ms");
 	const cJSON *c;
@@ -36,8 +38,14 @@ void tb_summary_print(FILE *out, const cJSON *cases)
 		}
 		if (cJSON_IsObject(gm))
 			snprintf(gpu, sizeof gpu, "%.3f", number(gm, "median"));
-		if (cJSON_IsObject(cJSON_GetObjectItemCaseSensitive(c, "verify")))
-			snprintf(chk, sizeof chk, "%.1f", number(c, "ref_ms") + number(c, "verify_ms"));
+		if (cJSON_IsObject(cJSON_GetObjectItemCaseSensitive(c, "verify"))) {
+			double check = number(c, "ref_ms") + number(c, "verify_ms");
+			snprintf(chk, sizeof chk, "%.1f", check);
+			if (check > worst_check) {
+				worst_check = check;
+				worst_case = text(c, "case");
+			}
+		}
 		fprintf(out, "%-64s %-7s %-15s %9s %9s %6s %9s\n", text(c, "case"), text(c, "backend"), status, med, gpu,
 			n, chk);
 		const char *reason = text(c, "reason");
@@ -48,5 +56,7 @@ void tb_summary_print(FILE *out, const cJSON *cases)
 	for (int i = 0; i < TB_STATUS_COUNT; i++)
 		if (counts[i])
 			fprintf(out, "%s %d  ", tb_status_name((tb_status)i), counts[i]);
-	fprintf(out, "(check_ms: reference + verification time of the case)\n");
+	fprintf(out, "\n");
+	if (worst_check >= 0)
+		fprintf(out, "reference + verification (check_ms): at most %.1f ms per case (%s)\n", worst_check, worst_case);
 }

@@ -1,0 +1,40 @@
+#!/bin/sh
+# conformance.sh TEXBENCH OUTDIR - a short conformance run of the default
+# suite on gl, gl:egl and vk: nothing FAILs, every case of every technique
+# ran on every backend, gl:egl gives gl's verdicts, vk has GPU times.
+set -u
+tb=$1
+out=$2
+rm -rf "$out"
+"$tb" run --backend gl,gl:egl,vk --frames 3 --warmup 1 --out "$out" --quiet
+rc=$?
+echo "texbench exit status $rc"
+python3 - "$out/results.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+cases = d["cases"]
+bad = []
+by = {}
+for c in cases:
+    by.setdefault(c["backend"], {})[c["case"]] = c["status"]
+    if c["status"] not in ("PASS", "QUALITY_WARNING"):
+        bad.append("%s %s: %s %s" % (c["backend"], c["case"], c["status"], c["reason"]))
+names = set(by.get("gl", {}))
+for be in ("gl", "gl:egl", "vk"):
+    if set(by.get(be, {})) != names or not names:
+        bad.append("backend %s ran %d cases, gl ran %d" % (be, len(by.get(be, {})), len(names)))
+for n in names:
+    if by["gl"][n] != by.get("gl:egl", {}).get(n):
+        bad.append("%s: gl says %s, gl:egl says %s" % (n, by["gl"][n], by.get("gl:egl", {}).get(n)))
+for c in cases:
+    if c["backend"] == "vk" and c["gpu_ms"] is None:
+        bad.append("vk %s: no GPU time" % c["case"])
+    if c["backend"] == "gl" and c["gpu_ms"] is not None:
+        bad.append("gl %s: GPU time from an untrusted timer" % c["case"])
+for b in bad:
+    print("FAIL", b)
+print("%d cases on %d backends, %d problems" % (len(names), len(by), len(bad)))
+sys.exit(1 if bad else 0)
+PY
+py=$?
+test "$rc" -eq 0 -a "$py" -eq 0

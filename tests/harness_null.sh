@@ -1,0 +1,81 @@
+#!/bin/sh
+# harness_null.sh TEXBENCH OUTDIR - the harness on the null backend:
+# statuses, exit codes, crash and timeout isolation, results files, images,
+# frame counts, a backend that cannot start, the progress line.
+set -u
+tb=$1
+out=$2
+rm -rf "$out"
+mkdir -p "$out"
+fails=0
+check() { # check NAME COMMAND...
+	name=$1
+	shift
+	if "$@"; then echo "ok   $name"; else echo "FAIL $name"; fails=$((fails + 1)); fi
+}
+# jq-like checks with python3 (a dependency of python3-glad).
+json() { # json FILE PYTHON-EXPRESSION over d
+	python3 -c "import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if ($2) else 1)" "$1"
+}
+jsonl() { # jsonl FILE PYTHON-EXPRESSION over rows
+	python3 -c "import json,sys; rows=[json.loads(l) for l in open(sys.argv[1])]; sys.exit(0 if ($2) else 1)" "$1"
+}
+
+"$tb" run --backend null selftest:behaviour=pass --out "$out/pass" --quiet >/dev/null 2>&1
+check "a passing case exits 0" test $? -eq 0
+check "results.json schema and fields" json "$out/pass/results.json" \
+	"d['schema']=='texbench-results/1' and d['environment']['cores']>=1 and 'LP_NUM_THREADS' in d['environment'] \
+	 and d['texbench']['version'] and d['backends'][0]['name']=='null' and d['backends'][0]['caps']['api']=='null' \
+	 and all(k in d['cases'][0] for k in ['case','technique','backend','params','status','reason','frame_ms','gpu_ms','verify','images']) \
+	 and d['cases'][0]['status']=='PASS' and d['cases'][0]['params']=={'behaviour':'pass','ms':'1'}"
+check "frame statistics are complete" json "$out/pass/results.json" \
+	"all(k in d['cases'][0]['frame_ms'] for k in ['median','p5','p95','p99','mean','sd','mad','cv','n','ci95']) \
+	 and d['cases'][0]['frame_ms']['ci95'][0] <= d['cases'][0]['frame_ms']['median'] <= d['cases'][0]['frame_ms']['ci95'][1] \
+	 and d['cases'][0]['gpu_ms'] is None and d['cases'][0]['verify']['total_pixels']==256*256"
+
+"$tb" run --backend null selftest:behaviour=fail --out "$out/fail" --quiet >/dev/null 2>&1
+check "a failing case exits 1" test $? -eq 1
+check "FAIL counts every pixel and keeps three images" json "$out/fail/results.json" \
+	"d['cases'][0]['status']=='FAIL' and d['cases'][0]['verify']['failed_pixels']==65536 \
+	 and sorted(d['cases'][0]['images'])==['mask','reference','rendered']"
+check "the images exist" test -s "$out/fail/images/null/selftest.fail.mask.png" -a \
+	-s "$out/fail/images/null/selftest.fail.rendered.png" -a -s "$out/fail/images/null/selftest.fail.reference.png"
+
+"$tb" run --backend null selftest:behaviour=crash selftest:behaviour=pass --out "$out/crash" --quiet >/dev/null 2>&1
+check "a crash exits 1" test $? -eq 1
+check "the crash is CRASH and the next case still runs" jsonl "$out/crash/results.jsonl" \
+	"[r['status'] for r in rows]==['CRASH','PASS'] and 'signal 11' in rows[0]['reason']"
+
+"$tb" run --backend null selftest:behaviour=hang selftest:behaviour=pass --timeout 1 --out "$out/hang" --quiet >/dev/null 2>&1
+check "a hang exits 1" test $? -eq 1
+check "the hang is TIMEOUT and the next case still runs" jsonl "$out/hang/results.jsonl" \
+	"[r['status'] for r in rows]==['TIMEOUT','PASS']"
+
+"$tb" run --backend null selftest:behaviour=error selftest:behaviour=unsupported --out "$out/err" --quiet >/dev/null 2>&1
+check "INTERNAL_ERROR and NOT_SUPPORTED are not failures (exit 0)" test $? -eq 0
+check "a harness error is INTERNAL_ERROR, never FAIL" jsonl "$out/err/results.jsonl" \
+	"[r['status'] for r in rows]==['INTERNAL_ERROR','NOT_SUPPORTED'] and 'planted' in rows[0]['reason']"
+
+"$tb" run --backend null selftest:behaviour=pass --frames 7 --warmup 2 --out "$out/frames" --quiet >/dev/null 2>&1
+check "--frames N times exactly N frames" json "$out/frames/results.json" "d['cases'][0]['frame_ms']['n']==7"
+"$tb" run --backend null selftest:behaviour=slow:ms=20 --time-cap 0.3 --out "$out/cap" --quiet >/dev/null 2>&1
+check "the time cap ends an adaptive run" json "$out/cap/results.json" \
+	"5 <= d['cases'][0]['frame_ms']['n'] <= 20 and abs(d['cases'][0]['frame_ms']['median']-20) < 10"
+
+VK_ICD_FILENAMES=/nonexistent.json VK_DRIVER_FILES=/nonexistent.json \
+	"$tb" run --backend vk,null selftest:behaviour=pass --out "$out/novk" --quiet >/dev/null 2>&1
+check "a backend that cannot start is NOT_SUPPORTED and the others run" json "$out/novk/results.json" \
+	"[(c['backend'],c['status']) for c in d['cases']]==[('vk','NOT_SUPPORTED'),('null','PASS')] \
+	 and d['cases'][0]['reason'] and d['backends'][0]['started']==False"
+
+"$tb" run --backend null selftest:behaviour=pass --out "$out/quiet" >"$out/stdout.txt" 2>"$out/stderr.txt"
+check "no progress line when stderr is not a terminal" sh -c "! grep -q \"\$(printf '\\r')\" '$out/stderr.txt'"
+check "the summary table names the case and where results are" sh -c \
+	"grep -q 'selftest.pass.*null.*PASS' '$out/stdout.txt' && grep -q 'results: $out/quiet/results.json' '$out/stdout.txt'"
+if command -v script >/dev/null 2>&1; then
+	script -qec "$tb run --backend null selftest:behaviour=pass --out $out/tty --quiet" /dev/null >"$out/tty.txt" 2>&1
+	check "a progress line on a terminal" grep -q '\[1/1\] null selftest.pass' "$out/tty.txt"
+fi
+
+echo "$fails failed"
+test "$fails" -eq 0

@@ -707,6 +707,62 @@ static void test_level_range(void)
 	tb_ref_level_range(&img, &s, TB_FILTER_LINEAR, -1e9f, 0.5f, 0.5f, 0.5f, lo, hi);
 	check(lo[0] == 10 / 255.0f && hi[0] == 10 / 255.0f,
 	      "LINEAR CLAMP_TO_EDGE range u in [-1e9, 0.5]: only texel 0, got [%g,%g]", lo[0], hi[0]);
+	/* wide intervals (more than one strip of 32 columns): R = 4 i on 64x2,
+	 * G marks texel 40 only */
+	static uint8_t wide[64 * 2 * 4];
+	for (int j = 0; j < 2; j++)
+		for (int i = 0; i < 64; i++)
+			rgba8(wide + 4 * (j * 64 + i), 4 * i, i == 40 && j == 1 ? 255 : 0, 0, 255);
+	tb_ref_image wimg = { 64, 2, wide };
+	s.wrap_t = TB_WRAP_CLAMP_TO_EDGE;
+	tb_ref_level_range(&wimg, &s, TB_FILTER_LINEAR, 3.2f, 50.7f, 0.5f, 0.5f, lo, hi);
+	check_float("LINEAR range u in [3.2,50.7] lo = lerp(T2,T3,0.7)", lo[0], 10.8f / 255, 1e-5f);
+	check_float("LINEAR range u in [3.2,50.7] hi = lerp(T50,T51,0.2)", hi[0], 200.8f / 255, 1e-5f);
+	tb_ref_level_range(&wimg, &s, TB_FILTER_NEAREST, 3.2f, 50.7f, 0.5f, 1.5f, lo, hi);
+	check(lo[0] == 12 / 255.0f && hi[0] == 200 / 255.0f && hi[1] == 1.0f && lo[1] == 0.0f,
+	      "NEAREST range u in [3.2,50.7] x rows 0..1: R [12,200]/255 and the marked texel 40, got R [%g,%g] G "
+	      "[%g,%g]", lo[0] * 255, hi[0] * 255, lo[1], hi[1]);
+	/* NEAREST over 58 columns of random texels equals the brute-force min/max */
+	for (int i = 0; i < 64 * 2 * 4; i++)
+		wide[i] = (uint8_t)(rng() & 255);
+	s.wrap_s = TB_WRAP_REPEAT;
+	tb_ref_level_range(&wimg, &s, TB_FILTER_NEAREST, -20.3f, 37.9f, 0.2f, 1.9f, lo, hi);
+	float blo[4] = { 1, 1, 1, 1 }, bhi[4] = { 0, 0, 0, 0 };
+	for (int j = 0; j < 2; j++)
+		for (int i = -21; i <= 37; i++)
+			for (int k = 0; k < 4; k++) {
+				float v = wide[4 * (j * 64 + ((i + 64) % 64)) + k] / 255.0f;
+				blo[k] = v < blo[k] ? v : blo[k];
+				bhi[k] = v > bhi[k] ? v : bhi[k];
+			}
+	check(near4(lo, blo, 0) && near4(hi, bhi, 0),
+	      "NEAREST REPEAT range u in [-20.3,37.9] (two strips) equals brute force: lo (%g %g %g %g) want (%g %g "
+	      "%g %g), hi (%g %g %g %g) want (%g %g %g %g)",
+	      lo[0], lo[1], lo[2], lo[3], blo[0], blo[1], blo[2], blo[3], hi[0], hi[1], hi[2], hi[3], bhi[0], bhi[1],
+	      bhi[2], bhi[3]);
+	/* every column of a wide interval is visited: mark one at a time */
+	int missed = 0, first_missed = 0;
+	for (int mk = -21; mk <= 37; mk++) {
+		memset(wide, 100, sizeof wide);
+		wide[4 * (64 + (mk + 64) % 64)] = 200;
+		tb_ref_level_range(&wimg, &s, TB_FILTER_NEAREST, -20.3f, 37.9f, 0.2f, 1.9f, lo, hi);
+		if (hi[0] != 200 / 255.0f && missed++ == 0)
+			first_missed = mk;
+		/* LINEAR: quads -21..37, the first with alpha in [0.7, 1]: texel
+		 * -21 gets at most 0.3 of the weight (0.3 * 200 + 0.7 * 100) */
+		tb_ref_level_range(&wimg, &s, TB_FILTER_LINEAR, -20.3f + 0.5f, 37.9f + 0.5f, 0.7f, 1.9f, lo, hi);
+		if (fabsf(hi[0] - (mk == -21 ? 130 : 200) / 255.0f) > 1e-5f && missed++ == 0)
+			first_missed = mk;
+	}
+	check(missed == 0, "wide NEAREST/LINEAR ranges visit every column: %d misses, first column %d", missed,
+	      first_missed);
+	/* beyond the visit cap on a large level: a coarse but sound bound */
+	static uint8_t big[128 * 64 * 4];
+	memset(big, 100, sizeof big);
+	tb_ref_image bimg = { 128, 64, big };
+	tb_ref_level_range(&bimg, &s, TB_FILTER_LINEAR, 0.0f, 100.0f, 0.0f, 60.0f, lo, hi);
+	check(lo[0] <= 100 / 255.0f && hi[0] >= 100 / 255.0f, "LINEAR range of 100x60 texels on 128x64 stays sound, "
+							       "got [%g,%g]", lo[0], hi[0]);
 	s.wrap_s = TB_WRAP_MIRRORED_REPEAT;
 	tb_ref_level_range(&img, &s, TB_FILTER_LINEAR, -1e9f, 1e9f, -1e9f, 1e9f, lo, hi);
 	check(lo[0] <= 10 / 255.0f && hi[0] >= 1.0f, "LINEAR MIRRORED range of a huge interval covers all, got [%g,%g]",

@@ -1,0 +1,299 @@
+/* test_verify.c - the reference rasterizer and the verifier, on the CPU.
+ *
+ * Every verdict is shown to turn: an exact image passes, a planted defect
+ * (one wrong pixel, the nearest filter where linear was asked, a wrong mip
+ * level, a wrong wrap rule in the reference) fails, a legal alternative (the
+ * other NEAREST_MIPMAP rounding) passes, a slightly-off colour gives a
+ * QUALITY_WARNING. The rasterizer is checked for perspective-correct
+ * varyings, the top-left rule and 2x2-quad derivatives.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bench/harness.h"
+
+static int checks, failures;
+
+#define CHECK(cond, ...)                                                                                               \
+	do {                                                                                                           \
+		checks++;                                                                                              \
+		if (!(cond)) {                                                                                         \
+			failures++;                                                                                    \
+			printf("FAIL %s:%d: ", __FILE__, __LINE__);                                                    \
+			printf(__VA_ARGS__);                                                                           \
+			printf("\n");                                                                                  \
+		}                                                                                                      \
+	} while (0)
+
+#define W 128
+#define H 128
+
+/* A filters case rendered by the reference alone. */
+typedef struct scene {
+	const tb_technique *t;
+	void *state;
+	tb_ref_target *ref;
+	uint8_t *px;
+} scene;
+
+static bool scene_make(scene *s, const char *opts)
+{
+	memset(s, 0, sizeof *s);
+	s->t = tb_technique_find("filters");
+	tb_params p;
+	char err[TB_ERR_LEN];
+	tb_case_env env = { .width = W, .height = H };
+	if (!tb_params_parse(s->t, opts, &p, err, sizeof err) || s->t->prepare(&s->state, &p, &env) != TB_OK) {
+		printf("cannot prepare filters:%s: %s %s\n", opts, err, env.reason);
+		return false;
+	}
+	s->ref = tb_ref_target_create(W, H);
+	s->px = malloc(W * H * 4);
+	if (s->t->reference(s->state, s->ref, &env) != TB_OK)
+		return false;
+	tb_ref_target_rgba8(s->ref, s->px);
+	return true;
+}
+
+static void scene_free(scene *s)
+{
+	tb_ref_target_destroy(s->ref);
+	free(s->px);
+	if (s->state)
+		s->t->release(s->state);
+}
+
+static const tb_caps gl_caps = { .api = "OpenGL", .subtexel_bits = 8, .mipmap_bits = 6, .max_lod_bias = 16,
+				 .max_anisotropy = 16 };
+
+static tb_verify_result judge(const scene *ref, const uint8_t *rendered, uint8_t *mask)
+{
+	tb_verify_profile strict = tb_verify_strict(&gl_caps), relaxed = tb_verify_relaxed(&gl_caps);
+	tb_verify_result r;
+	tb_verify(ref->ref, ref->px, rendered, &strict, &relaxed, mask, &r);
+	return r;
+}
+
+static void test_exact_and_one_pixel(void)
+{
+	scene s;
+	if (!scene_make(&s, "min=linear_mipmap_linear")) {
+		CHECK(0, "scene");
+		return;
+	}
+	tb_verify_result r = judge(&s, s.px, NULL);
+	CHECK(r.status == TB_STATUS_PASS && r.fast_path_pixels == W * H, "exact image: %s, %d fast-path pixels",
+	      tb_status_name(r.status), r.fast_path_pixels);
+
+	uint8_t *img = malloc(W * H * 4), *mask = malloc(W * H * 4);
+	memcpy(img, s.px, W * H * 4);
+	size_t at = ((size_t)20 * W + 64) * 4; /* a floor pixel near the bottom */
+	img[at] = (uint8_t)(img[at] ^ 0x80);
+	r = judge(&s, img, mask);
+	CHECK(r.status == TB_STATUS_FAIL && r.failed_pixels == 1, "one flipped pixel: %s, %d failed",
+	      tb_status_name(r.status), r.failed_pixels);
+	CHECK(mask[at] == 255 && mask[at + 1] == 0 && mask[at + 2] == 0, "the mask is red at the failed pixel");
+	CHECK(mask[at + 8] == 0 && mask[at + 9] == 0, "the mask is black where pixels pass");
+
+	/* +2/255 on every channel of the floor: inside the strict threshold for
+	 * linear filtering (2^-6); the same on the clear colour is not. */
+	for (int i = 0; i < W * H * 4; i++)
+		img[i] = (uint8_t)(!s.ref->pixels[i / 4].covered ? s.px[i] : s.px[i] > 253 ? s.px[i] - 2 : s.px[i] + 2);
+	r = judge(&s, img, NULL);
+	CHECK(r.status == TB_STATUS_PASS, "+2/255 on the floor of a linear case: %s (%d warned, %d failed)",
+	      tb_status_name(r.status), r.warned_pixels, r.failed_pixels);
+	free(img);
+	free(mask);
+	scene_free(&s);
+}
+
+/* Colour off by 3/255 on a nearest case: outside the strict threshold
+ * (2^-7), inside the relaxed one (2^-6): QUALITY_WARNING. */
+static void test_quality_warning(void)
+{
+	scene s;
+	if (!scene_make(&s, "view=closeup:min=nearest:mag=nearest")) {
+		CHECK(0, "scene");
+		return;
+	}
+	uint8_t *img = malloc(W * H * 4);
+	for (int i = 0; i < W * H * 4; i++)
+		img[i] = (uint8_t)((i & 3) == 3 ? s.px[i] : s.px[i] > 252 ? s.px[i] - 3 : s.px[i] + 3);
+	tb_verify_result r = judge(&s, img, NULL);
+	CHECK(r.status == TB_STATUS_QUALITY_WARNING && r.warned_pixels > 0 && r.failed_pixels == 0,
+	      "3/255 off on nearest: %s (%d warned, %d failed)", tb_status_name(r.status), r.warned_pixels,
+	      r.failed_pixels);
+	for (int i = 0; i < W * H * 4; i++)
+		img[i] = (uint8_t)((i & 3) == 3 ? s.px[i] : s.px[i] > 240 ? s.px[i] - 12 : s.px[i] + 12);
+	r = judge(&s, img, NULL);
+	CHECK(r.status == TB_STATUS_FAIL, "12/255 off on nearest: %s", tb_status_name(r.status));
+	free(img);
+	scene_free(&s);
+}
+
+/* The image of another case judged against this case's reference. */
+static tb_verify_result cross(const char *expected_opts, const char *rendered_opts)
+{
+	scene e, r;
+	tb_verify_result v = { .status = TB_STATUS_INTERNAL_ERROR };
+	if (scene_make(&e, expected_opts) && scene_make(&r, rendered_opts))
+		v = judge(&e, r.px, NULL);
+	scene_free(&e);
+	scene_free(&r);
+	return v;
+}
+
+static void test_planted_filter_defects(void)
+{
+	tb_verify_result v;
+	v = cross("view=closeup:min=linear:mag=linear", "view=closeup:min=linear:mag=nearest");
+	CHECK(v.status == TB_STATUS_FAIL, "nearest where linear magnification was asked: %s (%d failed)",
+	      tb_status_name(v.status), v.failed_pixels);
+	v = cross("min=linear_mipmap_linear", "min=linear");
+	CHECK(v.status == TB_STATUS_FAIL, "mipmaps ignored: %s (%d failed)", tb_status_name(v.status), v.failed_pixels);
+	v = cross("min=linear_mipmap_linear", "min=linear_mipmap_linear:bias=1");
+	CHECK(v.status == TB_STATUS_FAIL, "one level too coarse: %s (%d failed)", tb_status_name(v.status),
+	      v.failed_pixels);
+	v = cross("min=linear_mipmap_nearest", "min=linear_mipmap_linear");
+	CHECK(v.status == TB_STATUS_FAIL, "trilinear where mipmap-nearest was asked: %s (%d failed)",
+	      tb_status_name(v.status), v.failed_pixels);
+	v = cross("view=closeup:min=linear:mag=linear:wrap=repeat", "view=closeup:min=linear:mag=linear:wrap=clamp_to_edge");
+	CHECK(v.status == TB_STATUS_FAIL, "clamp where repeat was asked: %s (%d failed)", tb_status_name(v.status),
+	      v.failed_pixels);
+	v = cross("view=closeup:min=linear:mag=linear:wrap=clamp_to_border",
+		  "view=closeup:min=linear:mag=linear:wrap=clamp_to_edge");
+	CHECK(v.status == TB_STATUS_FAIL, "edge where border was asked: %s", tb_status_name(v.status));
+	/* Control of the control: a case against itself passes. */
+	v = cross("min=linear_mipmap_nearest", "min=linear_mipmap_nearest");
+	CHECK(v.status == TB_STATUS_PASS, "a case against itself: %s", tb_status_name(v.status));
+}
+
+/* A LOD off by less than the LOD precision (2^-6) is legal. */
+static void test_lod_precision_is_legal(void)
+{
+	tb_verify_result v = cross("min=linear_mipmap_linear", "min=linear_mipmap_linear:bias=0.01");
+	CHECK(v.status == TB_STATUS_PASS, "LOD 0.01 off: %s (%d failed, %d warned)", tb_status_name(v.status),
+	      v.failed_pixels, v.warned_pixels);
+}
+
+/* A reference with a wrong mirror rule no longer accepts the right image. */
+static void test_wrong_wrap_rule(void)
+{
+	scene good, bad;
+	const char *opts = "view=closeup:min=linear:mag=nearest:wrap=mirrored_repeat";
+	bool ok = scene_make(&good, opts);
+	/* The defect stays planted while judging: the verifier's ranges come
+	 * from the same (wrong) rules as the reference image. */
+	tb__ref_defect_wrap = 1;
+	ok = scene_make(&bad, opts) && ok;
+	if (ok) {
+		tb_verify_result r = judge(&bad, good.px, NULL);
+		CHECK(r.status == TB_STATUS_FAIL, "right image against a wrong-wrap reference: %s (%d failed)",
+		      tb_status_name(r.status), r.failed_pixels);
+	} else {
+		CHECK(0, "scenes");
+	}
+	tb__ref_defect_wrap = 0;
+	scene_free(&good);
+	scene_free(&bad);
+}
+
+/* --- rasterizer ---------------------------------------------------------------- */
+
+static void pass_vs(const void *u, const float *v, tb_ref_vertex_out *out)
+{
+	(void)u;
+	memcpy(out->clip, v, 4 * sizeof(float));
+	out->var[0] = v[4];
+}
+
+static void var_fs(const void *u, tb_ref_frag *f, float out[4])
+{
+	(void)u;
+	out[0] = f->var[0];
+	out[1] = out[2] = 0;
+	out[3] = 1;
+}
+
+static void test_raster(void)
+{
+	tb_ref_target *t = tb_ref_target_create(16, 16);
+	/* A full-screen quad as two triangles with w varying: the varying must
+	 * be perspective-correct, and every pixel covered exactly once. */
+	const float v[] = {
+		-2, -2, 0, 2, 0, /* (x, y, z, w) varying; w = 2 at the left */
+		1, -1, 0, 1, 1,
+		1, 1, 0, 1, 1,
+		-2, 2, 0, 2, 0,
+	};
+	const uint32_t idx[] = { 0, 1, 2, 0, 2, 3 };
+	tb_ref_clear(t, (float[4]){ 0, 0, 0, 0 });
+	tb_ref_draw(t, &(tb_ref_draw_desc){ .vs = pass_vs, .fs = var_fs, .vertices = v, .floats_per_vertex = 5,
+					    .indices = idx, .count = 6, .varyings = 1, .blend = TB_BLEND_NONE });
+	int covered = 0;
+	float worst = 0;
+	for (int y = 0; y < 16; y++)
+		for (int x = 0; x < 16; x++) {
+			const tb_ref_pixel *p = &t->pixels[y * 16 + x];
+			covered += p->covered;
+			/* NDC x of the pixel centre, then the perspective-correct varying:
+			 * at NDC x the clip-space point is a blend with screen weight a,
+			 * varying = a*(0/2) + (1-a)... solved in closed form below. */
+			float nx = ((float)x + 0.5f) / 8.0f - 1.0f;
+			/* Edge from (x=-1,w=2,var 0) to (x=1,w=1,var 1): with b the clip
+			 * blend, nx = (-2 + 3b) / (2 - b)  =>  b = (2 nx + 2) / (3 + nx). */
+			float b = (2 * nx + 2) / (3 + nx);
+			worst = fmaxf(worst, fabsf(t->color[(y * 16 + x) * 4] - b));
+		}
+	CHECK(covered == 256, "quad of two triangles covers every pixel once: %d", covered);
+	CHECK(worst < 1e-5f, "perspective-correct varying: worst error %g", worst);
+
+	/* Additive coverage count: a shared edge must not be drawn twice.
+	 * Draw the two halves separately with alpha blending of alpha 0.5. */
+	tb_ref_clear(t, (float[4]){ 0, 0, 0, 0 });
+	tb_ref_draw(t, &(tb_ref_draw_desc){ .vs = pass_vs, .fs = var_fs, .vertices = v, .floats_per_vertex = 5,
+					    .indices = idx, .count = 3, .varyings = 1 });
+	int first = 0;
+	for (int i = 0; i < 256; i++)
+		first += t->pixels[i].covered;
+	tb_ref_clear(t, (float[4]){ 0, 0, 0, 0 });
+	tb_ref_draw(t, &(tb_ref_draw_desc){ .vs = pass_vs, .fs = var_fs, .vertices = v, .floats_per_vertex = 5,
+					    .indices = idx + 3, .count = 3, .varyings = 1 });
+	int second = 0;
+	for (int i = 0; i < 256; i++)
+		second += t->pixels[i].covered;
+	CHECK(first + second == 256, "top-left rule: halves cover %d + %d pixels, expected 256 in all", first, second);
+	tb_ref_target_destroy(t);
+
+	/* Derivatives: the floor's lookups carry quad differences that match
+	 * the neighbouring pixel's coordinate. */
+	scene s;
+	if (scene_make(&s, "min=linear_mipmap_linear")) {
+		const tb_ref_pixel *a = &s.ref->pixels[10 * W + 40], *b = &s.ref->pixels[10 * W + 41];
+		const tb_ref_pixel *c = &s.ref->pixels[11 * W + 40];
+		CHECK(a->covered && a->lookups == 1, "floor pixel records one lookup");
+		CHECK(fabsf(a->lookup[0].ddx[0] - (b->lookup[0].coord[0] - a->lookup[0].coord[0])) < 1e-6f,
+		      "ddx is the difference across the quad");
+		CHECK(fabsf(a->lookup[0].ddy[1] - (c->lookup[0].coord[1] - a->lookup[0].coord[1])) < 1e-6f,
+		      "ddy is the difference across the quad");
+		const tb_ref_pixel *sky = &s.ref->pixels[(H - 2) * W + 5];
+		CHECK(!sky->covered, "the sky is not covered");
+	} else {
+		CHECK(0, "scene");
+	}
+	scene_free(&s);
+}
+
+int main(void)
+{
+	test_exact_and_one_pixel();
+	test_quality_warning();
+	test_planted_filter_defects();
+	test_lod_precision_is_legal();
+	test_wrong_wrap_rule();
+	test_raster();
+	printf("%d checks, %d failed\n", checks, failures);
+	return failures ? 1 : 0;
+}

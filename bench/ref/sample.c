@@ -19,7 +19,7 @@ int tb__ref_defect_wrap;
 #define IDX_LIMIT (1 << 29)
 /* Most quads (or texels) a level range visits before it falls back to a
  * coarser sound superset (the whole level, or [0,1]). */
-#define RANGE_VISIT_CAP 16384
+#define RANGE_VISIT_CAP 4096
 
 /* RGBA8 to float, c / 255 (folded at compile time, correctly rounded). */
 #define U1(i) (float)(i) / 255.0f
@@ -27,6 +27,17 @@ int tb__ref_defect_wrap;
 #define U16(i) U4(i), U4(i + 4), U4(i + 8), U4(i + 12)
 #define U64(i) U16(i), U16(i + 16), U16(i + 32), U16(i + 48)
 static const float unorm8[256] = { U64(0), U64(64), U64(128), U64(192) };
+
+/* Plain compares: for values that are never NaN, and libm's fminf is a call. */
+static float minf(float a, float b)
+{
+	return b < a ? b : a;
+}
+
+static float maxf(float a, float b)
+{
+	return b > a ? b : a;
+}
 
 static int clampi(int x, int lo, int hi)
 {
@@ -372,17 +383,6 @@ static void range_empty(float lo[4], float hi[4])
 	}
 }
 
-/* Plain compares: colours are never NaN here, and libm's fminf is a call. */
-static float minf(float a, float b)
-{
-	return b < a ? b : a;
-}
-
-static float maxf(float a, float b)
-{
-	return b > a ? b : a;
-}
-
 static void range_add(float lo[4], float hi[4], const float c[4])
 {
 	for (int k = 0; k < 4; k++) {
@@ -545,6 +545,14 @@ static void level_range(const source *c, int level, const tb_ref_image *img, tb_
 				const float *t00 = r0[i - sa], *t10 = r0[i - sa + 1];
 				const float *t01 = r1[i - sa], *t11 = r1[i - sa + 1];
 				float a0 = i == x.a ? x.w_lo : 0.0f, a1 = i == x.b ? x.w_hi : 1.0f;
+				if (a0 == 0.0f && a1 == 1.0f && b0 == 0.0f && b1 == 1.0f) {
+					/* all weights: the corners are the texels */
+					range_add(lo, hi, t00);
+					range_add(lo, hi, t10);
+					range_add(lo, hi, t01);
+					range_add(lo, hi, t11);
+					continue;
+				}
 				/* bilinear in (alpha, beta): extremes at the weight corners */
 				bilerp(t00, t10, t01, t11, a0, b0, r);
 				range_add(lo, hi, r);
@@ -710,10 +718,10 @@ void tb_ref_lookup_range_cube(const tb_ref_texture *tex, const tb_sampler_desc *
 				float sc, tc, ma;
 				face_coords(face, p, &sc, &tc, &ma);
 				float ps = (sc / ma + 1.0f) * 0.5f, pt = (tc / ma + 1.0f) * 0.5f;
-				smin = fminf(smin, ps);
-				smax = fmaxf(smax, ps);
-				tmin = fminf(tmin, pt);
-				tmax = fmaxf(tmax, pt);
+				smin = minf(smin, ps);
+				smax = maxf(smax, ps);
+				tmin = minf(tmin, pt);
+				tmax = maxf(tmax, pt);
 			}
 			st[0] = fminf(fmaxf(smin, 0.0f), 1.0f);
 			st[1] = fminf(fmaxf(smax, 0.0f), 1.0f);

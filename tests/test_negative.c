@@ -1,0 +1,86 @@
+/* test_negative.c - negative controls on the real backends: planted
+ * defects must turn their cases to FAIL, and the same cases without the
+ * defect must not (the control of the control).
+ *
+ * Defects: shaders from tests/defects (the --shader-dir overlay) that
+ * sample NEAREST where LINEAR was asked, ignore mipmaps, or pick a level too
+ * coarse; and a reference whose MIRRORED_REPEAT rule is wrong.
+ * Usage: test_negative BACKEND... (exit 77 when no backend opens).
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "bench/harness.h"
+
+static int checks, failures, opened;
+
+typedef struct control {
+	const char *what;
+	const char *opts;    /* filters case */
+	const char *define;  /* planted shader defect, or NULL */
+	bool wrap_defect;    /* planted reference defect */
+} control;
+
+static const control controls[] = {
+	{ "nearest where linear was asked", "view=closeup:min=linear:mag=linear:tex=npot", "TB_DEFECT_NEAREST", false },
+	{ "mipmaps ignored", "min=linear_mipmap_linear", "TB_DEFECT_NO_MIPMAPS", false },
+	{ "the wrong level", "min=linear_mipmap_linear", "TB_DEFECT_WRONG_LEVEL", false },
+	{ "clamp where repeat was asked, anisotropic", "min=linear_mipmap_linear:aniso=16:tex=npot", "TB_DEFECT_CLAMP", false },
+	{ "a reference with a wrong wrap rule", "view=closeup:min=linear:mag=nearest:wrap=mirrored_repeat", NULL, true },
+};
+
+static bool run(const char *backend, const control *c, bool planted, tb_status *status, int *failed)
+{
+	char defines[128] = "", err[TB_ERR_LEN];
+	if (planted && c->define)
+		snprintf(defines, sizeof defines, "#define %s 1\n", c->define);
+	tb_device *dev = tb_device_open(backend,
+					&(tb_device_opts){ .shader_dir = planted && c->define ? TB_TEST_DEFECTS : NULL,
+							   .defines = defines[0] ? defines : NULL },
+					err, sizeof err);
+	if (!dev) {
+		printf("skip %s: %s\n", backend, err);
+		return false;
+	}
+	opened++;
+	tb_run_config cfg = tb_run_config_defaults();
+	cfg.frames = 1;
+	cfg.warmup = 0;
+	cfg.out_dir = TB_TEST_OUT;
+	tb_case tc = { .tech = tb_technique_find("filters") };
+	tb_params_parse(tc.tech, c->opts, &tc.params, err, sizeof err);
+	tb_case_name(tc.tech, &tc.params, tc.name, sizeof tc.name);
+	tb__ref_defect_wrap = planted && c->wrap_defect;
+	tb_case_result r;
+	tb_run_case(&cfg, dev, &tc, &r);
+	tb__ref_defect_wrap = 0;
+	*status = r.status;
+	*failed = r.verify.failed_pixels;
+	if (r.status != TB_STATUS_PASS && r.status != TB_STATUS_QUALITY_WARNING && r.status != TB_STATUS_FAIL)
+		printf("  %s %s: %s: %s\n", backend, tc.name, tb_status_name(r.status), r.reason);
+	tb_device_close(dev);
+	return true;
+}
+
+int main(int argc, char **argv)
+{
+	for (int b = 1; b < argc; b++)
+		for (size_t i = 0; i < sizeof controls / sizeof controls[0]; i++) {
+			const control *c = &controls[i];
+			tb_status with, without;
+			int fw, fo;
+			if (!run(argv[b], c, true, &with, &fw) || !run(argv[b], c, false, &without, &fo))
+				continue;
+			checks += 2;
+			bool ok_with = with == TB_STATUS_FAIL, ok_without = without == TB_STATUS_PASS ||
+									   without == TB_STATUS_QUALITY_WARNING;
+			failures += !ok_with + !ok_without;
+			printf("%s %s: %s: planted %s (%d pixels failed), clean %s (%d)\n",
+			       ok_with && ok_without ? "ok  " : "FAIL", argv[b], c->what, tb_status_name(with), fw,
+			       tb_status_name(without), fo);
+		}
+	printf("%d checks, %d failed\n", checks, failures);
+	if (!opened)
+		return 77;
+	return failures ? 1 : 0;
+}
