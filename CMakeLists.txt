@@ -72,7 +72,7 @@ add_library(tb_core STATIC
   techniques/selftest.c
 )
 target_include_directories(tb_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/bench)
-target_compile_options(tb_core PRIVATE $<$<COMPILE_LANGUAGE:C>:${TB_WARN}>)
+target_compile_options(tb_core PRIVATE ${TB_WARN})
 target_compile_definitions(tb_core PUBLIC
   TB_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders"
   TB_GOLDEN_DIR="${CMAKE_SOURCE_DIR}/golden"

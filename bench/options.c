@@ -3,6 +3,7 @@
 #include "technique.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static int option_index(const tb_technique *t, const char *name, size_t len)
@@ -79,6 +80,14 @@ bool tb_params_parse(const tb_technique *t, const char *spec, tb_params *p, char
 		if (!value_allowed(t->options[idx].allowed, v)) {
 			snprintf(err, errlen, "%s: option '%s' has no value '%s' (allowed: %s)", t->name,
 				 t->options[idx].name, v, t->options[idx].allowed);
+			return false;
+		}
+		const tb_option *o = &t->options[idx];
+		char *num_end;
+		float num = strtof(v, &num_end);
+		if (o->numeric && (num_end == v || *num_end || !(num >= o->min && num <= o->max))) {
+			snprintf(err, errlen, "%s: option '%s' has value '%s', expected a number in [%g, %g]", t->name,
+				 o->name, v, o->min, o->max);
 			return false;
 		}
 		memcpy(p->value[idx], v, vlen + 1);

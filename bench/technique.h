@@ -30,6 +30,8 @@ typedef struct tb_option {
 	const char *help;
 	const char *case_prefix;  /* in case names: prefix + value ("min_" + "linear") */
 	bool omit_default;        /* leave the option out of case names when default */
+	bool numeric;             /* the value must be a number in [min, max] */
+	float min, max;
 } tb_option;
 
 /* Option values of one case, in the order of the technique's options. */

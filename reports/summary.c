@@ -20,7 +20,7 @@ void tb_summary_print(FILE *out, const cJSON *cases)
 	int counts[TB_STATUS_COUNT] = { 0 };
 	double worst_check = -1;
 	const char *worst_case = "";
-	fprintf(out, "%-64s %-7s %-15s %9s %9s %6s %9s\n", "case", "backend", "status", "median_ms", "gpu_ms",
+	fprintf(out, "%-72s %-7s %-15s %9s %9s %6s %9s\n", "case", "backend", "status", "median_ms", "gpu_ms",
 		"n", "check_ms");
 	const cJSON *c;
 	cJSON_ArrayForEach(c, cases)
@@ -46,7 +46,7 @@ void tb_summary_print(FILE *out, const cJSON *cases)
 				worst_case = text(c, "case");
 			}
 		}
-		fprintf(out, "%-64s %-7s %-15s %9s %9s %6s %9s\n", text(c, "case"), text(c, "backend"), status, med, gpu,
+		fprintf(out, "%-72s %-7s %-15s %9s %9s %6s %9s\n", text(c, "case"), text(c, "backend"), status, med, gpu,
 			n, chk);
 		const char *reason = text(c, "reason");
 		if (s != TB_STATUS_PASS && reason[0])

@@ -37,8 +37,8 @@ static const tb_option options[] = {
 	  .help = "power-of-two (128x128, close-up 8x8) or non-power-of-two (100x60, close-up 7x5) texture" },
 	{ .name = "aniso", .def = "1", .allowed = "1|2|4|8|16", .case_prefix = "aniso", .omit_default = true,
 	  .help = "maximum anisotropy" },
-	{ .name = "bias", .def = "0", .case_prefix = "bias_", .omit_default = true,
-	  .help = "LOD bias, a number in [-4, 4]" },
+	{ .name = "bias", .def = "0", .case_prefix = "bias_", .omit_default = true, .numeric = true, .min = -4,
+	  .max = 4, .help = "LOD bias, a number in [-4, 4]" },
 	{ .name = "bias_stage", .def = "sampler", .allowed = "sampler|shader", .case_prefix = "in_",
 	  .omit_default = true, .help = "where the bias is applied: sampler object or texture() argument" },
 };
@@ -174,13 +174,7 @@ static void release(void *sp)
 
 static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 {
-	char *end;
-	float bias = strtof(tb_param(p, "bias"), &end);
-	if (*end || !(bias >= -4 && bias <= 4)) {
-		snprintf(env->reason, sizeof env->reason, "filters: option 'bias' has value '%s', expected a number in [-4, 4]",
-			 tb_param(p, "bias"));
-		return TB_ERROR;
-	}
+	float bias = strtof(tb_param(p, "bias"), NULL); /* checked by the option parser */
 	state *s = calloc(1, sizeof *s);
 	if (!s) {
 		snprintf(env->reason, sizeof env->reason, "filters: out of memory");

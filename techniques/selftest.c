@@ -22,7 +22,7 @@
 static const tb_option options[] = {
 	{ .name = "behaviour", .def = "pass", .allowed = "pass|fail|crash|hang|error|unsupported|slow",
 	  .help = "the fault to plant" },
-	{ .name = "ms", .def = "1", .case_prefix = "ms", .omit_default = true,
+	{ .name = "ms", .def = "1", .case_prefix = "ms", .omit_default = true, .numeric = true, .min = 0, .max = 10000,
 	  .help = "frame time in milliseconds for behaviour=slow" },
 };
 

@@ -33,6 +33,8 @@ expect "missing value" 2 "option '--out' needs a value" "$tb" run --out
 expect "unknown option" 2 "unknown option '--fast'" "$tb" run --fast
 expect "unknown technique" 2 "unknown technique 'blur' (techniques: filters" "$tb" run blur
 expect "bad option value" 2 "option 'wrap' has no value 'tile' (allowed: repeat|clamp_to_edge" "$tb" run filters:wrap=tile
+expect "bad number" 2 "option 'bias' has value 'lots', expected a number in \[-4, 4\]" "$tb" run filters:bias=lots
+expect "number out of range" 2 "option 'bias' has value '9', expected a number in \[-4, 4\]" "$tb" run filters:bias=9
 expect "unknown technique option" 2 "unknown option 'wrapp' (options: view, min, mag, wrap" "$tb" run filters:wrapp=repeat
 expect "glob matching nothing" 2 "--case 'nothing.*' matches no case" "$tb" run --case 'nothing.*'
 expect "golden rejects run options" 2 "golden: unknown argument '--frames'" "$tb" golden --frames 3
