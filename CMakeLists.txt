@@ -49,6 +49,10 @@ endif()
 
 # The library: harness, render interface, backends, reference, verifier,
 # reports and techniques. The binary and the tests link it.
+# Test and default assets (images in BMP, TGA and PNG, a manual mip chain),
+# written at build time by texbench's own generator: nothing binary in git.
+set(TB_ASSET_DIR ${CMAKE_BINARY_DIR}/assets)
+
 add_library(tb_core STATIC
   bench/render.c
   bench/spirv.c
@@ -71,11 +75,18 @@ add_library(tb_core STATIC
   techniques/filters.c
   techniques/selftest.c
 )
+# Sources being written for the second issue join once they exist. DEVGUARD
+foreach(src bench/ref/mipgen.c techniques/texenv.c techniques/mipmap_auto.c techniques/mipmap_manual.c bench/inputs.c)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/${src})
+    target_sources(tb_core PRIVATE ${src})
+  endif()
+endforeach()
 target_include_directories(tb_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/bench)
 target_compile_options(tb_core PRIVATE ${TB_WARN})
 target_compile_definitions(tb_core PUBLIC
   TB_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders"
   TB_GOLDEN_DIR="${CMAKE_SOURCE_DIR}/golden"
+  TB_ASSET_DIR="${TB_ASSET_DIR}"
   TB_VERSION="${PROJECT_VERSION}"
   TB_GIT_COMMIT="${TB_GIT_COMMIT}"
   _POSIX_C_SOURCE=200809L)

@@ -1319,3 +1319,10 @@ const tb_backend_ops tb__gl_egl_ops = {
 	.open = gl_open_egl,
 	GL_OPS_COMMON,
 };
+
+/* PLACEHOLDER until the compatibility-profile provider lands (helper). */
+const tb_backend_ops tb__gl_compat_ops = {
+	.name = "gl:compat",
+	.open = gl_open_osmesa,
+	GL_OPS_COMMON,
+};

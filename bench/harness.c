@@ -157,7 +157,23 @@ static void fail_case(tb_case_result *r, tb_status s, const char *reason)
 
 static tb_status status_of(tb_result res)
 {
-	return res == TB_NOT_SUPPORTED ? TB_STATUS_NOT_SUPPORTED : TB_STATUS_INTERNAL_ERROR;
+	return res == TB_NOT_SUPPORTED ? TB_STATUS_NOT_SUPPORTED
+	       : res == TB_BAD_INPUT	 ? TB_STATUS_FAIL
+					 : TB_STATUS_INTERNAL_ERROR;
+}
+
+/* Worse of two verdicts: PASS < QUALITY_WARNING < NOT_SUPPORTED < FAIL. */
+static tb_status worse(tb_status a, tb_status b)
+{
+	static const int rank[TB_STATUS_COUNT] = { [TB_STATUS_PASS] = 0, [TB_STATUS_QUALITY_WARNING] = 1,
+						   [TB_STATUS_NOT_SUPPORTED] = 2, [TB_STATUS_FAIL] = 3 };
+	return rank[b] > rank[a] ? b : a;
+}
+
+void tb_case_result_free(tb_case_result *r)
+{
+	cJSON_Delete(r->metrics);
+	r->metrics = NULL;
 }
 
 static bool make_dirs(const char *path)
@@ -208,7 +224,8 @@ static void save_images(const tb_run_config *cfg, tb_case_result *r, int w, int 
 
 uint8_t *tb_case_reference(const tb_case *c, int w, int h, char *err, size_t errlen)
 {
-	tb_case_env env = { .width = w, .height = h };
+	cJSON *metrics = cJSON_CreateObject(); /* collected and dropped: goldens keep images only */
+	tb_case_env env = { .width = w, .height = h, .metrics = metrics };
 	void *state = NULL;
 	uint8_t *px = NULL;
 	tb_ref_target *ref = NULL;
@@ -232,6 +249,7 @@ out:
 	tb_ref_target_destroy(ref);
 	if (state)
 		c->tech->release(state);
+	cJSON_Delete(metrics);
 	return px;
 }
 
@@ -289,7 +307,9 @@ void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_
 	r->status = TB_STATUS_INTERNAL_ERROR;
 	int w = cfg->width, h = cfg->height;
 	size_t bytes = (size_t)w * (size_t)h * 4;
-	tb_case_env env = { .width = w, .height = h, .caps = tb_device_caps(dev) };
+	r->metrics = cJSON_CreateObject();
+	tb_case_env env = { .width = w, .height = h, .caps = tb_device_caps(dev), .texture_path = cfg->texture_path,
+			    .mip_base_path = cfg->mip_base_path, .metrics = r->metrics };
 	void *state = NULL;
 	bool created = false;
 	tb_target target = { 0 };
@@ -346,6 +366,16 @@ void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_
 		snprintf(r->reason, sizeof r->reason, "%d of %d pixels fail the relaxed profile, %d pass only it",
 			 r->verify.failed_pixels, r->verify.total_pixels, r->verify.warned_pixels);
 		save_images(cfg, r, w, h, rendered, refpx, mask);
+	}
+	if (c->tech->validate) {
+		env.reason[0] = 0;
+		tb_status own = c->tech->validate(state, dev, &env);
+		if (own != TB_STATUS_PASS) {
+			size_t used = strlen(r->reason);
+			snprintf(r->reason + used, sizeof r->reason - used, "%s%s", used ? "; " : "",
+				 env.reason[0] ? env.reason : tb_status_name(own));
+		}
+		r->status = worse(r->status, own);
 	}
 out:
 	tb_ref_target_destroy(ref);
@@ -471,6 +501,7 @@ static void child_main(const tb_run_config *cfg, const tb_case_list *list, const
 		tb_case_result r;
 		tb_run_case(cfg, dev, &list->items[i], &r);
 		send_json(fd, "R", tb_json_case(&r));
+		tb_case_result_free(&r);
 	}
 	tb_device_close(dev);
 }
@@ -629,6 +660,7 @@ static void run_backend_inline(run_state *rs, const char *backend)
 		tb_case_result r;
 		tb_run_case(cfg, dev, c, &r);
 		record(rs, tb_json_case(&r));
+		tb_case_result_free(&r);
 	}
 	tb_device_close(dev);
 }

@@ -45,6 +45,8 @@ typedef struct tb_run_config {
 	const char *shader_dir; /* override folder searched before the built-in shaders */
 	const char *device;     /* vk: NAME or INDEX */
 	const char *defines;    /* "#define" lines for every program (--define) */
+	const char *texture_path;  /* --texture */
+	const char *mip_base_path; /* --mip-base */
 	bool no_fork;           /* run in-process (debugging) */
 	bool quiet;             /* no summary table */
 	int argc;               /* the command line, recorded in results.json */
@@ -64,7 +66,10 @@ typedef struct tb_case_result {
 	double ref_ms, verify_ms;
 	int image_count;
 	char images[3][TB_PATH_LEN];
+	cJSON *metrics;         /* the technique's own results (owned; tb_case_result_free) */
 } tb_case_result;
+
+void tb_case_result_free(tb_case_result *r);
 
 tb_run_config tb_run_config_defaults(void);
 

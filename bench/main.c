@@ -14,7 +14,7 @@ static const char usage[] =
 	"       texbench --help | --version\n"
 	"\n"
 	"run options:\n"
-	"  --backend LIST    comma-separated backends: gl, gl:egl, vk, null (default gl,vk)\n"
+	"  --backend LIST    comma-separated backends: gl, gl:egl, gl:compat, vk, null (default gl,vk)\n"
 	"  --case GLOB       run the cases whose dotted name matches (repeatable),\n"
 	"                    e.g. 'filters.min_linear_mipmap_linear.*'\n"
 	"  --size WxH        render target size (default 256x256)\n"
@@ -27,6 +27,8 @@ static const char usage[] =
 	"  --device N        Vulkan device: index or part of its name\n"
 	"  --shader-dir DIR  folder searched for shaders before the built-in ones\n"
 	"  --define NAME     #define NAME in every shader (repeatable; planted defects)\n"
+	"  --texture PATH    your own image for filters and texenv (BMP, TGA, PNG)\n"
+	"  --mip-base PATH   base image of a manual mip chain (PATH1.ext, PATH2.ext... are the levels)\n"
 	"  --no-fork         run in-process (no crash isolation; for debuggers)\n"
 	"  --quiet           no summary table\n"
 	"\n"
@@ -146,7 +148,7 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 		const char *v = i + 1 < argc ? argv[i + 1] : NULL;
 		static const char *const with_value[] = { "--case", "--size", "--backend", "--frames", "--warmup",
 							  "--time-cap", "--timeout", "--out", "--device", "--define",
-							  "--shader-dir", "--dir" };
+							  "--shader-dir", "--dir", "--texture", "--mip-base" };
 		bool takes = false;
 		for (size_t k = 0; k < sizeof with_value / sizeof with_value[0]; k++)
 			takes |= strcmp(a, with_value[k]) == 0;
@@ -200,6 +202,10 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 			snprintf(c->defines + used, sizeof c->defines - used, "#define %s 1\n", v);
 			c->cfg.defines = c->defines;
 			i++;
+		} else if (strcmp(a, "--texture") == 0) {
+			c->cfg.texture_path = argv[++i];
+		} else if (strcmp(a, "--mip-base") == 0) {
+			c->cfg.mip_base_path = argv[++i];
 		} else if (strcmp(a, "--shader-dir") == 0) {
 			c->cfg.shader_dir = argv[++i];
 		} else if (strcmp(a, "--no-fork") == 0) {

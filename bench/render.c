@@ -14,6 +14,7 @@
 extern const tb_backend_ops tb__null_ops;
 extern const tb_backend_ops tb__gl_osmesa_ops;
 extern const tb_backend_ops tb__gl_egl_ops;
+extern const tb_backend_ops tb__gl_compat_ops;
 extern const tb_backend_ops tb__vk_ops;
 
 static const struct {
@@ -22,6 +23,7 @@ static const struct {
 } backends[] = {
 	{ "gl", &tb__gl_osmesa_ops },
 	{ "gl:egl", &tb__gl_egl_ops },
+	{ "gl:compat", &tb__gl_compat_ops },
 	{ "vk", &tb__vk_ops },
 	{ "null", &tb__null_ops },
 };
@@ -36,7 +38,7 @@ const tb_backend_ops *tb_backend_find(const char *name)
 
 const char *tb_backend_names(void)
 {
-	return "gl, gl:egl, vk, null";
+	return "gl, gl:egl, gl:compat, vk, null";
 }
 
 bool tb__device_fail(tb_device *dev, const char *fmt, ...)
@@ -135,6 +137,8 @@ tb_texture_desc tb_texture_desc_defaults(const tb_texture_desc *desc)
 	tb_texture_desc d = *desc;
 	if (d.type == TB_TEXTURE_DEFAULT)
 		d.type = TB_TEXTURE_2D;
+	if (d.format == TB_FORMAT_DEFAULT)
+		d.format = TB_FORMAT_RGBA8;
 	int full = full_chain(d.width, d.height);
 	if (d.levels <= 0 || d.levels > full)
 		d.levels = full;
@@ -180,6 +184,10 @@ tb_program_desc tb_program_desc_defaults(const tb_program_desc *desc)
 		d.primitive = TB_PRIM_TRIANGLES;
 	if (d.blend == TB_BLEND_DEFAULT)
 		d.blend = TB_BLEND_NONE;
+	if (d.fixed.texenv == TB_TEXENV_DEFAULT)
+		d.fixed.texenv = TB_TEXENV_MODULATE;
+	if (d.fixed.texgen == TB_TEXGEN_DEFAULT)
+		d.fixed.texgen = TB_TEXGEN_NONE;
 	return d;
 }
 
@@ -308,6 +316,14 @@ void tb_destroy_buffer(tb_device *dev, tb_buffer buf)
 tb_program tb_make_program(tb_device *dev, const tb_program_desc *desc)
 {
 	tb_program_desc d = tb_program_desc_defaults(desc);
+	if (d.fixed.enabled) {
+		if (!dev->caps.fixed_function || !dev->ops->program_create) {
+			tb__device_unsupported(dev, "fixed-function texturing needs a GL compatibility context (backend "
+						    "gl:compat); backend '%s' has none", dev->backend_name);
+			return (tb_program){ 0 };
+		}
+		return (tb_program){ dev->ops->program_create(dev, &d, NULL, NULL) };
+	}
 	char *vs = tb__load_shader(dev, d.technique, d.name, "vert");
 	char *fs = vs ? tb__load_shader(dev, d.technique, d.name, "frag") : NULL;
 	uint32_t id = 0;

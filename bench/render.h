@@ -65,11 +65,46 @@ typedef enum {
 typedef enum { TB_BUFFER_DEFAULT = 0, TB_BUFFER_VERTEX, TB_BUFFER_INDEX } tb_buffer_type;
 typedef enum { TB_PRIM_DEFAULT = 0, TB_PRIM_TRIANGLES, TB_PRIM_TRIANGLE_STRIP } tb_primitive;
 typedef enum { TB_BLEND_DEFAULT = 0, TB_BLEND_NONE, TB_BLEND_ALPHA } tb_blend;
+/* Texel formats. Data is always uploaded and read back as RGBA8; an RGB8
+ * texture has no alpha: it samples (and reads back) alpha 1, and the
+ * fixed-function texture environment uses its RGB formulas. */
+typedef enum { TB_FORMAT_DEFAULT = 0, TB_FORMAT_RGBA8, TB_FORMAT_RGB8 } tb_format;
+
+/* The optional fixed-function stage (GL 1.x texture environment and texture
+ * coordinate generation). Only the gl:compat backend implements it; every
+ * other backend fails such programs as unsupported (NOT_SUPPORTED). */
+typedef enum {
+	TB_TEXENV_DEFAULT = 0, /* MODULATE */
+	TB_TEXENV_REPLACE,
+	TB_TEXENV_MODULATE,
+	TB_TEXENV_DECAL,
+	TB_TEXENV_BLEND,
+} tb_texenv_mode;
+typedef enum {
+	TB_TEXGEN_DEFAULT = 0, /* NONE: texture coordinates from attribute 1 */
+	TB_TEXGEN_NONE,
+	TB_TEXGEN_OBJECT_LINEAR,
+	TB_TEXGEN_SPHERE_MAP,
+	TB_TEXGEN_REFLECTION_MAP,
+} tb_texgen_mode;
+
+/* With enabled, a program has no shaders: vertex attributes follow the
+ * fixed-function convention (location 0 position, 1 texture coordinate,
+ * 2 colour RGBA, 3 normal), the draw's ff_modelview / ff_projection are the
+ * matrices, texture unit 0 is textures[0], lighting is off. */
+typedef struct tb_fixed_desc {
+	bool enabled;
+	tb_texenv_mode texenv;
+	float texenv_color[4];      /* GL_TEXTURE_ENV_COLOR, for BLEND */
+	tb_texgen_mode texgen;      /* s, t (and r for reflection maps) */
+	float texgen_planes[2][4];  /* OBJECT_LINEAR planes for s and t */
+} tb_fixed_desc;
 
 typedef struct tb_texture_desc {
 	tb_texture_type type; /* default 2D */
 	int width, height;    /* required; cube: width == height */
 	int levels;           /* 0: the full chain down to 1x1 */
+	tb_format format;     /* default RGBA8 */
 	const char *label;
 } tb_texture_desc;
 
@@ -108,6 +143,7 @@ typedef struct tb_program_desc {
 	bool depth_test;       /* LESS, with depth writes */
 	tb_blend blend;        /* default NONE */
 	const char *defines;   /* extra "#define ..." lines, may be NULL */
+	tb_fixed_desc fixed;   /* fixed function instead of shaders (gl:compat only) */
 } tb_program_desc;
 
 /* A render target: its own RGBA8 colour image, or one face and level of a
@@ -132,6 +168,7 @@ typedef struct tb_draw_desc {
 	const void *uniforms;  /* copied at draw time into the binding-0 block */
 	size_t uniforms_size;  /* <= TB_MAX_UNIFORM_BYTES */
 	tb_binding textures[TB_MAX_TEXTURES]; /* binding 1 + i */
+	float ff_modelview[16], ff_projection[16]; /* fixed-function programs only */
 } tb_draw_desc;
 
 /* What a backend can do; filled by the backend at open. */
@@ -150,6 +187,7 @@ typedef struct tb_caps {
 	int subtexel_bits;       /* Vulkan limits; GL: a fixed profile of 8 */
 	int mipmap_bits;         /* Vulkan limits; GL: a fixed profile of 6 */
 	bool npot;
+	bool fixed_function;     /* the tb_fixed_desc stage (gl:compat) */
 	bool seamless_cube;      /* can be switched on (GL) or is always on (VK) */
 	bool seamless_always;    /* Vulkan: cube sampling is always seamless */
 	bool timestamps;         /* GPU timing exists */
@@ -216,7 +254,7 @@ struct tb_device {
 	const char *defines;     /* from tb_device_opts */
 };
 
-/* Registry of backends ("gl", "gl:egl", "vk", "null"). */
+/* Registry of backends ("gl", "gl:egl", "gl:compat", "vk", "null"). */
 const tb_backend_ops *tb_backend_find(const char *name);
 const char *tb_backend_names(void); /* "gl, gl:egl, vk, null" */
 

@@ -17,8 +17,11 @@
 #ifndef TB_TECHNIQUE_H
 #define TB_TECHNIQUE_H
 
+#include <cjson/cJSON.h>
+
 #include "ref/raster.h"
 #include "render.h"
+#include "verify.h"
 
 #define TB_MAX_OPTIONS 16
 #define TB_VALUE_LEN 64
@@ -45,10 +48,15 @@ typedef struct tb_params {
 typedef struct tb_case_env {
 	int width, height;     /* render target size */
 	const tb_caps *caps;   /* NULL while only the reference runs */
+	const char *texture_path;  /* --texture: a user image for techniques that take one */
+	const char *mip_base_path; /* --mip-base: the base image of a manual mip chain */
+	cJSON *metrics;        /* the technique adds its own results here ("metrics" in the JSON) */
 	char reason[TB_ERR_LEN]; /* the technique explains NOT_SUPPORTED / errors here */
 } tb_case_env;
 
-typedef enum { TB_OK = 0, TB_NOT_SUPPORTED, TB_ERROR } tb_result;
+/* TB_BAD_INPUT: a user-supplied input (image file) is unusable: the case
+ * is FAIL with the reason, never an internal error. */
+typedef enum { TB_OK = 0, TB_NOT_SUPPORTED, TB_ERROR, TB_BAD_INPUT } tb_result;
 
 typedef struct tb_technique {
 	const char *name;
@@ -63,6 +71,11 @@ typedef struct tb_technique {
 	tb_result (*reference)(void *state, tb_ref_target *ref, tb_case_env *env);
 	void (*destroy)(void *state, tb_device *dev);
 	void (*release)(void *state);
+	/* Optional: the technique's own judgment after the timed frames (e.g.
+	 * mip levels read back and compared). Returns PASS, QUALITY_WARNING,
+	 * FAIL or NOT_SUPPORTED with the reason in env->reason; the case's
+	 * status is the worse of this and the image verdict. */
+	tb_status (*validate)(void *state, tb_device *dev, tb_case_env *env);
 } tb_technique;
 
 /* techniques/registry.c: the explicit list. */

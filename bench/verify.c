@@ -169,11 +169,23 @@ static bool record_allows(const tb_ref_target *ref, int x, int y, const uint8_t 
 			return false;
 		linear |= sampler_is_linear(&d->samplers[px->lookup[k].unit]);
 	}
+	/* Every corner of the box of lookup colours, channel by channel: the
+	 * shader may mix channels (DECAL blends by the texture's alpha), and a
+	 * function monotonic in each input takes its extremes at corners. */
+	int free_k[TB_REF_MAX_LOOKUPS * 4], free_c[TB_REF_MAX_LOOKUPS * 4], nfree = 0;
+	for (int k = 0; k < px->lookups; k++)
+		for (int c = 0; c < 4; c++)
+			if (lo[k][c] != hi[k][c]) {
+				free_k[nfree] = k;
+				free_c[nfree++] = c;
+			}
 	float olo[4] = { INFINITY, INFINITY, INFINITY, INFINITY }, ohi[4] = { -INFINITY, -INFINITY, -INFINITY, -INFINITY };
-	for (int corner = 0; corner < (1 << px->lookups); corner++) {
+	for (int corner = 0; corner < (1 << nfree); corner++) {
 		float in[TB_REF_MAX_LOOKUPS][4], out[4];
-		for (int k = 0; k < px->lookups; k++)
-			memcpy(in[k], (corner >> k) & 1 ? hi[k] : lo[k], sizeof in[k]);
+		memcpy(in, lo, sizeof in);
+		for (int f = 0; f < nfree; f++)
+			if ((corner >> f) & 1)
+				in[free_k[f]][free_c[f]] = hi[free_k[f]][free_c[f]];
 		tb_ref_shade_override(ref, x, y, (const float(*)[4])in, out);
 		for (int c = 0; c < 4; c++) {
 			float v = fmaxf(0, fminf(1, out[c]));

@@ -9,8 +9,9 @@
  *    bounds over the pixel and its 8 neighbours widened by the LOD
  *    precision, every candidate level and both NEAREST_MIPMAP roundings,
  *    anisotropy between log2(Pmax/N) and log2(Pmax); the fragment shader is
- *    rerun with each lookup at the corners of its colour range (valid for
- *    shaders monotonic in each lookup, which texturing shaders are).
+ *    rerun with each lookup channel at either end of its range, every
+ *    combination (valid for shaders monotonic in each texture channel,
+ *    which texture environment and lighting shaders are).
  * 3. Pixels on a silhouette may be covered by one rasterizer and not the
  *    other: there the clear colour is also accepted.
  *

@@ -54,6 +54,8 @@ cJSON *tb_json_case(const tb_case_result *r)
 	static const char *const kinds[3] = { "rendered", "reference", "mask" };
 	for (int i = 0; i < r->image_count; i++)
 		cJSON_AddStringToObject(img, kinds[i], r->images[i]);
+	if (r->metrics && r->metrics->child)
+		cJSON_AddItemToObject(o, "metrics", cJSON_Duplicate(r->metrics, true));
 	cJSON_AddNumberToObject(o, "ref_ms", r->ref_ms);
 	cJSON_AddNumberToObject(o, "verify_ms", r->verify_ms);
 	return o;

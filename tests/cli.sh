@@ -25,7 +25,7 @@ expect "list shows filters and its options" 0 "min_linear_mipmap_linear.mag_line
 expect "list shows allowed values" 0 "repeat|clamp_to_edge|clamp_to_border|mirrored_repeat" "$tb" list
 if "$tb" list | grep -q selftest; then echo "FAIL list hides the self-test"; fails=$((fails + 1)); else echo "ok   list hides the self-test"; fi
 expect "list --all shows the self-test" 0 "selftest" "$tb" list --all
-expect "unknown backend" 2 "unknown backend 'dx12' (allowed: gl, gl:egl, vk, null)" "$tb" run --backend gl,dx12
+expect "unknown backend" 2 "unknown backend 'dx12' (allowed: gl, gl:egl, gl:compat, vk, null)" "$tb" run --backend gl,dx12
 expect "bad size" 2 "--size: bad value '256'" "$tb" run --size 256
 expect "bad frames" 2 "--frames: bad value 'many'" "$tb" run --frames many
 expect "bad time cap" 2 "--time-cap: bad value '-1'" "$tb" run --time-cap -1

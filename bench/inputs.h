@@ -1,0 +1,39 @@
+/* inputs.h - user images as textures, shared by the techniques that take
+ * one (--texture, --mip-base).
+ *
+ *   tb_input in;
+ *   tb_result r = tb_input_load(path, require_pot, &in, env->metrics, env->reason, sizeof env->reason);
+ *   if (r != TB_OK) return r;        // TB_BAD_INPUT: the case is FAIL with the reason
+ *   ... in.rgba (texture rows: row 0 = t = 0, so the image appears upright) ...
+ *   tb_input_free(&in);
+ *
+ * Loading goes through OpenImageIO (bench/image.h), straight alpha, RGBA8.
+ * Ownership: tb_input_load allocates in->rgba; tb_input_free releases it.
+ */
+#ifndef TB_INPUTS_H
+#define TB_INPUTS_H
+
+#include "technique.h"
+
+typedef struct tb_input {
+	int width, height;
+	bool pot;        /* both sides powers of two */
+	bool has_alpha;  /* the file had an alpha channel */
+	uint8_t *rgba;   /* rows flipped to the texture convention */
+} tb_input;
+
+/* Loads `path`. require_pot (option pot=require): a non-power-of-two image
+ * is rejected with a message naming the file and its size. Records the
+ * input in metrics as "input": {path, width, height, pot, user: true}. On
+ * failure returns TB_BAD_INPUT with a reason naming the file and what was
+ * expected. */
+tb_result tb_input_load(const char *path, bool require_pot, tb_input *in, cJSON *metrics, char *reason,
+			size_t reasonlen);
+void tb_input_free(tb_input *in);
+
+/* The option every image-taking technique declares. */
+#define TB_OPTION_POT                                                                                                  \
+	{ .name = "pot", .def = "allow", .allowed = "allow|require", .omit_default = true, .case_prefix = "pot_",        \
+	  .help = "power-of-two sizes: allow any size (recorded), or require them as the source document does" }
+
+#endif
