@@ -71,16 +71,16 @@ add_library(tb_core STATIC
   bench/environment.c
   reports/json.c
   reports/summary.c
+  bench/ref/mipgen.c
+  bench/inputs.c
   techniques/registry.c
   techniques/filters.c
+  techniques/texenv.c
+  techniques/mipmap_auto.c
+  techniques/mipmap_manual.c
   techniques/selftest.c
 )
-# Sources being written for the second issue join once they exist. DEVGUARD
-foreach(src bench/ref/mipgen.c techniques/texenv.c techniques/mipmap_auto.c techniques/mipmap_manual.c bench/inputs.c)
-  if(EXISTS ${CMAKE_SOURCE_DIR}/${src})
-    target_sources(tb_core PRIVATE ${src})
-  endif()
-endforeach()
+
 target_include_directories(tb_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/bench)
 target_compile_options(tb_core PRIVATE ${TB_WARN})
 target_compile_definitions(tb_core PUBLIC
@@ -98,6 +98,19 @@ target_link_libraries(tb_core PUBLIC
 add_executable(texbench bench/main.c)
 target_compile_options(texbench PRIVATE ${TB_WARN})
 target_link_libraries(texbench PRIVATE tb_core)
+
+# The assets (TB_ASSET_DIR): written by bench/mkassets.c, a standalone
+# program, on every build where it changed; a stamp file marks them done.
+add_executable(mkassets bench/mkassets.c)
+target_compile_options(mkassets PRIVATE ${TB_WARN})
+add_custom_command(
+  OUTPUT ${TB_ASSET_DIR}/.stamp
+  COMMAND mkassets ${TB_ASSET_DIR}
+  COMMAND ${CMAKE_COMMAND} -E touch ${TB_ASSET_DIR}/.stamp
+  DEPENDS mkassets
+  COMMENT "Writing the test and default assets into ${TB_ASSET_DIR}")
+add_custom_target(tb_assets ALL DEPENDS ${TB_ASSET_DIR}/.stamp)
+add_dependencies(texbench tb_assets)
 
 enable_testing()
 add_subdirectory(tests)

@@ -1,15 +1,20 @@
-/* backend_gl.c - the OpenGL backend (ops tables "gl" and "gl:egl").
+/* backend_gl.c - the OpenGL backend (ops tables "gl", "gl:egl", "gl:compat").
  *
- * One implementation of every op for a core profile 3.3..4.5 context; the
- * two tables differ only in who makes the context (gl_context.c: OSMesa or
- * headless EGL). Functions come from glad2, loaded through the provider's
+ * One implementation of every op for a 3.3..4.5 context; the tables differ
+ * only in who makes the context (gl_context.c: OSMesa or headless EGL with
+ * the core profile, OSMesa with the compatibility profile for gl:compat).
+ * Only gl:compat has the fixed-function stage (tb_fixed_desc): such a
+ * program has no GL program object, and its draws feed the legacy arrays,
+ * matrices, texture environment and texgen of unit 0, then switch them all
+ * off again so the shader draws that follow see the state they expect. Functions come from glad2, loaded through the provider's
  * GetProcAddress; OSMesa's returns non-NULL for any name, so support is
  * decided from the version and the extension list only.
  *
  * Objects live in small pools indexed by id (id 0 invalid; a slot is reused
  * after destroy); close destroys whatever is left. GL state the ops rely on:
  * pack/unpack alignment 1 (set at open), texture unit 0 for uploads and
- * reads, units 1..TB_MAX_TEXTURES for draws, one ring of uniform memory bound
+ * reads, units 1..TB_MAX_TEXTURES for shader draws (unit 0 for fixed-function
+ * draws, sampler unbound again afterwards), one ring of uniform memory bound
  * at binding 0, seamless cube filtering switched at draw time (GL has one
  * global switch, no per-sampler one).
  *
@@ -80,7 +85,7 @@ typedef struct gl_texture {
 	bool used;
 	GLuint name;
 	GLenum target; /* GL_TEXTURE_2D or GL_TEXTURE_CUBE_MAP */
-	tb_texture_desc desc;
+	tb_texture_desc desc; /* an RGB8 texture is GL_RGB8: alpha reads and samples as 1 */
 	char label[64];
 } gl_texture;
 
@@ -102,7 +107,8 @@ typedef struct gl_buffer {
 typedef struct gl_program {
 	bool used;
 	GLuint program, vao;
-	tb_program_desc desc; /* technique, name and defines point into label */
+	tb_program_desc desc; /* technique, name and defines cleared (see label) */
+	bool fixed;           /* fixed function: no program object, desc.fixed */
 	GLint block_size;     /* data size of the block at binding 0; 0: none */
 	char label[160];      /* "technique/name" */
 } gl_program;
@@ -120,6 +126,7 @@ typedef struct gl_target {
 typedef struct gl_state {
 	tb__gl_context *ctx;
 	int major, minor, glsl;
+	bool compat; /* compatibility profile: the fixed-function stage */
 	bool has_storage, has_aniso, has_seamless, has_timer, has_420pack, has_sso, has_debug;
 	bool trusted_timer;
 	pool textures, samplers, buffers, programs, targets;
@@ -248,6 +255,7 @@ static void fill_caps(tb_device *dev, bool core)
 	c->subtexel_bits = 8;
 	c->mipmap_bits = 6;
 	c->npot = s->major >= 3;
+	c->fixed_function = s->compat;
 	c->seamless_cube = s->has_seamless;
 	c->seamless_always = false;
 	c->timestamps = s->has_timer;
@@ -279,6 +287,7 @@ static bool gl_open(tb_device *dev, const tb_device_opts *opts, tb__gl_provider 
 	s->programs.elem = sizeof(gl_program);
 	s->targets.elem = sizeof(gl_target);
 	s->seamless_on = -1;
+	s->compat = provider == TB__GL_OSMESA_COMPAT;
 	char err[TB_ERR_LEN];
 	s->ctx = tb__gl_context_create(provider, opts->device, opts->debug, err, sizeof err);
 	if (!s->ctx) {
@@ -314,6 +323,13 @@ static bool gl_open(tb_device *dev, const tb_device_opts *opts, tb__gl_provider 
 		return false;
 	}
 	s->glsl = gmaj * 100 + gmin;
+	bool core = (mask & GL_CONTEXT_CORE_PROFILE_BIT) != 0;
+	if (s->compat && core) {
+		tb__device_fail(dev, "%s: asked for a compatibility profile, got a core one (no fixed function)",
+				tb__gl_context_describe(s->ctx));
+		gl_close(dev);
+		return false;
+	}
 	s->has_storage = ver >= 42;
 	s->has_aniso = ver >= 46 || GLAD_GL_ARB_texture_filter_anisotropic || GLAD_GL_EXT_texture_filter_anisotropic;
 	s->has_seamless = ver >= 32 || GLAD_GL_ARB_seamless_cube_map;
@@ -321,7 +337,7 @@ static bool gl_open(tb_device *dev, const tb_device_opts *opts, tb__gl_provider 
 	s->has_420pack = s->glsl >= 420 || GLAD_GL_ARB_shading_language_420pack;
 	s->has_sso = s->glsl >= 410 || GLAD_GL_ARB_separate_shader_objects;
 	s->has_debug = ver >= 43 || GLAD_GL_KHR_debug;
-	fill_caps(dev, (mask & GL_CONTEXT_CORE_PROFILE_BIT) != 0);
+	fill_caps(dev, core);
 
 	if (opts->debug && s->has_debug) {
 		glEnable(GL_DEBUG_OUTPUT);
@@ -359,6 +375,11 @@ static bool gl_open_osmesa(tb_device *dev, const tb_device_opts *opts)
 static bool gl_open_egl(tb_device *dev, const tb_device_opts *opts)
 {
 	return gl_open(dev, opts, TB__GL_EGL);
+}
+
+static bool gl_open_compat(tb_device *dev, const tb_device_opts *opts)
+{
+	return gl_open(dev, opts, TB__GL_OSMESA_COMPAT);
 }
 
 static void texture_destroy(tb_device *dev, uint32_t id);
@@ -437,10 +458,18 @@ static uint32_t texture_create(tb_device *dev, const tb_texture_desc *desc)
 		tb__device_fail(dev, "texture '%s': unknown type %d", desc->label ? desc->label : "", (int)desc->type);
 		return 0;
 	}
+	if (desc->format != TB_FORMAT_RGBA8 && desc->format != TB_FORMAT_RGB8) {
+		tb__device_fail(dev, "texture '%s': unknown format %d", desc->label ? desc->label : "", (int)desc->format);
+		return 0;
+	}
 	if (s->in_pass) {
 		tb__device_fail(dev, "texture '%s': created inside a pass", desc->label ? desc->label : "");
 		return 0;
 	}
+	/* RGB8: base format RGB, so sampling and glGetTexImage give alpha 1 and
+	 * the texture environment uses its RGB formulas; data still travels as
+	 * GL_RGBA / GL_UNSIGNED_BYTE (the alpha bytes are dropped). */
+	GLenum internal = desc->format == TB_FORMAT_RGB8 ? GL_RGB8 : GL_RGBA8;
 	uint32_t id = pool_add(&s->textures);
 	if (!id) {
 		tb__device_fail(dev, "texture '%s': out of memory", desc->label ? desc->label : "");
@@ -456,12 +485,12 @@ static uint32_t texture_create(tb_device *dev, const tb_texture_desc *desc)
 	glActiveTexture(GL_TEXTURE0);
 	glBindTexture(t->target, t->name);
 	if (s->has_storage) {
-		glTexStorage2D(t->target, desc->levels, GL_RGBA8, desc->width, desc->height);
+		glTexStorage2D(t->target, desc->levels, internal, desc->width, desc->height);
 	} else {
 		int faces = t->target == GL_TEXTURE_CUBE_MAP ? 6 : 1;
 		for (int f = 0; f < faces; f++)
 			for (int l = 0; l < desc->levels; l++)
-				glTexImage2D(face_target(t, f), l, GL_RGBA8, tb_level_size(desc->width, l),
+				glTexImage2D(face_target(t, f), l, (GLint)internal, tb_level_size(desc->width, l),
 					     tb_level_size(desc->height, l), 0, GL_RGBA, GL_UNSIGNED_BYTE, NULL);
 	}
 	glTexParameteri(t->target, GL_TEXTURE_BASE_LEVEL, 0);
@@ -469,8 +498,9 @@ static uint32_t texture_create(tb_device *dev, const tb_texture_desc *desc)
 	gl_label(s, GL_TEXTURE, t->name, t->label);
 	glBindTexture(t->target, 0);
 	char what[128];
-	snprintf(what, sizeof what, "texture '%s' (%s %dx%d, %d levels): create", t->label,
-		 desc->type == TB_TEXTURE_CUBE ? "cube" : "2D", desc->width, desc->height, desc->levels);
+	snprintf(what, sizeof what, "texture '%s' (%s %s %dx%d, %d levels): create", t->label,
+		 desc->format == TB_FORMAT_RGB8 ? "RGB8" : "RGBA8", desc->type == TB_TEXTURE_CUBE ? "cube" : "2D",
+		 desc->width, desc->height, desc->levels);
 	if (!gl_ok(dev, what)) {
 		texture_destroy(dev, id);
 		return 0;
@@ -833,11 +863,82 @@ static GLuint compile(tb_device *dev, GLenum stage, const char *file, const char
 	return sh;
 }
 
+/* Fixed-function attribute locations (render.h's convention). */
+enum { FF_POSITION = 0, FF_TEXCOORD = 1, FF_COLOR = 2, FF_NORMAL = 3, FF_LOCATIONS = 4 };
+
+/* Checks a fixed-function description: modes known, attributes at the
+ * convention's locations with sizes the legacy pointers accept, a position. */
+static bool fixed_desc_ok(tb_device *dev, const tb_program_desc *d, const char *label)
+{
+	const tb_fixed_desc *f = &d->fixed;
+	if (f->texenv < TB_TEXENV_REPLACE || f->texenv > TB_TEXENV_BLEND)
+		return tb__device_fail(dev, "program %s: unknown texture environment mode %d", label, (int)f->texenv);
+	if (f->texgen < TB_TEXGEN_NONE || f->texgen > TB_TEXGEN_REFLECTION_MAP)
+		return tb__device_fail(dev, "program %s: unknown texgen mode %d", label, (int)f->texgen);
+	static const char *const names[FF_LOCATIONS] = { "position", "texture coordinate", "colour", "normal" };
+	static const int min_c[FF_LOCATIONS] = { 2, 1, 3, 3 }, max_c[FF_LOCATIONS] = { 4, 4, 4, 3 };
+	bool seen[FF_LOCATIONS] = { false };
+	for (int i = 0; i < TB_MAX_ATTRIBS && d->attribs[i].components; i++) {
+		const tb_vertex_attrib *a = &d->attribs[i];
+		if (a->location >= FF_LOCATIONS)
+			return tb__device_fail(dev, "program %s (fixed function): attribute %d at location %d; the "
+						    "convention has 0 position, 1 texture coordinate, 2 colour, 3 normal",
+					       label, i, a->location);
+		if (seen[a->location])
+			return tb__device_fail(dev, "program %s (fixed function): two attributes at location %d (%s)",
+					       label, a->location, names[a->location]);
+		seen[a->location] = true;
+		if (a->components < min_c[a->location] || a->components > max_c[a->location])
+			return tb__device_fail(dev, "program %s (fixed function): %s (location %d) with %d components, "
+						    "expected %d..%d", label, names[a->location], a->location,
+					       a->components, min_c[a->location], max_c[a->location]);
+	}
+	if (!seen[FF_POSITION])
+		return tb__device_fail(dev, "program %s (fixed function): no position attribute (location 0)", label);
+	return true;
+}
+
+/* A fixed-function program: the description (modes, layout) and a VAO of
+ * its own for the legacy arrays; no GL program object. */
+static uint32_t fixed_program_create(tb_device *dev, const tb_program_desc *d, const char *label)
+{
+	gl_state *s = S(dev);
+	if (!s->compat) {
+		tb__device_unsupported(dev, "program %s: fixed-function texturing needs a compatibility profile "
+					    "(backend gl:compat)", label);
+		return 0;
+	}
+	if (!fixed_desc_ok(dev, d, label))
+		return 0;
+	uint32_t id = pool_add(&s->programs);
+	if (!id) {
+		tb__device_fail(dev, "program %s: out of memory", label);
+		return 0;
+	}
+	gl_program *p = pool_get(&s->programs, id);
+	p->fixed = true;
+	p->desc = *d;
+	p->desc.technique = p->desc.name = p->desc.defines = NULL;
+	snprintf(p->label, sizeof p->label, "%s", label);
+	gl_clear_errors();
+	glGenVertexArrays(1, &p->vao);
+	char what[200];
+	snprintf(what, sizeof what, "program %s (fixed function): create", label);
+	if (!gl_ok(dev, what)) {
+		program_destroy(dev, id);
+		return 0;
+	}
+	return id;
+}
+
 static uint32_t program_create(tb_device *dev, const tb_program_desc *d, const char *vs_src, const char *fs_src)
 {
 	gl_state *s = S(dev);
 	char label[160];
-	snprintf(label, sizeof label, "%s/%s", d->technique ? d->technique : "", d->name ? d->name : "");
+	if (d->fixed.enabled && !d->technique && !d->name)
+		snprintf(label, sizeof label, "fixed-function");
+	else
+		snprintf(label, sizeof label, "%s/%s", d->technique ? d->technique : "", d->name ? d->name : "");
 	if (d->primitive != TB_PRIM_TRIANGLES && d->primitive != TB_PRIM_TRIANGLE_STRIP) {
 		tb__device_fail(dev, "program %s: unknown primitive %d", label, (int)d->primitive);
 		return 0;
@@ -860,6 +961,12 @@ static uint32_t program_create(tb_device *dev, const tb_program_desc *d, const c
 	}
 	if (s->in_pass) {
 		tb__device_fail(dev, "program %s: created inside a pass", label);
+		return 0;
+	}
+	if (d->fixed.enabled)
+		return fixed_program_create(dev, d, label);
+	if (!vs_src || !fs_src) {
+		tb__device_fail(dev, "program %s: no shader sources and no fixed-function stage", label);
 		return 0;
 	}
 	char vs_file[176], fs_file[176];
@@ -938,7 +1045,8 @@ static void program_destroy(tb_device *dev, uint32_t id)
 	gl_program *p = pool_get(&S(dev)->programs, id);
 	if (!p)
 		return;
-	glDeleteProgram(p->program);
+	if (p->program)
+		glDeleteProgram(p->program);
 	if (p->vao)
 		glDeleteVertexArrays(1, &p->vao);
 	p->used = false;
@@ -1110,6 +1218,40 @@ static bool pass_begin(tb_device *dev, uint32_t id, const float clear_rgba[4])
 	return gl_ok(dev, what);
 }
 
+/* The texture and sampler of binding b (named `unit` in messages): both
+ * exist and the texture is not the pass's render target. */
+static bool resolve_binding(tb_device *dev, const tb_binding *b, GLuint unit, const gl_target *pass, gl_texture **tex,
+			    gl_sampler **sampler)
+{
+	gl_state *s = S(dev);
+	gl_texture *t = pool_get(&s->textures, b->texture.id);
+	if (!t)
+		return tb__device_fail(dev, "draw: binding %u: texture %u does not exist", unit, b->texture.id);
+	gl_sampler *smp = pool_get(&s->samplers, b->sampler.id);
+	if (!smp)
+		return tb__device_fail(dev, "draw: binding %u: texture %u without a valid sampler (sampler %u)", unit,
+				       b->texture.id, b->sampler.id);
+	if (pass && pass->texture == b->texture.id)
+		return tb__device_fail(dev, "draw: binding %u: texture %u is also the pass's render target", unit,
+				       b->texture.id);
+	*tex = t;
+	*sampler = smp;
+	return true;
+}
+
+/* GL's one seamless-cube switch: 1 on, 0 off, -1 (no cube texture) off. */
+static void set_seamless(gl_state *s, int seamless)
+{
+	int on = seamless == 1;
+	if (s->has_seamless && on != s->seamless_on) {
+		if (on)
+			glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
+		else
+			glDisable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
+		s->seamless_on = on;
+	}
+}
+
 /* Binds the draw's textures and samplers to units 1..; sets the seamless
  * switch from the cube samplers. */
 static bool bind_textures(tb_device *dev, const tb_draw_desc *d, const gl_target *pass)
@@ -1127,16 +1269,10 @@ static bool bind_textures(tb_device *dev, const tb_draw_desc *d, const gl_target
 			glBindSampler(unit, 0);
 			continue;
 		}
-		gl_texture *t = pool_get(&s->textures, b->texture.id);
-		if (!t)
-			return tb__device_fail(dev, "draw: binding %u: texture %u does not exist", unit, b->texture.id);
-		gl_sampler *smp = pool_get(&s->samplers, b->sampler.id);
-		if (!smp)
-			return tb__device_fail(dev, "draw: binding %u: texture %u without a valid sampler (sampler %u)",
-					       unit, b->texture.id, b->sampler.id);
-		if (pass && pass->texture == b->texture.id)
-			return tb__device_fail(dev, "draw: binding %u: texture %u is also the pass's render target", unit,
-					       b->texture.id);
+		gl_texture *t = NULL;
+		gl_sampler *smp = NULL;
+		if (!resolve_binding(dev, b, unit, pass, &t, &smp))
+			return false;
 		if (t->target == GL_TEXTURE_CUBE_MAP) {
 			int want = smp->seamless ? 1 : 0;
 			if (seamless >= 0 && want != seamless)
@@ -1150,14 +1286,7 @@ static bool bind_textures(tb_device *dev, const tb_draw_desc *d, const gl_target
 		glBindTexture(t->target, t->name);
 		glBindSampler(unit, smp->name);
 	}
-	int on = seamless == 1;
-	if (s->has_seamless && on != s->seamless_on) {
-		if (on)
-			glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
-		else
-			glDisable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
-		s->seamless_on = on;
-	}
+	set_seamless(s, seamless);
 	return true;
 }
 
@@ -1190,6 +1319,175 @@ static void bind_uniforms(gl_state *s, const tb_draw_desc *d, const gl_program *
 	}
 	glBindBufferRange(GL_UNIFORM_BUFFER, 0, s->ubo, s->ubo_offset, (GLsizeiptr)bind);
 	s->ubo_offset += s->ubo_slot;
+}
+
+/* Depth and blend state of program p, then the draw call itself (the
+ * program's VAO is bound, its vertex arrays set). */
+static void raster_and_draw(const tb_draw_desc *d, const gl_program *p, const gl_buffer *ib)
+{
+	if (p->desc.depth_test) {
+		glEnable(GL_DEPTH_TEST);
+		glDepthFunc(GL_LESS);
+		glDepthMask(GL_TRUE);
+	} else {
+		glDisable(GL_DEPTH_TEST);
+	}
+	if (p->desc.blend == TB_BLEND_ALPHA) {
+		glEnable(GL_BLEND);
+		glBlendEquation(GL_FUNC_ADD);
+		glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+	} else {
+		glDisable(GL_BLEND);
+	}
+	GLenum mode = p->desc.primitive == TB_PRIM_TRIANGLE_STRIP ? GL_TRIANGLE_STRIP : GL_TRIANGLES;
+	if (ib) {
+		glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ib->name);
+		glDrawElements(mode, d->count, GL_UNSIGNED_INT, (const void *)((uintptr_t)d->first * 4));
+	} else {
+		glDrawArrays(mode, d->first, d->count);
+	}
+}
+
+/* An all-zero matrix (the field left unset) means identity: a zero matrix
+ * would collapse every vertex onto one point. */
+static const GLfloat *matrix_or_identity(const float m[16])
+{
+	static const GLfloat identity[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
+	for (int i = 0; i < 16; i++)
+		if (m[i] != 0)
+			return m;
+	return identity;
+}
+
+/* A fixed-function draw (gl:compat): no program object; the VBO feeds the
+ * legacy arrays by render.h's locations; the draw's matrices; textures[0]
+ * on unit 0 with its sampler, the program's texture environment and texgen;
+ * lighting off. Everything switched on here is switched off again before
+ * returning, so shader draws are unaffected. */
+static bool draw_fixed(tb_device *dev, const tb_draw_desc *d, const gl_program *p, const gl_buffer *vb,
+		       const gl_buffer *ib, const gl_target *pass)
+{
+	gl_state *s = S(dev);
+	const tb_fixed_desc *f = &p->desc.fixed;
+	for (int i = 1; i < TB_MAX_TEXTURES; i++)
+		if (d->textures[i].texture.id)
+			return tb__device_fail(dev, "draw %s: fixed-function programs sample textures[0] only (unit 0); "
+						    "textures[%d] is set", p->label, i);
+	gl_texture *t = NULL;
+	gl_sampler *smp = NULL;
+	if (d->textures[0].texture.id && !resolve_binding(dev, &d->textures[0], 0, pass, &t, &smp))
+		return false;
+	set_seamless(s, t && t->target == GL_TEXTURE_CUBE_MAP ? smp->seamless : -1);
+	glUseProgram(0);
+
+	/* Vertex arrays, in the program's own VAO; the current values stand in
+	 * for absent attributes (they are undefined after an array draw). */
+	glBindVertexArray(p->vao);
+	glBindBuffer(GL_ARRAY_BUFFER, vb->name);
+	glColor4f(1, 1, 1, 1);
+	glNormal3f(0, 0, 1);
+	glMultiTexCoord4f(GL_TEXTURE0, 0, 0, 0, 1);
+	glClientActiveTexture(GL_TEXTURE0);
+	for (int i = 0; i < TB_MAX_ATTRIBS && p->desc.attribs[i].components; i++) {
+		const tb_vertex_attrib *a = &p->desc.attribs[i];
+		const void *at = (const void *)(uintptr_t)a->offset;
+		GLsizei stride = p->desc.stride;
+		switch (a->location) {
+		case FF_POSITION:
+			glVertexPointer(a->components, GL_FLOAT, stride, at);
+			glEnableClientState(GL_VERTEX_ARRAY);
+			break;
+		case FF_TEXCOORD:
+			glTexCoordPointer(a->components, GL_FLOAT, stride, at);
+			glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+			break;
+		case FF_COLOR:
+			glColorPointer(a->components, GL_FLOAT, stride, at);
+			glEnableClientState(GL_COLOR_ARRAY);
+			break;
+		case FF_NORMAL:
+			glNormalPointer(GL_FLOAT, stride, at);
+			glEnableClientState(GL_NORMAL_ARRAY);
+			break;
+		default: break; /* fixed_desc_ok allowed no other location */
+		}
+	}
+
+	/* Matrices (column-major, as glLoadMatrixf takes them). */
+	glMatrixMode(GL_PROJECTION);
+	glLoadMatrixf(matrix_or_identity(d->ff_projection));
+	glMatrixMode(GL_MODELVIEW);
+	glLoadMatrixf(matrix_or_identity(d->ff_modelview));
+	glDisable(GL_LIGHTING);
+	glDisable(GL_ALPHA_TEST);
+	glDisable(GL_FOG);
+
+	/* Unit 0: the texture, environment and coordinate generation. */
+	glActiveTexture(GL_TEXTURE0);
+	glMatrixMode(GL_TEXTURE);
+	glLoadIdentity();
+	glMatrixMode(GL_MODELVIEW);
+	glDisable(GL_TEXTURE_2D);
+	glDisable(GL_TEXTURE_CUBE_MAP);
+	if (t) {
+		static const GLint env_modes[] = {
+			[TB_TEXENV_REPLACE] = GL_REPLACE, [TB_TEXENV_MODULATE] = GL_MODULATE,
+			[TB_TEXENV_DECAL] = GL_DECAL, [TB_TEXENV_BLEND] = GL_BLEND,
+		};
+		glBindTexture(t->target == GL_TEXTURE_CUBE_MAP ? GL_TEXTURE_2D : GL_TEXTURE_CUBE_MAP, 0);
+		glBindTexture(t->target, t->name);
+		glBindSampler(0, smp->name);
+		glEnable(t->target);
+		glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, env_modes[f->texenv]);
+		glTexEnvfv(GL_TEXTURE_ENV, GL_TEXTURE_ENV_COLOR, f->texenv_color);
+		switch (f->texgen) {
+		case TB_TEXGEN_OBJECT_LINEAR:
+			glTexGeni(GL_S, GL_TEXTURE_GEN_MODE, GL_OBJECT_LINEAR);
+			glTexGenfv(GL_S, GL_OBJECT_PLANE, f->texgen_planes[0]);
+			glTexGeni(GL_T, GL_TEXTURE_GEN_MODE, GL_OBJECT_LINEAR);
+			glTexGenfv(GL_T, GL_OBJECT_PLANE, f->texgen_planes[1]);
+			glEnable(GL_TEXTURE_GEN_S);
+			glEnable(GL_TEXTURE_GEN_T);
+			break;
+		case TB_TEXGEN_SPHERE_MAP:
+			glTexGeni(GL_S, GL_TEXTURE_GEN_MODE, GL_SPHERE_MAP);
+			glTexGeni(GL_T, GL_TEXTURE_GEN_MODE, GL_SPHERE_MAP);
+			glEnable(GL_TEXTURE_GEN_S);
+			glEnable(GL_TEXTURE_GEN_T);
+			break;
+		case TB_TEXGEN_REFLECTION_MAP:
+			glTexGeni(GL_S, GL_TEXTURE_GEN_MODE, GL_REFLECTION_MAP);
+			glTexGeni(GL_T, GL_TEXTURE_GEN_MODE, GL_REFLECTION_MAP);
+			glTexGeni(GL_R, GL_TEXTURE_GEN_MODE, GL_REFLECTION_MAP);
+			glEnable(GL_TEXTURE_GEN_S);
+			glEnable(GL_TEXTURE_GEN_T);
+			glEnable(GL_TEXTURE_GEN_R);
+			break;
+		default: break; /* NONE: coordinates from attribute 1 */
+		}
+	}
+
+	raster_and_draw(d, p, ib);
+
+	/* Back to the state shader draws and the other ops expect. */
+	glDisable(GL_TEXTURE_GEN_S);
+	glDisable(GL_TEXTURE_GEN_T);
+	glDisable(GL_TEXTURE_GEN_R);
+	if (t) {
+		glDisable(t->target);
+		glBindSampler(0, 0);
+		glBindTexture(t->target, 0);
+	}
+	glDisableClientState(GL_VERTEX_ARRAY);
+	glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+	glDisableClientState(GL_COLOR_ARRAY);
+	glDisableClientState(GL_NORMAL_ARRAY);
+	glBindVertexArray(0);
+	char what[240];
+	snprintf(what, sizeof what, "draw %s (fixed function, %s texture environment)", p->label,
+		 f->texenv == TB_TEXENV_REPLACE ? "REPLACE" : f->texenv == TB_TEXENV_MODULATE ? "MODULATE"
+			 : f->texenv == TB_TEXENV_DECAL ? "DECAL" : "BLEND");
+	return gl_ok(dev, what);
 }
 
 static bool draw(tb_device *dev, const tb_draw_desc *d)
@@ -1227,6 +1525,8 @@ static bool draw(tb_device *dev, const tb_draw_desc *d)
 		return true;
 	gl_target *pass = pool_get(&s->targets, s->pass_target);
 	gl_clear_errors();
+	if (p->fixed)
+		return draw_fixed(dev, d, p, vb, ib, pass);
 	if (!bind_textures(dev, d, pass))
 		return false;
 	glUseProgram(p->program);
@@ -1238,27 +1538,7 @@ static bool draw(tb_device *dev, const tb_draw_desc *d)
 		glVertexAttribPointer((GLuint)a->location, a->components, GL_FLOAT, GL_FALSE, p->desc.stride,
 				      (const void *)(uintptr_t)a->offset);
 	}
-	if (p->desc.depth_test) {
-		glEnable(GL_DEPTH_TEST);
-		glDepthFunc(GL_LESS);
-		glDepthMask(GL_TRUE);
-	} else {
-		glDisable(GL_DEPTH_TEST);
-	}
-	if (p->desc.blend == TB_BLEND_ALPHA) {
-		glEnable(GL_BLEND);
-		glBlendEquation(GL_FUNC_ADD);
-		glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-	} else {
-		glDisable(GL_BLEND);
-	}
-	GLenum mode = p->desc.primitive == TB_PRIM_TRIANGLE_STRIP ? GL_TRIANGLE_STRIP : GL_TRIANGLES;
-	if (ib) {
-		glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ib->name);
-		glDrawElements(mode, d->count, GL_UNSIGNED_INT, (const void *)((uintptr_t)d->first * 4));
-	} else {
-		glDrawArrays(mode, d->first, d->count);
-	}
+	raster_and_draw(d, p, ib);
 	glBindVertexArray(0);
 	char what[200];
 	snprintf(what, sizeof what, "draw %s", p->label);
@@ -1320,9 +1600,9 @@ const tb_backend_ops tb__gl_egl_ops = {
 	GL_OPS_COMMON,
 };
 
-/* PLACEHOLDER until the compatibility-profile provider lands (helper). */
+/* OSMesa, compatibility profile: everything "gl" does, plus fixed function. */
 const tb_backend_ops tb__gl_compat_ops = {
 	.name = "gl:compat",
-	.open = gl_open_osmesa,
+	.open = gl_open_compat,
 	GL_OPS_COMMON,
 };

@@ -2,10 +2,19 @@
  * any machine (sokol_gfx's dummy backend).
  *
  * Objects get ids and are checked like real ones; textures keep what was
- * uploaded so reads return it; a target holds the colour of its last clear,
- * and draws leave it unchanged. Capabilities are a fixed, plausible set.
+ * uploaded so reads return it (RGB8 ones with alpha 255, as they sample);
+ * a target holds the colour of its last clear, and draws leave it
+ * unchanged. Capabilities are a fixed, plausible set.
+ * Generated mipmaps are box filtered level by level (tb_mip_box_level).
+ *
+ * Test-only defect: with the environment variable TB_NULL_MIPGEN=pick,
+ * generate mipmaps picks instead of filtering (each texel takes the
+ * top-left texel of its 2x2 footprint, tb_mip_pick_level), the negative
+ * control of the mipmap_auto judge (tests/mipmaps.sh). Never set it
+ * outside tests.
  */
 #include "render.h"
+#include "ref/mipgen.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -133,13 +142,39 @@ static bool null_texture_upload(tb_device *dev, uint32_t id, int face, int level
 	if (!t->data[face][level] && !(t->data[face][level] = malloc(n)))
 		return tb__device_fail(dev, "null backend: out of memory");
 	memcpy(t->data[face][level], rgba, n);
+	if (t->desc.format == TB_FORMAT_RGB8) /* no alpha channel: it reads as 1 */
+		for (size_t i = 3; i < n; i += 4)
+			t->data[face][level][i] = 255;
 	return true;
 }
 
+/* Box filter, level by level (bench/ref/mipgen.c), or the planted picking
+ * defect when TB_NULL_MIPGEN=pick (see the header comment). */
 static bool null_texture_generate_mipmaps(tb_device *dev, uint32_t id)
 {
-	(void)id;
-	return tb__device_fail(dev, "null backend: generate mipmaps is not implemented (it draws nothing)");
+	null_texture *t = get_tex(dev, id);
+	if (!t)
+		return false;
+	if (st(dev)->pass_target)
+		return tb__device_fail(dev, "null backend: texture %u: generate mipmaps inside a pass", id);
+	const char *mode = getenv("TB_NULL_MIPGEN");
+	bool pick = mode && strcmp(mode, "pick") == 0;
+	int faces = t->desc.type == TB_TEXTURE_CUBE ? 6 : 1;
+	for (int f = 0; f < faces; f++) {
+		if (!t->data[f][0])
+			return tb__device_fail(dev,
+					       "null backend: texture %u face %d: generate mipmaps before level 0 "
+					       "was uploaded",
+					       id, f);
+		for (int l = 1; l < t->desc.levels; l++) {
+			if (!t->data[f][l] && !(t->data[f][l] = malloc(level_bytes(t, l))))
+				return tb__device_fail(dev, "null backend: out of memory");
+			tb_ref_image src = { tb_level_size(t->desc.width, l - 1), tb_level_size(t->desc.height, l - 1),
+					     t->data[f][l - 1] };
+			(pick ? tb_mip_pick_level : tb_mip_box_level)(&src, t->data[f][l]);
+		}
+	}
+	return true;
 }
 
 static bool null_texture_read(tb_device *dev, uint32_t id, int face, int level, uint8_t *rgba)

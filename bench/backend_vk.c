@@ -18,6 +18,10 @@
  * - Per draw, the uniforms are copied into a host-visible ring and a fresh
  *   descriptor set is written, from pools reset at every frame_begin.
  * - Objects live in small growable pools indexed by handle id (0 invalid).
+ * - RGB8 textures are R8G8B8A8_UNORM images too: their sampling view
+ *   swizzles alpha to ONE and reads force alpha 255, so they look like RGB
+ *   everywhere; render-target views keep the identity swizzle (attachments
+ *   require it).
  */
 #include "render.h"
 
@@ -49,8 +53,9 @@ typedef struct {
 	bool used;
 	VkImage image;
 	VkDeviceMemory mem;
-	VkImageView view; /* all levels and layers, 2D or cube */
+	VkImageView view; /* all levels and layers, 2D or cube; RGB8: alpha ONE */
 	int w, h, levels, layers;
+	bool rgb; /* TB_FORMAT_RGB8: alpha samples and reads as 1 */
 } vk_tex;
 
 typedef struct {
@@ -235,12 +240,15 @@ static bool image_new(tb_device *dev, const VkImageCreateInfo *ci, VkImage *img,
 	       ok(dev, vkBindImageMemory(v->dev, *img, *mem, 0), "vkBindImageMemory for %s", what);
 }
 
+/* alpha_one: swizzle alpha to ONE (sampling views of RGB8 textures only). */
 static bool view_new(tb_device *dev, VkImage img, VkImageViewType type, VkFormat format, VkImageSubresourceRange range,
-		     VkImageView *view, const char *what)
+		     bool alpha_one, VkImageView *view, const char *what)
 {
 	vk_state *v = dev->impl;
 	VkImageViewCreateInfo ci = { .sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO, .image = img, .viewType = type,
 				     .format = format, .subresourceRange = range };
+	if (alpha_one)
+		ci.components.a = VK_COMPONENT_SWIZZLE_ONE;
 	return ok(dev, vkCreateImageView(v->dev, &ci, NULL, view), "vkCreateImageView for %s", what);
 }
 
@@ -337,10 +345,11 @@ static void tex_free(vk_state *v, vk_tex *t)
 	t->mem = VK_NULL_HANDLE;
 }
 
-/* An RGBA8 image, cleared to zero and left in SHADER_READ (the convention). */
-static bool tex_init(tb_device *dev, vk_tex *t, int w, int h, int levels, bool cube, const char *what)
+/* An RGBA8 image, cleared to zero and left in SHADER_READ (the convention);
+ * rgb: an RGB8 texture (see the top of the file). */
+static bool tex_init(tb_device *dev, vk_tex *t, int w, int h, int levels, bool cube, bool rgb, const char *what)
 {
-	*t = (vk_tex){ t->used, .w = w, .h = h, .levels = levels, .layers = cube ? 6 : 1 };
+	*t = (vk_tex){ t->used, .w = w, .h = h, .levels = levels, .layers = cube ? 6 : 1, .rgb = rgb };
 	VkImageCreateInfo ci = { .sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO,
 				 .flags = cube ? VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT : 0,
 				 .imageType = VK_IMAGE_TYPE_2D, .format = COLOR_FORMAT,
@@ -352,7 +361,7 @@ static bool tex_init(tb_device *dev, vk_tex *t, int w, int h, int levels, bool c
 				 .initialLayout = VK_IMAGE_LAYOUT_UNDEFINED };
 	VkImageSubresourceRange all = color_range(0, levels, 0, t->layers);
 	if (!image_new(dev, &ci, &t->image, &t->mem, what) ||
-	    !view_new(dev, t->image, cube ? VK_IMAGE_VIEW_TYPE_CUBE : VK_IMAGE_VIEW_TYPE_2D, COLOR_FORMAT, all,
+	    !view_new(dev, t->image, cube ? VK_IMAGE_VIEW_TYPE_CUBE : VK_IMAGE_VIEW_TYPE_2D, COLOR_FORMAT, all, rgb,
 		      &t->view, what))
 		return false;
 	VkCommandBuffer cb = once_begin(dev, what);
@@ -379,9 +388,14 @@ static uint32_t vk_texture_create(tb_device *dev, const tb_texture_desc *d)
 	vk_state *v = dev->impl;
 	char what[160];
 	uint32_t id = 0;
-	vk_tex *t = slot_new(dev, &v->textures, &id);
 	snprintf(what, sizeof what, "texture '%s'", d->label ? d->label : "");
-	if (t && !tex_init(dev, t, d->width, d->height, d->levels, d->type == TB_TEXTURE_CUBE, what)) {
+	if (d->format != TB_FORMAT_RGBA8 && d->format != TB_FORMAT_RGB8) {
+		tb__device_fail(dev, "%s: unknown format %d", what, (int)d->format);
+		return 0;
+	}
+	vk_tex *t = slot_new(dev, &v->textures, &id);
+	if (t && !tex_init(dev, t, d->width, d->height, d->levels, d->type == TB_TEXTURE_CUBE,
+			   d->format == TB_FORMAT_RGB8, what)) {
 		vk_texture_destroy(dev, id);
 		return 0;
 	}
@@ -443,13 +457,24 @@ static bool image_read(tb_device *dev, VkImage img, int face, int level, int w, 
 	return true;
 }
 
+/* RGB8 images hold whatever alpha was uploaded or rendered: reads show 1. */
+static void force_alpha(uint8_t *rgba, size_t pixels)
+{
+	for (size_t i = 0; i < pixels; i++)
+		rgba[4 * i + 3] = 255;
+}
+
 static bool vk_texture_read(tb_device *dev, uint32_t id, int face, int level, uint8_t *rgba)
 {
 	vk_state *v = dev->impl;
 	vk_tex *t = slot_get(dev, &v->textures, id);
-	return t && check_sub(dev, t, face, level, "texture read") &&
-	       image_read(dev, t->image, face, level, tb_level_size(t->w, level), tb_level_size(t->h, level), rgba,
-			  "texture read");
+	int w = t ? tb_level_size(t->w, level) : 0, h = t ? tb_level_size(t->h, level) : 0;
+	if (!t || !check_sub(dev, t, face, level, "texture read") ||
+	    !image_read(dev, t->image, face, level, w, h, rgba, "texture read"))
+		return false;
+	if (t->rgb)
+		force_alpha(rgba, (size_t)w * (size_t)h);
+	return true;
 }
 
 /* A linear blit chain, level by level; inside a frame it is recorded there. */
@@ -774,7 +799,7 @@ static uint32_t vk_target_create(tb_device *dev, const tb_target_desc *d)
 	t->level = tex ? d->level : 0;
 	t->w = tex ? tb_level_size(tex->w, d->level) : d->width;
 	t->h = tex ? tb_level_size(tex->h, d->level) : d->height;
-	if (!tex && !tex_init(dev, &t->own, t->w, t->h, 1, false, "render target"))
+	if (!tex && !tex_init(dev, &t->own, t->w, t->h, 1, false, false, "render target"))
 		goto fail;
 	VkImageCreateInfo ci = { .sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO, .imageType = VK_IMAGE_TYPE_2D,
 				 .format = DEPTH_FORMAT, .extent = { (uint32_t)t->w, (uint32_t)t->h, 1 },
@@ -783,9 +808,9 @@ static uint32_t vk_target_create(tb_device *dev, const tb_target_desc *d)
 				 .usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT };
 	if (!image_new(dev, &ci, &t->depth, &t->depth_mem, "render target depth") ||
 	    !view_new(dev, tex ? tex->image : t->own.image, VK_IMAGE_VIEW_TYPE_2D, COLOR_FORMAT,
-		      color_range(t->level, 1, t->face, 1), &t->color_view, "render target") ||
+		      color_range(t->level, 1, t->face, 1), false, &t->color_view, "render target") ||
 	    !view_new(dev, t->depth, VK_IMAGE_VIEW_TYPE_2D, DEPTH_FORMAT,
-		      (VkImageSubresourceRange){ VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1 }, &t->depth_view,
+		      (VkImageSubresourceRange){ VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1 }, false, &t->depth_view,
 		      "render target depth"))
 		goto fail;
 	VkImageView views[2] = { t->color_view, t->depth_view };
@@ -805,7 +830,11 @@ static bool vk_target_read(tb_device *dev, uint32_t id, uint8_t *rgba)
 	vk_state *v = dev->impl;
 	vk_target *t = slot_get(dev, &v->targets, id);
 	vk_tex *tex = t && t->tex ? slot_get(dev, &v->textures, t->tex) : t ? &t->own : NULL;
-	return tex && image_read(dev, tex->image, t->face, t->level, t->w, t->h, rgba, "target read");
+	if (!tex || !image_read(dev, tex->image, t->face, t->level, t->w, t->h, rgba, "target read"))
+		return false;
+	if (tex->rgb) /* as GL reads an RGB8 attachment */
+		force_alpha(rgba, (size_t)t->w * (size_t)t->h);
+	return true;
 }
 
 /* --- frames --------------------------------------------------------------- */
@@ -1230,7 +1259,7 @@ static bool open_device(tb_device *dev, const tb_device_opts *opts)
 	    !ok(dev, vkCreatePipelineLayout(v->dev, &pli, NULL, &v->pipe_layout), "vkCreatePipelineLayout") ||
 	    !buf_new(dev, RING_BYTES + TB_MAX_UNIFORM_BYTES, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &v->ring,
 		     "uniform ring") ||
-	    !tex_init(dev, &v->dummy, 1, 1, 1, false, "dummy texture") || !sampler_make(dev, &sd, &v->default_smp))
+	    !tex_init(dev, &v->dummy, 1, 1, 1, false, false, "dummy texture") || !sampler_make(dev, &sd, &v->default_smp))
 		return false;
 
 	tb_caps *c = &dev->caps;

@@ -1,13 +1,15 @@
 /* gl_context.c - OSMesa and EGL headless context providers (gl_context.h).
  *
- * OSMesa: OSMesaCreateContextAttribs with the core profile, made current on
- * a 1x1 dummy buffer (the backend never draws into it). EGL: the Mesa
+ * OSMesa: OSMesaCreateContextAttribs with the core profile (or, for
+ * TB__GL_OSMESA_COMPAT, the compatibility profile), made current on a 1x1
+ * dummy buffer (the backend never draws into it). EGL: the Mesa
  * surfaceless platform (eglGetDisplay(EGL_DEFAULT_DISPLAY) fails without
  * EGL_PLATFORM set, so the platform display is asked for explicitly), else
  * the devices of EGL_EXT_device_enumeration one by one; a configless
  * (EGL_KHR_no_config_context) context made current without a surface.
  * Both try core 4.5, 4.4, ... 3.3 and keep the first that works (Mesa returns
- * its highest version for any request; MESA_GL_VERSION_OVERRIDE lowers it).
+ * its highest version for any request; MESA_GL_VERSION_OVERRIDE lowers it);
+ * the compatibility profile tries 4.5 ... 3.0 the same way.
  * glad's <glad/gl.h> must come before the platform headers.
  */
 #include "gl_context.h"
@@ -31,32 +33,40 @@ struct tb__gl_context {
 	EGLContext context;
 };
 
+/* Highest first; the compatibility list goes on below 3.3 (the backend
+ * itself still needs 3.3 and says so). */
 static const int gl_versions[][2] = { { 4, 5 }, { 4, 4 }, { 4, 3 }, { 4, 2 }, { 4, 1 }, { 4, 0 }, { 3, 3 } };
 #define GL_VERSION_COUNT (int)(sizeof gl_versions / sizeof gl_versions[0])
+static const int compat_versions[][2] = { { 4, 5 }, { 4, 4 }, { 4, 3 }, { 4, 2 }, { 4, 1 },
+					  { 4, 0 }, { 3, 3 }, { 3, 2 }, { 3, 1 }, { 3, 0 } };
+#define COMPAT_VERSION_COUNT (int)(sizeof compat_versions / sizeof compat_versions[0])
 
 /* --- OSMesa --------------------------------------------------------------- */
 
-static bool osmesa_create(tb__gl_context *c, char *err, size_t errlen)
+static bool osmesa_create(tb__gl_context *c, bool compat, char *err, size_t errlen)
 {
-	for (int i = 0; i < GL_VERSION_COUNT && !c->osmesa; i++) {
+	const int(*versions)[2] = compat ? compat_versions : gl_versions;
+	int count = compat ? COMPAT_VERSION_COUNT : GL_VERSION_COUNT;
+	for (int i = 0; i < count && !c->osmesa; i++) {
 		const int attribs[] = {
 			OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
-			OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-			OSMESA_CONTEXT_MAJOR_VERSION, gl_versions[i][0],
-			OSMESA_CONTEXT_MINOR_VERSION, gl_versions[i][1], 0,
+			OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, compat ? OSMESA_COMPAT_PROFILE : OSMESA_CORE_PROFILE,
+			OSMESA_CONTEXT_MAJOR_VERSION, versions[i][0],
+			OSMESA_CONTEXT_MINOR_VERSION, versions[i][1], 0,
 		};
 		c->osmesa = OSMesaCreateContextAttribs(attribs, NULL);
 	}
 	if (!c->osmesa) {
-		snprintf(err, errlen, "OSMesa: no core profile context between 4.5 and 3.3");
+		snprintf(err, errlen, "OSMesa: no %s profile context between 4.5 and %s", compat ? "compatibility" : "core",
+			 compat ? "3.0" : "3.3");
 		return false;
 	}
 	if (!OSMesaMakeCurrent(c->osmesa, c->dummy, GL_UNSIGNED_BYTE, 1, 1)) {
 		snprintf(err, errlen, "OSMesa: OSMesaMakeCurrent on a 1x1 buffer failed");
 		return false;
 	}
-	snprintf(c->describe, sizeof c->describe, "OSMesa %d.%d.%d", OSMESA_MAJOR_VERSION, OSMESA_MINOR_VERSION,
-		 OSMESA_PATCH_VERSION);
+	snprintf(c->describe, sizeof c->describe, "OSMesa %d.%d.%d%s", OSMESA_MAJOR_VERSION, OSMESA_MINOR_VERSION,
+		 OSMESA_PATCH_VERSION, compat ? ", compatibility profile" : "");
 	return true;
 }
 
@@ -251,12 +261,12 @@ tb__gl_context *tb__gl_context_create(tb__gl_provider provider, const char *devi
 	c->display = EGL_NO_DISPLAY;
 	c->context = EGL_NO_CONTEXT;
 	bool ok;
-	if (provider == TB__GL_OSMESA) {
+	if (provider == TB__GL_OSMESA || provider == TB__GL_OSMESA_COMPAT) {
 		if (device) {
 			snprintf(err, errlen, "OSMesa has no devices to choose from (device '%s')", device);
 			ok = false;
 		} else {
-			ok = osmesa_create(c, err, errlen);
+			ok = osmesa_create(c, provider == TB__GL_OSMESA_COMPAT, err, errlen);
 		}
 	} else {
 		ok = egl_create(c, device, debug, err, errlen);
@@ -271,7 +281,7 @@ tb__gl_context *tb__gl_context_create(tb__gl_provider provider, const char *devi
 GLADapiproc tb__gl_context_proc(void *ctx, const char *name)
 {
 	const tb__gl_context *c = ctx;
-	if (c->provider == TB__GL_OSMESA)
+	if (c->provider == TB__GL_OSMESA || c->provider == TB__GL_OSMESA_COMPAT)
 		return (GLADapiproc)OSMesaGetProcAddress(name);
 	return (GLADapiproc)eglGetProcAddress(name);
 }

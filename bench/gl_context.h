@@ -3,8 +3,10 @@
  * Two ways to get a current core-profile context without a window: OSMesa
  * (Mesa's off-screen library, going away upstream) and EGL (surfaceless
  * Mesa platform, else an enumerated EGL device). Both search core 4.5 down
- * to 3.3 and leave the context current; rendering goes into FBOs. The GL
- * code in backend_gl.c is the same for both; only this part differs.
+ * to 3.3 and leave the context current; rendering goes into FBOs. A third,
+ * OSMesa with the compatibility profile (4.5 down to 3.0), is there for the
+ * fixed-function stage. The GL code in backend_gl.c is the same for all;
+ * only this part differs.
  */
 #ifndef TB_GL_CONTEXT_H
 #define TB_GL_CONTEXT_H
@@ -14,7 +16,8 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-typedef enum { TB__GL_OSMESA, TB__GL_EGL } tb__gl_provider;
+/* TB__GL_OSMESA_COMPAT: OSMesa, compatibility profile (fixed function). */
+typedef enum { TB__GL_OSMESA, TB__GL_EGL, TB__GL_OSMESA_COMPAT } tb__gl_provider;
 
 typedef struct tb__gl_context tb__gl_context;
 

@@ -21,8 +21,8 @@
 tb_run_config tb_run_config_defaults(void)
 {
 	return (tb_run_config){
-		.backends = { "gl", "vk" },
-		.backend_count = 2,
+		.backends = { "gl", "vk", "gl:compat" },
+		.backend_count = 3,
 		.width = 256,
 		.height = 256,
 		.warmup = 5,

@@ -9,10 +9,13 @@
  * and expanded in place: grey to RGB, missing alpha to 255. Alpha stays
  * straight because both reader and writer get oiio:UnassociatedAlpha = 1.
  * Every failure clears OpenImageIO's error state (per object and global) so
- * messages never pile up across calls.
+ * messages never pile up across calls. tb_image_resize wraps the caller's
+ * pixels in an ImageBuf (no copy) and runs ImageBufAlgo::resize.
  */
 #include "image.h"
 
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
 #include <cerrno>
@@ -192,6 +195,7 @@ static bool load(const char *path, tb_image *img, char *err, size_t errlen)
 	img->width = spec.width;
 	img->height = spec.height;
 	img->rgba = rgba;
+	img->channels = spec.nchannels;
 	return true;
 }
 
@@ -202,7 +206,7 @@ extern "C" bool tb_image_load(const char *path, tb_image *img, char *err, size_t
 		set_err(err, errlen, "image '%s': no output image given", path ? path : "(null)");
 		return false;
 	}
-	img->width = img->height = 0;
+	img->width = img->height = img->channels = 0;
 	img->rgba = nullptr;
 	if (!path || !*path) {
 		set_err(err, errlen, "image '': no file name given");
@@ -223,7 +227,7 @@ extern "C" bool tb_image_load(const char *path, tb_image *img, char *err, size_t
 	}
 	free(img->rgba);
 	img->rgba = nullptr;
-	img->width = img->height = 0;
+	img->width = img->height = img->channels = 0;
 	return false;
 }
 
@@ -233,7 +237,7 @@ extern "C" void tb_image_free(tb_image *img)
 		return;
 	free(img->rgba);
 	img->rgba = nullptr;
-	img->width = img->height = 0;
+	img->width = img->height = img->channels = 0;
 }
 
 static bool write_png(const char *path, int width, int height, const uint8_t *rgba, bool flip_rows, char *err,
@@ -307,4 +311,55 @@ extern "C" double tb_image_psnr(const uint8_t *a, const uint8_t *b, int width, i
 		return INFINITY;
 	double mse = sum / (double)(count * 3);
 	return 10.0 * log10(255.0 * 255.0 / mse);
+}
+
+static bool resize(const uint8_t *src, int w, int h, uint8_t *dst, int dw, int dh, const char *filter, char *err,
+		   size_t errlen)
+{
+	OIIO::ImageSpec sspec(w, h, 4, OIIO::TypeDesc::UINT8);
+	sspec.attribute("oiio:UnassociatedAlpha", 1);
+	OIIO::ImageBuf in(sspec, const_cast<uint8_t *>(src));
+	OIIO::ImageSpec dspec(dw, dh, 4, OIIO::TypeDesc::UINT8);
+	dspec.attribute("oiio:UnassociatedAlpha", 1);
+	OIIO::ImageBuf out(dspec);
+	if (!OIIO::ImageBufAlgo::resize(out, in, filter, 0.0f)) {
+		std::string msg = one_line(out.geterror());
+		OIIO::geterror();
+		set_err(err, errlen, "resize %dx%d to %dx%d with '%s': %s", w, h, dw, dh, filter, msg.c_str());
+		return false;
+	}
+	if (!out.get_pixels(OIIO::ROI(0, dw, 0, dh, 0, 1, 0, 4), OIIO::TypeDesc::UINT8, dst)) {
+		std::string msg = one_line(out.geterror());
+		OIIO::geterror();
+		set_err(err, errlen, "resize %dx%d to %dx%d with '%s': %s", w, h, dw, dh, filter, msg.c_str());
+		return false;
+	}
+	return true;
+}
+
+extern "C" bool tb_image_resize(const uint8_t *src, int w, int h, uint8_t *dst, int dw, int dh, const char *filter,
+			       char *err, size_t errlen)
+{
+	set_err(err, errlen, "%s", "");
+	if (!src || !dst || w <= 0 || h <= 0 || dw <= 0 || dh <= 0) {
+		set_err(err, errlen, "resize %dx%d to %dx%d: invalid image%s", w, h, dw, dh,
+			src && dst ? "" : " without pixels");
+		return false;
+	}
+	if (!filter || !*filter) {
+		set_err(err, errlen, "resize %dx%d to %dx%d: no filter named", w, h, dw, dh);
+		return false;
+	}
+	try {
+		return resize(src, w, h, dst, dw, dh, filter, err, errlen);
+	} catch (const std::exception &e) {
+		set_err(err, errlen, "resize %dx%d to %dx%d with '%s': %s", w, h, dw, dh, filter, e.what());
+	} catch (...) {
+		set_err(err, errlen, "resize %dx%d to %dx%d with '%s': unknown exception", w, h, dw, dh, filter);
+	}
+	try {
+		OIIO::geterror();
+	} catch (...) {
+	}
+	return false;
 }

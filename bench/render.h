@@ -1,6 +1,6 @@
 /* render.h - the render interface every technique draws through.
  *
- * One ops table per backend (gl, gl:egl, vk, null); techniques call the
+ * One ops table per backend (gl, gl:egl, gl:compat, vk, null); techniques call the
  * tb_* wrappers below and never GL or Vulkan directly. Descriptions are
  * zero-initialised structs where 0 means "default"; the defaults are filled
  * in one place (tb_texture_desc_defaults, tb_sampler_desc_defaults, ... in
@@ -91,7 +91,8 @@ typedef enum {
 /* With enabled, a program has no shaders: vertex attributes follow the
  * fixed-function convention (location 0 position, 1 texture coordinate,
  * 2 colour RGBA, 3 normal), the draw's ff_modelview / ff_projection are the
- * matrices, texture unit 0 is textures[0], lighting is off. */
+ * matrices (all zero means identity), texture unit 0 is textures[0] (the
+ * others must be empty), lighting is off, uniforms are ignored. */
 typedef struct tb_fixed_desc {
 	bool enabled;
 	tb_texenv_mode texenv;
@@ -254,9 +255,10 @@ struct tb_device {
 	const char *defines;     /* from tb_device_opts */
 };
 
-/* Registry of backends ("gl", "gl:egl", "gl:compat", "vk", "null"). */
+/* Registry of backends ("gl", "gl:egl", "gl:compat", "vk", "null");
+ * tb_backend_names lists them for messages. */
 const tb_backend_ops *tb_backend_find(const char *name);
-const char *tb_backend_names(void); /* "gl, gl:egl, vk, null" */
+const char *tb_backend_names(void); /* "gl, gl:egl, gl:compat, vk, null" */
 
 /* Opens a backend; on failure returns NULL and writes the reason to err. */
 tb_device *tb_device_open(const char *backend, const tb_device_opts *opts, char *err, size_t errlen);

@@ -78,6 +78,7 @@ cJSON *tb_json_caps(const tb_caps *c)
 	cJSON_AddNumberToObject(o, "subtexel_bits", c->subtexel_bits);
 	cJSON_AddNumberToObject(o, "mipmap_bits", c->mipmap_bits);
 	cJSON_AddBoolToObject(o, "npot", c->npot);
+	cJSON_AddBoolToObject(o, "fixed_function", c->fixed_function);
 	cJSON_AddBoolToObject(o, "seamless_cube", c->seamless_cube);
 	cJSON_AddBoolToObject(o, "seamless_always", c->seamless_always);
 	cJSON_AddBoolToObject(o, "timestamps", c->timestamps);

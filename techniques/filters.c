@@ -12,10 +12,17 @@
  * colour per texel over a checker, every further level is its own tint (a
  * wrong level, or no mipmaps, changes the colour), uploaded level by level
  * so the GPU and the reference hold the same chain.
+ * --texture PATH: level 0 is the user's image (any size; option pot=require
+ * refuses non-power-of-two ones) and the other levels its box-filtered
+ * chain (bench/ref/mipgen.c), the same on the GPU and in the reference; the
+ * floor tiles it, the close-up shows it upright with its aspect ratio kept;
+ * option tex is then ignored. The case's metrics name the input.
  * Requires: the render interface only; anisotropy and bias within the
  * device's limits (else NOT_SUPPORTED).
  */
+#include "bench/inputs.h"
 #include "bench/ref/mathx.h"
+#include "bench/ref/mipgen.h"
 #include "bench/technique.h"
 
 #include <math.h>
@@ -34,13 +41,15 @@ static const tb_option options[] = {
 	{ .name = "wrap", .def = "repeat", .allowed = "repeat|clamp_to_edge|clamp_to_border|mirrored_repeat",
 	  .help = "wrap mode on s and t (the border is transparent black)" },
 	{ .name = "tex", .def = "pot", .allowed = "pot|npot",
-	  .help = "power-of-two (128x128, close-up 8x8) or non-power-of-two (100x60, close-up 7x5) texture" },
+	  .help = "power-of-two (128x128, close-up 8x8) or non-power-of-two (100x60, close-up 7x5) texture; "
+		  "ignored with --texture" },
 	{ .name = "aniso", .def = "1", .allowed = "1|2|4|8|16", .case_prefix = "aniso", .omit_default = true,
 	  .help = "maximum anisotropy" },
 	{ .name = "bias", .def = "0", .case_prefix = "bias_", .omit_default = true, .numeric = true, .min = -4,
 	  .max = 4, .help = "LOD bias, a number in [-4, 4]" },
 	{ .name = "bias_stage", .def = "sampler", .allowed = "sampler|shader", .case_prefix = "in_",
 	  .omit_default = true, .help = "where the bias is applied: sampler object or texture() argument" },
+	TB_OPTION_POT,
 };
 
 static const char *const cases[] = {
@@ -86,6 +95,7 @@ typedef struct state {
 	tb_sampler_desc sampler;
 	float clear[4];
 	float aniso, bias;
+	bool user; /* --texture */
 	/* GPU side */
 	tb_texture tex;
 	tb_sampler smp;
@@ -172,6 +182,45 @@ static void release(void *sp)
 	free(s);
 }
 
+/* The built-in chain: sizes from the view and option tex. TB_ERROR: out
+ * of memory. */
+static tb_result built_texture(state *s, bool closeup, bool npot)
+{
+	s->width = closeup ? (npot ? 7 : 8) : (npot ? 100 : 128);
+	s->height = closeup ? (npot ? 5 : 8) : (npot ? 60 : 128);
+	s->levels = tb_texture_desc_defaults(&(tb_texture_desc){ .width = s->width, .height = s->height }).levels;
+	for (int k = 0; k < s->levels; k++) {
+		int w = tb_level_size(s->width, k), h = tb_level_size(s->height, k);
+		s->level_data[k] = malloc((size_t)w * (size_t)h * 4);
+		if (!s->level_data[k])
+			return TB_ERROR;
+		(closeup ? closeup_level : fill_level)(s->level_data[k], w, h, k);
+	}
+	return TB_OK;
+}
+
+/* --texture: the user's image as level 0, its box chain below. The reason
+ * is set for TB_BAD_INPUT; TB_ERROR: out of memory. */
+static tb_result user_texture(state *s, tb_case_env *env, bool require_pot)
+{
+	tb_input in;
+	tb_result res = tb_input_load(env->texture_path, require_pot, &in, env->metrics, env->reason,
+				      sizeof env->reason);
+	if (res != TB_OK)
+		return res;
+	s->width = in.width;
+	s->height = in.height;
+	s->levels = tb_texture_desc_defaults(&(tb_texture_desc){ .width = s->width, .height = s->height }).levels;
+	int n = tb_mip_box_chain(in.rgba, in.width, in.height, s->levels, s->level_data);
+	tb_input_free(&in);
+	if (n != s->levels) {
+		tb_mip_free_chain(s->level_data, n);
+		memset(s->level_data, 0, sizeof s->level_data);
+		return TB_ERROR;
+	}
+	return TB_OK;
+}
+
 static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 {
 	float bias = strtof(tb_param(p, "bias"), NULL); /* checked by the option parser */
@@ -181,22 +230,20 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 		return TB_ERROR;
 	}
 	bool closeup = tb_param_is(p, "view", "closeup"), npot = tb_param_is(p, "tex", "npot");
-	s->width = closeup ? (npot ? 7 : 8) : (npot ? 100 : 128);
-	s->height = closeup ? (npot ? 5 : 8) : (npot ? 60 : 128);
-	s->levels = tb_texture_desc_defaults(&(tb_texture_desc){ .width = s->width, .height = s->height }).levels;
+	s->user = env->texture_path && env->texture_path[0];
+	tb_result res = s->user ? user_texture(s, env, tb_param_is(p, "pot", "require"))
+				: built_texture(s, closeup, npot);
+	if (res != TB_OK) {
+		if (res == TB_ERROR)
+			snprintf(env->reason, sizeof env->reason, "filters: out of memory");
+		release(s);
+		return res;
+	}
 	s->ref_tex.type = TB_TEXTURE_2D;
 	s->ref_tex.levels = s->levels;
-	for (int k = 0; k < s->levels; k++) {
-		int w = tb_level_size(s->width, k), h = tb_level_size(s->height, k);
-		s->level_data[k] = malloc((size_t)w * (size_t)h * 4);
-		if (!s->level_data[k]) {
-			release(s);
-			snprintf(env->reason, sizeof env->reason, "filters: out of memory");
-			return TB_ERROR;
-		}
-		(closeup ? closeup_level : fill_level)(s->level_data[k], w, h, k);
-		s->ref_tex.image[0][k] = (tb_ref_image){ w, h, s->level_data[k] };
-	}
+	for (int k = 0; k < s->levels; k++)
+		s->ref_tex.image[0][k] = (tb_ref_image){ tb_level_size(s->width, k), tb_level_size(s->height, k),
+							  s->level_data[k] };
 	tb_sampler_desc sd = { .mag_filter = filter_of(tb_param(p, "mag")) };
 	min_of(tb_param(p, "min"), &sd.min_filter, &sd.mip_filter);
 	sd.wrap_s = sd.wrap_t = sd.wrap_r = wrap_of(tb_param(p, "wrap"));
@@ -210,11 +257,18 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	s->sampler = tb_sampler_desc_defaults(&sd);
 
 	if (closeup) {
+		/* a user image keeps its aspect ratio in pixels on any target */
+		float ax = 1, ay = 1;
+		float r = ((float)s->width * (float)env->height) / ((float)s->height * (float)env->width);
+		if (s->user && r > 1)
+			ay = 1 / r;
+		else if (s->user && r < 1)
+			ax = r;
 		memcpy(s->u.mvp, tb_mat4_identity().m, sizeof s->u.mvp);
-		set_vertex(&s->vertices[0], -1, -1, 0, -0.25f, -0.25f);
-		set_vertex(&s->vertices[5], 1, -1, 0, 1.25f, -0.25f);
-		set_vertex(&s->vertices[10], 1, 1, 0, 1.25f, 1.25f);
-		set_vertex(&s->vertices[15], -1, 1, 0, -0.25f, 1.25f);
+		set_vertex(&s->vertices[0], -ax, -ay, 0, -0.25f, -0.25f);
+		set_vertex(&s->vertices[5], ax, -ay, 0, 1.25f, -0.25f);
+		set_vertex(&s->vertices[10], ax, ay, 0, 1.25f, 1.25f);
+		set_vertex(&s->vertices[15], -ax, ay, 0, -0.25f, 1.25f);
 	} else {
 		const float half = 40, tiles = 20;
 		tb_mat4 proj = tb_mat4_perspective(60, (float)env->width / (float)env->height, 0.1f, 200);
@@ -245,7 +299,16 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 			 caps->max_lod_bias);
 		return TB_NOT_SUPPORTED;
 	}
-	if (!caps->npot && ((s->width & (s->width - 1)) || (s->height & (s->height - 1)))) {
+	bool npot = (s->width & (s->width - 1)) || (s->height & (s->height - 1));
+	cJSON *input = cJSON_GetObjectItemCaseSensitive(env->metrics, "input");
+	if (s->user && input) /* pot=allow: whether this device takes the user's size */
+		cJSON_AddBoolToObject(input, "device_npot", caps->npot);
+	if (s->user && (s->width > caps->max_texture_size || s->height > caps->max_texture_size)) {
+		snprintf(env->reason, sizeof env->reason, "texture '%s' is %dx%d: the device's maximum is %dx%d",
+			 env->texture_path, s->width, s->height, caps->max_texture_size, caps->max_texture_size);
+		return TB_NOT_SUPPORTED;
+	}
+	if (!caps->npot && npot) {
 		snprintf(env->reason, sizeof env->reason, "non-power-of-two texture %dx%d: the device has no NPOT support",
 			 s->width, s->height);
 		return TB_NOT_SUPPORTED;

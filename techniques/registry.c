@@ -5,10 +5,16 @@
 #include <string.h>
 
 extern const tb_technique tb_technique_filters;
+extern const tb_technique tb_technique_texenv;
+extern const tb_technique tb_technique_mipmap_auto;
+extern const tb_technique tb_technique_mipmap_manual;
 extern const tb_technique tb_technique_selftest;
 
 static const tb_technique *const all[] = {
 	&tb_technique_filters,
+	&tb_technique_texenv,
+	&tb_technique_mipmap_auto,
+	&tb_technique_mipmap_manual,
 	&tb_technique_selftest,
 };
 

@@ -1,12 +1,14 @@
 #!/bin/sh
 # conformance.sh TEXBENCH OUTDIR - a short conformance run of the default
-# suite on gl, gl:egl and vk: nothing FAILs, every case of every technique
-# ran on every backend, gl:egl gives gl's verdicts, vk has GPU times.
+# suite on gl, gl:egl, gl:compat and vk: nothing FAILs, every case of every
+# technique ran on every backend (fixed-function variants NOT_SUPPORTED
+# outside gl:compat, with the reason), gl:egl gives gl's verdicts, vk has
+# GPU times.
 set -u
 tb=$1
 out=$2
 rm -rf "$out"
-"$tb" run --backend gl,gl:egl,vk --frames 3 --warmup 1 --out "$out" --quiet
+"$tb" run --backend gl,gl:egl,gl:compat,vk --frames 3 --warmup 1 --out "$out" --quiet
 rc=$?
 echo "texbench exit status $rc"
 python3 - "$out/results.json" <<'PY'
@@ -15,19 +17,22 @@ d = json.load(open(sys.argv[1]))
 cases = d["cases"]
 bad = []
 by = {}
+def fixed_elsewhere(c):
+    return (c["params"].get("variant") == "fixed" and c["backend"] != "gl:compat"
+            and c["status"] == "NOT_SUPPORTED" and "gl:compat" in c["reason"])
 for c in cases:
     by.setdefault(c["backend"], {})[c["case"]] = c["status"]
-    if c["status"] not in ("PASS", "QUALITY_WARNING"):
+    if c["status"] not in ("PASS", "QUALITY_WARNING") and not fixed_elsewhere(c):
         bad.append("%s %s: %s %s" % (c["backend"], c["case"], c["status"], c["reason"]))
 names = set(by.get("gl", {}))
-for be in ("gl", "gl:egl", "vk"):
+for be in ("gl", "gl:egl", "gl:compat", "vk"):
     if set(by.get(be, {})) != names or not names:
         bad.append("backend %s ran %d cases, gl ran %d" % (be, len(by.get(be, {})), len(names)))
 for n in names:
     if by["gl"][n] != by.get("gl:egl", {}).get(n):
         bad.append("%s: gl says %s, gl:egl says %s" % (n, by["gl"][n], by.get("gl:egl", {}).get(n)))
 for c in cases:
-    if c["backend"] == "vk" and c["gpu_ms"] is None:
+    if c["backend"] == "vk" and c["gpu_ms"] is None and c["frame_ms"] is not None:
         bad.append("vk %s: no GPU time" % c["case"])
     if c["backend"] == "gl" and c["gpu_ms"] is not None:
         bad.append("gl %s: GPU time from an untrusted timer" % c["case"])

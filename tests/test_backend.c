@@ -11,10 +11,14 @@
  * 77: the backend cannot open here (ctest skips). Shaders:
  * shaders/test_backend/. The null backend (caps.api "null") draws and
  * compiles nothing: it gets the object, upload/read and error checks only.
+ * RGB8 textures are checked everywhere; the fixed-function stage on
+ * gl:compat (against SPEC.md's texture environment table), and its absence
+ * (NOT_SUPPORTED naming gl:compat) on every other backend.
  */
 #include "render.h"
 
 #include <stdarg.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -207,6 +211,7 @@ static void check_caps(tb_device *dev)
 	check(c->npot, "caps.npot is false");
 	check(!c->seamless_always || c->seamless_cube, "caps.seamless_always without seamless_cube");
 	check(!c->timestamps_trusted || c->timestamps, "caps.timestamps_trusted without timestamps");
+	printf("   fixed function %d\n", c->fixed_function);
 }
 
 /* Uploads every face and level, reads every one back. */
@@ -593,6 +598,360 @@ static void check_shader_errors(tb_device *dev, bool compiles)
 	tb_destroy_program(dev, p);
 }
 
+/* --- RGB8 ----------------------------------------------------------------- */
+
+/* A copy of rgba (n pixels) with alpha 255: what an RGB8 texture holds. */
+static uint8_t *opaque(const uint8_t *rgba, int n)
+{
+	uint8_t *p = malloc((size_t)n * 4);
+	memcpy(p, rgba, (size_t)n * 4);
+	for (int i = 0; i < n; i++)
+		p[4 * i + 3] = 255;
+	return p;
+}
+
+/* Every backend: RGB8 uploads (with random alpha) read back with alpha 255,
+ * the colour unchanged, on every level and on a cube face. */
+static void check_rgb8_read(tb_device *dev)
+{
+	begin("RGB8 upload and read");
+	tb_texture_type types[2] = { TB_TEXTURE_2D, TB_TEXTURE_CUBE };
+	for (int k = 0; k < 2; k++) {
+		int w = k ? 8 : 19, h = k ? 8 : 6;
+		tb_texture_desc desc = { .type = types[k], .width = w, .height = h, .format = TB_FORMAT_RGB8,
+					 .label = "rgb8" };
+		int levels = tb_texture_desc_defaults(&desc).levels, face = k ? 5 : 0;
+		tb_texture tex = tb_make_texture(dev, &desc);
+		if (!check(tex.id != 0, "make RGB8 %dx%d texture: %s", w, h, tb_device_error(dev)))
+			continue;
+		for (int l = 0; l < levels; l++) {
+			int lw = tb_level_size(w, l), lh = tb_level_size(h, l);
+			uint8_t *p = pattern(lw, lh, (uint32_t)(900 + l)), *want = opaque(p, lw * lh);
+			uint8_t *got = calloc((size_t)lw * lh, 4);
+			char what[96];
+			snprintf(what, sizeof what, "RGB8 %s %dx%d face %d level %d read back with alpha 255",
+				 k ? "cube" : "2D", w, h, face, l);
+			if (check(tb_texture_upload(dev, tex, face, l, p), "upload level %d: %s", l, tb_device_error(dev)) &&
+			    check(tb_texture_read(dev, tex, face, l, got), "%s: %s", what, tb_device_error(dev)))
+				same_image(got, want, lw, lh, 0, 4, what);
+			free(p);
+			free(want);
+			free(got);
+		}
+		tb_destroy_texture(dev, tex);
+	}
+}
+
+/* Drawing backends: a NEAREST texel-aligned draw of an RGB8 texture gives
+ * its colours with alpha 255; rendering into an RGB8 texture leaves alpha
+ * 255 in both the texture read and the target read. */
+static void check_rgb8_draw(fixture *f)
+{
+	begin("RGB8 sampling and rendering");
+	tb_device *dev = f->dev;
+	tb_texture tex = tb_make_texture(dev, &(tb_texture_desc){ .width = 64, .height = 64, .levels = 1,
+								 .format = TB_FORMAT_RGB8, .label = "rgb8 64" });
+	tb_texture into = tb_make_texture(dev, &(tb_texture_desc){ .width = 16, .height = 16, .levels = 1,
+								  .format = TB_FORMAT_RGB8, .label = "rgb8 target" });
+	tb_target t = tb_make_target(dev, &(tb_target_desc){ .width = 64, .height = 64 });
+	tb_target ti = into.id ? tb_make_target(dev, &(tb_target_desc){ .texture = into }) : (tb_target){ 0 };
+	if (!check(tex.id && into.id && t.id && ti.id, "make RGB8 textures and targets: %s", tb_device_error(dev)))
+		goto done;
+	check(tb_texture_upload(dev, tex, 0, 0, f->tex64_data), "upload: %s", tb_device_error(dev));
+	static const float clear[4] = { 0, 0, 0, 0 };
+	params u = textured(), fl = flat(10, 20, 30, 77);
+	check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+	check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+	draw_quad(f, f->strip, f->quad, false, &u, tex, f->nearest);
+	check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+	check(tb_pass_begin(dev, ti, clear), "pass begin on the RGB8 texture: %s", tb_device_error(dev));
+	draw_quad(f, f->strip, f->quad, false, &fl, f->tex64, f->nearest);
+	check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+	frame_end(f);
+	uint8_t *got = calloc(64 * 64, 4), *want = opaque(f->tex64_data, 64 * 64);
+	if (check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
+		same_image(got, want, 64, 64, 0, 4, "NEAREST texel-aligned RGB8 quad == texture with alpha 255");
+	const uint8_t col[4] = { 10, 20, 30, 255 };
+	if (check(tb_texture_read(dev, into, 0, 0, got), "read the RGB8 target texture: %s", tb_device_error(dev)))
+		same_solid(got, 16, 16, col, 0, 4, "flat 10,20,30,77 drawn into RGB8: texture reads 10,20,30,255");
+	if (check(tb_target_read(dev, ti, got), "target read of the RGB8 texture: %s", tb_device_error(dev)))
+		same_solid(got, 16, 16, col, 0, 4, "flat 10,20,30,77 drawn into RGB8: target reads 10,20,30,255");
+	free(got);
+	free(want);
+done:
+	tb_destroy_target(dev, ti);
+	tb_destroy_target(dev, t);
+	tb_destroy_texture(dev, into);
+	tb_destroy_texture(dev, tex);
+}
+
+/* --- fixed function ------------------------------------------------------- */
+
+/* Backends without the stage: a fixed program fails as unsupported, and
+ * the message sends the user to gl:compat. */
+static void check_fixed_unsupported(tb_device *dev)
+{
+	begin("fixed function unsupported");
+	dev->error[0] = 0;
+	tb_program p = tb_make_program(dev, &(tb_program_desc){
+		.attribs = { { .location = 0, .components = 2, .offset = 0 } }, .stride = 8,
+		.fixed = { .enabled = true, .texenv = TB_TEXENV_REPLACE } });
+	check(p.id == 0, "a fixed-function program was created on a backend without the stage");
+	check(tb_device_error_unsupported(dev), "fixed-function program: failure not marked unsupported: '%s'",
+	      tb_device_error(dev));
+	check(strstr(tb_device_error(dev), "gl:compat") != NULL, "fixed-function program: message does not name "
+	      "gl:compat: '%s'", tb_device_error(dev));
+	printf("   fixed function says: %s\n", tb_device_error(dev));
+	tb_destroy_program(dev, p);
+}
+
+/* The fixed-function quad: position, texture coordinate, colour, normal. */
+typedef struct ff_vertex {
+	float pos[2], uv[2], color[4], normal[3];
+} ff_vertex;
+
+enum { FF_UV = 1, FF_COLOR = 2, FF_NORMAL = 4 };
+
+static tb_program make_fixed(tb_device *dev, tb_texenv_mode env, tb_texgen_mode gen, const float env_color[4],
+			     int attribs)
+{
+	tb_program_desc d = {
+		.technique = "test_backend", .name = "fixed",
+		.stride = (int)sizeof(ff_vertex), .primitive = TB_PRIM_TRIANGLE_STRIP,
+		.fixed = { .enabled = true, .texenv = env, .texgen = gen,
+			   .texgen_planes = { { 0.5f, 0, 0, 0.5f }, { 0, 0.5f, 0, 0.5f } } },
+	};
+	if (env_color)
+		memcpy(d.fixed.texenv_color, env_color, sizeof d.fixed.texenv_color);
+	int n = 0;
+	d.attribs[n++] = (tb_vertex_attrib){ 0, 2, (int)offsetof(ff_vertex, pos) };
+	if (attribs & FF_UV)
+		d.attribs[n++] = (tb_vertex_attrib){ 1, 2, (int)offsetof(ff_vertex, uv) };
+	if (attribs & FF_COLOR)
+		d.attribs[n++] = (tb_vertex_attrib){ 2, 4, (int)offsetof(ff_vertex, color) };
+	if (attribs & FF_NORMAL)
+		d.attribs[n++] = (tb_vertex_attrib){ 3, 3, (int)offsetof(ff_vertex, normal) };
+	tb_program p = tb_make_program(dev, &d);
+	check(p.id != 0, "fixed-function program (texenv %d, texgen %d): %s", (int)env, (int)gen,
+	      tb_device_error(dev));
+	return p;
+}
+
+static void identity(float m[16])
+{
+	memset(m, 0, 16 * sizeof m[0]);
+	m[0] = m[5] = m[10] = m[15] = 1;
+}
+
+/* One frame: clear, draw prog over vb (4 strip vertices) with tex on unit
+ * 0 and the given matrices (NULL: identity), read the target into got. */
+static bool ff_frame(fixture *f, tb_target t, tb_program prog, tb_buffer vb, tb_texture tex, tb_sampler smp,
+		     const float *modelview, const float *projection, uint8_t *got)
+{
+	tb_device *dev = f->dev;
+	static const float clear[4] = { 0, 0, 0, 0 };
+	tb_draw_desc d = { .program = prog, .vertices = vb, .count = 4 };
+	d.textures[0] = (tb_binding){ tex, smp };
+	identity(d.ff_modelview);
+	identity(d.ff_projection);
+	if (modelview)
+		memcpy(d.ff_modelview, modelview, sizeof d.ff_modelview);
+	if (projection)
+		memcpy(d.ff_projection, projection, sizeof d.ff_projection);
+	check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+	check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+	bool ok = check(tb_draw(dev, &d), "fixed-function draw: %s", tb_device_error(dev));
+	check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+	frame_end(f);
+	return check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)) && ok;
+}
+
+/* SPEC.md "Texture environment", per pixel: p the vertex colour, s the
+ * texel, c the environment colour; rgb: the texture has no alpha. */
+static void texenv_expect(tb_texenv_mode mode, bool rgb, const uint8_t *tex, int n, const float cp[4],
+			  const float cc[4], uint8_t *out)
+{
+	for (int i = 0; i < n; i++) {
+		float cs[4], v[4];
+		for (int k = 0; k < 4; k++)
+			cs[k] = tex[4 * i + k] / 255.f;
+		float as = rgb ? 1 : cs[3];
+		for (int k = 0; k < 3; k++) {
+			switch (mode) {
+			case TB_TEXENV_REPLACE: v[k] = cs[k]; break;
+			case TB_TEXENV_MODULATE: v[k] = cp[k] * cs[k]; break;
+			case TB_TEXENV_DECAL: v[k] = rgb ? cs[k] : cp[k] * (1 - as) + cs[k] * as; break;
+			default: v[k] = cp[k] * (1 - cs[k]) + cc[k] * cs[k]; break;
+			}
+		}
+		v[3] = mode == TB_TEXENV_REPLACE ? (rgb ? cp[3] : as)
+		       : mode == TB_TEXENV_DECAL ? cp[3] : cp[3] * as;
+		for (int k = 0; k < 4; k++)
+			out[4 * i + k] = (uint8_t)(v[k] * 255 + 0.5f);
+	}
+}
+
+/* gl:compat: the fixed-function stage against SPEC's texture environment
+ * table and texgen formulas, and shader draws after it. */
+static void check_fixed(fixture *f)
+{
+	begin("fixed function");
+	tb_device *dev = f->dev;
+	const uint8_t cp8[4] = { 153, 102, 204, 128 };
+	const float cp[4] = { cp8[0] / 255.f, cp8[1] / 255.f, cp8[2] / 255.f, cp8[3] / 255.f };
+	const float cc[4] = { 0.2f, 0.9f, 0.5f, 0.7f };
+	ff_vertex v[4];
+	for (int i = 0; i < 4; i++) {
+		float x = (float)(i & 1), y = (float)(i >> 1);
+		v[i] = (ff_vertex){ { 2 * x - 1, 2 * y - 1 }, { x, y }, { cp[0], cp[1], cp[2], cp[3] }, { 0, 0, 1 } };
+	}
+	tb_buffer vb = tb_make_buffer(dev, &(tb_buffer_desc){ .data = v, .size = sizeof v, .label = "ff quad" });
+	tb_texture rgb = tb_make_texture(dev, &(tb_texture_desc){ .width = 64, .height = 64, .levels = 1,
+								 .format = TB_FORMAT_RGB8, .label = "ff rgb8" });
+	tb_texture quads = tb_make_texture(dev, &(tb_texture_desc){ .width = 2, .height = 2, .levels = 1,
+								   .label = "ff 2x2" });
+	tb_texture cube = tb_make_texture(dev, &(tb_texture_desc){ .type = TB_TEXTURE_CUBE, .width = 4, .height = 4,
+								  .levels = 1, .label = "ff cube" });
+	tb_target t = tb_make_target(dev, &(tb_target_desc){ .width = 64, .height = 64 });
+	tb_target t16 = tb_make_target(dev, &(tb_target_desc){ .width = 16, .height = 16 });
+	if (!check(vb.id && rgb.id && quads.id && cube.id && t.id && t16.id, "fixed-function setup: %s",
+		   tb_device_error(dev)))
+		goto done;
+	check(tb_texture_upload(dev, rgb, 0, 0, f->tex64_data), "upload RGB8: %s", tb_device_error(dev));
+	static const uint8_t quad_texels[16] = { 255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 0, 255 };
+	check(tb_texture_upload(dev, quads, 0, 0, quad_texels), "upload 2x2: %s", tb_device_error(dev));
+	static const uint8_t face_colors[6][4] = { { 255, 0, 0, 255 },   { 0, 255, 0, 255 },   { 0, 0, 255, 255 },
+						   { 255, 255, 0, 255 }, { 0, 255, 255, 255 }, { 255, 0, 255, 255 } };
+	for (int face = 0; face < 6; face++) {
+		uint8_t *p = solid(4, 4, face_colors[face]);
+		check(tb_texture_upload(dev, cube, face, 0, p), "upload cube face %d: %s", face, tb_device_error(dev));
+		free(p);
+	}
+	uint8_t *got = calloc(64 * 64, 4), *want = calloc(64 * 64, 4), *explicit_uv = calloc(64 * 64, 4);
+
+	/* REPLACE: the texture exactly (orientation, unit 0, its sampler). */
+	tb_program p = make_fixed(dev, TB_TEXENV_REPLACE, TB_TEXGEN_NONE, NULL, FF_UV | FF_COLOR);
+	if (p.id && ff_frame(f, t, p, vb, f->tex64, f->nearest, NULL, NULL, got)) {
+		same_image(got, f->tex64_data, 64, 64, 0, 4, "REPLACE, texel-aligned quad == texture (row 0 = t 0)");
+		memcpy(explicit_uv, got, 64 * 64 * 4);
+	}
+	tb_destroy_program(dev, p);
+
+	/* MODULATE with one constant vertex colour. */
+	p = make_fixed(dev, TB_TEXENV_MODULATE, TB_TEXGEN_NONE, NULL, FF_UV | FF_COLOR);
+	texenv_expect(TB_TEXENV_MODULATE, false, f->tex64_data, 64 * 64, cp, cc, want);
+	if (p.id && ff_frame(f, t, p, vb, f->tex64, f->nearest, NULL, NULL, got))
+		same_image(got, want, 64, 64, 1, 4, "MODULATE, colour 153,102,204,128: Cp Cs, Ap As (+-1)");
+	tb_destroy_program(dev, p);
+
+	/* BLEND with an environment colour, RGBA and RGB8. */
+	p = make_fixed(dev, TB_TEXENV_BLEND, TB_TEXGEN_NONE, cc, FF_UV | FF_COLOR);
+	texenv_expect(TB_TEXENV_BLEND, false, f->tex64_data, 64 * 64, cp, cc, want);
+	if (p.id && ff_frame(f, t, p, vb, f->tex64, f->nearest, NULL, NULL, got))
+		same_image(got, want, 64, 64, 1, 4, "BLEND on RGBA: Cp (1 - Cs) + Cc Cs, Ap As (+-1)");
+	texenv_expect(TB_TEXENV_BLEND, true, f->tex64_data, 64 * 64, cp, cc, want);
+	if (p.id && ff_frame(f, t, p, vb, rgb, f->nearest, NULL, NULL, got))
+		same_image(got, want, 64, 64, 1, 4, "BLEND on RGB8: Cp (1 - Cs) + Cc Cs, Ap (+-1)");
+	tb_destroy_program(dev, p);
+
+	/* DECAL on RGBA with varying alpha. */
+	p = make_fixed(dev, TB_TEXENV_DECAL, TB_TEXGEN_NONE, NULL, FF_UV | FF_COLOR);
+	texenv_expect(TB_TEXENV_DECAL, false, f->tex64_data, 64 * 64, cp, cc, want);
+	if (p.id && ff_frame(f, t, p, vb, f->tex64, f->nearest, NULL, NULL, got))
+		same_image(got, want, 64, 64, 1, 4, "DECAL on RGBA: Cp (1 - As) + Cs As, Ap (+-1)");
+	tb_destroy_program(dev, p);
+
+	/* OBJECT_LINEAR s = (x + 1) / 2, t = (y + 1) / 2: no coordinates needed. */
+	p = make_fixed(dev, TB_TEXENV_REPLACE, TB_TEXGEN_OBJECT_LINEAR, NULL, FF_COLOR);
+	if (p.id && ff_frame(f, t, p, vb, f->tex64, f->nearest, NULL, NULL, got))
+		same_image(got, explicit_uv, 64, 64, 0, 4, "OBJECT_LINEAR planes (0.5,0,0,0.5), (0,0.5,0,0.5) == "
+			   "explicit coordinates 0..1");
+	tb_destroy_program(dev, p);
+
+	/* Quad at eye z = -2 (projection z / 4, so inside the clip volume),
+	 * normal +z. Sphere map: s = 0.5 + 0.107 x, t likewise, so the 2x2
+	 * texture shows as its four quadrants. Reflection map: r = (x, y, 2) /
+	 * sqrt(6) at the corners, major axis +Z everywhere: face 4's colour. */
+	float mv[16], proj[16];
+	identity(mv);
+	identity(proj);
+	mv[14] = -2;
+	proj[10] = 0.25f;
+	p = make_fixed(dev, TB_TEXENV_REPLACE, TB_TEXGEN_SPHERE_MAP, NULL, FF_NORMAL);
+	for (int y = 0; y < 16; y++)
+		for (int x = 0; x < 16; x++)
+			memcpy(want + 4 * (y * 16 + x), quad_texels + 4 * ((y >= 8) * 2 + (x >= 8)), 4);
+	if (p.id && ff_frame(f, t16, p, vb, quads, f->nearest, mv, proj, got))
+		same_image(got, want, 16, 16, 0, 4, "SPHERE_MAP at eye z -2: the 2x2 texture's four quadrants");
+	tb_destroy_program(dev, p);
+	p = make_fixed(dev, TB_TEXENV_REPLACE, TB_TEXGEN_REFLECTION_MAP, NULL, FF_UV | FF_NORMAL);
+	if (p.id && ff_frame(f, t16, p, vb, cube, f->nearest, mv, proj, got))
+		same_solid(got, 16, 16, face_colors[4], 0, 4, "REFLECTION_MAP cube at eye z -2: all face +Z (4)");
+	tb_destroy_program(dev, p);
+
+	/* Shader draws after fixed-function ones: in the same pass and in the
+	 * next frame, exactly as before. */
+	p = make_fixed(dev, TB_TEXENV_MODULATE, TB_TEXGEN_OBJECT_LINEAR, NULL, FF_UV | FF_COLOR | FF_NORMAL);
+	if (p.id) {
+		static const float clear[4] = { 0, 0, 0, 0 };
+		params u = textured();
+		tb_draw_desc d = { .program = p, .vertices = vb, .count = 4 };
+		d.textures[0] = (tb_binding){ rgb, f->nearest };
+		identity(d.ff_modelview);
+		identity(d.ff_projection);
+		check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+		check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+		check(tb_draw(dev, &d), "fixed-function draw: %s", tb_device_error(dev));
+		draw_quad(f, f->strip, f->quad, false, &u, f->tex64, f->nearest);
+		check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+		frame_end(f);
+		if (check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
+			same_image(got, f->tex64_data, 64, 64, 0, 4, "shader draw after a fixed-function one, same pass");
+		if (ff_frame(f, t, p, vb, rgb, f->nearest, NULL, NULL, got)) {
+			check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+			check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+			draw_quad(f, f->tris, f->quad, true, &u, f->tex64, f->nearest);
+			check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+			frame_end(f);
+			if (check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
+				same_image(got, f->tex64_data, 64, 64, 0, 4, "shader draw in the frame after a fixed one");
+		}
+		/* Only textures[0] feeds the stage: more is an error, not ignored. */
+		d.textures[1] = (tb_binding){ f->tex64, f->nearest };
+		check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+		check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+		dev->error[0] = 0;
+		check(!tb_draw(dev, &d), "fixed-function draw with textures[1] set succeeded");
+		check(strstr(tb_device_error(dev), "textures[1]") != NULL,
+		      "fixed-function draw with textures[1]: message does not name it: '%s'", tb_device_error(dev));
+		check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+		frame_end(f);
+	}
+	tb_destroy_program(dev, p);
+
+	/* An attribute outside the convention fails with a reason. */
+	dev->error[0] = 0;
+	p = tb_make_program(dev, &(tb_program_desc){
+		.attribs = { { .location = 0, .components = 2, .offset = 0 }, { .location = 5, .components = 2, .offset = 8 } },
+		.stride = 16, .fixed = { .enabled = true } });
+	check(p.id == 0, "a fixed-function program with an attribute at location 5 was created");
+	check(strstr(tb_device_error(dev), "location 5") != NULL && !tb_device_error_unsupported(dev),
+	      "fixed-function attribute at location 5: message '%s' (unsupported %d)", tb_device_error(dev),
+	      tb_device_error_unsupported(dev));
+	printf("   bad fixed-function attribute says: %s\n", tb_device_error(dev));
+	tb_destroy_program(dev, p);
+	free(got);
+	free(want);
+	free(explicit_uv);
+done:
+	tb_destroy_target(dev, t16);
+	tb_destroy_target(dev, t);
+	tb_destroy_texture(dev, cube);
+	tb_destroy_texture(dev, quads);
+	tb_destroy_texture(dev, rgb);
+	tb_destroy_buffer(dev, vb);
+}
+
 int main(int argc, char **argv)
 {
 	if (argc != 2) {
@@ -610,6 +969,15 @@ int main(int argc, char **argv)
 	begin("upload and read");
 	check_upload_read(dev, TB_TEXTURE_2D, 37, 20);
 	check_upload_read(dev, TB_TEXTURE_CUBE, 16, 16);
+	check_rgb8_read(dev);
+	bool compat = strcmp(argv[1], "gl:compat") == 0;
+	check(tb_device_caps(dev)->fixed_function == compat, "caps.fixed_function is %d on %s (want %d)",
+	      tb_device_caps(dev)->fixed_function, argv[1], compat);
+	if (compat)
+		check(strstr(tb_device_caps(dev)->api_version, "compatibility") != NULL,
+		      "caps.api_version '%s' on gl:compat does not say compatibility", tb_device_caps(dev)->api_version);
+	if (!tb_device_caps(dev)->fixed_function)
+		check_fixed_unsupported(dev);
 
 	fixture f = { .dev = dev };
 	begin("setup");
@@ -654,6 +1022,9 @@ int main(int argc, char **argv)
 		check_many_draws(&f);
 		check_wrap(&f);
 		check_cube_target(&f);
+		check_rgb8_draw(&f);
+		if (tb_device_caps(dev)->fixed_function)
+			check_fixed(&f);
 	} else {
 		check(false, "setup failed: drawing checks skipped");
 	}

@@ -2,10 +2,10 @@
  *
  * Standalone: writes BMP and TGA files by hand (little-endian headers, raw
  * and RLE, both TGA origins) and a PNG through tb_image_write_png into a
- * mkdtemp folder, checks that each loads back with exact RGBA8 values and
- * straight alpha, then checks every error path's message (file name plus a
- * keyword): missing, directory, empty, truncated, wrong magic, zero and
- * oversized dimensions, a bogus bit depth. Prints each failed check, keeps
+ * mkdtemp folder, checks that each loads back with exact RGBA8 values,
+ * straight alpha and the file's channel count, then checks every error
+ * path's message (file name plus a keyword): missing, directory, empty,
+ * truncated, wrong magic, zero and oversized dimensions, a bogus bit depth. Prints each failed check, keeps
  * going, ends with "N checks, M failed" and exits 1 if any failed.
  */
 #include "image.h"
@@ -254,6 +254,7 @@ static void test_bmp24(void)
 	check_int("bmp24 width", W, img.width);
 	check_int("bmp24 height", H, img.height);
 	check("bmp24 pixels, alpha 255", same_pixels(&img, ref, W, H, true));
+	check_int("bmp24 channels in the file", 3, img.channels);
 	tb_image_free(&img);
 	check("free clears the pointer", img.rgba == NULL && img.width == 0);
 	tb_image_free(&img);
@@ -271,6 +272,8 @@ static void test_tga(const char *name, int bpp, bool top_left, bool rle)
 	check_ok(what, tb_image_load(p, &img, err, sizeof err), err);
 	snprintf(what, sizeof what, "%s pixels (top row first%s)", name, bpp == 32 ? ", straight alpha" : "");
 	check(what, same_pixels(&img, ref, W, H, bpp != 32));
+	snprintf(what, sizeof what, "%s channels in the file", name);
+	check_int(what, bpp / 8, img.channels);
 	tb_image_free(&img);
 }
 
@@ -319,6 +322,7 @@ static void test_grey(void)
 	check("grey tga written", write_tga(p, grey, W, H, 8, true, false));
 	check_ok("grey tga loads", tb_image_load(p, &img, err, sizeof err), err);
 	check("grey tga expanded to RGB", same_pixels(&img, expect, W, H, false));
+	check_int("grey tga channels in the file", 1, img.channels);
 	tb_image_free(&img);
 
 	/* grey + alpha: the alpha-0 pixel keeps its grey */
@@ -328,6 +332,7 @@ static void test_grey(void)
 	check("grey+alpha tga written", write_tga(p, grey, W, H, 16, false, false));
 	check_ok("grey+alpha tga loads", tb_image_load(p, &img, err, sizeof err), err);
 	check("grey+alpha tga expanded, straight alpha", same_pixels(&img, expect, W, H, false));
+	check_int("grey+alpha tga channels in the file", 2, img.channels);
 	tb_image_free(&img);
 }
 
@@ -341,6 +346,7 @@ static void test_png(void)
 	check_ok("png written", tb_image_write_png(p, W, H, ref, false, err, sizeof err), err);
 	check_ok("png loads", tb_image_load(p, &img, err, sizeof err), err);
 	check("png pixels, straight alpha", same_pixels(&img, ref, W, H, false));
+	check_int("png channels in the file", 4, img.channels);
 	check("png alpha-0 pixel keeps its colour",
 	      img.rgba && img.rgba[8] == 10 && img.rgba[9] == 20 && img.rgba[10] == 30 && img.rgba[11] == 0);
 	tb_image_free(&img);
@@ -378,7 +384,7 @@ static void test_psnr(void)
 static void expect_fail(const char *what, const char *path, const char *name, const char *keyword)
 {
 	char err[512], label[160];
-	tb_image img = { 7, 7, (uint8_t *)&img };
+	tb_image img = { 7, 7, (uint8_t *)&img, 7 };
 
 	snprintf(label, sizeof label, "%s fails", what);
 	if (!check(label, !tb_image_load(path, &img, err, sizeof err))) {
@@ -386,7 +392,7 @@ static void expect_fail(const char *what, const char *path, const char *name, co
 		return;
 	}
 	snprintf(label, sizeof label, "%s leaves an empty image", what);
-	check(label, img.rgba == NULL && img.width == 0 && img.height == 0);
+	check(label, img.rgba == NULL && img.width == 0 && img.height == 0 && img.channels == 0);
 	snprintf(label, sizeof label, "%s message", what);
 	check_msg(label, err, name, keyword);
 }

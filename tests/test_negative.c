@@ -4,7 +4,8 @@
  *
  * Defects: shaders from tests/defects (the --shader-dir overlay) that
  * sample NEAREST where LINEAR was asked, ignore mipmaps, or pick a level too
- * coarse; and a reference whose MIRRORED_REPEAT rule is wrong.
+ * coarse; texture environment formulas that are wrong (DECAL, MODULATE);
+ * and a reference whose MIRRORED_REPEAT rule is wrong.
  * Usage: test_negative BACKEND... (exit 77 when no backend opens).
  */
 #include <stdio.h>
@@ -16,7 +17,7 @@ static int checks, failures, opened;
 
 typedef struct control {
 	const char *what;
-	const char *opts;    /* filters case */
+	const char *opts;    /* "technique:options", or the options of a filters case */
 	const char *define;  /* planted shader defect, or NULL */
 	bool wrap_defect;    /* planted reference defect */
 } control;
@@ -27,6 +28,13 @@ static const control controls[] = {
 	{ "the wrong level", "min=linear_mipmap_linear", "TB_DEFECT_WRONG_LEVEL", false },
 	{ "clamp where repeat was asked, anisotropic", "min=linear_mipmap_linear:aniso=16:tex=npot", "TB_DEFECT_CLAMP", false },
 	{ "a reference with a wrong wrap rule", "view=closeup:min=linear:mag=nearest:wrap=mirrored_repeat", NULL, true },
+	{ "DECAL with As and 1 - As swapped", "texenv:mode=decal:format=rgba", "TB_DEFECT_TEXENV_FORMULA", false },
+	{ "DECAL with As and 1 - As swapped, NEAREST", "texenv:mode=decal:format=rgba:filter=nearest",
+	  "TB_DEFECT_TEXENV_FORMULA", false },
+	{ "MODULATE without the fragment colour, RGB", "texenv:mode=modulate:format=rgb", "TB_DEFECT_TEXENV_FORMULA",
+	  false },
+	{ "MODULATE without the fragment colour, RGBA", "texenv:mode=modulate:format=rgba", "TB_DEFECT_TEXENV_FORMULA",
+	  false },
 };
 
 static bool run(const char *backend, const control *c, bool planted, tb_status *status, int *failed)
@@ -47,8 +55,20 @@ static bool run(const char *backend, const control *c, bool planted, tb_status *
 	cfg.frames = 1;
 	cfg.warmup = 0;
 	cfg.out_dir = TB_TEST_OUT;
-	tb_case tc = { .tech = tb_technique_find("filters") };
-	tb_params_parse(tc.tech, c->opts, &tc.params, err, sizeof err);
+	/* "texenv:mode=decal": the technique before the first ':' when it names one. */
+	char tech[64] = "filters";
+	const char *opts = c->opts, *colon = strchr(opts, ':'), *eq = strchr(opts, '=');
+	if (colon && (!eq || colon < eq)) {
+		snprintf(tech, sizeof tech, "%.*s", (int)(colon - opts), opts);
+		opts = colon + 1;
+	}
+	tb_case tc = { .tech = tb_technique_find(tech) };
+	if (!tc.tech || !tb_params_parse(tc.tech, opts, &tc.params, err, sizeof err)) {
+		printf("FAIL %s: control '%s': %s\n", backend, c->what, tc.tech ? err : "unknown technique");
+		failures++;
+		tb_device_close(dev);
+		return false;
+	}
 	tb_case_name(tc.tech, &tc.params, tc.name, sizeof tc.name);
 	tb__ref_defect_wrap = planted && c->wrap_defect;
 	tb_case_result r;

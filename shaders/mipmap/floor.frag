@@ -1,0 +1,14 @@
+#version 450
+// mipmap_auto, mipmap_manual: one lookup, the result unchanged.
+// C twin: techniques/mipmap_auto.c and mipmap_manual.c, floor_fs().
+layout(std140, binding = 0) uniform Params {
+	mat4 mvp;
+};
+layout(binding = 1) uniform sampler2D tex;
+layout(location = 0) in vec2 v_uv;
+layout(location = 0) out vec4 frag;
+
+void main()
+{
+	frag = texture(tex, v_uv);
+}

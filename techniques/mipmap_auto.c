@@ -1,0 +1,526 @@
+/* mipmap_auto.c - mipmaps built by the API (glGenerateMipmap on GL, a chain
+ * of linear blits on Vulkan, a box filter on the null backend), judged
+ * level by level (../shared/SPEC.md, "Automatic mipmaps").
+ *
+ * create uploads level 0 only, generates the chain (NOT_SUPPORTED where the
+ * device cannot: Vulkan without linear blits for RGBA8), reads every level
+ * back and times the generation. The drawn image is a trilinear floor
+ * receding to the horizon; its reference samples the levels read back, so
+ * the image verdict judges sampling while validate judges generation:
+ * level 0 must be unchanged (exact), level n is judged against the level
+ * n-1 read back with tb_mip_judge_chain (box or bilinear: PASS; inside the
+ * bounds: QUALITY_WARNING; outside: FAIL; bench/ref/mipgen.h has the rule).
+ * Without a device (`texbench golden`) the reference is a box chain.
+ *
+ * Content: stripes - red stripes of period 8 across s, green ones across t
+ * (4 texels dark, 4 bright), blue a ramp: a generator that picks instead
+ * of filtering keeps full-contrast stripes at level 3, where any filter
+ * gives a flat colour. photo - smooth ramps, broad waves and noise, like a
+ * photograph. Sizes include 200x120 and 61x37, whose levels have odd
+ * dimensions (25x15, 61x37 -> 30x18 -> 15x9 -> 7x4 ...).
+ *
+ * Metrics: "level0_unchanged"; "levels": per generated level its size,
+ * verdict, texel counts off box / bilinear / out of bounds, max_error
+ * (0..255, against the better of box and bilinear) and PSNR (dB, RGB)
+ * against a lanczos3 downsample of level 0 made with OpenImageIO
+ * (psnr_vs_lanczos3), next to the PSNR a box chain gets
+ * (psnr_box_vs_lanczos3); "generation": per size the median CPU wall time
+ * of generate inside an otherwise empty frame (frame_end finishes), the
+ * GPU time where the device has a trusted timer, and the throughput (bytes
+ * of the whole chain / time, MB = 10^6 bytes). cost=on adds square sizes
+ * 256 to 4096 (those within the device's limit; "sweep": true) to the
+ * case's own size.
+ * view=clear draws nothing but a clear (the image always passes: the case
+ * judges generation alone, e.g. on the null backend, which draws nothing).
+ */
+#include "bench/image.h"
+#include "bench/ref/mathx.h"
+#include "bench/ref/mipgen.h"
+#include "bench/technique.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static const tb_option options[] = {
+	{ .name = "size", .def = "256", .allowed = "64|256|1024|200x120|61x37",
+	  .help = "level 0 size: square powers of two, or non-power-of-two sizes with odd dimensions at some level" },
+	{ .name = "content", .def = "stripes", .allowed = "stripes|photo",
+	  .help = "stripes of period 8 (exposes a generator that picks instead of filtering), or photo-like "
+		  "ramps and noise" },
+	{ .name = "cost", .def = "off", .allowed = "off|on", .case_prefix = "cost_", .omit_default = true,
+	  .help = "also time the generation of square chains 256 to 4096 (the cost sweep; seconds on software "
+		  "renderers)" },
+	{ .name = "view", .def = "floor", .allowed = "floor|clear", .omit_default = true,
+	  .help = "a trilinear floor sampling the generated chain, or only a clear (generation judged alone)" },
+};
+
+static const char *const cases[] = {
+	"size=256:content=stripes:cost=on",
+	"size=200x120:content=stripes",
+	"size=256:content=photo",
+	"size=61x37:content=photo",
+	NULL,
+};
+
+#define REPS_SMALL 5 /* generation timings per size up to 1024 */
+#define REPS_LARGE 3 /* above */
+#define SWEEP_MIN 256
+#define SWEEP_MAX 4096
+#define FLOATS_PER_VERTEX 5
+
+/* std140 twin of the Params block in shaders/mipmap/floor.*. */
+typedef struct uniforms {
+	float mvp[16];
+} uniforms;
+
+typedef struct state {
+	uniforms u;
+	float vertices[4 * FLOATS_PER_VERTEX];
+	uint32_t indices[6];
+	bool stripes, cost, clear_only;
+	int width, height, levels;
+	uint8_t *box[TB_MAX_LEVELS];  /* a box chain of level 0 (box[0] is level 0 as uploaded) */
+	uint8_t *read[TB_MAX_LEVELS]; /* the device's levels, read back */
+	bool have_read;
+	tb_ref_texture ref_tex;
+	tb_sampler_desc sampler;
+	float clear[4];
+	cJSON *generation; /* timings, moved into the metrics by validate */
+	/* GPU side */
+	tb_texture tex;
+	tb_sampler smp;
+	tb_buffer vbuf, ibuf;
+	tb_program prog;
+} state;
+
+static double now_ms(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+static uint8_t clamp8(int v)
+{
+	return (uint8_t)(v < 0 ? 0 : v > 255 ? 255 : v);
+}
+
+/* A triangle wave in [-64, 64] of period p texels. */
+static int tri(int x, int p)
+{
+	int k = ((x % p) + p) % p;
+	return (k < p / 2 ? k : p - k) * 256 / p - 64;
+}
+
+static void fill(uint8_t *px, int w, int h, bool stripes)
+{
+	uint32_t seed = 12345u;
+	for (int y = 0; y < h; y++)
+		for (int x = 0; x < w; x++) {
+			uint8_t *p = &px[((size_t)y * (size_t)w + (size_t)x) * 4];
+			if (stripes) {
+				p[0] = ((x / 4) & 1) ? 230 : 20;
+				p[1] = ((y / 4) & 1) ? 220 : 30;
+				p[2] = (uint8_t)(30 + (x + y) * 200 / (w + h > 2 ? w + h - 2 : 1));
+			} else {
+				int n[3];
+				for (int c = 0; c < 3; c++) {
+					seed = seed * 1664525u + 1013904223u;
+					n[c] = (int)((seed >> 24) % 41) - 20;
+				}
+				p[0] = clamp8(40 + x * 170 / w + tri(x + 2 * y, w > 8 ? w / 3 : 3) / 3 + n[0]);
+				p[1] = clamp8(210 - y * 150 / h + tri(3 * x - y, h > 8 ? h / 2 : 3) / 4 + n[1]);
+				p[2] = clamp8(128 + tri(x, w > 4 ? w : 4) + tri(y, h > 4 ? h : 4) / 2 + n[2]);
+			}
+			p[3] = 255;
+		}
+}
+
+static void set_vertex(float *v, float x, float y, float z, float s, float t)
+{
+	v[0] = x, v[1] = y, v[2] = z, v[3] = s, v[4] = t;
+}
+
+static void release(void *sp)
+{
+	state *s = sp;
+	if (!s)
+		return;
+	tb_mip_free_chain(s->box, TB_MAX_LEVELS);
+	for (int k = 0; k < TB_MAX_LEVELS; k++)
+		free(s->read[k]);
+	cJSON_Delete(s->generation);
+	free(s);
+}
+
+static void point_reference_at(state *s, uint8_t *const *levels)
+{
+	s->ref_tex.type = TB_TEXTURE_2D;
+	s->ref_tex.levels = s->levels;
+	for (int k = 0; k < s->levels; k++)
+		s->ref_tex.image[0][k] =
+			(tb_ref_image){ tb_level_size(s->width, k), tb_level_size(s->height, k), levels[k] };
+}
+
+static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
+{
+	state *s = calloc(1, sizeof *s);
+	if (!s) {
+		snprintf(env->reason, sizeof env->reason, "mipmap_auto: out of memory");
+		return TB_ERROR;
+	}
+	const char *size = tb_param(p, "size");
+	if (sscanf(size, "%dx%d", &s->width, &s->height) != 2)
+		s->width = s->height = atoi(size);
+	s->stripes = tb_param_is(p, "content", "stripes");
+	s->cost = tb_param_is(p, "cost", "on");
+	s->clear_only = tb_param_is(p, "view", "clear");
+	s->levels = tb_mip_level_count(s->width, s->height);
+	uint8_t *base = malloc((size_t)s->width * (size_t)s->height * 4);
+	s->generation = cJSON_CreateArray();
+	bool ok = base && s->generation;
+	if (ok) {
+		fill(base, s->width, s->height, s->stripes);
+		ok = tb_mip_box_chain(base, s->width, s->height, 0, s->box) == s->levels;
+	}
+	free(base);
+	if (!ok) {
+		release(s);
+		snprintf(env->reason, sizeof env->reason, "mipmap_auto: out of memory");
+		return TB_ERROR;
+	}
+	point_reference_at(s, s->box);
+	s->sampler = tb_sampler_desc_defaults(&(tb_sampler_desc){ .mag_filter = TB_FILTER_LINEAR,
+								   .min_filter = TB_FILTER_LINEAR,
+								   .mip_filter = TB_MIP_LINEAR });
+	const float half = 40, tiles = 20;
+	tb_mat4 proj = tb_mat4_perspective(60, (float)env->width / (float)env->height, 0.1f, 200);
+	tb_mat4 view = tb_mat4_look_at((float[3]){ 0, 1.5f, 0 }, (float[3]){ 0, 0.5f, -6 }, (float[3]){ 0, 1, 0 });
+	memcpy(s->u.mvp, tb_mat4_mul(proj, view).m, sizeof s->u.mvp);
+	set_vertex(&s->vertices[0], -half, 0, 0, 0, 0);
+	set_vertex(&s->vertices[5], half, 0, 0, tiles, 0);
+	set_vertex(&s->vertices[10], half, 0, -2 * half, tiles, tiles);
+	set_vertex(&s->vertices[15], -half, 0, -2 * half, 0, tiles);
+	memcpy(s->indices, (uint32_t[6]){ 0, 1, 2, 0, 2, 3 }, sizeof s->indices);
+	memcpy(s->clear, (float[4]){ 0.2f, 0.3f, 0.5f, 1.0f }, sizeof s->clear);
+	*out = s;
+	return TB_OK;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	return x < y ? -1 : x > y;
+}
+
+static double median(double *v, int n)
+{
+	qsort(v, (size_t)n, sizeof *v, cmp_double);
+	return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
+static size_t chain_bytes(int w, int h)
+{
+	size_t b = 0;
+	for (int k = 0; k < tb_mip_level_count(w, h); k++)
+		b += (size_t)tb_level_size(w, k) * (size_t)tb_level_size(h, k) * 4;
+	return b;
+}
+
+/* Fails the case: NOT_SUPPORTED when the device lacks the feature. */
+static tb_result device_failure(tb_device *dev, tb_case_env *env, const char *what)
+{
+	snprintf(env->reason, sizeof env->reason, "%s: %s", what, tb_device_error(dev));
+	return tb_device_error_unsupported(dev) ? TB_NOT_SUPPORTED : TB_ERROR;
+}
+
+/* Generates tex's chain reps times, each inside an otherwise empty frame
+ * (frame_end waits for completion); appends {size, ...} to s->generation. */
+static tb_result time_generation(state *s, tb_device *dev, tb_texture tex, int w, int h, int reps, bool in_sweep,
+				 tb_case_env *env)
+{
+	double cpu[REPS_SMALL], gpu[REPS_SMALL];
+	int ngpu = 0;
+	for (int r = 0; r < reps; r++) {
+		double g = -1, t0 = now_ms();
+		if (!tb_frame_begin(dev) || !tb_texture_generate_mipmaps(dev, tex) || !tb_frame_end(dev, &g))
+			return device_failure(dev, env, "generate mipmaps");
+		cpu[r] = now_ms() - t0;
+		if (g >= 0)
+			gpu[ngpu++] = g;
+	}
+	double ms = median(cpu, reps);
+	size_t bytes = chain_bytes(w, h);
+	char size[32];
+	snprintf(size, sizeof size, "%dx%d", w, h);
+	cJSON *o = cJSON_CreateObject();
+	cJSON_AddStringToObject(o, "size", size);
+	cJSON_AddBoolToObject(o, "sweep", in_sweep);
+	cJSON_AddNumberToObject(o, "width", w);
+	cJSON_AddNumberToObject(o, "height", h);
+	cJSON_AddNumberToObject(o, "levels", tb_mip_level_count(w, h));
+	cJSON_AddNumberToObject(o, "chain_bytes", (double)bytes);
+	cJSON_AddNumberToObject(o, "repetitions", reps);
+	cJSON_AddNumberToObject(o, "ms", ms);
+	if (ngpu == reps)
+		cJSON_AddNumberToObject(o, "gpu_ms", median(gpu, ngpu));
+	else
+		cJSON_AddNullToObject(o, "gpu_ms");
+	cJSON_AddNumberToObject(o, "mb_per_s", ms > 0 ? (double)bytes / 1e6 / (ms / 1e3) : 0);
+	cJSON_AddItemToArray(s->generation, o);
+	return TB_OK;
+}
+
+/* The cost sweep: square chains 256 to 4096 within the device's limit. */
+static tb_result sweep(state *s, tb_device *dev, tb_case_env *env)
+{
+	int max = tb_device_caps(dev)->max_texture_size;
+	for (int n = SWEEP_MIN; n <= SWEEP_MAX; n *= 2) {
+		if (n > max) {
+			cJSON *o = cJSON_CreateObject();
+			char size[32];
+			snprintf(size, sizeof size, "%dx%d", n, n);
+			cJSON_AddStringToObject(o, "size", size);
+			cJSON_AddBoolToObject(o, "sweep", true);
+			cJSON_AddStringToObject(o, "skipped", "larger than the device's maximum texture size");
+			cJSON_AddItemToArray(s->generation, o);
+			continue;
+		}
+		uint8_t *px = malloc((size_t)n * (size_t)n * 4);
+		if (!px) {
+			snprintf(env->reason, sizeof env->reason, "mipmap_auto: out of memory for a %dx%d level", n, n);
+			return TB_ERROR;
+		}
+		fill(px, n, n, true);
+		tb_texture t =
+			tb_make_texture(dev, &(tb_texture_desc){ .width = n, .height = n, .label = "mipmap_cost" });
+		tb_result r = TB_OK;
+		if (!t.id || !tb_texture_upload(dev, t, 0, 0, px))
+			r = device_failure(dev, env, "cost sweep");
+		else
+			r = time_generation(s, dev, t, n, n, n <= 1024 ? REPS_SMALL : REPS_LARGE, true, env);
+		tb_destroy_texture(dev, t);
+		free(px);
+		if (r != TB_OK)
+			return r;
+	}
+	return TB_OK;
+}
+
+static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
+{
+	state *s = sp;
+	const tb_caps *caps = tb_device_caps(dev);
+	if (!caps->npot && ((s->width & (s->width - 1)) || (s->height & (s->height - 1)))) {
+		snprintf(env->reason, sizeof env->reason,
+			 "non-power-of-two texture %dx%d: the device has no NPOT support", s->width, s->height);
+		return TB_NOT_SUPPORTED;
+	}
+	s->tex = tb_make_texture(dev,
+				 &(tb_texture_desc){ .width = s->width, .height = s->height, .label = "mipmap_auto" });
+	if (!s->tex.id || !tb_texture_upload(dev, s->tex, 0, 0, s->box[0]))
+		return device_failure(dev, env, "mipmap_auto texture");
+	tb_result r = time_generation(s, dev, s->tex, s->width, s->height, REPS_SMALL, false, env);
+	if (r != TB_OK)
+		return r;
+	for (int k = 0; k < s->levels; k++) {
+		size_t n = (size_t)tb_level_size(s->width, k) * (size_t)tb_level_size(s->height, k) * 4;
+		if (!s->read[k] && !(s->read[k] = malloc(n))) {
+			snprintf(env->reason, sizeof env->reason, "mipmap_auto: out of memory");
+			return TB_ERROR;
+		}
+		if (!tb_texture_read(dev, s->tex, 0, k, s->read[k]))
+			return device_failure(dev, env, "read back a generated level");
+	}
+	s->have_read = true;
+	point_reference_at(s, s->read);
+	if (s->cost && (r = sweep(s, dev, env)) != TB_OK)
+		return r;
+	if (s->clear_only)
+		return TB_OK;
+	s->smp = tb_make_sampler(dev, &s->sampler);
+	s->vbuf = tb_make_buffer(dev, &(tb_buffer_desc){ .data = s->vertices, .size = sizeof s->vertices });
+	s->ibuf = tb_make_buffer(dev, &(tb_buffer_desc){ .type = TB_BUFFER_INDEX, .data = s->indices,
+						      .size = sizeof s->indices });
+	s->prog = tb_make_program(dev, &(tb_program_desc){
+					       .technique = "mipmap",
+					       .name = "floor",
+					       .attribs = { { .location = 0, .components = 3, .offset = 0 },
+							    { .location = 1, .components = 2, .offset = 12 } },
+					       .stride = FLOATS_PER_VERTEX * sizeof(float),
+				       });
+	if (!s->smp.id || !s->vbuf.id || !s->ibuf.id || !s->prog.id)
+		return device_failure(dev, env, "mipmap_auto");
+	return TB_OK;
+}
+
+static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *env)
+{
+	state *s = sp;
+	bool ok = tb_pass_begin(dev, target, s->clear);
+	if (ok && !s->clear_only)
+		ok = tb_draw(dev, &(tb_draw_desc){ .program = s->prog, .vertices = s->vbuf, .indices = s->ibuf,
+						   .count = 6, .uniforms = &s->u, .uniforms_size = sizeof s->u,
+						   .textures = { { s->tex, s->smp } } });
+	ok = ok && tb_pass_end(dev);
+	if (!ok)
+		snprintf(env->reason, sizeof env->reason, "%s", tb_device_error(dev));
+	return ok ? TB_OK : TB_ERROR;
+}
+
+/* C twins of shaders/mipmap/floor.vert and floor.frag. */
+static void floor_vs(const void *up, const float *v, tb_ref_vertex_out *out)
+{
+	const uniforms *u = up;
+	tb_mat4 m;
+	memcpy(m.m, u->mvp, sizeof m.m);
+	tb_mat4_apply(m, v, 1, out->clip);
+	out->var[0] = v[3];
+	out->var[1] = v[4];
+}
+
+static void floor_fs(const void *up, tb_ref_frag *f, float out[4])
+{
+	(void)up;
+	tb_ref_texture_2d(f, 0, f->var, 0, out);
+}
+
+static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
+{
+	state *s = sp;
+	tb_ref_clear(ref, s->clear);
+	if (s->clear_only)
+		return TB_OK;
+	bool ok = tb_ref_draw(ref, &(tb_ref_draw_desc){ .vs = floor_vs, .fs = floor_fs, .uniforms = &s->u,
+							 .vertices = s->vertices, .floats_per_vertex = FLOATS_PER_VERTEX,
+							 .indices = s->indices, .count = 6, .varyings = 2,
+							 .textures = { &s->ref_tex }, .samplers = { s->sampler } });
+	if (!ok)
+		snprintf(env->reason, sizeof env->reason, "mipmap_auto: the reference rejected the draw");
+	return ok ? TB_OK : TB_ERROR;
+}
+
+static cJSON *psnr_json(double db)
+{
+	return isfinite(db) ? cJSON_CreateNumber(round(db * 100) / 100) : cJSON_CreateNull();
+}
+
+static tb_status status_of_verdict(tb_mip_verdict v)
+{
+	return v <= TB_MIP_BILINEAR ? TB_STATUS_PASS : v == TB_MIP_WITHIN_BOUNDS ? TB_STATUS_QUALITY_WARNING
+										  : TB_STATUS_FAIL;
+}
+
+static tb_status validate(void *sp, tb_device *dev, tb_case_env *env)
+{
+	state *s = sp;
+	(void)dev;
+	cJSON_AddItemToObject(env->metrics, "generation", s->generation);
+	s->generation = NULL;
+	if (!s->have_read) {
+		snprintf(env->reason, sizeof env->reason, "mipmap_auto: no levels were read back");
+		return TB_STATUS_FAIL;
+	}
+	size_t n0 = (size_t)s->width * (size_t)s->height;
+	int changed = 0;
+	for (size_t i = 0; i < n0; i++)
+		changed += memcmp(&s->read[0][i * 4], &s->box[0][i * 4], 4) != 0;
+	cJSON_AddBoolToObject(env->metrics, "level0_unchanged", changed == 0);
+
+	tb_ref_image lv[TB_MAX_LEVELS];
+	tb_mip_judgment j[TB_MAX_LEVELS];
+	for (int k = 0; k < s->levels; k++)
+		lv[k] = s->ref_tex.image[0][k];
+	if (!tb_mip_judge_chain(lv, s->levels, j)) {
+		snprintf(env->reason, sizeof env->reason, "mipmap_auto: out of memory judging the chain");
+		return TB_STATUS_FAIL;
+	}
+	cJSON *levels = cJSON_AddArrayToObject(env->metrics, "levels");
+	tb_status worst = TB_STATUS_PASS;
+	int worst_level = -1;
+	for (int k = 1; k < s->levels; k++) {
+		int w = lv[k].width, h = lv[k].height;
+		uint8_t *lz = malloc((size_t)w * (size_t)h * 4);
+		char err[TB_ERR_LEN];
+		double psnr = NAN, psnr_box = NAN;
+		if (lz && tb_image_resize(s->box[0], s->width, s->height, lz, w, h, "lanczos3", err, sizeof err)) {
+			psnr = tb_image_psnr(lv[k].rgba, lz, w, h);
+			psnr_box = tb_image_psnr(s->box[k], lz, w, h);
+		}
+		free(lz);
+		cJSON *o = cJSON_CreateObject();
+		cJSON_AddNumberToObject(o, "level", k);
+		cJSON_AddNumberToObject(o, "width", w);
+		cJSON_AddNumberToObject(o, "height", h);
+		cJSON_AddStringToObject(o, "verdict", tb_mip_verdict_name(j[k].verdict));
+		cJSON_AddNumberToObject(o, "max_error", j[k].max_error);
+		cJSON_AddNumberToObject(o, "off_box", j[k].off_box);
+		cJSON_AddNumberToObject(o, "off_bilinear", j[k].off_bilinear);
+		cJSON_AddNumberToObject(o, "out_of_bounds", j[k].out_of_bounds);
+		cJSON_AddNumberToObject(o, "off_chain", j[k].off_chain);
+		cJSON_AddItemToObject(o, "psnr_vs_lanczos3", psnr_json(psnr));
+		cJSON_AddItemToObject(o, "psnr_box_vs_lanczos3", psnr_json(psnr_box));
+		cJSON_AddItemToArray(levels, o);
+		tb_status st = status_of_verdict(j[k].verdict);
+		if (st != TB_STATUS_PASS && (worst_level < 0 || st > worst)) {
+			worst = st;
+			worst_level = k;
+		}
+	}
+	if (changed) {
+		snprintf(env->reason, sizeof env->reason,
+			 "level 0 (%dx%d) changed by mipmap generation: %d of %zu texels differ", s->width, s->height,
+			 changed, n0);
+		return TB_STATUS_FAIL;
+	}
+	if (worst_level < 0)
+		return TB_STATUS_PASS;
+	const tb_mip_judgment *b = &j[worst_level];
+	if (worst == TB_STATUS_FAIL)
+		snprintf(env->reason, sizeof env->reason,
+			 "level %d (%dx%d) is neither box nor bilinear of level %d (max error %d) and %d of %d "
+			 "texels lie outside the bounds (%d outside their source neighbourhood, %d outside the box "
+			 "chain's; first at %d,%d)",
+			 worst_level, lv[worst_level].width, lv[worst_level].height, worst_level - 1, b->max_error,
+			 b->out_of_bounds > b->off_chain ? b->out_of_bounds : b->off_chain, b->texels, b->out_of_bounds,
+			 b->off_chain, b->first_bad_x, b->first_bad_y);
+	else
+		snprintf(env->reason, sizeof env->reason,
+			 "level %d (%dx%d) is neither box nor bilinear of level %d (max error %d, %d texels off the "
+			 "box) but within the bounds",
+			 worst_level, lv[worst_level].width, lv[worst_level].height, worst_level - 1, b->max_error,
+			 b->off_box);
+	return worst;
+}
+
+static void destroy(void *sp, tb_device *dev)
+{
+	state *s = sp;
+	tb_destroy_program(dev, s->prog);
+	tb_destroy_buffer(dev, s->ibuf);
+	tb_destroy_buffer(dev, s->vbuf);
+	tb_destroy_sampler(dev, s->smp);
+	tb_destroy_texture(dev, s->tex);
+	s->prog = (tb_program){ 0 };
+	s->ibuf = s->vbuf = (tb_buffer){ 0 };
+	s->smp = (tb_sampler){ 0 };
+	s->tex = (tb_texture){ 0 };
+}
+
+const tb_technique tb_technique_mipmap_auto = {
+	.name = "mipmap_auto",
+	.summary = "mipmaps generated by the API, judged level by level, with generation cost and PSNR",
+	.options = options,
+	.option_count = sizeof options / sizeof options[0],
+	.cases = cases,
+	.prepare = prepare,
+	.create = create,
+	.draw = draw,
+	.reference = reference,
+	.destroy = destroy,
+	.release = release,
+	.validate = validate,
+};

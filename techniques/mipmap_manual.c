@@ -1,0 +1,503 @@
+/* mipmap_manual.c - one user image per mip level, uploaded as given
+ * (../shared/SPEC.md: "Manual mipmaps are exact").
+ *
+ * The source document's rule: level 0 is the named image (--mip-base, by
+ * default the shipped TB_ASSET_DIR/mip/brick.tga), level k the same name
+ * with k before the extension (brick1.tga, brick2.tga, ...), as many
+ * levels as max(width, height) gives (64 -> 7). Each level must have the
+ * size max(1, w >> k) x max(1, h >> k). levels=N uploads a partial chain
+ * (the texture has N levels, the maximum level N-1).
+ *
+ * The shipped levels are distinct solid colours and patterns, unlike a box
+ * filter of the level above: the floor shows which level is sampled where
+ * (LINEAR_MIPMAP_NEAREST, the reference samples the user's levels), and
+ * validate reads every level back and compares it exactly with the file,
+ * which proves the levels were neither regenerated nor overwritten.
+ *
+ * Errors, each naming the file: a base image that cannot be loaded is
+ * TB_BAD_INPUT (the case FAILs with the loader's reason; no fallback is
+ * possible); a level file that is missing, unreadable or of the wrong size
+ * makes the case fall back to automatic mipmaps from the base, as the
+ * source document asks: metrics "fallback": true and "fallback_reason",
+ * status QUALITY_WARNING with that reason (worse if the generated levels
+ * fail the mipmap_auto judge, bench/ref/mipgen.h).
+ *
+ * Negative control: replace_level=K uploads the box filter of level K-1
+ * instead of the user's level K; the exact readback check then FAILs.
+ * view=clear draws only a clear (the levels are still judged).
+ */
+#include "bench/image.h"
+#include "bench/inputs.h"
+#include "bench/ref/mathx.h"
+#include "bench/ref/mipgen.h"
+#include "bench/technique.h"
+
+#include <errno.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+static const tb_option options[] = {
+	{ .name = "levels", .def = "0", .case_prefix = "levels", .omit_default = true, .numeric = true, .min = 0,
+	  .max = TB_MAX_LEVELS,
+	  .help = "levels uploaded: 0 = the full chain from max(width, height), else N (a partial chain, "
+		  "maximum level N-1)" },
+	{ .name = "replace_level", .def = "0", .case_prefix = "replace", .omit_default = true, .numeric = true,
+	  .min = 0, .max = TB_MAX_LEVELS - 1,
+	  .help = "negative control: K > 0 uploads the box filter of level K-1 instead of the user's level K, so the "
+		  "exact readback check must FAIL (0: off)" },
+	{ .name = "view", .def = "floor", .allowed = "floor|clear", .omit_default = true,
+	  .help = "a floor showing which level is sampled where, or only a clear (the levels are still judged)" },
+	TB_OPTION_POT,
+};
+
+static const char *const cases[] = {
+	"levels=0",
+	"levels=4",
+	NULL,
+};
+
+#define FLOATS_PER_VERTEX 5
+
+/* std140 twin of the Params block in shaders/mipmap/floor.*. */
+typedef struct uniforms {
+	float mvp[16];
+} uniforms;
+
+typedef struct state {
+	uniforms u;
+	float vertices[4 * FLOATS_PER_VERTEX];
+	uint32_t indices[6];
+	bool clear_only;
+	int width, height, levels, replace;
+	char base_path[1024];
+	char paths[TB_MAX_LEVELS][1024];
+	uint8_t *user[TB_MAX_LEVELS];   /* the user's levels (texture rows) */
+	uint8_t *upload[TB_MAX_LEVELS]; /* what is uploaded: user[], or the box of the level above at replace */
+	bool fallback;
+	char fallback_reason[TB_ERR_LEN];
+	uint8_t *box[TB_MAX_LEVELS];  /* fallback: a box chain of the base (the reference without a device) */
+	uint8_t *read[TB_MAX_LEVELS]; /* fallback: the generated levels, read back */
+	tb_ref_texture ref_tex;
+	tb_sampler_desc sampler;
+	float clear[4];
+	/* GPU side */
+	tb_texture tex;
+	tb_sampler smp;
+	tb_buffer vbuf, ibuf;
+	tb_program prog;
+} state;
+
+/* snprintf for messages that may be cut at the buffer's end (long paths). */
+static void say(char *out, size_t len, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+
+static void say(char *out, size_t len, const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(out, len, fmt, ap);
+	va_end(ap);
+}
+
+static void release(void *sp)
+{
+	state *s = sp;
+	if (!s)
+		return;
+	for (int k = 0; k < TB_MAX_LEVELS; k++) {
+		if (s->upload[k] != s->user[k])
+			free(s->upload[k]);
+		free(s->user[k]);
+		free(s->read[k]);
+	}
+	tb_mip_free_chain(s->box, TB_MAX_LEVELS);
+	free(s);
+}
+
+/* "/a/b/brick.tga" -> "/a/b/brick3.tga"; no extension: "/a/b/brick3". */
+static void level_path(const char *base, int k, char *out, size_t outlen)
+{
+	const char *slash = strrchr(base, '/');
+	const char *name = slash ? slash + 1 : base;
+	const char *dot = strrchr(name, '.');
+	if (!dot || dot == name)
+		say(out, outlen, "%s%d", base, k);
+	else
+		say(out, outlen, "%.*s%d%s", (int)(dot - base), base, k, dot);
+}
+
+static void flip_rows(uint8_t *px, int w, int h)
+{
+	size_t row = (size_t)w * 4;
+	for (int y = 0; y < h / 2; y++) {
+		uint8_t *a = px + (size_t)y * row, *b = px + (size_t)(h - 1 - y) * row;
+		for (size_t i = 0; i < row; i++) {
+			uint8_t t = a[i];
+			a[i] = b[i];
+			b[i] = t;
+		}
+	}
+}
+
+/* Loads level k into s->user[k]; false with the reason in s->fallback_reason. */
+static bool load_level(state *s, int k)
+{
+	const char *path = s->paths[k];
+	int ew = tb_level_size(s->width, k), eh = tb_level_size(s->height, k);
+	struct stat st;
+	char err[TB_ERR_LEN];
+	tb_image img;
+	if (stat(path, &st) != 0 && (errno == ENOENT || errno == ENOTDIR)) {
+		say(s->fallback_reason, sizeof s->fallback_reason, "level %d file '%s' not found", k, path);
+		return false;
+	}
+	if (!tb_image_load(path, &img, err, sizeof err)) {
+		say(s->fallback_reason, sizeof s->fallback_reason, "level %d file '%s' cannot be loaded: %s", k, path,
+			 err);
+		return false;
+	}
+	if (img.width != ew || img.height != eh) {
+		say(s->fallback_reason, sizeof s->fallback_reason, "level %d '%s' is %dx%d, expected %dx%d", k, path,
+			 img.width, img.height, ew, eh);
+		tb_image_free(&img);
+		return false;
+	}
+	flip_rows(img.rgba, img.width, img.height);
+	s->user[k] = img.rgba; /* ownership moves to the state */
+	return true;
+}
+
+static void point_reference_at(state *s, uint8_t *const *levels)
+{
+	s->ref_tex.type = TB_TEXTURE_2D;
+	s->ref_tex.levels = s->levels;
+	for (int k = 0; k < s->levels; k++)
+		s->ref_tex.image[0][k] =
+			(tb_ref_image){ tb_level_size(s->width, k), tb_level_size(s->height, k), levels[k] };
+}
+
+static void set_vertex(float *v, float x, float y, float z, float s, float t)
+{
+	v[0] = x, v[1] = y, v[2] = z, v[3] = s, v[4] = t;
+}
+
+static void record_fallback(const state *s, cJSON *metrics)
+{
+	cJSON_AddBoolToObject(metrics, "fallback", s->fallback);
+	if (s->fallback)
+		cJSON_AddStringToObject(metrics, "fallback_reason", s->fallback_reason);
+}
+
+static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
+{
+	state *s = calloc(1, sizeof *s);
+	if (!s) {
+		say(env->reason, sizeof env->reason, "mipmap_manual: out of memory");
+		return TB_ERROR;
+	}
+	say(s->base_path, sizeof s->base_path, "%s",
+		 env->mip_base_path && *env->mip_base_path ? env->mip_base_path : TB_ASSET_DIR "/mip/brick.tga");
+	s->clear_only = tb_param_is(p, "view", "clear");
+	s->replace = atoi(tb_param(p, "replace_level"));
+	tb_input in;
+	tb_result r = tb_input_load(s->base_path, tb_param_is(p, "pot", "require"), &in, env->metrics, env->reason,
+				    sizeof env->reason);
+	if (r != TB_OK) {
+		release(s);
+		return r;
+	}
+	s->width = in.width;
+	s->height = in.height;
+	s->user[0] = in.rgba; /* ownership moves to the state */
+	int full = tb_mip_level_count(s->width, s->height), asked = atoi(tb_param(p, "levels"));
+	if (asked > full) {
+		say(env->reason, sizeof env->reason, "levels=%d asked, but '%s' (%dx%d) has only %d levels", asked,
+			 s->base_path, s->width, s->height, full);
+		release(s);
+		return TB_BAD_INPUT;
+	}
+	s->levels = asked > 0 ? asked : full;
+	if (s->replace >= s->levels) {
+		say(env->reason, sizeof env->reason,
+		    "replace_level=%d needs a chain of more than %d levels (this one has %d)", s->replace, s->replace,
+		    s->levels);
+		release(s);
+		return TB_BAD_INPUT;
+	}
+	for (int k = 0; k < s->levels; k++)
+		if (k == 0)
+			say(s->paths[0], sizeof s->paths[0], "%s", s->base_path);
+		else
+			level_path(s->base_path, k, s->paths[k], sizeof s->paths[k]);
+	for (int k = 1; k < s->levels && !s->fallback; k++)
+		s->fallback = !load_level(s, k);
+	record_fallback(s, env->metrics);
+
+	bool ok = true;
+	if (s->fallback) {
+		ok = tb_mip_box_chain(s->user[0], s->width, s->height, s->levels, s->box) == s->levels;
+		point_reference_at(s, s->box);
+	} else {
+		for (int k = 0; k < s->levels; k++)
+			s->upload[k] = s->user[k];
+		if (s->replace > 0) {
+			int k = s->replace;
+			size_t bytes = (size_t)tb_level_size(s->width, k) * (size_t)tb_level_size(s->height, k) * 4;
+			s->upload[k] = malloc(bytes);
+			ok = s->upload[k] != NULL;
+			if (ok)
+				tb_mip_box_level(&(tb_ref_image){ tb_level_size(s->width, k - 1),
+								  tb_level_size(s->height, k - 1), s->user[k - 1] },
+						 s->upload[k]);
+		}
+		point_reference_at(s, s->user);
+	}
+	if (!ok) {
+		release(s);
+		say(env->reason, sizeof env->reason, "mipmap_manual: out of memory");
+		return TB_ERROR;
+	}
+	s->sampler = tb_sampler_desc_defaults(&(tb_sampler_desc){ .mag_filter = TB_FILTER_LINEAR,
+								   .min_filter = TB_FILTER_LINEAR,
+								   .mip_filter = TB_MIP_NEAREST });
+	const float half = 40, tiles = 40;
+	tb_mat4 proj = tb_mat4_perspective(60, (float)env->width / (float)env->height, 0.1f, 200);
+	tb_mat4 view = tb_mat4_look_at((float[3]){ 0, 1.5f, 0 }, (float[3]){ 0, 0.5f, -6 }, (float[3]){ 0, 1, 0 });
+	memcpy(s->u.mvp, tb_mat4_mul(proj, view).m, sizeof s->u.mvp);
+	set_vertex(&s->vertices[0], -half, 0, 0, 0, 0);
+	set_vertex(&s->vertices[5], half, 0, 0, tiles, 0);
+	set_vertex(&s->vertices[10], half, 0, -2 * half, tiles, tiles);
+	set_vertex(&s->vertices[15], -half, 0, -2 * half, 0, tiles);
+	memcpy(s->indices, (uint32_t[6]){ 0, 1, 2, 0, 2, 3 }, sizeof s->indices);
+	memcpy(s->clear, (float[4]){ 0.2f, 0.3f, 0.5f, 1.0f }, sizeof s->clear);
+	*out = s;
+	return TB_OK;
+}
+
+static tb_result device_failure(tb_device *dev, tb_case_env *env, const char *what)
+{
+	say(env->reason, sizeof env->reason, "%s: %s", what, tb_device_error(dev));
+	return tb_device_error_unsupported(dev) ? TB_NOT_SUPPORTED : TB_ERROR;
+}
+
+static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
+{
+	state *s = sp;
+	const tb_caps *caps = tb_device_caps(dev);
+	if (!caps->npot && ((s->width & (s->width - 1)) || (s->height & (s->height - 1)))) {
+		say(env->reason, sizeof env->reason, "non-power-of-two base '%s' %dx%d: the device has no NPOT support",
+			 s->base_path, s->width, s->height);
+		return TB_NOT_SUPPORTED;
+	}
+	if (s->width > caps->max_texture_size || s->height > caps->max_texture_size) {
+		say(env->reason, sizeof env->reason, "base '%s' %dx%d exceeds the device's maximum texture size %d",
+			 s->base_path, s->width, s->height, caps->max_texture_size);
+		return TB_NOT_SUPPORTED;
+	}
+	s->tex = tb_make_texture(dev, &(tb_texture_desc){ .width = s->width, .height = s->height, .levels = s->levels,
+							  .label = "mipmap_manual" });
+	if (!s->tex.id || !tb_texture_upload(dev, s->tex, 0, 0, s->user[0]))
+		return device_failure(dev, env, "mipmap_manual texture");
+	if (s->fallback) {
+		if (!tb_texture_generate_mipmaps(dev, s->tex))
+			return device_failure(dev, env, "fallback to automatic mipmaps");
+		for (int k = 0; k < s->levels; k++) {
+			size_t n = (size_t)tb_level_size(s->width, k) * (size_t)tb_level_size(s->height, k) * 4;
+			if (!s->read[k] && !(s->read[k] = malloc(n))) {
+				say(env->reason, sizeof env->reason, "mipmap_manual: out of memory");
+				return TB_ERROR;
+			}
+			if (!tb_texture_read(dev, s->tex, 0, k, s->read[k]))
+				return device_failure(dev, env, "read back a generated level");
+		}
+		point_reference_at(s, s->read);
+	} else {
+		for (int k = 1; k < s->levels; k++)
+			if (!tb_texture_upload(dev, s->tex, 0, k, s->upload[k]))
+				return device_failure(dev, env, "upload a user level");
+	}
+	if (s->clear_only)
+		return TB_OK;
+	s->smp = tb_make_sampler(dev, &s->sampler);
+	s->vbuf = tb_make_buffer(dev, &(tb_buffer_desc){ .data = s->vertices, .size = sizeof s->vertices });
+	s->ibuf = tb_make_buffer(dev, &(tb_buffer_desc){ .type = TB_BUFFER_INDEX, .data = s->indices,
+						      .size = sizeof s->indices });
+	s->prog = tb_make_program(dev, &(tb_program_desc){
+					       .technique = "mipmap",
+					       .name = "floor",
+					       .attribs = { { .location = 0, .components = 3, .offset = 0 },
+							    { .location = 1, .components = 2, .offset = 12 } },
+					       .stride = FLOATS_PER_VERTEX * sizeof(float),
+				       });
+	if (!s->smp.id || !s->vbuf.id || !s->ibuf.id || !s->prog.id)
+		return device_failure(dev, env, "mipmap_manual");
+	return TB_OK;
+}
+
+static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *env)
+{
+	state *s = sp;
+	bool ok = tb_pass_begin(dev, target, s->clear);
+	if (ok && !s->clear_only)
+		ok = tb_draw(dev, &(tb_draw_desc){ .program = s->prog, .vertices = s->vbuf, .indices = s->ibuf,
+						   .count = 6, .uniforms = &s->u, .uniforms_size = sizeof s->u,
+						   .textures = { { s->tex, s->smp } } });
+	ok = ok && tb_pass_end(dev);
+	if (!ok)
+		say(env->reason, sizeof env->reason, "%s", tb_device_error(dev));
+	return ok ? TB_OK : TB_ERROR;
+}
+
+/* C twins of shaders/mipmap/floor.vert and floor.frag. */
+static void floor_vs(const void *up, const float *v, tb_ref_vertex_out *out)
+{
+	const uniforms *u = up;
+	tb_mat4 m;
+	memcpy(m.m, u->mvp, sizeof m.m);
+	tb_mat4_apply(m, v, 1, out->clip);
+	out->var[0] = v[3];
+	out->var[1] = v[4];
+}
+
+static void floor_fs(const void *up, tb_ref_frag *f, float out[4])
+{
+	(void)up;
+	tb_ref_texture_2d(f, 0, f->var, 0, out);
+}
+
+static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
+{
+	state *s = sp;
+	tb_ref_clear(ref, s->clear);
+	if (s->clear_only)
+		return TB_OK;
+	bool ok = tb_ref_draw(ref, &(tb_ref_draw_desc){ .vs = floor_vs, .fs = floor_fs, .uniforms = &s->u,
+							 .vertices = s->vertices, .floats_per_vertex = FLOATS_PER_VERTEX,
+							 .indices = s->indices, .count = 6, .varyings = 2,
+							 .textures = { &s->ref_tex }, .samplers = { s->sampler } });
+	if (!ok)
+		say(env->reason, sizeof env->reason, "mipmap_manual: the reference rejected the draw");
+	return ok ? TB_OK : TB_ERROR;
+}
+
+/* Fallback: level 0 exact, the generated levels judged like mipmap_auto's. */
+static tb_status validate_fallback(state *s, tb_case_env *env)
+{
+	size_t n0 = (size_t)s->width * (size_t)s->height;
+	int changed = 0;
+	for (size_t i = 0; i < n0; i++)
+		changed += memcmp(&s->read[0][i * 4], &s->user[0][i * 4], 4) != 0;
+	tb_ref_image lv[TB_MAX_LEVELS];
+	tb_mip_judgment j[TB_MAX_LEVELS];
+	for (int k = 0; k < s->levels; k++)
+		lv[k] = s->ref_tex.image[0][k];
+	if (!tb_mip_judge_chain(lv, s->levels, j)) {
+		say(env->reason, sizeof env->reason, "mipmap_manual: out of memory judging the chain");
+		return TB_STATUS_FAIL;
+	}
+	cJSON *levels = cJSON_AddArrayToObject(env->metrics, "levels");
+	tb_mip_verdict worst = TB_MIP_BOX;
+	int worst_level = 0;
+	for (int k = 1; k < s->levels; k++) {
+		cJSON *o = cJSON_CreateObject();
+		cJSON_AddNumberToObject(o, "level", k);
+		cJSON_AddNumberToObject(o, "width", lv[k].width);
+		cJSON_AddNumberToObject(o, "height", lv[k].height);
+		cJSON_AddStringToObject(o, "verdict", tb_mip_verdict_name(j[k].verdict));
+		cJSON_AddNumberToObject(o, "max_error", j[k].max_error);
+		cJSON_AddItemToArray(levels, o);
+		if (j[k].verdict > worst)
+			worst = j[k].verdict, worst_level = k;
+	}
+	cJSON_AddBoolToObject(env->metrics, "level0_unchanged", changed == 0);
+	if (changed) {
+		say(env->reason, sizeof env->reason,
+			 "fell back to automatic mipmaps (%s) and generation changed level 0 in %d texels",
+			 s->fallback_reason, changed);
+		return TB_STATUS_FAIL;
+	}
+	if (worst == TB_MIP_OUT_OF_BOUNDS) {
+		say(env->reason, sizeof env->reason,
+			 "fell back to automatic mipmaps (%s) and generated level %d lies outside the bounds (%s)",
+			 s->fallback_reason, worst_level, tb_mip_verdict_name(worst));
+		return TB_STATUS_FAIL;
+	}
+	say(env->reason, sizeof env->reason, "fell back to automatic mipmaps: %s", s->fallback_reason);
+	return TB_STATUS_QUALITY_WARNING;
+}
+
+static tb_status validate(void *sp, tb_device *dev, tb_case_env *env)
+{
+	state *s = sp;
+	if (s->fallback)
+		return validate_fallback(s, env);
+	cJSON *levels = cJSON_AddArrayToObject(env->metrics, "levels");
+	int bad_level = -1, bad_count = 0, bad_total = 0;
+	uint8_t *px = malloc((size_t)s->width * (size_t)s->height * 4);
+	if (!px) {
+		say(env->reason, sizeof env->reason, "mipmap_manual: out of memory");
+		return TB_STATUS_FAIL;
+	}
+	for (int k = 0; k < s->levels; k++) {
+		int w = tb_level_size(s->width, k), h = tb_level_size(s->height, k), diff = 0;
+		if (!tb_texture_read(dev, s->tex, 0, k, px)) {
+			say(env->reason, sizeof env->reason, "read back level %d: %s", k, tb_device_error(dev));
+			free(px);
+			return TB_STATUS_FAIL;
+		}
+		for (size_t i = 0; i < (size_t)w * (size_t)h; i++)
+			diff += memcmp(&px[i * 4], &s->user[k][i * 4], 4) != 0;
+		cJSON *o = cJSON_CreateObject();
+		cJSON_AddNumberToObject(o, "level", k);
+		cJSON_AddNumberToObject(o, "width", w);
+		cJSON_AddNumberToObject(o, "height", h);
+		cJSON_AddStringToObject(o, "file", s->paths[k]);
+		cJSON_AddNumberToObject(o, "differing_texels", diff);
+		cJSON_AddItemToArray(levels, o);
+		if (diff && bad_level < 0)
+			bad_level = k, bad_count = diff, bad_total = w * h;
+	}
+	free(px);
+	if (bad_level < 0)
+		return TB_STATUS_PASS;
+	char note[160] = "";
+	if (bad_level == s->replace)
+		snprintf(note, sizeof note,
+			 " (replace_level=%d: the box filter of level %d was uploaded instead, the negative control)",
+			 s->replace, s->replace - 1);
+	say(env->reason, sizeof env->reason, "level %d (%dx%d) read back differs from '%s' in %d of %d texels%s",
+	    bad_level, tb_level_size(s->width, bad_level), tb_level_size(s->height, bad_level), s->paths[bad_level],
+	    bad_count, bad_total, note);
+	return TB_STATUS_FAIL;
+}
+
+static void destroy(void *sp, tb_device *dev)
+{
+	state *s = sp;
+	tb_destroy_program(dev, s->prog);
+	tb_destroy_buffer(dev, s->ibuf);
+	tb_destroy_buffer(dev, s->vbuf);
+	tb_destroy_sampler(dev, s->smp);
+	tb_destroy_texture(dev, s->tex);
+	s->prog = (tb_program){ 0 };
+	s->ibuf = s->vbuf = (tb_buffer){ 0 };
+	s->smp = (tb_sampler){ 0 };
+	s->tex = (tb_texture){ 0 };
+}
+
+const tb_technique tb_technique_mipmap_manual = {
+	.name = "mipmap_manual",
+	.summary = "user images as mip levels (brick.tga, brick1.tga, ...), read back and compared exactly",
+	.options = options,
+	.option_count = sizeof options / sizeof options[0],
+	.cases = cases,
+	.prepare = prepare,
+	.create = create,
+	.draw = draw,
+	.reference = reference,
+	.destroy = destroy,
+	.release = release,
+	.validate = validate,
+};

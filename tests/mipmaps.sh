@@ -1,0 +1,100 @@
+#!/bin/sh
+# mipmaps.sh TEXBENCH OUTDIR ASSETS - mipmap_auto and mipmap_manual end to
+# end: the default cases on gl and vk are PASS or QUALITY_WARNING and carry
+# the generation cost and per-level PSNR; the negative controls FAIL
+# (mipmap_manual replace_level=2, the null backend's picking generator
+# TB_NULL_MIPGEN=pick) while the null backend's box generator PASSes; the
+# missing-level and wrong-size sets fall back to automatic mipmaps with the
+# reason recorded; an unloadable base FAILs with a message naming the file.
+set -u
+tb=$1
+out=$2
+assets=$3
+rm -rf "$out"
+mkdir -p "$out"
+fails=0
+check() { # check NAME COMMAND...
+	name=$1
+	shift
+	if "$@"; then echo "ok   $name"; else echo "FAIL $name"; fails=$((fails + 1)); fi
+}
+json() { # json FILE PYTHON-EXPRESSION over d (results.json) and cs (its cases)
+	python3 -c "import json,sys; d=json.load(open(sys.argv[1])); cs=d['cases']; sys.exit(0 if ($2) else 1)" "$1"
+}
+run() { # run NAME ARGS...: texbench run into $out/NAME, short timing
+	name=$1
+	shift
+	"$tb" run --frames 3 --warmup 1 --quiet --out "$out/$name" "$@" >"$out/$name.log" 2>&1
+}
+
+run defaults --backend gl,vk mipmap_auto mipmap_manual
+check "defaults on gl and vk exit 0" test $? -eq 0
+check "defaults: every case PASS or QUALITY_WARNING, on both backends" json "$out/defaults/results.json" \
+	"len(cs) >= 12 and all(c['status'] in ('PASS','QUALITY_WARNING') for c in cs) \
+	 and sorted(set(c['backend'] for c in cs)) == ['gl','vk']"
+check "mipmap_auto: generation cost (ms, MB/s) for every case" json "$out/defaults/results.json" \
+	"all(g['ms'] > 0 and g['mb_per_s'] > 0 for c in cs if c['technique']=='mipmap_auto' \
+	     for g in c['metrics']['generation'] if 'skipped' not in g) \
+	 and all(len(c['metrics']['generation']) >= 1 for c in cs if c['technique']=='mipmap_auto')"
+check "mipmap_auto: the cost sweep covers 256 to 4096" json "$out/defaults/results.json" \
+	"all([g['size'] for g in c['metrics']['generation'] if g['sweep']] == \
+	     ['%dx%d' % (n, n) for n in (256, 512, 1024, 2048, 4096)] \
+	     for c in cs if c['case'].endswith('cost_on'))"
+check "mipmap_auto: per-level verdicts and PSNR against lanczos3" json "$out/defaults/results.json" \
+	"all(len(c['metrics']['levels']) >= 4 and c['metrics']['level0_unchanged'] \
+	     and all(l['verdict'] in ('box','bilinear','within_bounds') and l['psnr_vs_lanczos3'] > 10 \
+	             for l in c['metrics']['levels'] if l['width'] > 1 or l['height'] > 1) \
+	     for c in cs if c['technique']=='mipmap_auto')"
+check "mipmap_manual: every level read back equals its file" json "$out/defaults/results.json" \
+	"all(c['metrics']['fallback'] is False and all(l['differing_texels'] == 0 for l in c['metrics']['levels']) \
+	     and c['metrics']['input']['path'].endswith('mip/brick.tga') \
+	     for c in cs if c['technique']=='mipmap_manual')"
+
+run replace --backend gl,vk mipmap_manual:replace_level=2
+check "replace_level=2 exits 1" test $? -eq 1
+check "replace_level=2 FAILs on gl and vk, naming level 2" json "$out/replace/results.json" \
+	"len(cs) == 2 and all(c['status']=='FAIL' and 'level 2' in c['reason'] and 'brick2.tga' in c['reason'] \
+	     and [l['differing_texels'] > 0 for l in c['metrics']['levels']] == [False, False, True, False, False, False, False] \
+	     for c in cs)"
+
+nullcases="mipmap_auto:size=256:view=clear mipmap_auto:size=200x120:view=clear mipmap_auto:size=61x37:content=photo:view=clear"
+# shellcheck disable=SC2086
+run null_box --backend null $nullcases
+check "null backend, box generator: exit 0" test $? -eq 0
+check "null backend, box generator: PASS, every level box" json "$out/null_box/results.json" \
+	"len(cs) == 3 and all(c['status']=='PASS' and all(l['verdict']=='box' for l in c['metrics']['levels']) for c in cs)"
+# shellcheck disable=SC2086
+TB_NULL_MIPGEN=pick run null_pick --backend null $nullcases
+check "null backend, picking generator: exit 1" test $? -eq 1
+check "null backend, picking generator: every case FAILs with an out-of-bounds level" json "$out/null_pick/results.json" \
+	"len(cs) == 3 and all(c['status']=='FAIL' and 'outside the bounds' in c['reason'] \
+	     and any(l['verdict']=='out_of_bounds' for l in c['metrics']['levels']) for c in cs) \
+	 and cs[0]['reason'].startswith('level 3 ')"
+
+run missing --backend gl --mip-base "$assets/mip_missing/brick.tga" mipmap_manual:levels=0
+check "a missing level file: exit 0 (a quality warning)" test $? -eq 0
+check "a missing level file falls back, the reason names the file" json "$out/missing/results.json" \
+	"len(cs) == 1 and cs[0]['status']=='QUALITY_WARNING' and cs[0]['metrics']['fallback'] is True \
+	 and cs[0]['metrics']['fallback_reason'] == \"level 2 file '$assets/mip_missing/brick2.tga' not found\" \
+	 and 'brick2.tga' in cs[0]['reason'] and cs[0]['metrics']['level0_unchanged']"
+
+run badsize --backend vk --mip-base "$assets/mip_badsize/brick.tga" mipmap_manual:levels=0
+check "a wrong-size level: exit 0 (a quality warning)" test $? -eq 0
+check "a wrong-size level falls back, naming expected and actual sizes" json "$out/badsize/results.json" \
+	"len(cs) == 1 and cs[0]['status']=='QUALITY_WARNING' and cs[0]['metrics']['fallback'] is True \
+	 and cs[0]['metrics']['fallback_reason'] == \"level 2 '$assets/mip_badsize/brick2.tga' is 10x10, expected 16x16\""
+
+run partial --backend gl --mip-base "$assets/mip_missing/brick.tga" mipmap_manual:levels=2
+check "levels=2 needs no brick2.tga: PASS without a fallback" json "$out/partial/results.json" \
+	"cs[0]['status']=='PASS' and cs[0]['metrics']['fallback'] is False and len(cs[0]['metrics']['levels']) == 2"
+
+run badbase --backend gl --mip-base "$assets/bad/truncated.tga" mipmap_manual:levels=0
+check "an unloadable base: exit 1" test $? -eq 1
+check "an unloadable base FAILs, the message naming the file" json "$out/badbase/results.json" \
+	"len(cs) == 1 and cs[0]['status']=='FAIL' and '$assets/bad/truncated.tga' in cs[0]['reason']"
+run nobase --backend gl --mip-base "$out/no_such_base.tga" mipmap_manual:levels=0
+check "a missing base FAILs, the message naming the file" json "$out/nobase/results.json" \
+	"cs[0]['status']=='FAIL' and 'no_such_base.tga' in cs[0]['reason'] and 'not found' in cs[0]['reason']"
+
+echo "$fails failed"
+test "$fails" -eq 0
