@@ -73,6 +73,7 @@ add_library(tb_core STATIC
   reports/summary.c
   bench/ref/mipgen.c
   bench/inputs.c
+  bench/floor.c
   techniques/registry.c
   techniques/filters.c
   techniques/texenv.c

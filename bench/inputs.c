@@ -23,8 +23,8 @@ static bool is_pot(int n)
 	return n > 0 && (n & (n - 1)) == 0;
 }
 
-/* Swaps rows i and h-1-i in place: file order (top first) to texture order. */
-static void flip_rows(uint8_t *px, int w, int h)
+/* inputs.h: file order (top first) to texture order, in place. */
+void tb_input_flip_rows(uint8_t *px, int w, int h)
 {
 	size_t row = (size_t)w * 4;
 	for (int y = 0; y < h / 2; y++) {
@@ -85,7 +85,7 @@ tb_result tb_input_load(const char *path, bool require_pot, tb_input *in, cJSON 
 		memset(in, 0, sizeof *in);
 		return TB_BAD_INPUT;
 	}
-	flip_rows(img.rgba, img.width, img.height);
+	tb_input_flip_rows(img.rgba, img.width, img.height);
 	in->rgba = img.rgba; /* ownership passes to in; tb_input_free releases it */
 	return TB_OK;
 }

@@ -30,6 +30,10 @@ typedef struct tb_input {
 tb_result tb_input_load(const char *path, bool require_pot, tb_input *in, cJSON *metrics, char *reason,
 			size_t reasonlen);
 void tb_input_free(tb_input *in);
+/* Swaps rows i and h-1-i of a w x h RGBA8 image in place: file order (top
+ * first) to texture order. For images loaded without tb_input_load (the
+ * levels of a manual mip chain). */
+void tb_input_flip_rows(uint8_t *px, int w, int h);
 
 /* The option every image-taking technique declares. */
 #define TB_OPTION_POT                                                                                                  \

@@ -17,11 +17,12 @@
  * chain (bench/ref/mipgen.c), the same on the GPU and in the reference; the
  * floor tiles it, the close-up shows it upright with its aspect ratio kept;
  * option tex is then ignored. The case's metrics name the input.
+ * Scene, shaders and their C twins: bench/floor.c (shaders/floor/floor.*).
  * Requires: the render interface only; anisotropy and bias within the
  * device's limits (else NOT_SUPPORTED).
  */
+#include "bench/floor.h"
 #include "bench/inputs.h"
-#include "bench/ref/mathx.h"
 #include "bench/ref/mipgen.h"
 #include "bench/technique.h"
 
@@ -76,31 +77,17 @@ static const char *const cases[] = {
 	NULL,
 };
 
-/* std140 twin of the Params block in shaders/filters/floor.*. */
-typedef struct uniforms {
-	float mvp[16];
-	float shader_bias;
-	float pad[3];
-} uniforms;
-
-#define FLOATS_PER_VERTEX 5
-
 typedef struct state {
-	uniforms u;
-	float vertices[4 * FLOATS_PER_VERTEX];
-	uint32_t indices[6];
+	tb_floor floor; /* the scene: floor or close-up (bench/floor.h) */
 	int width, height, levels;
 	uint8_t *level_data[TB_MAX_LEVELS];
 	tb_ref_texture ref_tex;
 	tb_sampler_desc sampler;
-	float clear[4];
 	float aniso, bias;
 	bool user; /* --texture */
 	/* GPU side */
 	tb_texture tex;
 	tb_sampler smp;
-	tb_buffer vbuf, ibuf;
-	tb_program prog;
 } state;
 
 static tb_filter filter_of(const char *v)
@@ -165,11 +152,6 @@ static void closeup_level(uint8_t *px, int w, int h, int level)
 			p[2] = ((i + j) & 1) ? 255 : 0;
 			p[3] = 255;
 		}
-}
-
-static void set_vertex(float *v, float x, float y, float z, float s, float t)
-{
-	v[0] = x, v[1] = y, v[2] = z, v[3] = s, v[4] = t;
 }
 
 static void release(void *sp)
@@ -239,23 +221,12 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 		release(s);
 		return res;
 	}
-	s->ref_tex.type = TB_TEXTURE_2D;
-	s->ref_tex.levels = s->levels;
-	for (int k = 0; k < s->levels; k++)
-		s->ref_tex.image[0][k] = (tb_ref_image){ tb_level_size(s->width, k), tb_level_size(s->height, k),
-							  s->level_data[k] };
+	s->ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->level_data);
 	tb_sampler_desc sd = { .mag_filter = filter_of(tb_param(p, "mag")) };
 	min_of(tb_param(p, "min"), &sd.min_filter, &sd.mip_filter);
 	sd.wrap_s = sd.wrap_t = sd.wrap_r = wrap_of(tb_param(p, "wrap"));
 	s->aniso = strtof(tb_param(p, "aniso"), NULL);
 	sd.max_anisotropy = s->aniso;
-	s->bias = bias;
-	if (tb_param_is(p, "bias_stage", "shader"))
-		s->u.shader_bias = bias;
-	else
-		sd.lod_bias = bias;
-	s->sampler = tb_sampler_desc_defaults(&sd);
-
 	if (closeup) {
 		/* a user image keeps its aspect ratio in pixels on any target */
 		float ax = 1, ay = 1;
@@ -264,23 +235,16 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 			ay = 1 / r;
 		else if (s->user && r < 1)
 			ax = r;
-		memcpy(s->u.mvp, tb_mat4_identity().m, sizeof s->u.mvp);
-		set_vertex(&s->vertices[0], -ax, -ay, 0, -0.25f, -0.25f);
-		set_vertex(&s->vertices[5], ax, -ay, 0, 1.25f, -0.25f);
-		set_vertex(&s->vertices[10], ax, ay, 0, 1.25f, 1.25f);
-		set_vertex(&s->vertices[15], -ax, ay, 0, -0.25f, 1.25f);
+		tb_floor_closeup(&s->floor, "filters", ax, ay);
 	} else {
-		const float half = 40, tiles = 20;
-		tb_mat4 proj = tb_mat4_perspective(60, (float)env->width / (float)env->height, 0.1f, 200);
-		tb_mat4 view = tb_mat4_look_at((float[3]){ 0, 1.5f, 0 }, (float[3]){ 0, 0.5f, -6 }, (float[3]){ 0, 1, 0 });
-		memcpy(s->u.mvp, tb_mat4_mul(proj, view).m, sizeof s->u.mvp);
-		set_vertex(&s->vertices[0], -half, 0, 0, 0, 0);
-		set_vertex(&s->vertices[5], half, 0, 0, tiles, 0);
-		set_vertex(&s->vertices[10], half, 0, -2 * half, tiles, tiles);
-		set_vertex(&s->vertices[15], -half, 0, -2 * half, 0, tiles);
+		tb_floor_plane(&s->floor, "filters", env->width, env->height, 20);
 	}
-	memcpy(s->indices, (uint32_t[6]){ 0, 1, 2, 0, 2, 3 }, sizeof s->indices);
-	memcpy(s->clear, (float[4]){ 0.2f, 0.3f, 0.5f, 1.0f }, sizeof s->clear);
+	s->bias = bias;
+	if (tb_param_is(p, "bias_stage", "shader"))
+		s->floor.u.shader_bias = bias;
+	else
+		sd.lod_bias = bias;
+	s->sampler = tb_sampler_desc_defaults(&sd);
 	*out = s;
 	return TB_OK;
 }
@@ -320,17 +284,7 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 		if (!tb_texture_upload(dev, s->tex, 0, k, s->level_data[k]))
 			goto fail;
 	s->smp = tb_make_sampler(dev, &s->sampler);
-	s->vbuf = tb_make_buffer(dev, &(tb_buffer_desc){ .data = s->vertices, .size = sizeof s->vertices });
-	s->ibuf = tb_make_buffer(dev, &(tb_buffer_desc){ .type = TB_BUFFER_INDEX, .data = s->indices,
-						      .size = sizeof s->indices });
-	s->prog = tb_make_program(dev, &(tb_program_desc){
-					       .technique = "filters",
-					       .name = "floor",
-					       .attribs = { { .location = 0, .components = 3, .offset = 0 },
-							    { .location = 1, .components = 2, .offset = 12 } },
-					       .stride = FLOATS_PER_VERTEX * sizeof(float),
-				       });
-	if (!s->smp.id || !s->vbuf.id || !s->ibuf.id || !s->prog.id)
+	if (!tb_floor_create(&s->floor, dev) || !s->smp.id)
 		goto fail;
 	return TB_OK;
 fail:
@@ -341,56 +295,21 @@ fail:
 static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *env)
 {
 	state *s = sp;
-	bool ok = tb_pass_begin(dev, target, s->clear) &&
-		  tb_draw(dev, &(tb_draw_desc){ .program = s->prog, .vertices = s->vbuf, .indices = s->ibuf,
-						.count = 6, .uniforms = &s->u, .uniforms_size = sizeof s->u,
-						.textures = { { s->tex, s->smp } } }) &&
-		  tb_pass_end(dev);
-	if (!ok)
-		snprintf(env->reason, sizeof env->reason, "%s", tb_device_error(dev));
-	return ok ? TB_OK : TB_ERROR;
-}
-
-/* C twins of shaders/filters/floor.vert and floor.frag. */
-static void floor_vs(const void *up, const float *v, tb_ref_vertex_out *out)
-{
-	const uniforms *u = up;
-	tb_mat4 m;
-	memcpy(m.m, u->mvp, sizeof m.m);
-	tb_mat4_apply(m, v, 1, out->clip);
-	out->var[0] = v[3];
-	out->var[1] = v[4];
-}
-
-static void floor_fs(const void *up, tb_ref_frag *f, float out[4])
-{
-	const uniforms *u = up;
-	tb_ref_texture_2d(f, 0, f->var, u->shader_bias, out);
+	return tb_floor_draw(&s->floor, dev, target, s->tex, s->smp, env);
 }
 
 static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
 {
 	state *s = sp;
-	tb_ref_clear(ref, s->clear);
-	bool ok = tb_ref_draw(ref, &(tb_ref_draw_desc){ .vs = floor_vs, .fs = floor_fs, .uniforms = &s->u,
-							 .vertices = s->vertices, .floats_per_vertex = FLOATS_PER_VERTEX,
-							 .indices = s->indices, .count = 6, .varyings = 2,
-							 .textures = { &s->ref_tex }, .samplers = { s->sampler } });
-	if (!ok)
-		snprintf(env->reason, sizeof env->reason, "filters: the reference rejected the draw");
-	return ok ? TB_OK : TB_ERROR;
+	return tb_floor_reference(&s->floor, ref, &s->ref_tex, &s->sampler, env);
 }
 
 static void destroy(void *sp, tb_device *dev)
 {
 	state *s = sp;
-	tb_destroy_program(dev, s->prog);
-	tb_destroy_buffer(dev, s->ibuf);
-	tb_destroy_buffer(dev, s->vbuf);
+	tb_floor_destroy(&s->floor, dev);
 	tb_destroy_sampler(dev, s->smp);
 	tb_destroy_texture(dev, s->tex);
-	s->prog = (tb_program){ 0 };
-	s->ibuf = s->vbuf = (tb_buffer){ 0 };
 	s->smp = (tb_sampler){ 0 };
 	s->tex = (tb_texture){ 0 };
 }

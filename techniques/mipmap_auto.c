@@ -5,8 +5,9 @@
  * create uploads level 0 only, generates the chain (NOT_SUPPORTED where the
  * device cannot: Vulkan without linear blits for RGBA8), reads every level
  * back and times the generation. The drawn image is a trilinear floor
- * receding to the horizon; its reference samples the levels read back, so
- * the image verdict judges sampling while validate judges generation:
+ * receding to the horizon (bench/floor.c); its reference samples the levels
+ * read back, so the image verdict judges sampling while validate judges
+ * generation:
  * level 0 must be unchanged (exact), level n is judged against the level
  * n-1 read back with tb_mip_judge_chain (box or bilinear: PASS; inside the
  * bounds: QUALITY_WARNING; outside: FAIL; bench/ref/mipgen.h has the rule).
@@ -33,8 +34,8 @@
  * view=clear draws nothing but a clear (the image always passes: the case
  * judges generation alone, e.g. on the null backend, which draws nothing).
  */
+#include "bench/floor.h"
 #include "bench/image.h"
-#include "bench/ref/mathx.h"
 #include "bench/ref/mipgen.h"
 #include "bench/technique.h"
 
@@ -69,31 +70,20 @@ static const char *const cases[] = {
 #define REPS_LARGE 3 /* above */
 #define SWEEP_MIN 256
 #define SWEEP_MAX 4096
-#define FLOATS_PER_VERTEX 5
-
-/* std140 twin of the Params block in shaders/mipmap/floor.*. */
-typedef struct uniforms {
-	float mvp[16];
-} uniforms;
 
 typedef struct state {
-	uniforms u;
-	float vertices[4 * FLOATS_PER_VERTEX];
-	uint32_t indices[6];
-	bool stripes, cost, clear_only;
+	tb_floor floor; /* the trilinear floor, or view=clear (bench/floor.h) */
+	bool stripes, cost;
 	int width, height, levels;
 	uint8_t *box[TB_MAX_LEVELS];  /* a box chain of level 0 (box[0] is level 0 as uploaded) */
 	uint8_t *read[TB_MAX_LEVELS]; /* the device's levels, read back */
 	bool have_read;
 	tb_ref_texture ref_tex;
 	tb_sampler_desc sampler;
-	float clear[4];
 	cJSON *generation; /* timings, moved into the metrics by validate */
 	/* GPU side */
 	tb_texture tex;
 	tb_sampler smp;
-	tb_buffer vbuf, ibuf;
-	tb_program prog;
 } state;
 
 static double now_ms(void)
@@ -139,11 +129,6 @@ static void fill(uint8_t *px, int w, int h, bool stripes)
 		}
 }
 
-static void set_vertex(float *v, float x, float y, float z, float s, float t)
-{
-	v[0] = x, v[1] = y, v[2] = z, v[3] = s, v[4] = t;
-}
-
 static void release(void *sp)
 {
 	state *s = sp;
@@ -154,15 +139,6 @@ static void release(void *sp)
 		free(s->read[k]);
 	cJSON_Delete(s->generation);
 	free(s);
-}
-
-static void point_reference_at(state *s, uint8_t *const *levels)
-{
-	s->ref_tex.type = TB_TEXTURE_2D;
-	s->ref_tex.levels = s->levels;
-	for (int k = 0; k < s->levels; k++)
-		s->ref_tex.image[0][k] =
-			(tb_ref_image){ tb_level_size(s->width, k), tb_level_size(s->height, k), levels[k] };
 }
 
 static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
@@ -177,7 +153,6 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 		s->width = s->height = atoi(size);
 	s->stripes = tb_param_is(p, "content", "stripes");
 	s->cost = tb_param_is(p, "cost", "on");
-	s->clear_only = tb_param_is(p, "view", "clear");
 	s->levels = tb_mip_level_count(s->width, s->height);
 	uint8_t *base = malloc((size_t)s->width * (size_t)s->height * 4);
 	s->generation = cJSON_CreateArray();
@@ -192,20 +167,12 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 		snprintf(env->reason, sizeof env->reason, "mipmap_auto: out of memory");
 		return TB_ERROR;
 	}
-	point_reference_at(s, s->box);
+	s->ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->box);
 	s->sampler = tb_sampler_desc_defaults(&(tb_sampler_desc){ .mag_filter = TB_FILTER_LINEAR,
 								   .min_filter = TB_FILTER_LINEAR,
 								   .mip_filter = TB_MIP_LINEAR });
-	const float half = 40, tiles = 20;
-	tb_mat4 proj = tb_mat4_perspective(60, (float)env->width / (float)env->height, 0.1f, 200);
-	tb_mat4 view = tb_mat4_look_at((float[3]){ 0, 1.5f, 0 }, (float[3]){ 0, 0.5f, -6 }, (float[3]){ 0, 1, 0 });
-	memcpy(s->u.mvp, tb_mat4_mul(proj, view).m, sizeof s->u.mvp);
-	set_vertex(&s->vertices[0], -half, 0, 0, 0, 0);
-	set_vertex(&s->vertices[5], half, 0, 0, tiles, 0);
-	set_vertex(&s->vertices[10], half, 0, -2 * half, tiles, tiles);
-	set_vertex(&s->vertices[15], -half, 0, -2 * half, 0, tiles);
-	memcpy(s->indices, (uint32_t[6]){ 0, 1, 2, 0, 2, 3 }, sizeof s->indices);
-	memcpy(s->clear, (float[4]){ 0.2f, 0.3f, 0.5f, 1.0f }, sizeof s->clear);
+	tb_floor_plane(&s->floor, "mipmap_auto", env->width, env->height, 20);
+	s->floor.clear_only = tb_param_is(p, "view", "clear");
 	*out = s;
 	return TB_OK;
 }
@@ -336,23 +303,13 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 			return device_failure(dev, env, "read back a generated level");
 	}
 	s->have_read = true;
-	point_reference_at(s, s->read);
+	s->ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->read);
 	if (s->cost && (r = sweep(s, dev, env)) != TB_OK)
 		return r;
-	if (s->clear_only)
+	if (s->floor.clear_only)
 		return TB_OK;
 	s->smp = tb_make_sampler(dev, &s->sampler);
-	s->vbuf = tb_make_buffer(dev, &(tb_buffer_desc){ .data = s->vertices, .size = sizeof s->vertices });
-	s->ibuf = tb_make_buffer(dev, &(tb_buffer_desc){ .type = TB_BUFFER_INDEX, .data = s->indices,
-						      .size = sizeof s->indices });
-	s->prog = tb_make_program(dev, &(tb_program_desc){
-					       .technique = "mipmap",
-					       .name = "floor",
-					       .attribs = { { .location = 0, .components = 3, .offset = 0 },
-							    { .location = 1, .components = 2, .offset = 12 } },
-					       .stride = FLOATS_PER_VERTEX * sizeof(float),
-				       });
-	if (!s->smp.id || !s->vbuf.id || !s->ibuf.id || !s->prog.id)
+	if (!tb_floor_create(&s->floor, dev) || !s->smp.id)
 		return device_failure(dev, env, "mipmap_auto");
 	return TB_OK;
 }
@@ -360,47 +317,13 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *env)
 {
 	state *s = sp;
-	bool ok = tb_pass_begin(dev, target, s->clear);
-	if (ok && !s->clear_only)
-		ok = tb_draw(dev, &(tb_draw_desc){ .program = s->prog, .vertices = s->vbuf, .indices = s->ibuf,
-						   .count = 6, .uniforms = &s->u, .uniforms_size = sizeof s->u,
-						   .textures = { { s->tex, s->smp } } });
-	ok = ok && tb_pass_end(dev);
-	if (!ok)
-		snprintf(env->reason, sizeof env->reason, "%s", tb_device_error(dev));
-	return ok ? TB_OK : TB_ERROR;
-}
-
-/* C twins of shaders/mipmap/floor.vert and floor.frag. */
-static void floor_vs(const void *up, const float *v, tb_ref_vertex_out *out)
-{
-	const uniforms *u = up;
-	tb_mat4 m;
-	memcpy(m.m, u->mvp, sizeof m.m);
-	tb_mat4_apply(m, v, 1, out->clip);
-	out->var[0] = v[3];
-	out->var[1] = v[4];
-}
-
-static void floor_fs(const void *up, tb_ref_frag *f, float out[4])
-{
-	(void)up;
-	tb_ref_texture_2d(f, 0, f->var, 0, out);
+	return tb_floor_draw(&s->floor, dev, target, s->tex, s->smp, env);
 }
 
 static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
 {
 	state *s = sp;
-	tb_ref_clear(ref, s->clear);
-	if (s->clear_only)
-		return TB_OK;
-	bool ok = tb_ref_draw(ref, &(tb_ref_draw_desc){ .vs = floor_vs, .fs = floor_fs, .uniforms = &s->u,
-							 .vertices = s->vertices, .floats_per_vertex = FLOATS_PER_VERTEX,
-							 .indices = s->indices, .count = 6, .varyings = 2,
-							 .textures = { &s->ref_tex }, .samplers = { s->sampler } });
-	if (!ok)
-		snprintf(env->reason, sizeof env->reason, "mipmap_auto: the reference rejected the draw");
-	return ok ? TB_OK : TB_ERROR;
+	return tb_floor_reference(&s->floor, ref, &s->ref_tex, &s->sampler, env);
 }
 
 static cJSON *psnr_json(double db)
@@ -499,13 +422,9 @@ static tb_status validate(void *sp, tb_device *dev, tb_case_env *env)
 static void destroy(void *sp, tb_device *dev)
 {
 	state *s = sp;
-	tb_destroy_program(dev, s->prog);
-	tb_destroy_buffer(dev, s->ibuf);
-	tb_destroy_buffer(dev, s->vbuf);
+	tb_floor_destroy(&s->floor, dev);
 	tb_destroy_sampler(dev, s->smp);
 	tb_destroy_texture(dev, s->tex);
-	s->prog = (tb_program){ 0 };
-	s->ibuf = s->vbuf = (tb_buffer){ 0 };
 	s->smp = (tb_sampler){ 0 };
 	s->tex = (tb_texture){ 0 };
 }

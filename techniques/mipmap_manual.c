@@ -9,8 +9,9 @@
  * (the texture has N levels, the maximum level N-1).
  *
  * The shipped levels are distinct solid colours and patterns, unlike a box
- * filter of the level above: the floor shows which level is sampled where
- * (LINEAR_MIPMAP_NEAREST, the reference samples the user's levels), and
+ * filter of the level above: the floor (bench/floor.c) shows which level is
+ * sampled where (LINEAR_MIPMAP_NEAREST, the reference samples the user's
+ * levels), and
  * validate reads every level back and compares it exactly with the file,
  * which proves the levels were neither regenerated nor overwritten.
  *
@@ -26,9 +27,9 @@
  * instead of the user's level K; the exact readback check then FAILs.
  * view=clear draws only a clear (the levels are still judged).
  */
+#include "bench/floor.h"
 #include "bench/image.h"
 #include "bench/inputs.h"
-#include "bench/ref/mathx.h"
 #include "bench/ref/mipgen.h"
 #include "bench/technique.h"
 
@@ -59,18 +60,8 @@ static const char *const cases[] = {
 	NULL,
 };
 
-#define FLOATS_PER_VERTEX 5
-
-/* std140 twin of the Params block in shaders/mipmap/floor.*. */
-typedef struct uniforms {
-	float mvp[16];
-} uniforms;
-
 typedef struct state {
-	uniforms u;
-	float vertices[4 * FLOATS_PER_VERTEX];
-	uint32_t indices[6];
-	bool clear_only;
+	tb_floor floor; /* the floor, or view=clear (bench/floor.h) */
 	int width, height, levels, replace;
 	char base_path[1024];
 	char paths[TB_MAX_LEVELS][1024];
@@ -82,12 +73,9 @@ typedef struct state {
 	uint8_t *read[TB_MAX_LEVELS]; /* fallback: the generated levels, read back */
 	tb_ref_texture ref_tex;
 	tb_sampler_desc sampler;
-	float clear[4];
 	/* GPU side */
 	tb_texture tex;
 	tb_sampler smp;
-	tb_buffer vbuf, ibuf;
-	tb_program prog;
 } state;
 
 /* snprintf for messages that may be cut at the buffer's end (long paths). */
@@ -128,19 +116,6 @@ static void level_path(const char *base, int k, char *out, size_t outlen)
 		say(out, outlen, "%.*s%d%s", (int)(dot - base), base, k, dot);
 }
 
-static void flip_rows(uint8_t *px, int w, int h)
-{
-	size_t row = (size_t)w * 4;
-	for (int y = 0; y < h / 2; y++) {
-		uint8_t *a = px + (size_t)y * row, *b = px + (size_t)(h - 1 - y) * row;
-		for (size_t i = 0; i < row; i++) {
-			uint8_t t = a[i];
-			a[i] = b[i];
-			b[i] = t;
-		}
-	}
-}
-
 /* Loads level k into s->user[k]; false with the reason in s->fallback_reason. */
 static bool load_level(state *s, int k)
 {
@@ -164,23 +139,9 @@ static bool load_level(state *s, int k)
 		tb_image_free(&img);
 		return false;
 	}
-	flip_rows(img.rgba, img.width, img.height);
+	tb_input_flip_rows(img.rgba, img.width, img.height);
 	s->user[k] = img.rgba; /* ownership moves to the state */
 	return true;
-}
-
-static void point_reference_at(state *s, uint8_t *const *levels)
-{
-	s->ref_tex.type = TB_TEXTURE_2D;
-	s->ref_tex.levels = s->levels;
-	for (int k = 0; k < s->levels; k++)
-		s->ref_tex.image[0][k] =
-			(tb_ref_image){ tb_level_size(s->width, k), tb_level_size(s->height, k), levels[k] };
-}
-
-static void set_vertex(float *v, float x, float y, float z, float s, float t)
-{
-	v[0] = x, v[1] = y, v[2] = z, v[3] = s, v[4] = t;
 }
 
 static void record_fallback(const state *s, cJSON *metrics)
@@ -199,7 +160,6 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	}
 	say(s->base_path, sizeof s->base_path, "%s",
 		 env->mip_base_path && *env->mip_base_path ? env->mip_base_path : TB_ASSET_DIR "/mip/brick.tga");
-	s->clear_only = tb_param_is(p, "view", "clear");
 	s->replace = atoi(tb_param(p, "replace_level"));
 	tb_input in;
 	tb_result r = tb_input_load(s->base_path, tb_param_is(p, "pot", "require"), &in, env->metrics, env->reason,
@@ -238,7 +198,7 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	bool ok = true;
 	if (s->fallback) {
 		ok = tb_mip_box_chain(s->user[0], s->width, s->height, s->levels, s->box) == s->levels;
-		point_reference_at(s, s->box);
+		s->ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->box);
 	} else {
 		for (int k = 0; k < s->levels; k++)
 			s->upload[k] = s->user[k];
@@ -252,7 +212,7 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 								  tb_level_size(s->height, k - 1), s->user[k - 1] },
 						 s->upload[k]);
 		}
-		point_reference_at(s, s->user);
+		s->ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->user);
 	}
 	if (!ok) {
 		release(s);
@@ -262,16 +222,8 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	s->sampler = tb_sampler_desc_defaults(&(tb_sampler_desc){ .mag_filter = TB_FILTER_LINEAR,
 								   .min_filter = TB_FILTER_LINEAR,
 								   .mip_filter = TB_MIP_NEAREST });
-	const float half = 40, tiles = 40;
-	tb_mat4 proj = tb_mat4_perspective(60, (float)env->width / (float)env->height, 0.1f, 200);
-	tb_mat4 view = tb_mat4_look_at((float[3]){ 0, 1.5f, 0 }, (float[3]){ 0, 0.5f, -6 }, (float[3]){ 0, 1, 0 });
-	memcpy(s->u.mvp, tb_mat4_mul(proj, view).m, sizeof s->u.mvp);
-	set_vertex(&s->vertices[0], -half, 0, 0, 0, 0);
-	set_vertex(&s->vertices[5], half, 0, 0, tiles, 0);
-	set_vertex(&s->vertices[10], half, 0, -2 * half, tiles, tiles);
-	set_vertex(&s->vertices[15], -half, 0, -2 * half, 0, tiles);
-	memcpy(s->indices, (uint32_t[6]){ 0, 1, 2, 0, 2, 3 }, sizeof s->indices);
-	memcpy(s->clear, (float[4]){ 0.2f, 0.3f, 0.5f, 1.0f }, sizeof s->clear);
+	tb_floor_plane(&s->floor, "mipmap_manual", env->width, env->height, 40);
+	s->floor.clear_only = tb_param_is(p, "view", "clear");
 	*out = s;
 	return TB_OK;
 }
@@ -312,26 +264,16 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 			if (!tb_texture_read(dev, s->tex, 0, k, s->read[k]))
 				return device_failure(dev, env, "read back a generated level");
 		}
-		point_reference_at(s, s->read);
+		s->ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->read);
 	} else {
 		for (int k = 1; k < s->levels; k++)
 			if (!tb_texture_upload(dev, s->tex, 0, k, s->upload[k]))
 				return device_failure(dev, env, "upload a user level");
 	}
-	if (s->clear_only)
+	if (s->floor.clear_only)
 		return TB_OK;
 	s->smp = tb_make_sampler(dev, &s->sampler);
-	s->vbuf = tb_make_buffer(dev, &(tb_buffer_desc){ .data = s->vertices, .size = sizeof s->vertices });
-	s->ibuf = tb_make_buffer(dev, &(tb_buffer_desc){ .type = TB_BUFFER_INDEX, .data = s->indices,
-						      .size = sizeof s->indices });
-	s->prog = tb_make_program(dev, &(tb_program_desc){
-					       .technique = "mipmap",
-					       .name = "floor",
-					       .attribs = { { .location = 0, .components = 3, .offset = 0 },
-							    { .location = 1, .components = 2, .offset = 12 } },
-					       .stride = FLOATS_PER_VERTEX * sizeof(float),
-				       });
-	if (!s->smp.id || !s->vbuf.id || !s->ibuf.id || !s->prog.id)
+	if (!tb_floor_create(&s->floor, dev) || !s->smp.id)
 		return device_failure(dev, env, "mipmap_manual");
 	return TB_OK;
 }
@@ -339,47 +281,13 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *env)
 {
 	state *s = sp;
-	bool ok = tb_pass_begin(dev, target, s->clear);
-	if (ok && !s->clear_only)
-		ok = tb_draw(dev, &(tb_draw_desc){ .program = s->prog, .vertices = s->vbuf, .indices = s->ibuf,
-						   .count = 6, .uniforms = &s->u, .uniforms_size = sizeof s->u,
-						   .textures = { { s->tex, s->smp } } });
-	ok = ok && tb_pass_end(dev);
-	if (!ok)
-		say(env->reason, sizeof env->reason, "%s", tb_device_error(dev));
-	return ok ? TB_OK : TB_ERROR;
-}
-
-/* C twins of shaders/mipmap/floor.vert and floor.frag. */
-static void floor_vs(const void *up, const float *v, tb_ref_vertex_out *out)
-{
-	const uniforms *u = up;
-	tb_mat4 m;
-	memcpy(m.m, u->mvp, sizeof m.m);
-	tb_mat4_apply(m, v, 1, out->clip);
-	out->var[0] = v[3];
-	out->var[1] = v[4];
-}
-
-static void floor_fs(const void *up, tb_ref_frag *f, float out[4])
-{
-	(void)up;
-	tb_ref_texture_2d(f, 0, f->var, 0, out);
+	return tb_floor_draw(&s->floor, dev, target, s->tex, s->smp, env);
 }
 
 static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
 {
 	state *s = sp;
-	tb_ref_clear(ref, s->clear);
-	if (s->clear_only)
-		return TB_OK;
-	bool ok = tb_ref_draw(ref, &(tb_ref_draw_desc){ .vs = floor_vs, .fs = floor_fs, .uniforms = &s->u,
-							 .vertices = s->vertices, .floats_per_vertex = FLOATS_PER_VERTEX,
-							 .indices = s->indices, .count = 6, .varyings = 2,
-							 .textures = { &s->ref_tex }, .samplers = { s->sampler } });
-	if (!ok)
-		say(env->reason, sizeof env->reason, "mipmap_manual: the reference rejected the draw");
-	return ok ? TB_OK : TB_ERROR;
+	return tb_floor_reference(&s->floor, ref, &s->ref_tex, &s->sampler, env);
 }
 
 /* Fallback: level 0 exact, the generated levels judged like mipmap_auto's. */
@@ -476,13 +384,9 @@ static tb_status validate(void *sp, tb_device *dev, tb_case_env *env)
 static void destroy(void *sp, tb_device *dev)
 {
 	state *s = sp;
-	tb_destroy_program(dev, s->prog);
-	tb_destroy_buffer(dev, s->ibuf);
-	tb_destroy_buffer(dev, s->vbuf);
+	tb_floor_destroy(&s->floor, dev);
 	tb_destroy_sampler(dev, s->smp);
 	tb_destroy_texture(dev, s->tex);
-	s->prog = (tb_program){ 0 };
-	s->ibuf = s->vbuf = (tb_buffer){ 0 };
 	s->smp = (tb_sampler){ 0 };
 	s->tex = (tb_texture){ 0 };
 }

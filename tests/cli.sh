@@ -3,7 +3,7 @@
 # with messages that name the bad value and list the allowed ones.
 set -u
 tb=$1
-fails=0
+. "$(dirname "$0")/lib.sh"
 expect() { # expect NAME STATUS PATTERN COMMAND... : exit status and output
 	name=$1 want=$2 pattern=$3
 	shift 3
@@ -23,7 +23,8 @@ expect "no command" 2 "usage" "$tb"
 expect "unknown command" 2 "unknown command 'bogus'" "$tb" bogus
 expect "list shows filters and its options" 0 "min_linear_mipmap_linear.mag_linear.repeat.npot" "$tb" list
 expect "list shows allowed values" 0 "repeat|clamp_to_edge|clamp_to_border|mirrored_repeat" "$tb" list
-if "$tb" list | grep -q selftest; then echo "FAIL list hides the self-test"; fails=$((fails + 1)); else echo "ok   list hides the self-test"; fi
+# shellcheck disable=SC2016 # $1 is the inner shell's: texbench's path
+check "list hides the self-test" sh -c '! "$1" list | grep -q selftest' sh "$tb"
 expect "list --all shows the self-test" 0 "selftest" "$tb" list --all
 expect "unknown backend" 2 "unknown backend 'dx12' (allowed: gl, gl:egl, gl:compat, vk, null)" "$tb" run --backend gl,dx12
 expect "bad size" 2 "--size: bad value '256'" "$tb" run --size 256
@@ -49,5 +50,4 @@ rm -f "$gd/filters/filters.closeup.min_linear.mag_linear.repeat.npot.png"
 expect "a missing golden fails, naming the file" 1 "filters.closeup.min_linear.mag_linear.repeat.npot.png': not found" \
 	"$tb" golden --dir "$gd" --case 'filters.closeup.*'
 rm -rf "$gd"
-echo "$fails failed"
-test "$fails" -eq 0
+finish

@@ -7,19 +7,7 @@ tb=$1
 out=$2
 rm -rf "$out"
 mkdir -p "$out"
-fails=0
-check() { # check NAME COMMAND...
-	name=$1
-	shift
-	if "$@"; then echo "ok   $name"; else echo "FAIL $name"; fails=$((fails + 1)); fi
-}
-# jq-like checks with python3 (a dependency of python3-glad).
-json() { # json FILE PYTHON-EXPRESSION over d
-	python3 -c "import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if ($2) else 1)" "$1"
-}
-jsonl() { # jsonl FILE PYTHON-EXPRESSION over rows
-	python3 -c "import json,sys; rows=[json.loads(l) for l in open(sys.argv[1])]; sys.exit(0 if ($2) else 1)" "$1"
-}
+. "$(dirname "$0")/lib.sh"
 
 "$tb" run --backend null selftest:behaviour=pass --out "$out/pass" --quiet >/dev/null 2>&1
 check "a passing case exits 0" test $? -eq 0
@@ -77,5 +65,4 @@ if command -v script >/dev/null 2>&1; then
 	check "a progress line on a terminal" grep -q '\[1/1\] null selftest.pass' "$out/tty.txt"
 fi
 
-echo "$fails failed"
-test "$fails" -eq 0
+finish

@@ -14,17 +14,7 @@ assets=$2
 out=$3
 rm -rf "$out"
 mkdir -p "$out"
-fails=0
-check() { # check NAME COMMAND...
-	name=$1
-	shift
-	if "$@"; then echo "ok   $name"; else echo "FAIL $name"; fails=$((fails + 1)); fi
-}
-json() { # json FILE PYTHON-EXPRESSION over d (results.json) and c (its cases)
-	[ -f "$1" ] || { echo "    no $1"; return 1; }
-	python3 -c "import json,sys; d=json.load(open(sys.argv[1])); c=d['cases']; sys.exit(0 if ($2) else 1)" "$1" ||
-		{ python3 -c "import json,sys; [print('   ', x['case'], x['status'], x['reason'], x.get('metrics')) for x in json.load(open(sys.argv[1]))['cases']]" "$1" 2>/dev/null; false; }
-}
+. "$(dirname "$0")/lib.sh"
 closeup="filters:view=closeup:min=linear"
 
 # --- good files: each format as --texture ------------------------------------------
@@ -91,5 +81,4 @@ secs=$(($(date +%s) - start))
 check "65535x65535 under a 2 GiB cap: FAIL, FAIL, exit 1 in ${secs}s" json "$out/huge_capped/results.json" \
 	"$rc==1 and $secs<=10 and [x['status'] for x in c]==['FAIL','FAIL'] and 'exceeds' in c[0]['reason']"
 
-echo "$fails failed"
-[ "$fails" -eq 0 ]
+finish

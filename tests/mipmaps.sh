@@ -12,15 +12,7 @@ out=$2
 assets=$3
 rm -rf "$out"
 mkdir -p "$out"
-fails=0
-check() { # check NAME COMMAND...
-	name=$1
-	shift
-	if "$@"; then echo "ok   $name"; else echo "FAIL $name"; fails=$((fails + 1)); fi
-}
-json() { # json FILE PYTHON-EXPRESSION over d (results.json) and cs (its cases)
-	python3 -c "import json,sys; d=json.load(open(sys.argv[1])); cs=d['cases']; sys.exit(0 if ($2) else 1)" "$1"
-}
+. "$(dirname "$0")/lib.sh"
 run() { # run NAME ARGS...: texbench run into $out/NAME, short timing
 	name=$1
 	shift
@@ -96,5 +88,4 @@ run nobase --backend gl --mip-base "$out/no_such_base.tga" mipmap_manual:levels=
 check "a missing base FAILs, the message naming the file" json "$out/nobase/results.json" \
 	"cs[0]['status']=='FAIL' and 'no_such_base.tga' in cs[0]['reason'] and 'not found' in cs[0]['reason']"
 
-echo "$fails failed"
-test "$fails" -eq 0
+finish

@@ -15,37 +15,18 @@
  * gl:compat (against SPEC.md's texture environment table), and its absence
  * (NOT_SUPPORTED naming gl:compat) on every other backend.
  */
+#include "check.h"
 #include "render.h"
 
-#include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-static int checks, failures;
-static const char *section = "";
-
-static bool check(bool ok, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-
-static bool check(bool ok, const char *fmt, ...)
-{
-	checks++;
-	if (!ok) {
-		failures++;
-		va_list ap;
-		va_start(ap, fmt);
-		printf("FAIL [%s] ", section);
-		vprintf(fmt, ap);
-		printf("\n");
-		va_end(ap);
-	}
-	return ok;
-}
-
+/* A section: its name heads its output and tags its failures. */
 static void begin(const char *name)
 {
-	section = name;
+	check_section = name;
 	printf("-- %s\n", name);
 }
 
@@ -96,10 +77,10 @@ static bool same_image(const uint8_t *got, const uint8_t *want, int w, int h, in
 		}
 	if (bad) {
 		const uint8_t *g = got + 4 * ((size_t)fy * w + fx), *e = want + 4 * ((size_t)fy * w + fx);
-		return check(false, "%s: %d of %d pixels differ; first at (%d,%d) row %d: got %d,%d,%d,%d want %d,%d,%d,%d",
+		return CHECK(false, "%s: %d of %d pixels differ; first at (%d,%d) row %d: got %d,%d,%d,%d want %d,%d,%d,%d",
 			     what, bad, w * h, fx, fy, fy, g[0], g[1], g[2], g[3], e[0], e[1], e[2], e[3]);
 	}
-	return check(true, "%s", what);
+	return CHECK(true, "%s", what);
 }
 
 static bool same_solid(const uint8_t *got, int w, int h, const uint8_t rgba[4], int tol, int channels,
@@ -154,18 +135,18 @@ static bool draw_quad(fixture *f, tb_program prog, tb_buffer vb, bool indexed, c
 		.uniforms_size = sizeof *u,
 	};
 	d.textures[0] = (tb_binding){ tex, smp };
-	return check(tb_draw(f->dev, &d), "draw: %s", tb_device_error(f->dev));
+	return CHECK(tb_draw(f->dev, &d), "draw: %s", tb_device_error(f->dev));
 }
 
 static bool frame_end(fixture *f)
 {
 	double ms = -2;
-	bool ok = check(tb_frame_end(f->dev, &ms), "frame end: %s", tb_device_error(f->dev));
+	bool ok = CHECK(tb_frame_end(f->dev, &ms), "frame end: %s", tb_device_error(f->dev));
 	const tb_caps *c = tb_device_caps(f->dev);
 	if (c->timestamps_trusted)
-		check(ms >= 0, "frame end: timestamps trusted but gpu_ms = %g", ms);
+		CHECK(ms >= 0, "frame end: timestamps trusted but gpu_ms = %g", ms);
 	else
-		check(ms < 0, "frame end: timestamps not trusted but gpu_ms = %g (want negative)", ms);
+		CHECK(ms < 0, "frame end: timestamps not trusted but gpu_ms = %g (want negative)", ms);
 	return ok;
 }
 
@@ -181,7 +162,7 @@ static tb_program make_prog(tb_device *dev, tb_primitive prim, bool depth, tb_bl
 		.blend = blend,
 	};
 	tb_program p = tb_make_program(dev, &d);
-	check(p.id != 0, "program test_backend/quad: %s", tb_device_error(dev));
+	CHECK(p.id != 0, "program test_backend/quad: %s", tb_device_error(dev));
 	return p;
 }
 
@@ -198,19 +179,19 @@ static void check_caps(tb_device *dev)
 	       c->subtexel_bits, c->mipmap_bits);
 	printf("   npot %d, seamless %d (always %d), timestamps %d (trusted %d: %s)\n", c->npot, c->seamless_cube,
 	       c->seamless_always, c->timestamps, c->timestamps_trusted, c->timestamps_note);
-	check(c->api[0] != 0, "caps.api is empty");
-	check(c->api_version[0] != 0, "caps.api_version is empty");
-	check(c->renderer[0] != 0, "caps.renderer is empty");
-	check(c->driver[0] != 0, "caps.driver is empty");
-	check(c->max_texture_size >= 64, "caps.max_texture_size %d < 64", c->max_texture_size);
-	check(c->max_cube_size >= 64, "caps.max_cube_size %d < 64", c->max_cube_size);
-	check(c->max_anisotropy >= 1, "caps.max_anisotropy %g < 1", (double)c->max_anisotropy);
-	check(c->max_lod_bias > 0, "caps.max_lod_bias %g <= 0", (double)c->max_lod_bias);
-	check(c->subtexel_bits > 0 && c->mipmap_bits > 0, "caps subtexel %d / mipmap %d bits", c->subtexel_bits,
+	CHECK(c->api[0] != 0, "caps.api is empty");
+	CHECK(c->api_version[0] != 0, "caps.api_version is empty");
+	CHECK(c->renderer[0] != 0, "caps.renderer is empty");
+	CHECK(c->driver[0] != 0, "caps.driver is empty");
+	CHECK(c->max_texture_size >= 64, "caps.max_texture_size %d < 64", c->max_texture_size);
+	CHECK(c->max_cube_size >= 64, "caps.max_cube_size %d < 64", c->max_cube_size);
+	CHECK(c->max_anisotropy >= 1, "caps.max_anisotropy %g < 1", (double)c->max_anisotropy);
+	CHECK(c->max_lod_bias > 0, "caps.max_lod_bias %g <= 0", (double)c->max_lod_bias);
+	CHECK(c->subtexel_bits > 0 && c->mipmap_bits > 0, "caps subtexel %d / mipmap %d bits", c->subtexel_bits,
 	      c->mipmap_bits);
-	check(c->npot, "caps.npot is false");
-	check(!c->seamless_always || c->seamless_cube, "caps.seamless_always without seamless_cube");
-	check(!c->timestamps_trusted || c->timestamps, "caps.timestamps_trusted without timestamps");
+	CHECK(c->npot, "caps.npot is false");
+	CHECK(!c->seamless_always || c->seamless_cube, "caps.seamless_always without seamless_cube");
+	CHECK(!c->timestamps_trusted || c->timestamps, "caps.timestamps_trusted without timestamps");
 	printf("   fixed function %d\n", c->fixed_function);
 }
 
@@ -221,12 +202,12 @@ static void check_upload_read(tb_device *dev, tb_texture_type type, int w, int h
 	int levels = tb_texture_desc_defaults(&desc).levels;
 	int faces = type == TB_TEXTURE_CUBE ? 6 : 1;
 	tb_texture tex = tb_make_texture(dev, &desc);
-	if (!check(tex.id != 0, "make %dx%d texture: %s", w, h, tb_device_error(dev)))
+	if (!CHECK(tex.id != 0, "make %dx%d texture: %s", w, h, tb_device_error(dev)))
 		return;
 	for (int f = 0; f < faces; f++)
 		for (int l = 0; l < levels; l++) {
 			uint8_t *p = pattern(tb_level_size(w, l), tb_level_size(h, l), (uint32_t)(100 + 16 * f + l));
-			check(tb_texture_upload(dev, tex, f, l, p), "upload face %d level %d: %s", f, l,
+			CHECK(tb_texture_upload(dev, tex, f, l, p), "upload face %d level %d: %s", f, l,
 			      tb_device_error(dev));
 			free(p);
 		}
@@ -238,7 +219,7 @@ static void check_upload_read(tb_device *dev, tb_texture_type type, int w, int h
 			char what[96];
 			snprintf(what, sizeof what, "%s %dx%d face %d level %d (%dx%d) read back",
 				 type == TB_TEXTURE_CUBE ? "cube" : "2D", w, h, f, l, lw, lh);
-			if (check(tb_texture_read(dev, tex, f, l, got), "%s: %s", what, tb_device_error(dev)))
+			if (CHECK(tb_texture_read(dev, tex, f, l, got), "%s: %s", what, tb_device_error(dev)))
 				same_image(got, want, lw, lh, 0, 4, what);
 			free(want);
 			free(got);
@@ -246,11 +227,11 @@ static void check_upload_read(tb_device *dev, tb_texture_type type, int w, int h
 	/* Out-of-range arguments fail with a reason. */
 	uint8_t *p = pattern(w, h, 1);
 	dev->error[0] = 0;
-	check(!tb_texture_upload(dev, tex, 0, levels, p), "upload of level %d (of %d) succeeded", levels, levels);
-	check(tb_device_error(dev)[0] != 0, "failed upload of level %d left no message", levels);
+	CHECK(!tb_texture_upload(dev, tex, 0, levels, p), "upload of level %d (of %d) succeeded", levels, levels);
+	CHECK(tb_device_error(dev)[0] != 0, "failed upload of level %d left no message", levels);
 	dev->error[0] = 0;
-	check(!tb_texture_upload(dev, tex, faces, 0, p), "upload of face %d (of %d) succeeded", faces, faces);
-	check(tb_device_error(dev)[0] != 0, "failed upload of face %d left no message", faces);
+	CHECK(!tb_texture_upload(dev, tex, faces, 0, p), "upload of face %d (of %d) succeeded", faces, faces);
+	CHECK(tb_device_error(dev)[0] != 0, "failed upload of face %d left no message", faces);
 	printf("   out of range upload says: %s\n", tb_device_error(dev));
 	free(p);
 	tb_destroy_texture(dev, tex);
@@ -262,19 +243,19 @@ static void check_exact_quad(fixture *f)
 	begin("texel-aligned quad");
 	tb_device *dev = f->dev;
 	tb_target t = tb_make_target(dev, &(tb_target_desc){ .width = 64, .height = 64 });
-	if (!check(t.id != 0, "make 64x64 target: %s", tb_device_error(dev)))
+	if (!CHECK(t.id != 0, "make 64x64 target: %s", tb_device_error(dev)))
 		return;
 	uint8_t *got = calloc(64 * 64, 4);
 	params u = textured();
 	static const float clear[4] = { 0, 0, 0, 0 };
 	for (int indexed = 0; indexed < 2; indexed++) {
-		check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
-		check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+		CHECK(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+		CHECK(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
 		draw_quad(f, indexed ? f->tris : f->strip, f->quad, indexed, &u, f->tex64, f->nearest);
-		check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+		CHECK(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
 		frame_end(f);
 		memset(got, 0, 64 * 64 * 4);
-		if (check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
+		if (CHECK(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
 			same_image(got, f->tex64_data, 64, 64, 0, 4,
 				   indexed ? "indexed triangles == texture (row 0 = NDC y -1 = t 0)"
 					   : "triangle strip == texture (row 0 = NDC y -1 = t 0)");
@@ -288,16 +269,16 @@ static void check_clear(fixture *f)
 	begin("clear");
 	tb_device *dev = f->dev;
 	tb_target t = tb_make_target(dev, &(tb_target_desc){ .width = 16, .height = 8 });
-	if (!check(t.id != 0, "make 16x8 target: %s", tb_device_error(dev)))
+	if (!CHECK(t.id != 0, "make 16x8 target: %s", tb_device_error(dev)))
 		return;
 	const uint8_t want[4] = { 10, 200, 30, 255 };
 	const float clear[4] = { 10 / 255.f, 200 / 255.f, 30 / 255.f, 1 };
-	check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
-	check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
-	check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+	CHECK(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+	CHECK(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+	CHECK(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
 	frame_end(f);
 	uint8_t got[16 * 8 * 4];
-	if (check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
+	if (CHECK(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
 		same_solid(got, 16, 8, want, 0, 4, "16x8 target cleared to 10,200,30,255");
 	tb_destroy_target(dev, t);
 }
@@ -307,7 +288,7 @@ static void check_depth(fixture *f)
 	begin("depth test");
 	tb_device *dev = f->dev;
 	tb_target t = tb_make_target(dev, &(tb_target_desc){ .width = 32, .height = 32 });
-	if (!check(t.id != 0, "make 32x32 target: %s", tb_device_error(dev)))
+	if (!CHECK(t.id != 0, "make 32x32 target: %s", tb_device_error(dev)))
 		return;
 	static const float clear[4] = { 0, 0, 0, 1 };
 	params a = flat(255, 0, 0, 255), b = flat(0, 255, 0, 255), c = flat(0, 0, 255, 255);
@@ -315,12 +296,12 @@ static void check_depth(fixture *f)
 	c.depth[0] = -0.5f; /* in front of a, left half only */
 	c.xform[0] = 0.5f;
 	c.xform[2] = -0.5f;
-	check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
-	check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+	CHECK(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+	CHECK(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
 	draw_quad(f, f->depth, f->quad, true, &a, f->tex64, f->nearest);
 	draw_quad(f, f->depth, f->quad, true, &b, f->tex64, f->nearest);
 	draw_quad(f, f->depth, f->quad, true, &c, f->tex64, f->nearest);
-	check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+	CHECK(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
 	frame_end(f);
 	uint8_t got[32 * 32 * 4], want[32 * 32 * 4];
 	for (int y = 0; y < 32; y++)
@@ -331,18 +312,18 @@ static void check_depth(fixture *f)
 			p[2] = x < 16 ? 255 : 0;
 			p[3] = 255;
 		}
-	if (check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
+	if (CHECK(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
 		same_image(got, want, 32, 32, 0, 4, "z 0 red, z 0.5 green rejected, z -0.5 blue on the left half");
 	/* A new pass clears depth to 1: a far quad draws everywhere. */
 	params far = flat(0, 255, 0, 255);
 	far.depth[0] = 0.9f;
-	check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
-	check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+	CHECK(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+	CHECK(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
 	draw_quad(f, f->depth, f->quad, true, &far, f->tex64, f->nearest);
-	check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+	CHECK(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
 	frame_end(f);
 	const uint8_t green[4] = { 0, 255, 0, 255 };
-	if (check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
+	if (CHECK(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
 		same_solid(got, 32, 32, green, 0, 4, "depth cleared to 1 by the next pass (z 0.9 draws)");
 	tb_destroy_target(dev, t);
 }
@@ -352,18 +333,18 @@ static void check_blend(fixture *f)
 	begin("alpha blend");
 	tb_device *dev = f->dev;
 	tb_target t = tb_make_target(dev, &(tb_target_desc){ .width = 8, .height = 8 });
-	if (!check(t.id != 0, "make 8x8 target: %s", tb_device_error(dev)))
+	if (!CHECK(t.id != 0, "make 8x8 target: %s", tb_device_error(dev)))
 		return;
 	static const float clear[4] = { 1, 0, 0, 1 };
 	params u = flat(0, 255, 0, 102); /* alpha 0.4 */
-	check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
-	check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+	CHECK(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+	CHECK(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
 	draw_quad(f, f->blend, f->quad, false, &u, f->tex64, f->nearest);
-	check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+	CHECK(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
 	frame_end(f);
 	uint8_t got[8 * 8 * 4];
 	const uint8_t want[4] = { 153, 102, 0, 0 };
-	if (check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
+	if (CHECK(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
 		same_solid(got, 8, 8, want, 1, 3, "green at alpha 0.4 over red: rgb 153,102,0 (+-1, alpha not checked)");
 	tb_destroy_target(dev, t);
 }
@@ -375,12 +356,12 @@ static void check_many_draws(fixture *f)
 	begin("uniforms per draw");
 	tb_device *dev = f->dev;
 	tb_target t = tb_make_target(dev, &(tb_target_desc){ .width = 32, .height = 32 });
-	if (!check(t.id != 0, "make 32x32 target: %s", tb_device_error(dev)))
+	if (!CHECK(t.id != 0, "make 32x32 target: %s", tb_device_error(dev)))
 		return;
 	static const float clear[4] = { 0, 0, 0, 0 };
 	uint8_t got[32 * 32 * 4], want[32 * 32 * 4];
-	check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
-	check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+	CHECK(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+	CHECK(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
 	int failed = 0;
 	for (int y = 0; y < 32; y++)
 		for (int x = 0; x < 32; x++) {
@@ -397,11 +378,11 @@ static void check_many_draws(fixture *f)
 					   .uniforms_size = sizeof u };
 			d.textures[0] = (tb_binding){ f->tex64, f->nearest };
 			if (!tb_draw(dev, &d) && !failed++)
-				check(false, "draw %d: %s", y * 32 + x, tb_device_error(dev));
+				CHECK(false, "draw %d: %s", y * 32 + x, tb_device_error(dev));
 		}
-	check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+	CHECK(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
 	frame_end(f);
-	if (check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
+	if (CHECK(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
 		same_image(got, want, 32, 32, 0, 4, "1024 one-pixel draws, each with its own colour");
 	tb_destroy_target(dev, t);
 }
@@ -438,10 +419,10 @@ static void check_wrap(fixture *f)
 	tb_device *dev = f->dev;
 	tb_texture tex = tb_make_texture(dev, &(tb_texture_desc){ .width = 4, .height = 4, .levels = 1, .label = "wrap" });
 	tb_target t = tb_make_target(dev, &(tb_target_desc){ .width = 16, .height = 16 });
-	if (!check(tex.id && t.id, "make 4x4 texture and 16x16 target: %s", tb_device_error(dev)))
+	if (!CHECK(tex.id && t.id, "make 4x4 texture and 16x16 target: %s", tb_device_error(dev)))
 		return;
 	uint8_t *texels = pattern(4, 4, 7);
-	check(tb_texture_upload(dev, tex, 0, 0, texels), "upload: %s", tb_device_error(dev));
+	CHECK(tb_texture_upload(dev, tex, 0, 0, texels), "upload: %s", tb_device_error(dev));
 	static const tb_wrap modes[][2] = {
 		{ TB_WRAP_REPEAT, TB_WRAP_MIRRORED_REPEAT },
 		{ TB_WRAP_CLAMP_TO_EDGE, TB_WRAP_CLAMP_TO_BORDER },
@@ -454,13 +435,13 @@ static void check_wrap(fixture *f)
 		tb_sampler smp = tb_make_sampler(dev, &(tb_sampler_desc){
 			.mag_filter = TB_FILTER_NEAREST, .min_filter = TB_FILTER_NEAREST,
 			.wrap_s = modes[m][0], .wrap_t = modes[m][1], .border_color = { 1, 0, 1, 1 } });
-		if (!check(smp.id != 0, "make sampler: %s", tb_device_error(dev)))
+		if (!CHECK(smp.id != 0, "make sampler: %s", tb_device_error(dev)))
 			continue;
 		params u = textured();
-		check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
-		check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+		CHECK(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+		CHECK(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
 		draw_quad(f, f->strip, f->quad_wide, false, &u, tex, smp);
-		check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+		CHECK(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
 		frame_end(f);
 		uint8_t got[16 * 16 * 4], want[16 * 16 * 4];
 		for (int y = 0; y < 16; y++)
@@ -473,7 +454,7 @@ static void check_wrap(fixture *f)
 		char what[96];
 		snprintf(what, sizeof what, "wrap s %s, t %s (border 255,0,255,255)", wrap_name(modes[m][0]),
 			 wrap_name(modes[m][1]));
-		if (check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
+		if (CHECK(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
 			same_image(got, want, 16, 16, 0, 4, what);
 		tb_destroy_sampler(dev, smp);
 	}
@@ -489,37 +470,37 @@ static void check_cube_target(fixture *f)
 	tb_device *dev = f->dev;
 	tb_texture cube = tb_make_texture(dev, &(tb_texture_desc){ .type = TB_TEXTURE_CUBE, .width = 64, .height = 64,
 								  .levels = 2, .label = "cube target" });
-	if (!check(cube.id != 0, "make 64x64 cube: %s", tb_device_error(dev)))
+	if (!CHECK(cube.id != 0, "make 64x64 cube: %s", tb_device_error(dev)))
 		return;
 	for (int face = 0; face < 6; face++)
 		for (int l = 0; l < 2; l++) {
 			uint8_t *p = pattern(64 >> l, 64 >> l, (uint32_t)(500 + 16 * face + l));
-			check(tb_texture_upload(dev, cube, face, l, p), "upload face %d level %d: %s", face, l,
+			CHECK(tb_texture_upload(dev, cube, face, l, p), "upload face %d level %d: %s", face, l,
 			      tb_device_error(dev));
 			free(p);
 		}
 	tb_target a = tb_make_target(dev, &(tb_target_desc){ .texture = cube, .face = 3, .level = 0 });
 	tb_target b = tb_make_target(dev, &(tb_target_desc){ .texture = cube, .face = 4, .level = 1 });
-	if (!check(a.id && b.id, "make targets on cube faces 3/0 and 4/1: %s", tb_device_error(dev)))
+	if (!CHECK(a.id && b.id, "make targets on cube faces 3/0 and 4/1: %s", tb_device_error(dev)))
 		return;
 	static const float clear[4] = { 0, 0, 0, 0 };
 	params tx = textured(), fl = flat(51, 102, 153, 255);
-	check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
-	check(tb_pass_begin(dev, a, clear), "pass begin face 3: %s", tb_device_error(dev));
+	CHECK(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+	CHECK(tb_pass_begin(dev, a, clear), "pass begin face 3: %s", tb_device_error(dev));
 	draw_quad(f, f->tris, f->quad, true, &tx, f->tex64, f->nearest);
-	check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
-	check(tb_pass_begin(dev, b, clear), "pass begin face 4 level 1: %s", tb_device_error(dev));
+	CHECK(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+	CHECK(tb_pass_begin(dev, b, clear), "pass begin face 4 level 1: %s", tb_device_error(dev));
 	draw_quad(f, f->strip, f->quad, false, &fl, f->tex64, f->nearest);
-	check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+	CHECK(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
 	frame_end(f);
 	uint8_t *got = calloc(64 * 64, 4);
-	if (check(tb_texture_read(dev, cube, 3, 0, got), "read face 3 level 0: %s", tb_device_error(dev)))
+	if (CHECK(tb_texture_read(dev, cube, 3, 0, got), "read face 3 level 0: %s", tb_device_error(dev)))
 		same_image(got, f->tex64_data, 64, 64, 0, 4, "face 3 level 0 after drawing the texture into it");
 	memset(got, 0, 64 * 64 * 4);
-	if (check(tb_target_read(dev, a, got), "target read face 3: %s", tb_device_error(dev)))
+	if (CHECK(tb_target_read(dev, a, got), "target read face 3: %s", tb_device_error(dev)))
 		same_image(got, f->tex64_data, 64, 64, 0, 4, "target read of face 3 == texture read of face 3");
 	const uint8_t col[4] = { 51, 102, 153, 255 };
-	if (check(tb_texture_read(dev, cube, 4, 1, got), "read face 4 level 1: %s", tb_device_error(dev)))
+	if (CHECK(tb_texture_read(dev, cube, 4, 1, got), "read face 4 level 1: %s", tb_device_error(dev)))
 		same_solid(got, 32, 32, col, 0, 4, "face 4 level 1 after a flat 51,102,153,255 quad");
 	for (int face = 0; face < 6; face++)
 		for (int l = 0; l < 2; l++) {
@@ -528,7 +509,7 @@ static void check_cube_target(fixture *f)
 			uint8_t *want = pattern(64 >> l, 64 >> l, (uint32_t)(500 + 16 * face + l));
 			char what[64];
 			snprintf(what, sizeof what, "face %d level %d untouched", face, l);
-			if (check(tb_texture_read(dev, cube, face, l, got), "read face %d level %d: %s", face, l,
+			if (CHECK(tb_texture_read(dev, cube, face, l, got), "read face %d level %d: %s", face, l,
 				  tb_device_error(dev)))
 				same_image(got, want, 64 >> l, 64 >> l, 0, 4, what);
 			free(want);
@@ -545,17 +526,17 @@ static void check_mipmaps(tb_device *dev)
 	const uint8_t col[4] = { 40, 80, 120, 200 };
 	tb_texture tex = tb_make_texture(dev, &(tb_texture_desc){ .width = 37, .height = 20, .label = "mip solid" });
 	int levels = tb_texture_desc_defaults(&(tb_texture_desc){ .width = 37, .height = 20 }).levels;
-	if (check(tex.id != 0, "make 37x20 texture: %s", tb_device_error(dev))) {
+	if (CHECK(tex.id != 0, "make 37x20 texture: %s", tb_device_error(dev))) {
 		uint8_t *p = solid(37, 20, col);
-		check(tb_texture_upload(dev, tex, 0, 0, p), "upload: %s", tb_device_error(dev));
+		CHECK(tb_texture_upload(dev, tex, 0, 0, p), "upload: %s", tb_device_error(dev));
 		free(p);
-		check(tb_texture_generate_mipmaps(dev, tex), "generate mipmaps: %s", tb_device_error(dev));
+		CHECK(tb_texture_generate_mipmaps(dev, tex), "generate mipmaps: %s", tb_device_error(dev));
 		uint8_t got[37 * 20 * 4];
 		for (int l = 1; l < levels; l++) {
 			int w = tb_level_size(37, l), h = tb_level_size(20, l);
 			char what[80];
 			snprintf(what, sizeof what, "level %d (%dx%d) of a solid 40,80,120,200 level 0", l, w, h);
-			if (check(tb_texture_read(dev, tex, 0, l, got), "read level %d: %s", l, tb_device_error(dev)))
+			if (CHECK(tb_texture_read(dev, tex, 0, l, got), "read level %d: %s", l, tb_device_error(dev)))
 				same_solid(got, w, h, col, 0, 4, what);
 		}
 		tb_destroy_texture(dev, tex);
@@ -564,11 +545,11 @@ static void check_mipmaps(tb_device *dev)
 	const uint8_t quad[16] = { 0, 0, 0, 255, 40, 80, 120, 255, 80, 160, 240, 255, 120, 240, 0, 255 };
 	const uint8_t avg[4] = { 60, 120, 90, 255 };
 	tex = tb_make_texture(dev, &(tb_texture_desc){ .width = 2, .height = 2, .label = "mip 2x2" });
-	if (check(tex.id != 0, "make 2x2 texture: %s", tb_device_error(dev))) {
-		check(tb_texture_upload(dev, tex, 0, 0, quad), "upload: %s", tb_device_error(dev));
-		check(tb_texture_generate_mipmaps(dev, tex), "generate mipmaps: %s", tb_device_error(dev));
+	if (CHECK(tex.id != 0, "make 2x2 texture: %s", tb_device_error(dev))) {
+		CHECK(tb_texture_upload(dev, tex, 0, 0, quad), "upload: %s", tb_device_error(dev));
+		CHECK(tb_texture_generate_mipmaps(dev, tex), "generate mipmaps: %s", tb_device_error(dev));
 		uint8_t got[4] = { 0 };
-		if (check(tb_texture_read(dev, tex, 0, 1, got), "read level 1: %s", tb_device_error(dev)))
+		if (CHECK(tb_texture_read(dev, tex, 0, 1, got), "read level 1: %s", tb_device_error(dev)))
 			same_solid(got, 1, 1, avg, 0, 4, "1x1 level of a 2x2 = the average 60,120,90,255");
 		tb_destroy_texture(dev, tex);
 	}
@@ -579,8 +560,8 @@ static void check_shader_errors(tb_device *dev, bool compiles)
 {
 	begin("shader errors");
 	tb_program p = tb_make_program(dev, &(tb_program_desc){ .technique = "test_backend", .name = "no_such_shader" });
-	check(p.id == 0, "a program with missing shader files was created");
-	check(strstr(tb_device_error(dev), "no_such_shader.vert") != NULL,
+	CHECK(p.id == 0, "a program with missing shader files was created");
+	CHECK(strstr(tb_device_error(dev), "no_such_shader.vert") != NULL,
 	      "missing shader: message does not name no_such_shader.vert: '%s'", tb_device_error(dev));
 	printf("   missing shader says: %s\n", tb_device_error(dev));
 	tb_destroy_program(dev, p);
@@ -589,10 +570,10 @@ static void check_shader_errors(tb_device *dev, bool compiles)
 	p = tb_make_program(dev, &(tb_program_desc){
 		.technique = "test_backend", .name = "broken",
 		.attribs = { { .location = 0, .components = 2, .offset = 0 } }, .stride = 8 });
-	check(p.id == 0, "a program whose shader does not compile was created");
-	check(strstr(tb_device_error(dev), "broken") != NULL, "compile error: message does not name the shader: '%s'",
+	CHECK(p.id == 0, "a program whose shader does not compile was created");
+	CHECK(strstr(tb_device_error(dev), "broken") != NULL, "compile error: message does not name the shader: '%s'",
 	      tb_device_error(dev));
-	check(strstr(tb_device_error(dev), "undeclared_value") != NULL,
+	CHECK(strstr(tb_device_error(dev), "undeclared_value") != NULL,
 	      "compile error: message has no compiler log naming undeclared_value: '%s'", tb_device_error(dev));
 	printf("   broken shader says: %s\n", tb_device_error(dev));
 	tb_destroy_program(dev, p);
@@ -622,7 +603,7 @@ static void check_rgb8_read(tb_device *dev)
 					 .label = "rgb8" };
 		int levels = tb_texture_desc_defaults(&desc).levels, face = k ? 5 : 0;
 		tb_texture tex = tb_make_texture(dev, &desc);
-		if (!check(tex.id != 0, "make RGB8 %dx%d texture: %s", w, h, tb_device_error(dev)))
+		if (!CHECK(tex.id != 0, "make RGB8 %dx%d texture: %s", w, h, tb_device_error(dev)))
 			continue;
 		for (int l = 0; l < levels; l++) {
 			int lw = tb_level_size(w, l), lh = tb_level_size(h, l);
@@ -631,8 +612,8 @@ static void check_rgb8_read(tb_device *dev)
 			char what[96];
 			snprintf(what, sizeof what, "RGB8 %s %dx%d face %d level %d read back with alpha 255",
 				 k ? "cube" : "2D", w, h, face, l);
-			if (check(tb_texture_upload(dev, tex, face, l, p), "upload level %d: %s", l, tb_device_error(dev)) &&
-			    check(tb_texture_read(dev, tex, face, l, got), "%s: %s", what, tb_device_error(dev)))
+			if (CHECK(tb_texture_upload(dev, tex, face, l, p), "upload level %d: %s", l, tb_device_error(dev)) &&
+			    CHECK(tb_texture_read(dev, tex, face, l, got), "%s: %s", what, tb_device_error(dev)))
 				same_image(got, want, lw, lh, 0, 4, what);
 			free(p);
 			free(want);
@@ -655,26 +636,26 @@ static void check_rgb8_draw(fixture *f)
 								  .format = TB_FORMAT_RGB8, .label = "rgb8 target" });
 	tb_target t = tb_make_target(dev, &(tb_target_desc){ .width = 64, .height = 64 });
 	tb_target ti = into.id ? tb_make_target(dev, &(tb_target_desc){ .texture = into }) : (tb_target){ 0 };
-	if (!check(tex.id && into.id && t.id && ti.id, "make RGB8 textures and targets: %s", tb_device_error(dev)))
+	if (!CHECK(tex.id && into.id && t.id && ti.id, "make RGB8 textures and targets: %s", tb_device_error(dev)))
 		goto done;
-	check(tb_texture_upload(dev, tex, 0, 0, f->tex64_data), "upload: %s", tb_device_error(dev));
+	CHECK(tb_texture_upload(dev, tex, 0, 0, f->tex64_data), "upload: %s", tb_device_error(dev));
 	static const float clear[4] = { 0, 0, 0, 0 };
 	params u = textured(), fl = flat(10, 20, 30, 77);
-	check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
-	check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+	CHECK(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+	CHECK(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
 	draw_quad(f, f->strip, f->quad, false, &u, tex, f->nearest);
-	check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
-	check(tb_pass_begin(dev, ti, clear), "pass begin on the RGB8 texture: %s", tb_device_error(dev));
+	CHECK(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+	CHECK(tb_pass_begin(dev, ti, clear), "pass begin on the RGB8 texture: %s", tb_device_error(dev));
 	draw_quad(f, f->strip, f->quad, false, &fl, f->tex64, f->nearest);
-	check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+	CHECK(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
 	frame_end(f);
 	uint8_t *got = calloc(64 * 64, 4), *want = opaque(f->tex64_data, 64 * 64);
-	if (check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
+	if (CHECK(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
 		same_image(got, want, 64, 64, 0, 4, "NEAREST texel-aligned RGB8 quad == texture with alpha 255");
 	const uint8_t col[4] = { 10, 20, 30, 255 };
-	if (check(tb_texture_read(dev, into, 0, 0, got), "read the RGB8 target texture: %s", tb_device_error(dev)))
+	if (CHECK(tb_texture_read(dev, into, 0, 0, got), "read the RGB8 target texture: %s", tb_device_error(dev)))
 		same_solid(got, 16, 16, col, 0, 4, "flat 10,20,30,77 drawn into RGB8: texture reads 10,20,30,255");
-	if (check(tb_target_read(dev, ti, got), "target read of the RGB8 texture: %s", tb_device_error(dev)))
+	if (CHECK(tb_target_read(dev, ti, got), "target read of the RGB8 texture: %s", tb_device_error(dev)))
 		same_solid(got, 16, 16, col, 0, 4, "flat 10,20,30,77 drawn into RGB8: target reads 10,20,30,255");
 	free(got);
 	free(want);
@@ -696,10 +677,10 @@ static void check_fixed_unsupported(tb_device *dev)
 	tb_program p = tb_make_program(dev, &(tb_program_desc){
 		.attribs = { { .location = 0, .components = 2, .offset = 0 } }, .stride = 8,
 		.fixed = { .enabled = true, .texenv = TB_TEXENV_REPLACE } });
-	check(p.id == 0, "a fixed-function program was created on a backend without the stage");
-	check(tb_device_error_unsupported(dev), "fixed-function program: failure not marked unsupported: '%s'",
+	CHECK(p.id == 0, "a fixed-function program was created on a backend without the stage");
+	CHECK(tb_device_error_unsupported(dev), "fixed-function program: failure not marked unsupported: '%s'",
 	      tb_device_error(dev));
-	check(strstr(tb_device_error(dev), "gl:compat") != NULL, "fixed-function program: message does not name "
+	CHECK(strstr(tb_device_error(dev), "gl:compat") != NULL, "fixed-function program: message does not name "
 	      "gl:compat: '%s'", tb_device_error(dev));
 	printf("   fixed function says: %s\n", tb_device_error(dev));
 	tb_destroy_program(dev, p);
@@ -732,7 +713,7 @@ static tb_program make_fixed(tb_device *dev, tb_texenv_mode env, tb_texgen_mode 
 	if (attribs & FF_NORMAL)
 		d.attribs[n++] = (tb_vertex_attrib){ 3, 3, (int)offsetof(ff_vertex, normal) };
 	tb_program p = tb_make_program(dev, &d);
-	check(p.id != 0, "fixed-function program (texenv %d, texgen %d): %s", (int)env, (int)gen,
+	CHECK(p.id != 0, "fixed-function program (texenv %d, texgen %d): %s", (int)env, (int)gen,
 	      tb_device_error(dev));
 	return p;
 }
@@ -758,12 +739,12 @@ static bool ff_frame(fixture *f, tb_target t, tb_program prog, tb_buffer vb, tb_
 		memcpy(d.ff_modelview, modelview, sizeof d.ff_modelview);
 	if (projection)
 		memcpy(d.ff_projection, projection, sizeof d.ff_projection);
-	check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
-	check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
-	bool ok = check(tb_draw(dev, &d), "fixed-function draw: %s", tb_device_error(dev));
-	check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+	CHECK(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+	CHECK(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+	bool ok = CHECK(tb_draw(dev, &d), "fixed-function draw: %s", tb_device_error(dev));
+	CHECK(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
 	frame_end(f);
-	return check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)) && ok;
+	return CHECK(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)) && ok;
 }
 
 /* SPEC.md "Texture environment", per pixel: p the vertex colour, s the
@@ -814,17 +795,17 @@ static void check_fixed(fixture *f)
 								  .levels = 1, .label = "ff cube" });
 	tb_target t = tb_make_target(dev, &(tb_target_desc){ .width = 64, .height = 64 });
 	tb_target t16 = tb_make_target(dev, &(tb_target_desc){ .width = 16, .height = 16 });
-	if (!check(vb.id && rgb.id && quads.id && cube.id && t.id && t16.id, "fixed-function setup: %s",
+	if (!CHECK(vb.id && rgb.id && quads.id && cube.id && t.id && t16.id, "fixed-function setup: %s",
 		   tb_device_error(dev)))
 		goto done;
-	check(tb_texture_upload(dev, rgb, 0, 0, f->tex64_data), "upload RGB8: %s", tb_device_error(dev));
+	CHECK(tb_texture_upload(dev, rgb, 0, 0, f->tex64_data), "upload RGB8: %s", tb_device_error(dev));
 	static const uint8_t quad_texels[16] = { 255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 0, 255 };
-	check(tb_texture_upload(dev, quads, 0, 0, quad_texels), "upload 2x2: %s", tb_device_error(dev));
+	CHECK(tb_texture_upload(dev, quads, 0, 0, quad_texels), "upload 2x2: %s", tb_device_error(dev));
 	static const uint8_t face_colors[6][4] = { { 255, 0, 0, 255 },   { 0, 255, 0, 255 },   { 0, 0, 255, 255 },
 						   { 255, 255, 0, 255 }, { 0, 255, 255, 255 }, { 255, 0, 255, 255 } };
 	for (int face = 0; face < 6; face++) {
 		uint8_t *p = solid(4, 4, face_colors[face]);
-		check(tb_texture_upload(dev, cube, face, 0, p), "upload cube face %d: %s", face, tb_device_error(dev));
+		CHECK(tb_texture_upload(dev, cube, face, 0, p), "upload cube face %d: %s", face, tb_device_error(dev));
 		free(p);
 	}
 	uint8_t *got = calloc(64 * 64, 4), *want = calloc(64 * 64, 4), *explicit_uv = calloc(64 * 64, 4);
@@ -899,32 +880,32 @@ static void check_fixed(fixture *f)
 		d.textures[0] = (tb_binding){ rgb, f->nearest };
 		identity(d.ff_modelview);
 		identity(d.ff_projection);
-		check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
-		check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
-		check(tb_draw(dev, &d), "fixed-function draw: %s", tb_device_error(dev));
+		CHECK(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+		CHECK(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+		CHECK(tb_draw(dev, &d), "fixed-function draw: %s", tb_device_error(dev));
 		draw_quad(f, f->strip, f->quad, false, &u, f->tex64, f->nearest);
-		check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+		CHECK(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
 		frame_end(f);
-		if (check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
+		if (CHECK(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
 			same_image(got, f->tex64_data, 64, 64, 0, 4, "shader draw after a fixed-function one, same pass");
 		if (ff_frame(f, t, p, vb, rgb, f->nearest, NULL, NULL, got)) {
-			check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
-			check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+			CHECK(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+			CHECK(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
 			draw_quad(f, f->tris, f->quad, true, &u, f->tex64, f->nearest);
-			check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+			CHECK(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
 			frame_end(f);
-			if (check(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
+			if (CHECK(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
 				same_image(got, f->tex64_data, 64, 64, 0, 4, "shader draw in the frame after a fixed one");
 		}
 		/* Only textures[0] feeds the stage: more is an error, not ignored. */
 		d.textures[1] = (tb_binding){ f->tex64, f->nearest };
-		check(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
-		check(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+		CHECK(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+		CHECK(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
 		dev->error[0] = 0;
-		check(!tb_draw(dev, &d), "fixed-function draw with textures[1] set succeeded");
-		check(strstr(tb_device_error(dev), "textures[1]") != NULL,
+		CHECK(!tb_draw(dev, &d), "fixed-function draw with textures[1] set succeeded");
+		CHECK(strstr(tb_device_error(dev), "textures[1]") != NULL,
 		      "fixed-function draw with textures[1]: message does not name it: '%s'", tb_device_error(dev));
-		check(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+		CHECK(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
 		frame_end(f);
 	}
 	tb_destroy_program(dev, p);
@@ -934,8 +915,8 @@ static void check_fixed(fixture *f)
 	p = tb_make_program(dev, &(tb_program_desc){
 		.attribs = { { .location = 0, .components = 2, .offset = 0 }, { .location = 5, .components = 2, .offset = 8 } },
 		.stride = 16, .fixed = { .enabled = true } });
-	check(p.id == 0, "a fixed-function program with an attribute at location 5 was created");
-	check(strstr(tb_device_error(dev), "location 5") != NULL && !tb_device_error_unsupported(dev),
+	CHECK(p.id == 0, "a fixed-function program with an attribute at location 5 was created");
+	CHECK(strstr(tb_device_error(dev), "location 5") != NULL && !tb_device_error_unsupported(dev),
 	      "fixed-function attribute at location 5: message '%s' (unsupported %d)", tb_device_error(dev),
 	      tb_device_error_unsupported(dev));
 	printf("   bad fixed-function attribute says: %s\n", tb_device_error(dev));
@@ -971,10 +952,10 @@ int main(int argc, char **argv)
 	check_upload_read(dev, TB_TEXTURE_CUBE, 16, 16);
 	check_rgb8_read(dev);
 	bool compat = strcmp(argv[1], "gl:compat") == 0;
-	check(tb_device_caps(dev)->fixed_function == compat, "caps.fixed_function is %d on %s (want %d)",
+	CHECK(tb_device_caps(dev)->fixed_function == compat, "caps.fixed_function is %d on %s (want %d)",
 	      tb_device_caps(dev)->fixed_function, argv[1], compat);
 	if (compat)
-		check(strstr(tb_device_caps(dev)->api_version, "compatibility") != NULL,
+		CHECK(strstr(tb_device_caps(dev)->api_version, "compatibility") != NULL,
 		      "caps.api_version '%s' on gl:compat does not say compatibility", tb_device_caps(dev)->api_version);
 	if (!tb_device_caps(dev)->fixed_function)
 		check_fixed_unsupported(dev);
@@ -988,7 +969,7 @@ int main(int argc, char **argv)
 	f.quad_wide = tb_make_buffer(dev, &(tb_buffer_desc){ .data = wide, .size = sizeof wide, .label = "quad wide" });
 	f.quad_idx = tb_make_buffer(dev, &(tb_buffer_desc){ .type = TB_BUFFER_INDEX, .data = idx, .size = sizeof idx,
 							    .label = "quad indices" });
-	check(f.quad.id && f.quad_wide.id && f.quad_idx.id, "make buffers: %s", tb_device_error(dev));
+	CHECK(f.quad.id && f.quad_wide.id && f.quad_idx.id, "make buffers: %s", tb_device_error(dev));
 	f.strip = make_prog(dev, TB_PRIM_TRIANGLE_STRIP, false, TB_BLEND_NONE);
 	f.tris = make_prog(dev, TB_PRIM_TRIANGLES, false, TB_BLEND_NONE);
 	f.depth = make_prog(dev, TB_PRIM_TRIANGLES, true, TB_BLEND_NONE);
@@ -997,17 +978,17 @@ int main(int argc, char **argv)
 							      .min_filter = TB_FILTER_NEAREST,
 							      .wrap_s = TB_WRAP_CLAMP_TO_EDGE,
 							      .wrap_t = TB_WRAP_CLAMP_TO_EDGE });
-	check(f.nearest.id != 0, "make sampler: %s", tb_device_error(dev));
+	CHECK(f.nearest.id != 0, "make sampler: %s", tb_device_error(dev));
 	tb_sampler every = tb_make_sampler(dev, &(tb_sampler_desc){
 		.mag_filter = TB_FILTER_LINEAR, .min_filter = TB_FILTER_LINEAR, .mip_filter = TB_MIP_LINEAR,
 		.wrap_s = TB_WRAP_CLAMP_TO_BORDER, .wrap_t = TB_WRAP_MIRRORED_REPEAT, .wrap_r = TB_WRAP_CLAMP_TO_EDGE,
 		.border_color = { 0.25f, 0.5f, 0.75f, 1 }, .lod_bias = 0.5f, .min_lod = 0.5f, .max_lod = 4,
 		.max_anisotropy = 16, .seamless_cube = tb_device_caps(dev)->seamless_cube });
-	check(every.id != 0, "make a sampler with every field set: %s", tb_device_error(dev));
+	CHECK(every.id != 0, "make a sampler with every field set: %s", tb_device_error(dev));
 	tb_destroy_sampler(dev, every);
 	f.tex64 = tb_make_texture(dev, &(tb_texture_desc){ .width = 64, .height = 64, .levels = 1, .label = "tex64" });
 	f.tex64_data = pattern(64, 64, 42);
-	check(f.tex64.id != 0 && tb_texture_upload(dev, f.tex64, 0, 0, f.tex64_data), "64x64 texture: %s",
+	CHECK(f.tex64.id != 0 && tb_texture_upload(dev, f.tex64, 0, 0, f.tex64_data), "64x64 texture: %s",
 	      tb_device_error(dev));
 	bool draws = strcmp(tb_device_caps(dev)->api, "null") != 0;
 	bool ready = f.quad.id && f.quad_wide.id && f.quad_idx.id && f.strip.id && f.tris.id && f.depth.id &&
@@ -1026,7 +1007,7 @@ int main(int argc, char **argv)
 		if (tb_device_caps(dev)->fixed_function)
 			check_fixed(&f);
 	} else {
-		check(false, "setup failed: drawing checks skipped");
+		CHECK(false, "setup failed: drawing checks skipped");
 	}
 	if (draws)
 		check_mipmaps(dev);
@@ -1043,6 +1024,6 @@ int main(int argc, char **argv)
 	tb_destroy_buffer(dev, f.quad_idx);
 	free(f.tex64_data);
 	tb_device_close(dev);
-	printf("test_backend %s: %d checks, %d failed\n", argv[1], checks, failures);
-	return failures ? 1 : 0;
+	printf("test_backend %s: ", argv[1]);
+	return check_summary();
 }

@@ -8,6 +8,7 @@
  * truncated, wrong magic, zero and oversized dimensions, a bogus bit depth. Prints each failed check, keeps
  * going, ends with "N checks, M failed" and exits 1 if any failed.
  */
+#include "check.h"
 #include "image.h"
 
 #include <math.h>
@@ -19,59 +20,16 @@
 
 #include <sys/stat.h>
 
-static int checks, failed;
 static char dir[64];
 static char created[64][128];
 static int ncreated;
 
-static bool check(const char *what, bool cond)
-{
-	checks++;
-	if (cond)
-		return true;
-	failed++;
-	printf("FAIL %s\n", what);
-	return false;
-}
-
-static bool check_int(const char *what, long expected, long actual)
-{
-	checks++;
-	if (expected == actual)
-		return true;
-	failed++;
-	printf("FAIL %s: expected %ld, got %ld\n", what, expected, actual);
-	return false;
-}
-
-static bool check_near(const char *what, double expected, double actual, double tol)
-{
-	checks++;
-	if (expected == actual || fabs(expected - actual) <= tol)
-		return true;
-	failed++;
-	printf("FAIL %s: expected %.9g, got %.9g\n", what, expected, actual);
-	return false;
-}
-
 /* A call that must succeed; its message is shown when it does not. */
-static bool check_ok(const char *what, bool ok, const char *err)
-{
-	if (!check(what, ok))
-		printf("  %s\n", err);
-	return ok;
-}
-
+#define CHECK_OK(what, ok, err) CHECK((ok), "%s: %s", (what), (err))
 /* The message names the file and contains the keyword. */
-static bool check_msg(const char *what, const char *err, const char *name, const char *keyword)
-{
-	checks++;
-	if (strstr(err, name) && strstr(err, keyword))
-		return true;
-	failed++;
-	printf("FAIL %s: expected a message with '%s' and '%s', got \"%s\"\n", what, name, keyword, err);
-	return false;
-}
+#define CHECK_MSG(what, err, name, keyword)                                                                            \
+	CHECK(strstr((err), (name)) && strstr((err), (keyword)),                                                       \
+	      "%s: expected a message with '%s' and '%s', got \"%s\"", (what), (name), (keyword), (err))
 
 /* Path of a new file in the test folder, remembered for cleanup. */
 static const char *path_of(const char *name)
@@ -248,15 +206,15 @@ static void test_bmp24(void)
 	char err[512];
 	tb_image img;
 
-	check("bmp24 written", write_bmp24(p, ref, W, H, 24));
-	check_ok("bmp24 loads", tb_image_load(p, &img, err, sizeof err), err);
-	check("bmp24 success clears err", err[0] == 0);
-	check_int("bmp24 width", W, img.width);
-	check_int("bmp24 height", H, img.height);
-	check("bmp24 pixels, alpha 255", same_pixels(&img, ref, W, H, true));
-	check_int("bmp24 channels in the file", 3, img.channels);
+	CHECK(write_bmp24(p, ref, W, H, 24), "bmp24 written");
+	CHECK_OK("bmp24 loads", tb_image_load(p, &img, err, sizeof err), err);
+	CHECK(err[0] == 0, "bmp24 success clears err");
+	CHECK_INT("bmp24 width", W, img.width);
+	CHECK_INT("bmp24 height", H, img.height);
+	CHECK(same_pixels(&img, ref, W, H, true), "bmp24 pixels, alpha 255");
+	CHECK_INT("bmp24 channels in the file", 3, img.channels);
 	tb_image_free(&img);
-	check("free clears the pointer", img.rgba == NULL && img.width == 0);
+	CHECK(img.rgba == NULL && img.width == 0, "free clears the pointer");
 	tb_image_free(&img);
 }
 
@@ -267,13 +225,13 @@ static void test_tga(const char *name, int bpp, bool top_left, bool rle)
 	tb_image img;
 
 	snprintf(what, sizeof what, "%s written", name);
-	check(what, write_tga(p, ref, W, H, bpp, top_left, rle));
+	CHECK(write_tga(p, ref, W, H, bpp, top_left, rle), "%s", what);
 	snprintf(what, sizeof what, "%s loads", name);
-	check_ok(what, tb_image_load(p, &img, err, sizeof err), err);
+	CHECK_OK(what, tb_image_load(p, &img, err, sizeof err), err);
 	snprintf(what, sizeof what, "%s pixels (top row first%s)", name, bpp == 32 ? ", straight alpha" : "");
-	check(what, same_pixels(&img, ref, W, H, bpp != 32));
+	CHECK(same_pixels(&img, ref, W, H, bpp != 32), "%s", what);
 	snprintf(what, sizeof what, "%s channels in the file", name);
-	check_int(what, bpp / 8, img.channels);
+	CHECK_INT(what, bpp / 8, img.channels);
 	tb_image_free(&img);
 }
 
@@ -294,14 +252,14 @@ static void test_tga_origins(void)
 			q[2] = (uint8_t)(x / 10);
 			q[3] = (uint8_t)(x % 3 ? 255 : 0);
 		}
-	check("rle top-left written", write_tga(top, px, RW, RH, 32, true, true));
-	check("rle bottom-left written", write_tga(bottom, px, RW, RH, 32, false, true));
-	check_ok("rle top-left loads", tb_image_load(top, &a, err, sizeof err), err);
-	check_ok("rle bottom-left loads", tb_image_load(bottom, &b, err, sizeof err), err);
-	check("rle top-left pixels", same_pixels(&a, px, RW, RH, false));
-	check("rle bottom-left pixels", same_pixels(&b, px, RW, RH, false));
-	check("both origins give the same top row",
-	      a.rgba && b.rgba && !memcmp(a.rgba, b.rgba, RW * 4) && !memcmp(a.rgba, px, RW * 4));
+	CHECK(write_tga(top, px, RW, RH, 32, true, true), "rle top-left written");
+	CHECK(write_tga(bottom, px, RW, RH, 32, false, true), "rle bottom-left written");
+	CHECK_OK("rle top-left loads", tb_image_load(top, &a, err, sizeof err), err);
+	CHECK_OK("rle bottom-left loads", tb_image_load(bottom, &b, err, sizeof err), err);
+	CHECK(same_pixels(&a, px, RW, RH, false), "rle top-left pixels");
+	CHECK(same_pixels(&b, px, RW, RH, false), "rle bottom-left pixels");
+	CHECK(a.rgba && b.rgba && !memcmp(a.rgba, b.rgba, RW * 4) && !memcmp(a.rgba, px, RW * 4),
+	      "both origins give the same top row");
 	tb_image_free(&a);
 	tb_image_free(&b);
 }
@@ -319,20 +277,20 @@ static void test_grey(void)
 		expect[i * 4 + 0] = expect[i * 4 + 1] = expect[i * 4 + 2] = grey[i * 4];
 		expect[i * 4 + 3] = 255;
 	}
-	check("grey tga written", write_tga(p, grey, W, H, 8, true, false));
-	check_ok("grey tga loads", tb_image_load(p, &img, err, sizeof err), err);
-	check("grey tga expanded to RGB", same_pixels(&img, expect, W, H, false));
-	check_int("grey tga channels in the file", 1, img.channels);
+	CHECK(write_tga(p, grey, W, H, 8, true, false), "grey tga written");
+	CHECK_OK("grey tga loads", tb_image_load(p, &img, err, sizeof err), err);
+	CHECK(same_pixels(&img, expect, W, H, false), "grey tga expanded to RGB");
+	CHECK_INT("grey tga channels in the file", 1, img.channels);
 	tb_image_free(&img);
 
 	/* grey + alpha: the alpha-0 pixel keeps its grey */
 	for (int i = 0; i < W * H; i++)
 		grey[i * 4 + 3] = expect[i * 4 + 3] = (uint8_t)(i == 2 ? 0 : i * 50);
 	p = path_of("grey_alpha.tga");
-	check("grey+alpha tga written", write_tga(p, grey, W, H, 16, false, false));
-	check_ok("grey+alpha tga loads", tb_image_load(p, &img, err, sizeof err), err);
-	check("grey+alpha tga expanded, straight alpha", same_pixels(&img, expect, W, H, false));
-	check_int("grey+alpha tga channels in the file", 2, img.channels);
+	CHECK(write_tga(p, grey, W, H, 16, false, false), "grey+alpha tga written");
+	CHECK_OK("grey+alpha tga loads", tb_image_load(p, &img, err, sizeof err), err);
+	CHECK(same_pixels(&img, expect, W, H, false), "grey+alpha tga expanded, straight alpha");
+	CHECK_INT("grey+alpha tga channels in the file", 2, img.channels);
 	tb_image_free(&img);
 }
 
@@ -343,27 +301,27 @@ static void test_png(void)
 	char err[512];
 	tb_image img;
 
-	check_ok("png written", tb_image_write_png(p, W, H, ref, false, err, sizeof err), err);
-	check_ok("png loads", tb_image_load(p, &img, err, sizeof err), err);
-	check("png pixels, straight alpha", same_pixels(&img, ref, W, H, false));
-	check_int("png channels in the file", 4, img.channels);
-	check("png alpha-0 pixel keeps its colour",
-	      img.rgba && img.rgba[8] == 10 && img.rgba[9] == 20 && img.rgba[10] == 30 && img.rgba[11] == 0);
+	CHECK_OK("png written", tb_image_write_png(p, W, H, ref, false, err, sizeof err), err);
+	CHECK_OK("png loads", tb_image_load(p, &img, err, sizeof err), err);
+	CHECK(same_pixels(&img, ref, W, H, false), "png pixels, straight alpha");
+	CHECK_INT("png channels in the file", 4, img.channels);
+	CHECK(img.rgba && img.rgba[8] == 10 && img.rgba[9] == 20 && img.rgba[10] == 30 && img.rgba[11] == 0,
+	      "png alpha-0 pixel keeps its colour");
 	tb_image_free(&img);
 
 	memcpy(flipped, ref + W * 4, W * 4);
 	memcpy(flipped + W * 4, ref, W * 4);
-	check_ok("flipped png written", tb_image_write_png(pf, W, H, ref, true, err, sizeof err), err);
-	check_ok("flipped png loads", tb_image_load(pf, &img, err, sizeof err), err);
-	check("flipped png: last row first", same_pixels(&img, flipped, W, H, false));
+	CHECK_OK("flipped png written", tb_image_write_png(pf, W, H, ref, true, err, sizeof err), err);
+	CHECK_OK("flipped png loads", tb_image_load(pf, &img, err, sizeof err), err);
+	CHECK(same_pixels(&img, flipped, W, H, false), "flipped png: last row first");
 	tb_image_free(&img);
 
-	check("png write of a 0x0 image fails", !tb_image_write_png(pf, 0, 0, ref, false, err, sizeof err));
-	check_msg("png write 0x0 message", err, "flipped.png", "invalid");
+	CHECK(!tb_image_write_png(pf, 0, 0, ref, false, err, sizeof err), "png write of a 0x0 image fails");
+	CHECK_MSG("png write 0x0 message", err, "flipped.png", "invalid");
 	char bad[160];
 	snprintf(bad, sizeof bad, "%s/no/such/dir/x.png", dir);
-	check("png write into a missing folder fails", !tb_image_write_png(bad, W, H, ref, false, err, sizeof err));
-	check_msg("png write missing folder message", err, "x.png", "cannot write");
+	CHECK(!tb_image_write_png(bad, W, H, ref, false, err, sizeof err), "png write into a missing folder fails");
+	CHECK_MSG("png write missing folder message", err, "x.png", "cannot write");
 }
 
 static void test_psnr(void)
@@ -371,13 +329,13 @@ static void test_psnr(void)
 	uint8_t b[W * H * 4];
 
 	memcpy(b, ref, sizeof b);
-	check("psnr identical is infinite", isinf(tb_image_psnr(ref, b, W, H)));
+	CHECK(isinf(tb_image_psnr(ref, b, W, H)), "psnr identical is infinite");
 	b[3] = 0; /* alpha is not counted */
-	check("psnr ignores alpha", isinf(tb_image_psnr(ref, b, W, H)));
+	CHECK(isinf(tb_image_psnr(ref, b, W, H)), "psnr ignores alpha");
 	b[4] = 10; /* green 0 -> 10: MSE 100 / 18 */
-	check_near("psnr one channel off by 10", 10.0 * log10(65025.0 * 18.0 / 100.0), tb_image_psnr(ref, b, W, H),
+	CHECK_NEAR("psnr one channel off by 10", 10.0 * log10(65025.0 * 18.0 / 100.0), tb_image_psnr(ref, b, W, H),
 		   1e-9);
-	check("psnr of NULL is NaN", isnan(tb_image_psnr(NULL, b, W, H)));
+	CHECK(isnan(tb_image_psnr(NULL, b, W, H)), "psnr of NULL is NaN");
 }
 
 /* Loading fails, leaves an empty image, and the message has name and keyword. */
@@ -387,14 +345,14 @@ static void expect_fail(const char *what, const char *path, const char *name, co
 	tb_image img = { 7, 7, (uint8_t *)&img, 7 };
 
 	snprintf(label, sizeof label, "%s fails", what);
-	if (!check(label, !tb_image_load(path, &img, err, sizeof err))) {
+	if (!CHECK(!tb_image_load(path, &img, err, sizeof err), "%s", label)) {
 		tb_image_free(&img);
 		return;
 	}
 	snprintf(label, sizeof label, "%s leaves an empty image", what);
-	check(label, img.rgba == NULL && img.width == 0 && img.height == 0 && img.channels == 0);
+	CHECK(img.rgba == NULL && img.width == 0 && img.height == 0 && img.channels == 0, "%s", label);
 	snprintf(label, sizeof label, "%s message", what);
-	check_msg(label, err, name, keyword);
+	CHECK_MSG(label, err, name, keyword);
 }
 
 static void test_errors(void)
@@ -408,27 +366,27 @@ static void test_errors(void)
 	expect_fail("missing file", path_of("missing.tga"), "missing.tga", "not found");
 
 	p = path_of("subdir");
-	check("subdir created", mkdir(p, 0700) == 0);
+	CHECK(mkdir(p, 0700) == 0, "subdir created");
 	expect_fail("directory", p, "subdir", "is a directory");
 
 	p = path_of("empty.png");
-	check("empty file written", write_file(p, "", 0));
+	CHECK(write_file(p, "", 0), "empty file written");
 	expect_fail("empty file", p, "empty.png", "empty file");
 
 	tga_header(hdr, 2, 64, 64, 32, 8);
 	p = path_of("header_only.tga");
-	check("header-only tga written", write_file(p, hdr, 18));
+	CHECK(write_file(p, hdr, 18), "header-only tga written");
 	expect_fail("header-only tga", p, "header_only.tga", "cannot read");
 
 	memset(hdr + 18, 0x55, 64 * 64 * 4);
 	p = path_of("half.tga");
-	check("half tga written", write_file(p, hdr, 18 + 64 * 64 * 2));
+	CHECK(write_file(p, hdr, 18 + 64 * 64 * 2), "half tga written");
 	expect_fail("half-pixel-data tga", p, "half.tga", "cannot read");
 
 	tga_header(hdr, 10, 64, 64, 32, 8);
 	hdr[18] = 0xff; /* a run of 128 pixels, then nothing */
 	p = path_of("half_rle.tga");
-	check("truncated rle tga written", write_file(p, hdr, 18 + 1 + 4));
+	CHECK(write_file(p, hdr, 18 + 1 + 4), "truncated rle tga written");
 	expect_fail("truncated rle tga", p, "half_rle.tga", "cannot read");
 
 	for (size_t i = 0; i < sizeof junk; i++) {
@@ -437,41 +395,41 @@ static void test_errors(void)
 	}
 	junk[0] = 'X'; /* no accidental magic */
 	p = path_of("junk.png");
-	check("junk png written", write_file(p, junk, sizeof junk));
+	CHECK(write_file(p, junk, sizeof junk), "junk png written");
 	expect_fail("random bytes named .png", p, "junk.png", "cannot read");
 	p = path_of("junk.bmp");
-	check("junk bmp written", write_file(p, junk, sizeof junk));
+	CHECK(write_file(p, junk, sizeof junk), "junk bmp written");
 	expect_fail("random bytes named .bmp", p, "junk.bmp", "cannot read");
 	tb_image_load(p, &img, err, sizeof err);
-	check("errors do not accumulate across calls", strstr(err, "junk.png") == NULL);
+	CHECK(strstr(err, "junk.png") == NULL, "errors do not accumulate across calls");
 
 	tga_header(hdr, 2, 0, 4, 32, 8);
 	p = path_of("zero.tga");
-	check("zero-width tga written", write_file(p, hdr, 18 + 64));
+	CHECK(write_file(p, hdr, 18 + 64), "zero-width tga written");
 	expect_fail("zero-width tga", p, "zero.tga", "zero dimensions");
 
 	tga_header(hdr, 2, 65535, 65535, 32, 8);
 	p = path_of("big.tga");
-	check("65535x65535 tga written", write_file(p, hdr, 18 + 1024));
+	CHECK(write_file(p, hdr, 18 + 1024), "65535x65535 tga written");
 	struct timespec t0, t1;
 	clock_gettime(CLOCK_MONOTONIC, &t0);
 	expect_fail("65535x65535 tga", p, "big.tga", "declared size 65535x65535 exceeds the maximum 16384x16384");
 	clock_gettime(CLOCK_MONOTONIC, &t1);
 	double secs = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
-	check_near("65535x65535 tga fails fast (seconds)", 0.0, secs, 0.5);
+	CHECK_NEAR("65535x65535 tga fails fast (seconds)", 0.0, secs, 0.5);
 
 	tga_header(hdr, 2, TB_IMAGE_MAX_SIDE + 1, 1, 32, 8);
 	p = path_of("wide.tga");
-	check("16385x1 tga written", write_file(p, hdr, 18 + 64));
+	CHECK(write_file(p, hdr, 18 + 64), "16385x1 tga written");
 	expect_fail("16385x1 tga", p, "wide.tga", "exceeds");
 
 	tga_header(hdr, 2, TB_IMAGE_MAX_SIDE, 1, 32, 8);
 	p = path_of("maxside.tga");
-	check("16384x1 tga written", write_file(p, hdr, 18 + 64));
+	CHECK(write_file(p, hdr, 18 + 64), "16384x1 tga written");
 	expect_fail("16384x1 truncated tga (within the limit)", p, "maxside.tga", "cannot read");
 
 	p = path_of("bits7.bmp");
-	check("7-bit bmp written", write_bmp24(p, ref, W, H, 7));
+	CHECK(write_bmp24(p, ref, W, H, 7), "7-bit bmp written");
 	expect_fail("bmp with 7 bits per pixel", p, "bits7.bmp", "cannot read");
 
 }
@@ -508,6 +466,5 @@ int main(void)
 	test_psnr();
 	test_errors();
 	cleanup();
-	printf("%d checks, %d failed\n", checks, failed);
-	return failed ? 1 : 0;
+	return check_summary();
 }

@@ -15,32 +15,11 @@
 #include "bench/image.h"
 #include "bench/ref/mipgen.h"
 #include "bench/render.h"
+#include "check.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-static int checks, failed;
-
-static bool check(const char *what, bool cond)
-{
-	checks++;
-	if (!cond) {
-		failed++;
-		printf("FAIL %s\n", what);
-	}
-	return cond;
-}
-
-static bool check_int(const char *what, int expected, int actual)
-{
-	checks++;
-	if (expected == actual)
-		return true;
-	failed++;
-	printf("FAIL %s: expected %d, got %d\n", what, expected, actual);
-	return false;
-}
 
 /* Grey RGBA8 image from values (alpha 255). */
 static void grey(uint8_t *px, const int *v, int n)
@@ -58,15 +37,15 @@ static void test_box_2x2(void)
 	uint8_t src[8 * 4], dst[2 * 4];
 	grey(src, v, 8);
 	tb_mip_box_level(&(tb_ref_image){ 4, 2, src }, dst);
-	check_int("box 4x2 -> 2x1 texel 0", 6, dst[0]);
-	check_int("box 4x2 -> 2x1 texel 1", 150, dst[4]);
-	check_int("box keeps alpha", 255, dst[3]);
+	CHECK_INT("box 4x2 -> 2x1 texel 0", 6, dst[0]);
+	CHECK_INT("box 4x2 -> 2x1 texel 1", 150, dst[4]);
+	CHECK_INT("box keeps alpha", 255, dst[3]);
 	/* rounding to nearest: {1,2,2,2} = 7/4 = 1.75 -> 2; {1,1,1,2} = 1.25 -> 1 */
 	const int r[8] = { 1, 2, 1, 1, 2, 2, 1, 2 };
 	grey(src, r, 8);
 	tb_mip_box_level(&(tb_ref_image){ 4, 2, src }, dst);
-	check_int("box rounds 1.75 to 2", 2, dst[0]);
-	check_int("box rounds 1.25 to 1", 1, dst[4]);
+	CHECK_INT("box rounds 1.75 to 2", 2, dst[0]);
+	CHECK_INT("box rounds 1.25 to 1", 1, dst[4]);
 }
 
 static void test_box_odd(void)
@@ -78,27 +57,27 @@ static void test_box_odd(void)
 	uint8_t src[15 * 4], dst[2 * 4];
 	grey(src, v, 15);
 	tb_mip_box_level(&(tb_ref_image){ 5, 3, src }, dst);
-	check_int("box 5x3 -> 2x1 texel 0 = mean of columns 0-1, rows 0-2", 8, dst[0]);   /* (0+10)/2 + 3 */
-	check_int("box 5x3 -> 2x1 texel 1 = mean of columns 2-4, rows 0-2", 33, dst[4]); /* 30 + 3 */
+	CHECK_INT("box 5x3 -> 2x1 texel 0 = mean of columns 0-1, rows 0-2", 8, dst[0]);   /* (0+10)/2 + 3 */
+	CHECK_INT("box 5x3 -> 2x1 texel 1 = mean of columns 2-4, rows 0-2", 33, dst[4]); /* 30 + 3 */
 
 	const int w3[3] = { 10, 20, 61 };
 	uint8_t s3[3 * 4], d1[4];
 	grey(s3, w3, 3);
 	tb_mip_box_level(&(tb_ref_image){ 3, 1, s3 }, d1);
-	check_int("box 3x1 -> 1x1 averages all three", 30, d1[0]);
+	CHECK_INT("box 3x1 -> 1x1 averages all three", 30, d1[0]);
 
 	const int c5[5] = { 0, 2, 10, 20, 30 };
 	uint8_t s5[5 * 4], d2[2 * 4];
 	grey(s5, c5, 5);
 	tb_mip_box_level(&(tb_ref_image){ 1, 5, s5 }, d2);
-	check_int("box 1x5 -> 1x2 texel 0 = rows 0-1", 1, d2[0]);
-	check_int("box 1x5 -> 1x2 texel 1 = rows 2-4", 20, d2[4]);
+	CHECK_INT("box 1x5 -> 1x2 texel 0 = rows 0-1", 1, d2[0]);
+	CHECK_INT("box 1x5 -> 1x2 texel 1 = rows 2-4", 20, d2[4]);
 
 	const int one[1] = { 77 };
 	uint8_t s1[4], o1[4];
 	grey(s1, one, 1);
 	tb_mip_box_level(&(tb_ref_image){ 1, 1, s1 }, o1);
-	check_int("box 1x1 -> 1x1 copies", 77, o1[0]);
+	CHECK_INT("box 1x1 -> 1x1 copies", 77, o1[0]);
 
 	/* 7x4 -> 3x2: the last column footprint is {4,5,6}. */
 	int v7[28];
@@ -107,32 +86,32 @@ static void test_box_odd(void)
 	uint8_t s7[28 * 4], d7[6 * 4];
 	grey(s7, v7, 28);
 	tb_mip_box_level(&(tb_ref_image){ 7, 4, s7 }, d7);
-	check_int("box 7x4 -> 3x2 texel (0,0)", 15, d7[0]);
-	check_int("box 7x4 -> 3x2 texel (1,1)", 75, d7[(1 * 3 + 1) * 4]);
-	check_int("box 7x4 -> 3x2 texel (2,1) takes 3 columns", 150, d7[(1 * 3 + 2) * 4]);
+	CHECK_INT("box 7x4 -> 3x2 texel (0,0)", 15, d7[0]);
+	CHECK_INT("box 7x4 -> 3x2 texel (1,1)", 75, d7[(1 * 3 + 1) * 4]);
+	CHECK_INT("box 7x4 -> 3x2 texel (2,1) takes 3 columns", 150, d7[(1 * 3 + 2) * 4]);
 }
 
 static void test_counts_and_chain(void)
 {
-	check_int("levels of 256x256", 9, tb_mip_level_count(256, 256));
-	check_int("levels of 200x120", 8, tb_mip_level_count(200, 120));
-	check_int("levels of 61x37", 6, tb_mip_level_count(61, 37));
-	check_int("levels of 1x1", 1, tb_mip_level_count(1, 1));
-	check_int("levels of 1x64", 7, tb_mip_level_count(1, 64));
+	CHECK_INT("levels of 256x256", 9, tb_mip_level_count(256, 256));
+	CHECK_INT("levels of 200x120", 8, tb_mip_level_count(200, 120));
+	CHECK_INT("levels of 61x37", 6, tb_mip_level_count(61, 37));
+	CHECK_INT("levels of 1x1", 1, tb_mip_level_count(1, 1));
+	CHECK_INT("levels of 1x64", 7, tb_mip_level_count(1, 64));
 
 	int w = 13, h = 6;
 	uint8_t *base = malloc((size_t)w * h * 4), *lv[TB_MAX_LEVELS], one[7 * 3 * 4];
 	for (int i = 0; i < w * h * 4; i++)
 		base[i] = (uint8_t)(i * 37 + 11);
 	int n = tb_mip_box_chain(base, w, h, 0, lv);
-	check_int("chain of 13x6 has 4 levels (13, 6, 3, 1)", 4, n);
-	check("chain level 0 is a copy", n > 0 && lv[0] != base && memcmp(lv[0], base, (size_t)w * h * 4) == 0);
+	CHECK_INT("chain of 13x6 has 4 levels (13, 6, 3, 1)", 4, n);
+	CHECK(n > 0 && lv[0] != base && memcmp(lv[0], base, (size_t)w * h * 4) == 0, "chain level 0 is a copy");
 	tb_mip_box_level(&(tb_ref_image){ w, h, base }, one);
-	check("chain level 1 is the box of level 0", n > 1 && memcmp(lv[1], one, 6 * 3 * 4) == 0);
+	CHECK(n > 1 && memcmp(lv[1], one, 6 * 3 * 4) == 0, "chain level 1 is the box of level 0");
 	tb_mip_free_chain(lv, n);
-	check("free_chain clears the pointers", lv[0] == NULL && lv[1] == NULL);
-	check_int("a partial chain of 2 levels", 2, tb_mip_box_chain(base, w, h, 2, lv));
-	check("levels past a partial chain stay NULL", lv[2] == NULL);
+	CHECK(lv[0] == NULL && lv[1] == NULL, "free_chain clears the pointers");
+	CHECK_INT("a partial chain of 2 levels", 2, tb_mip_box_chain(base, w, h, 2, lv));
+	CHECK(lv[2] == NULL, "levels past a partial chain stay NULL");
 	tb_mip_free_chain(lv, 2);
 	free(base);
 }
@@ -260,42 +239,42 @@ static void test_judge(void)
 			chain c;
 			make_chain(&c, w, h, kind, tb_mip_box_level);
 			snprintf(what, sizeof what, "box chain %dx%d %s: every level BOX", w, h, kinds[kind]);
-			check_int(what, TB_MIP_BOX, (int)worst_of(&c, &at, j));
+			CHECK_INT(what, TB_MIP_BOX, (int)worst_of(&c, &at, j));
 			snprintf(what, sizeof what, "box chain %dx%d %s: max error 0", w, h, kinds[kind]);
-			check_int(what, 0, j[1].max_error);
-			check("a passing level has no first bad texel",
-			      j[1].first_bad_x == -1 && j[1].first_bad_y == -1);
+			CHECK_INT(what, 0, j[1].max_error);
+			CHECK(j[1].first_bad_x == -1 && j[1].first_bad_y == -1,
+			      "a passing level has no first bad texel");
 			free_chain(&c);
 
 			make_chain(&c, w, h, kind, tb_mip_bilinear_level);
 			snprintf(what, sizeof what, "bilinear chain %dx%d %s: PASS (BOX or BILINEAR)", w, h,
 				 kinds[kind]);
-			check(what, worst_of(&c, &at, j) <= TB_MIP_BILINEAR);
+			CHECK(worst_of(&c, &at, j) <= TB_MIP_BILINEAR, "%s", what);
 			free_chain(&c);
 
 			make_chain(&c, w, h, kind, tent_level);
 			snprintf(what, sizeof what, "4x4 tent chain %dx%d %s: WITHIN_BOUNDS (quality warning)", w, h,
 				 kinds[kind]);
-			check_int(what, TB_MIP_WITHIN_BOUNDS, (int)worst_of(&c, &at, j));
+			CHECK_INT(what, TB_MIP_WITHIN_BOUNDS, (int)worst_of(&c, &at, j));
 			free_chain(&c);
 
 			make_chain(&c, w, h, kind, tb_mip_pick_level);
 			snprintf(what, sizeof what, "picking chain %dx%d %s: OUT_OF_BOUNDS (FAIL)", w, h, kinds[kind]);
-			check_int(what, TB_MIP_OUT_OF_BOUNDS, (int)worst_of(&c, &at, j));
+			CHECK_INT(what, TB_MIP_OUT_OF_BOUNDS, (int)worst_of(&c, &at, j));
 			/* Whole periods (no odd footprints before level 3): */
 			if (kind == 0 && w % 8 == 0 && h % 8 == 0) {
 				snprintf(what, sizeof what, "picking %dx%d stripes: levels 1, 2 equal the box's", w, h);
-				check(what, j[1].verdict == TB_MIP_BOX && j[2].verdict == TB_MIP_BOX);
+				CHECK(j[1].verdict == TB_MIP_BOX && j[2].verdict == TB_MIP_BOX, "%s", what);
 				snprintf(what, sizeof what, "picking %dx%d stripes: fails first at level 3", w, h);
-				check_int(what, 3, at);
-				check("picking at level 3: every texel off the box chain",
-				      j[3].off_chain == j[3].texels);
-				check("picking at level 3: inside every source footprint", j[3].out_of_bounds == 0);
-				check("picking at level 3: the first bad texel is 0,0",
-				      j[3].first_bad_x == 0 && j[3].first_bad_y == 0);
+				CHECK_INT(what, 3, at);
+				CHECK(j[3].off_chain == j[3].texels,
+				      "picking at level 3: every texel off the box chain");
+				CHECK(j[3].out_of_bounds == 0, "picking at level 3: inside every source footprint");
+				CHECK(j[3].first_bad_x == 0 && j[3].first_bad_y == 0,
+				      "picking at level 3: the first bad texel is 0,0");
 				tb_mip_judgment local;
 				tb_mip_judge_level(&c.lv[2], &c.lv[3], &local);
-				check_int("picking level 3 judged locally only: WITHIN_BOUNDS", TB_MIP_WITHIN_BOUNDS,
+				CHECK_INT("picking level 3 judged locally only: WITHIN_BOUNDS", TB_MIP_WITHIN_BOUNDS,
 					  (int)local.verdict);
 			}
 			free_chain(&c);
@@ -306,8 +285,8 @@ static void test_judge(void)
 			tb_mip_judge_level(&c.lv[1], &c.lv[2], &g);
 			snprintf(what, sizeof what, "random garbage at level 2 of %dx%d %s: OUT_OF_BOUNDS", w, h,
 				 kinds[kind]);
-			check_int(what, TB_MIP_OUT_OF_BOUNDS, (int)g.verdict);
-			check("garbage: texels out of their neighbourhood counted", g.out_of_bounds > 0);
+			CHECK_INT(what, TB_MIP_OUT_OF_BOUNDS, (int)g.verdict);
+			CHECK(g.out_of_bounds > 0, "garbage: texels out of their neighbourhood counted");
 			free_chain(&c);
 		}
 
@@ -317,8 +296,8 @@ static void test_judge(void)
 	make_chain(&c, 61, 37, 2, tb_mip_bilinear_level);
 	tb_mip_judgment b;
 	tb_mip_judge_level(&c.lv[0], &c.lv[1], &b);
-	check_int("bilinear 61x37 -> 30x18 on noise is BILINEAR", TB_MIP_BILINEAR, (int)b.verdict);
-	check("bilinear at odd sizes is off the box", b.off_box > 0 && b.off_bilinear == 0);
+	CHECK_INT("bilinear 61x37 -> 30x18 on noise is BILINEAR", TB_MIP_BILINEAR, (int)b.verdict);
+	CHECK(b.off_box > 0 && b.off_bilinear == 0, "bilinear at odd sizes is off the box");
 	free_chain(&c);
 
 	/* One texel off by 3 fails the box match; within the neighbourhood it
@@ -327,13 +306,14 @@ static void test_judge(void)
 	c.px[1][(3 * 8 + 5) * 4] = (uint8_t)(c.px[1][(3 * 8 + 5) * 4] > 128 ? c.px[1][(3 * 8 + 5) * 4] - 3
 										: c.px[1][(3 * 8 + 5) * 4] + 3);
 	tb_mip_judge_level(&c.lv[0], &c.lv[1], &b);
-	check("a texel off by 3/255 is neither box nor bilinear", b.verdict >= TB_MIP_WITHIN_BOUNDS);
-	check_int("a texel off by 3/255: max error 3", 3, b.max_error);
-	check_int("a texel off by 3/255: one texel off the box", 1, b.off_box);
+	CHECK(b.verdict >= TB_MIP_WITHIN_BOUNDS, "a texel off by 3/255 is neither box nor bilinear");
+	CHECK_INT("a texel off by 3/255: max error 3", 3, b.max_error);
+	CHECK_INT("a texel off by 3/255: one texel off the box", 1, b.off_box);
 	free_chain(&c);
 
-	check("verdict names", strcmp(tb_mip_verdict_name(TB_MIP_BOX), "box") == 0 &&
-				       strcmp(tb_mip_verdict_name(TB_MIP_OUT_OF_BOUNDS), "out_of_bounds") == 0);
+	CHECK(strcmp(tb_mip_verdict_name(TB_MIP_BOX), "box") == 0 &&
+	          strcmp(tb_mip_verdict_name(TB_MIP_OUT_OF_BOUNDS), "out_of_bounds") == 0,
+	      "verdict names");
 }
 
 static void test_resize(void)
@@ -342,24 +322,24 @@ static void test_resize(void)
 	uint8_t flat[16 * 16 * 4], out[5 * 3 * 4];
 	for (int i = 0; i < 16 * 16; i++)
 		flat[i * 4] = 100, flat[i * 4 + 1] = 50, flat[i * 4 + 2] = 200, flat[i * 4 + 3] = 255;
-	check("lanczos3 resize 16x16 -> 5x3", tb_image_resize(flat, 16, 16, out, 5, 3, "lanczos3", err, sizeof err));
+	CHECK(tb_image_resize(flat, 16, 16, out, 5, 3, "lanczos3", err, sizeof err), "lanczos3 resize 16x16 -> 5x3");
 	bool same = true;
 	for (int i = 0; i < 5 * 3; i++)
 		same &= abs(out[i * 4] - 100) <= 1 && abs(out[i * 4 + 1] - 50) <= 1 && abs(out[i * 4 + 2] - 200) <= 1 &&
 			out[i * 4 + 3] == 255;
-	check("lanczos3 of a flat image is flat", same);
+	CHECK(same, "lanczos3 of a flat image is flat");
 
 	const int v[16] = { 0, 40, 100, 100, 80, 120, 100, 100, 10, 10, 250, 250, 10, 10, 250, 250 };
 	uint8_t src[16 * 4], box[4 * 4];
 	grey(src, v, 16);
-	check("box resize 4x4 -> 2x2", tb_image_resize(src, 4, 4, box, 2, 2, "box", err, sizeof err));
-	check("box resize averages 2x2 blocks",
-	      abs(box[0] - 60) <= 1 && abs(box[4] - 100) <= 1 && abs(box[8] - 10) <= 1 && abs(box[12] - 250) <= 1);
+	CHECK(tb_image_resize(src, 4, 4, box, 2, 2, "box", err, sizeof err), "box resize 4x4 -> 2x2");
+	CHECK(abs(box[0] - 60) <= 1 && abs(box[4] - 100) <= 1 && abs(box[8] - 10) <= 1 && abs(box[12] - 250) <= 1,
+	      "box resize averages 2x2 blocks");
 
-	check("an unknown filter fails", !tb_image_resize(src, 4, 4, box, 2, 2, "no_such_filter", err, sizeof err));
-	check("the message names the filter", strstr(err, "no_such_filter") != NULL);
-	check("no pixels fails", !tb_image_resize(NULL, 4, 4, box, 2, 2, "box", err, sizeof err));
-	check("a zero size fails", !tb_image_resize(src, 4, 4, box, 0, 2, "box", err, sizeof err));
+	CHECK(!tb_image_resize(src, 4, 4, box, 2, 2, "no_such_filter", err, sizeof err), "an unknown filter fails");
+	CHECK(strstr(err, "no_such_filter") != NULL, "the message names the filter");
+	CHECK(!tb_image_resize(NULL, 4, 4, box, 2, 2, "box", err, sizeof err), "no pixels fails");
+	CHECK(!tb_image_resize(src, 4, 4, box, 0, 2, "box", err, sizeof err), "a zero size fails");
 }
 
 /* The null backend against the CPU chain; pick: TB_NULL_MIPGEN=pick. */
@@ -371,13 +351,13 @@ static void test_null_backend(bool pick)
 	else
 		unsetenv("TB_NULL_MIPGEN");
 	tb_device *dev = tb_device_open("null", &(tb_device_opts){ 0 }, err, sizeof err);
-	if (!check("the null backend opens", dev != NULL))
+	if (!CHECK(dev != NULL, "the null backend opens"))
 		return;
 	chain c;
 	make_chain(&c, 24, 10, 0, pick ? tb_mip_pick_level : tb_mip_box_level);
 	tb_texture t = tb_make_texture(dev, &(tb_texture_desc){ .width = 24, .height = 10 });
-	check("null: texture and upload", t.id && tb_texture_upload(dev, t, 0, 0, c.px[0]));
-	check("null: generate mipmaps", tb_texture_generate_mipmaps(dev, t));
+	CHECK(t.id && tb_texture_upload(dev, t, 0, 0, c.px[0]), "null: texture and upload");
+	CHECK(tb_texture_generate_mipmaps(dev, t), "null: generate mipmaps");
 	bool all = true;
 	for (int k = 0; k < c.n; k++) {
 		uint8_t px[24 * 10 * 4];
@@ -385,14 +365,14 @@ static void test_null_backend(bool pick)
 		       memcmp(px, c.px[k], (size_t)c.lv[k].width * (size_t)c.lv[k].height * 4) == 0;
 	}
 	snprintf(what, sizeof what, "null: every level read back equals the CPU %s chain", pick ? "picking" : "box");
-	check(what, all);
+	CHECK(all, "%s", what);
 	int at;
 	tb_mip_judgment j[TB_MAX_LEVELS];
 	snprintf(what, sizeof what, "null: the %s generator is judged %s", pick ? "picking" : "box",
 		 pick ? "OUT_OF_BOUNDS" : "BOX");
-	check_int(what, pick ? TB_MIP_OUT_OF_BOUNDS : TB_MIP_BOX, (int)worst_of(&c, &at, j));
+	CHECK_INT(what, pick ? TB_MIP_OUT_OF_BOUNDS : TB_MIP_BOX, (int)worst_of(&c, &at, j));
 	tb_texture u = tb_make_texture(dev, &(tb_texture_desc){ .width = 4, .height = 4 });
-	check("null: generate before level 0 was uploaded fails", !tb_texture_generate_mipmaps(dev, u));
+	CHECK(!tb_texture_generate_mipmaps(dev, u), "null: generate before level 0 was uploaded fails");
 	tb_destroy_texture(dev, u);
 	tb_destroy_texture(dev, t);
 	free_chain(&c);
@@ -409,6 +389,5 @@ int main(void)
 	test_resize();
 	test_null_backend(false);
 	test_null_backend(true);
-	printf("%d checks, %d failed\n", checks, failed);
-	return failed ? 1 : 0;
+	return check_summary();
 }

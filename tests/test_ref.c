@@ -7,42 +7,14 @@
  * Standalone: exits 0 when every check passes, 1 otherwise; a failed check
  * prints what was expected and what came out, and the run goes on.
  */
+#include "check.h"
 #include "ref/sample.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-
-static int n_checks, n_failed;
-
-static bool check(bool ok, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static bool check(bool ok, const char *fmt, ...)
-{
-	n_checks++;
-	if (!ok) {
-		n_failed++;
-		va_list ap;
-		va_start(ap, fmt);
-		printf("FAIL: ");
-		vprintf(fmt, ap);
-		printf("\n");
-		va_end(ap);
-	}
-	return ok;
-}
-
-static bool check_int(const char *what, int got, int want)
-{
-	return check(got == want, "%s: expected %d, got %d", what, want, got);
-}
-
-static bool check_float(const char *what, float got, float want, float tol)
-{
-	return check(fabsf(got - want) <= tol, "%s: expected %.6f, got %.6f (tol %g)", what, want, got, tol);
-}
 
 static bool near4(const float a[4], const float b[4], float tol)
 {
@@ -52,11 +24,15 @@ static bool near4(const float a[4], const float b[4], float tol)
 	return true;
 }
 
-static bool check_rgba(const char *what, const float got[4], const float want[4], float tol)
+/* CHECK_RGBA(what, got, want, tol): all four channels within tol. */
+static bool check_rgba_at(const char *file, int line, const char *what, const float got[4], const float want[4],
+			  float tol)
 {
-	return check(near4(got, want, tol), "%s: expected (%.5f %.5f %.5f %.5f), got (%.5f %.5f %.5f %.5f)", what,
-		     want[0], want[1], want[2], want[3], got[0], got[1], got[2], got[3]);
+	return check_at(near4(got, want, tol), file, line,
+			"%s: expected (%.5f %.5f %.5f %.5f), got (%.5f %.5f %.5f %.5f)", what, want[0], want[1],
+			want[2], want[3], got[0], got[1], got[2], got[3]);
 }
+#define CHECK_RGBA(what, got, want, tol) check_rgba_at(__FILE__, __LINE__, (what), (got), (want), (tol))
 
 static bool inside(const float c[4], const float lo[4], const float hi[4], float tol)
 {
@@ -142,7 +118,7 @@ static void test_wrap(void)
 	};
 	for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
 		snprintf(what, sizeof what, "wrap %s(%d, N=%d)", wrap_names[cases[k].mode], cases[k].i, cases[k].n);
-		check_int(what, tb_ref_wrap(cases[k].mode, cases[k].i, cases[k].n), cases[k].want);
+		CHECK_INT(what, cases[k].want, tb_ref_wrap(cases[k].mode, cases[k].i, cases[k].n));
 	}
 	/* MIRRORED_REPEAT, N = 4, i = -8..9, by hand from the formula:
 	 * i=-1: 7-4=3 -> 3 -> 0; i=0: -4 -> 3 -> 0; i=1: -3 -> 2 -> 1; ... */
@@ -151,7 +127,7 @@ static void test_wrap(void)
 					 0, 1 };		  /* 8, 9 */
 	for (int i = -8; i <= 9; i++) {
 		snprintf(what, sizeof what, "wrap MIRRORED_REPEAT(%d, N=4)", i);
-		check_int(what, tb_ref_wrap(TB_WRAP_MIRRORED_REPEAT, i, 4), mirror4[i + 8]);
+		CHECK_INT(what, mirror4[i + 8], tb_ref_wrap(TB_WRAP_MIRRORED_REPEAT, i, 4));
 	}
 	/* -1 (border) only for CLAMP_TO_BORDER, and there exactly outside */
 	for (int m = 0; m < 4; m++) {
@@ -166,7 +142,7 @@ static void test_wrap(void)
 					firstn = n;
 				}
 			}
-		check(bad == 0, "wrap %s: results in [0,N) (and -1 only outside for border) for i in -20..20, "
+		CHECK(bad == 0, "wrap %s: results in [0,N) (and -1 only outside for border) for i in -20..20, "
 				"N 1..5: %d wrong, first i=%d N=%d", wrap_names[wraps[m]], bad, first, firstn);
 	}
 	/* the planted defect really changes MIRRORED_REPEAT, and nothing else */
@@ -178,10 +154,10 @@ static void test_wrap(void)
 	}
 	int d1 = tb_ref_wrap(TB_WRAP_MIRRORED_REPEAT, 1, 4);
 	tb__ref_defect_wrap = 0;
-	check(differ >= 8, "defect wrap: MIRRORED_REPEAT differs on at least 8 of 16 indices, got %d", differ);
-	check_int("defect wrap: MIRRORED_REPEAT(1, N=4) = (N-1) - 3", d1, 0);
-	check_int("defect wrap: REPEAT unchanged (indices differing)", other, 0);
-	check_int("defect wrap off again: MIRRORED_REPEAT(1, N=4)", tb_ref_wrap(TB_WRAP_MIRRORED_REPEAT, 1, 4), 1);
+	CHECK(differ >= 8, "defect wrap: MIRRORED_REPEAT differs on at least 8 of 16 indices, got %d", differ);
+	CHECK_INT("defect wrap: MIRRORED_REPEAT(1, N=4) = (N-1) - 3", 0, d1);
+	CHECK_INT("defect wrap: REPEAT unchanged (indices differing)", 0, other);
+	CHECK_INT("defect wrap off again: MIRRORED_REPEAT(1, N=4)", 1, tb_ref_wrap(TB_WRAP_MIRRORED_REPEAT, 1, 4));
 }
 
 /* --- texel and filtering ------------------------------------------------- */
@@ -209,20 +185,20 @@ static void test_texel(void)
 	tb_sampler_desc s = sampler(0, 0, 0, TB_WRAP_CLAMP_TO_BORDER, TB_WRAP_CLAMP_TO_BORDER);
 	memcpy(s.border_color, border, sizeof border);
 	tb_ref_texel(&img2, &s, 1, 1, c);
-	check_rgba("texel (1,1) RGBA8/255 (alpha 51 -> 0.2)", c, T11, 0);
-	check_float("texel alpha 51/255", c[3], 0.2f, 1e-7f);
+	CHECK_RGBA("texel (1,1) RGBA8/255 (alpha 51 -> 0.2)", c, T11, 0);
+	CHECK_NEAR("texel alpha 51/255", 0.2f, c[3], 1e-7f);
 	tb_ref_texel(&img2, &s, -1, 0, c);
-	check_rgba("texel (-1,0) CLAMP_TO_BORDER -> border colour", c, border, 0);
+	CHECK_RGBA("texel (-1,0) CLAMP_TO_BORDER -> border colour", c, border, 0);
 	tb_ref_texel(&img2, &s, 0, 2, c);
-	check_rgba("texel (0,2) CLAMP_TO_BORDER -> border colour", c, border, 0);
+	CHECK_RGBA("texel (0,2) CLAMP_TO_BORDER -> border colour", c, border, 0);
 	s.wrap_t = TB_WRAP_REPEAT;
 	tb_ref_texel(&img2, &s, 0, 2, c);
-	check_rgba("texel (0,2) wrap_t REPEAT -> (0,0)", c, T00, 0);
+	CHECK_RGBA("texel (0,2) wrap_t REPEAT -> (0,0)", c, T00, 0);
 	tb_ref_texel(&img2, &s, 2, 2, c);
-	check_rgba("texel (2,2) wrap_s BORDER, wrap_t REPEAT -> border", c, border, 0);
+	CHECK_RGBA("texel (2,2) wrap_s BORDER, wrap_t REPEAT -> border", c, border, 0);
 	s.wrap_s = TB_WRAP_REPEAT;
 	tb_ref_texel(&img2, &s, -1, -1, c);
-	check_rgba("texel (-1,-1) REPEAT -> (1,1)", c, T11, 0);
+	CHECK_RGBA("texel (-1,-1) REPEAT -> (1,1)", c, T11, 0);
 }
 
 static void test_filter_2x2(void)
@@ -235,41 +211,41 @@ static void test_filter_2x2(void)
 		char what[96];
 		tb_ref_filter_level(&img2, &s, TB_FILTER_NEAREST, u, v, c);
 		snprintf(what, sizeof what, "NEAREST 2x2 at texel centre (%.1f,%.1f)", u, v);
-		check_rgba(what, c, centre[k], 0);
+		CHECK_RGBA(what, c, centre[k], 0);
 		tb_ref_filter_level(&img2, &s, TB_FILTER_LINEAR, u, v, c);
 		snprintf(what, sizeof what, "LINEAR 2x2 at texel centre (%.1f,%.1f)", u, v);
-		check_rgba(what, c, centre[k], 0);
+		CHECK_RGBA(what, c, centre[k], 0);
 	}
 	tb_ref_filter_level(&img2, &s, TB_FILTER_NEAREST, 0.999f, 0.5f, c);
-	check_rgba("NEAREST 2x2 at u=0.999 -> texel 0", c, T00, 0);
+	CHECK_RGBA("NEAREST 2x2 at u=0.999 -> texel 0", c, T00, 0);
 	tb_ref_filter_level(&img2, &s, TB_FILTER_NEAREST, 1.0f, 0.5f, c);
-	check_rgba("NEAREST 2x2 at u=1.0 (midpoint) -> texel 1", c, T10, 0);
+	CHECK_RGBA("NEAREST 2x2 at u=1.0 (midpoint) -> texel 1", c, T10, 0);
 	tb_ref_filter_level(&img2, &s, TB_FILTER_LINEAR, 1.0f, 0.5f, c);
 	mix4(want, T00, T10, 0.5f);
-	check_rgba("LINEAR 2x2 at (1.0,0.5): half (0,0) half (1,0)", c, want, 1e-6f);
+	CHECK_RGBA("LINEAR 2x2 at (1.0,0.5): half (0,0) half (1,0)", c, want, 1e-6f);
 	tb_ref_filter_level(&img2, &s, TB_FILTER_LINEAR, 0.5f, 1.0f, c);
 	mix4(want, T00, T01, 0.5f);
-	check_rgba("LINEAR 2x2 at (0.5,1.0): half (0,0) half (0,1)", c, want, 1e-6f);
+	CHECK_RGBA("LINEAR 2x2 at (0.5,1.0): half (0,0) half (0,1)", c, want, 1e-6f);
 	tb_ref_filter_level(&img2, &s, TB_FILTER_LINEAR, 1.0f, 1.0f, c);
 	mix4(a, T00, T10, 0.5f);
 	mix4(b, T01, T11, 0.5f);
 	mix4(want, a, b, 0.5f);
-	check_rgba("LINEAR 2x2 at the centre (1,1): average of the four", c, want, 1e-6f);
+	CHECK_RGBA("LINEAR 2x2 at the centre (1,1): average of the four", c, want, 1e-6f);
 	tb_ref_filter_level(&img2, &s, TB_FILTER_LINEAR, 0.75f, 0.5f, c);
 	mix4(want, T00, T10, 0.25f);
-	check_rgba("LINEAR 2x2 at (0.75,0.5): 3/4 (0,0) + 1/4 (1,0)", c, want, 1e-6f);
+	CHECK_RGBA("LINEAR 2x2 at (0.75,0.5): 3/4 (0,0) + 1/4 (1,0)", c, want, 1e-6f);
 	/* through sample_2d: magnification uses mag_filter */
 	tb_ref_texture tex = { .type = TB_TEXTURE_2D, .levels = 1 };
 	tex.image[0][0] = img2;
 	s = sampler(TB_FILTER_NEAREST, TB_FILTER_LINEAR, TB_MIP_NONE, TB_WRAP_REPEAT, TB_WRAP_REPEAT);
 	float st[2] = { 0.5f, 0.25f };
 	tb_ref_sample_2d(&tex, &s, st, 0.0f, TB_REF_ROUND_GL, c);
-	check_rgba("sample_2d lambda=0 magnifies (mag NEAREST) at s=0.5 -> texel 1", c, T10, 0);
+	CHECK_RGBA("sample_2d lambda=0 magnifies (mag NEAREST) at s=0.5 -> texel 1", c, T10, 0);
 	tb_ref_sample_2d(&tex, &s, st, -2.0f, TB_REF_ROUND_GL, c);
-	check_rgba("sample_2d lambda=-2 magnifies (mag NEAREST)", c, T10, 0);
+	CHECK_RGBA("sample_2d lambda=-2 magnifies (mag NEAREST)", c, T10, 0);
 	tb_ref_sample_2d(&tex, &s, st, 0.01f, TB_REF_ROUND_GL, c);
 	mix4(want, T00, T10, 0.5f);
-	check_rgba("sample_2d lambda=0.01 minifies (min LINEAR) at s=0.5", c, want, 1e-6f);
+	CHECK_RGBA("sample_2d lambda=0.01 minifies (min LINEAR) at s=0.5", c, want, 1e-6f);
 }
 
 /* LINEAR at the edges of a 4x1 texture, R = 0, 85, 170, 255, with each wrap */
@@ -307,25 +283,25 @@ static void test_filter_edges(void)
 			tb_ref_filter_level(&img, &s, TB_FILTER_LINEAR, cases[k].u, 0.5f, c);
 			snprintf(what, sizeof what, "LINEAR 4x1 %s at u=%.2f (s=%.3f)", wrap_names[wraps[m]], cases[k].u,
 				 cases[k].u / 4);
-			check_rgba(what, c, expect[cases[k].which[m]], 1e-6f);
+			CHECK_RGBA(what, c, expect[cases[k].which[m]], 1e-6f);
 		}
 	/* MIRRORED_REPEAT at s = -1/8 is texel 0 (mirror), REPEAT is texel 3 (checked above);
 	 * at s = 5/4 (u = 5.5: texel 5): REPEAT texel 1, MIRRORED texel 2 */
 	tb_sampler_desc s = sampler(0, 0, 0, TB_WRAP_MIRRORED_REPEAT, TB_WRAP_CLAMP_TO_EDGE);
 	float c[4];
 	tb_ref_filter_level(&img, &s, TB_FILTER_LINEAR, 5.5f, 0.5f, c);
-	check_rgba("LINEAR 4x1 MIRRORED_REPEAT at u=5.5 -> texel 2", c, tx[2], 1e-6f);
+	CHECK_RGBA("LINEAR 4x1 MIRRORED_REPEAT at u=5.5 -> texel 2", c, tx[2], 1e-6f);
 	s.wrap_s = TB_WRAP_REPEAT;
 	tb_ref_filter_level(&img, &s, TB_FILTER_LINEAR, 5.5f, 0.5f, c);
-	check_rgba("LINEAR 4x1 REPEAT at u=5.5 -> texel 1", c, tx[1], 1e-6f);
+	CHECK_RGBA("LINEAR 4x1 REPEAT at u=5.5 -> texel 1", c, tx[1], 1e-6f);
 	/* with the planted defect the mirrored lookup goes wrong (texel 1 reads texel 0) */
 	s.wrap_s = TB_WRAP_MIRRORED_REPEAT;
 	tb_ref_filter_level(&img, &s, TB_FILTER_LINEAR, 1.5f, 0.5f, c);
-	check_rgba("LINEAR 4x1 MIRRORED_REPEAT at u=1.5 -> texel 1", c, tx[1], 1e-6f);
+	CHECK_RGBA("LINEAR 4x1 MIRRORED_REPEAT at u=1.5 -> texel 1", c, tx[1], 1e-6f);
 	tb__ref_defect_wrap = 1;
 	tb_ref_filter_level(&img, &s, TB_FILTER_LINEAR, 1.5f, 0.5f, c);
 	tb__ref_defect_wrap = 0;
-	check_rgba("defect wrap: LINEAR MIRRORED_REPEAT at u=1.5 reads texel 0 instead of 1", c, tx[0], 1e-6f);
+	CHECK_RGBA("defect wrap: LINEAR MIRRORED_REPEAT at u=1.5 reads texel 0 instead of 1", c, tx[0], 1e-6f);
 }
 
 /* --- rho and lambda ------------------------------------------------------ */
@@ -333,31 +309,31 @@ static void test_filter_edges(void)
 static void test_lod(void)
 {
 	float lo, hi;
-	check_float("rho(2,0,0,2)", tb_ref_rho(2, 0, 0, 2), 2.0f, 0);
-	check_float("lambda for rho 2", tb_ref_lambda(log2f(tb_ref_rho(2, 0, 0, 2)), 0, 0, 16, 0, 1000), 1.0f, 0);
-	check_float("rho(3,4,0,1) = max(5, 1)", tb_ref_rho(3, 4, 0, 1), 5.0f, 1e-6f);
-	check_float("rho(0,1,-3,-4) = max(1, 5)", tb_ref_rho(0, 1, -3, -4), 5.0f, 1e-6f);
+	CHECK_NEAR("rho(2,0,0,2)", 2.0f, tb_ref_rho(2, 0, 0, 2), 0);
+	CHECK_NEAR("lambda for rho 2", 1.0f, tb_ref_lambda(log2f(tb_ref_rho(2, 0, 0, 2)), 0, 0, 16, 0, 1000), 0);
+	CHECK_NEAR("rho(3,4,0,1) = max(5, 1)", 5.0f, tb_ref_rho(3, 4, 0, 1), 1e-6f);
+	CHECK_NEAR("rho(0,1,-3,-4) = max(1, 5)", 5.0f, tb_ref_rho(0, 1, -3, -4), 1e-6f);
 	tb_ref_rho_bounds(2, 0, 0, 2, false, &lo, &hi);
-	check_float("rho bounds (2,0,0,2) lo", lo, 2.0f, 0);
-	check_float("rho bounds (2,0,0,2) hi", hi, 2.0f, 0);
+	CHECK_NEAR("rho bounds (2,0,0,2) lo", 2.0f, lo, 0);
+	CHECK_NEAR("rho bounds (2,0,0,2) hi", 2.0f, hi, 0);
 	tb_ref_rho_bounds(3, 4, 0, 1, false, &lo, &hi);
-	check_float("rho bounds (3,4,0,1) lo = max(|ux|,|vx|,|uy|,|vy|)", lo, 4.0f, 0);
-	check_float("rho bounds (3,4,0,1) hi = max(|ux|+|vx|, |uy|+|vy|)", hi, 7.0f, 0);
+	CHECK_NEAR("rho bounds (3,4,0,1) lo = max(|ux|,|vx|,|uy|,|vy|)", 4.0f, lo, 0);
+	CHECK_NEAR("rho bounds (3,4,0,1) hi = max(|ux|+|vx|, |uy|+|vy|)", 7.0f, hi, 0);
 	tb_ref_rho_bounds(-3, 4, 0, -1, true, &lo, &hi);
-	check_float("rho bounds (-3,4,0,-1) vulkan hi = sqrt(2) * 7", hi, 7.0f * sqrtf(2.0f), 1e-5f);
-	check(lo <= tb_ref_rho(-3, 4, 0, -1) && tb_ref_rho(-3, 4, 0, -1) <= hi, "rho in its bounds: %g in [%g, %g]",
+	CHECK_NEAR("rho bounds (-3,4,0,-1) vulkan hi = sqrt(2) * 7", 7.0f * sqrtf(2.0f), hi, 1e-5f);
+	CHECK(lo <= tb_ref_rho(-3, 4, 0, -1) && tb_ref_rho(-3, 4, 0, -1) <= hi, "rho in its bounds: %g in [%g, %g]",
 	      tb_ref_rho(-3, 4, 0, -1), lo, hi);
 	/* bias: sum clamped to +-max_lod_bias, then MIN/MAX_LOD */
-	check_float("lambda 1 + bias(3+2 -> 4)", tb_ref_lambda(1, 3, 2, 4, -1000, 1000), 5.0f, 0);
-	check_float("lambda 1 + bias(-3-2 -> -4)", tb_ref_lambda(1, -3, -2, 4, -1000, 1000), -3.0f, 0);
-	check_float("lambda 1 + bias 0.5 (within max)", tb_ref_lambda(1, 0.25f, 0.25f, 4, -1000, 1000), 1.5f, 0);
-	check_float("lambda clamped to max_lod 2", tb_ref_lambda(5, 0, 0, 16, 0, 2), 2.0f, 0);
-	check_float("lambda clamped to min_lod 1.5", tb_ref_lambda(0.25f, 0, 0, 16, 1.5f, 1000), 1.5f, 0);
-	check_float("lambda bias then min_lod: -2 + 4 clamped ->", tb_ref_lambda(-2, 6, 0, 4, 3, 1000), 3.0f, 0);
-	check_float("rho 0: log2 = -inf -> min_lod 0", tb_ref_lambda(log2f(0.0f), 0, 0, 16, 0, 1000), 0.0f, 0);
-	check_float("rho 0 with min_lod 0.75", tb_ref_lambda(log2f(0.0f), 2, 0, 16, 0.75f, 1000), 0.75f, 0);
-	check_float("rho 0 with min_lod -1000 (magnify)", tb_ref_lambda(log2f(0.0f), 0, 0, 16, -1000, 1000), -1000.0f,
-		    0);
+	CHECK_NEAR("lambda 1 + bias(3+2 -> 4)", 5.0f, tb_ref_lambda(1, 3, 2, 4, -1000, 1000), 0);
+	CHECK_NEAR("lambda 1 + bias(-3-2 -> -4)", -3.0f, tb_ref_lambda(1, -3, -2, 4, -1000, 1000), 0);
+	CHECK_NEAR("lambda 1 + bias 0.5 (within max)", 1.5f, tb_ref_lambda(1, 0.25f, 0.25f, 4, -1000, 1000), 0);
+	CHECK_NEAR("lambda clamped to max_lod 2", 2.0f, tb_ref_lambda(5, 0, 0, 16, 0, 2), 0);
+	CHECK_NEAR("lambda clamped to min_lod 1.5", 1.5f, tb_ref_lambda(0.25f, 0, 0, 16, 1.5f, 1000), 0);
+	CHECK_NEAR("lambda bias then min_lod: -2 + 4 clamped ->", 3.0f, tb_ref_lambda(-2, 6, 0, 4, 3, 1000), 0);
+	CHECK_NEAR("rho 0: log2 = -inf -> min_lod 0", 0.0f, tb_ref_lambda(log2f(0.0f), 0, 0, 16, 0, 1000), 0);
+	CHECK_NEAR("rho 0 with min_lod 0.75", 0.75f, tb_ref_lambda(log2f(0.0f), 2, 0, 16, 0.75f, 1000), 0);
+	CHECK_NEAR("rho 0 with min_lod -1000 (magnify)", -1000.0f, tb_ref_lambda(log2f(0.0f), 0, 0, 16, -1000, 1000),
+	           0);
 }
 
 static void test_nearest_level(void)
@@ -373,12 +349,12 @@ static void test_nearest_level(void)
 	for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
 		char what[96];
 		snprintf(what, sizeof what, "nearest level GL lambda=%g (q=4)", cases[k].lambda);
-		check_int(what, tb_ref_nearest_level(cases[k].lambda, 5, TB_REF_ROUND_GL), cases[k].gl);
+		CHECK_INT(what, cases[k].gl, tb_ref_nearest_level(cases[k].lambda, 5, TB_REF_ROUND_GL));
 		snprintf(what, sizeof what, "nearest level FLOOR lambda=%g (q=4)", cases[k].lambda);
-		check_int(what, tb_ref_nearest_level(cases[k].lambda, 5, TB_REF_ROUND_FLOOR), cases[k].fl);
+		CHECK_INT(what, cases[k].fl, tb_ref_nearest_level(cases[k].lambda, 5, TB_REF_ROUND_FLOOR));
 	}
-	check_int("nearest level GL one level", tb_ref_nearest_level(3.0f, 1, TB_REF_ROUND_GL), 0);
-	check_int("nearest level FLOOR one level", tb_ref_nearest_level(3.0f, 1, TB_REF_ROUND_FLOOR), 0);
+	CHECK_INT("nearest level GL one level", 0, tb_ref_nearest_level(3.0f, 1, TB_REF_ROUND_GL));
+	CHECK_INT("nearest level FLOOR one level", 0, tb_ref_nearest_level(3.0f, 1, TB_REF_ROUND_FLOOR));
 }
 
 /* --- mip selection in sample_2d ------------------------------------------ */
@@ -419,36 +395,36 @@ static void test_sample_2d(void)
 	float c[4], want[4], st[2] = { 0.3f, 0.7f };
 	tb_sampler_desc s = sampler(TB_FILTER_LINEAR, TB_FILTER_LINEAR, TB_MIP_NEAREST, 0, 0);
 	tb_ref_sample_2d(&m.tex, &s, st, 1.2f, TB_REF_ROUND_GL, c);
-	check_rgba("MIP_NEAREST lambda 1.2 -> level 1", c, m.col[1], 1e-6f);
+	CHECK_RGBA("MIP_NEAREST lambda 1.2 -> level 1", c, m.col[1], 1e-6f);
 	tb_ref_sample_2d(&m.tex, &s, st, 1.5f, TB_REF_ROUND_GL, c);
-	check_rgba("MIP_NEAREST lambda 1.5 GL -> level 1", c, m.col[1], 1e-6f);
+	CHECK_RGBA("MIP_NEAREST lambda 1.5 GL -> level 1", c, m.col[1], 1e-6f);
 	tb_ref_sample_2d(&m.tex, &s, st, 1.5f, TB_REF_ROUND_FLOOR, c);
-	check_rgba("MIP_NEAREST lambda 1.5 FLOOR -> level 2", c, m.col[2], 1e-6f);
+	CHECK_RGBA("MIP_NEAREST lambda 1.5 FLOOR -> level 2", c, m.col[2], 1e-6f);
 	tb_ref_sample_2d(&m.tex, &s, st, 9.0f, TB_REF_ROUND_GL, c);
-	check_rgba("MIP_NEAREST lambda 9 -> level q=4", c, m.col[4], 1e-6f);
+	CHECK_RGBA("MIP_NEAREST lambda 9 -> level q=4", c, m.col[4], 1e-6f);
 	tb_ref_sample_2d(&m.tex, &s, st, 0.0f, TB_REF_ROUND_FLOOR, c);
-	check_rgba("MIP_NEAREST lambda 0 magnifies -> level 0", c, m.col[0], 1e-6f);
+	CHECK_RGBA("MIP_NEAREST lambda 0 magnifies -> level 0", c, m.col[0], 1e-6f);
 	s.mip_filter = TB_MIP_LINEAR;
 	tb_ref_sample_2d(&m.tex, &s, st, 2.25f, TB_REF_ROUND_GL, c);
 	mix4(want, m.col[2], m.col[3], 0.25f);
-	check_rgba("MIP_LINEAR lambda 2.25 -> 3/4 level 2 + 1/4 level 3", c, want, 1e-6f);
+	CHECK_RGBA("MIP_LINEAR lambda 2.25 -> 3/4 level 2 + 1/4 level 3", c, want, 1e-6f);
 	tb_ref_sample_2d(&m.tex, &s, st, 3.0f, TB_REF_ROUND_GL, c);
-	check_rgba("MIP_LINEAR lambda 3 -> level 3", c, m.col[3], 1e-6f);
+	CHECK_RGBA("MIP_LINEAR lambda 3 -> level 3", c, m.col[3], 1e-6f);
 	tb_ref_sample_2d(&m.tex, &s, st, 3.5f, TB_REF_ROUND_GL, c);
 	mix4(want, m.col[3], m.col[4], 0.5f);
-	check_rgba("MIP_LINEAR lambda 3.5 -> half level 3 half level 4", c, want, 1e-6f);
+	CHECK_RGBA("MIP_LINEAR lambda 3.5 -> half level 3 half level 4", c, want, 1e-6f);
 	tb_ref_sample_2d(&m.tex, &s, st, 4.7f, TB_REF_ROUND_GL, c);
-	check_rgba("MIP_LINEAR lambda 4.7 (beyond q) -> level 4", c, m.col[4], 1e-6f);
+	CHECK_RGBA("MIP_LINEAR lambda 4.7 (beyond q) -> level 4", c, m.col[4], 1e-6f);
 	tb_ref_sample_2d(&m.tex, &s, st, 0.5f, TB_REF_ROUND_GL, c);
 	mix4(want, m.col[0], m.col[1], 0.5f);
-	check_rgba("MIP_LINEAR lambda 0.5 -> half level 0 half level 1", c, want, 1e-6f);
+	CHECK_RGBA("MIP_LINEAR lambda 0.5 -> half level 0 half level 1", c, want, 1e-6f);
 	s.mip_filter = TB_MIP_NONE;
 	tb_ref_sample_2d(&m.tex, &s, st, 3.0f, TB_REF_ROUND_GL, c);
-	check_rgba("MIP_NONE lambda 3 -> level 0", c, m.col[0], 1e-6f);
+	CHECK_RGBA("MIP_NONE lambda 3 -> level 0", c, m.col[0], 1e-6f);
 	/* lambda from rho with MIN_LOD: rho 1 (log2 0) and min_lod 2 minifies at level 2 */
 	s.mip_filter = TB_MIP_NEAREST;
 	tb_ref_sample_2d(&m.tex, &s, st, tb_ref_lambda(0, 0, 0, 16, 2, 1000), TB_REF_ROUND_GL, c);
-	check_rgba("MIP_NEAREST with min_lod 2 at rho 1 -> level 2", c, m.col[2], 1e-6f);
+	CHECK_RGBA("MIP_NEAREST with min_lod 2 at rho 1 -> level 2", c, m.col[2], 1e-6f);
 	/* texel coordinates use each level's own size: level 1 (8x8) texel (0,0)
 	 * marked; s = t = 0.1 is u = 0.8 there (texel 0), 1.6 at level 0 scale */
 	uint8_t *p1 = m.px[1];
@@ -458,9 +434,9 @@ static void test_sample_2d(void)
 	s = sampler(TB_FILTER_NEAREST, TB_FILTER_NEAREST, TB_MIP_NEAREST, 0, 0);
 	float st1[2] = { 0.1f, 0.1f }, st2[2] = { 0.13f, 0.1f };
 	tb_ref_sample_2d(&m.tex, &s, st1, 1.0f, TB_REF_ROUND_GL, c);
-	check_rgba("level 1 uses its own size: s=t=0.1 -> level-1 texel (0,0)", c, mark, 0);
+	CHECK_RGBA("level 1 uses its own size: s=t=0.1 -> level-1 texel (0,0)", c, mark, 0);
 	tb_ref_sample_2d(&m.tex, &s, st2, 1.0f, TB_REF_ROUND_GL, c);
-	check_rgba("level 1 uses its own size: s=0.13 -> level-1 texel (1,0)", c, m.col[1], 0);
+	CHECK_RGBA("level 1 uses its own size: s=0.13 -> level-1 texel (1,0)", c, m.col[1], 0);
 	free_levels(&m);
 
 	/* DIGEST: an object seen at 40x40 pixels uses levels 64x64 and 32x32
@@ -468,13 +444,13 @@ static void test_sample_2d(void)
 	make_solid_levels(&m, 256, 9);
 	float rho = tb_ref_rho(256.0f / 40.0f, 0, 0, 256.0f / 40.0f);
 	float lambda = tb_ref_lambda(log2f(rho), 0, 0, 16, 0, 1000);
-	check(lambda > 2.0f && lambda < 3.0f, "DIGEST 40x40: lambda in (2,3), got %g", lambda);
-	check_int("DIGEST 40x40: level d1 size", m.tex.image[0][(int)floorf(lambda)].width, 64);
-	check_int("DIGEST 40x40: level d2 size", m.tex.image[0][(int)floorf(lambda) + 1].width, 32);
+	CHECK(lambda > 2.0f && lambda < 3.0f, "DIGEST 40x40: lambda in (2,3), got %g", lambda);
+	CHECK_INT("DIGEST 40x40: level d1 size", 64, m.tex.image[0][(int)floorf(lambda)].width);
+	CHECK_INT("DIGEST 40x40: level d2 size", 32, m.tex.image[0][(int)floorf(lambda) + 1].width);
 	s = sampler(TB_FILTER_LINEAR, TB_FILTER_LINEAR, TB_MIP_LINEAR, 0, 0);
 	tb_ref_sample_2d(&m.tex, &s, st, lambda, TB_REF_ROUND_GL, c);
 	mix4(want, m.col[2], m.col[3], lambda - 2.0f);
-	check_rgba("DIGEST 40x40: LINEAR_MIPMAP_LINEAR blends levels 2 (64) and 3 (32)", c, want, 1e-5f);
+	CHECK_RGBA("DIGEST 40x40: LINEAR_MIPMAP_LINEAR blends levels 2 (64) and 3 (32)", c, want, 1e-5f);
 	free_levels(&m);
 }
 
@@ -485,9 +461,9 @@ static void test_cube_face(void)
 	float s, t;
 	const float r[3] = { 0.287f, -0.944f, 0.164f };
 	int f = tb_ref_cube_face(r, &s, &t);
-	check_int("SPEC cube example (0.287,-0.944,0.164): face -Y", f, 3);
-	check_float("SPEC cube example s", s, 0.6520f, 1e-3f);
-	check_float("SPEC cube example t", t, 0.4131f, 1e-3f);
+	CHECK_INT("SPEC cube example (0.287,-0.944,0.164): face -Y", 3, f);
+	CHECK_NEAR("SPEC cube example s", 0.6520f, s, 1e-3f);
+	CHECK_NEAR("SPEC cube example t", 0.4131f, t, 1e-3f);
 	static const struct {
 		float r[3];
 		int face;
@@ -513,11 +489,11 @@ static void test_cube_face(void)
 		char what[128];
 		f = tb_ref_cube_face(cases[k].r, &s, &t);
 		snprintf(what, sizeof what, "cube face of (%g,%g,%g)", cases[k].r[0], cases[k].r[1], cases[k].r[2]);
-		if (check_int(what, f, cases[k].face)) {
+		if (CHECK_INT(what, cases[k].face, f)) {
 			snprintf(what, sizeof what, "cube s of (%g,%g,%g)", cases[k].r[0], cases[k].r[1], cases[k].r[2]);
-			check_float(what, s, cases[k].s, 1e-6f);
+			CHECK_NEAR(what, cases[k].s, s, 1e-6f);
 			snprintf(what, sizeof what, "cube t of (%g,%g,%g)", cases[k].r[0], cases[k].r[1], cases[k].r[2]);
-			check_float(what, t, cases[k].t, 1e-6f);
+			CHECK_NEAR(what, cases[k].t, t, 1e-6f);
 		}
 	}
 }
@@ -583,14 +559,14 @@ static void test_cube_seamless(void)
 						 (c[2] * 255 - 10) / 50);
 			}
 			static const char *edge_names[4] = { "i=-1", "i=N", "j=-1", "j=N" };
-			check(bad == 0, "seamless N=%d face %d edge %s: %d of %d texels wrong; %s", n, cube_edges[e].face,
+			CHECK(bad == 0, "seamless N=%d face %d edge %s: %d of %d texels wrong; %s", n, cube_edges[e].face,
 			      edge_names[cube_edges[e].edge], bad, n, detail);
 		}
 		/* in-range texels read the face itself */
 		float c[4], want[4];
 		tb_ref_cube_texel_seamless(&tex, 3, 0, 1, 2, c);
 		color8(want, 40 * 3 + 5, 60, 110, 255);
-		check_rgba("seamless in-range texel (-Y, 1, 2)", c, want, 0);
+		CHECK_RGBA("seamless in-range texel (-Y, 1, 2)", c, want, 0);
 		/* corner (-1,-1) of +Z: the average of +Z (0,0), -X (N-1,0), +Y (0,N-1) */
 		float a[4], b[4], d[4];
 		color8(a, 40 * 4 + 5, 10, 10, 255);
@@ -599,7 +575,7 @@ static void test_cube_seamless(void)
 		for (int k = 0; k < 4; k++)
 			want[k] = (a[k] + b[k] + d[k]) / 3;
 		tb_ref_cube_texel_seamless(&tex, 4, 0, -1, -1, c);
-		check_rgba("seamless corner (-1,-1) of +Z: average of its three texels", c, want, 1e-6f);
+		CHECK_RGBA("seamless corner (-1,-1) of +Z: average of its three texels", c, want, 1e-6f);
 	}
 
 	/* three equal neighbours at a corner give that value, exactly */
@@ -611,17 +587,17 @@ static void test_cube_seamless(void)
 	float eq[4], c[4];
 	color8(eq, 77, 133, 201, 99);
 	tb_ref_cube_texel_seamless(&tex, 4, 0, -1, -1, c);
-	check_rgba("seamless corner of +Z with three equal texels", c, eq, 0);
+	CHECK_RGBA("seamless corner of +Z with three equal texels", c, eq, 0);
 	tb_ref_cube_texel_seamless(&tex, 1, 0, n, -1, c);
-	check_rgba("seamless corner (N,-1) of -X, same corner", c, eq, 0);
+	CHECK_RGBA("seamless corner (N,-1) of -X, same corner", c, eq, 0);
 	tb_ref_cube_texel_seamless(&tex, 2, 0, -1, n, c);
-	check_rgba("seamless corner (-1,N) of +Y, same corner", c, eq, 0);
+	CHECK_RGBA("seamless corner (-1,N) of +Y, same corner", c, eq, 0);
 	/* sampling at the corner direction (-1,1,1): face +Z, u = v = 0 */
 	tb_sampler_desc s = sampler(TB_FILTER_LINEAR, TB_FILTER_LINEAR, TB_MIP_NONE, 0, 0);
 	s.seamless_cube = true;
 	const float corner[3] = { -1, 1, 1 };
 	tb_ref_sample_cube(&tex, &s, corner, 0, TB_REF_ROUND_GL, c);
-	check_rgba("seamless LINEAR at the corner (-1,1,1) of three equal texels", c, eq, 0);
+	CHECK_RGBA("seamless LINEAR at the corner (-1,1,1) of three equal texels", c, eq, 0);
 }
 
 /* Solid faces: LINEAR near an edge blends across it only when seamless. */
@@ -643,23 +619,23 @@ static void test_cube_sample(void)
 	/* +Z at its left edge, s = 0, t = 0.5: u = 0 -> half +Z, half -X */
 	const float r[3] = { -1, 0, 1.0001f };
 	tb_ref_sample_cube(&tex, &s, r, 0, TB_REF_ROUND_GL, c);
-	check_rgba("cube LINEAR at +Z edge, not seamless: own face (clamp to edge, not REPEAT)", c, col[4][0], 1e-6f);
+	CHECK_RGBA("cube LINEAR at +Z edge, not seamless: own face (clamp to edge, not REPEAT)", c, col[4][0], 1e-6f);
 	s.seamless_cube = true;
 	tb_ref_sample_cube(&tex, &s, r, 0, TB_REF_ROUND_GL, c);
 	mix4(want, col[1][0], col[4][0], 0.5f);
-	check_rgba("cube LINEAR at +Z edge, seamless: half -X half +Z", c, want, 1e-3f);
+	CHECK_RGBA("cube LINEAR at +Z edge, seamless: half -X half +Z", c, want, 1e-3f);
 	s.mag_filter = TB_FILTER_NEAREST;
 	tb_ref_sample_cube(&tex, &s, r, 0, TB_REF_ROUND_GL, c);
-	check_rgba("cube NEAREST at +Z edge, seamless: clamp to edge (own face)", c, col[4][0], 0);
+	CHECK_RGBA("cube NEAREST at +Z edge, seamless: clamp to edge (own face)", c, col[4][0], 0);
 	s.mag_filter = TB_FILTER_LINEAR;
 	s.mip_filter = TB_MIP_LINEAR;
 	const float rc[3] = { 0.1f, 0.2f, -1 };
 	tb_ref_sample_cube(&tex, &s, rc, 0.25f, TB_REF_ROUND_GL, c);
 	mix4(want, col[5][0], col[5][1], 0.25f);
-	check_rgba("cube MIP_LINEAR lambda 0.25 on -Z: 3/4 level 0 + 1/4 level 1", c, want, 1e-6f);
+	CHECK_RGBA("cube MIP_LINEAR lambda 0.25 on -Z: 3/4 level 0 + 1/4 level 1", c, want, 1e-6f);
 	s.mip_filter = TB_MIP_NEAREST;
 	tb_ref_sample_cube(&tex, &s, rc, 0.7f, TB_REF_ROUND_GL, c);
-	check_rgba("cube MIP_NEAREST lambda 0.7 on -Z: level 1", c, col[5][1], 1e-6f);
+	CHECK_RGBA("cube MIP_NEAREST lambda 0.7 on -Z: level 1", c, col[5][1], 1e-6f);
 }
 
 /* --- ranges -------------------------------------------------------------- */
@@ -675,14 +651,14 @@ static void test_level_range(void)
 	float lo[4], hi[4];
 	/* NEAREST straddling the boundary of texels 0 and 1: exactly those two */
 	tb_ref_level_range(&img, &s, TB_FILTER_NEAREST, 0.9f, 1.1f, 0.5f, 0.5f, lo, hi);
-	check_float("NEAREST range u in [0.9,1.1]: lo = texel 0", lo[0], 10 / 255.0f, 0);
-	check_float("NEAREST range u in [0.9,1.1]: hi = texel 1 (not texel 3)", hi[0], 200 / 255.0f, 0);
+	CHECK_NEAR("NEAREST range u in [0.9,1.1]: lo = texel 0", 10 / 255.0f, lo[0], 0);
+	CHECK_NEAR("NEAREST range u in [0.9,1.1]: hi = texel 1 (not texel 3)", 200 / 255.0f, hi[0], 0);
 	tb_ref_level_range(&img, &s, TB_FILTER_NEAREST, 2.5f, 2.5f, 0.5f, 0.5f, lo, hi);
-	check(lo[0] == hi[0] && lo[0] == 60 / 255.0f, "NEAREST range of a point: exactly texel 2, got [%g,%g]",
+	CHECK(lo[0] == hi[0] && lo[0] == 60 / 255.0f, "NEAREST range of a point: exactly texel 2, got [%g,%g]",
 	      lo[0], hi[0]);
 	/* REPEAT across the edge: u in [-0.2, 0.2] -> texels 3 and 0 */
 	tb_ref_level_range(&img, &s, TB_FILTER_NEAREST, -0.2f, 0.2f, 0.5f, 0.5f, lo, hi);
-	check(lo[0] == 10 / 255.0f && hi[0] == 1.0f, "NEAREST REPEAT range u in [-0.2,0.2]: texels 0 and 3, got [%g,%g]",
+	CHECK(lo[0] == 10 / 255.0f && hi[0] == 1.0f, "NEAREST REPEAT range u in [-0.2,0.2]: texels 0 and 3, got [%g,%g]",
 	      lo[0], hi[0]);
 	/* LINEAR, R = 0,255,0,255: u in [1, 1.5] -> quad 0 alpha [0.5, 1], quad 1 alpha 0: [0.5, 1] */
 	uint8_t px2b[16];
@@ -690,22 +666,22 @@ static void test_level_range(void)
 		rgba8(px2b + 4 * i, i % 2 ? 255 : 0, 0, 0, 255);
 	tb_ref_image alt = { 4, 1, px2b };
 	tb_ref_level_range(&alt, &s, TB_FILTER_LINEAR, 1.0f, 1.5f, 0.5f, 0.5f, lo, hi);
-	check_float("LINEAR range u in [1,1.5] lo", lo[0], 0.5f, 1e-6f);
-	check_float("LINEAR range u in [1,1.5] hi", hi[0], 1.0f, 1e-6f);
+	CHECK_NEAR("LINEAR range u in [1,1.5] lo", 0.5f, lo[0], 1e-6f);
+	CHECK_NEAR("LINEAR range u in [1,1.5] hi", 1.0f, hi[0], 1e-6f);
 	tb_ref_level_range(&alt, &s, TB_FILTER_LINEAR, 0.75f, 0.75f, 0.5f, 0.5f, lo, hi);
-	check(lo[0] == hi[0] && fabsf(lo[0] - 0.25f) < 1e-6f, "LINEAR range of a point u=0.75: 0.25, got [%g,%g]",
+	CHECK(lo[0] == hi[0] && fabsf(lo[0] - 0.25f) < 1e-6f, "LINEAR range of a point u=0.75: 0.25, got [%g,%g]",
 	      lo[0], hi[0]);
 	/* CLAMP_TO_BORDER (border R = 0) at the edge: u in [0, 0.5] -> quad -1
 	 * alpha [0.5, 1] (border..texel 0) and quad 0 alpha 0: [5, 10]/255 */
 	s.wrap_s = TB_WRAP_CLAMP_TO_BORDER;
 	tb_ref_level_range(&img, &s, TB_FILTER_LINEAR, 0.0f, 0.5f, 0.5f, 0.5f, lo, hi);
-	check_float("LINEAR BORDER range u in [0,0.5] lo", lo[0], 5 / 255.0f, 1e-6f);
-	check_float("LINEAR BORDER range u in [0,0.5] hi", hi[0], 10 / 255.0f, 1e-6f);
-	check_float("LINEAR BORDER range alpha lo (border alpha 0, half)", lo[3], 0.5f, 1e-6f);
+	CHECK_NEAR("LINEAR BORDER range u in [0,0.5] lo", 5 / 255.0f, lo[0], 1e-6f);
+	CHECK_NEAR("LINEAR BORDER range u in [0,0.5] hi", 10 / 255.0f, hi[0], 1e-6f);
+	CHECK_NEAR("LINEAR BORDER range alpha lo (border alpha 0, half)", 0.5f, lo[3], 1e-6f);
 	/* huge intervals stay sound and cheap */
 	s.wrap_s = TB_WRAP_CLAMP_TO_EDGE;
 	tb_ref_level_range(&img, &s, TB_FILTER_LINEAR, -1e9f, 0.5f, 0.5f, 0.5f, lo, hi);
-	check(lo[0] == 10 / 255.0f && hi[0] == 10 / 255.0f,
+	CHECK(lo[0] == 10 / 255.0f && hi[0] == 10 / 255.0f,
 	      "LINEAR CLAMP_TO_EDGE range u in [-1e9, 0.5]: only texel 0, got [%g,%g]", lo[0], hi[0]);
 	/* wide intervals (more than one strip of 32 columns): R = 4 i on 64x2,
 	 * G marks texel 40 only */
@@ -716,10 +692,10 @@ static void test_level_range(void)
 	tb_ref_image wimg = { 64, 2, wide };
 	s.wrap_t = TB_WRAP_CLAMP_TO_EDGE;
 	tb_ref_level_range(&wimg, &s, TB_FILTER_LINEAR, 3.2f, 50.7f, 0.5f, 0.5f, lo, hi);
-	check_float("LINEAR range u in [3.2,50.7] lo = lerp(T2,T3,0.7)", lo[0], 10.8f / 255, 1e-5f);
-	check_float("LINEAR range u in [3.2,50.7] hi = lerp(T50,T51,0.2)", hi[0], 200.8f / 255, 1e-5f);
+	CHECK_NEAR("LINEAR range u in [3.2,50.7] lo = lerp(T2,T3,0.7)", 10.8f / 255, lo[0], 1e-5f);
+	CHECK_NEAR("LINEAR range u in [3.2,50.7] hi = lerp(T50,T51,0.2)", 200.8f / 255, hi[0], 1e-5f);
 	tb_ref_level_range(&wimg, &s, TB_FILTER_NEAREST, 3.2f, 50.7f, 0.5f, 1.5f, lo, hi);
-	check(lo[0] == 12 / 255.0f && hi[0] == 200 / 255.0f && hi[1] == 1.0f && lo[1] == 0.0f,
+	CHECK(lo[0] == 12 / 255.0f && hi[0] == 200 / 255.0f && hi[1] == 1.0f && lo[1] == 0.0f,
 	      "NEAREST range u in [3.2,50.7] x rows 0..1: R [12,200]/255 and the marked texel 40, got R [%g,%g] G "
 	      "[%g,%g]", lo[0] * 255, hi[0] * 255, lo[1], hi[1]);
 	/* NEAREST over 58 columns of random texels equals the brute-force min/max */
@@ -735,7 +711,7 @@ static void test_level_range(void)
 				blo[k] = v < blo[k] ? v : blo[k];
 				bhi[k] = v > bhi[k] ? v : bhi[k];
 			}
-	check(near4(lo, blo, 0) && near4(hi, bhi, 0),
+	CHECK(near4(lo, blo, 0) && near4(hi, bhi, 0),
 	      "NEAREST REPEAT range u in [-20.3,37.9] (two strips) equals brute force: lo (%g %g %g %g) want (%g %g "
 	      "%g %g), hi (%g %g %g %g) want (%g %g %g %g)",
 	      lo[0], lo[1], lo[2], lo[3], blo[0], blo[1], blo[2], blo[3], hi[0], hi[1], hi[2], hi[3], bhi[0], bhi[1],
@@ -754,18 +730,18 @@ static void test_level_range(void)
 		if (fabsf(hi[0] - (mk == -21 ? 130 : 200) / 255.0f) > 1e-5f && missed++ == 0)
 			first_missed = mk;
 	}
-	check(missed == 0, "wide NEAREST/LINEAR ranges visit every column: %d misses, first column %d", missed,
+	CHECK(missed == 0, "wide NEAREST/LINEAR ranges visit every column: %d misses, first column %d", missed,
 	      first_missed);
 	/* beyond the visit cap on a large level: a coarse but sound bound */
 	static uint8_t big[128 * 64 * 4];
 	memset(big, 100, sizeof big);
 	tb_ref_image bimg = { 128, 64, big };
 	tb_ref_level_range(&bimg, &s, TB_FILTER_LINEAR, 0.0f, 100.0f, 0.0f, 60.0f, lo, hi);
-	check(lo[0] <= 100 / 255.0f && hi[0] >= 100 / 255.0f, "LINEAR range of 100x60 texels on 128x64 stays sound, "
+	CHECK(lo[0] <= 100 / 255.0f && hi[0] >= 100 / 255.0f, "LINEAR range of 100x60 texels on 128x64 stays sound, "
 							       "got [%g,%g]", lo[0], hi[0]);
 	s.wrap_s = TB_WRAP_MIRRORED_REPEAT;
 	tb_ref_level_range(&img, &s, TB_FILTER_LINEAR, -1e9f, 1e9f, -1e9f, 1e9f, lo, hi);
-	check(lo[0] <= 10 / 255.0f && hi[0] >= 1.0f, "LINEAR MIRRORED range of a huge interval covers all, got [%g,%g]",
+	CHECK(lo[0] <= 10 / 255.0f && hi[0] >= 1.0f, "LINEAR MIRRORED range of a huge interval covers all, got [%g,%g]",
 	      lo[0], hi[0]);
 }
 
@@ -800,11 +776,11 @@ static void test_range_contains_samples(void)
 				}
 			}
 			const char *fn = f ? "LINEAR" : "NEAREST";
-			check(bad_point == 0, "level range %s %s: exact sample in its degenerate range, %d misses", fn,
+			CHECK(bad_point == 0, "level range %s %s: exact sample in its degenerate range, %d misses", fn,
 			      wrap_names[wraps[m]], bad_point);
-			check(not_exact == 0, "level range %s %s: degenerate range is one value, %d wider", fn,
+			CHECK(not_exact == 0, "level range %s %s: degenerate range is one value, %d wider", fn,
 			      wrap_names[wraps[m]], not_exact);
-			check(bad_box == 0, "level range %s %s: 32000 samples inside intervals in the range, %d misses", fn,
+			CHECK(bad_box == 0, "level range %s %s: 32000 samples inside intervals in the range, %d misses", fn,
 			      wrap_names[wraps[m]], bad_box);
 		}
 }
@@ -817,30 +793,30 @@ static void test_lookup_range(void)
 	/* MIP_NEAREST, lambda in [1.3, 1.7]: GL rounding picks 1 then 2 */
 	tb_sampler_desc s = sampler(TB_FILTER_NEAREST, TB_FILTER_NEAREST, TB_MIP_NEAREST, 0, 0);
 	tb_ref_lookup_range(&m.tex, &s, 0.3f, 0.3f, 0.6f, 0.6f, 1.3f, 1.7f, lo, hi);
-	check(inside(m.col[1], lo, hi, 0) && inside(m.col[2], lo, hi, 0) && !inside(m.col[0], lo, hi, 0) &&
+	CHECK(inside(m.col[1], lo, hi, 0) && inside(m.col[2], lo, hi, 0) && !inside(m.col[0], lo, hi, 0) &&
 		      !inside(m.col[3], lo, hi, 0),
 	      "lookup range MIP_NEAREST lambda [1.3,1.7]: levels 1 and 2 only, R [%g,%g]", lo[0], hi[0]);
 	/* lambda [0.45, 0.55]: GL gives 0, FLOOR gives 1 at 0.5: both allowed */
 	tb_ref_lookup_range(&m.tex, &s, 0.3f, 0.3f, 0.6f, 0.6f, 0.45f, 0.55f, lo, hi);
-	check(inside(m.col[0], lo, hi, 0) && inside(m.col[1], lo, hi, 0) && !inside(m.col[2], lo, hi, 0),
+	CHECK(inside(m.col[0], lo, hi, 0) && inside(m.col[1], lo, hi, 0) && !inside(m.col[2], lo, hi, 0),
 	      "lookup range MIP_NEAREST lambda [0.45,0.55]: levels 0 and 1 (both roundings), R [%g,%g]", lo[0], hi[0]);
 	tb_ref_lookup_range(&m.tex, &s, 0.3f, 0.3f, 0.6f, 0.6f, 0.55f, 0.55f, lo, hi);
-	check(inside(m.col[1], lo, hi, 0) && !inside(m.col[0], lo, hi, 0),
+	CHECK(inside(m.col[1], lo, hi, 0) && !inside(m.col[0], lo, hi, 0),
 	      "lookup range MIP_NEAREST lambda 0.55: level 1 only, R [%g,%g]", lo[0], hi[0]);
 	/* MIP_LINEAR, lambda [0.8, 1.2]: R 0..40..80 -> blends 32..40 and 40..48 */
 	s.mip_filter = TB_MIP_LINEAR;
 	tb_ref_lookup_range(&m.tex, &s, 0.3f, 0.3f, 0.6f, 0.6f, 0.8f, 1.2f, lo, hi);
-	check_float("lookup range MIP_LINEAR lambda [0.8,1.2]: R lo = 0.2 L0 + 0.8 L1", lo[0], 32 / 255.0f, 1e-5f);
-	check_float("lookup range MIP_LINEAR lambda [0.8,1.2]: R hi = 0.8 L1 + 0.2 L2", hi[0], 48 / 255.0f, 1e-5f);
-	check(inside(m.col[1], lo, hi, 0), "lookup range MIP_LINEAR lambda [0.8,1.2] contains level 1");
+	CHECK_NEAR("lookup range MIP_LINEAR lambda [0.8,1.2]: R lo = 0.2 L0 + 0.8 L1", 32 / 255.0f, lo[0], 1e-5f);
+	CHECK_NEAR("lookup range MIP_LINEAR lambda [0.8,1.2]: R hi = 0.8 L1 + 0.2 L2", 48 / 255.0f, hi[0], 1e-5f);
+	CHECK(inside(m.col[1], lo, hi, 0), "lookup range MIP_LINEAR lambda [0.8,1.2] contains level 1");
 	tb_ref_lookup_range(&m.tex, &s, 0.3f, 0.3f, 0.6f, 0.6f, 3.5f, 50.0f, lo, hi);
-	check_float("lookup range MIP_LINEAR lambda [3.5,50]: R lo (half L3 half L4)", lo[0], 140 / 255.0f, 1e-5f);
-	check_float("lookup range MIP_LINEAR lambda [3.5,50]: R hi (L4)", hi[0], 160 / 255.0f, 1e-6f);
+	CHECK_NEAR("lookup range MIP_LINEAR lambda [3.5,50]: R lo (half L3 half L4)", 140 / 255.0f, lo[0], 1e-5f);
+	CHECK_NEAR("lookup range MIP_LINEAR lambda [3.5,50]: R hi (L4)", 160 / 255.0f, hi[0], 1e-6f);
 	/* magnification and minification together: mag NEAREST level 0,
 	 * min MIP_NEAREST up to level 1 */
 	s = sampler(TB_FILTER_NEAREST, TB_FILTER_LINEAR, TB_MIP_NEAREST, 0, 0);
 	tb_ref_lookup_range(&m.tex, &s, 0.3f, 0.3f, 0.6f, 0.6f, -0.5f, 0.6f, lo, hi);
-	check(inside(m.col[0], lo, hi, 0) && inside(m.col[1], lo, hi, 0) && !inside(m.col[2], lo, hi, 0),
+	CHECK(inside(m.col[0], lo, hi, 0) && inside(m.col[1], lo, hi, 0) && !inside(m.col[2], lo, hi, 0),
 	      "lookup range lambda [-0.5,0.6]: magnified level 0 and minified levels 0..1, R [%g,%g]", lo[0], hi[0]);
 	free_levels(&m);
 
@@ -877,9 +853,9 @@ static void test_lookup_range(void)
 						bad_box += !inside(c, lo, hi, 1e-5f);
 					}
 				}
-				check(bad_point == 0, "lookup range mip %d mag %d min %d: exact sample in its degenerate "
+				CHECK(bad_point == 0, "lookup range mip %d mag %d min %d: exact sample in its degenerate "
 						      "range, %d misses", mips[mi], mag, min, bad_point);
-				check(bad_box == 0, "lookup range mip %d mag %d min %d: 9000 samples inside the box in "
+				CHECK(bad_box == 0, "lookup range mip %d mag %d min %d: 9000 samples inside the box in "
 						    "the range, %d misses", mips[mi], mag, min, bad_box);
 			}
 }
@@ -921,9 +897,9 @@ static void test_cube_range(void)
 					bad_box += !inside(c, lo, hi, 1e-5f);
 				}
 			}
-			check(bad_point == 0, "cube range %s %s: exact sample in its degenerate range, %d misses",
+			CHECK(bad_point == 0, "cube range %s %s: exact sample in its degenerate range, %d misses",
 			      seamless ? "seamless" : "not seamless", fi == 1 ? "NEAREST" : "LINEAR", bad_point);
-			check(bad_box == 0, "cube range %s %s: 18000 samples in the direction box in the range, %d misses",
+			CHECK(bad_box == 0, "cube range %s %s: 18000 samples in the direction box in the range, %d misses",
 			      seamless ? "seamless" : "not seamless", fi == 1 ? "NEAREST" : "LINEAR", bad_box);
 		}
 	/* a direction cone across the +X/+Z edge reaches both faces */
@@ -937,10 +913,10 @@ static void test_cube_range(void)
 	float lo[4], hi[4];
 	const float r[3] = { 1.0f, 0.2f, 0.99f };
 	tb_ref_lookup_range_cube(&st, &s, r, 0.02f, 0, 0, lo, hi);
-	check(lo[0] == 0.0f && hi[0] == 160 / 255.0f, "cube range across the +X/+Z edge: faces 0 and 4, R [%g,%g]",
+	CHECK(lo[0] == 0.0f && hi[0] == 160 / 255.0f, "cube range across the +X/+Z edge: faces 0 and 4, R [%g,%g]",
 	      lo[0] * 255 / 40, hi[0] * 255 / 40);
 	tb_ref_lookup_range_cube(&st, &s, r, 0.0f, 0, 0, lo, hi);
-	check(lo[0] == 0.0f && hi[0] == 0.0f, "cube range of (1,0.2,0.99) with no tolerance: face +X only, R [%g,%g]",
+	CHECK(lo[0] == 0.0f && hi[0] == 0.0f, "cube range of (1,0.2,0.99) with no tolerance: face +X only, R [%g,%g]",
 	      lo[0] * 255 / 40, hi[0] * 255 / 40);
 }
 
@@ -989,6 +965,5 @@ int main(void)
 	test_lookup_range();
 	test_cube_range();
 	time_ranges();
-	printf("%d checks, %d failed\n", n_checks, n_failed);
-	return n_failed ? 1 : 0;
+	return check_summary();
 }

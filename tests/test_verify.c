@@ -13,19 +13,7 @@
 #include <string.h>
 
 #include "bench/harness.h"
-
-static int checks, failures;
-
-#define CHECK(cond, ...)                                                                                               \
-	do {                                                                                                           \
-		checks++;                                                                                              \
-		if (!(cond)) {                                                                                         \
-			failures++;                                                                                    \
-			printf("FAIL %s:%d: ", __FILE__, __LINE__);                                                    \
-			printf(__VA_ARGS__);                                                                           \
-			printf("\n");                                                                                  \
-		}                                                                                                      \
-	} while (0)
+#include "check.h"
 
 #define W 128
 #define H 128
@@ -294,6 +282,5 @@ int main(void)
 	test_lod_precision_is_legal();
 	test_wrong_wrap_rule();
 	test_raster();
-	printf("%d checks, %d failed\n", checks, failures);
-	return failures ? 1 : 0;
+	return check_summary();
 }

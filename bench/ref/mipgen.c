@@ -132,6 +132,14 @@ void tb_mip_free_chain(uint8_t *levels[TB_MAX_LEVELS], int n)
 	}
 }
 
+tb_ref_texture tb_mip_ref_texture(int w, int h, int levels, uint8_t *const *chain)
+{
+	tb_ref_texture t = { .type = TB_TEXTURE_2D, .levels = levels };
+	for (int k = 0; k < levels; k++)
+		t.image[0][k] = (tb_ref_image){ tb_level_size(w, k), tb_level_size(h, k), chain[k] };
+	return t;
+}
+
 int tb_mip_box_chain(const uint8_t *rgba, int w, int h, int levels, uint8_t *out[TB_MAX_LEVELS])
 {
 	int full = tb_mip_level_count(w, h);

@@ -77,6 +77,10 @@ void tb_mip_pick_level(const tb_ref_image *src, uint8_t *dst);
  * Returns the number of levels, 0 when out of memory. */
 int tb_mip_box_chain(const uint8_t *rgba, int w, int h, int levels, uint8_t *out[TB_MAX_LEVELS]);
 void tb_mip_free_chain(uint8_t *levels[TB_MAX_LEVELS], int n);
+/* A 2D reference texture over the first `levels` levels of a chain whose
+ * level 0 is w x h, for sampling it (tb_ref_draw). It points at the chain,
+ * which must outlive it. */
+tb_ref_texture tb_mip_ref_texture(int w, int h, int levels, uint8_t *const *chain);
 
 typedef enum {
 	TB_MIP_BOX = 0,        /* matches a box filter of the level above (PASS) */

@@ -1,6 +1,7 @@
 #version 450
 // Planted defects for the negative controls (tests/test_negative.c): the
-// filters shader broken one way at a time, chosen with --define.
+// floor shader (shaders/floor/floor.frag, as filters draws it) broken one
+// way at a time, chosen with --define.
 layout(std140, binding = 0) uniform Params {
 	mat4 mvp;
 	float shader_bias;

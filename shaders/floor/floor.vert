@@ -1,8 +1,9 @@
 #version 450
-// mipmap_auto, mipmap_manual: the floor plane receding to the horizon.
-// C twin: techniques/mipmap_auto.c and mipmap_manual.c, floor_vs().
+// floor (filters, mipmap_auto, mipmap_manual): the floor plane receding to
+// the horizon, or the magnified close-up quad. C twin: bench/floor.c, floor_vs().
 layout(std140, binding = 0) uniform Params {
 	mat4 mvp;
+	float shader_bias; // LOD bias added in texture(); 0 for the mipmap techniques
 };
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec2 a_uv;

@@ -1,5 +1,6 @@
 #version 450
-// filters: one lookup, the result unchanged. C twin: techniques/filters.c, floor_fs().
+// floor (filters, mipmap_auto, mipmap_manual): one lookup, the result
+// unchanged. C twin: bench/floor.c, floor_fs().
 layout(std140, binding = 0) uniform Params {
 	mat4 mvp;
 	float shader_bias;

@@ -1,0 +1,72 @@
+/* floor.h - the textured floor / close-up quad: one 2D texture looked up
+ * once, drawn through the render interface and by the reference rasterizer
+ * alike.
+ *
+ * What: the scene filters, mipmap_auto and mipmap_manual share - a plane
+ * receding to the horizon (or a quad filling the screen), its vertex and
+ * index arrays, the std140 uniforms (mvp, a LOD bias added in texture()),
+ * the shaders shaders/floor/floor.vert|frag and their C twins, the GPU
+ * buffers and program, one pass with one draw, and the same draw by the
+ * reference rasterizer.
+ * Why here: the three techniques differ in their texture and sampler, not
+ * in the scene; one copy keeps the GPU and the reference in step.
+ *
+ *   prepare:   tb_floor_plane(&s->floor, "mipmap_auto", env->width, env->height, 20);
+ *              s->floor.u.shader_bias = bias;      // optional, after the setup
+ *   create:    s->smp = tb_make_sampler(dev, &s->sampler);
+ *              if (!tb_floor_create(&s->floor, dev) || !s->smp.id) ... tb_device_error(dev) ...
+ *   draw:      return tb_floor_draw(&s->floor, dev, target, s->tex, s->smp, env);
+ *   reference: return tb_floor_reference(&s->floor, ref, &s->ref_tex, &s->sampler, env);
+ *   destroy:   tb_floor_destroy(&s->floor, dev); then the technique's sampler and texture
+ *
+ * Ownership: a tb_floor is plain data inside the technique's state (no
+ * allocation). tb_floor_create makes its vertex and index buffers and its
+ * program; tb_floor_destroy frees them (safe after a partial create and
+ * twice). The texture and sampler stay the technique's: it passes them to
+ * each draw.
+ */
+#ifndef TB_FLOOR_H
+#define TB_FLOOR_H
+
+#include "technique.h"
+
+#define TB_FLOOR_FLOATS_PER_VERTEX 5 /* position xyz, texture coordinate st */
+
+/* std140 twin of the Params block in shaders/floor/floor.*. */
+typedef struct tb_floor_uniforms {
+	float mvp[16];
+	float shader_bias; /* LOD bias added in texture(); 0 leaves the sampler's LOD alone */
+	float pad[3];
+} tb_floor_uniforms;
+
+typedef struct tb_floor {
+	tb_floor_uniforms u;
+	float vertices[4 * TB_FLOOR_FLOATS_PER_VERTEX];
+	uint32_t indices[6];
+	float clear[4];
+	bool clear_only;  /* draw and reference only clear (view=clear) */
+	const char *name; /* the technique, in reasons */
+	/* GPU side */
+	tb_buffer vbuf, ibuf;
+	tb_program prog;
+} tb_floor;
+
+/* Setup (prepare). Both reset the whole tb_floor first. plane: a 80x80
+ * floor at y = 0 seen from 1.5 above it, its texture repeated tiles x tiles
+ * times, for a width x height target. closeup: a quad from (-ax, -ay) to
+ * (ax, ay) in clip space with texture coordinates -0.25 to 1.25. */
+void tb_floor_plane(tb_floor *f, const char *name, int width, int height, float tiles);
+void tb_floor_closeup(tb_floor *f, const char *name, float ax, float ay);
+
+/* Makes the buffers and the program; false: tb_device_error(dev) says why. */
+bool tb_floor_create(tb_floor *f, tb_device *dev);
+/* One pass on target: the clear, then the floor with tex/smp at binding 1
+ * (TB_ERROR with the device's error in env->reason). */
+tb_result tb_floor_draw(const tb_floor *f, tb_device *dev, tb_target target, tb_texture tex, tb_sampler smp,
+			tb_case_env *env);
+/* The same pass by the reference rasterizer with tex and smp. */
+tb_result tb_floor_reference(const tb_floor *f, tb_ref_target *ref, const tb_ref_texture *tex,
+			     const tb_sampler_desc *smp, tb_case_env *env);
+void tb_floor_destroy(tb_floor *f, tb_device *dev);
+
+#endif
