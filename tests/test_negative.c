@@ -20,21 +20,28 @@ typedef struct control {
 	const char *opts;    /* "technique:options", or the options of a filters case */
 	const char *define;  /* planted shader defect, or NULL */
 	bool wrap_defect;    /* planted reference defect */
+	const char *only;    /* run on this backend only (NULL: every one given) */
 } control;
 
 static const control controls[] = {
-	{ "nearest where linear was asked", "view=closeup:min=linear:mag=linear:tex=npot", "TB_DEFECT_NEAREST", false },
-	{ "mipmaps ignored", "min=linear_mipmap_linear", "TB_DEFECT_NO_MIPMAPS", false },
-	{ "the wrong level", "min=linear_mipmap_linear", "TB_DEFECT_WRONG_LEVEL", false },
-	{ "clamp where repeat was asked, anisotropic", "min=linear_mipmap_linear:aniso=16:tex=npot", "TB_DEFECT_CLAMP", false },
-	{ "a reference with a wrong wrap rule", "view=closeup:min=linear:mag=nearest:wrap=mirrored_repeat", NULL, true },
-	{ "DECAL with As and 1 - As swapped", "texenv:mode=decal:format=rgba", "TB_DEFECT_TEXENV_FORMULA", false },
+	{ "nearest where linear was asked", "view=closeup:min=linear:mag=linear:tex=npot", "TB_DEFECT_NEAREST", false,
+	  NULL },
+	{ "mipmaps ignored", "min=linear_mipmap_linear", "TB_DEFECT_NO_MIPMAPS", false, NULL },
+	{ "the wrong level", "min=linear_mipmap_linear", "TB_DEFECT_WRONG_LEVEL", false, NULL },
+	{ "clamp where repeat was asked, anisotropic", "min=linear_mipmap_linear:aniso=16:tex=npot", "TB_DEFECT_CLAMP",
+	  false, NULL },
+	{ "a reference with a wrong wrap rule", "view=closeup:min=linear:mag=nearest:wrap=mirrored_repeat", NULL, true, NULL },
+	{ "DECAL with As and 1 - As swapped", "texenv:mode=decal:format=rgba", "TB_DEFECT_TEXENV_FORMULA", false, NULL },
 	{ "DECAL with As and 1 - As swapped, NEAREST", "texenv:mode=decal:format=rgba:filter=nearest",
-	  "TB_DEFECT_TEXENV_FORMULA", false },
+	  "TB_DEFECT_TEXENV_FORMULA", false, NULL },
 	{ "MODULATE without the fragment colour, RGB", "texenv:mode=modulate:format=rgb", "TB_DEFECT_TEXENV_FORMULA",
-	  false },
+	  false, NULL },
 	{ "MODULATE without the fragment colour, RGBA", "texenv:mode=modulate:format=rgba", "TB_DEFECT_TEXENV_FORMULA",
-	  false },
+	  false, NULL },
+	/* The fixed-function image itself is right; the shader render it is
+	 * compared with is not: the shader/fixed match check must fail it. */
+	{ "fixed DECAL against a shader render with As swapped", "texenv:mode=decal:format=rgba:variant=fixed",
+	  "TB_DEFECT_TEXENV_FORMULA", false, "gl:compat" },
 };
 
 static bool run(const char *backend, const control *c, bool planted, tb_status *status, int *failed)
@@ -76,8 +83,9 @@ static bool run(const char *backend, const control *c, bool planted, tb_status *
 	tb__ref_defect_wrap = 0;
 	*status = r.status;
 	*failed = r.verify.failed_pixels;
-	if (r.status != TB_STATUS_PASS && r.status != TB_STATUS_QUALITY_WARNING && r.status != TB_STATUS_FAIL)
+	if (r.status != TB_STATUS_PASS && r.status != TB_STATUS_QUALITY_WARNING)
 		printf("  %s %s: %s: %s\n", backend, tc.name, tb_status_name(r.status), r.reason);
+	tb_case_result_free(&r);
 	tb_device_close(dev);
 	return true;
 }
@@ -87,6 +95,8 @@ int main(int argc, char **argv)
 	for (int b = 1; b < argc; b++)
 		for (size_t i = 0; i < sizeof controls / sizeof controls[0]; i++) {
 			const control *c = &controls[i];
+			if (c->only && strcmp(c->only, argv[b]) != 0)
+				continue;
 			tb_status with, without;
 			int fw, fo;
 			if (!run(argv[b], c, true, &with, &fw) || !run(argv[b], c, false, &without, &fo))

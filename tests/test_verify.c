@@ -188,6 +188,50 @@ static void test_wrong_wrap_rule(void)
 	scene_free(&bad);
 }
 
+/* Silhouettes: a pixel whose neighbourhood is partly covered may belong to
+ * either rasterizer; one far from any edge may not. */
+static void test_silhouette(void)
+{
+	scene s;
+	if (!scene_make(&s, "min=linear_mipmap_linear")) {
+		CHECK(0, "scene");
+		return;
+	}
+	const int x = W / 2;
+	int top = -1; /* the highest covered row of the column: the horizon */
+	for (int y = 0; y < H; y++)
+		if (s.ref->pixels[y * W + x].covered)
+			top = y;
+	if (!CHECK(top > 4 && top < H - 8, "the floor has a horizon inside the image (row %d)", top)) {
+		scene_free(&s);
+		return;
+	}
+	uint8_t *img = malloc(W * H * 4), clear[4];
+	for (int c = 0; c < 4; c++)
+		clear[c] = (uint8_t)lrintf(s.ref->clear[c] * 255);
+	struct {
+		const char *what;
+		int y;          /* the pixel changed */
+		bool to_clear;  /* to the clear colour, else to the floor pixel below the horizon */
+		tb_status want;
+	} cases[] = {
+		{ "a horizon pixel left uncovered", top, true, TB_STATUS_PASS },
+		{ "a sky pixel next to the horizon covered", top + 1, false, TB_STATUS_PASS },
+		{ "a sky pixel far from the floor covered", H - 3, false, TB_STATUS_FAIL },
+		{ "a floor pixel far from the horizon uncovered", top / 2, true, TB_STATUS_FAIL },
+	};
+	for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+		memcpy(img, s.px, W * H * 4);
+		uint8_t *p = &img[((size_t)cases[k].y * W + x) * 4];
+		memcpy(p, cases[k].to_clear ? clear : &s.px[((size_t)top * W + x) * 4], 4);
+		tb_verify_result r = judge(&s, img, NULL);
+		CHECK(r.status == cases[k].want, "%s: %s, expected %s", cases[k].what, tb_status_name(r.status),
+		      tb_status_name(cases[k].want));
+	}
+	free(img);
+	scene_free(&s);
+}
+
 /* --- rasterizer ---------------------------------------------------------------- */
 
 static void pass_vs(const void *u, const float *v, tb_ref_vertex_out *out)
@@ -281,6 +325,7 @@ int main(void)
 	test_planted_filter_defects();
 	test_lod_precision_is_legal();
 	test_wrong_wrap_rule();
+	test_silhouette();
 	test_raster();
 	return check_summary();
 }
