@@ -74,7 +74,8 @@ static bool parse_size(const char *s, int *w, int *h)
 	if (!x)
 		return false;
 	*x = 0;
-	return parse_int(buf, 8, 8192, w) && parse_int(x + 1, 8, 8192, h);
+	/* 4096 at most: the reference keeps a ~160-byte record per pixel. */
+	return parse_int(buf, 8, 4096, w) && parse_int(x + 1, 8, 4096, h);
 }
 
 static int cmd_list(int argc, char **argv)
@@ -162,7 +163,7 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 			c->globs[c->nglobs++] = argv[++i];
 		} else if (strcmp(a, "--size") == 0) {
 			if (!parse_size(v, &c->cfg.width, &c->cfg.height))
-				return usage_error("--size: bad value '%s' (expected WxH, each 8..8192, e.g. 256x256)%s",
+				return usage_error("--size: bad value '%s' (expected WxH, each 8..4096, e.g. 256x256)%s",
 						   v, "");
 			i++;
 		} else if (golden && strcmp(a, "--update") == 0) {

@@ -28,6 +28,7 @@ check "list hides the self-test" sh -c '! "$1" list | grep -q selftest' sh "$tb"
 expect "list --all shows the self-test" 0 "selftest" "$tb" list --all
 expect "unknown backend" 2 "unknown backend 'dx12' (allowed: gl, gl:egl, gl:compat, vk, null)" "$tb" run --backend gl,dx12
 expect "bad size" 2 "--size: bad value '256'" "$tb" run --size 256
+expect "size too large" 2 "--size: bad value '8192x8192' (expected WxH, each 8..4096" "$tb" run --size 8192x8192
 expect "bad frames" 2 "--frames: bad value 'many'" "$tb" run --frames many
 expect "bad time cap" 2 "--time-cap: bad value '-1'" "$tb" run --time-cap -1
 expect "missing value" 2 "option '--out' needs a value" "$tb" run --out
