@@ -72,6 +72,7 @@ add_library(tb_core STATIC
   reports/json.c
   reports/summary.c
   bench/ref/mipgen.c
+  bench/mipcheck.c
   bench/inputs.c
   bench/floor.c
   techniques/registry.c

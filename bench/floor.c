@@ -70,9 +70,7 @@ tb_result tb_floor_draw(const tb_floor *f, tb_device *dev, tb_target target, tb_
 						   .count = 6, .uniforms = &f->u, .uniforms_size = sizeof f->u,
 						   .textures = { { tex, smp } } });
 	ok = ok && tb_pass_end(dev);
-	if (!ok)
-		snprintf(env->reason, sizeof env->reason, "%s", tb_device_error(dev));
-	return ok ? TB_OK : TB_ERROR;
+	return ok ? TB_OK : tb_case_device_failure(env, dev, NULL);
 }
 
 /* C twins of shaders/floor/floor.vert and floor.frag. */

@@ -1,5 +1,5 @@
 /* options.c - technique option strings ("min=linear:wrap=repeat", as in
- * glmark2) and dotted case names. */
+ * glmark2), dotted case names, and the failure report techniques share. */
 #include "technique.h"
 
 #include <stdio.h>
@@ -121,4 +121,10 @@ void tb_case_name(const tb_technique *t, const tb_params *p, char *out, size_t o
 			out[used++] = *c == '.' ? 'p' : *c == '-' ? 'm' : *c;
 		out[used] = 0;
 	}
+}
+
+tb_result tb_case_device_failure(tb_case_env *env, tb_device *dev, const char *what)
+{
+	snprintf(env->reason, sizeof env->reason, "%s%s%s", what ? what : "", what ? ": " : "", tb_device_error(dev));
+	return TB_ERROR;
 }

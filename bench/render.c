@@ -277,6 +277,18 @@ bool tb_texture_read(tb_device *dev, tb_texture tex, int face, int level, uint8_
 	return dev->ops->texture_read(dev, tex.id, face, level, rgba);
 }
 
+bool tb_texture_read_levels(tb_device *dev, tb_texture tex, int w, int h, int levels, uint8_t *out[TB_MAX_LEVELS])
+{
+	for (int k = 0; k < levels; k++) {
+		size_t n = (size_t)tb_level_size(w, k) * (size_t)tb_level_size(h, k) * 4;
+		if (!out[k] && !(out[k] = malloc(n)))
+			return tb__device_fail(dev, "texture read: out of memory for level %d (%zu bytes)", k, n);
+		if (!tb_texture_read(dev, tex, 0, k, out[k]))
+			return false;
+	}
+	return true;
+}
+
 void tb_destroy_texture(tb_device *dev, tb_texture tex)
 {
 	if (tex.id)

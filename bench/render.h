@@ -279,6 +279,9 @@ bool tb_texture_upload(tb_device *dev, tb_texture tex, int face, int level, cons
 bool tb_texture_generate_mipmaps(tb_device *dev, tb_texture tex);
 bool tb_texture_read(tb_device *dev, tb_texture tex, int face, int level, uint8_t *rgba);
 void tb_destroy_texture(tb_device *dev, tb_texture tex);
+/* Reads levels 0..levels-1 of face 0 of a w x h texture; out[k] is
+ * allocated where NULL (the caller frees each with free()). */
+bool tb_texture_read_levels(tb_device *dev, tb_texture tex, int w, int h, int levels, uint8_t *out[TB_MAX_LEVELS]);
 tb_sampler tb_make_sampler(tb_device *dev, const tb_sampler_desc *desc);
 void tb_destroy_sampler(tb_device *dev, tb_sampler smp);
 tb_buffer tb_make_buffer(tb_device *dev, const tb_buffer_desc *desc);

@@ -94,4 +94,9 @@ bool tb_param_is(const tb_params *p, const char *name, const char *value);
  * '-' becomes 'm', so "-1.5" reads "m1p5"). */
 void tb_case_name(const tb_technique *t, const tb_params *p, char *out, size_t outlen);
 
+/* A render-interface call failed: env->reason becomes "what: <device
+ * error>" (just the error when what is NULL). Returns TB_ERROR; the harness
+ * reports NOT_SUPPORTED instead when the device said a feature is missing. */
+tb_result tb_case_device_failure(tb_case_env *env, tb_device *dev, const char *what);
+
 #endif

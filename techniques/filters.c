@@ -288,8 +288,7 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 		goto fail;
 	return TB_OK;
 fail:
-	snprintf(env->reason, sizeof env->reason, "%s", tb_device_error(dev));
-	return TB_ERROR;
+	return tb_case_device_failure(env, dev, NULL);
 }
 
 static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *env)

@@ -35,11 +35,10 @@
  * judges generation alone, e.g. on the null backend, which draws nothing).
  */
 #include "bench/floor.h"
-#include "bench/image.h"
+#include "bench/mipcheck.h"
 #include "bench/ref/mipgen.h"
 #include "bench/technique.h"
 
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -77,7 +76,6 @@ typedef struct state {
 	int width, height, levels;
 	uint8_t *box[TB_MAX_LEVELS];  /* a box chain of level 0 (box[0] is level 0 as uploaded) */
 	uint8_t *read[TB_MAX_LEVELS]; /* the device's levels, read back */
-	bool have_read;
 	tb_ref_texture ref_tex;
 	tb_sampler_desc sampler;
 	cJSON *generation; /* timings, moved into the metrics by validate */
@@ -197,13 +195,6 @@ static size_t chain_bytes(int w, int h)
 	return b;
 }
 
-/* Fails the case: NOT_SUPPORTED when the device lacks the feature. */
-static tb_result device_failure(tb_device *dev, tb_case_env *env, const char *what)
-{
-	snprintf(env->reason, sizeof env->reason, "%s: %s", what, tb_device_error(dev));
-	return tb_device_error_unsupported(dev) ? TB_NOT_SUPPORTED : TB_ERROR;
-}
-
 /* Generates tex's chain reps times, each inside an otherwise empty frame
  * (frame_end waits for completion); appends {size, ...} to s->generation. */
 static tb_result time_generation(state *s, tb_device *dev, tb_texture tex, int w, int h, int reps, bool in_sweep,
@@ -214,7 +205,7 @@ static tb_result time_generation(state *s, tb_device *dev, tb_texture tex, int w
 	for (int r = 0; r < reps; r++) {
 		double g = -1, t0 = now_ms();
 		if (!tb_frame_begin(dev) || !tb_texture_generate_mipmaps(dev, tex) || !tb_frame_end(dev, &g))
-			return device_failure(dev, env, "generate mipmaps");
+			return tb_case_device_failure(env, dev, "generate mipmaps");
 		cpu[r] = now_ms() - t0;
 		if (g >= 0)
 			gpu[ngpu++] = g;
@@ -266,7 +257,7 @@ static tb_result sweep(state *s, tb_device *dev, tb_case_env *env)
 			tb_make_texture(dev, &(tb_texture_desc){ .width = n, .height = n, .label = "mipmap_cost" });
 		tb_result r = TB_OK;
 		if (!t.id || !tb_texture_upload(dev, t, 0, 0, px))
-			r = device_failure(dev, env, "cost sweep");
+			r = tb_case_device_failure(env, dev, "cost sweep");
 		else
 			r = time_generation(s, dev, t, n, n, n <= 1024 ? REPS_SMALL : REPS_LARGE, true, env);
 		tb_destroy_texture(dev, t);
@@ -289,20 +280,12 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 	s->tex = tb_make_texture(dev,
 				 &(tb_texture_desc){ .width = s->width, .height = s->height, .label = "mipmap_auto" });
 	if (!s->tex.id || !tb_texture_upload(dev, s->tex, 0, 0, s->box[0]))
-		return device_failure(dev, env, "mipmap_auto texture");
+		return tb_case_device_failure(env, dev, "mipmap_auto texture");
 	tb_result r = time_generation(s, dev, s->tex, s->width, s->height, REPS_SMALL, false, env);
 	if (r != TB_OK)
 		return r;
-	for (int k = 0; k < s->levels; k++) {
-		size_t n = (size_t)tb_level_size(s->width, k) * (size_t)tb_level_size(s->height, k) * 4;
-		if (!s->read[k] && !(s->read[k] = malloc(n))) {
-			snprintf(env->reason, sizeof env->reason, "mipmap_auto: out of memory");
-			return TB_ERROR;
-		}
-		if (!tb_texture_read(dev, s->tex, 0, k, s->read[k]))
-			return device_failure(dev, env, "read back a generated level");
-	}
-	s->have_read = true;
+	if (!tb_texture_read_levels(dev, s->tex, s->width, s->height, s->levels, s->read))
+		return tb_case_device_failure(env, dev, "read back the generated levels");
 	s->ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->read);
 	if (s->cost && (r = sweep(s, dev, env)) != TB_OK)
 		return r;
@@ -310,7 +293,7 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 		return TB_OK;
 	s->smp = tb_make_sampler(dev, &s->sampler);
 	if (!tb_floor_create(&s->floor, dev) || !s->smp.id)
-		return device_failure(dev, env, "mipmap_auto");
+		return tb_case_device_failure(env, dev, "mipmap_auto");
 	return TB_OK;
 }
 
@@ -326,97 +309,15 @@ static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
 	return tb_floor_reference(&s->floor, ref, &s->ref_tex, &s->sampler, env);
 }
 
-static cJSON *psnr_json(double db)
-{
-	return isfinite(db) ? cJSON_CreateNumber(round(db * 100) / 100) : cJSON_CreateNull();
-}
-
-static tb_status status_of_verdict(tb_mip_verdict v)
-{
-	return v <= TB_MIP_BILINEAR ? TB_STATUS_PASS : v == TB_MIP_WITHIN_BOUNDS ? TB_STATUS_QUALITY_WARNING
-										  : TB_STATUS_FAIL;
-}
-
 static tb_status validate(void *sp, tb_device *dev, tb_case_env *env)
 {
 	state *s = sp;
 	(void)dev;
 	cJSON_AddItemToObject(env->metrics, "generation", s->generation);
 	s->generation = NULL;
-	if (!s->have_read) {
-		snprintf(env->reason, sizeof env->reason, "mipmap_auto: no levels were read back");
-		return TB_STATUS_FAIL;
-	}
-	size_t n0 = (size_t)s->width * (size_t)s->height;
-	int changed = 0;
-	for (size_t i = 0; i < n0; i++)
-		changed += memcmp(&s->read[0][i * 4], &s->box[0][i * 4], 4) != 0;
-	cJSON_AddBoolToObject(env->metrics, "level0_unchanged", changed == 0);
-
-	tb_ref_image lv[TB_MAX_LEVELS];
-	tb_mip_judgment j[TB_MAX_LEVELS];
-	for (int k = 0; k < s->levels; k++)
-		lv[k] = s->ref_tex.image[0][k];
-	if (!tb_mip_judge_chain(lv, s->levels, j)) {
-		snprintf(env->reason, sizeof env->reason, "mipmap_auto: out of memory judging the chain");
-		return TB_STATUS_FAIL;
-	}
-	cJSON *levels = cJSON_AddArrayToObject(env->metrics, "levels");
-	tb_status worst = TB_STATUS_PASS;
-	int worst_level = -1;
-	for (int k = 1; k < s->levels; k++) {
-		int w = lv[k].width, h = lv[k].height;
-		uint8_t *lz = malloc((size_t)w * (size_t)h * 4);
-		char err[TB_ERR_LEN];
-		double psnr = NAN, psnr_box = NAN;
-		if (lz && tb_image_resize(s->box[0], s->width, s->height, lz, w, h, "lanczos3", err, sizeof err)) {
-			psnr = tb_image_psnr(lv[k].rgba, lz, w, h);
-			psnr_box = tb_image_psnr(s->box[k], lz, w, h);
-		}
-		free(lz);
-		cJSON *o = cJSON_CreateObject();
-		cJSON_AddNumberToObject(o, "level", k);
-		cJSON_AddNumberToObject(o, "width", w);
-		cJSON_AddNumberToObject(o, "height", h);
-		cJSON_AddStringToObject(o, "verdict", tb_mip_verdict_name(j[k].verdict));
-		cJSON_AddNumberToObject(o, "max_error", j[k].max_error);
-		cJSON_AddNumberToObject(o, "off_box", j[k].off_box);
-		cJSON_AddNumberToObject(o, "off_bilinear", j[k].off_bilinear);
-		cJSON_AddNumberToObject(o, "out_of_bounds", j[k].out_of_bounds);
-		cJSON_AddNumberToObject(o, "off_chain", j[k].off_chain);
-		cJSON_AddItemToObject(o, "psnr_vs_lanczos3", psnr_json(psnr));
-		cJSON_AddItemToObject(o, "psnr_box_vs_lanczos3", psnr_json(psnr_box));
-		cJSON_AddItemToArray(levels, o);
-		tb_status st = status_of_verdict(j[k].verdict);
-		if (st != TB_STATUS_PASS && (worst_level < 0 || st > worst)) {
-			worst = st;
-			worst_level = k;
-		}
-	}
-	if (changed) {
-		snprintf(env->reason, sizeof env->reason,
-			 "level 0 (%dx%d) changed by mipmap generation: %d of %zu texels differ", s->width, s->height,
-			 changed, n0);
-		return TB_STATUS_FAIL;
-	}
-	if (worst_level < 0)
-		return TB_STATUS_PASS;
-	const tb_mip_judgment *b = &j[worst_level];
-	if (worst == TB_STATUS_FAIL)
-		snprintf(env->reason, sizeof env->reason,
-			 "level %d (%dx%d) is neither box nor bilinear of level %d (max error %d) and %d of %d "
-			 "texels lie outside the bounds (%d outside their source neighbourhood, %d outside the box "
-			 "chain's; first at %d,%d)",
-			 worst_level, lv[worst_level].width, lv[worst_level].height, worst_level - 1, b->max_error,
-			 b->out_of_bounds > b->off_chain ? b->out_of_bounds : b->off_chain, b->texels, b->out_of_bounds,
-			 b->off_chain, b->first_bad_x, b->first_bad_y);
-	else
-		snprintf(env->reason, sizeof env->reason,
-			 "level %d (%dx%d) is neither box nor bilinear of level %d (max error %d, %d texels off the "
-			 "box) but within the bounds",
-			 worst_level, lv[worst_level].width, lv[worst_level].height, worst_level - 1, b->max_error,
-			 b->off_box);
-	return worst;
+	/* validate runs only after create succeeded: every level was read back. */
+	return tb_mip_check_generated(s->read, s->box[0], s->box, s->width, s->height, s->levels, env->metrics,
+				      env->reason, sizeof env->reason);
 }
 
 static void destroy(void *sp, tb_device *dev)

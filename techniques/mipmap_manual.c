@@ -30,6 +30,7 @@
 #include "bench/floor.h"
 #include "bench/image.h"
 #include "bench/inputs.h"
+#include "bench/mipcheck.h"
 #include "bench/ref/mipgen.h"
 #include "bench/technique.h"
 
@@ -228,12 +229,6 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	return TB_OK;
 }
 
-static tb_result device_failure(tb_device *dev, tb_case_env *env, const char *what)
-{
-	say(env->reason, sizeof env->reason, "%s: %s", what, tb_device_error(dev));
-	return tb_device_error_unsupported(dev) ? TB_NOT_SUPPORTED : TB_ERROR;
-}
-
 static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 {
 	state *s = sp;
@@ -251,30 +246,23 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 	s->tex = tb_make_texture(dev, &(tb_texture_desc){ .width = s->width, .height = s->height, .levels = s->levels,
 							  .label = "mipmap_manual" });
 	if (!s->tex.id || !tb_texture_upload(dev, s->tex, 0, 0, s->user[0]))
-		return device_failure(dev, env, "mipmap_manual texture");
+		return tb_case_device_failure(env, dev, "mipmap_manual texture");
 	if (s->fallback) {
 		if (!tb_texture_generate_mipmaps(dev, s->tex))
-			return device_failure(dev, env, "fallback to automatic mipmaps");
-		for (int k = 0; k < s->levels; k++) {
-			size_t n = (size_t)tb_level_size(s->width, k) * (size_t)tb_level_size(s->height, k) * 4;
-			if (!s->read[k] && !(s->read[k] = malloc(n))) {
-				say(env->reason, sizeof env->reason, "mipmap_manual: out of memory");
-				return TB_ERROR;
-			}
-			if (!tb_texture_read(dev, s->tex, 0, k, s->read[k]))
-				return device_failure(dev, env, "read back a generated level");
-		}
+			return tb_case_device_failure(env, dev, "fallback to automatic mipmaps");
+		if (!tb_texture_read_levels(dev, s->tex, s->width, s->height, s->levels, s->read))
+			return tb_case_device_failure(env, dev, "read back the generated levels");
 		s->ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->read);
 	} else {
 		for (int k = 1; k < s->levels; k++)
 			if (!tb_texture_upload(dev, s->tex, 0, k, s->upload[k]))
-				return device_failure(dev, env, "upload a user level");
+				return tb_case_device_failure(env, dev, "upload a user level");
 	}
 	if (s->floor.clear_only)
 		return TB_OK;
 	s->smp = tb_make_sampler(dev, &s->sampler);
 	if (!tb_floor_create(&s->floor, dev) || !s->smp.id)
-		return device_failure(dev, env, "mipmap_manual");
+		return tb_case_device_failure(env, dev, "mipmap_manual");
 	return TB_OK;
 }
 
@@ -290,46 +278,16 @@ static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
 	return tb_floor_reference(&s->floor, ref, &s->ref_tex, &s->sampler, env);
 }
 
-/* Fallback: level 0 exact, the generated levels judged like mipmap_auto's. */
+/* Fallback: the generated chain judged as mipmap_auto judges it; at best
+ * a QUALITY_WARNING, since the user's levels were not used. */
 static tb_status validate_fallback(state *s, tb_case_env *env)
 {
-	size_t n0 = (size_t)s->width * (size_t)s->height;
-	int changed = 0;
-	for (size_t i = 0; i < n0; i++)
-		changed += memcmp(&s->read[0][i * 4], &s->user[0][i * 4], 4) != 0;
-	tb_ref_image lv[TB_MAX_LEVELS];
-	tb_mip_judgment j[TB_MAX_LEVELS];
-	for (int k = 0; k < s->levels; k++)
-		lv[k] = s->ref_tex.image[0][k];
-	if (!tb_mip_judge_chain(lv, s->levels, j)) {
-		say(env->reason, sizeof env->reason, "mipmap_manual: out of memory judging the chain");
-		return TB_STATUS_FAIL;
-	}
-	cJSON *levels = cJSON_AddArrayToObject(env->metrics, "levels");
-	tb_mip_verdict worst = TB_MIP_BOX;
-	int worst_level = 0;
-	for (int k = 1; k < s->levels; k++) {
-		cJSON *o = cJSON_CreateObject();
-		cJSON_AddNumberToObject(o, "level", k);
-		cJSON_AddNumberToObject(o, "width", lv[k].width);
-		cJSON_AddNumberToObject(o, "height", lv[k].height);
-		cJSON_AddStringToObject(o, "verdict", tb_mip_verdict_name(j[k].verdict));
-		cJSON_AddNumberToObject(o, "max_error", j[k].max_error);
-		cJSON_AddItemToArray(levels, o);
-		if (j[k].verdict > worst)
-			worst = j[k].verdict, worst_level = k;
-	}
-	cJSON_AddBoolToObject(env->metrics, "level0_unchanged", changed == 0);
-	if (changed) {
-		say(env->reason, sizeof env->reason,
-			 "fell back to automatic mipmaps (%s) and generation changed level 0 in %d texels",
-			 s->fallback_reason, changed);
-		return TB_STATUS_FAIL;
-	}
-	if (worst == TB_MIP_OUT_OF_BOUNDS) {
-		say(env->reason, sizeof env->reason,
-			 "fell back to automatic mipmaps (%s) and generated level %d lies outside the bounds (%s)",
-			 s->fallback_reason, worst_level, tb_mip_verdict_name(worst));
+	char why[TB_ERR_LEN] = "";
+	tb_status st = tb_mip_check_generated(s->read, s->user[0], NULL, s->width, s->height, s->levels,
+					      env->metrics, why, sizeof why);
+	if (st == TB_STATUS_FAIL) {
+		say(env->reason, sizeof env->reason, "fell back to automatic mipmaps (%s) and %s", s->fallback_reason,
+		    why);
 		return TB_STATUS_FAIL;
 	}
 	say(env->reason, sizeof env->reason, "fell back to automatic mipmaps: %s", s->fallback_reason);

@@ -76,10 +76,8 @@ static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *e
 		nanosleep(&(struct timespec){ ns / 1000000000L, ns % 1000000000L }, NULL);
 	}
 	const float *c = strcmp(s->behaviour, "fail") == 0 ? fail_colour : pass_colour;
-	if (!tb_pass_begin(dev, target, c) || !tb_pass_end(dev)) {
-		snprintf(env->reason, sizeof env->reason, "%s", tb_device_error(dev));
-		return TB_ERROR;
-	}
+	if (!tb_pass_begin(dev, target, c) || !tb_pass_end(dev))
+		return tb_case_device_failure(env, dev, NULL);
 	return TB_OK;
 }
 

@@ -216,8 +216,7 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 		goto fail;
 	return TB_OK;
 fail:
-	snprintf(env->reason, sizeof env->reason, "%s", tb_device_error(dev));
-	return TB_ERROR;
+	return tb_case_device_failure(env, dev, NULL);
 }
 
 static bool pass(state *s, tb_device *dev, tb_target target, tb_program prog)
@@ -232,10 +231,7 @@ static bool pass(state *s, tb_device *dev, tb_target target, tb_program prog)
 static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *env)
 {
 	state *s = sp;
-	bool ok = pass(s, dev, target, s->prog);
-	if (!ok)
-		snprintf(env->reason, sizeof env->reason, "%s", tb_device_error(dev));
-	return ok ? TB_OK : TB_ERROR;
+	return pass(s, dev, target, s->prog) ? TB_OK : tb_case_device_failure(env, dev, NULL);
 }
 
 /* The fixed variant against the shader variant on the same device: both

@@ -109,10 +109,17 @@ static void test_quality_warning(void)
 	uint8_t *img = malloc(W * H * 4);
 	for (int i = 0; i < W * H * 4; i++)
 		img[i] = (uint8_t)((i & 3) == 3 ? s.px[i] : s.px[i] > 252 ? s.px[i] - 3 : s.px[i] + 3);
-	tb_verify_result r = judge(&s, img, NULL);
+	uint8_t *mask = malloc(W * H * 4);
+	tb_verify_result r = judge(&s, img, mask);
 	CHECK(r.status == TB_STATUS_QUALITY_WARNING && r.warned_pixels > 0 && r.failed_pixels == 0,
 	      "3/255 off on nearest: %s (%d warned, %d failed)", tb_status_name(r.status), r.warned_pixels,
 	      r.failed_pixels);
+	int yellow = 0;
+	for (int i = 0; i < W * H; i++)
+		yellow += mask[i * 4] == 255 && mask[i * 4 + 1] == 255 && mask[i * 4 + 2] == 0;
+	CHECK(yellow == r.warned_pixels, "the mask is yellow where a pixel passed only relaxed: %d yellow, %d warned",
+	      yellow, r.warned_pixels);
+	free(mask);
 	for (int i = 0; i < W * H * 4; i++)
 		img[i] = (uint8_t)((i & 3) == 3 ? s.px[i] : s.px[i] > 240 ? s.px[i] - 12 : s.px[i] + 12);
 	r = judge(&s, img, NULL);
