@@ -162,14 +162,6 @@ static tb_status status_of(tb_result res)
 					 : TB_STATUS_INTERNAL_ERROR;
 }
 
-/* Worse of two verdicts: PASS < QUALITY_WARNING < NOT_SUPPORTED < FAIL. */
-static tb_status worse(tb_status a, tb_status b)
-{
-	static const int rank[TB_STATUS_COUNT] = { [TB_STATUS_PASS] = 0, [TB_STATUS_QUALITY_WARNING] = 1,
-						   [TB_STATUS_NOT_SUPPORTED] = 2, [TB_STATUS_FAIL] = 3 };
-	return rank[b] > rank[a] ? b : a;
-}
-
 void tb_case_result_free(tb_case_result *r)
 {
 	cJSON_Delete(r->metrics);
@@ -375,7 +367,7 @@ void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_
 			snprintf(r->reason + used, sizeof r->reason - used, "%s%s", used ? "; " : "",
 				 env.reason[0] ? env.reason : tb_status_name(own));
 		}
-		r->status = worse(r->status, own);
+		r->status = tb_status_worse(r->status, own);
 	}
 out:
 	tb_ref_target_destroy(ref);
@@ -696,7 +688,9 @@ int tb_run(const tb_run_config *cfg, const tb_case_list *list)
 	cJSON_Delete(envj);
 	cJSON_Delete(rs.cases);
 	cJSON_Delete(rs.backends);
-	bool bad = rs.counts[TB_STATUS_FAIL] || rs.counts[TB_STATUS_CRASH] || rs.counts[TB_STATUS_TIMEOUT];
+	bool bad = false;
+	for (int i = 0; i < TB_STATUS_COUNT; i++)
+		bad |= rs.counts[i] > 0 && tb_status_fails_run((tb_status)i);
 	return bad || !written ? 1 : 0;
 }
 

@@ -83,7 +83,7 @@ bool tb_cases_build(tb_case_list *list, char **specs, int nspecs, char **globs, 
 void tb_cases_free(tb_case_list *list);
 
 /* Runs every case on every backend; returns the exit status: 0 when nothing
- * failed, 1 when a case FAILed, crashed or timed out. */
+ * failed, 1 when a case ranks FAIL or worse (tb_status_fails_run). */
 int tb_run(const tb_run_config *cfg, const tb_case_list *list);
 
 /* Runs one case on an open device (the child's work, also used by tests). */

@@ -9,27 +9,48 @@
 #include <string.h>
 #include <unistd.h>
 
-static const char *const status_names[TB_STATUS_COUNT] = {
-	[TB_STATUS_PASS] = "PASS",
-	[TB_STATUS_QUALITY_WARNING] = "QUALITY_WARNING",
-	[TB_STATUS_FAIL] = "FAIL",
-	[TB_STATUS_NOT_SUPPORTED] = "NOT_SUPPORTED",
-	[TB_STATUS_INTERNAL_ERROR] = "INTERNAL_ERROR",
-	[TB_STATUS_CRASH] = "CRASH",
-	[TB_STATUS_TIMEOUT] = "TIMEOUT",
+/* The one table of statuses: name and rank (worse is higher). A case's
+ * verdict is the worst of its parts; INTERNAL_ERROR and the process-level
+ * failures rank above FAIL so that no error can leave a case PASS. */
+static const struct {
+	const char *name;
+	int rank;
+} statuses[TB_STATUS_COUNT] = {
+	[TB_STATUS_PASS] = { "PASS", 0 },
+	[TB_STATUS_QUALITY_WARNING] = { "QUALITY_WARNING", 1 },
+	[TB_STATUS_NOT_SUPPORTED] = { "NOT_SUPPORTED", 2 },
+	[TB_STATUS_FAIL] = { "FAIL", 3 },
+	[TB_STATUS_INTERNAL_ERROR] = { "INTERNAL_ERROR", 4 },
+	[TB_STATUS_TIMEOUT] = { "TIMEOUT", 5 },
+	[TB_STATUS_CRASH] = { "CRASH", 6 },
 };
 
 const char *tb_status_name(tb_status s)
 {
-	return s < TB_STATUS_COUNT ? status_names[s] : "UNKNOWN";
+	return (unsigned)s < TB_STATUS_COUNT ? statuses[s].name : "UNKNOWN";
 }
 
 tb_status tb_status_from_name(const char *name)
 {
 	for (int i = 0; i < TB_STATUS_COUNT; i++)
-		if (strcmp(status_names[i], name) == 0)
+		if (strcmp(statuses[i].name, name) == 0)
 			return (tb_status)i;
 	return TB_STATUS_COUNT;
+}
+
+int tb_status_rank(tb_status s)
+{
+	return (unsigned)s < TB_STATUS_COUNT ? statuses[s].rank : statuses[TB_STATUS_INTERNAL_ERROR].rank;
+}
+
+tb_status tb_status_worse(tb_status a, tb_status b)
+{
+	return tb_status_rank(b) > tb_status_rank(a) ? b : a;
+}
+
+bool tb_status_fails_run(tb_status s)
+{
+	return tb_status_rank(s) >= tb_status_rank(TB_STATUS_FAIL);
 }
 
 tb_verify_profile tb_verify_strict(const tb_caps *caps)

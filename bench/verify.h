@@ -40,6 +40,13 @@ typedef enum {
 const char *tb_status_name(tb_status s);
 /* TB_STATUS_COUNT when the name is unknown. */
 tb_status tb_status_from_name(const char *name);
+/* The order of verdicts, one table for every use: PASS < QUALITY_WARNING <
+ * NOT_SUPPORTED < FAIL < INTERNAL_ERROR < TIMEOUT < CRASH. An unknown value
+ * ranks as INTERNAL_ERROR. */
+int tb_status_rank(tb_status s);
+tb_status tb_status_worse(tb_status a, tb_status b);
+/* FAIL and everything ranked above it: the run's exit status is 1. */
+bool tb_status_fails_run(tb_status s);
 
 typedef struct tb_verify_profile {
 	const char *name;      /* "strict" or "relaxed" */

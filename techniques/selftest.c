@@ -10,6 +10,9 @@
  *   error       - create fails (INTERNAL_ERROR, never FAIL)
  *   unsupported - create reports NOT_SUPPORTED
  *   slow        - each frame sleeps `ms` milliseconds (timing tests)
+ *   validate_error, validate_fail, validate_warning - the image passes, the
+ *                 technique's own validate reports that status (the case
+ *                 must rank it: INTERNAL_ERROR above FAIL above PASS)
  */
 #include "bench/technique.h"
 
@@ -20,7 +23,7 @@
 #include <time.h>
 
 static const tb_option options[] = {
-	{ .name = "behaviour", .def = "pass", .allowed = "pass|fail|crash|hang|error|unsupported|slow",
+	{ .name = "behaviour", .def = "pass", .allowed = "pass|fail|crash|hang|error|unsupported|slow|validate_error|validate_fail|validate_warning",
 	  .help = "the fault to plant" },
 	{ .name = "ms", .def = "1", .case_prefix = "ms", .omit_default = true, .numeric = true, .min = 0, .max = 10000,
 	  .help = "frame time in milliseconds for behaviour=slow" },
@@ -88,6 +91,25 @@ static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
 	return TB_OK;
 }
 
+static tb_status validate(void *sp, tb_device *dev, tb_case_env *env)
+{
+	state *s = sp;
+	(void)dev;
+	static const struct {
+		const char *behaviour;
+		tb_status status;
+	} planted[] = { { "validate_error", TB_STATUS_INTERNAL_ERROR },
+			{ "validate_fail", TB_STATUS_FAIL },
+			{ "validate_warning", TB_STATUS_QUALITY_WARNING } };
+	for (size_t i = 0; i < sizeof planted / sizeof planted[0]; i++)
+		if (strcmp(s->behaviour, planted[i].behaviour) == 0) {
+			snprintf(env->reason, sizeof env->reason, "selftest: planted %s in validate",
+				 tb_status_name(planted[i].status));
+			return planted[i].status;
+		}
+	return TB_STATUS_PASS;
+}
+
 static void destroy(void *sp, tb_device *dev)
 {
 	(void)sp, (void)dev;
@@ -109,6 +131,7 @@ const tb_technique tb_technique_selftest = {
 	.create = create,
 	.draw = draw,
 	.reference = reference,
+	.validate = validate,
 	.destroy = destroy,
 	.release = release,
 };

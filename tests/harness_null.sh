@@ -40,9 +40,19 @@ check "the hang is TIMEOUT and the next case still runs" jsonl "$out/hang/result
 	"[r['status'] for r in rows]==['TIMEOUT','PASS']"
 
 "$tb" run --backend null selftest:behaviour=error selftest:behaviour=unsupported --out "$out/err" --quiet >/dev/null 2>&1
-check "INTERNAL_ERROR and NOT_SUPPORTED are not failures (exit 0)" test $? -eq 0
+check "an INTERNAL_ERROR fails the run (exit 1)" test $? -eq 1
 check "a harness error is INTERNAL_ERROR, never FAIL" jsonl "$out/err/results.jsonl" \
 	"[r['status'] for r in rows]==['INTERNAL_ERROR','NOT_SUPPORTED'] and 'planted' in rows[0]['reason']"
+"$tb" run --backend null selftest:behaviour=unsupported --out "$out/unsup" --quiet >/dev/null 2>&1
+check "NOT_SUPPORTED alone is not a failure (exit 0)" test $? -eq 0
+
+# A technique's validate outranks a passing image by the one status table:
+# an error there must never leave the case PASS.
+"$tb" run --backend null selftest:behaviour=validate_error selftest:behaviour=validate_fail \
+	selftest:behaviour=validate_warning --out "$out/validate" --quiet >/dev/null 2>&1
+check "validate's verdict ranks over the image's" jsonl "$out/validate/results.jsonl" \
+	"[r['status'] for r in rows]==['INTERNAL_ERROR','FAIL','QUALITY_WARNING'] \
+	 and all('planted' in r['reason'] for r in rows)"
 
 "$tb" run --backend null selftest:behaviour=pass --frames 7 --warmup 2 --out "$out/frames" --quiet >/dev/null 2>&1
 check "--frames N times exactly N frames" json "$out/frames/results.json" "d['cases'][0]['frame_ms']['n']==7"
