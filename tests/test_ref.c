@@ -732,17 +732,120 @@ static void test_level_range(void)
 	}
 	CHECK(missed == 0, "wide NEAREST/LINEAR ranges visit every column: %d misses, first column %d", missed,
 	      first_missed);
-	/* beyond the visit cap on a large level: a coarse but sound bound */
+	/* beyond the direct-visit cap on a large level: still exact */
 	static uint8_t big[128 * 64 * 4];
 	memset(big, 100, sizeof big);
 	tb_ref_image bimg = { 128, 64, big };
 	tb_ref_level_range(&bimg, &s, TB_FILTER_LINEAR, 0.0f, 100.0f, 0.0f, 60.0f, lo, hi);
-	CHECK(lo[0] <= 100 / 255.0f && hi[0] >= 100 / 255.0f, "LINEAR range of 100x60 texels on 128x64 stays sound, "
-							       "got [%g,%g]", lo[0], hi[0]);
+	CHECK(lo[0] == 100 / 255.0f && hi[0] == 100 / 255.0f, "LINEAR range of 100x60 texels on a flat 128x64 level "
+								"is that level's colour, got [%g,%g]", lo[0], hi[0]);
 	s.wrap_s = TB_WRAP_MIRRORED_REPEAT;
 	tb_ref_level_range(&img, &s, TB_FILTER_LINEAR, -1e9f, 1e9f, -1e9f, 1e9f, lo, hi);
 	CHECK(lo[0] <= 10 / 255.0f && hi[0] >= 1.0f, "LINEAR MIRRORED range of a huge interval covers all, got [%g,%g]",
 	      lo[0], hi[0]);
+}
+
+/* The range of every result over a footprint, by the definition: every quad
+ * (or texel) the unwrapped interval meets, each at its weight corners. */
+static void brute_range(const tb_ref_image *img, const tb_sampler_desc *s, tb_filter f, float u0, float u1, float v0,
+			float v1, float lo[4], float hi[4])
+{
+	for (int k = 0; k < 4; k++) {
+		lo[k] = INFINITY;
+		hi[k] = -INFINITY;
+	}
+	bool lin = f == TB_FILTER_LINEAR;
+	float x0 = lin ? u0 - 0.5f : u0, x1 = lin ? u1 - 0.5f : u1, y0 = lin ? v0 - 0.5f : v0, y1 = lin ? v1 - 0.5f : v1;
+	int ia = (int)floorf(x0), ib = (int)floorf(x1), ja = (int)floorf(y0), jb = (int)floorf(y1);
+	for (int j = ja; j <= jb; j++)
+		for (int i = ia; i <= ib; i++) {
+			float t[4][4], r[4];
+			tb_ref_texel(img, s, i, j, t[0]);
+			if (!lin) {
+				for (int k = 0; k < 4; k++) {
+					lo[k] = fminf(lo[k], t[0][k]);
+					hi[k] = fmaxf(hi[k], t[0][k]);
+				}
+				continue;
+			}
+			tb_ref_texel(img, s, i + 1, j, t[1]);
+			tb_ref_texel(img, s, i, j + 1, t[2]);
+			tb_ref_texel(img, s, i + 1, j + 1, t[3]);
+			float a[2] = { i == ia ? x0 - floorf(x0) : 0, i == ib ? x1 - floorf(x1) : 1 };
+			float b[2] = { j == ja ? y0 - floorf(y0) : 0, j == jb ? y1 - floorf(y1) : 1 };
+			for (int n = 0; n < 4; n++) {
+				float wa = a[n & 1], wb = b[n >> 1];
+				for (int k = 0; k < 4; k++) {
+					float top = t[0][k] + wa * (t[1][k] - t[0][k]), bot = t[2][k] + wa * (t[3][k] - t[2][k]);
+					r[k] = top + wb * (bot - top);
+					lo[k] = fminf(lo[k], r[k]);
+					hi[k] = fmaxf(hi[k], r[k]);
+				}
+			}
+		}
+}
+
+/* Footprints too large to visit quad by quad are exact too (the range was
+ * once the whole level's there): a lone bright texel outside a 110x85-quad
+ * footprint of a 256x128 level stays out, and random large footprints on
+ * every wrap give the brute-force range, with and without the pyramid. */
+static void test_large_range(void)
+{
+	check_section = "large footprints";
+	enum { BW = 256, BH = 128 };
+	static uint8_t px[BW * BH * 4];
+	memset(px, 100, sizeof px);
+	memset(&px[(100 * BW + 200) * 4], 255, 4);
+	tb_ref_texture tex = { .type = TB_TEXTURE_2D, .levels = 1 };
+	tex.image[0][0] = (tb_ref_image){ BW, BH, px };
+	tb_sampler_desc s = sampler(TB_FILTER_LINEAR, TB_FILTER_LINEAR, TB_MIP_NONE, TB_WRAP_REPEAT, TB_WRAP_REPEAT);
+	float lo[4], hi[4], blo[4], bhi[4];
+	tb_ref_lookup_range(&tex, &s, 10.5f / BW, 120.5f / BW, 5.5f / BH, 90.5f / BH, -1, -1, lo, hi);
+	CHECK(hi[0] == 100 / 255.0f, "a texel outside a large footprint is not in its range: max red %g", hi[0] * 255);
+	tb_ref_lookup_range(&tex, &s, 150.5f / BW, 220.5f / BW, 50.5f / BH, 110.5f / BH, -1, -1, lo, hi);
+	CHECK(hi[0] == 1.0f && lo[0] == 100 / 255.0f, "a texel inside it is: [%g, %g]", lo[0] * 255, hi[0] * 255);
+	tb_ref_minmax *mm = tb_ref_minmax_build(&tex.image[0][0]);
+	tex.minmax[0][0] = mm;
+	tb_ref_lookup_range(&tex, &s, 10.5f / BW, 120.5f / BW, 5.5f / BH, 90.5f / BH, -1, -1, lo, hi);
+	CHECK(mm && hi[0] == 100 / 255.0f, "the same through the pyramid: max red %g", hi[0] * 255);
+	tb_ref_minmax_free(mm);
+
+	static const int sizes[][2] = { { 37, 23 }, { 64, 64 }, { 100, 60 }, { 1, 50 }, { 45, 2 } };
+	int mismatches = 0;
+	for (size_t z = 0; z < sizeof sizes / sizeof sizes[0]; z++) {
+		int w = sizes[z][0], h = sizes[z][1];
+		uint8_t *img = malloc((size_t)w * h * 4);
+		for (int i = 0; i < w * h * 4; i++)
+			img[i] = (uint8_t)(rng() & 255);
+		tb_ref_texture t = { .type = TB_TEXTURE_2D, .levels = 1 };
+		t.image[0][0] = (tb_ref_image){ w, h, img };
+		tb_ref_minmax *m = tb_ref_minmax_build(&t.image[0][0]);
+		for (int trial = 0; trial < 240; trial++) {
+			tb_wrap ws = wraps[trial % 4], wt = wraps[(trial / 4) % 4];
+			tb_filter f = (trial / 16) % 2 ? TB_FILTER_LINEAR : TB_FILTER_NEAREST;
+			tb_sampler_desc sd = sampler(f, f, TB_MIP_NONE, ws, wt);
+			sd.border_color[0] = 0.5f;
+			sd.border_color[3] = 1.0f;
+			float u0 = (float)(rng() % 4000) / 20.0f - 100.0f, v0 = (float)(rng() % 4000) / 20.0f - 100.0f;
+			float u1 = u0 + 33.0f + (float)(rng() % 3000) / 20.0f, v1 = v0 + 33.0f + (float)(rng() % 3000) / 20.0f;
+			t.minmax[0][0] = trial % 2 ? m : NULL;
+			tb_ref_lookup_range(&t, &sd, u0 / (float)w, u1 / (float)w, v0 / (float)h, v1 / (float)h, -1, -1, lo, hi);
+			brute_range(&t.image[0][0], &sd, f, u0 / (float)w * (float)w, u1 / (float)w * (float)w,
+				    v0 / (float)h * (float)h, v1 / (float)h * (float)h, blo, bhi);
+			bool same = true;
+			for (int k = 0; k < 4; k++)
+				same &= fabsf(lo[k] - blo[k]) < 1e-6f && fabsf(hi[k] - bhi[k]) < 1e-6f;
+			if (!same && mismatches++ < 3)
+				CHECK(false, "%dx%d wraps %d/%d %s u [%g,%g] v [%g,%g]%s: red [%g,%g], brute force [%g,%g]", w,
+				      h, ws, wt, f ? "LINEAR" : "NEAREST", u0, u1, v0, v1, trial % 2 ? " (pyramid)" : "",
+				      lo[0] * 255, hi[0] * 255, blo[0] * 255, bhi[0] * 255);
+		}
+		tb_ref_minmax_free(m);
+		free(img);
+	}
+	CHECK(mismatches == 0, "large footprints equal the brute-force range: %d mismatches in %d", mismatches,
+	      (int)(sizeof sizes / sizeof sizes[0]) * 240);
+	check_section = NULL;
 }
 
 /* Soundness: every sample at a point of the interval lies in the range, and
@@ -962,6 +1065,7 @@ int main(void)
 	test_cube_sample();
 	test_level_range();
 	test_range_contains_samples();
+	test_large_range();
 	test_lookup_range();
 	test_cube_range();
 	time_ranges();

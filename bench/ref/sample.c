@@ -12,14 +12,17 @@
 #include "sample.h"
 
 #include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
 int tb__ref_defect_wrap;
 
 /* Texel indices saturate here so index arithmetic cannot overflow. */
 #define IDX_LIMIT (1 << 29)
-/* Most quads (or texels) a level range visits before it falls back to a
- * coarser sound superset (the whole level, or [0,1]). */
-#define RANGE_VISIT_CAP 4096
+/* Footprints of more quads (or texels) than this are split into their
+ * boundary, visited quad by quad, and their interior, whose range is the
+ * min/max of a rectangle of texels (exact either way). */
+#define RANGE_DIRECT_CAP 1024
 
 /* RGBA8 to float, c / 255 (folded at compile time, correctly rounded). */
 #define U1(i) (float)(i) / 255.0f
@@ -463,27 +466,245 @@ static axis axis_range(tb_wrap mode, int n, bool linear, float c0, float c1)
 	return x;
 }
 
-/* Sound superset when an interval is too wide to visit: every texel of the
- * level (plus the border colour), or [0,1] when the level is large too. */
-static void range_whole(const source *c, const tb_ref_image *img, float lo[4], float hi[4])
+/* --- min/max pyramids: exact ranges over large footprints ----------------- */
+
+/* Level p of the pyramid has nodes of 2^p x 2^p texels (clipped at the
+ * image's edge), each the min and max RGBA8 of its texels; p = 0 are the
+ * texels themselves. */
+#define MM_MAX 32
+struct tb_ref_minmax {
+	int top;               /* the level with one node */
+	int w[MM_MAX], h[MM_MAX];
+	uint8_t *node[MM_MAX]; /* [1..top]: w*h nodes of 8 bytes, min RGBA then max RGBA */
+};
+
+void tb_ref_minmax_free(tb_ref_minmax *m)
 {
-	bool border = !c->seamless &&
-		      (c->s->wrap_s == TB_WRAP_CLAMP_TO_BORDER || c->s->wrap_t == TB_WRAP_CLAMP_TO_BORDER);
-	if (!c->seamless && img->rgba && (long)img->width * img->height <= RANGE_VISIT_CAP) {
+	if (!m)
+		return;
+	for (int p = 1; p <= m->top; p++)
+		free(m->node[p]);
+	free(m);
+}
+
+tb_ref_minmax *tb_ref_minmax_build(const tb_ref_image *img)
+{
+	if (!img->rgba || img->width <= 0 || img->height <= 0)
+		return NULL;
+	tb_ref_minmax *m = calloc(1, sizeof *m);
+	if (!m)
+		return NULL;
+	m->w[0] = img->width;
+	m->h[0] = img->height;
+	for (int p = 1; p < MM_MAX && (m->w[p - 1] > 1 || m->h[p - 1] > 1); p++) {
+		int w = (m->w[p - 1] + 1) / 2, h = (m->h[p - 1] + 1) / 2;
+		uint8_t *n = malloc((size_t)w * (size_t)h * 8);
+		if (!n) {
+			tb_ref_minmax_free(m);
+			return NULL;
+		}
+		m->top = p;
+		m->w[p] = w;
+		m->h[p] = h;
+		m->node[p] = n;
+		for (int j = 0; j < h; j++)
+			for (int i = 0; i < w; i++) {
+				uint8_t *d = &n[((size_t)j * (size_t)w + (size_t)i) * 8];
+				memset(d, 255, 4);
+				memset(d + 4, 0, 4);
+				for (int cj = 2 * j; cj <= 2 * j + 1 && cj < m->h[p - 1]; cj++)
+					for (int ci = 2 * i; ci <= 2 * i + 1 && ci < m->w[p - 1]; ci++) {
+						const uint8_t *lo, *hi;
+						if (p == 1) {
+							lo = hi = img->rgba + ((size_t)cj * (size_t)img->width + (size_t)ci) * 4;
+						} else {
+							lo = &m->node[p - 1][((size_t)cj * (size_t)m->w[p - 1] + (size_t)ci) * 8];
+							hi = lo + 4;
+						}
+						for (int k = 0; k < 4; k++) {
+							d[k] = lo[k] < d[k] ? lo[k] : d[k];
+							d[4 + k] = hi[k] > d[4 + k] ? hi[k] : d[4 + k];
+						}
+					}
+			}
+	}
+	return m;
+}
+
+static void range_add8(float lo[4], float hi[4], const uint8_t *mn, const uint8_t *mx)
+{
+	for (int k = 0; k < 4; k++) {
+		lo[k] = minf(lo[k], unorm8[mn[k]]);
+		hi[k] = maxf(hi[k], unorm8[mx[k]]);
+	}
+}
+
+/* Adds the texels of [i0,i1] x [j0,j1] (inside the image) under node
+ * (ni, nj) of level p: whole nodes inside the rectangle, children of those
+ * it cuts. */
+static void mm_visit(const tb_ref_image *img, const tb_ref_minmax *m, int p, int ni, int nj, const int r[4],
+		     float lo[4], float hi[4])
+{
+	int x0 = ni << p, y0 = nj << p;
+	int x1 = x0 + (1 << p) - 1, y1 = y0 + (1 << p) - 1;
+	x1 = x1 < img->width - 1 ? x1 : img->width - 1;
+	y1 = y1 < img->height - 1 ? y1 : img->height - 1;
+	if (x1 < r[0] || x0 > r[1] || y1 < r[2] || y0 > r[3])
+		return;
+	if (p == 0) {
+		const uint8_t *t = img->rgba + ((size_t)y0 * (size_t)img->width + (size_t)x0) * 4;
+		range_add8(lo, hi, t, t);
+		return;
+	}
+	if (x0 >= r[0] && x1 <= r[1] && y0 >= r[2] && y1 <= r[3]) {
+		const uint8_t *n = &m->node[p][((size_t)nj * (size_t)m->w[p] + (size_t)ni) * 8];
+		range_add8(lo, hi, n, n + 4);
+		return;
+	}
+	for (int b = 0; b < 2; b++)
+		for (int a = 0; a < 2; a++)
+			if (2 * ni + a < m->w[p - 1] && 2 * nj + b < m->h[p - 1])
+				mm_visit(img, m, p - 1, 2 * ni + a, 2 * nj + b, r, lo, hi);
+}
+
+/* Texels [i0,i1] x [j0,j1] of an image (indices inside it). */
+static void rect_range(const tb_ref_image *img, const tb_ref_minmax *m, int i0, int i1, int j0, int j1,
+		       float lo[4], float hi[4])
+{
+	if (i0 > i1 || j0 > j1 || !img->rgba)
+		return;
+	if (m && m->w[0] == img->width && m->h[0] == img->height) {
+		mm_visit(img, m, m->top, 0, 0, (const int[4]){ i0, i1, j0, j1 }, lo, hi);
+		return;
+	}
+	for (int j = j0; j <= j1; j++)
+		for (int i = i0; i <= i1; i++) {
+			const uint8_t *t = img->rgba + ((size_t)j * (size_t)img->width + (size_t)i) * 4;
+			range_add8(lo, hi, t, t);
+		}
+}
+
+/* The wrapped texel intervals an unwrapped index interval [i0, i1] reads:
+ * at most three for the repeats (one per period it meets), one for the
+ * clamps; border: it also reads the border colour. */
+typedef struct pieces {
+	int n, lo[3], hi[3];
+	bool border;
+} pieces;
+
+static pieces wrap_pieces(tb_wrap mode, int size, int i0, int i1)
+{
+	pieces p = { 0 };
+	switch (mode) {
+	case TB_WRAP_CLAMP_TO_EDGE:
+		p.lo[0] = clampi(i0, 0, size - 1);
+		p.hi[0] = clampi(i1, 0, size - 1);
+		p.n = 1;
+		return p;
+	case TB_WRAP_CLAMP_TO_BORDER:
+		p.border = i0 < 0 || i1 >= size;
+		if (i1 >= 0 && i0 < size) {
+			p.lo[0] = i0 > 0 ? i0 : 0;
+			p.hi[0] = i1 < size - 1 ? i1 : size - 1;
+			p.n = 1;
+		}
+		return p;
+	default: /* REPEAT, MIRRORED_REPEAT: monotonic within each aligned period of size texels */
+		if ((long)i1 - i0 + 1 >= 2L * size) {
+			p.lo[0] = 0;
+			p.hi[0] = size - 1;
+			p.n = 1;
+			return p;
+		}
+		for (int k = (int)floorf((float)i0 / (float)size); p.n < 3 && (long)k * size <= i1; k++) {
+			long a = (long)k * size > i0 ? (long)k * size : i0, b = (long)k * size + size - 1 < i1 ? (long)k * size + size - 1 : i1;
+			int wa = tb_ref_wrap(mode, (int)a, size), wb = tb_ref_wrap(mode, (int)b, size);
+			p.lo[p.n] = wa < wb ? wa : wb;
+			p.hi[p.n] = wa < wb ? wb : wa;
+			p.n++;
+		}
+		return p;
+	}
+}
+
+static void src_texel(const source *c, const tb_ref_image *img, int level, int i, int j, float out[4])
+{
+	if (c->seamless)
+		tb_ref_cube_texel_seamless(c->tex, c->face, level, i, j, out);
+	else
+		tb_ref_texel(img, c->s, i, j, out);
+}
+
+/* Every texel of unwrapped [i0,i1] x [j0,j1], exactly. */
+static void texel_rect_range(const source *c, const tb_ref_image *img, int level, int i0, int i1, int j0, int j1,
+			     float lo[4], float hi[4])
+{
+	const tb_ref_minmax *m = c->tex ? c->tex->minmax[c->face][level] : NULL;
+	if (c->seamless) { /* the face's own texels, then the ring taken from its neighbours */
 		float t[4];
-		for (int j = 0; j < img->height; j++)
-			for (int i = 0; i < img->width; i++) {
-				read_texel(img, i, j, t);
+		rect_range(img, m, clampi(i0, 0, img->width - 1), clampi(i1, 0, img->width - 1),
+			   clampi(j0, 0, img->height - 1), clampi(j1, 0, img->height - 1), lo, hi);
+		for (int j = j0; j <= j1; j++) {
+			bool row_inside = j >= 0 && j < img->height;
+			for (int i = i0; i <= i1; i++) {
+				if (row_inside && i == 0 && i1 >= img->width - 1)
+					i = img->width; /* the inside is done */
+				if (row_inside && i >= 0 && i < img->width)
+					continue;
+				if (i > i1)
+					break;
+				src_texel(c, img, level, i, j, t);
 				range_add(lo, hi, t);
 			}
-	} else {
-		for (int k = 0; k < 4; k++) {
-			lo[k] = fminf(lo[k], 0.0f);
-			hi[k] = fmaxf(hi[k], 1.0f);
+		}
+		return;
+	}
+	pieces px = wrap_pieces(c->s->wrap_s, img->width, i0, i1), py = wrap_pieces(c->s->wrap_t, img->height, j0, j1);
+	for (int b = 0; b < py.n; b++)
+		for (int a = 0; a < px.n; a++)
+			rect_range(img, m, px.lo[a], px.hi[a], py.lo[b], py.hi[b], lo, hi);
+	if ((px.border || py.border) && (px.n || py.border) && (py.n || px.border))
+		range_add(lo, hi, c->s->border_color);
+}
+
+/* One quad's results over weights [a0,a1] x [b0,b1]: a bilinear function
+ * of the weights takes its extremes at their corners. */
+static void quad_range(const source *c, const tb_ref_image *img, int level, int i, int j, float a0, float a1,
+		       float b0, float b1, float lo[4], float hi[4])
+{
+	float t00[4], t10[4], t01[4], t11[4], r[4];
+	src_texel(c, img, level, i, j, t00);
+	src_texel(c, img, level, i + 1, j, t10);
+	src_texel(c, img, level, i, j + 1, t01);
+	src_texel(c, img, level, i + 1, j + 1, t11);
+	const float wa[2] = { a0, a1 }, wb[2] = { b0, b1 };
+	for (int n = 0; n < 4; n++) {
+		bilerp(t00, t10, t01, t11, wa[n & 1], wb[n >> 1], r);
+		range_add(lo, hi, r);
+	}
+}
+
+/* A footprint too large to visit quad by quad: the quads on its boundary
+ * (partial weights) one by one, the interior (all weights) as the texels it
+ * covers. */
+static void large_range(const source *c, int level, const tb_ref_image *img, bool linear, axis x, axis y,
+			float lo[4], float hi[4])
+{
+	if (!linear) {
+		texel_rect_range(c, img, level, x.a, x.b, y.a, y.b, lo, hi);
+		return;
+	}
+	for (int j = y.a; j <= y.b; j++) {
+		float b0 = j == y.a ? y.w_lo : 0.0f, b1 = j == y.b ? y.w_hi : 1.0f;
+		bool edge_row = j == y.a || j == y.b;
+		for (int i = x.a; i <= x.b; i = edge_row || i == x.b || x.b - x.a < 2 ? i + 1 : x.b) {
+			float a0 = i == x.a ? x.w_lo : 0.0f, a1 = i == x.b ? x.w_hi : 1.0f;
+			quad_range(c, img, level, i, j, a0, a1, b0, b1, lo, hi);
 		}
 	}
-	if (border)
-		range_add(lo, hi, c->s->border_color);
+	/* interior quads x.a+1 .. x.b-1 read texels x.a+1 .. x.b */
+	if (x.b - x.a >= 2 && y.b - y.a >= 2)
+		texel_rect_range(c, img, level, x.a + 1, x.b, y.a + 1, y.b, lo, hi);
 }
 
 /* Texels of row j, columns i0 .. i0+n-1, each fetched once. */
@@ -518,8 +739,8 @@ static void level_range(const source *c, int level, const tb_ref_image *img, tb_
 	axis x = axis_range(c->seamless ? TB_WRAP_CLAMP_TO_EDGE : c->s->wrap_s, img->width, linear, u0, u1);
 	axis y = axis_range(c->seamless ? TB_WRAP_CLAMP_TO_EDGE : c->s->wrap_t, img->height, linear, v0, v1);
 	range_empty(lo, hi);
-	if ((long)(x.b - x.a + 1) * (long)(y.b - y.a + 1) > RANGE_VISIT_CAP) {
-		range_whole(c, img, lo, hi);
+	if ((long)(x.b - x.a + 1) * (long)(y.b - y.a + 1) > RANGE_DIRECT_CAP) {
+		large_range(c, level, img, linear, x, y, lo, hi);
 		return;
 	}
 	int wi[STRIP + 1], extra = linear ? 1 : 0;

@@ -24,10 +24,16 @@ typedef struct tb_ref_image {
 	const uint8_t *rgba;
 } tb_ref_image;
 
+/* Min/max pyramid of one image (opaque): exact colour ranges over large
+ * footprints in logarithmic time. Optional: without one, ranges visit
+ * every texel of the footprint (exact too, only slower). */
+typedef struct tb_ref_minmax tb_ref_minmax;
+
 typedef struct tb_ref_texture {
 	tb_texture_type type; /* 2D or CUBE */
 	int levels;           /* levels present in image[face][0..levels-1] */
 	tb_ref_image image[6][TB_MAX_LEVELS]; /* [face][level]; 2D uses face 0 */
+	const tb_ref_minmax *minmax[6][TB_MAX_LEVELS]; /* optional, borrowed (tb_ref_minmax_build) */
 } tb_ref_texture;
 
 /* Which legal rounding NEAREST_MIPMAP_* uses for the reference image. */
@@ -107,5 +113,37 @@ void tb_ref_lookup_range(const tb_ref_texture *tex, const tb_sampler_desc *s, fl
  * superset of the (s,t) it reaches there; seamless when s->seamless_cube. */
 void tb_ref_lookup_range_cube(const tb_ref_texture *tex, const tb_sampler_desc *s, const float r[3], float dir_tol,
 			      float lambda0, float lambda1, float lo[4], float hi[4]);
+
+/* Builds the pyramid of an image (NULL when out of memory or empty). */
+tb_ref_minmax *tb_ref_minmax_build(const tb_ref_image *img);
+void tb_ref_minmax_free(tb_ref_minmax *m);
+
+/* --- weight-consistent membership for the verifier ------------------------ */
+
+/* What a lookup's result c must satisfy: its image out = a + m c under the
+ * (affine) rest of the fragment shader lies in [lo, hi] on every output
+ * channel (bounds may be infinite). One filter result is one set of weights
+ * for all four channels, as VK-GL-CTS's lookup verifier holds it
+ * (isLinearRangeValid, tcuTexLookupVerifier.cpp): unions of per-channel
+ * ranges would accept colours no single set of weights produces. */
+typedef struct tb_ref_accept {
+	float a[4];
+	float m[4][4];    /* out_i = a_i + sum_j m[i][j] c_j */
+	float lo[4], hi[4];
+	float tol;        /* search slack in texture colour units (> 0): the weights
+			   * are searched on a grid fine enough that a legal result
+			   * is within tol of a grid point in every channel */
+} tb_ref_accept;
+
+/* Is some result the rules allow for a lookup in [s0,s1] x [t0,t1] with
+ * lambda in [lambda0, lambda1] (the same candidates as tb_ref_lookup_range)
+ * accepted by acc? 1 yes, 0 no, -1 too many candidates to search (the
+ * caller decides another way, e.g. with the per-channel range). */
+int tb_ref_lookup_allows(const tb_ref_texture *tex, const tb_sampler_desc *s, float s0, float s1, float t0,
+			 float t1, float lambda0, float lambda1, const tb_ref_accept *acc);
+
+/* The same for a cube lookup in the box of directions r +- dir_tol. */
+int tb_ref_lookup_allows_cube(const tb_ref_texture *tex, const tb_sampler_desc *s, const float r[3], float dir_tol,
+			      float lambda0, float lambda1, const tb_ref_accept *acc);
 
 #endif
