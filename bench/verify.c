@@ -59,6 +59,7 @@ tb_verify_profile tb_verify_strict(const tb_caps *caps)
 	return (tb_verify_profile){
 		.name = "strict",
 		.subtexel_bits = caps->subtexel_bits > 0 ? caps->subtexel_bits : 8,
+		.coord_bits = 20, /* VK-GL-CTS's texture filtering tests: 20 of float's 24 */
 		.lod_bits = caps->mipmap_bits > 0 ? caps->mipmap_bits : 6,
 		.color_bits = 7, /* 8-bit framebuffer, minus one */
 		.vulkan_rho = vk,
@@ -71,12 +72,67 @@ tb_verify_profile tb_verify_relaxed(const tb_caps *caps)
 	tb_verify_profile p = tb_verify_strict(caps);
 	p.name = "relaxed";
 	p.subtexel_bits = 4;
+	p.coord_bits = 16;
 	p.lod_bits = 4;
 	p.color_bits = 6;
 	p.vulkan_rho = true;
+	p.loose_coverage = true;
 	p.aniso_extra_texels = 1;
-	p.aniso_finer_levels = 3;
+	p.aniso_finer_levels = 1;
 	return p;
+}
+
+/* The textures of every draw and unit, with min/max pyramids for the
+ * levels large enough to need them (exact ranges over large footprints). */
+typedef struct verify_ctx {
+	const tb_ref_target *ref;
+	tb_ref_texture tex[TB_REF_MAX_DRAWS][TB_MAX_TEXTURES];
+	bool present[TB_REF_MAX_DRAWS][TB_MAX_TEXTURES];
+} verify_ctx;
+
+/* Pyramids pay off above this many texels; smaller levels are visited. */
+#define PYRAMID_MIN_TEXELS 4096
+
+static verify_ctx *ctx_create(const tb_ref_target *ref)
+{
+	verify_ctx *v = calloc(1, sizeof *v);
+	if (!v)
+		return NULL;
+	v->ref = ref;
+	for (int d = 0; d < ref->draws && d < TB_REF_MAX_DRAWS; d++)
+		for (int u = 0; u < TB_MAX_TEXTURES; u++) {
+			const tb_ref_texture *t = ref->draw[d].textures[u];
+			if (!t)
+				continue;
+			v->present[d][u] = true;
+			v->tex[d][u] = *t;
+			int faces = t->type == TB_TEXTURE_CUBE ? 6 : 1;
+			for (int f = 0; f < faces; f++)
+				for (int l = 0; l < t->levels && l < TB_MAX_LEVELS; l++) {
+					const tb_ref_image *img = &t->image[f][l];
+					/* a texture another draw shares gets its own (cheap) copy */
+					if (!t->minmax[f][l] && (long)img->width * img->height >= PYRAMID_MIN_TEXELS)
+						v->tex[d][u].minmax[f][l] = tb_ref_minmax_build(img);
+				}
+		}
+	return v;
+}
+
+static void ctx_destroy(verify_ctx *v)
+{
+	if (!v)
+		return;
+	for (int d = 0; d < TB_REF_MAX_DRAWS; d++)
+		for (int u = 0; u < TB_MAX_TEXTURES; u++) {
+			if (!v->present[d][u])
+				continue;
+			const tb_ref_texture *orig = v->ref->draw[d].textures[u];
+			for (int f = 0; f < 6; f++)
+				for (int l = 0; l < TB_MAX_LEVELS; l++)
+					if (v->tex[d][u].minmax[f][l] != orig->minmax[f][l])
+						tb_ref_minmax_free((tb_ref_minmax *)v->tex[d][u].minmax[f][l]);
+		}
+	free(v);
 }
 
 static bool sampler_is_linear(const tb_sampler_desc *s)
@@ -120,8 +176,15 @@ static void lod_interval(const tb_ref_target *ref, int x, int y, int k, const tb
 			tb_ref_rho_bounds(d[0], d[1], d[2], d[3], p->vulkan_rho, &lo, &hi);
 			/* Anisotropy: lambda = log2(Pmax / N) with N up to the maximum
 			 * anisotropy (Vulkan's eta), Pmax estimated as loosely as rho.
-			 * The relaxed profile accepts levels a few finer (more taps
-			 * than the maximum, as llvmpipe takes near the horizon). */
+			 * The relaxed profile accepts one level finer: llvmpipe (Mesa
+			 * 22.3, gallivm lp_bld_sample.c lp_build_lod_selector) takes
+			 * the level as itrunc(lambda), not by either rounding, and
+			 * filters it with an elliptical (Heckbert EWA) footprint over
+			 * the whole pixel ellipse plus one texel (lp_bld_sample_soa.c
+			 * lp_build_sample_aniso): a finer level, but taps that cover
+			 * the footprint, so the colour stays inside its range. Measured
+			 * here: with no finer level, 19 horizon pixels of the npot
+			 * 16x case fail on gl and vk; with one, none. */
 			if (s->max_anisotropy > 1)
 				lo = ldexpf(lo / s->max_anisotropy, -p->aniso_finer_levels);
 			rlo = fminf(rlo, lo);
@@ -134,62 +197,150 @@ static void lod_interval(const tb_ref_target *ref, int x, int y, int k, const tb
 	*l1 = fmaxf(s->min_lod, fminf(s->max_lod, log2f(rhi) + bias + prec));
 }
 
-/* Colour range of lookup k of the record at (x, y). widen: extra
- * coordinate slack in pixels (1 when judging a neighbour's pixel). */
-static bool lookup_range(const tb_ref_target *ref, int x, int y, int k, const tb_verify_profile *p, float widen,
-			 float lo[4], float hi[4])
+/* Error of a float that carries `bits` accurate bits of its 24 (VK-GL-CTS
+ * computeFloatingPointError): one unit in its last accurate place. */
+static float float_error(float v, int bits)
 {
+	int e;
+	frexpf(fabsf(v), &e); /* |v| = m 2^e, m in [0.5, 1) */
+	return v == 0.0f ? 0.0f : ldexpf(1.0f, e - bits);
+}
+
+/* Where lookup k of the record at (x, y) may have sampled: its LOD interval
+ * and, per coordinate, the slack (normalised units) around the recorded
+ * coordinate. widen: extra slack in pixel steps (1 when judging a
+ * neighbour's record). */
+typedef struct lookup_box {
+	const tb_ref_lookup *l;
+	const tb_ref_texture *tex;
+	const tb_sampler_desc *s;
+	float l0, l1, tol[3];
+} lookup_box;
+
+static bool lookup_box_of(const verify_ctx *v, int x, int y, int k, const tb_verify_profile *p, float widen,
+			  lookup_box *b)
+{
+	const tb_ref_target *ref = v->ref;
 	const tb_ref_pixel *px = &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x];
 	const tb_ref_lookup *l = &px->lookup[k];
-	const tb_ref_draw_desc *d = &ref->draw[px->draw];
-	const tb_ref_texture *tex = d->textures[l->unit];
-	const tb_sampler_desc *s = &d->samplers[l->unit];
-	if (!tex)
+	if (px->draw >= TB_REF_MAX_DRAWS || !v->present[px->draw][l->unit])
 		return false;
+	b->l = l;
+	b->tex = &v->tex[px->draw][l->unit];
+	b->s = &ref->draw[px->draw].samplers[l->unit];
 	int w, h;
 	tb_ref_lookup_size(ref, px, k, &w, &h);
-	float l0, l1;
-	lod_interval(ref, x, y, k, p, &l0, &l1);
-	/* Coordinate slack: the sub-texel precision, float interpolation error
-	 * growing with the coordinate's magnitude, the anisotropic footprint
-	 * along the major axis, and any extra pixel steps. */
+	lod_interval(ref, x, y, k, p, &b->l0, &b->l1);
+	/* Coordinate slack (VK-GL-CTS computeNonNormalizedCoordBounds): the
+	 * float error of the interpolated coordinate, the sub-texel precision,
+	 * the anisotropic footprint along the major axis, and any extra pixel
+	 * steps. The anisotropic filter itself is implementation-defined
+	 * (Vulkan lets it replace even magnification): the relaxed profile
+	 * accepts a footprint one level-0 texel wider, as elliptical (EWA)
+	 * filters with a unit-radius minimum take. */
 	float step = ldexpf(1.0f, -p->subtexel_bits);
-	float foot = widen + (s->max_anisotropy > 1 ? 0.5f : 0.0f);
-	/* The anisotropic filter itself is implementation-defined (Vulkan lets
-	 * it replace even magnification): the relaxed profile accepts a
-	 * footprint one level-0 texel wider, as elliptical (EWA) filters with a
-	 * unit-radius minimum take. */
-	float aniso_texels = s->max_anisotropy > 1 ? p->aniso_extra_texels : 0;
-	float tol[3];
+	float foot = widen + (b->s->max_anisotropy > 1 ? 0.5f : 0.0f);
+	float aniso_texels = b->s->max_anisotropy > 1 ? p->aniso_extra_texels : 0;
 	for (int c = 0; c < 3; c++) {
 		float size = c == 0 ? (float)w : (float)h;
-		tol[c] = (step + aniso_texels) / size + fabsf(l->coord[c]) * 1e-5f +
-			 foot * (fabsf(l->ddx[c]) + fabsf(l->ddy[c]));
-	}
-	if (l->cube) {
-		float tmax = fmaxf(tol[0], fmaxf(tol[1], tol[2]));
-		tb_ref_lookup_range_cube(tex, s, l->coord, tmax, l0, l1, lo, hi);
-	} else {
-		tb_ref_lookup_range(tex, s, l->coord[0] - tol[0], l->coord[0] + tol[0], l->coord[1] - tol[1],
-				    l->coord[1] + tol[1], l0, l1, lo, hi);
+		b->tol[c] = (step + aniso_texels) / size + float_error(l->coord[c], p->coord_bits) +
+			    foot * (fabsf(l->ddx[c]) + fabsf(l->ddy[c]));
 	}
 	return true;
 }
 
-/* Does the fragment shader of the record at (x, y), fed with any colours its
- * lookups may return, give the rendered pixel? */
-static bool record_allows(const tb_ref_target *ref, int x, int y, const uint8_t rendered[4],
-			  const tb_verify_profile *p, float widen)
+/* Colour range of lookup k of the record at (x, y), channel by channel. */
+static bool lookup_range(const verify_ctx *v, int x, int y, int k, const tb_verify_profile *p, float widen,
+			 float lo[4], float hi[4])
 {
+	lookup_box b;
+	if (!lookup_box_of(v, x, y, k, p, widen, &b))
+		return false;
+	const float *c = b.l->coord;
+	if (b.l->cube)
+		tb_ref_lookup_range_cube(b.tex, b.s, c, fmaxf(b.tol[0], fmaxf(b.tol[1], b.tol[2])), b.l0, b.l1, lo, hi);
+	else
+		tb_ref_lookup_range(b.tex, b.s, c[0] - b.tol[0], c[0] + b.tol[0], c[1] - b.tol[1], c[1] + b.tol[1], b.l0,
+				    b.l1, lo, hi);
+	return true;
+}
+
+/* The fragment shader of the record at (x, y) as a function of its one
+ * lookup's colour: affine (out = a + m c) when probing says so. */
+static bool shader_affine(const tb_ref_target *ref, int x, int y, float a[4], float m[4][4])
+{
+	float in[TB_REF_MAX_LOOKUPS][4] = { { 0 } }, out[4];
+	tb_ref_shade_override(ref, x, y, (const float(*)[4])in, a);
+	for (int j = 0; j < 4; j++) {
+		memset(in, 0, sizeof in);
+		in[0][j] = 1;
+		tb_ref_shade_override(ref, x, y, (const float(*)[4])in, out);
+		for (int i = 0; i < 4; i++)
+			m[i][j] = out[i] - a[i];
+	}
+	static const float probes[2][4] = { { 0.3f, 0.65f, 0.9f, 0.2f }, { 0.85f, 0.1f, 0.45f, 0.7f } };
+	for (int n = 0; n < 2; n++) {
+		memcpy(in[0], probes[n], sizeof probes[n]);
+		tb_ref_shade_override(ref, x, y, (const float(*)[4])in, out);
+		for (int i = 0; i < 4; i++) {
+			float e = a[i];
+			for (int j = 0; j < 4; j++)
+				e += m[i][j] * probes[n][j];
+			if (!(fabsf(e - out[i]) <= 1e-5f))
+				return false;
+		}
+	}
+	return true;
+}
+
+/* One set of filter weights for all channels: 1 allowed, 0 not, -1 this
+ * method cannot decide (the caller uses the box). */
+static int record_allows_exact(const verify_ctx *v, int x, int y, const uint8_t rendered[4],
+			       const tb_verify_profile *p, float thr)
+{
+	const tb_ref_target *ref = v->ref;
+	lookup_box b;
+	tb_ref_accept acc;
+	if (!lookup_box_of(v, x, y, 0, p, 0, &b) || b.s->max_anisotropy > 1 || !shader_affine(ref, x, y, acc.a, acc.m))
+		return -1;
+	/* the shader's output is clamped to [0, 1] before it is stored */
+	for (int c = 0; c < 4; c++) {
+		float r = rendered[c] / 255.0f;
+		acc.lo[c] = r - thr <= 0.0f ? -INFINITY : r - thr;
+		acc.hi[c] = r + thr >= 1.0f ? INFINITY : r + thr;
+	}
+	acc.tol = thr * 0.25f;
+	const float *c = b.l->coord;
+	if (b.l->cube)
+		return tb_ref_lookup_allows_cube(b.tex, b.s, c, fmaxf(b.tol[0], fmaxf(b.tol[1], b.tol[2])), b.l0, b.l1,
+						 &acc);
+	return tb_ref_lookup_allows(b.tex, b.s, c[0] - b.tol[0], c[0] + b.tol[0], c[1] - b.tol[1], c[1] + b.tol[1],
+				    b.l0, b.l1, &acc);
+}
+
+/* Does the fragment shader of the record at (x, y), fed with any colours its
+ * lookups may return, give the rendered pixel? *boxed: the per-channel box
+ * decided. */
+static bool record_allows(const verify_ctx *v, int x, int y, const uint8_t rendered[4], const tb_verify_profile *p,
+			  float widen, bool *boxed)
+{
+	const tb_ref_target *ref = v->ref;
 	const tb_ref_pixel *px = &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x];
 	const tb_ref_draw_desc *d = &ref->draw[px->draw];
-	float lo[TB_REF_MAX_LOOKUPS][4], hi[TB_REF_MAX_LOOKUPS][4];
 	bool linear = false;
-	for (int k = 0; k < px->lookups; k++) {
-		if (!lookup_range(ref, x, y, k, p, widen, lo[k], hi[k]))
-			return false;
+	for (int k = 0; k < px->lookups; k++)
 		linear |= sampler_is_linear(&d->samplers[px->lookup[k].unit]);
+	float thr = ldexpf(1.0f, -(p->color_bits - (linear ? 1 : 0)));
+	if (px->lookups == 1 && widen == 0) {
+		int r = record_allows_exact(v, x, y, rendered, p, thr);
+		if (r >= 0)
+			return r == 1;
 	}
+	*boxed = true;
+	float lo[TB_REF_MAX_LOOKUPS][4], hi[TB_REF_MAX_LOOKUPS][4];
+	for (int k = 0; k < px->lookups; k++)
+		if (!lookup_range(v, x, y, k, p, widen, lo[k], hi[k]))
+			return false;
 	/* Every corner of the box of lookup colours, channel by channel: the
 	 * shader may mix channels (DECAL blends by the texture's alpha), and a
 	 * function monotonic in each input takes its extremes at corners. */
@@ -209,35 +360,28 @@ static bool record_allows(const tb_ref_target *ref, int x, int y, const uint8_t 
 				in[free_k[f]][free_c[f]] = hi[free_k[f]][free_c[f]];
 		tb_ref_shade_override(ref, x, y, (const float(*)[4])in, out);
 		for (int c = 0; c < 4; c++) {
-			float v = fmaxf(0, fminf(1, out[c]));
-			olo[c] = fminf(olo[c], v);
-			ohi[c] = fmaxf(ohi[c], v);
+			float val = fmaxf(0, fminf(1, out[c]));
+			olo[c] = fminf(olo[c], val);
+			ohi[c] = fmaxf(ohi[c], val);
 		}
 	}
-	float thr = ldexpf(1.0f, -(p->color_bits - (linear ? 1 : 0)));
 	return within(olo, ohi, rendered, thr);
 }
 
-static bool pixel_ok(const tb_ref_target *ref, int x, int y, const uint8_t rendered[4], const tb_verify_profile *p)
+static bool pixel_ok(const verify_ctx *v, int x, int y, const uint8_t rendered[4], const tb_verify_profile *p,
+		     bool *boxed)
 {
-	const tb_ref_pixel *px = &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x];
-	if (px->covered && record_allows(ref, x, y, rendered, p, 0))
+	const tb_ref_target *ref = v->ref;
+	size_t idx = (size_t)y * (size_t)ref->width + (size_t)x;
+	const tb_ref_pixel *px = &ref->pixels[idx];
+	if (px->covered && record_allows(v, x, y, rendered, p, 0, boxed))
 		return true;
 	float thr = ldexpf(1.0f, -p->color_bits);
 	if (!px->covered && within(ref->clear, ref->clear, rendered, thr))
 		return true;
-	/* On a silhouette either rasterizer may own the pixel. */
-	bool edge = false;
-	for (int dy = -1; dy <= 1 && !edge; dy++)
-		for (int dx = -1; dx <= 1; dx++) {
-			int nx = x + dx, ny = y + dy;
-			if (nx >= 0 && ny >= 0 && nx < ref->width && ny < ref->height &&
-			    ref->pixels[(size_t)ny * (size_t)ref->width + (size_t)nx].covered != px->covered) {
-				edge = true;
-				break;
-			}
-		}
-	if (!edge)
+	/* Only where an edge passes within the sub-pixel tolerance of the
+	 * centre may either rasterizer own the pixel. */
+	if (!(ref->uncertain[idx] & (p->loose_coverage ? TB_REF_UNCERTAIN_RELAXED : TB_REF_UNCERTAIN_STRICT)))
 		return false;
 	if (within(ref->clear, ref->clear, rendered, thr))
 		return true;
@@ -246,7 +390,7 @@ static bool pixel_ok(const tb_ref_target *ref, int x, int y, const uint8_t rende
 			int nx = x + dx, ny = y + dy;
 			if ((dx || dy) && nx >= 0 && ny >= 0 && nx < ref->width && ny < ref->height &&
 			    ref->pixels[(size_t)ny * (size_t)ref->width + (size_t)nx].covered &&
-			    record_allows(ref, nx, ny, rendered, p, 1))
+			    record_allows(v, nx, ny, rendered, p, 1, boxed))
 				return true;
 		}
 	return false;
@@ -254,9 +398,10 @@ static bool pixel_ok(const tb_ref_target *ref, int x, int y, const uint8_t rende
 
 /* TB_VERIFY_DEBUG=N prints the first N rejected pixels with what the
  * verifier allowed: the tool for telling a driver's rule from ours. */
-static void debug_pixel(const tb_ref_target *ref, int x, int y, const uint8_t *r, const uint8_t *expect,
+static void debug_pixel(const verify_ctx *v, int x, int y, const uint8_t *r, const uint8_t *expect,
 			const tb_verify_profile *p, const char *what)
 {
+	const tb_ref_target *ref = v->ref;
 	static _Atomic int budget = -1;
 	if (budget < 0) {
 		const char *e = getenv("TB_VERIFY_DEBUG");
@@ -265,13 +410,13 @@ static void debug_pixel(const tb_ref_target *ref, int x, int y, const uint8_t *r
 	if (budget-- <= 0)
 		return;
 	const tb_ref_pixel *px = &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x];
-	fprintf(stderr, "verify: %s pixel (%d,%d) covered %d rendered %d,%d,%d,%d reference %d,%d,%d,%d\n", what, x, y,
-		px->covered, r[0], r[1], r[2], r[3], expect[0], expect[1], expect[2], expect[3]);
+	fprintf(stderr, "verify: %s pixel (%d,%d) covered %d uncertain %d rendered %d,%d,%d,%d reference %d,%d,%d,%d\n", what, x, y,
+		px->covered, ref->uncertain[(size_t)y * (size_t)ref->width + (size_t)x], r[0], r[1], r[2], r[3], expect[0], expect[1], expect[2], expect[3]);
 	for (int k = 0; k < px->lookups; k++) {
 		const tb_ref_lookup *l = &px->lookup[k];
 		float l0, l1, lo[4], hi[4];
 		lod_interval(ref, x, y, k, p, &l0, &l1);
-		lookup_range(ref, x, y, k, p, 0, lo, hi);
+		lookup_range(v, x, y, k, p, 0, lo, hi);
 		fprintf(stderr, "  lookup %d coord %.5f,%.5f ddx %.5f,%.5f ddy %.5f,%.5f lambda [%.3f, %.3f]\n"
 			"  allowed [%.1f..%.1f] [%.1f..%.1f] [%.1f..%.1f] [%.1f..%.1f]\n",
 			k, l->coord[0], l->coord[1], l->ddx[0], l->ddx[1], l->ddy[0], l->ddy[1], l0, l1, lo[0] * 255,
@@ -281,6 +426,7 @@ static void debug_pixel(const tb_ref_target *ref, int x, int y, const uint8_t *r
 
 typedef struct band {
 	const tb_ref_target *ref;
+	const verify_ctx *ctx;
 	const uint8_t *ref_rgba8, *rendered;
 	const tb_verify_profile *strict, *relaxed;
 	uint8_t *mask;
@@ -302,19 +448,21 @@ static void *verify_band(void *arg)
 				if (fabsf((float)r[c] - (float)b->ref_rgba8[i + c]) / 255.0f > fast)
 					pass = false;
 			uint8_t colour[4] = { 0, 0, 0, 255 };
+			bool boxed = false;
 			if (pass) {
 				b->counts.fast_path_pixels++;
-			} else if (pixel_ok(ref, x, y, r, b->strict)) {
+			} else if (pixel_ok(b->ctx, x, y, r, b->strict, &boxed)) {
 				/* strict lookup pass */
-			} else if (pixel_ok(ref, x, y, r, b->relaxed)) {
-				debug_pixel(ref, x, y, r, &b->ref_rgba8[i], b->strict, "warned");
+			} else if (pixel_ok(b->ctx, x, y, r, b->relaxed, &boxed)) {
+				debug_pixel(b->ctx, x, y, r, &b->ref_rgba8[i], b->strict, "warned");
 				b->counts.warned_pixels++;
 				colour[0] = colour[1] = 255;
 			} else {
-				debug_pixel(ref, x, y, r, &b->ref_rgba8[i], b->relaxed, "failed");
+				debug_pixel(b->ctx, x, y, r, &b->ref_rgba8[i], b->relaxed, "failed");
 				b->counts.failed_pixels++;
 				colour[0] = 255;
 			}
+			b->counts.box_pixels += boxed;
 			if (b->mask)
 				memcpy(&b->mask[i], colour, 4);
 		}
@@ -335,11 +483,17 @@ void tb_verify(const tb_ref_target *ref, const uint8_t *ref_rgba8, const uint8_t
 	int n = cores < 1 ? 1 : cores > MAX_BANDS ? MAX_BANDS : (int)cores;
 	if (n > ref->height)
 		n = ref->height;
+	verify_ctx *ctx = ctx_create(ref);
+	if (!ctx) {
+		out->status = TB_STATUS_INTERNAL_ERROR; /* never a device failure */
+		out->profile = "out of memory";
+		return;
+	}
 	band bands[MAX_BANDS];
 	pthread_t threads[MAX_BANDS];
 	bool started[MAX_BANDS] = { false };
 	for (int k = 0; k < n; k++) {
-		bands[k] = (band){ .ref = ref, .ref_rgba8 = ref_rgba8, .rendered = rendered, .strict = strict,
+		bands[k] = (band){ .ref = ref, .ctx = ctx, .ref_rgba8 = ref_rgba8, .rendered = rendered, .strict = strict,
 				   .relaxed = relaxed, .mask = mask, .first = k, .step = n };
 		if (k > 0)
 			started[k] = pthread_create(&threads[k], NULL, verify_band, &bands[k]) == 0;
@@ -355,7 +509,9 @@ void tb_verify(const tb_ref_target *ref, const uint8_t *ref_rgba8, const uint8_t
 		out->fast_path_pixels += bands[k].counts.fast_path_pixels;
 		out->warned_pixels += bands[k].counts.warned_pixels;
 		out->failed_pixels += bands[k].counts.failed_pixels;
+		out->box_pixels += bands[k].counts.box_pixels;
 	}
+	ctx_destroy(ctx);
 	if (out->failed_pixels) {
 		out->status = TB_STATUS_FAIL;
 		out->profile = relaxed->name;

@@ -12,8 +12,15 @@
  *    rerun with each lookup channel at either end of its range, every
  *    combination (valid for shaders monotonic in each texture channel,
  *    which texture environment and lighting shaders are).
- * 3. Pixels on a silhouette may be covered by one rasterizer and not the
- *    other: there the clear colour is also accepted.
+ *    A pixel with one lookup whose shader is affine in it (identity,
+ *    REPLACE, MODULATE, BLEND) is judged with one set of filter weights for
+ *    all channels (tb_ref_lookup_allows): per-channel ranges would accept
+ *    colours no filter gives. Others (two lookups, DECAL, anisotropy, whose
+ *    filter is implementation-defined) use the channel-by-channel box.
+ * 3. Pixels whose coverage is uncertain (an edge passes within the
+ *    profile's sub-pixel tolerance of the centre, tb_ref_target.uncertain)
+ *    may be covered by one rasterizer and not the other: there the clear
+ *    colour, or a neighbour's lookups, are also accepted; nowhere else.
  *
  * Two profiles: strict (the device's precision, PASS) and relaxed
  * (QUALITY_WARNING when only it passes); neither: FAIL.
@@ -50,13 +57,17 @@ bool tb_status_fails_run(tb_status s);
 
 typedef struct tb_verify_profile {
 	const char *name;      /* "strict" or "relaxed" */
-	int subtexel_bits;     /* coordinate precision */
+	int subtexel_bits;     /* coordinate precision: 2^-bits of a texel */
+	int coord_bits;        /* accurate bits of an interpolated coordinate's float
+				* (VK-GL-CTS coordBits): its error is 2^(exponent - bits) */
+	bool loose_coverage;   /* silhouettes at TB_REF_COVER_RELAXED, else _STRICT */
 	int lod_bits;          /* LOD precision */
 	int color_bits;        /* colour threshold = 2^-color_bits (one less for linear filtering) */
 	bool vulkan_rho;       /* allow rho up to sqrt(2) times the sum (Vulkan) */
 	float max_lod_bias;
 	float aniso_extra_texels; /* wider anisotropic footprint accepted, in level-0 texels */
-	int aniso_finer_levels;   /* levels finer than log2(Pmax / max anisotropy) accepted */
+	int aniso_finer_levels;   /* levels finer than log2(Pmax / max anisotropy) accepted
+				   * (relaxed: 1, llvmpipe truncates the anisotropic LOD) */
 } tb_verify_profile;
 
 /* Profiles for a device: strict from its precision bits, relaxed 4/4. */
@@ -69,6 +80,9 @@ typedef struct tb_verify_result {
 	int failed_pixels;        /* failing the relaxed profile */
 	int warned_pixels;        /* passing only the relaxed profile */
 	int fast_path_pixels;     /* passed by the colour threshold alone */
+	int box_pixels;           /* judged (pass or fail) by the per-channel box instead of
+				   * one set of weights: two lookups, non-affine shaders,
+				   * anisotropy, or too many candidates */
 	const char *profile;      /* the profile that decided */
 } tb_verify_result;
 

@@ -222,8 +222,6 @@ static void test_silhouette(void)
 		bool to_clear;  /* to the clear colour, else to the floor pixel below the horizon */
 		tb_status want;
 	} cases[] = {
-		{ "a horizon pixel left uncovered", top, true, TB_STATUS_PASS },
-		{ "a sky pixel next to the horizon covered", top + 1, false, TB_STATUS_PASS },
 		{ "a sky pixel far from the floor covered", H - 3, false, TB_STATUS_FAIL },
 		{ "a floor pixel far from the horizon uncovered", top / 2, true, TB_STATUS_FAIL },
 	};
@@ -235,8 +233,175 @@ static void test_silhouette(void)
 		CHECK(r.status == cases[k].want, "%s: %s, expected %s", cases[k].what, tb_status_name(r.status),
 		      tb_status_name(cases[k].want));
 	}
+	/* Next to the horizon the clear colour is legal only where the edge
+	 * passes within the sub-pixel tolerance of the centre: a horizon pixel
+	 * whose coverage is uncertain may be left uncovered; one whose
+	 * coverage is certain may not, though its neighbour's differs (the old
+	 * rule accepted any pixel next to a coverage change). */
+	int uncertain_x = -1, certain_x = -1, row = top;
+	for (int cx = 0; cx < W; cx++) {
+		size_t i = (size_t)row * W + (size_t)cx;
+		bool edge = s.ref->pixels[i].covered && !s.ref->pixels[i + W].covered;
+		if (edge && (s.ref->uncertain[i] & TB_REF_UNCERTAIN_RELAXED) && uncertain_x < 0)
+			uncertain_x = cx;
+		if (edge && !s.ref->uncertain[i] && certain_x < 0)
+			certain_x = cx;
+	}
+	/* The horizon is a straight line: move it across a row of centres to
+	 * get both kinds (the floor's far edge at a fraction of a pixel). */
+	CHECK(certain_x >= 0, "the horizon row has pixels of certain coverage");
+	if (certain_x >= 0) {
+		memcpy(img, s.px, W * H * 4);
+		memcpy(&img[((size_t)row * W + (size_t)certain_x) * 4], clear, 4);
+		tb_verify_result r = judge(&s, img, NULL);
+		CHECK(r.status == TB_STATUS_FAIL, "a certain horizon pixel left uncovered: %s, expected FAIL",
+		      tb_status_name(r.status));
+	}
+	if (uncertain_x >= 0) {
+		memcpy(img, s.px, W * H * 4);
+		memcpy(&img[((size_t)row * W + (size_t)uncertain_x) * 4], clear, 4);
+		tb_verify_result r = judge(&s, img, NULL);
+		CHECK(r.status != TB_STATUS_FAIL, "an uncertain horizon pixel left uncovered: %s, expected a pass",
+		      tb_status_name(r.status));
+	}
 	free(img);
 	scene_free(&s);
+}
+
+/* A draw of our own: one quad over the whole target, one 2D lookup at
+ * coordinates st = (s0 + ds x, t0 + dt y) in pixels, the lookup's colour
+ * as the fragment's (the identity shader). */
+typedef struct quad_scene {
+	tb_ref_target *ref;
+	uint8_t *px;
+	float v[4 * 6];
+} quad_scene;
+
+static void quad_vs(const void *u, const float *v, tb_ref_vertex_out *out)
+{
+	(void)u;
+	memcpy(out->clip, v, 4 * sizeof(float));
+	out->var[0] = v[4];
+	out->var[1] = v[5];
+}
+
+static void quad_fs(const void *u, tb_ref_frag *f, float out[4])
+{
+	(void)u;
+	tb_ref_texture_2d(f, 0, f->var, 0, out);
+}
+
+static void quad_make(quad_scene *q, const tb_ref_texture *tex, const tb_sampler_desc *smp, float s0, float s1,
+		      float t0, float t1)
+{
+	const float v[] = { -1, -1, 0, 1, s0, t0, 1, -1, 0, 1, s1, t0, 1, 1, 0, 1, s1, t1, -1, 1, 0, 1, s0, t1 };
+	static const uint32_t idx[] = { 0, 1, 2, 0, 2, 3 };
+	memcpy(q->v, v, sizeof v);
+	q->ref = tb_ref_target_create(W, H);
+	q->px = malloc(W * H * 4);
+	tb_ref_clear(q->ref, (float[4]){ 0, 0, 0, 1 });
+	tb_ref_draw(q->ref, &(tb_ref_draw_desc){ .vs = quad_vs, .fs = quad_fs, .vertices = q->v,
+						 .floats_per_vertex = 6, .indices = idx, .count = 6, .varyings = 2,
+						 .textures = { tex }, .samplers = { *smp } });
+	tb_ref_target_rgba8(q->ref, q->px);
+}
+
+static void quad_free(quad_scene *q)
+{
+	tb_ref_target_destroy(q->ref);
+	free(q->px);
+}
+
+static tb_verify_result quad_judge(const quad_scene *q, const uint8_t *img)
+{
+	tb_verify_profile strict = tb_verify_strict(&gl_caps), relaxed = tb_verify_relaxed(&gl_caps);
+	tb_verify_result r;
+	tb_verify(q->ref, q->px, img, &strict, &relaxed, NULL, &r);
+	return r;
+}
+
+/* One set of filter weights for every channel: level 0 red, level 1 green,
+ * LINEAR_MIPMAP_LINEAR at lambda 0.5 blends them as (1-f) red + f green,
+ * so red + green stays 1 whatever f the LOD interval allows. Channel by
+ * channel both lie anywhere in the blend's range: a pixel of red 0.555 and
+ * green 0.555 passed that box though no blend gives it. */
+static void test_weights_held(void)
+{
+	check_section = "weights";
+	static const uint8_t red[4 * 4] = { 255, 0, 0, 255, 255, 0, 0, 255, 255, 0, 0, 255, 255, 0, 0, 255 };
+	static const uint8_t green[4] = { 0, 255, 0, 255 };
+	tb_ref_texture tex = { .type = TB_TEXTURE_2D, .levels = 2 };
+	tex.image[0][0] = (tb_ref_image){ 2, 2, red };
+	tex.image[0][1] = (tb_ref_image){ 1, 1, green };
+	tb_sampler_desc smp = tb_sampler_desc_defaults(&(tb_sampler_desc){
+		.min_filter = TB_FILTER_LINEAR, .mag_filter = TB_FILTER_LINEAR, .mip_filter = TB_MIP_LINEAR });
+	/* sqrt(2) texels per pixel on both axes: lambda = 0.5 */
+	float span = (float)W * 1.41421356f / 2.0f;
+	quad_scene q;
+	quad_make(&q, &tex, &smp, 0.0f, span, 0.0f, span);
+	uint8_t *img = malloc(W * H * 4);
+	size_t at = ((size_t)(H / 2) * W + W / 2) * 4;
+	struct {
+		const char *what;
+		uint8_t r, g;
+		bool pass;
+	} cases[] = {
+		{ "a blend inside the LOD interval", 137, 118, true },
+		{ "red and green both high: no blend", 142, 142, false },
+		{ "red and green both low: no blend", 112, 112, false },
+	};
+	for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+		memcpy(img, q.px, W * H * 4);
+		img[at] = cases[k].r;
+		img[at + 1] = cases[k].g;
+		tb_verify_result r = quad_judge(&q, img);
+		CHECK(cases[k].pass ? r.status != TB_STATUS_FAIL : r.status == TB_STATUS_FAIL && r.failed_pixels == 1,
+		      "%s (%d, %d; reference %d, %d): %s, %d failed, %d judged by the box", cases[k].what, cases[k].r,
+		      cases[k].g, q.px[at], q.px[at + 1], tb_status_name(r.status), r.failed_pixels, r.box_pixels);
+	}
+	free(img);
+	quad_free(&q);
+	check_section = NULL;
+}
+
+/* The coordinate slack is the float error of the coordinate (20 accurate
+ * bits strict, 16 relaxed, VK-GL-CTS's coordBits) plus the sub-texel
+ * precision, not a fixed 1e-5 of the coordinate: at s = 20 on a 16-texel
+ * NEAREST texture a centre 0.006 texels past a texel boundary that shows
+ * the texel before it is outside the strict rules (0.0044 texels) though
+ * inside the old slack (0.0071 texels), and inside the relaxed ones. */
+static void test_coordinate_slack(void)
+{
+	check_section = "coordinate slack";
+	enum { TW = 16 };
+	static uint8_t texels[TW * 4];
+	for (int i = 0; i < TW; i++) {
+		texels[i * 4] = (uint8_t)(i * 16);
+		texels[i * 4 + 1] = (uint8_t)(255 - i * 16);
+		texels[i * 4 + 2] = 0;
+		texels[i * 4 + 3] = 255;
+	}
+	tb_ref_texture tex = { .type = TB_TEXTURE_2D, .levels = 1 };
+	tex.image[0][0] = (tb_ref_image){ TW, 1, texels };
+	tb_sampler_desc smp = tb_sampler_desc_defaults(&(tb_sampler_desc){
+		.min_filter = TB_FILTER_NEAREST, .mag_filter = TB_FILTER_NEAREST });
+	/* a quarter texel per pixel; the centre of column 64 at u = 320.006 */
+	float ds = 0.25f / TW, s_mid = (20.0f * TW + 0.006f) / TW, s0 = s_mid - 64.5f * ds;
+	quad_scene q;
+	quad_make(&q, &tex, &smp, s0, s0 + ds * W, 0.25f, 0.75f);
+	const tb_ref_pixel *p = &q.ref->pixels[(H / 2) * W + 64];
+	float u = p->lookup[0].coord[0] * TW;
+	CHECK(fabsf(u - 320.006f) < 2e-4f, "the centre lies at u = %.5f", u);
+	uint8_t *img = malloc(W * H * 4);
+	memcpy(img, q.px, W * H * 4);
+	for (int y = 0; y < H; y++) /* the texel before the boundary: index 319 mod 16 = 15 */
+		memcpy(&img[((size_t)y * W + 64) * 4], &texels[15 * 4], 4);
+	tb_verify_result r = quad_judge(&q, img);
+	CHECK(r.status == TB_STATUS_QUALITY_WARNING && r.warned_pixels == H, "the texel before: %s, %d warned, expected "
+	      "QUALITY_WARNING on %d", tb_status_name(r.status), r.warned_pixels, H);
+	free(img);
+	quad_free(&q);
+	check_section = NULL;
 }
 
 /* --- rasterizer ---------------------------------------------------------------- */
@@ -327,6 +492,8 @@ static void test_raster(void)
 
 int main(void)
 {
+	test_weights_held();
+	test_coordinate_slack();
 	test_exact_and_one_pixel();
 	test_quality_warning();
 	test_planted_filter_defects();

@@ -30,7 +30,9 @@ tb_ref_target *tb_ref_target_create(int width, int height)
 	t->color = calloc(n * 4, sizeof *t->color);
 	t->depth = calloc(n, sizeof *t->depth);
 	t->pixels = calloc(n, sizeof *t->pixels);
-	if (!t->color || !t->depth || !t->pixels) {
+	t->uncertain = calloc(n, 1);
+	t->cover_tmp = calloc(n * 2, sizeof *t->cover_tmp);
+	if (!t->color || !t->depth || !t->pixels || !t->uncertain || !t->cover_tmp) {
 		tb_ref_target_destroy(t);
 		return NULL;
 	}
@@ -45,6 +47,8 @@ void tb_ref_target_destroy(tb_ref_target *t)
 	free(t->color);
 	free(t->depth);
 	free(t->pixels);
+	free(t->uncertain);
+	free(t->cover_tmp);
 	free(t);
 }
 
@@ -57,6 +61,7 @@ void tb_ref_clear(tb_ref_target *t, const float rgba[4])
 		t->depth[i] = 1.0f;
 	}
 	memset(t->pixels, 0, n * sizeof *t->pixels);
+	memset(t->uncertain, 0, n);
 	t->draws = 0;
 }
 
@@ -283,6 +288,37 @@ static void blend_write(const tb_ref_draw_desc *d, float *dst, const float src[4
 	}
 }
 
+/* Marks, for both tolerances, which of 9 points (the centre and 8 around
+ * it, at radius r / cos(22.5 deg) so that any edge within r of the centre
+ * separates one of them from it) the triangle covers; ORed over the draw's
+ * triangles in t->cover_tmp. inv_len: 1 / |edge| per edge. */
+static void cover_points(tb_ref_target *t, size_t idx, const screen_vertex *const vv[3], const double inv_len[3],
+			 double px, double py)
+{
+	static const double tol[2] = { TB_REF_COVER_STRICT, TB_REF_COVER_RELAXED };
+	static const double dir[8][2] = { { 1, 0 }, { 0.70710678, 0.70710678 }, { 0, 1 }, { -0.70710678, 0.70710678 },
+					  { -1, 0 }, { -0.70710678, -0.70710678 }, { 0, -1 }, { 0.70710678, -0.70710678 } };
+	double d[3];
+	for (int i = 0; i < 3; i++)
+		d[i] = edge(vv[(i + 1) % 3], vv[(i + 2) % 3], px, py) * inv_len[i]; /* signed distance, inside > 0 */
+	for (int k = 0; k < 2; k++) {
+		double r = tol[k] / 0.92387953;
+		uint16_t m = 0;
+		if (d[0] > r && d[1] > r && d[2] > r) {
+			m = 0x1FF;
+		} else if (d[0] > -r && d[1] > -r && d[2] > -r) {
+			for (int p = 0; p < 9; p++) {
+				double qx = px + (p ? dir[p - 1][0] * r : 0), qy = py + (p ? dir[p - 1][1] * r : 0);
+				bool in = true;
+				for (int i = 0; i < 3 && in; i++)
+					in = edge(vv[(i + 1) % 3], vv[(i + 2) % 3], qx, qy) >= 0;
+				m |= (uint16_t)(in << p);
+			}
+		}
+		t->cover_tmp[idx * 2 + (size_t)k] |= m;
+	}
+}
+
 static void raster_triangle(tb_ref_target *t, int draw_index, const screen_vertex *v0, const screen_vertex *v1,
 			    const screen_vertex *v2)
 {
@@ -302,6 +338,14 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 	double miny = fmin(v0->y, fmin(v1->y, v2->y)), maxy = fmax(v0->y, fmax(v1->y, v2->y));
 	int x0 = (int)fmax(0, floor(minx)) & ~1, x1 = (int)fmin(t->width - 1, ceil(maxx));
 	int y0 = (int)fmax(0, floor(miny)) & ~1, y1 = (int)fmin(t->height - 1, ceil(maxy));
+	double inv_len[3];
+	for (int i = 0; i < 3; i++) {
+		const screen_vertex *a = vv[(i + 1) % 3], *b = vv[(i + 2) % 3];
+		inv_len[i] = 1.0 / hypot(b->x - a->x, b->y - a->y);
+	}
+	for (int y = y0; y <= y1; y++)
+		for (int x = x0; x <= x1; x++)
+			cover_points(t, (size_t)y * (size_t)t->width + (size_t)x, vv, inv_len, x + 0.5, y + 0.5);
 	for (int qy = y0; qy <= y1; qy += 2)
 		for (int qx = x0; qx <= x1; qx += 2) {
 			bool cov[4], any = false;
@@ -400,6 +444,17 @@ bool tb_ref_draw(tb_ref_target *t, const tb_ref_draw_desc *desc)
 			sv[k] = to_screen(t, &b[k], d->varyings);
 		for (int k = 1; k + 1 < n; k++)
 			raster_triangle(t, di, &sv[0], &sv[k], &sv[k + 1]);
+	}
+	/* The draw's coverage is uncertain where its triangles cover part of a
+	 * pixel's tolerance disc. */
+	size_t npx = (size_t)t->width * (size_t)t->height;
+	for (size_t i = 0; i < npx; i++) {
+		for (int k = 0; k < 2; k++) {
+			uint16_t m = t->cover_tmp[i * 2 + (size_t)k];
+			if (m != 0 && m != 0x1FF)
+				t->uncertain[i] |= (uint8_t)(k ? TB_REF_UNCERTAIN_RELAXED : TB_REF_UNCERTAIN_STRICT);
+		}
+		t->cover_tmp[i * 2] = t->cover_tmp[i * 2 + 1] = 0;
 	}
 	return true;
 }

@@ -74,11 +74,25 @@ typedef struct tb_ref_pixel {
 	tb_ref_lookup lookup[TB_REF_MAX_LOOKUPS];
 } tb_ref_pixel;
 
+/* Coverage tolerances, in pixels: how far an edge may move (vertex snapping
+ * to the sub-pixel grid, 8 bits strict as Vulkan's subPixelPrecisionBits
+ * and GL's SUBPIXEL_BITS commonly give; 4 bits relaxed) before a pixel's
+ * coverage may differ between two conformant rasterizers. */
+#define TB_REF_COVER_STRICT (1.0 / 256)
+#define TB_REF_COVER_RELAXED (1.0 / 16)
+enum { TB_REF_UNCERTAIN_STRICT = 1, TB_REF_UNCERTAIN_RELAXED = 2 };
+
 typedef struct tb_ref_target {
 	int width, height;
 	float *color;        /* RGBA float, width * height * 4 */
 	float *depth;
 	tb_ref_pixel *pixels;
+	/* Per pixel, TB_REF_UNCERTAIN_* bits: some draw's triangles cover only
+	 * part of the disc of that tolerance around the pixel centre, so its
+	 * coverage by that draw is uncertain (the silhouette rule applies only
+	 * there). Shared edges inside a draw do not count. */
+	uint8_t *uncertain;
+	uint16_t *cover_tmp; /* private: the draw's masks of 9 points per tolerance */
 	float clear[4];
 	int draws;
 	tb_ref_draw_desc draw[TB_REF_MAX_DRAWS];

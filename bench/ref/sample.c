@@ -914,9 +914,8 @@ void tb_ref_lookup_range(const tb_ref_texture *tex, const tb_sampler_desc *s, fl
 /* Every face the box r +- dir_tol reaches, with a superset of its (s,t):
  * face f is reachable iff some point of the box has its major coordinate
  * at least as large as both others' magnitudes, and x/y over a box with
- * y > 0 takes its extremes at the corners. */
-void tb_ref_lookup_range_cube(const tb_ref_texture *tex, const tb_sampler_desc *s, const float r[3], float dir_tol,
-			      float lambda0, float lambda1, float lo[4], float hi[4])
+ * y > 0 takes its extremes at the corners. Returns a bit per face. */
+static int cube_face_boxes(const float r[3], float dir_tol, float boxes[6][4])
 {
 	float tol = fabsf(dir_tol), bl[3], bh[3], minabs[3];
 	for (int k = 0; k < 3; k++) {
@@ -924,14 +923,15 @@ void tb_ref_lookup_range_cube(const tb_ref_texture *tex, const tb_sampler_desc *
 		bh[k] = r[k] + tol;
 		minabs[k] = bl[k] <= 0.0f && bh[k] >= 0.0f ? 0.0f : fminf(fabsf(bl[k]), fabsf(bh[k]));
 	}
-	tb_sampler_desc cs = clamped(s);
-	range_empty(lo, hi);
+	int reach = 0;
 	for (int face = 0; face < 6; face++) {
 		int ax = face / 2, o1 = (ax + 1) % 3, o2 = (ax + 2) % 3;
 		float mmax = face % 2 ? -bl[ax] : bh[ax], mmin = face % 2 ? -bh[ax] : bl[ax];
 		if (!(mmax > 0.0f) || mmax < minabs[o1] || mmax < minabs[o2])
 			continue;
-		float st[4] = { 0.0f, 1.0f, 0.0f, 1.0f };
+		reach |= 1 << face;
+		float *st = boxes[face];
+		st[0] = 0.0f, st[1] = 1.0f, st[2] = 0.0f, st[3] = 1.0f;
 		if (mmin > 0.0f) {
 			float smin = INFINITY, smax = -INFINITY, tmin = INFINITY, tmax = -INFINITY;
 			for (int n = 0; n < 8; n++) {
@@ -949,7 +949,295 @@ void tb_ref_lookup_range_cube(const tb_ref_texture *tex, const tb_sampler_desc *
 			st[2] = fminf(fmaxf(tmin, 0.0f), 1.0f);
 			st[3] = fminf(fmaxf(tmax, 0.0f), 1.0f);
 		}
-		source c = { tex, &cs, face, s->seamless_cube };
-		lookup_range(&c, st, lambda0, lambda1, lo, hi);
 	}
+	return reach;
+}
+
+void tb_ref_lookup_range_cube(const tb_ref_texture *tex, const tb_sampler_desc *s, const float r[3], float dir_tol,
+			      float lambda0, float lambda1, float lo[4], float hi[4])
+{
+	float boxes[6][4];
+	int reach = cube_face_boxes(r, dir_tol, boxes);
+	tb_sampler_desc cs = clamped(s);
+	range_empty(lo, hi);
+	for (int face = 0; face < 6; face++)
+		if (reach & (1 << face)) {
+			source c = { tex, &cs, face, s->seamless_cube };
+			lookup_range(&c, boxes[face], lambda0, lambda1, lo, hi);
+		}
+}
+
+/* --- weight-consistent membership ------------------------------------------- */
+
+/* One candidate of a level: a quad (LINEAR) with its weight box, or a texel
+ * (NEAREST: all four corners the same, weights 0). */
+typedef struct patch {
+	float t[4][4]; /* t00, t10, t01, t11 */
+	float a0, a1, b0, b1;
+} patch;
+
+#define MAX_PATCHES 64
+/* Most segment tests one lookup may cost before it gives up (-1). */
+#define SEARCH_BUDGET 200000
+
+typedef struct search {
+	const tb_ref_accept *acc;
+	float slack[4]; /* sum_j |m_ij|: how far a colour error of 1 moves output i */
+	long budget;
+} search;
+
+/* Is some f in [f0, f1] with c0 + f (c1 - c0) accepted, every output
+ * channel widened by err times its slack? The segment against the box. */
+static bool seg_ok(search *q, const float c0[4], const float c1[4], float f0, float f1, float err)
+{
+	const tb_ref_accept *a = q->acc;
+	q->budget--;
+	for (int i = 0; i < 4; i++) {
+		float o = a->a[i], d = 0;
+		for (int j = 0; j < 4; j++) {
+			o += a->m[i][j] * c0[j];
+			d += a->m[i][j] * (c1[j] - c0[j]);
+		}
+		float lo = a->lo[i] - err * q->slack[i], hi = a->hi[i] + err * q->slack[i];
+		/* o + f d in [lo, hi] */
+		if (fabsf(d) < 1e-12f) {
+			if (o < lo || o > hi)
+				return false;
+			continue;
+		}
+		float fa = (lo - o) / d, fb = (hi - o) / d;
+		if (fa > fb) {
+			float t = fa;
+			fa = fb;
+			fb = t;
+		}
+		f0 = fmaxf(f0, fa);
+		f1 = fminf(f1, fb);
+		if (f0 > f1)
+			return false;
+	}
+	return true;
+}
+
+static float absmax_diff(const float a[4], const float b[4])
+{
+	float m = 0;
+	for (int k = 0; k < 4; k++)
+		m = fmaxf(m, fabsf(a[k] - b[k]));
+	return m;
+}
+
+/* Grid points over [w0, w1] fine enough that a colour changing by at most
+ * `rate` per unit weight is within err of its value at some point. */
+static int grid_count(float w0, float w1, float rate, float err)
+{
+	float n = (w1 - w0) * rate / err;
+	if (!(n < 4096.0f))
+		return 4097;
+	return (int)ceilf(n) + 1;
+}
+
+static float grid_at(float w0, float w1, int n, int k)
+{
+	return n <= 1 ? w0 : w0 + (w1 - w0) * (float)k / (float)(n - 1);
+}
+
+/* The level's candidates for a coordinate box: -1 when there are more than
+ * MAX_PATCHES. */
+static int level_patches(const source *c, int level, tb_filter filter, const float st[4], patch *out)
+{
+	const tb_ref_image *img = &c->tex->image[c->face][level];
+	float w = (float)img->width, h = (float)img->height;
+	bool linear = filter != TB_FILTER_NEAREST;
+	axis x = axis_range(c->seamless ? TB_WRAP_CLAMP_TO_EDGE : c->s->wrap_s, img->width, linear, st[0] * w, st[1] * w);
+	axis y = axis_range(c->seamless ? TB_WRAP_CLAMP_TO_EDGE : c->s->wrap_t, img->height, linear, st[2] * h,
+			    st[3] * h);
+	if ((long)(x.b - x.a + 1) * (long)(y.b - y.a + 1) > MAX_PATCHES)
+		return -1;
+	int n = 0;
+	for (int j = y.a; j <= y.b; j++)
+		for (int i = x.a; i <= x.b; i++) {
+			patch *p = &out[n++];
+			src_texel(c, img, level, i, j, p->t[0]);
+			if (!linear) {
+				copy4(p->t[1], p->t[0]);
+				copy4(p->t[2], p->t[0]);
+				copy4(p->t[3], p->t[0]);
+				p->a0 = p->a1 = p->b0 = p->b1 = 0;
+				continue;
+			}
+			src_texel(c, img, level, i + 1, j, p->t[1]);
+			src_texel(c, img, level, i, j + 1, p->t[2]);
+			src_texel(c, img, level, i + 1, j + 1, p->t[3]);
+			p->a0 = i == x.a ? x.w_lo : 0.0f;
+			p->a1 = i == x.b ? x.w_hi : 1.0f;
+			p->b0 = j == y.a ? y.w_lo : 0.0f;
+			p->b1 = j == y.b ? y.w_hi : 1.0f;
+		}
+	return n;
+}
+
+/* Grid of results over a patch's weights, within err of every result it
+ * can give; false when it would exceed max points. */
+static bool patch_points(const patch *p, float err, float (*pts)[4], int max, int *count)
+{
+	float ra = fmaxf(absmax_diff(p->t[1], p->t[0]), absmax_diff(p->t[3], p->t[2]));
+	float rb = fmaxf(absmax_diff(p->t[2], p->t[0]), absmax_diff(p->t[3], p->t[1]));
+	int na = grid_count(p->a0, p->a1, ra, err), nb = grid_count(p->b0, p->b1, rb, err);
+	if ((long)na * nb + *count > max)
+		return false;
+	for (int ka = 0; ka < na; ka++)
+		for (int kb = 0; kb < nb; kb++)
+			bilerp(p->t[0], p->t[1], p->t[2], p->t[3], grid_at(p->a0, p->a1, na, ka),
+			       grid_at(p->b0, p->b1, nb, kb), pts[(*count)++]);
+	return true;
+}
+
+/* One level: alpha on a grid, beta exact (the segment between the rows). */
+static int single_allows(search *q, const source *c, int level, tb_filter filter, const float st[4])
+{
+	patch p[MAX_PATCHES];
+	int n = level_patches(c, level, filter, st, p);
+	if (n < 0)
+		return -1;
+	float err = q->acc->tol;
+	for (int k = 0; k < n; k++) {
+		float ra = fmaxf(absmax_diff(p[k].t[1], p[k].t[0]), absmax_diff(p[k].t[3], p[k].t[2]));
+		int na = grid_count(p[k].a0, p[k].a1, ra, err);
+		for (int ka = 0; ka < na; ka++) {
+			float a = grid_at(p[k].a0, p[k].a1, na, ka), r0[4], r1[4];
+			for (int ch = 0; ch < 4; ch++) {
+				r0[ch] = lerpf(p[k].t[0][ch], p[k].t[1][ch], a);
+				r1[ch] = lerpf(p[k].t[2][ch], p[k].t[3][ch], a);
+			}
+			if (seg_ok(q, r0, r1, p[k].b0, p[k].b1, err))
+				return 1;
+			if (q->budget < 0)
+				return -1;
+		}
+	}
+	return 0;
+}
+
+#define MAX_POINTS 1024
+
+/* Two levels blended by f in [f0, f1]: each level's results on a grid
+ * within err, the blend exact (the segment between them). */
+static int pair_allows(search *q, const source *c, int k, tb_filter filter, const float st[4], float f0, float f1)
+{
+	patch pa[MAX_PATCHES], pb[MAX_PATCHES];
+	int na = level_patches(c, k, filter, st, pa), nb = level_patches(c, k + 1, filter, st, pb);
+	if (na < 0 || nb < 0)
+		return -1;
+	static _Thread_local float A[MAX_POINTS][4], B[MAX_POINTS][4];
+	int ca = 0, cb = 0;
+	float err = q->acc->tol;
+	for (int i = 0; i < na; i++)
+		if (!patch_points(&pa[i], err, A, MAX_POINTS, &ca))
+			return -1;
+	for (int i = 0; i < nb; i++)
+		if (!patch_points(&pb[i], err, B, MAX_POINTS, &cb))
+			return -1;
+	if ((long)ca * cb > q->budget)
+		return -1;
+	for (int i = 0; i < ca; i++)
+		for (int j = 0; j < cb; j++)
+			if (seg_ok(q, A[i], B[j], f0, f1, err))
+				return 1;
+	return 0;
+}
+
+/* The candidates of lookup_range, each searched with one set of weights. */
+static int lookup_allows(search *q, const source *c, const float st[4], float l0, float l1)
+{
+	const tb_sampler_desc *s = c->s;
+	int top = top_level(c->tex), r, unknown = 0;
+	if (!(l0 <= l1)) {
+		if (l1 < l0) {
+			float t = l0;
+			l0 = l1;
+			l1 = t;
+		} else {
+			l0 = -INFINITY;
+			l1 = INFINITY;
+		}
+	}
+#define TRY(call)                     \
+	do {                          \
+		r = (call);           \
+		if (r > 0)            \
+			return 1;     \
+		unknown |= r < 0;     \
+	} while (0)
+	if (l0 <= 0.0f)
+		TRY(single_allows(q, c, 0, s->mag_filter, st));
+	if (!(l1 > 0.0f))
+		return unknown ? -1 : 0;
+	float a = fmaxf(l0, 0.0f);
+	switch (s->mip_filter) {
+	case TB_MIP_NEAREST: {
+		int d0 = tb_ref_nearest_level(a, top + 1, TB_REF_ROUND_GL);
+		int d1 = tb_ref_nearest_level(l1, top + 1, TB_REF_ROUND_GL);
+		int e0 = tb_ref_nearest_level(a, top + 1, TB_REF_ROUND_FLOOR);
+		int e1 = tb_ref_nearest_level(l1, top + 1, TB_REF_ROUND_FLOOR);
+		for (int d = d0 < e0 ? d0 : e0; d <= (d1 > e1 ? d1 : e1); d++)
+			TRY(single_allows(q, c, d, s->min_filter, st));
+		break;
+	}
+	case TB_MIP_LINEAR:
+		if (a >= (float)top) {
+			TRY(single_allows(q, c, top, s->min_filter, st));
+			break;
+		}
+		for (int k = (int)floorf(a); k < top; k++) {
+			float f0 = fmaxf(a, (float)k) - (float)k, f1 = fminf(l1, (float)(k + 1)) - (float)k;
+			TRY(pair_allows(q, c, k, s->min_filter, st, f0, f1));
+			if (l1 <= (float)(k + 1))
+				break;
+		}
+		if (l1 >= (float)top)
+			TRY(single_allows(q, c, top, s->min_filter, st));
+		break;
+	default:
+		TRY(single_allows(q, c, 0, s->min_filter, st));
+		break;
+	}
+#undef TRY
+	return unknown ? -1 : 0;
+}
+
+static search search_init(const tb_ref_accept *acc)
+{
+	search q = { .acc = acc, .budget = SEARCH_BUDGET };
+	for (int i = 0; i < 4; i++)
+		for (int j = 0; j < 4; j++)
+			q.slack[i] += fabsf(acc->m[i][j]);
+	return q;
+}
+
+int tb_ref_lookup_allows(const tb_ref_texture *tex, const tb_sampler_desc *s, float s0, float s1, float t0,
+			 float t1, float lambda0, float lambda1, const tb_ref_accept *acc)
+{
+	source c = { tex, s, 0, false };
+	search q = search_init(acc);
+	const float st[4] = { s0, s1, t0, t1 };
+	return lookup_allows(&q, &c, st, lambda0, lambda1);
+}
+
+int tb_ref_lookup_allows_cube(const tb_ref_texture *tex, const tb_sampler_desc *s, const float r[3], float dir_tol,
+			      float lambda0, float lambda1, const tb_ref_accept *acc)
+{
+	float boxes[6][4];
+	int reach = cube_face_boxes(r, dir_tol, boxes), unknown = 0;
+	tb_sampler_desc cs = clamped(s);
+	search q = search_init(acc);
+	for (int face = 0; face < 6; face++)
+		if (reach & (1 << face)) {
+			source c = { tex, &cs, face, s->seamless_cube };
+			int res = lookup_allows(&q, &c, boxes[face], lambda0, lambda1);
+			if (res > 0)
+				return 1;
+			unknown |= res < 0;
+		}
+	return unknown ? -1 : 0;
 }
