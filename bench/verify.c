@@ -64,6 +64,7 @@ tb_verify_profile tb_verify_strict(const tb_caps *caps)
 		.color_bits = 7, /* 8-bit framebuffer, minus one */
 		.vulkan_rho = vk,
 		.max_lod_bias = caps->max_lod_bias > 0 ? caps->max_lod_bias : 2,
+		.aniso_footprint = 0.5f,
 	};
 }
 
@@ -78,6 +79,8 @@ tb_verify_profile tb_verify_relaxed(const tb_caps *caps)
 	p.vulkan_rho = true;
 	p.loose_coverage = true;
 	p.aniso_extra_texels = 1;
+	p.aniso_footprint = 1.0f;
+	p.aniso_minor_lod = true;
 	p.aniso_finer_levels = 1;
 	return p;
 }
@@ -174,19 +177,32 @@ static void lod_interval(const tb_ref_target *ref, int x, int y, int k, const tb
 			float d[4], lo, hi;
 			tb_ref_lookup_texel_derivs(&q->lookup[k], w, h, d);
 			tb_ref_rho_bounds(d[0], d[1], d[2], d[3], p->vulkan_rho, &lo, &hi);
-			/* Anisotropy: lambda = log2(Pmax / N) with N up to the maximum
-			 * anisotropy (Vulkan's eta), Pmax estimated as loosely as rho.
-			 * The relaxed profile accepts one level finer: llvmpipe (Mesa
-			 * 22.3, gallivm lp_bld_sample.c lp_build_lod_selector) takes
-			 * the level as itrunc(lambda), not by either rounding, and
-			 * filters it with an elliptical (Heckbert EWA) footprint over
-			 * the whole pixel ellipse plus one texel (lp_bld_sample_soa.c
-			 * lp_build_sample_aniso): a finer level, but taps that cover
-			 * the footprint, so the colour stays inside its range. Measured
-			 * here: with no finer level, 19 horizon pixels of the npot
-			 * 16x case fail on gl and vk; with one, none. */
-			if (s->max_anisotropy > 1)
-				lo = ldexpf(lo / s->max_anisotropy, -p->aniso_finer_levels);
+			/* Anisotropy: lambda = log2(Pmax / N), N = min(ceil(Pmax /
+			 * Pmin), max anisotropy) (Vulkan's eta): never below the
+			 * isotropic LOD by more than N's rounding up (a factor of
+			 * 2), Pmin at its lowest the ellipse's minor axis
+			 * |det| / Pmax, Pmax as loosely as rho.
+			 * The relaxed profile also takes llvmpipe's rule (Mesa 22.3,
+			 * gallivm lp_bld_sample.c): lp_build_pmin compares pmin2 >
+			 * pmin2 * N^2, never true, so the ratio is never clamped and
+			 * lambda = log2(min(|ddx|, |ddy|)); lp_build_lod_selector then
+			 * takes itrunc(lambda) (one level finer at most). It does take
+			 * enough taps: lp_build_sample_aniso (lp_bld_sample_soa.c)
+			 * sums Gaussian-weighted texels over the whole pixel ellipse
+			 * (Heckbert's EWA, radius one pixel plus one texel) at that
+			 * level, so the colour stays inside the footprint's range
+			 * (aniso_footprint). Measured here: without the minor-axis
+			 * rule 868 horizon pixels of the pot 16x floor fail on gl
+			 * and vk; with it, none. */
+			if (s->max_anisotropy > 1) {
+				float pmax = fmaxf(hypotf(d[0], d[1]), hypotf(d[2], d[3]));
+				float pmin = fminf(hypotf(d[0], d[1]), hypotf(d[2], d[3]));
+				float minor = pmax > 0 ? fabsf(d[0] * d[3] - d[1] * d[2]) / pmax : 0;
+				lo = fmaxf(minor * 0.5f, lo / s->max_anisotropy);
+				if (p->aniso_minor_lod)
+					lo = fminf(lo, pmin);
+				lo = ldexpf(lo, -p->aniso_finer_levels);
+			}
 			rlo = fminf(rlo, lo);
 			rhi = fmaxf(rhi, hi);
 		}
@@ -235,11 +251,12 @@ static bool lookup_box_of(const verify_ctx *v, int x, int y, int k, const tb_ver
 	 * float error of the interpolated coordinate, the sub-texel precision,
 	 * the anisotropic footprint along the major axis, and any extra pixel
 	 * steps. The anisotropic filter itself is implementation-defined
-	 * (Vulkan lets it replace even magnification): the relaxed profile
-	 * accepts a footprint one level-0 texel wider, as elliptical (EWA)
-	 * filters with a unit-radius minimum take. */
+	 * (Vulkan lets it replace even magnification): its taps lie within
+	 * half a pixel's derivatives along each axis (strict), or within a
+	 * whole pixel's and one level-0 texel more (relaxed), as elliptical
+	 * (EWA) filters with a unit-radius minimum take (see lod_interval). */
 	float step = ldexpf(1.0f, -p->subtexel_bits);
-	float foot = widen + (b->s->max_anisotropy > 1 ? 0.5f : 0.0f);
+	float foot = widen + (b->s->max_anisotropy > 1 ? p->aniso_footprint : 0.0f);
 	float aniso_texels = b->s->max_anisotropy > 1 ? p->aniso_extra_texels : 0;
 	for (int c = 0; c < 3; c++) {
 		float size = c == 0 ? (float)w : (float)h;
@@ -301,8 +318,10 @@ static int record_allows_exact(const verify_ctx *v, int x, int y, const uint8_t 
 	const tb_ref_target *ref = v->ref;
 	lookup_box b;
 	tb_ref_accept acc;
-	if (!lookup_box_of(v, x, y, 0, p, 0, &b) || b.s->max_anisotropy > 1 || !shader_affine(ref, x, y, acc.a, acc.m))
+	if (!lookup_box_of(v, x, y, 0, p, 0, &b) || !shader_affine(ref, x, y, acc.a, acc.m))
 		return -1;
+	/* anisotropic taps are the implementation's: level ranges, one blend */
+	acc.boxes = b.s->max_anisotropy > 1;
 	/* the shader's output is clamped to [0, 1] before it is stored */
 	for (int c = 0; c < 4; c++) {
 		float r = rendered[c] / 255.0f;
@@ -311,11 +330,16 @@ static int record_allows_exact(const verify_ctx *v, int x, int y, const uint8_t 
 	}
 	acc.tol = thr * 0.25f;
 	const float *c = b.l->coord;
-	if (b.l->cube)
-		return tb_ref_lookup_allows_cube(b.tex, b.s, c, fmaxf(b.tol[0], fmaxf(b.tol[1], b.tol[2])), b.l0, b.l1,
-						 &acc);
-	return tb_ref_lookup_allows(b.tex, b.s, c[0] - b.tol[0], c[0] + b.tol[0], c[1] - b.tol[1], c[1] + b.tol[1],
-				    b.l0, b.l1, &acc);
+	float dir_tol = fmaxf(b.tol[0], fmaxf(b.tol[1], b.tol[2]));
+	for (int pass = 0; pass < 2; pass++) {
+		int r = b.l->cube ? tb_ref_lookup_allows_cube(b.tex, b.s, c, dir_tol, b.l0, b.l1, &acc)
+				  : tb_ref_lookup_allows(b.tex, b.s, c[0] - b.tol[0], c[0] + b.tol[0], c[1] - b.tol[1],
+							 c[1] + b.tol[1], b.l0, b.l1, &acc);
+		if (r >= 0 || acc.boxes)
+			return r;
+		acc.boxes = true; /* too many candidates: level ranges, one blend weight */
+	}
+	return -1;
 }
 
 /* Does the fragment shader of the record at (x, y), fed with any colours its

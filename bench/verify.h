@@ -65,7 +65,9 @@ typedef struct tb_verify_profile {
 	int color_bits;        /* colour threshold = 2^-color_bits (one less for linear filtering) */
 	bool vulkan_rho;       /* allow rho up to sqrt(2) times the sum (Vulkan) */
 	float max_lod_bias;
+	float aniso_footprint;    /* anisotropic taps within this many pixels' derivatives */
 	float aniso_extra_texels; /* wider anisotropic footprint accepted, in level-0 texels */
+	bool aniso_minor_lod;     /* the LOD may follow the shorter derivative alone (llvmpipe) */
 	int aniso_finer_levels;   /* levels finer than log2(Pmax / max anisotropy) accepted
 				   * (relaxed: 1, llvmpipe truncates the anisotropic LOD) */
 } tb_verify_profile;
@@ -80,9 +82,9 @@ typedef struct tb_verify_result {
 	int failed_pixels;        /* failing the relaxed profile */
 	int warned_pixels;        /* passing only the relaxed profile */
 	int fast_path_pixels;     /* passed by the colour threshold alone */
-	int box_pixels;           /* judged (pass or fail) by the per-channel box instead of
-				   * one set of weights: two lookups, non-affine shaders,
-				   * anisotropy, or too many candidates */
+	int box_pixels;           /* judged (pass or fail) by the channel-by-channel box of
+				   * every lookup colour instead of one set of weights: two
+				   * lookups, or shaders not affine in their lookup */
 	const char *profile;      /* the profile that decided */
 } tb_verify_result;
 

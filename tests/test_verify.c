@@ -364,6 +364,47 @@ static void test_weights_held(void)
 	check_section = NULL;
 }
 
+/* Anisotropic filtering may pick a level finer than log2(Pmax / N) by one
+ * (llvmpipe truncates), not by log2(16) + 3 as the relaxed rule once did:
+ * on an isotropic footprint (N = 1) at lambda 3.5, with every level its own
+ * flat colour, level 2 alone passes and level 1 alone fails. */
+static void test_aniso_lod_floor(void)
+{
+	check_section = "anisotropic LOD";
+	enum { TN = 64, LEVELS = 7 };
+	static uint8_t lv[LEVELS][TN * TN * 4];
+	static const uint8_t colour[LEVELS][3] = { { 200, 40, 40 }, { 40, 200, 40 }, { 40, 40, 200 }, { 200, 200, 40 },
+						   { 200, 40, 200 }, { 40, 200, 200 }, { 120, 120, 120 } };
+	tb_ref_texture tex = { .type = TB_TEXTURE_2D, .levels = LEVELS };
+	for (int k = 0; k < LEVELS; k++) {
+		int n = TN >> k;
+		for (int i = 0; i < n * n; i++) {
+			memcpy(&lv[k][i * 4], colour[k], 3);
+			lv[k][i * 4 + 3] = 255;
+		}
+		tex.image[0][k] = (tb_ref_image){ n, n, lv[k] };
+	}
+	tb_sampler_desc smp = tb_sampler_desc_defaults(&(tb_sampler_desc){ .min_filter = TB_FILTER_LINEAR,
+		.mag_filter = TB_FILTER_LINEAR, .mip_filter = TB_MIP_LINEAR, .max_anisotropy = 16 });
+	float span = (float)W * 11.3137085f / TN; /* 2^3.5 texels per pixel, both axes */
+	quad_scene q;
+	quad_make(&q, &tex, &smp, 0.0f, span, 0.0f, span);
+	uint8_t *img = malloc(W * H * 4);
+	for (int level = 1; level <= 2; level++) {
+		for (int i = 0; i < W * H; i++) {
+			memcpy(&img[i * 4], colour[level], 3);
+			img[i * 4 + 3] = 255;
+		}
+		tb_verify_result r = quad_judge(&q, img);
+		CHECK(level == 1 ? r.status == TB_STATUS_FAIL : r.status != TB_STATUS_FAIL,
+		      "16x anisotropic at lambda 3.5 drawn from level %d alone: %s (%d failed of %d)", level,
+		      tb_status_name(r.status), r.failed_pixels, r.total_pixels);
+	}
+	free(img);
+	quad_free(&q);
+	check_section = NULL;
+}
+
 /* The coordinate slack is the float error of the coordinate (20 accurate
  * bits strict, 16 relaxed, VK-GL-CTS's coordBits) plus the sub-texel
  * precision, not a fixed 1e-5 of the coordinate: at s = 20 on a 16-texel
@@ -494,6 +535,7 @@ int main(void)
 {
 	test_weights_held();
 	test_coordinate_slack();
+	test_aniso_lod_floor();
 	test_exact_and_one_pixel();
 	test_quality_warning();
 	test_planted_filter_defects();

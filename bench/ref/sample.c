@@ -1093,9 +1093,52 @@ static bool patch_points(const patch *p, float err, float (*pts)[4], int max, in
 	return true;
 }
 
+/* Is some f in [f0, f1] with (1 - f) A + f B accepted, A and B anywhere in
+ * their per-channel boxes? Each output channel's range is linear in f at
+ * both ends (interval arithmetic through m), so each gives an interval of f. */
+static bool box_ok(search *q, const float loA[4], const float hiA[4], const float loB[4], const float hiB[4],
+		   float f0, float f1)
+{
+	const tb_ref_accept *a = q->acc;
+	q->budget--;
+	for (int i = 0; i < 4; i++) {
+		float la = a->a[i], ha = a->a[i], lb = a->a[i], hb = a->a[i];
+		for (int j = 0; j < 4; j++) {
+			float m = a->m[i][j];
+			la += fminf(m * loA[j], m * hiA[j]);
+			ha += fmaxf(m * loA[j], m * hiA[j]);
+			lb += fminf(m * loB[j], m * hiB[j]);
+			hb += fmaxf(m * loB[j], m * hiB[j]);
+		}
+		float lo = a->lo[i] - a->tol * q->slack[i], hi = a->hi[i] + a->tol * q->slack[i];
+		/* la + f (lb - la) <= hi and ha + f (hb - ha) >= lo */
+		const float base[2] = { la - hi, lo - ha }, slope[2] = { lb - la, ha - hb };
+		for (int n = 0; n < 2; n++) { /* base + f slope <= 0 */
+			if (fabsf(slope[n]) < 1e-12f) {
+				if (base[n] > 0)
+					return false;
+				continue;
+			}
+			float r = -base[n] / slope[n];
+			if (slope[n] > 0)
+				f1 = fminf(f1, r);
+			else
+				f0 = fmaxf(f0, r);
+		}
+		if (f0 > f1)
+			return false;
+	}
+	return true;
+}
+
 /* One level: alpha on a grid, beta exact (the segment between the rows). */
 static int single_allows(search *q, const source *c, int level, tb_filter filter, const float st[4])
 {
+	if (q->acc->boxes) {
+		float lo[4], hi[4];
+		lookup_level_range(c, level, filter, st, lo, hi);
+		return box_ok(q, lo, hi, lo, hi, 0, 0);
+	}
 	patch p[MAX_PATCHES];
 	int n = level_patches(c, level, filter, st, p);
 	if (n < 0)
@@ -1125,6 +1168,12 @@ static int single_allows(search *q, const source *c, int level, tb_filter filter
  * within err, the blend exact (the segment between them). */
 static int pair_allows(search *q, const source *c, int k, tb_filter filter, const float st[4], float f0, float f1)
 {
+	if (q->acc->boxes) {
+		float loA[4], hiA[4], loB[4], hiB[4];
+		lookup_level_range(c, k, filter, st, loA, hiA);
+		lookup_level_range(c, k + 1, filter, st, loB, hiB);
+		return box_ok(q, loA, hiA, loB, hiB, f0, f1);
+	}
 	patch pa[MAX_PATCHES], pb[MAX_PATCHES];
 	int na = level_patches(c, k, filter, st, pa), nb = level_patches(c, k + 1, filter, st, pb);
 	if (na < 0 || nb < 0)

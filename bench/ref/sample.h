@@ -133,12 +133,17 @@ typedef struct tb_ref_accept {
 	float tol;        /* search slack in texture colour units (> 0): the weights
 			   * are searched on a grid fine enough that a legal result
 			   * is within tol of a grid point in every channel */
+	bool boxes;       /* each level's result anywhere in its footprint's
+			   * per-channel range, one mip blend weight for all
+			   * channels: for anisotropic filters, whose taps are
+			   * implementation-defined (any convex combination of the
+			   * footprint's texels lies in that range) */
 } tb_ref_accept;
 
 /* Is some result the rules allow for a lookup in [s0,s1] x [t0,t1] with
  * lambda in [lambda0, lambda1] (the same candidates as tb_ref_lookup_range)
  * accepted by acc? 1 yes, 0 no, -1 too many candidates to search (the
- * caller decides another way, e.g. with the per-channel range). */
+ * caller decides another way: with acc->boxes, which always decides). */
 int tb_ref_lookup_allows(const tb_ref_texture *tex, const tb_sampler_desc *s, float s0, float s1, float t0,
 			 float t1, float lambda0, float lambda1, const tb_ref_accept *acc);
 
