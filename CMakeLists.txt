@@ -61,6 +61,7 @@ add_library(tb_core STATIC
   bench/gl_context.c
   bench/backend_vk.c
   bench/ref/sample.c
+  bench/ref/envmap.c
   bench/ref/raster.c
   bench/ref/mathx.c
   bench/verify.c

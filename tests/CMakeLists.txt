@@ -49,3 +49,12 @@ add_test(NAME inputs COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/inputs.sh ${TB_BIN} 
 set_tests_properties(inputs PROPERTIES TIMEOUT 300)
 add_test(NAME mipmaps COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mipmaps.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/mipmaps ${TB_ASSET_DIR})
 set_tests_properties(mipmaps PROPERTIES TIMEOUT 300)
+
+# The reference's sampling against a plain second implementation on random
+# inputs (tests/ref_plain.c; scripts/bench_sample_diff.sh runs it at length),
+# and the environment-map examples of SPEC.md.
+tb_test(test_sample_diff)
+target_sources(test_sample_diff PRIVATE ref_plain.c)
+tb_test(test_spheremap)
+add_test(NAME sample_diff COMMAND test_sample_diff)
+add_test(NAME spheremap COMMAND test_spheremap)
