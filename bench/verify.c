@@ -94,7 +94,7 @@ typedef struct verify_ctx {
 } verify_ctx;
 
 /* Pyramids pay off above this many texels; smaller levels are visited. */
-#define PYRAMID_MIN_TEXELS 4096
+#define PYRAMID_MIN_TEXELS 1024
 
 static verify_ctx *ctx_create(const tb_ref_target *ref)
 {

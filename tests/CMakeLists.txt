@@ -58,3 +58,7 @@ target_sources(test_sample_diff PRIVATE ref_plain.c)
 tb_test(test_spheremap)
 add_test(NAME sample_diff COMMAND test_sample_diff)
 add_test(NAME spheremap COMMAND test_spheremap)
+
+# Not a test: the cost of the reference and the verifier per case
+# (scripts/bench_check.sh).
+tb_test(bench_check)

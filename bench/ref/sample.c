@@ -22,7 +22,7 @@ int tb__ref_defect_wrap;
 /* Footprints of more quads (or texels) than this are split into their
  * boundary, visited quad by quad, and their interior, whose range is the
  * min/max of a rectangle of texels (exact either way). */
-#define RANGE_DIRECT_CAP 1024
+#define RANGE_DIRECT_CAP 64
 
 /* RGBA8 to float, c / 255 (folded at compile time, correctly rounded). */
 #define U1(i) (float)(i) / 255.0f
@@ -663,30 +663,16 @@ static void texel_rect_range(const source *c, const tb_ref_image *img, int level
 	for (int b = 0; b < py.n; b++)
 		for (int a = 0; a < px.n; a++)
 			rect_range(img, m, px.lo[a], px.hi[a], py.lo[b], py.hi[b], lo, hi);
-	if ((px.border || py.border) && (px.n || py.border) && (py.n || px.border))
+	if (px.border || py.border) /* some column or row of the rectangle is outside */
 		range_add(lo, hi, c->s->border_color);
 }
 
-/* One quad's results over weights [a0,a1] x [b0,b1]: a bilinear function
- * of the weights takes its extremes at their corners. */
-static void quad_range(const source *c, const tb_ref_image *img, int level, int i, int j, float a0, float a1,
-		       float b0, float b1, float lo[4], float hi[4])
-{
-	float t00[4], t10[4], t01[4], t11[4], r[4];
-	src_texel(c, img, level, i, j, t00);
-	src_texel(c, img, level, i + 1, j, t10);
-	src_texel(c, img, level, i, j + 1, t01);
-	src_texel(c, img, level, i + 1, j + 1, t11);
-	const float wa[2] = { a0, a1 }, wb[2] = { b0, b1 };
-	for (int n = 0; n < 4; n++) {
-		bilerp(t00, t10, t01, t11, wa[n & 1], wb[n >> 1], r);
-		range_add(lo, hi, r);
-	}
-}
+static void quads_range(const source *c, int level, const tb_ref_image *img, bool linear, axis x, axis y,
+			float lo[4], float hi[4]);
 
 /* A footprint too large to visit quad by quad: the quads on its boundary
- * (partial weights) one by one, the interior (all weights) as the texels it
- * covers. */
+ * (partial weights) row by row, the interior (all weights) as the texels
+ * it covers. */
 static void large_range(const source *c, int level, const tb_ref_image *img, bool linear, axis x, axis y,
 			float lo[4], float hi[4])
 {
@@ -694,17 +680,17 @@ static void large_range(const source *c, int level, const tb_ref_image *img, boo
 		texel_rect_range(c, img, level, x.a, x.b, y.a, y.b, lo, hi);
 		return;
 	}
-	for (int j = y.a; j <= y.b; j++) {
-		float b0 = j == y.a ? y.w_lo : 0.0f, b1 = j == y.b ? y.w_hi : 1.0f;
-		bool edge_row = j == y.a || j == y.b;
-		for (int i = x.a; i <= x.b; i = edge_row || i == x.b || x.b - x.a < 2 ? i + 1 : x.b) {
-			float a0 = i == x.a ? x.w_lo : 0.0f, a1 = i == x.b ? x.w_hi : 1.0f;
-			quad_range(c, img, level, i, j, a0, a1, b0, b1, lo, hi);
-		}
+	if (x.b - x.a < 2 || y.b - y.a < 2) {
+		quads_range(c, level, img, linear, x, y, lo, hi);
+		return;
 	}
+	quads_range(c, level, img, linear, x, (axis){ y.a, y.a, y.w_lo, 1.0f }, lo, hi);
+	quads_range(c, level, img, linear, x, (axis){ y.b, y.b, 0.0f, y.w_hi }, lo, hi);
+	axis inner = { y.a + 1, y.b - 1, 0.0f, 1.0f };
+	quads_range(c, level, img, linear, (axis){ x.a, x.a, x.w_lo, 1.0f }, inner, lo, hi);
+	quads_range(c, level, img, linear, (axis){ x.b, x.b, 0.0f, x.w_hi }, inner, lo, hi);
 	/* interior quads x.a+1 .. x.b-1 read texels x.a+1 .. x.b */
-	if (x.b - x.a >= 2 && y.b - y.a >= 2)
-		texel_rect_range(c, img, level, x.a + 1, x.b, y.a + 1, y.b, lo, hi);
+	texel_rect_range(c, img, level, x.a + 1, x.b, y.a + 1, y.b, lo, hi);
 }
 
 /* Texels of row j, columns i0 .. i0+n-1, each fetched once. */
@@ -732,17 +718,11 @@ static void load_row(const source *c, const tb_ref_image *img, int level, const 
 /* Quads (or texels) a strip of columns visits at a time. */
 #define STRIP 32
 
-static void level_range(const source *c, int level, const tb_ref_image *img, tb_filter filter, float u0, float u1,
-			float v0, float v1, float lo[4], float hi[4])
+/* Adds the results of quads (texels) x.a..x.b by y.a..y.b with the weights
+ * of x and y at their ends, a strip of columns at a time. */
+static void quads_range(const source *c, int level, const tb_ref_image *img, bool linear, axis x, axis y,
+			float lo[4], float hi[4])
 {
-	bool linear = filter != TB_FILTER_NEAREST;
-	axis x = axis_range(c->seamless ? TB_WRAP_CLAMP_TO_EDGE : c->s->wrap_s, img->width, linear, u0, u1);
-	axis y = axis_range(c->seamless ? TB_WRAP_CLAMP_TO_EDGE : c->s->wrap_t, img->height, linear, v0, v1);
-	range_empty(lo, hi);
-	if ((long)(x.b - x.a + 1) * (long)(y.b - y.a + 1) > RANGE_DIRECT_CAP) {
-		large_range(c, level, img, linear, x, y, lo, hi);
-		return;
-	}
 	int wi[STRIP + 1], extra = linear ? 1 : 0;
 	float rows[2][STRIP + 1][4], r[4];
 	for (int sa = x.a; sa <= x.b; sa += STRIP) {
@@ -795,6 +775,19 @@ static void level_range(const source *c, int level, const tb_ref_image *img, tb_
 			r1 = tmp;
 		}
 	}
+}
+
+static void level_range(const source *c, int level, const tb_ref_image *img, tb_filter filter, float u0, float u1,
+			float v0, float v1, float lo[4], float hi[4])
+{
+	bool linear = filter != TB_FILTER_NEAREST;
+	axis x = axis_range(c->seamless ? TB_WRAP_CLAMP_TO_EDGE : c->s->wrap_s, img->width, linear, u0, u1);
+	axis y = axis_range(c->seamless ? TB_WRAP_CLAMP_TO_EDGE : c->s->wrap_t, img->height, linear, v0, v1);
+	range_empty(lo, hi);
+	if ((long)(x.b - x.a + 1) * (long)(y.b - y.a + 1) > RANGE_DIRECT_CAP)
+		large_range(c, level, img, linear, x, y, lo, hi);
+	else
+		quads_range(c, level, img, linear, x, y, lo, hi);
 }
 
 void tb_ref_level_range(const tb_ref_image *img, const tb_sampler_desc *s, tb_filter filter, float u0, float u1,
@@ -984,6 +977,9 @@ typedef struct search {
 	const tb_ref_accept *acc;
 	float slack[4]; /* sum_j |m_ij|: how far a colour error of 1 moves output i */
 	long budget;
+	/* boxes: each level's range once per source and coordinate box, by filter */
+	unsigned have[2];
+	float blo[2][TB_MAX_LEVELS][4], bhi[2][TB_MAX_LEVELS][4];
 } search;
 
 /* Is some f in [f0, f1] with c0 + f (c1 - c0) accepted, every output
@@ -1131,12 +1127,35 @@ static bool box_ok(search *q, const float loA[4], const float hiA[4], const floa
 	return true;
 }
 
+/* A level's range for an anisotropic lookup, computed once per search:
+ * its taps are the implementation's, each a weighted sum of texels the
+ * footprint reads, so the range is that of those texels (the ones the
+ * filter's quads, or NEAREST's texels, over the coordinate box touch). */
+static void level_box(search *q, const source *c, int level, tb_filter filter, const float st[4], const float **lo,
+		      const float **hi)
+{
+	int f = filter == TB_FILTER_NEAREST ? 0 : 1;
+	if (!(q->have[f] & (1u << level))) {
+		const tb_ref_image *img = &c->tex->image[c->face][level];
+		float w = (float)img->width, h = (float)img->height;
+		axis x = axis_range(c->seamless ? TB_WRAP_CLAMP_TO_EDGE : c->s->wrap_s, img->width, f, st[0] * w,
+				    st[1] * w);
+		axis y = axis_range(c->seamless ? TB_WRAP_CLAMP_TO_EDGE : c->s->wrap_t, img->height, f, st[2] * h,
+				    st[3] * h);
+		range_empty(q->blo[f][level], q->bhi[f][level]);
+		texel_rect_range(c, img, level, x.a, x.b + f, y.a, y.b + f, q->blo[f][level], q->bhi[f][level]);
+		q->have[f] |= 1u << level;
+	}
+	*lo = q->blo[f][level];
+	*hi = q->bhi[f][level];
+}
+
 /* One level: alpha on a grid, beta exact (the segment between the rows). */
 static int single_allows(search *q, const source *c, int level, tb_filter filter, const float st[4])
 {
 	if (q->acc->boxes) {
-		float lo[4], hi[4];
-		lookup_level_range(c, level, filter, st, lo, hi);
+		const float *lo, *hi;
+		level_box(q, c, level, filter, st, &lo, &hi);
 		return box_ok(q, lo, hi, lo, hi, 0, 0);
 	}
 	patch p[MAX_PATCHES];
@@ -1169,9 +1188,9 @@ static int single_allows(search *q, const source *c, int level, tb_filter filter
 static int pair_allows(search *q, const source *c, int k, tb_filter filter, const float st[4], float f0, float f1)
 {
 	if (q->acc->boxes) {
-		float loA[4], hiA[4], loB[4], hiB[4];
-		lookup_level_range(c, k, filter, st, loA, hiA);
-		lookup_level_range(c, k + 1, filter, st, loB, hiB);
+		const float *loA, *hiA, *loB, *hiB;
+		level_box(q, c, k, filter, st, &loA, &hiA);
+		level_box(q, c, k + 1, filter, st, &loB, &hiB);
 		return box_ok(q, loA, hiA, loB, hiB, f0, f1);
 	}
 	patch pa[MAX_PATCHES], pb[MAX_PATCHES];
@@ -1200,6 +1219,7 @@ static int pair_allows(search *q, const source *c, int k, tb_filter filter, cons
 static int lookup_allows(search *q, const source *c, const float st[4], float l0, float l1)
 {
 	const tb_sampler_desc *s = c->s;
+	q->have[0] = q->have[1] = 0;
 	int top = top_level(c->tex), r, unknown = 0;
 	if (!(l0 <= l1)) {
 		if (l1 < l0) {
@@ -1218,39 +1238,40 @@ static int lookup_allows(search *q, const source *c, const float st[4], float l0
 			return 1;     \
 		unknown |= r < 0;     \
 	} while (0)
-	if (l0 <= 0.0f)
-		TRY(single_allows(q, c, 0, s->mag_filter, st));
-	if (!(l1 > 0.0f))
-		return unknown ? -1 : 0;
+	/* Coarse levels first: their footprints are the smallest, and a
+	 * result that passes usually passes there; level 0 last. */
 	float a = fmaxf(l0, 0.0f);
-	switch (s->mip_filter) {
-	case TB_MIP_NEAREST: {
-		int d0 = tb_ref_nearest_level(a, top + 1, TB_REF_ROUND_GL);
-		int d1 = tb_ref_nearest_level(l1, top + 1, TB_REF_ROUND_GL);
-		int e0 = tb_ref_nearest_level(a, top + 1, TB_REF_ROUND_FLOOR);
-		int e1 = tb_ref_nearest_level(l1, top + 1, TB_REF_ROUND_FLOOR);
-		for (int d = d0 < e0 ? d0 : e0; d <= (d1 > e1 ? d1 : e1); d++)
-			TRY(single_allows(q, c, d, s->min_filter, st));
-		break;
-	}
-	case TB_MIP_LINEAR:
-		if (a >= (float)top) {
-			TRY(single_allows(q, c, top, s->min_filter, st));
+	if (l1 > 0.0f) {
+		switch (s->mip_filter) {
+		case TB_MIP_NEAREST: {
+			int d0 = tb_ref_nearest_level(a, top + 1, TB_REF_ROUND_GL);
+			int d1 = tb_ref_nearest_level(l1, top + 1, TB_REF_ROUND_GL);
+			int e0 = tb_ref_nearest_level(a, top + 1, TB_REF_ROUND_FLOOR);
+			int e1 = tb_ref_nearest_level(l1, top + 1, TB_REF_ROUND_FLOOR);
+			for (int d = d1 > e1 ? d1 : e1; d >= (d0 < e0 ? d0 : e0); d--)
+				TRY(single_allows(q, c, d, s->min_filter, st));
 			break;
 		}
-		for (int k = (int)floorf(a); k < top; k++) {
-			float f0 = fmaxf(a, (float)k) - (float)k, f1 = fminf(l1, (float)(k + 1)) - (float)k;
-			TRY(pair_allows(q, c, k, s->min_filter, st, f0, f1));
-			if (l1 <= (float)(k + 1))
+		case TB_MIP_LINEAR: {
+			if (l1 >= (float)top) /* lambda >= q samples level q alone */
+				TRY(single_allows(q, c, top, s->min_filter, st));
+			if (a >= (float)top)
 				break;
+			int k0 = (int)floorf(a), k1 = (int)ceilf(l1) - 1;
+			k1 = k1 > top - 1 ? top - 1 : k1 < k0 ? k0 : k1;
+			for (int k = k1; k >= k0; k--) { /* segments [k, k+1] */
+				float f0 = fmaxf(a, (float)k) - (float)k, f1 = fminf(l1, (float)(k + 1)) - (float)k;
+				TRY(pair_allows(q, c, k, s->min_filter, st, f0, f1));
+			}
+			break;
 		}
-		if (l1 >= (float)top)
-			TRY(single_allows(q, c, top, s->min_filter, st));
-		break;
-	default:
-		TRY(single_allows(q, c, 0, s->min_filter, st));
-		break;
+		default:
+			TRY(single_allows(q, c, 0, s->min_filter, st));
+			break;
+		}
 	}
+	if (l0 <= 0.0f)
+		TRY(single_allows(q, c, 0, s->mag_filter, st));
 #undef TRY
 	return unknown ? -1 : 0;
 }
