@@ -345,6 +345,9 @@ static void test_nearest_level(void)
 		{ -1.0f, 0, 0 }, { 0.0f, 0, 0 }, { 0.4f, 0, 0 },  { 0.5f, 0, 1 },  { 0.6f, 1, 1 },
 		{ 1.49f, 1, 1 }, { 1.5f, 1, 2 }, { 1.51f, 2, 2 }, { 2.5f, 2, 3 },  { 3.4f, 3, 3 },
 		{ 3.6f, 4, 4 },	 { 4.5f, 4, 4 }, { 4.6f, 4, 4 },  { 100.0f, 4, 4 }, { 1e30f, 4, 4 },
+		/* the float just below 1/2: lambda + 0.5f rounds to 1 (found by
+		 * the differential test, tests/test_sample_diff.c) */
+		{ 0.49999997f, 0, 0 },
 	};
 	for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
 		char what[96];

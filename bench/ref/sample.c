@@ -178,7 +178,8 @@ int tb_ref_nearest_level(float lambda, int levels, tb_ref_rounding rounding)
 	int q = levels > 1 ? levels - 1 : 0;
 	float x = lambda + 0.5f;
 	if (rounding == TB_REF_ROUND_FLOOR) {
-		if (!(x >= 1.0f))
+		/* lambda >= 1/2, not x >= 1: 0.49999997f + 0.5f rounds to 1 */
+		if (!(lambda >= 0.5f))
 			return 0;
 		return x >= (float)q ? q : (int)floorf(x);
 	}
