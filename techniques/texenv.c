@@ -14,6 +14,11 @@
  * within 2/255 of each other (metric "shader_fixed_max_diff", in 1/255).
  * Options: mode, format (an RGB8 texture samples alpha 1), variant, filter
  * (min and mag, level 0 only), pot (with --texture).
+ * RGB: the texels uploaded carry an alpha far from opaque (rgb_alpha()); the
+ * texture has no alpha, so the device must sample 1 whatever it was given,
+ * and the reference's texels say 1. The RGB rows of the table are computed
+ * from the sampled alpha (as the RGBA rows at As = 1), so a device that
+ * returns the stored alpha of an RGB texture fails every RGB case.
  * Requires: the render interface; fixed: its fixed-function stage.
  */
 #include "bench/inputs.h"
@@ -65,8 +70,9 @@ typedef struct state {
 	uint32_t indices[6];
 	bool fixed;
 	int width, height;
-	uint8_t *texels;  /* points into builtin or input.rgba */
+	uint8_t *texels;  /* points into builtin or input.rgba; what the reference samples */
 	uint8_t *builtin;
+	uint8_t *upload;  /* RGB: texels with rgb_alpha() as alpha; NULL: texels are uploaded */
 	tb_input input;
 	tb_ref_texture ref_tex;
 	tb_sampler_desc sampler;
@@ -103,6 +109,14 @@ static void fill_texture(uint8_t *px)
 		}
 }
 
+/* The alpha given to an RGB texture: 0..128, varying per texel, never
+ * opaque. tests/defects/texenv_alpha/texenv/quad.frag recomputes it to play
+ * a device that samples it. */
+static uint8_t rgb_alpha(int i, int j)
+{
+	return (uint8_t)((i + 2 * j) % 5 * 32);
+}
+
 static void set_vertex(float *v, float x, float y, float s, float t, const float rgba[4])
 {
 	v[0] = x, v[1] = y, v[2] = 0, v[3] = s, v[4] = t;
@@ -116,6 +130,7 @@ static void release(void *sp)
 		return;
 	tb_input_free(&s->input);
 	free(s->builtin);
+	free(s->upload);
 	free(s);
 }
 
@@ -148,9 +163,22 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 		fill_texture(s->builtin);
 		s->width = s->height = TEX_SIZE, s->texels = s->builtin;
 	}
-	if (!rgba) /* an RGB8 texture samples alpha 1: the reference's texels say so */
-		for (size_t i = 0; i < (size_t)s->width * (size_t)s->height; i++)
-			s->texels[i * 4 + 3] = 255;
+	if (!rgba) { /* an RGB8 texture samples alpha 1 whatever it is given */
+		size_t n = (size_t)s->width * (size_t)s->height;
+		s->upload = malloc(n * 4);
+		if (!s->upload) {
+			release(s);
+			snprintf(env->reason, sizeof env->reason, "texenv: out of memory");
+			return TB_ERROR;
+		}
+		memcpy(s->upload, s->texels, n * 4);
+		for (int j = 0; j < s->height; j++)
+			for (int i = 0; i < s->width; i++) {
+				size_t k = ((size_t)j * (size_t)s->width + (size_t)i) * 4 + 3;
+				s->upload[k] = rgb_alpha(i, j);
+				s->texels[k] = 255;
+			}
+	}
 	s->ref_tex = (tb_ref_texture){ .type = TB_TEXTURE_2D, .levels = 1 };
 	s->ref_tex.image[0][0] = (tb_ref_image){ s->width, s->height, s->texels };
 	tb_filter f = tb_param_is(p, "filter", "nearest") ? TB_FILTER_NEAREST : TB_FILTER_LINEAR;
@@ -206,7 +234,7 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 	s->tex = tb_make_texture(dev, &(tb_texture_desc){ .width = s->width, .height = s->height, .levels = 1,
 							   .format = s->u.rgba ? TB_FORMAT_RGBA8 : TB_FORMAT_RGB8,
 							   .label = "texenv" });
-	if (!s->tex.id || !tb_texture_upload(dev, s->tex, 0, 0, s->texels))
+	if (!s->tex.id || !tb_texture_upload(dev, s->tex, 0, 0, s->upload ? s->upload : s->texels))
 		goto fail;
 	s->smp = tb_make_sampler(dev, &s->sampler);
 	s->vbuf = tb_make_buffer(dev, &(tb_buffer_desc){ .data = s->vertices, .size = sizeof s->vertices });
@@ -288,22 +316,23 @@ static void quad_fs(const void *up, tb_ref_frag *f, float out[4])
 	const float *p = &f->var[2];
 	float s[4];
 	tb_ref_texture_2d(f, 0, f->var, 0, s);
+	/* RGB: the RGBA rows at As = 1 (the reference's texels have alpha 1). */
 	for (int c = 0; c < 3; c++) {
 		if (u->mode == TB_TEXENV_REPLACE)
 			out[c] = s[c];
 		else if (u->mode == TB_TEXENV_DECAL)
-			out[c] = u->rgba ? p[c] * (1 - s[3]) + s[c] * s[3] : s[c];
+			out[c] = p[c] * (1 - s[3]) + s[c] * s[3];
 		else if (u->mode == TB_TEXENV_BLEND)
 			out[c] = p[c] * (1 - s[c]) + u->env_color[c] * s[c];
 		else
 			out[c] = p[c] * s[c];
 	}
 	if (u->mode == TB_TEXENV_REPLACE)
-		out[3] = u->rgba ? s[3] : p[3];
+		out[3] = u->rgba ? s[3] : p[3] * s[3];
 	else if (u->mode == TB_TEXENV_DECAL)
 		out[3] = p[3];
 	else
-		out[3] = u->rgba ? p[3] * s[3] : p[3];
+		out[3] = p[3] * s[3];
 }
 
 static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)

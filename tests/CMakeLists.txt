@@ -59,6 +59,12 @@ tb_test(test_spheremap)
 add_test(NAME sample_diff COMMAND test_sample_diff)
 add_test(NAME spheremap COMMAND test_spheremap)
 
+# texenv's RGB cases fail on a device that samples an RGB texture's stored
+# alpha (a planted shader defect, tests/defects/texenv_alpha) and pass without.
+add_test(NAME texenv_rgb_alpha COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/texenv_rgb_alpha.sh ${TB_BIN}
+  ${CMAKE_CURRENT_SOURCE_DIR}/defects/texenv_alpha ${CMAKE_CURRENT_BINARY_DIR}/texenv_rgb_alpha)
+set_tests_properties(texenv_rgb_alpha PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # Not a test: the cost of the reference and the verifier per case
 # (scripts/bench_check.sh).
 tb_test(bench_check)

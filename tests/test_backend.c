@@ -6,7 +6,9 @@
  * comparisons, what every technique relies on: caps, uploads and reads of
  * every level and face, the row conventions (readback row 0 = NDC y = -1,
  * texture row 0 = t = 0), clears, depth test, alpha blending, wrap modes,
- * rendering into a cube face, mipmap generation and error messages. Every
+ * every sampler field by the texels it gives (filters, LOD bias and clamps,
+ * anisotropy, border colour, the zero sampler's defaults), rendering into a
+ * cube face, mipmap generation and error messages. Every
  * check keeps going after a failure. Exit 0: all passed; 1: a check failed;
  * 77: the backend cannot open here (ctest skips). Shaders:
  * shaders/test_backend/. The null backend (caps.api "null") draws and
@@ -18,6 +20,7 @@
 #include "check.h"
 #include "render.h"
 
+#include <math.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -134,7 +137,7 @@ static bool draw_quad(fixture *f, tb_program prog, tb_buffer vb, bool indexed, c
 		.uniforms = u,
 		.uniforms_size = sizeof *u,
 	};
-	d.textures[0] = (tb_binding){ tex, smp };
+	d.textures[0] = (tb_binding){ .texture = tex, .sampler = smp };
 	return CHECK(tb_draw(f->dev, &d), "draw: %s", tb_device_error(f->dev));
 }
 
@@ -226,12 +229,19 @@ static void check_upload_read(tb_device *dev, tb_texture_type type, int w, int h
 		}
 	/* Out-of-range arguments fail with a reason. */
 	uint8_t *p = pattern(w, h, 1);
+	char level_n[32], face_n[32];
+	snprintf(level_n, sizeof level_n, "level %d", levels);
+	snprintf(face_n, sizeof face_n, "face %d", faces);
 	dev->error[0] = 0;
 	CHECK(!tb_texture_upload(dev, tex, 0, levels, p), "upload of level %d (of %d) succeeded", levels, levels);
-	CHECK(tb_device_error(dev)[0] != 0, "failed upload of level %d left no message", levels);
+	CHECK(strstr(tb_device_error(dev), level_n) && strstr(tb_device_error(dev), "out of range"),
+	      "failed upload of level %d: message '%s' does not say '%s' is out of range", levels, tb_device_error(dev),
+	      level_n);
 	dev->error[0] = 0;
 	CHECK(!tb_texture_upload(dev, tex, faces, 0, p), "upload of face %d (of %d) succeeded", faces, faces);
-	CHECK(tb_device_error(dev)[0] != 0, "failed upload of face %d left no message", faces);
+	CHECK(strstr(tb_device_error(dev), face_n) && strstr(tb_device_error(dev), "out of range"),
+	      "failed upload of face %d: message '%s' does not say '%s' is out of range", faces, tb_device_error(dev),
+	      face_n);
 	printf("   out of range upload says: %s\n", tb_device_error(dev));
 	free(p);
 	tb_destroy_texture(dev, tex);
@@ -343,9 +353,10 @@ static void check_blend(fixture *f)
 	CHECK(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
 	frame_end(f);
 	uint8_t got[8 * 8 * 4];
-	const uint8_t want[4] = { 153, 102, 0, 0 };
+	/* All four channels blend (render.h): alpha 0.4 * 0.4 + 1 * 0.6 = 0.76. */
+	const uint8_t want[4] = { 153, 102, 0, 194 };
 	if (CHECK(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
-		same_solid(got, 8, 8, want, 1, 3, "green at alpha 0.4 over red: rgb 153,102,0 (+-1, alpha not checked)");
+		same_solid(got, 8, 8, want, 1, 4, "green at alpha 0.4 over opaque red: 153,102,0,194 (+-1)");
 	tb_destroy_target(dev, t);
 }
 
@@ -376,7 +387,7 @@ static void check_many_draws(fixture *f)
 			u.xform[3] = -1 + (2 * y + 1) / 32.f;
 			tb_draw_desc d = { .program = f->strip, .vertices = f->quad, .count = 4, .uniforms = &u,
 					   .uniforms_size = sizeof u };
-			d.textures[0] = (tb_binding){ f->tex64, f->nearest };
+			d.textures[0] = (tb_binding){ .texture = f->tex64, .sampler = f->nearest };
 			if (!tb_draw(dev, &d) && !failed++)
 				CHECK(false, "draw %d: %s", y * 32 + x, tb_device_error(dev));
 		}
@@ -460,6 +471,205 @@ static void check_wrap(fixture *f)
 	}
 	free(texels);
 	tb_destroy_target(dev, t);
+	tb_destroy_texture(dev, tex);
+}
+
+/* --- sampler fields, judged by the texels they give ----------------------- */
+
+/* One level of a texture as the test holds it. */
+typedef struct level_img {
+	int w, h;
+	const uint8_t *px;
+} level_img;
+
+/* Texel (i, j) of l after d's wrap modes; CLAMP_TO_BORDER outside: border. */
+static const uint8_t *texel_at(const level_img *l, int i, int j, const tb_sampler_desc *d, const uint8_t border[4])
+{
+	i = wrap_index(d->wrap_s, i, l->w);
+	j = wrap_index(d->wrap_t, j, l->h);
+	return i < 0 || j < 0 ? border : l->px + 4 * ((size_t)j * l->w + i);
+}
+
+/* What SPEC.md's texel rules give at (s, t) on one level with filter and
+ * d's wrap modes and border colour, rounded to 8 bits. */
+static void sample_level(const level_img *l, double s, double t, tb_filter filter, const tb_sampler_desc *d,
+			 uint8_t out[4])
+{
+	uint8_t border[4];
+	for (int c = 0; c < 4; c++)
+		border[c] = (uint8_t)lround(d->border_color[c] * 255);
+	double u = s * l->w, v = t * l->h;
+	if (filter == TB_FILTER_NEAREST) {
+		memcpy(out, texel_at(l, (int)floor(u), (int)floor(v), d, border), 4);
+		return;
+	}
+	int i = (int)floor(u - 0.5), j = (int)floor(v - 0.5);
+	double a = u - 0.5 - i, b = v - 0.5 - j;
+	const uint8_t *t00 = texel_at(l, i, j, d, border), *t10 = texel_at(l, i + 1, j, d, border);
+	const uint8_t *t01 = texel_at(l, i, j + 1, d, border), *t11 = texel_at(l, i + 1, j + 1, d, border);
+	for (int c = 0; c < 4; c++)
+		out[c] = (uint8_t)lround((1 - a) * (1 - b) * t00[c] + a * (1 - b) * t10[c] + (1 - a) * b * t01[c] +
+					 a * b * t11[c]);
+}
+
+/* A draw whose LOD the rules settle on one level: a w x h target covered
+ * by texture coordinates st (s0, s1 across, t0, t1 up), so every pixel's
+ * footprint and lambda are known exactly, and its centre falls where the
+ * filter has one answer (never on a texel edge for NEAREST; LINEAR weights
+ * in sixteenths). */
+typedef struct sample_case {
+	const char *what;
+	int w, h;
+	float st[4];
+	int level;        /* the level the rules select */
+	tb_filter filter; /* and the filter they apply in it */
+} sample_case;
+
+/* Draws c with tex and smp (made from d) and compares every texel with the
+ * rules' value: exact for NEAREST, +-2 for LINEAR (two 8-bit lerps, each
+ * allowed to truncate). */
+static void check_sample_case(fixture *f, tb_texture tex, const level_img *levels, tb_sampler smp,
+			      const tb_sampler_desc *d, const sample_case *c)
+{
+	tb_device *dev = f->dev;
+	const float *st = c->st;
+	const float v[16] = { -1, -1, st[0], st[2], 1, -1, st[1], st[2], -1, 1, st[0], st[3], 1, 1, st[1], st[3] };
+	tb_buffer vb = tb_make_buffer(dev, &(tb_buffer_desc){ .data = v, .size = sizeof v, .label = "sample quad" });
+	tb_target t = tb_make_target(dev, &(tb_target_desc){ .width = c->w, .height = c->h });
+	uint8_t *got = calloc((size_t)c->w * c->h, 4), *want = calloc((size_t)c->w * c->h, 4);
+	static const float clear[4] = { 0, 0, 0, 0 };
+	params u = textured();
+	if (!CHECK(vb.id && t.id, "%s: quad and target: %s", c->what, tb_device_error(dev)))
+		goto done;
+	CHECK(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
+	CHECK(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
+	draw_quad(f, f->strip, vb, false, &u, tex, smp);
+	CHECK(tb_pass_end(dev), "pass end: %s", tb_device_error(dev));
+	frame_end(f);
+	for (int y = 0; y < c->h; y++)
+		for (int x = 0; x < c->w; x++) {
+			double s = st[0] + (x + 0.5) / c->w * (st[1] - st[0]);
+			double tt = st[2] + (y + 0.5) / c->h * (st[3] - st[2]);
+			sample_level(&levels[c->level], s, tt, c->filter, d, want + 4 * ((size_t)y * c->w + x));
+		}
+	if (CHECK(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
+		same_image(got, want, c->w, c->h, c->filter == TB_FILTER_LINEAR ? 2 : 0, 4, c->what);
+done:
+	free(got);
+	free(want);
+	tb_destroy_target(dev, t);
+	tb_destroy_buffer(dev, vb);
+}
+
+/* Every sampler field a 2D lookup can show, each by the texels it gives:
+ * a sampler with every field set (LINEAR_MIPMAP_LINEAR, CLAMP_TO_BORDER s
+ * and MIRRORED_REPEAT t, a border colour, LOD bias 1.5, LOD clamps [1, 2],
+ * anisotropy 16), the same without anisotropy, one with the NEAREST
+ * filters, other wraps and a small bias, and the zero sampler (render.h's
+ * defaults: LINEAR, no mipmaps, REPEAT). The 64x64 texture's levels tell
+ * each other apart: 0 and 2 hold random texels, every other level a colour
+ * of its own. Anisotropic filtering is the implementation's own (llvmpipe's
+ * blurs even a round footprint), so with it on only a one-colour level has
+ * exact texels: the wraps and the filter weights are judged without it.
+ * wrap_r and seamless_cube are set but cannot show here: the shader has no
+ * cube or 3D lookup. */
+static void check_samplers(fixture *f)
+{
+	begin("sampler fields");
+	tb_device *dev = f->dev;
+	enum { LEVELS = 7 };
+	static const uint8_t colors[LEVELS][4] = { { 0 },
+						   { 200, 40, 90, 170 },
+						   { 0 },
+						   { 30, 220, 140, 60 },
+						   { 250, 250, 10, 250 },
+						   { 5, 5, 250, 128 },
+						   { 128, 0, 255, 0 } };
+	uint8_t *px[LEVELS] = { 0 };
+	level_img levels[LEVELS];
+	tb_texture tex =
+		tb_make_texture(dev, &(tb_texture_desc){ .width = 64, .height = 64, .label = "sampler levels" });
+	if (!CHECK(tex.id != 0, "make 64x64 texture: %s", tb_device_error(dev)))
+		return;
+	for (int l = 0; l < LEVELS; l++) {
+		int n = 64 >> l;
+		px[l] = l == 0 || l == 2 ? pattern(n, n, (uint32_t)(600 + l)) : solid(n, n, colors[l]);
+		levels[l] = (level_img){ n, n, px[l] };
+		CHECK(tb_texture_upload(dev, tex, 0, l, px[l]), "upload level %d: %s", l, tb_device_error(dev));
+	}
+	const tb_caps *caps = tb_device_caps(dev);
+	float aniso = caps->max_anisotropy < 16 ? caps->max_anisotropy : 16;
+	const tb_sampler_desc every = {
+		.mag_filter = TB_FILTER_LINEAR, .min_filter = TB_FILTER_LINEAR, .mip_filter = TB_MIP_LINEAR,
+		.wrap_s = TB_WRAP_CLAMP_TO_BORDER, .wrap_t = TB_WRAP_MIRRORED_REPEAT, .wrap_r = TB_WRAP_CLAMP_TO_EDGE,
+		.border_color = { 0.2f, 0.4f, 0.6f, 0.8f }, .lod_bias = 1.5f, .min_lod = 1, .max_lod = 2,
+		.max_anisotropy = aniso, .seamless_cube = caps->seamless_cube,
+	};
+	tb_sampler_desc isotropic = every;
+	isotropic.max_anisotropy = 1;
+	/* Level 0's footprint: 0.25 texels (lambda -2); 4 across and 0.25 up
+	 * (isotropic lambda 2, anisotropic log2(4 / N)); 2 texels (lambda 1). */
+	const sample_case every_cases[] = {
+		{ "every field: lambda -2 + bias 1.5 raised to min_lod 1: level 1 (minified, not magnified)", 16, 16,
+		  { 0.375f, 0.4375f, 0.5f, 0.5625f }, 1, TB_FILTER_LINEAR },
+		{ "every field: footprint 4 x 0.25 texels, anisotropy 16: log2(4 / 16) + 1.5 raised to min_lod 1: "
+		  "level 1 (isotropic: 3.5, level 2)",
+		  8, 8, { 0.25f, 0.75f, 0.5f, 0.53125f }, 1, TB_FILTER_LINEAR },
+	};
+	const sample_case isotropic_cases[] = {
+		{ "every field but anisotropy: lambda 1 + bias 1.5 lowered to max_lod 2: level 2, LINEAR, "
+		  "s CLAMP_TO_BORDER (border 51,102,153,204) and t MIRRORED_REPEAT over -0.5..1.5",
+		  64, 64, { -0.5f, 1.5f, -0.5f, 1.5f }, 2, TB_FILTER_LINEAR },
+	};
+	/* Footprint 4 texels: lambda 2.25, level 2 by both NEAREST_MIPMAP
+	 * roundings; texel coordinates x + 1.25, y - 3.75 there. */
+	const tb_sampler_desc nearest = {
+		.mag_filter = TB_FILTER_NEAREST, .min_filter = TB_FILTER_NEAREST, .mip_filter = TB_MIP_NEAREST,
+		.wrap_s = TB_WRAP_MIRRORED_REPEAT, .wrap_t = TB_WRAP_CLAMP_TO_EDGE, .lod_bias = 0.25f,
+	};
+	const sample_case nearest_cases[] = {
+		{ "NEAREST_MIPMAP_NEAREST, lambda 2 + bias 0.25: level 2, NEAREST, s MIRRORED_REPEAT past 1, "
+		  "t CLAMP_TO_EDGE below 0",
+		  16, 16, { 0.046875f, 1.046875f, -0.265625f, 0.734375f }, 2, TB_FILTER_NEAREST },
+	};
+	/* The zero sampler, judged against render.h's defaults written out. */
+	const tb_sampler_desc defaults = {
+		.mag_filter = TB_FILTER_LINEAR, .min_filter = TB_FILTER_LINEAR, .mip_filter = TB_MIP_NONE,
+		.wrap_s = TB_WRAP_REPEAT, .wrap_t = TB_WRAP_REPEAT, .wrap_r = TB_WRAP_REPEAT, .max_lod = 1000,
+	};
+	const sample_case default_cases[] = {
+		{ "defaults: magnified 4x, LINEAR, REPEAT across s = 1 and t = 0", 16, 16,
+		  { 0.96875f, 1.03125f, -0.03125f, 0.03125f }, 0, TB_FILTER_LINEAR },
+		{ "defaults: minified 2x, LINEAR from level 0 only (no mipmaps)", 16, 16,
+		  { 0.25f, 0.75f, 0.25f, 0.75f }, 0, TB_FILTER_LINEAR },
+	};
+	const struct {
+		const tb_sampler_desc *make, *want; /* the sampler made, the fields it must have */
+		const sample_case *cases;
+		int n;
+	} sets[] = {
+		{ &every, &every, every_cases, 2 },
+		{ &isotropic, &isotropic, isotropic_cases, 1 },
+		{ &nearest, &nearest, nearest_cases, 1 },
+		{ &(tb_sampler_desc){ 0 }, &defaults, default_cases, 2 },
+	};
+	for (size_t k = 0; k < sizeof sets / sizeof sets[0]; k++) {
+		tb_sampler smp = tb_make_sampler(dev, sets[k].make);
+		if (!CHECK(smp.id != 0, "make sampler %zu: %s", k, tb_device_error(dev)))
+			continue;
+		for (int i = 0; i < sets[k].n; i++) {
+			/* Level 1 needs log2(4 / N) + 1.5 <= 1: N >= 6. */
+			if (sets[k].cases == every_cases && i == 1 && aniso < 6) {
+				printf("   skipped '%s': the device's anisotropy is %g\n", sets[k].cases[i].what,
+				       (double)aniso);
+				continue;
+			}
+			check_sample_case(f, tex, levels, smp, sets[k].want, &sets[k].cases[i]);
+		}
+		tb_destroy_sampler(dev, smp);
+	}
+	for (int l = 0; l < LEVELS; l++)
+		free(px[l]);
 	tb_destroy_texture(dev, tex);
 }
 
@@ -732,7 +942,7 @@ static bool ff_frame(fixture *f, tb_target t, tb_program prog, tb_buffer vb, tb_
 	tb_device *dev = f->dev;
 	static const float clear[4] = { 0, 0, 0, 0 };
 	tb_draw_desc d = { .program = prog, .vertices = vb, .count = 4 };
-	d.textures[0] = (tb_binding){ tex, smp };
+	d.textures[0] = (tb_binding){ .texture = tex, .sampler = smp };
 	identity(d.ff_modelview);
 	identity(d.ff_projection);
 	if (modelview)
@@ -877,7 +1087,7 @@ static void check_fixed(fixture *f)
 		static const float clear[4] = { 0, 0, 0, 0 };
 		params u = textured();
 		tb_draw_desc d = { .program = p, .vertices = vb, .count = 4 };
-		d.textures[0] = (tb_binding){ rgb, f->nearest };
+		d.textures[0] = (tb_binding){ .texture = rgb, .sampler = f->nearest };
 		identity(d.ff_modelview);
 		identity(d.ff_projection);
 		CHECK(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
@@ -898,7 +1108,7 @@ static void check_fixed(fixture *f)
 				same_image(got, f->tex64_data, 64, 64, 0, 4, "shader draw in the frame after a fixed one");
 		}
 		/* Only textures[0] feeds the stage: more is an error, not ignored. */
-		d.textures[1] = (tb_binding){ f->tex64, f->nearest };
+		d.textures[1] = (tb_binding){ .texture = f->tex64, .sampler = f->nearest };
 		CHECK(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
 		CHECK(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
 		dev->error[0] = 0;
@@ -979,13 +1189,6 @@ int main(int argc, char **argv)
 							      .wrap_s = TB_WRAP_CLAMP_TO_EDGE,
 							      .wrap_t = TB_WRAP_CLAMP_TO_EDGE });
 	CHECK(f.nearest.id != 0, "make sampler: %s", tb_device_error(dev));
-	tb_sampler every = tb_make_sampler(dev, &(tb_sampler_desc){
-		.mag_filter = TB_FILTER_LINEAR, .min_filter = TB_FILTER_LINEAR, .mip_filter = TB_MIP_LINEAR,
-		.wrap_s = TB_WRAP_CLAMP_TO_BORDER, .wrap_t = TB_WRAP_MIRRORED_REPEAT, .wrap_r = TB_WRAP_CLAMP_TO_EDGE,
-		.border_color = { 0.25f, 0.5f, 0.75f, 1 }, .lod_bias = 0.5f, .min_lod = 0.5f, .max_lod = 4,
-		.max_anisotropy = 16, .seamless_cube = tb_device_caps(dev)->seamless_cube });
-	CHECK(every.id != 0, "make a sampler with every field set: %s", tb_device_error(dev));
-	tb_destroy_sampler(dev, every);
 	f.tex64 = tb_make_texture(dev, &(tb_texture_desc){ .width = 64, .height = 64, .levels = 1, .label = "tex64" });
 	f.tex64_data = pattern(64, 64, 42);
 	CHECK(f.tex64.id != 0 && tb_texture_upload(dev, f.tex64, 0, 0, f.tex64_data), "64x64 texture: %s",
@@ -1002,6 +1205,7 @@ int main(int argc, char **argv)
 		check_blend(&f);
 		check_many_draws(&f);
 		check_wrap(&f);
+		check_samplers(&f);
 		check_cube_target(&f);
 		check_rgb8_draw(&f);
 		if (tb_device_caps(dev)->fixed_function)

@@ -207,8 +207,9 @@ static void test_bmp24(void)
 	tb_image img;
 
 	CHECK(write_bmp24(p, ref, W, H, 24), "bmp24 written");
+	snprintf(err, sizeof err, "a stale message");
 	CHECK_OK("bmp24 loads", tb_image_load(p, &img, err, sizeof err), err);
-	CHECK(err[0] == 0, "bmp24 success clears err");
+	CHECK(err[0] == 0, "bmp24 success clears err (it held '%s')", err);
 	CHECK_INT("bmp24 width", W, img.width);
 	CHECK_INT("bmp24 height", H, img.height);
 	CHECK(same_pixels(&img, ref, W, H, true), "bmp24 pixels, alpha 255");
@@ -394,14 +395,17 @@ static void test_errors(void)
 		junk[i] = (uint8_t)(seed >> 16);
 	}
 	junk[0] = 'X'; /* no accidental magic */
-	p = path_of("junk.png");
+	const char *junk_png = p = path_of("junk.png");
 	CHECK(write_file(p, junk, sizeof junk), "junk png written");
 	expect_fail("random bytes named .png", p, "junk.png", "cannot read");
 	p = path_of("junk.bmp");
 	CHECK(write_file(p, junk, sizeof junk), "junk bmp written");
 	expect_fail("random bytes named .bmp", p, "junk.bmp", "cannot read");
+	/* One err through two failing loads: the second message replaces the first. */
+	tb_image_load(junk_png, &img, err, sizeof err);
 	tb_image_load(p, &img, err, sizeof err);
-	CHECK(strstr(err, "junk.png") == NULL, "errors do not accumulate across calls");
+	CHECK(strstr(err, "junk.png") == NULL && strstr(err, "junk.bmp") != NULL,
+	      "errors do not accumulate across calls: '%s'", err);
 
 	tga_header(hdr, 2, 0, 4, 32, 8);
 	p = path_of("zero.tga");

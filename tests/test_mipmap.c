@@ -110,8 +110,9 @@ static void test_counts_and_chain(void)
 	CHECK(n > 1 && memcmp(lv[1], one, 6 * 3 * 4) == 0, "chain level 1 is the box of level 0");
 	tb_mip_free_chain(lv, n);
 	CHECK(lv[0] == NULL && lv[1] == NULL, "free_chain clears the pointers");
+	lv[2] = lv[TB_MAX_LEVELS - 1] = base; /* stale pointers the chain must clear */
 	CHECK_INT("a partial chain of 2 levels", 2, tb_mip_box_chain(base, w, h, 2, lv));
-	CHECK(lv[2] == NULL, "levels past a partial chain stay NULL");
+	CHECK(lv[2] == NULL && lv[TB_MAX_LEVELS - 1] == NULL, "levels past a partial chain are NULL");
 	tb_mip_free_chain(lv, 2);
 	free(base);
 }

@@ -20,18 +20,21 @@ void main()
 	vec4 p = v_color;
 	vec3 c;
 	float a;
+	// An RGB texture samples As = 1, and its rows are the RGBA rows at As = 1
+	// (REPLACE's alpha apart): taken from the sampled alpha, so a device that
+	// returns an RGB texture's stored alpha shows.
 	if (mode == REPLACE) {
 		c = s.rgb;
-		a = rgba != 0 ? s.a : p.a;
+		a = rgba != 0 ? s.a : p.a * s.a; // RGB: Ap
 	} else if (mode == DECAL) {
-		c = rgba != 0 ? p.rgb * (1.0 - s.a) + s.rgb * s.a : s.rgb;
+		c = p.rgb * (1.0 - s.a) + s.rgb * s.a; // RGB: Cs
 		a = p.a;
 	} else if (mode == BLEND) {
 		c = p.rgb * (1.0 - s.rgb) + env_color.rgb * s.rgb;
-		a = rgba != 0 ? p.a * s.a : p.a;
+		a = p.a * s.a; // RGB: Ap
 	} else { // MODULATE
 		c = p.rgb * s.rgb;
-		a = rgba != 0 ? p.a * s.a : p.a;
+		a = p.a * s.a; // RGB: Ap
 	}
 	frag = vec4(c, a);
 }
