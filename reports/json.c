@@ -46,6 +46,7 @@ cJSON *tb_json_case(const tb_case_result *r)
 		cJSON_AddNumberToObject(v, "failed_pixels", r->verify.failed_pixels);
 		cJSON_AddNumberToObject(v, "warned_pixels", r->verify.warned_pixels);
 		cJSON_AddNumberToObject(v, "fast_path_pixels", r->verify.fast_path_pixels);
+		cJSON_AddNumberToObject(v, "box_pixels", r->verify.box_pixels);
 		cJSON_AddNumberToObject(v, "total_pixels", r->verify.total_pixels);
 	} else {
 		cJSON_AddNullToObject(o, "verify");
