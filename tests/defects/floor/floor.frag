@@ -17,8 +17,8 @@
 // GLSL cannot ask the sampler for its state, so the test passes what a
 // hand-made path needs as defines: TB_MAG_NEAREST when the case magnifies
 // with NEAREST, TB_MAX_ANISO the case's maximum anisotropy. The hand-made
-// wrap paths serve the close-up, which magnifies everywhere (level 0, the
-// mag filter); without a wrap defect they repeat, as the floor does.
+// wrap paths (by_hand()) serve the NEAREST close-ups and the LINEAR or
+// LINEAR_MIPMAP_LINEAR cases; without a wrap defect they repeat.
 layout(std140, binding = 0) uniform Params {
 	mat4 mvp;
 	float shader_bias;
@@ -122,13 +122,18 @@ vec4 trilinear(vec2 st, float lambda)
 	return mix(bilinear(st, d), bilinear(st, d + 1), lambda - float(d));
 }
 
-// Level 0 magnified with the case's mag filter, by hand.
-vec4 magnified(vec2 st)
+// The lookup by hand: NEAREST of level 0 for the NEAREST close-ups (they
+// magnify everywhere), else LINEAR_MIPMAP_LINEAR at the spec's rho from the
+// shader's derivatives plus the shader bias, which is also LINEAR
+// magnification wherever lambda <= 0 (the LINEAR close-ups).
+vec4 by_hand(vec2 st)
 {
 #ifdef TB_MAG_NEAREST
 	return nearest(st);
 #else
-	return bilinear(st, 0);
+	vec2 size = vec2(textureSize(tex, 0));
+	float rho = max(length(dFdx(st) * size), length(dFdy(st) * size));
+	return trilinear(st, log2(rho) + shader_bias);
 #endif
 }
 
@@ -172,13 +177,13 @@ void main()
 	float lambda = log2(rho) + shader_bias;
 	frag = textureLod(tex, v_uv, SLIP(floor(lambda), floor(lambda + 0.5)));
 #elif defined(TB_DEFECT_EDGE_AS_BORDER) || defined(TB_DEFECT_MIRROR_OFF_BY_ONE)
-	// Wrap arithmetic by hand with the slip in wrap() (close-up only).
-	frag = magnified(v_uv);
+	// Wrap arithmetic by hand with the slip in wrap().
+	frag = by_hand(v_uv);
 #elif defined(TB_DEFECT_REPEAT_TRUNC)
 #ifndef TB_MAG_NEAREST
 #error "TB_DEFECT_REPEAT_TRUNC is planted in NEAREST cases only"
 #endif
-	frag = magnified(v_uv);
+	frag = by_hand(v_uv);
 #elif defined(TB_DEFECT_BORDER_ALPHA)
 	// The border colour's alpha ignored (taken as 1): with the opaque
 	// textures of the filters cases the filtered alpha is exactly the
