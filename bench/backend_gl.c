@@ -14,7 +14,10 @@
  * after destroy); close destroys whatever is left. GL state the ops rely on:
  * pack/unpack alignment 1 (set at open), texture unit 0 for uploads and
  * reads, units 1..TB_MAX_TEXTURES for shader draws (unit 0 for fixed-function
- * draws, sampler unbound again afterwards), one ring of uniform memory bound
+ * draws, sampler unbound again afterwards), every texture at its whole level
+ * range between draws (a binding's level range is GL_TEXTURE_BASE_LEVEL /
+ * GL_TEXTURE_MAX_LEVEL, texture state in GL, so a draw sets it and puts it
+ * back: glGenerateMipmap and render targets see all levels), one ring of uniform memory bound
  * at binding 0, seamless cube filtering switched at draw time (GL has one
  * global switch, no per-sampler one).
  *
@@ -1252,29 +1255,52 @@ static void set_seamless(gl_state *s, int seamless)
 	}
 }
 
+/* Levels base..base+count-1 of texture t, bound on the active unit, are
+ * what it samples (checked by tb__draw_levels before). */
+static void set_levels(const gl_texture *t, int base, int count)
+{
+	if (base != 0 || count != t->desc.levels) {
+		glTexParameteri(t->target, GL_TEXTURE_BASE_LEVEL, base);
+		glTexParameteri(t->target, GL_TEXTURE_MAX_LEVEL, base + count - 1);
+	}
+}
+
+/* After a draw: the textures of bindings 0..n-1 (on units unit0 + i,
+ * still bound) back to their whole level range. */
+static void reset_levels(gl_state *s, const tb_draw_desc *d, int n, GLuint unit0)
+{
+	for (int i = 0; i < n; i++) {
+		const tb_level_range *r = &d->levels[i];
+		gl_texture *t = d->textures[i].texture.id ? pool_get(&s->textures, d->textures[i].texture.id) : NULL;
+		if (!t || (r->base == 0 && (r->count == 0 || r->count == t->desc.levels)))
+			continue;
+		glActiveTexture(GL_TEXTURE0 + unit0 + (GLuint)i);
+		glTexParameteri(t->target, GL_TEXTURE_BASE_LEVEL, 0);
+		glTexParameteri(t->target, GL_TEXTURE_MAX_LEVEL, t->desc.levels - 1);
+	}
+}
+
 /* Binds the draw's textures and samplers to units 1..; sets the seamless
- * switch from the cube samplers. */
+ * switch from the cube samplers and each binding's level range. Every
+ * binding is checked before any state changes. */
 static bool bind_textures(tb_device *dev, const tb_draw_desc *d, const gl_target *pass)
 {
 	gl_state *s = S(dev);
 	int seamless = -1; /* -1: no cube texture */
 	int seamless_from = 0;
+	gl_texture *tex[TB_MAX_TEXTURES] = { 0 };
+	gl_sampler *smp[TB_MAX_TEXTURES] = { 0 };
+	int base[TB_MAX_TEXTURES], count[TB_MAX_TEXTURES];
 	for (int i = 0; i < TB_MAX_TEXTURES; i++) {
 		const tb_binding *b = &d->textures[i];
 		GLuint unit = (GLuint)(1 + i);
-		glActiveTexture(GL_TEXTURE0 + unit);
-		if (!b->texture.id) {
-			glBindTexture(GL_TEXTURE_2D, 0);
-			glBindTexture(GL_TEXTURE_CUBE_MAP, 0);
-			glBindSampler(unit, 0);
+		if (!b->texture.id)
 			continue;
-		}
-		gl_texture *t = NULL;
-		gl_sampler *smp = NULL;
-		if (!resolve_binding(dev, b, unit, pass, &t, &smp))
+		if (!resolve_binding(dev, b, unit, pass, &tex[i], &smp[i]) ||
+		    !tb__draw_levels(dev, d, i, tex[i]->desc.levels, &base[i], &count[i]))
 			return false;
-		if (t->target == GL_TEXTURE_CUBE_MAP) {
-			int want = smp->seamless ? 1 : 0;
+		if (tex[i]->target == GL_TEXTURE_CUBE_MAP) {
+			int want = smp[i]->seamless ? 1 : 0;
 			if (seamless >= 0 && want != seamless)
 				return tb__device_fail(dev, "draw: cube textures at bindings %d and %u ask for different "
 							    "seamless filtering; GL has one global switch",
@@ -1282,9 +1308,21 @@ static bool bind_textures(tb_device *dev, const tb_draw_desc *d, const gl_target
 			seamless = want;
 			seamless_from = (int)unit;
 		}
+	}
+	for (int i = 0; i < TB_MAX_TEXTURES; i++) {
+		GLuint unit = (GLuint)(1 + i);
+		glActiveTexture(GL_TEXTURE0 + unit);
+		if (!tex[i]) {
+			glBindTexture(GL_TEXTURE_2D, 0);
+			glBindTexture(GL_TEXTURE_CUBE_MAP, 0);
+			glBindSampler(unit, 0);
+			continue;
+		}
+		gl_texture *t = tex[i];
 		glBindTexture(t->target == GL_TEXTURE_CUBE_MAP ? GL_TEXTURE_2D : GL_TEXTURE_CUBE_MAP, 0);
 		glBindTexture(t->target, t->name);
-		glBindSampler(unit, smp->name);
+		glBindSampler(unit, smp[i]->name);
+		set_levels(t, base[i], count[i]);
 	}
 	set_seamless(s, seamless);
 	return true;
@@ -1375,7 +1413,9 @@ static bool draw_fixed(tb_device *dev, const tb_draw_desc *d, const gl_program *
 						    "textures[%d] is set", p->label, i);
 	gl_texture *t = NULL;
 	gl_sampler *smp = NULL;
-	if (d->textures[0].texture.id && !resolve_binding(dev, &d->textures[0], 0, pass, &t, &smp))
+	int base = 0, count = 0;
+	if (d->textures[0].texture.id && (!resolve_binding(dev, &d->textures[0], 0, pass, &t, &smp) ||
+					  !tb__draw_levels(dev, d, 0, t->desc.levels, &base, &count)))
 		return false;
 	set_seamless(s, t && t->target == GL_TEXTURE_CUBE_MAP ? smp->seamless : -1);
 	glUseProgram(0);
@@ -1436,6 +1476,7 @@ static bool draw_fixed(tb_device *dev, const tb_draw_desc *d, const gl_program *
 		};
 		glBindTexture(t->target == GL_TEXTURE_CUBE_MAP ? GL_TEXTURE_2D : GL_TEXTURE_CUBE_MAP, 0);
 		glBindTexture(t->target, t->name);
+		set_levels(t, base, count);
 		glBindSampler(0, smp->name);
 		glEnable(t->target);
 		glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, env_modes[f->texenv]);
@@ -1474,6 +1515,7 @@ static bool draw_fixed(tb_device *dev, const tb_draw_desc *d, const gl_program *
 	glDisable(GL_TEXTURE_GEN_T);
 	glDisable(GL_TEXTURE_GEN_R);
 	if (t) {
+		reset_levels(s, d, 1, 0);
 		glDisable(t->target);
 		glBindSampler(0, 0);
 		glBindTexture(t->target, 0);
@@ -1539,6 +1581,7 @@ static bool draw(tb_device *dev, const tb_draw_desc *d)
 				      (const void *)(uintptr_t)a->offset);
 	}
 	raster_and_draw(d, p, ib);
+	reset_levels(s, d, TB_MAX_TEXTURES, 1);
 	glBindVertexArray(0);
 	char what[200];
 	snprintf(what, sizeof what, "draw %s", p->label);

@@ -4,7 +4,7 @@
  * Objects get ids and are checked like real ones; textures keep what was
  * uploaded so reads return it (RGB8 ones with alpha 255, as they sample);
  * a target holds the colour of its last clear, and draws leave it
- * unchanged. Capabilities are a fixed, plausible set.
+ * unchanged (they check their bindings' textures and level ranges). Capabilities are a fixed, plausible set.
  * Generated mipmaps are box filtered level by level (tb_mip_box_level).
  *
  * Test-only defect: with the environment variable TB_NULL_MIPGEN=pick,
@@ -299,11 +299,21 @@ static bool null_pass_begin(tb_device *dev, uint32_t target, const float clear[4
 	return true;
 }
 
+/* Draws nothing, but checks what a real backend would: the pass, and each
+ * binding's texture and level range. */
 static bool null_draw(tb_device *dev, const tb_draw_desc *desc)
 {
-	(void)desc;
 	if (!st(dev)->pass_target)
 		return tb__device_fail(dev, "null backend: draw outside a pass");
+	for (int i = 0; i < TB_MAX_TEXTURES; i++) {
+		const tb_binding *b = &desc->textures[i];
+		int base, count;
+		if (!b->texture.id)
+			continue;
+		null_texture *t = get_tex(dev, b->texture.id);
+		if (!t || !tb__draw_levels(dev, desc, i, t->desc.levels, &base, &count))
+			return false;
+	}
 	return true;
 }
 

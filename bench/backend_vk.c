@@ -48,12 +48,20 @@ typedef struct {
 	VkDeviceSize size;
 } vk_buf;
 
+/* A sampling view of some of a texture's levels (a binding's level range). */
+typedef struct {
+	int base, count;
+	VkImageView view;
+} vk_range_view;
+
 /* Every pooled type starts with `used`. */
 typedef struct {
 	bool used;
 	VkImage image;
 	VkDeviceMemory mem;
 	VkImageView view; /* all levels and layers, 2D or cube; RGB8: alpha ONE */
+	vk_range_view *ranges; /* views of level ranges draws asked for, made on first use */
+	int nranges;
 	int w, h, levels, layers;
 	bool rgb; /* TB_FORMAT_RGB8: alpha samples and reads as 1 */
 } vk_tex;
@@ -337,6 +345,11 @@ static bool staging_fit(tb_device *dev, VkDeviceSize size)
 
 static void tex_free(vk_state *v, vk_tex *t)
 {
+	for (int i = 0; i < t->nranges; i++)
+		vkDestroyImageView(v->dev, t->ranges[i].view, NULL);
+	free(t->ranges);
+	t->ranges = NULL;
+	t->nranges = 0;
 	vkDestroyImageView(v->dev, t->view, NULL);
 	vkDestroyImage(v->dev, t->image, NULL);
 	vkFreeMemory(v->dev, t->mem, NULL);
@@ -371,6 +384,36 @@ static bool tex_init(tb_device *dev, vk_tex *t, int w, int h, int levels, bool c
 	vkCmdClearColorImage(cb, t->image, TRANSFER_DST, &(VkClearColorValue){ .float32 = { 0 } }, 1, &all);
 	barrier(cb, t->image, all, TRANSFER_DST, SHADER_READ);
 	return submit_wait(dev, cb, what);
+}
+
+/* The sampling view of levels base..base+count-1 of t: the texture's own
+ * view for all of them, else one made the first time a draw asks. */
+static bool tex_range_view(tb_device *dev, vk_tex *t, int base, int count, VkImageView *out)
+{
+	if (base == 0 && count == t->levels) {
+		*out = t->view;
+		return true;
+	}
+	for (int i = 0; i < t->nranges; i++)
+		if (t->ranges[i].base == base && t->ranges[i].count == count) {
+			*out = t->ranges[i].view;
+			return true;
+		}
+	vk_range_view *r = realloc(t->ranges, (size_t)(t->nranges + 1) * sizeof *r);
+	if (!r)
+		return tb__device_fail(dev, "draw: out of memory for a view of levels %d..%d", base, base + count - 1);
+	t->ranges = r;
+	r = &t->ranges[t->nranges];
+	char what[64];
+	snprintf(what, sizeof what, "levels %d..%d of a texture", base, base + count - 1);
+	if (!view_new(dev, t->image, t->layers == 6 ? VK_IMAGE_VIEW_TYPE_CUBE : VK_IMAGE_VIEW_TYPE_2D, COLOR_FORMAT,
+		      color_range(base, count, 0, t->layers), t->rgb, &r->view, what))
+		return false;
+	r->base = base;
+	r->count = count;
+	t->nranges++;
+	*out = r->view;
+	return true;
 }
 
 static void vk_texture_destroy(tb_device *dev, uint32_t id)
@@ -941,9 +984,14 @@ static bool vk_draw(tb_device *dev, const tb_draw_desc *d)
 		const tb_binding *b = &d->textures[i];
 		vk_tex *t = b->texture.id ? slot_get(dev, &v->textures, b->texture.id) : &v->dummy;
 		vk_smp *s = b->sampler.id ? slot_get(dev, &v->samplers, b->sampler.id) : NULL;
+		int base = 0, count = 1;
+		VkImageView view = t ? t->view : VK_NULL_HANDLE;
 		if (!t || (b->sampler.id && !s))
 			return false;
-		img[i] = (VkDescriptorImageInfo){ s ? s->smp : v->default_smp, t->view, SHADER_READ };
+		if (b->texture.id && (!tb__draw_levels(dev, d, i, t->levels, &base, &count) ||
+				      !tex_range_view(dev, t, base, count, &view)))
+			return false;
+		img[i] = (VkDescriptorImageInfo){ s ? s->smp : v->default_smp, view, SHADER_READ };
 	}
 	VkDeviceSize align = v->props.limits.minUniformBufferOffsetAlignment;
 	VkDeviceSize off = (v->ring_used + align - 1) / align * align;

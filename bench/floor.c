@@ -23,27 +23,33 @@ static void reset(tb_floor *f, const char *name)
 	memcpy(f->clear, (float[4]){ 0.2f, 0.3f, 0.5f, 1.0f }, sizeof f->clear);
 }
 
-void tb_floor_plane(tb_floor *f, const char *name, int width, int height, float tiles)
+void tb_floor_plane_window(tb_floor *f, const char *name, int width, int height, const float st0[2],
+			   const float st1[2])
 {
 	const float half = 40;
 	reset(f, name);
 	tb_mat4 proj = tb_mat4_perspective(60, (float)width / (float)height, 0.1f, 200);
 	tb_mat4 view = tb_mat4_look_at((float[3]){ 0, 1.5f, 0 }, (float[3]){ 0, 0.5f, -6 }, (float[3]){ 0, 1, 0 });
 	memcpy(f->u.mvp, tb_mat4_mul(proj, view).m, sizeof f->u.mvp);
-	set_vertex(&f->vertices[0], -half, 0, 0, 0, 0);
-	set_vertex(&f->vertices[5], half, 0, 0, tiles, 0);
-	set_vertex(&f->vertices[10], half, 0, -2 * half, tiles, tiles);
-	set_vertex(&f->vertices[15], -half, 0, -2 * half, 0, tiles);
+	set_vertex(&f->vertices[0], -half, 0, 0, st0[0], st0[1]);
+	set_vertex(&f->vertices[5], half, 0, 0, st1[0], st0[1]);
+	set_vertex(&f->vertices[10], half, 0, -2 * half, st1[0], st1[1]);
+	set_vertex(&f->vertices[15], -half, 0, -2 * half, st0[0], st1[1]);
 }
 
-void tb_floor_closeup(tb_floor *f, const char *name, float ax, float ay)
+void tb_floor_plane(tb_floor *f, const char *name, int width, int height, float tiles)
+{
+	tb_floor_plane_window(f, name, width, height, (float[2]){ 0, 0 }, (float[2]){ tiles, tiles });
+}
+
+void tb_floor_closeup(tb_floor *f, const char *name, float ax, float ay, float lo, float hi)
 {
 	reset(f, name);
 	memcpy(f->u.mvp, tb_mat4_identity().m, sizeof f->u.mvp);
-	set_vertex(&f->vertices[0], -ax, -ay, 0, -0.25f, -0.25f);
-	set_vertex(&f->vertices[5], ax, -ay, 0, 1.25f, -0.25f);
-	set_vertex(&f->vertices[10], ax, ay, 0, 1.25f, 1.25f);
-	set_vertex(&f->vertices[15], -ax, ay, 0, -0.25f, 1.25f);
+	set_vertex(&f->vertices[0], -ax, -ay, 0, lo, lo);
+	set_vertex(&f->vertices[5], ax, -ay, 0, hi, lo);
+	set_vertex(&f->vertices[10], ax, ay, 0, hi, hi);
+	set_vertex(&f->vertices[15], -ax, ay, 0, lo, hi);
 }
 
 bool tb_floor_create(tb_floor *f, tb_device *dev)
@@ -64,13 +70,17 @@ bool tb_floor_create(tb_floor *f, tb_device *dev)
 tb_result tb_floor_draw(const tb_floor *f, tb_device *dev, tb_target target, tb_texture tex, tb_sampler smp,
 			tb_case_env *env)
 {
-	bool ok = tb_pass_begin(dev, target, f->clear);
-	if (ok && !f->clear_only)
-		ok = tb_draw(dev, &(tb_draw_desc){ .program = f->prog, .vertices = f->vbuf, .indices = f->ibuf,
-						   .count = 6, .uniforms = &f->u, .uniforms_size = sizeof f->u,
-						   .textures = { { tex, smp } } });
-	ok = ok && tb_pass_end(dev);
-	return ok ? TB_OK : tb_case_device_failure(env, dev, NULL);
+	if (!tb_pass_begin(dev, target, f->clear))
+		return tb_case_device_failure(env, dev, NULL);
+	bool ok = f->clear_only ||
+		  tb_draw(dev, &(tb_draw_desc){ .program = f->prog, .vertices = f->vbuf, .indices = f->ibuf, .count = 6,
+						.uniforms = &f->u, .uniforms_size = sizeof f->u,
+						.textures = { { tex, smp } }, .levels = { f->levels } });
+	if (!ok) /* the draw's reason, and the pass closed all the same */
+		tb_case_device_failure(env, dev, NULL);
+	if (!tb_pass_end(dev) && ok)
+		return tb_case_device_failure(env, dev, NULL);
+	return ok ? TB_OK : TB_ERROR;
 }
 
 /* C twins of shaders/floor/floor.vert and floor.frag. */
@@ -90,17 +100,36 @@ static void floor_fs(const void *up, tb_ref_frag *f, float out[4])
 	tb_ref_texture_2d(f, 0, f->var, u->shader_bias, out);
 }
 
-tb_result tb_floor_reference(const tb_floor *f, tb_ref_target *ref, const tb_ref_texture *tex,
-			     const tb_sampler_desc *smp, tb_case_env *env)
+/* The levels base..base+count-1 of tex as a texture of their own: what a
+ * GPU samples with that level range (render.h, tb_level_range). */
+static bool level_view(const tb_ref_texture *tex, tb_level_range r, tb_ref_texture *out)
+{
+	int count = r.count ? r.count : tex->levels - r.base;
+	if (r.base < 0 || count < 1 || r.base + count > tex->levels)
+		return false;
+	*out = (tb_ref_texture){ .type = tex->type, .levels = count };
+	for (int face = 0; face < 6; face++)
+		for (int k = 0; k < count; k++)
+			out->image[face][k] = tex->image[face][r.base + k];
+	return true;
+}
+
+tb_result tb_floor_reference(tb_floor *f, tb_ref_target *ref, const tb_ref_texture *tex, const tb_sampler_desc *smp,
+			     tb_case_env *env)
 {
 	tb_ref_clear(ref, f->clear);
 	if (f->clear_only)
 		return TB_OK;
+	if (!level_view(tex, f->levels, &f->ref_view)) {
+		snprintf(env->reason, sizeof env->reason, "%s: %d levels from base level %d, the texture has %d levels",
+			 f->name, f->levels.count, f->levels.base, tex->levels);
+		return TB_ERROR;
+	}
 	bool ok = tb_ref_draw(ref, &(tb_ref_draw_desc){ .vs = floor_vs, .fs = floor_fs, .uniforms = &f->u,
 							 .vertices = f->vertices,
 							 .floats_per_vertex = TB_FLOOR_FLOATS_PER_VERTEX,
 							 .indices = f->indices, .count = 6, .varyings = 2,
-							 .textures = { tex }, .samplers = { *smp } });
+							 .textures = { &f->ref_view }, .samplers = { *smp } });
 	if (!ok)
 		snprintf(env->reason, sizeof env->reason, "%s: the reference rejected the draw", f->name);
 	return ok ? TB_OK : TB_ERROR;

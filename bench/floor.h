@@ -13,6 +13,7 @@
  *
  *   prepare:   tb_floor_plane(&s->floor, "mipmap_auto", env->width, env->height, 20);
  *              s->floor.u.shader_bias = bias;      // optional, after the setup
+ *              s->floor.levels = (tb_level_range){ .base = 2 };   // optional: levels sampled
  *   create:    s->smp = tb_make_sampler(dev, &s->sampler);
  *              if (!tb_floor_create(&s->floor, dev) || !s->smp.id) ... tb_device_error(dev) ...
  *   draw:      return tb_floor_draw(&s->floor, dev, target, s->tex, s->smp, env);
@@ -45,28 +46,41 @@ typedef struct tb_floor {
 	uint32_t indices[6];
 	float clear[4];
 	bool clear_only;  /* draw and reference only clear (view=clear) */
+	tb_level_range levels; /* the texture's levels the draw samples; zero: all */
+	tb_ref_texture ref_view; /* those levels as the reference samples them (tb_floor_reference) */
 	const char *name; /* the technique, in reasons */
 	/* GPU side */
 	tb_buffer vbuf, ibuf;
 	tb_program prog;
 } tb_floor;
 
-/* Setup (prepare). Both reset the whole tb_floor first. plane: a 80x80
- * floor at y = 0 seen from 1.5 above it, its texture repeated tiles x tiles
- * times, for a width x height target. closeup: a quad from (-ax, -ay) to
- * (ax, ay) in clip space with texture coordinates -0.25 to 1.25. */
+/* Setup (prepare). All reset the whole tb_floor first.
+ * plane: a 80x80 floor at y = 0 seen from 1.5 above it, its texture
+ * repeated tiles x tiles times (coordinates 0 at the near left corner), for
+ * a width x height target. plane_window: the same floor with texture
+ * coordinates st0 at the near left corner (x = -40, z = 0) and st1 at the
+ * far right one (x = 40, z = -80), linear in between: the bottom of the
+ * picture is about 1.8 units from the eye, the middle of the floor's rows
+ * about 3.8, and x = 0 is the middle column.
+ * closeup: a quad from (-ax, -ay) to (ax, ay) in clip space with texture
+ * coordinates lo to hi on both axes. */
 void tb_floor_plane(tb_floor *f, const char *name, int width, int height, float tiles);
-void tb_floor_closeup(tb_floor *f, const char *name, float ax, float ay);
+void tb_floor_plane_window(tb_floor *f, const char *name, int width, int height, const float st0[2],
+			   const float st1[2]);
+void tb_floor_closeup(tb_floor *f, const char *name, float ax, float ay, float lo, float hi);
 
 /* Makes the buffers and the program; false: tb_device_error(dev) says why. */
 bool tb_floor_create(tb_floor *f, tb_device *dev);
-/* One pass on target: the clear, then the floor with tex/smp at binding 1
- * (TB_ERROR with the device's error in env->reason). */
+/* One pass on target: the clear, then the floor with tex/smp at binding 1,
+ * sampling f->levels of tex (TB_ERROR with the device's error in
+ * env->reason). */
 tb_result tb_floor_draw(const tb_floor *f, tb_device *dev, tb_target target, tb_texture tex, tb_sampler smp,
 			tb_case_env *env);
-/* The same pass by the reference rasterizer with tex and smp. */
-tb_result tb_floor_reference(const tb_floor *f, tb_ref_target *ref, const tb_ref_texture *tex,
-			     const tb_sampler_desc *smp, tb_case_env *env);
+/* The same pass by the reference rasterizer with tex and smp; f->ref_view
+ * becomes the f->levels of tex (it must outlive ref, as tex must).
+ * TB_ERROR when the range does not fit tex. */
+tb_result tb_floor_reference(tb_floor *f, tb_ref_target *ref, const tb_ref_texture *tex, const tb_sampler_desc *smp,
+			     tb_case_env *env);
 void tb_floor_destroy(tb_floor *f, tb_device *dev);
 
 #endif

@@ -395,10 +395,36 @@ bool tb_pass_begin(tb_device *dev, tb_target target, const float clear_rgba[4])
 	return dev->ops->pass_begin(dev, target.id, clear_rgba);
 }
 
+bool tb__draw_levels(tb_device *dev, const tb_draw_desc *d, int i, int levels, int *base, int *count)
+{
+	const tb_level_range *r = &d->levels[i];
+	if (r->base < 0 || r->base >= levels)
+		return tb__device_fail(dev, "draw: binding %d: base level %d outside texture %u's levels 0..%d", i + 1,
+				       r->base, d->textures[i].texture.id, levels - 1);
+	int rest = levels - r->base;
+	if (r->count < 0 || r->count > rest)
+		return tb__device_fail(dev, "draw: binding %d: %d levels from base level %d, texture %u has %d there "
+					    "(expected 0..%d; 0: all of them)", i + 1, r->count, r->base,
+				       d->textures[i].texture.id, rest, rest);
+	*base = r->base;
+	*count = r->count ? r->count : rest;
+	return true;
+}
+
 bool tb_draw(tb_device *dev, const tb_draw_desc *desc)
 {
 	if (!desc->program.id || !desc->vertices.id)
 		return tb__device_fail(dev, "draw: invalid program or vertex buffer handle");
+	for (int i = 0; i < TB_MAX_TEXTURES; i++) {
+		const tb_level_range *r = &desc->levels[i];
+		if (r->base < 0 || r->base >= TB_MAX_LEVELS || r->count < 0 || r->count > TB_MAX_LEVELS)
+			return tb__device_fail(dev, "draw: binding %d: base level %d, %d levels (expected base 0..%d, "
+						    "count 0..%d)", i + 1, r->base, r->count, TB_MAX_LEVELS - 1,
+					       TB_MAX_LEVELS);
+		if (!desc->textures[i].texture.id && (r->base || r->count))
+			return tb__device_fail(dev, "draw: binding %d: a level range (base %d, %d levels) without a "
+						    "texture", i + 1, r->base, r->count);
+	}
 	if (desc->uniforms_size > TB_MAX_UNIFORM_BYTES)
 		return tb__device_fail(dev, "draw: %zu uniform bytes, at most %d", desc->uniforms_size,
 				       TB_MAX_UNIFORM_BYTES);

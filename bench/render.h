@@ -161,6 +161,18 @@ typedef struct tb_binding {
 	tb_sampler sampler;
 } tb_binding;
 
+/* The levels of a binding's texture a draw samples (GL_TEXTURE_BASE_LEVEL
+ * and GL_TEXTURE_MAX_LEVEL, a Vulkan image view's baseMipLevel and
+ * levelCount). The base level is then level 0 for every sampling rule:
+ * lambda is computed from its size, the sampler's LOD clamps count from it,
+ * and q = base + count - 1. The CPU reference gets the same from a
+ * tb_ref_texture whose image[0] is the base level and whose level count is
+ * count. All zero: every level. */
+typedef struct tb_level_range {
+	int base;  /* first level sampled; default 0 */
+	int count; /* levels sampled from base on; 0: all the rest */
+} tb_level_range;
+
 typedef struct tb_draw_desc {
 	tb_program program;
 	tb_buffer vertices;
@@ -170,6 +182,7 @@ typedef struct tb_draw_desc {
 	size_t uniforms_size;  /* <= TB_MAX_UNIFORM_BYTES */
 	tb_binding textures[TB_MAX_TEXTURES]; /* binding 1 + i */
 	float ff_modelview[16], ff_projection[16]; /* fixed-function programs only */
+	tb_level_range levels[TB_MAX_TEXTURES]; /* the levels textures[i] samples; zero: all */
 } tb_draw_desc;
 
 /* What a backend can do; filled by the backend at open. */
@@ -304,6 +317,11 @@ bool tb__device_fail(tb_device *dev, const char *fmt, ...) __attribute__((format
 bool tb__device_unsupported(tb_device *dev, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* True when the last failure came from tb__device_unsupported. */
 bool tb_device_error_unsupported(const tb_device *dev);
+
+/* For backends: the levels textures[i] of draw d samples, from a texture
+ * of `levels` levels, defaults resolved (count 0: every level from base
+ * on). False with the reason when the range does not fit the texture. */
+bool tb__draw_levels(tb_device *dev, const tb_draw_desc *d, int i, int levels, int *base, int *count);
 
 /* Reads shaders/<technique>/<name>.<ext> into a malloc'd string (caller
  * frees); NULL with the reason in dev->error when missing. */

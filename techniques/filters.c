@@ -235,7 +235,7 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 			ay = 1 / r;
 		else if (s->user && r < 1)
 			ax = r;
-		tb_floor_closeup(&s->floor, "filters", ax, ay);
+		tb_floor_closeup(&s->floor, "filters", ax, ay, -0.25f, 1.25f);
 	} else {
 		tb_floor_plane(&s->floor, "filters", env->width, env->height, 20);
 	}

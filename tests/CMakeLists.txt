@@ -59,6 +59,14 @@ tb_test(test_spheremap)
 add_test(NAME sample_diff COMMAND test_sample_diff)
 add_test(NAME spheremap COMMAND test_spheremap)
 
+# Level ranges (issue 6): base/max level and min/max LOD take effect on
+# every backend that starts, and the reference agrees.
+tb_test(test_levels)
+foreach(be null gl vk)
+  add_test(NAME levels_${be} COMMAND test_levels ${be})
+  set_tests_properties(levels_${be} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()
+
 # texenv's RGB cases fail on a device that samples an RGB texture's stored
 # alpha (a planted shader defect, tests/defects/texenv_alpha) and pass without.
 add_test(NAME texenv_rgb_alpha COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/texenv_rgb_alpha.sh ${TB_BIN}
