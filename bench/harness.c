@@ -54,7 +54,7 @@ static bool add_case(tb_case_list *list, const tb_technique *t, const char *opts
 	}
 	tb_case *c = &list->items[list->count];
 	c->tech = t;
-	if (!tb_params_parse(t, opts, &c->params, err, errlen))
+	if (!tb_params_parse(t, opts, &c->params, err, errlen) || (t->check && !t->check(&c->params, err, errlen)))
 		return false;
 	tb_case_name(t, &c->params, c->name, sizeof c->name);
 	for (int i = 0; i < list->count; i++)

@@ -65,6 +65,10 @@ typedef struct tb_technique {
 	int option_count;
 	const char *const *cases; /* default cases as option strings; NULL-terminated */
 	bool hidden;              /* left out of the default suite and of `list` unless asked */
+	/* Optional: whether the options of a case fit together (e.g. a base
+	 * level the texture has), asked when the case list is built; false with
+	 * a message naming the values, which makes the command a usage error. */
+	bool (*check)(const tb_params *p, char *err, size_t errlen);
 	tb_result (*prepare)(void **state, const tb_params *p, tb_case_env *env);
 	tb_result (*create)(void *state, tb_device *dev, tb_case_env *env);
 	tb_result (*draw)(void *state, tb_device *dev, tb_target target, tb_case_env *env);

@@ -1,13 +1,25 @@
 /* filters.c - texture filtering: magnification and minification filters
- * (the six GL min filters), wrap modes, anisotropy and LOD bias.
+ * (the six GL min filters), wrap modes, anisotropy, LOD bias, LOD clamps
+ * and base/max level.
  *
  * Views:
- *   floor   - a plane receding to the horizon with one tile repeated 20x20:
- *             magnification at the bottom, strong minification and
- *             anisotropy toward the horizon (mip selection and aliasing show).
+ *   floor   - a plane receding to the horizon: magnification at the bottom,
+ *             strong minification and anisotropy toward the horizon (mip
+ *             selection and aliasing show). Repeating wraps tile it 20x20
+ *             with coordinates from -10 to 10 across and -1 to 19 in depth,
+ *             so the seams at 0 and negative coordinates are in view (a
+ *             texture with a side under 8 texels: 80x80 tiles). The
+ *             clamp modes show the texture once, from the bottom of the
+ *             picture to a third of the way to the horizon, with its four
+ *             edges and coordinates out to -7.5 and 9.7 beyond them: texture
+ *             and edge (or border) stay most of the floor.
  *   closeup - a screen-filling quad magnifying a tiny texture whose texels
- *             all differ, with coordinates from -0.25 to 1.25 so every wrap
- *             mode shows on all four sides.
+ *             all differ, with coordinates from -2.25 to 2.25: four and a
+ *             half periods of the repeating wraps, negative coordinates
+ *             included. CLAMP_TO_EDGE spans -1.75 to 2.75 (the texture in
+ *             the middle, its edge texels drawn out 1.75 periods on every
+ *             side), CLAMP_TO_BORDER -0.125 to 1.125, so its four edges show
+ *             without the border filling the picture.
  * Texture content diagnoses one thing at a time: level 0 has a unique
  * colour per texel over a checker, every further level is its own tint (a
  * wrong level, or no mipmaps, changes the colour), uploaded level by level
@@ -17,6 +29,12 @@
  * chain (bench/ref/mipgen.c), the same on the GPU and in the reference; the
  * floor tiles it, the close-up shows it upright with its aspect ratio kept;
  * option tex is then ignored. The case's metrics name the input.
+ * Sizes (option tex): pot and npot as below, and tiny ones with a side of
+ * 1, 2 or 3 texels (1x1, 2x3, 3x1, 1x64), where wrap arithmetic has its
+ * edge cases (N = 1 and 2 under modulo and mirroring).
+ * Levels: base_level and max_level sample only some levels (the draw's
+ * tb_level_range; the reference samples the same levels as a texture of
+ * their own); min_lod and max_lod clamp lambda in the sampler.
  * Scene, shaders and their C twins: bench/floor.c (shaders/floor/floor.*).
  * Requires: the render interface only; anisotropy and bias within the
  * device's limits (else NOT_SUPPORTED).
@@ -41,15 +59,24 @@ static const tb_option options[] = {
 	  .help = "magnification filter" },
 	{ .name = "wrap", .def = "repeat", .allowed = "repeat|clamp_to_edge|clamp_to_border|mirrored_repeat",
 	  .help = "wrap mode on s and t (the border is transparent black)" },
-	{ .name = "tex", .def = "pot", .allowed = "pot|npot",
-	  .help = "power-of-two (128x128, close-up 8x8) or non-power-of-two (100x60, close-up 7x5) texture; "
-		  "ignored with --texture" },
+	{ .name = "tex", .def = "pot", .allowed = "pot|npot|1x1|2x3|3x1|1x64",
+	  .help = "power-of-two (128x128, close-up 8x8), non-power-of-two (100x60, close-up 7x5) or a tiny "
+		  "texture of that size in both views; ignored with --texture" },
 	{ .name = "aniso", .def = "1", .allowed = "1|2|4|8|16", .case_prefix = "aniso", .omit_default = true,
 	  .help = "maximum anisotropy" },
 	{ .name = "bias", .def = "0", .case_prefix = "bias_", .omit_default = true, .numeric = true, .min = -4,
 	  .max = 4, .help = "LOD bias, a number in [-4, 4]" },
 	{ .name = "bias_stage", .def = "sampler", .allowed = "sampler|shader", .case_prefix = "in_",
 	  .omit_default = true, .help = "where the bias is applied: sampler object or texture() argument" },
+	{ .name = "min_lod", .def = "0", .case_prefix = "minlod_", .omit_default = true, .numeric = true, .min = 0,
+	  .max = 16, .help = "the sampler's MIN_LOD: lambda's lower clamp, a number in [0, 16]" },
+	{ .name = "max_lod", .def = "1000", .case_prefix = "maxlod_", .omit_default = true, .numeric = true,
+	  .min = 0.125f, .max = 1000, .help = "the sampler's MAX_LOD: lambda's upper clamp, a number in [0.125, 1000]" },
+	{ .name = "base_level", .def = "0", .allowed = "0|1|2|3|4|5|6|7", .case_prefix = "base", .omit_default = true,
+	  .help = "the first level sampled (TEXTURE_BASE_LEVEL); it must exist in the texture" },
+	{ .name = "max_level", .def = "1000", .allowed = "0|1|2|3|4|5|6|7|1000", .case_prefix = "maxlevel",
+	  .omit_default = true, .help = "the last level sampled (TEXTURE_MAX_LEVEL), at least base_level; "
+					 "1000: the last one" },
 	TB_OPTION_POT,
 };
 
@@ -78,7 +105,7 @@ static const char *const cases[] = {
 };
 
 typedef struct state {
-	tb_floor floor; /* the scene: floor or close-up (bench/floor.h) */
+	tb_floor floor; /* the scene: floor or close-up (bench/floor.h); floor.levels from base/max_level */
 	int width, height, levels;
 	uint8_t *level_data[TB_MAX_LEVELS];
 	tb_ref_texture ref_tex;
@@ -138,18 +165,22 @@ static void fill_level(uint8_t *px, int w, int h, int level)
 		}
 }
 
+/* Close-up levels: every texel of a level differs (a red ramp across, a
+ * green one up, a blue checker; a side of 1 takes a constant instead of the
+ * ramp); level k > 0 is that pattern averaged with its own tint, so it
+ * differs from level 0 and from any filtered version of it, and a level
+ * sampled magnified (base_level, a bias) still shows every texel. */
 static void closeup_level(uint8_t *px, int w, int h, int level)
 {
-	if (level > 0) {
+	if (level > 0)
 		fill_level(px, w, h, level);
-		return;
-	}
 	for (int j = 0; j < h; j++)
 		for (int i = 0; i < w; i++) {
 			uint8_t *p = &px[((size_t)j * (size_t)w + (size_t)i) * 4];
-			p[0] = (uint8_t)(i * 255 / (w > 1 ? w - 1 : 1));
-			p[1] = (uint8_t)(j * 255 / (h > 1 ? h - 1 : 1));
-			p[2] = ((i + j) & 1) ? 255 : 0;
+			int c[3] = { w > 1 ? i * 255 / (w - 1) : 200, h > 1 ? j * 255 / (h - 1) : 120,
+				     ((i + j) & 1) ? 255 : 0 };
+			for (int ch = 0; ch < 3; ch++)
+				p[ch] = (uint8_t)(level > 0 ? (p[ch] + c[ch]) / 2 : c[ch]);
 			p[3] = 255;
 		}
 }
@@ -164,13 +195,67 @@ static void release(void *sp)
 	free(s);
 }
 
-/* The built-in chain: sizes from the view and option tex. TB_ERROR: out
- * of memory. */
-static tb_result built_texture(state *s, bool closeup, bool npot)
+/* The built-in texture's size for the view and option tex. */
+static void built_size(const tb_params *p, int *w, int *h)
 {
-	s->width = closeup ? (npot ? 7 : 8) : (npot ? 100 : 128);
-	s->height = closeup ? (npot ? 5 : 8) : (npot ? 60 : 128);
-	s->levels = tb_texture_desc_defaults(&(tb_texture_desc){ .width = s->width, .height = s->height }).levels;
+	bool closeup = tb_param_is(p, "view", "closeup");
+	const char *tex = tb_param(p, "tex");
+	if (strcmp(tex, "pot") == 0)
+		*w = *h = closeup ? 8 : 128;
+	else if (strcmp(tex, "npot") == 0)
+		*w = closeup ? 7 : 100, *h = closeup ? 5 : 60;
+	else if (sscanf(tex, "%dx%d", w, h) != 2) /* the allowed values are WxH */
+		*w = *h = 1;
+}
+
+static int chain_levels(int w, int h)
+{
+	return tb_texture_desc_defaults(&(tb_texture_desc){ .width = w, .height = h }).levels;
+}
+
+/* The level range of options base_level and max_level for a chain of
+ * `levels` (max_level past the last level means the last, as in GL). */
+static tb_level_range level_range(const tb_params *p, int levels)
+{
+	int base = atoi(tb_param(p, "base_level")), top = atoi(tb_param(p, "max_level"));
+	if (top > levels - 1)
+		top = levels - 1;
+	return (tb_level_range){ .base = base, .count = base == 0 && top == levels - 1 ? 0 : top - base + 1 };
+}
+
+/* Options that must fit together: levels that the built-in texture has,
+ * and LOD clamps in order. */
+static bool check(const tb_params *p, char *err, size_t errlen)
+{
+	int w, h, base = atoi(tb_param(p, "base_level")), top = atoi(tb_param(p, "max_level"));
+	built_size(p, &w, &h);
+	int levels = chain_levels(w, h);
+	float min_lod = strtof(tb_param(p, "min_lod"), NULL), max_lod = strtof(tb_param(p, "max_lod"), NULL);
+	if (base > levels - 1) {
+		snprintf(err, errlen, "filters: base_level %d, the %s %dx%d texture has levels 0..%d", base,
+			 tb_param(p, "view"), w, h, levels - 1);
+		return false;
+	}
+	if (top < base) {
+		snprintf(err, errlen, "filters: max_level %d is below base_level %d (expected max_level >= base_level)",
+			 top, base);
+		return false;
+	}
+	if (min_lod > max_lod) {
+		snprintf(err, errlen, "filters: min_lod %g is above max_lod %g (expected min_lod <= max_lod)",
+			 (double)min_lod, (double)max_lod);
+		return false;
+	}
+	return true;
+}
+
+/* The built-in chain for the view and option tex. TB_ERROR: out of
+ * memory. */
+static tb_result built_texture(state *s, const tb_params *p)
+{
+	bool closeup = tb_param_is(p, "view", "closeup");
+	built_size(p, &s->width, &s->height);
+	s->levels = chain_levels(s->width, s->height);
 	for (int k = 0; k < s->levels; k++) {
 		int w = tb_level_size(s->width, k), h = tb_level_size(s->height, k);
 		s->level_data[k] = malloc((size_t)w * (size_t)h * 4);
@@ -192,7 +277,7 @@ static tb_result user_texture(state *s, tb_case_env *env, bool require_pot)
 		return res;
 	s->width = in.width;
 	s->height = in.height;
-	s->levels = tb_texture_desc_defaults(&(tb_texture_desc){ .width = s->width, .height = s->height }).levels;
+	s->levels = chain_levels(s->width, s->height);
 	int n = tb_mip_box_chain(in.rgba, in.width, in.height, s->levels, s->level_data);
 	tb_input_free(&in);
 	if (n != s->levels) {
@@ -211,10 +296,14 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 		snprintf(env->reason, sizeof env->reason, "filters: out of memory");
 		return TB_ERROR;
 	}
-	bool closeup = tb_param_is(p, "view", "closeup"), npot = tb_param_is(p, "tex", "npot");
+	bool closeup = tb_param_is(p, "view", "closeup");
 	s->user = env->texture_path && env->texture_path[0];
-	tb_result res = s->user ? user_texture(s, env, tb_param_is(p, "pot", "require"))
-				: built_texture(s, closeup, npot);
+	tb_result res = s->user ? user_texture(s, env, tb_param_is(p, "pot", "require")) : built_texture(s, p);
+	if (res == TB_OK && s->user && atoi(tb_param(p, "base_level")) > s->levels - 1) {
+		snprintf(env->reason, sizeof env->reason, "filters: base_level %s, texture '%s' (%dx%d) has levels 0..%d",
+			 tb_param(p, "base_level"), env->texture_path, s->width, s->height, s->levels - 1);
+		res = TB_BAD_INPUT;
+	}
 	if (res != TB_OK) {
 		if (res == TB_ERROR)
 			snprintf(env->reason, sizeof env->reason, "filters: out of memory");
@@ -225,8 +314,11 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	tb_sampler_desc sd = { .mag_filter = filter_of(tb_param(p, "mag")) };
 	min_of(tb_param(p, "min"), &sd.min_filter, &sd.mip_filter);
 	sd.wrap_s = sd.wrap_t = sd.wrap_r = wrap_of(tb_param(p, "wrap"));
+	bool clamp = sd.wrap_s == TB_WRAP_CLAMP_TO_EDGE || sd.wrap_s == TB_WRAP_CLAMP_TO_BORDER;
 	s->aniso = strtof(tb_param(p, "aniso"), NULL);
 	sd.max_anisotropy = s->aniso;
+	sd.min_lod = strtof(tb_param(p, "min_lod"), NULL);
+	sd.max_lod = strtof(tb_param(p, "max_lod"), NULL); /* at least 0.125: never the "0 = default" */
 	if (closeup) {
 		/* a user image keeps its aspect ratio in pixels on any target */
 		float ax = 1, ay = 1;
@@ -235,10 +327,25 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 			ay = 1 / r;
 		else if (s->user && r < 1)
 			ax = r;
-		tb_floor_closeup(&s->floor, "filters", ax, ay, -0.25f, 1.25f);
+		if (sd.wrap_s == TB_WRAP_CLAMP_TO_BORDER)
+			tb_floor_closeup(&s->floor, "filters", ax, ay, -0.125f, 1.125f);
+		else if (clamp) /* the texture in the middle, 1.75 of edge on each side */
+			tb_floor_closeup(&s->floor, "filters", ax, ay, -1.75f, 2.75f);
+		else
+			tb_floor_closeup(&s->floor, "filters", ax, ay, -2.25f, 2.25f);
+	} else if (clamp) {
+		/* s = 0.5 + 0.2 x, t = 0.125 (-z) - 0.27: t = 0 a little above the bottom of the picture */
+		tb_floor_plane_window(&s->floor, "filters", env->width, env->height, (float[2]){ -7.5f, -0.27f },
+				      (float[2]){ 8.5f, 9.73f });
+	} else if (s->width < 8 || s->height < 8) {
+		/* a tiny texture tiles once per unit, so the near floor shows several texels */
+		tb_floor_plane_window(&s->floor, "filters", env->width, env->height, (float[2]){ -40, -1 },
+				      (float[2]){ 40, 79 });
 	} else {
-		tb_floor_plane(&s->floor, "filters", env->width, env->height, 20);
+		tb_floor_plane_window(&s->floor, "filters", env->width, env->height, (float[2]){ -10, -1 },
+				      (float[2]){ 10, 19 });
 	}
+	s->floor.levels = level_range(p, s->levels);
 	s->bias = bias;
 	if (tb_param_is(p, "bias_stage", "shader"))
 		s->floor.u.shader_bias = bias;
@@ -319,6 +426,7 @@ const tb_technique tb_technique_filters = {
 	.options = options,
 	.option_count = sizeof options / sizeof options[0],
 	.cases = cases,
+	.check = check,
 	.prepare = prepare,
 	.create = create,
 	.draw = draw,
