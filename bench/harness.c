@@ -64,11 +64,76 @@ static bool add_case(tb_case_list *list, const tb_technique *t, const char *opts
 	return true;
 }
 
-static bool add_defaults(tb_case_list *list, const tb_technique *t, char *err, size_t errlen)
+/* One line of a full-suite matrix: the first option whose value lists
+ * alternatives ("a|b") or is "*" (every allowed value) is replaced by each
+ * of them in turn, and the rest expanded the same way; a line without
+ * alternatives is one case. */
+static bool add_matrix(tb_case_list *list, const tb_technique *t, const char *spec, char *err, size_t errlen)
+{
+	for (const char *item = spec; *item;) {
+		const char *end = strchr(item, ':');
+		size_t len = end ? (size_t)(end - item) : strlen(item);
+		const char *eq = memchr(item, '=', len);
+		const char *value = eq ? eq + 1 : NULL;
+		size_t vlen = eq ? len - (size_t)(value - item) : 0;
+		bool all = vlen == 1 && value[0] == '*';
+		if (value && (all || memchr(value, '|', vlen))) {
+			const char *alts = value;
+			if (all) {
+				int k = 0;
+				while (k < t->option_count && (strlen(t->options[k].name) != (size_t)(eq - item) ||
+							       strncmp(t->options[k].name, item, (size_t)(eq - item))))
+					k++;
+				if (k == t->option_count || !t->options[k].allowed) {
+					snprintf(err, errlen, "%s: full-suite line '%s': '%.*s=*' needs an option with a list "
+						 "of values", t->name, spec, (int)len, item);
+					return false;
+				}
+				alts = t->options[k].allowed;
+				vlen = strlen(alts);
+			}
+			for (const char *a = alts; a < alts + vlen;) {
+				const char *bar = memchr(a, '|', (size_t)(alts + vlen - a));
+				size_t alen = bar ? (size_t)(bar - a) : (size_t)(alts + vlen - a);
+				char one[1024];
+				int n = snprintf(one, sizeof one, "%.*s%.*s%s", (int)(value - spec), spec, (int)alen, a,
+						 end ? end : "");
+				if (n < 0 || (size_t)n >= sizeof one) {
+					snprintf(err, errlen, "%s: full-suite line '%s' is too long", t->name, spec);
+					return false;
+				}
+				if (!add_matrix(list, t, one, err, errlen))
+					return false;
+				a += alen + 1;
+			}
+			return true;
+		}
+		item = end ? end + 1 : item + len;
+	}
+	return add_case(list, t, spec, err, errlen);
+}
+
+/* A technique's cases in a suite: the default ones, then for the full
+ * suite its matrix (cases already listed are not repeated). */
+static bool add_suite(tb_case_list *list, const tb_technique *t, tb_suite suite, char *err, size_t errlen)
 {
 	for (const char *const *s = t->cases; s && *s; s++)
 		if (!add_case(list, t, *s, err, errlen))
 			return false;
+	for (const char *const *s = t->full_cases; suite == TB_SUITE_FULL && s && *s; s++)
+		if (!add_matrix(list, t, *s, err, errlen))
+			return false;
+	return true;
+}
+
+bool tb_suite_parse(const char *name, tb_suite *out)
+{
+	if (strcmp(name, "default") == 0)
+		*out = TB_SUITE_DEFAULT;
+	else if (strcmp(name, "full") == 0)
+		*out = TB_SUITE_FULL;
+	else
+		return false;
 	return true;
 }
 
@@ -85,6 +150,12 @@ static void technique_names(char *out, size_t outlen)
 bool tb_cases_build(tb_case_list *list, char **specs, int nspecs, char **globs, int nglobs, char *err,
 		    size_t errlen)
 {
+	return tb_cases_build_suite(list, TB_SUITE_DEFAULT, specs, nspecs, globs, nglobs, err, errlen);
+}
+
+bool tb_cases_build_suite(tb_case_list *list, tb_suite suite, char **specs, int nspecs, char **globs, int nglobs,
+			  char *err, size_t errlen)
+{
 	memset(list, 0, sizeof *list);
 	tb_case_list all = { 0 };
 	bool ok = true;
@@ -93,7 +164,7 @@ bool tb_cases_build(tb_case_list *list, char **specs, int nspecs, char **globs, 
 		const tb_technique *const *techs = tb_techniques(&n);
 		for (int i = 0; i < n && ok; i++)
 			if (!techs[i]->hidden)
-				ok = add_defaults(&all, techs[i], err, errlen);
+				ok = add_suite(&all, techs[i], suite, err, errlen);
 	}
 	for (int i = 0; i < nspecs && ok; i++) {
 		char name[64];
@@ -107,7 +178,7 @@ bool tb_cases_build(tb_case_list *list, char **specs, int nspecs, char **globs, 
 			snprintf(err, errlen, "unknown technique '%s' (techniques: %s)", name, names);
 			ok = false;
 		} else if (!colon) {
-			ok = add_defaults(&all, t, err, errlen);
+			ok = add_suite(&all, t, suite, err, errlen);
 		} else {
 			ok = add_case(&all, t, colon + 1, err, errlen);
 		}

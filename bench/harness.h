@@ -73,11 +73,21 @@ void tb_case_result_free(tb_case_result *r);
 
 tb_run_config tb_run_config_defaults(void);
 
+/* Suites: default (each technique's `cases`: `make run`) and full (those
+ * plus each technique's `full_cases` matrix: conformance depth). */
+typedef enum { TB_SUITE_DEFAULT = 0, TB_SUITE_FULL } tb_suite;
+#define TB_SUITE_NAMES "default, full"
+/* "default" or "full"; false for any other name. */
+bool tb_suite_parse(const char *name, tb_suite *out);
+
 /* Builds the case list: the option strings in specs ("filters:min=linear",
- * or just "filters" for its default cases), or every default case of every
- * technique that is not hidden when nspecs == 0; then keeps the cases whose
- * name matches one of the globs (all when nglobs == 0). False with a
- * message naming the bad spec or the glob that matched nothing. */
+ * or just "filters" for its cases in the suite), or every case in the suite
+ * of every technique that is not hidden when nspecs == 0; then keeps the
+ * cases whose name matches one of the globs (all when nglobs == 0). False
+ * with a message naming the bad spec or the glob that matched nothing.
+ * tb_cases_build is the default suite. */
+bool tb_cases_build_suite(tb_case_list *list, tb_suite suite, char **specs, int nspecs, char **globs, int nglobs,
+			  char *err, size_t errlen);
 bool tb_cases_build(tb_case_list *list, char **specs, int nspecs, char **globs, int nglobs, char *err,
 		    size_t errlen);
 void tb_cases_free(tb_case_list *list);

@@ -8,12 +8,14 @@
 #include "harness.h"
 
 static const char usage[] =
-	"usage: texbench list [--all]\n"
+	"usage: texbench list [--all] [--suite default|full]\n"
 	"       texbench run [options] [TECHNIQUE[:OPTION=VALUE...]]...\n"
 	"       texbench golden [--update] [--dir DIR] [--case GLOB]... [--size WxH]\n"
 	"       texbench --help | --version\n"
 	"\n"
 	"run options:\n"
+	"  --suite NAME      default (the short set `make run` uses) or full (every\n"
+	"                    combination of each technique's options it declares)\n"
 	"  --backend LIST    comma-separated backends: gl, gl:egl, gl:compat, vk, null\n"
 	"                    (default gl,vk,gl:compat)\n"
 	"  --case GLOB       run the cases whose dotted name matches (repeatable),\n"
@@ -33,7 +35,7 @@ static const char usage[] =
 	"  --no-fork         run in-process (no crash isolation; for debuggers)\n"
 	"  --quiet           no summary table\n"
 	"\n"
-	"A TECHNIQUE alone runs its default cases; with options it runs that one case,\n"
+	"A TECHNIQUE alone runs its cases in the suite; with options it runs that one case,\n"
 	"e.g. filters:min=linear_mipmap_linear:wrap=repeat. `texbench list` shows them.\n"
 	"Exit status: 0 nothing failed, 1 a case FAILed, crashed or timed out, 2 usage error.\n";
 
@@ -78,11 +80,30 @@ static bool parse_size(const char *s, int *w, int *h)
 	return parse_int(buf, 8, 4096, w) && parse_int(x + 1, 8, 4096, h);
 }
 
+static int parse_suite(const char *v, tb_suite *out)
+{
+	if (!v)
+		return usage_error("option '--suite' needs a value (allowed: %s)%s", TB_SUITE_NAMES, "");
+	if (!tb_suite_parse(v, out))
+		return usage_error("--suite: unknown suite '%s' (allowed: %s)", v, TB_SUITE_NAMES);
+	return 0;
+}
+
 static int cmd_list(int argc, char **argv)
 {
-	bool all = argc > 2 && strcmp(argv[2], "--all") == 0;
-	if (argc > 2 && !all)
-		return usage_error("list: unknown argument '%s' (allowed: --all)%s", argv[2], "");
+	bool all = false;
+	tb_suite suite = TB_SUITE_DEFAULT;
+	for (int i = 2; i < argc; i++) {
+		int rc = 0;
+		if (strcmp(argv[i], "--all") == 0)
+			all = true;
+		else if (strcmp(argv[i], "--suite") == 0)
+			rc = parse_suite(i + 1 < argc ? argv[++i] : NULL, &suite);
+		else
+			return usage_error("list: unknown argument '%s' (allowed: --all, --suite NAME)%s", argv[i], "");
+		if (rc)
+			return rc;
+	}
 	int n;
 	const tb_technique *const *techs = tb_techniques(&n);
 	for (int i = 0; i < n; i++) {
@@ -96,14 +117,15 @@ static int cmd_list(int argc, char **argv)
 			printf("    %-11s default %-22s %s\n", o->name, o->def, o->help ? o->help : "");
 			printf("    %-11s values  %s\n", "", o->allowed ? o->allowed : "(any)");
 		}
-		printf("  cases:\n");
 		tb_case_list list;
 		char err[TB_ERR_LEN];
 		char *spec = (char *)t->name;
-		if (!tb_cases_build(&list, &spec, 1, NULL, 0, err, sizeof err)) {
+		if (!tb_cases_build_suite(&list, suite, &spec, 1, NULL, 0, err, sizeof err)) {
+			printf("  cases:\n");
 			printf("    (cannot list: %s)\n", err);
 			continue;
 		}
+		printf("  cases (%s suite, %d):\n", suite == TB_SUITE_FULL ? "full" : "default", list.count);
 		for (int c = 0; c < list.count; c++)
 			printf("    %s\n", list.items[c].name);
 		tb_cases_free(&list);
@@ -111,12 +133,14 @@ static int cmd_list(int argc, char **argv)
 	return 0;
 }
 
-/* Options shared by run and golden; returns 0 to continue, or an exit code. */
+/* Options shared by run and golden; returns 0 to continue, or an exit code.
+ * globs and specs point into argv; they have room for every argument. */
 typedef struct cli {
 	tb_run_config cfg;
-	char *globs[64];
+	tb_suite suite;
+	char **globs;
 	int nglobs;
-	char *specs[64];
+	char **specs;
 	int nspecs;
 	bool update;
 	const char *golden_dir;
@@ -145,6 +169,12 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 	c->cfg = tb_run_config_defaults();
 	c->cfg.argc = argc;
 	c->cfg.argv = argv;
+	c->globs = calloc((size_t)argc, sizeof *c->globs);
+	c->specs = calloc((size_t)argc, sizeof *c->specs);
+	if (!c->globs || !c->specs) {
+		fprintf(stderr, "texbench: out of memory for %d arguments\n", argc);
+		return 1;
+	}
 	for (int i = 2; i < argc; i++) {
 		const char *a = argv[i];
 		const char *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -158,9 +188,10 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 			return usage_error("option '%s' needs a value%s", a, "");
 		int rc = 0;
 		if (strcmp(a, "--case") == 0) {
-			if (c->nglobs == 64)
-				return usage_error("too many --case options (at most 64)%s%s", "", "");
 			c->globs[c->nglobs++] = argv[++i];
+		} else if (!golden && strcmp(a, "--suite") == 0) {
+			rc = parse_suite(v, &c->suite);
+			i++;
 		} else if (strcmp(a, "--size") == 0) {
 			if (!parse_size(v, &c->cfg.width, &c->cfg.height))
 				return usage_error("--size: bad value '%s' (expected WxH, each 8..4096, e.g. 256x256)%s",
@@ -217,8 +248,6 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 		} else if (a[0] == '-') {
 			return usage_error("run: unknown option '%s'%s", a, "");
 		} else {
-			if (c->nspecs == 64)
-				return usage_error("too many technique arguments (at most 64)%s%s", "", "");
 			c->specs[c->nspecs++] = argv[i];
 		}
 		if (rc)
@@ -250,10 +279,14 @@ int main(int argc, char **argv)
 		return rc;
 	tb_case_list list;
 	char err[TB_ERR_LEN];
-	if (!tb_cases_build(&list, c.specs, c.nspecs, c.globs, c.nglobs, err, sizeof err))
-		return usage_error("%s%s", err, "");
-	rc = golden ? tb_golden(&list, c.golden_dir ? c.golden_dir : TB_GOLDEN_DIR, c.update, c.cfg.width, c.cfg.height)
-		    : tb_run(&c.cfg, &list);
+	if (!tb_cases_build_suite(&list, c.suite, c.specs, c.nspecs, c.globs, c.nglobs, err, sizeof err))
+		rc = usage_error("%s%s", err, "");
+	else if (golden)
+		rc = tb_golden(&list, c.golden_dir ? c.golden_dir : TB_GOLDEN_DIR, c.update, c.cfg.width, c.cfg.height);
+	else
+		rc = tb_run(&c.cfg, &list);
 	tb_cases_free(&list);
+	free(c.globs);
+	free(c.specs);
 	return rc;
 }

@@ -2,14 +2,17 @@
  *
  * A technique (techniques/<name>.c) is self-contained, after glmark2's
  * scenes: it declares its options as data, lists its default cases as
- * option strings, builds its scene on the CPU (prepare), creates its GPU
+ * option strings (the default suite, `make run`) and optionally the
+ * matrix of its full suite (`--suite full`) as option strings whose values
+ * may name several alternatives, builds its scene on the CPU (prepare), creates its GPU
  * resources through the render interface (create), draws one frame (draw),
  * draws the same frame with the reference rasterizer and its C shaders
  * (reference), and frees what it made (destroy, release). The harness, never
  * the technique, times, verifies and reports.
  *
  *   static const tb_option opts[] = { { .name = "wrap", .def = "repeat", .allowed = "repeat|clamp_to_edge" }, ... };
- *   const tb_technique tb_technique_filters = { .name = "filters", .options = opts, ... };
+ *   static const char *const full[] = { "min=*:wrap=repeat|clamp_to_edge", NULL };  // 6 x 2 cases
+ *   const tb_technique tb_technique_filters = { .name = "filters", .options = opts, .full_cases = full, ... };
  *
  * Ownership: prepare allocates the state; release frees it; destroy frees
  * only the GPU objects create made (it must cope with a partial create).
@@ -64,6 +67,11 @@ typedef struct tb_technique {
 	const tb_option *options;
 	int option_count;
 	const char *const *cases; /* default cases as option strings; NULL-terminated */
+	/* Optional: the full suite's matrix, NULL-terminated; each string stands
+	 * for every combination of its values, where a value may list
+	 * alternatives ("wrap=repeat|clamp_to_edge") or be "*" (every allowed
+	 * value). The full suite is the default cases plus these. */
+	const char *const *full_cases;
 	bool hidden;              /* left out of the default suite and of `list` unless asked */
 	/* Optional: whether the options of a case fit together (e.g. a base
 	 * level the texture has), asked when the case list is built; false with

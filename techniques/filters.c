@@ -35,6 +35,10 @@
  * Levels: base_level and max_level sample only some levels (the draw's
  * tb_level_range; the reference samples the same levels as a texture of
  * their own); min_lod and max_lod clamp lambda in the sampler.
+ * Suites: `cases` is the default suite; `full` the whole matrix (every
+ * view, filter pair, wrap mode and size kind; anisotropy 2..16 with the
+ * mipmapped filters; biases -4..4 in both stages; LOD clamps; base and
+ * max levels; the tiny sizes).
  * Scene, shaders and their C twins: bench/floor.c (shaders/floor/floor.*).
  * Requires: the render interface only; anisotropy and bias within the
  * device's limits (else NOT_SUPPORTED).
@@ -101,6 +105,38 @@ static const char *const cases[] = {
 	"view=closeup:min=linear:mag=linear:wrap=clamp_to_border",
 	"view=closeup:min=linear:mag=nearest:wrap=mirrored_repeat:tex=npot",
 	"view=closeup:min=linear:mag=linear:wrap=mirrored_repeat",
+	NULL,
+};
+
+/* The full suite: every combination of each line (bench/technique.h). */
+static const char *const full[] = {
+	/* view x mag x min x wrap x size kind */
+	"view=*:mag=*:min=*:wrap=*:tex=pot|npot",
+	/* anisotropy with the mipmapped filters, and under the other wraps */
+	"min=nearest_mipmap_nearest|linear_mipmap_nearest|nearest_mipmap_linear|linear_mipmap_linear:aniso=2|4|8|16:"
+	"tex=pot|npot",
+	"min=linear_mipmap_linear:aniso=16:wrap=clamp_to_edge|clamp_to_border|mirrored_repeat",
+	/* LOD bias -4..4 in both stages; on the close-up it turns magnification into minification */
+	"min=linear_mipmap_linear|nearest_mipmap_nearest:bias=-4|-3|-2|-1|-0.5|0.5|1|2|3|4:bias_stage=*",
+	"view=closeup:min=linear_mipmap_linear|nearest_mipmap_linear:bias=3|3.5:bias_stage=*",
+	/* MIN_LOD / MAX_LOD; min_lod > 0 also makes a non-mipmapped filter minify everywhere */
+	"min=linear_mipmap_linear|nearest_mipmap_nearest|linear_mipmap_nearest:min_lod=0.5|1|2.5",
+	"min=linear_mipmap_linear|nearest_mipmap_nearest|nearest_mipmap_linear:max_lod=0.5|1|2.5",
+	"min=linear_mipmap_linear:min_lod=1:max_lod=2|1:tex=pot|npot",
+	"min=linear_mipmap_linear:bias=2:max_lod=2.5",
+	"min=linear|nearest:mag=nearest|linear:min_lod=1",
+	/* base and max level */
+	"min=linear_mipmap_linear|nearest_mipmap_nearest|linear:base_level=1|3:tex=pot|npot",
+	"min=linear_mipmap_linear|nearest_mipmap_nearest|nearest_mipmap_linear:max_level=0|2|4",
+	"min=linear_mipmap_linear|linear_mipmap_nearest:base_level=2:max_level=4|2",
+	"min=linear_mipmap_linear:base_level=2:max_level=5:min_lod=1:bias=-1",
+	"view=closeup:mag=*:min=linear:base_level=1:tex=pot|npot",
+	/* sizes with a side of 1, 2 and 3 texels: the close-up magnifies, the floor also minifies */
+	"view=closeup:mag=*:min=linear:wrap=*:tex=2x3|3x1|1x64",
+	"mag=nearest:min=nearest_mipmap_nearest:wrap=*:tex=2x3|3x1|1x64",
+	"mag=linear:min=linear_mipmap_linear:wrap=*:tex=2x3|3x1|1x64",
+	/* 1x1: only the border tells one texel from a flat colour */
+	"view=*:mag=linear:min=linear|linear_mipmap_linear:wrap=clamp_to_border:tex=1x1",
 	NULL,
 };
 
@@ -426,6 +462,7 @@ const tb_technique tb_technique_filters = {
 	.options = options,
 	.option_count = sizeof options / sizeof options[0],
 	.cases = cases,
+	.full_cases = full,
 	.check = check,
 	.prepare = prepare,
 	.create = create,

@@ -67,6 +67,15 @@ foreach(be null gl vk)
   set_tests_properties(levels_${be} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
 
+# Suites (issue 6): no reference image of the default or the full suite is
+# flat; the full suite runs on gl and vk with no FAIL.
+tb_test(test_flat)
+add_test(NAME flat_references COMMAND test_flat)
+set_tests_properties(flat_references PROPERTIES TIMEOUT 300)
+add_test(NAME conformance_full COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/conformance.sh ${TB_BIN}
+  ${CMAKE_CURRENT_BINARY_DIR}/conformance_full full)
+set_tests_properties(conformance_full PROPERTIES TIMEOUT 600)
+
 # texenv's RGB cases fail on a device that samples an RGB texture's stored
 # alpha (a planted shader defect, tests/defects/texenv_alpha) and pass without.
 add_test(NAME texenv_rgb_alpha COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/texenv_rgb_alpha.sh ${TB_BIN}

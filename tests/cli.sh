@@ -1,6 +1,7 @@
 #!/bin/sh
-# cli.sh TEXBENCH - the command line: help, version, list, usage errors
-# with messages that name the bad value and list the allowed ones.
+# cli.sh TEXBENCH - the command line: help, version, list, suites, usage
+# errors with messages that name the bad value and list the allowed ones,
+# any number of arguments.
 set -u
 tb=$1
 . "$(dirname "$0")/lib.sh"
@@ -40,6 +41,39 @@ expect "number out of range" 2 "option 'bias' has value '9', expected a number i
 expect "unknown technique option" 2 "unknown option 'wrapp' (options: view, min, mag, wrap" "$tb" run filters:wrapp=repeat
 expect "glob matching nothing" 2 "--case 'nothing.*' matches no case" "$tb" run --case 'nothing.*'
 expect "golden rejects run options" 2 "golden: unknown argument '--frames'" "$tb" golden --frames 3
+# Suites: the full one is a superset of the default one, with cases of its own.
+full_only=filters.min_linear_mipmap_linear.mag_linear.repeat.pot.base3
+expect "list --suite full shows the full matrix" 0 "$full_only" "$tb" list --suite full
+expect "list --suite full counts its cases" 0 "cases (full suite, [0-9][0-9][0-9]):" "$tb" list --suite full
+# shellcheck disable=SC2016 # $1, $2 are the inner shell's
+check "list (the default suite) leaves the full matrix out" sh -c '! "$1" list | grep -q "$2"' sh "$tb" "$full_only"
+expect "list --suite default is list" 0 "cases (default suite, 20):" "$tb" list --suite default
+expect "unknown suite" 2 "--suite: unknown suite 'huge' (allowed: default, full)" "$tb" run --suite huge
+expect "unknown suite in list" 2 "--suite: unknown suite 'huge' (allowed: default, full)" "$tb" list --suite huge
+expect "suite without a name" 2 "option '--suite' needs a value (allowed: default, full)" "$tb" run --suite
+expect "a full-suite case is not in the default suite" 2 "--case '$full_only' matches no case" \
+	"$tb" run --backend null --case "$full_only"
+sd=$(mktemp -d)
+"$tb" run --suite full --backend null --frames 1 --warmup 0 --case 'filters.*1x1' --out "$sd/full" --quiet \
+	>/dev/null 2>&1
+check "run --suite full runs the full matrix's cases (the glob picks the four 1x1 ones)" \
+	json "$sd/full/results.json" "sorted(x['case'] for x in c) == sorted(['filters.min_linear.mag_linear.clamp_to_border.1x1', \
+	'filters.min_linear_mipmap_linear.mag_linear.clamp_to_border.1x1', 'filters.closeup.min_linear.mag_linear.clamp_to_border.1x1', \
+	'filters.closeup.min_linear_mipmap_linear.mag_linear.clamp_to_border.1x1'])"
+expect "options that do not fit together are a usage error" 2 "max_level 1 is below base_level 2" \
+	"$tb" run filters:base_level=2:max_level=1
+expect "a base level the texture lacks is a usage error" 2 "base_level 5, the closeup 8x8 texture has levels 0..3" \
+	"$tb" run filters:view=closeup:base_level=5
+# No limit on the number of arguments (there were at most 64 of each).
+set --
+i=0
+while [ $i -lt 100 ]; do set -- "$@" selftest:behaviour=pass; i=$((i + 1)); done
+expect "100 case arguments" 0 "results:" "$tb" run --backend null --frames 1 --warmup 0 --out "$sd/many" "$@"
+set --
+i=0
+while [ $i -lt 100 ]; do set -- "$@" --case 'filters.closeup.*'; i=$((i + 1)); done
+expect "100 --case options" 0 "wrote 6 reference images" "$tb" golden --dir "$sd/gold" --update "$@"
+rm -rf "$sd"
 # The golden check must be able to fail: a golden replaced by another case's image.
 gd=$(mktemp -d)
 "$tb" golden --update --dir "$gd" --case 'filters.closeup.*' >/dev/null 2>&1

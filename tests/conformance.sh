@@ -1,19 +1,25 @@
 #!/bin/sh
-# conformance.sh TEXBENCH OUTDIR - a short conformance run of the default
-# suite on gl, gl:egl, gl:compat and vk: nothing FAILs, every case of every
+# conformance.sh TEXBENCH OUTDIR [SUITE] - a short conformance run (3 timed
+# frames) of the default suite on gl, gl:egl, gl:compat and vk, or of the
+# full suite (SUITE=full) on gl and vk: nothing FAILs, every case of every
 # technique ran on every backend (fixed-function variants NOT_SUPPORTED
 # outside gl:compat, with the reason), gl:egl gives gl's verdicts, vk has
-# GPU times.
+# GPU times. Prints the run's wall time.
 set -u
 tb=$1
 out=$2
+suite=${3:-default}
+backends=gl,gl:egl,gl:compat,vk
+[ "$suite" = full ] && backends=gl,vk
 rm -rf "$out"
-"$tb" run --backend gl,gl:egl,gl:compat,vk --frames 3 --warmup 1 --out "$out" --quiet
+start=$(date +%s)
+"$tb" run --suite "$suite" --backend "$backends" --frames 3 --warmup 1 --out "$out" --quiet
 rc=$?
-echo "texbench exit status $rc"
-python3 - "$out/results.json" <<'PY'
+echo "texbench exit status $rc after $(($(date +%s) - start)) s ($suite suite on $backends)"
+python3 - "$out/results.json" "$backends" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
+backends = sys.argv[2].split(",")
 cases = d["cases"]
 bad = []
 by = {}
@@ -25,11 +31,11 @@ for c in cases:
     if c["status"] not in ("PASS", "QUALITY_WARNING") and not fixed_elsewhere(c):
         bad.append("%s %s: %s %s" % (c["backend"], c["case"], c["status"], c["reason"]))
 names = set(by.get("gl", {}))
-for be in ("gl", "gl:egl", "gl:compat", "vk"):
+for be in backends:
     if set(by.get(be, {})) != names or not names:
         bad.append("backend %s ran %d cases, gl ran %d" % (be, len(by.get(be, {})), len(names)))
 for n in names:
-    if by["gl"][n] != by.get("gl:egl", {}).get(n):
+    if "gl:egl" in backends and by["gl"][n] != by.get("gl:egl", {}).get(n):
         bad.append("%s: gl says %s, gl:egl says %s" % (n, by["gl"][n], by.get("gl:egl", {}).get(n)))
 for c in cases:
     if c["backend"] == "vk" and c["gpu_ms"] is None and c["frame_ms"] is not None:
@@ -38,6 +44,12 @@ for c in cases:
         bad.append("gl %s: GPU time from an untrusted timer" % c["case"])
 for b in bad:
     print("FAIL", b)
+counts = {}
+for c in cases:
+    counts.setdefault(c["backend"], {}).setdefault(c["status"], 0)
+    counts[c["backend"]][c["status"]] += 1
+for be in backends:
+    print("%s: %s" % (be, ", ".join("%s %d" % kv for kv in sorted(counts.get(be, {}).items()))))
 print("%d cases on %d backends, %d problems" % (len(names), len(by), len(bad)))
 sys.exit(1 if bad else 0)
 PY
