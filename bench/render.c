@@ -147,6 +147,17 @@ tb_texture_desc tb_texture_desc_defaults(const tb_texture_desc *desc)
 	return d;
 }
 
+const char *tb_wrap_name(tb_wrap w)
+{
+	switch (w) {
+	case TB_WRAP_REPEAT: return "REPEAT";
+	case TB_WRAP_CLAMP_TO_EDGE: return "CLAMP_TO_EDGE";
+	case TB_WRAP_CLAMP_TO_BORDER: return "CLAMP_TO_BORDER";
+	case TB_WRAP_MIRRORED_REPEAT: return "MIRRORED_REPEAT";
+	default: return "?";
+	}
+}
+
 tb_sampler_desc tb_sampler_desc_defaults(const tb_sampler_desc *desc)
 {
 	tb_sampler_desc d = *desc;

@@ -285,6 +285,7 @@ tb_sampler_desc tb_sampler_desc_defaults(const tb_sampler_desc *desc);
 tb_buffer_desc tb_buffer_desc_defaults(const tb_buffer_desc *desc);
 tb_program_desc tb_program_desc_defaults(const tb_program_desc *desc);
 int tb_level_size(int size0, int level);              /* max(1, size0 >> level) */
+const char *tb_wrap_name(tb_wrap w);                  /* "REPEAT", ...; "?" when unknown */
 
 /* Wrappers techniques call. */
 tb_texture tb_make_texture(tb_device *dev, const tb_texture_desc *desc);

@@ -411,17 +411,6 @@ static int wrap_index(tb_wrap mode, int i, int n)
 	}
 }
 
-static const char *wrap_name(tb_wrap w)
-{
-	switch (w) {
-	case TB_WRAP_REPEAT: return "REPEAT";
-	case TB_WRAP_CLAMP_TO_EDGE: return "CLAMP_TO_EDGE";
-	case TB_WRAP_CLAMP_TO_BORDER: return "CLAMP_TO_BORDER";
-	case TB_WRAP_MIRRORED_REPEAT: return "MIRRORED_REPEAT";
-	default: return "?";
-	}
-}
-
 /* uv -0.5..1.5 over a 4x4 texture drawn on 16x16 pixels: texel coordinates
  * (x - 3.5) / 2, never on a texel edge, so NEAREST has one answer. */
 static void check_wrap(fixture *f)
@@ -463,8 +452,8 @@ static void check_wrap(fixture *f)
 				memcpy(want + 4 * (y * 16 + x), i < 0 || j < 0 ? border : texels + 4 * (j * 4 + i), 4);
 			}
 		char what[96];
-		snprintf(what, sizeof what, "wrap s %s, t %s (border 255,0,255,255)", wrap_name(modes[m][0]),
-			 wrap_name(modes[m][1]));
+		snprintf(what, sizeof what, "wrap s %s, t %s (border 255,0,255,255)", tb_wrap_name(modes[m][0]),
+			 tb_wrap_name(modes[m][1]));
 		if (CHECK(tb_target_read(dev, t, got), "target read: %s", tb_device_error(dev)))
 			same_image(got, want, 16, 16, 0, 4, what);
 		tb_destroy_sampler(dev, smp);

@@ -270,17 +270,6 @@ static const char *mip_name(tb_mip_filter m)
 	return m == TB_MIP_NEAREST ? "MIPMAP_NEAREST" : m == TB_MIP_LINEAR ? "MIPMAP_LINEAR" : "none";
 }
 
-static const char *wrap_name(tb_wrap w)
-{
-	switch (w) {
-	case TB_WRAP_REPEAT: return "REPEAT";
-	case TB_WRAP_CLAMP_TO_EDGE: return "CLAMP_TO_EDGE";
-	case TB_WRAP_CLAMP_TO_BORDER: return "CLAMP_TO_BORDER";
-	case TB_WRAP_MIRRORED_REPEAT: return "MIRRORED_REPEAT";
-	default: return "?";
-	}
-}
-
 static const char *rounding_name(tb_ref_rounding r)
 {
 	return r == TB_REF_ROUND_FLOOR ? "floor(lambda+1/2)" : "ceil(lambda+1/2)-1";
@@ -291,7 +280,7 @@ static void print_sampler(const tb_ref_texture *tex, const tb_sampler_desc *s)
 	printf("  texture %s %dx%d, %d levels; mag %s, min %s, mip %s, wrap %s/%s, border (%.9g %.9g %.9g %.9g)\n",
 	       tex->type == TB_TEXTURE_CUBE ? "cube" : "2D", tex->image[0][0].width, tex->image[0][0].height,
 	       tex->levels, filter_name(s->mag_filter), filter_name(s->min_filter), mip_name(s->mip_filter),
-	       wrap_name(s->wrap_s), wrap_name(s->wrap_t), s->border_color[0], s->border_color[1], s->border_color[2],
+	       tb_wrap_name(s->wrap_s), tb_wrap_name(s->wrap_t), s->border_color[0], s->border_color[1], s->border_color[2],
 	       s->border_color[3]);
 	printf("  sampler lod_bias %.9g, min_lod %.9g, max_lod %.9g%s\n", s->lod_bias, s->min_lod, s->max_lod,
 	       tex->type == TB_TEXTURE_CUBE ? (s->seamless_cube ? ", seamless" : ", not seamless") : "");
@@ -617,7 +606,7 @@ static void test_plain_wrap(void)
 				int got = tb_plain_wrap(modes[m], i, n);
 				if (got != want[m] && bad++ < 5)
 					CHECK(false, "%s of %ld in %d texels: %d, SPEC.md gives %ld",
-					      wrap_name(modes[m]), i, n, got, want[m]);
+					      tb_wrap_name(modes[m]), i, n, got, want[m]);
 			}
 		}
 	CHECK(bad == 0, "ref_plain wraps: %d differ from SPEC.md's formulas", bad);
@@ -637,7 +626,7 @@ static long wrap_differences(bool report, long *compared)
 			for (int m = 0; m < 4; m++, (*compared)++) {
 				int want = tb_plain_wrap(modes[m], i, n), got = tb_ref_wrap(modes[m], i, n);
 				if (got != want && bad++ < STOP_AFTER && report)
-					CHECK(false, "tb_ref_wrap(%s, %d, %d) = %d, ref_plain %d", wrap_name(modes[m]), i,
+					CHECK(false, "tb_ref_wrap(%s, %d, %d) = %d, ref_plain %d", tb_wrap_name(modes[m]), i,
 					      n, got, want);
 			}
 	return bad;

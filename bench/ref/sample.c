@@ -188,6 +188,17 @@ int tb_ref_nearest_level(float lambda, int levels, tb_ref_rounding rounding)
 	return x > (float)q ? q : (int)ceilf(x) - 1;
 }
 
+/* Every level NEAREST_MIPMAP may pick for lambda in [a, b] (a > 0), under
+ * either legal rounding. */
+static void nearest_levels(float a, float b, int levels, int *first, int *last)
+{
+	int d0 = tb_ref_nearest_level(a, levels, TB_REF_ROUND_GL), d1 = tb_ref_nearest_level(b, levels, TB_REF_ROUND_GL);
+	int e0 = tb_ref_nearest_level(a, levels, TB_REF_ROUND_FLOOR);
+	int e1 = tb_ref_nearest_level(b, levels, TB_REF_ROUND_FLOOR);
+	*first = d0 < e0 ? d0 : e0;
+	*last = d1 > e1 ? d1 : e1;
+}
+
 /* --- lookups through one source: a 2D level or a cube face's level ------- */
 
 /* Where texels come from: a plain image with the sampler's wraps, or a cube
@@ -852,11 +863,9 @@ static void lookup_range(const source *c, const float st[4], float l0, float l1,
 	float a = fmaxf(l0, 0.0f); /* minification: lambda in (max(l0, 0), l1] */
 	switch (s->mip_filter) {
 	case TB_MIP_NEAREST: {
-		int d0 = tb_ref_nearest_level(a, q + 1, TB_REF_ROUND_GL);
-		int d1 = tb_ref_nearest_level(l1, q + 1, TB_REF_ROUND_GL);
-		int f0 = tb_ref_nearest_level(a, q + 1, TB_REF_ROUND_FLOOR);
-		int f1 = tb_ref_nearest_level(l1, q + 1, TB_REF_ROUND_FLOOR);
-		for (int d = d0 < f0 ? d0 : f0; d <= (d1 > f1 ? d1 : f1); d++) {
+		int first, last;
+		nearest_levels(a, l1, q + 1, &first, &last);
+		for (int d = first; d <= last; d++) {
 			memo_level_range(c, d, s->min_filter, st, &m, rlo, rhi);
 			range_union(lo, hi, rlo, rhi);
 		}
@@ -1245,11 +1254,9 @@ static int lookup_allows(search *q, const source *c, const float st[4], float l0
 	if (l1 > 0.0f) {
 		switch (s->mip_filter) {
 		case TB_MIP_NEAREST: {
-			int d0 = tb_ref_nearest_level(a, top + 1, TB_REF_ROUND_GL);
-			int d1 = tb_ref_nearest_level(l1, top + 1, TB_REF_ROUND_GL);
-			int e0 = tb_ref_nearest_level(a, top + 1, TB_REF_ROUND_FLOOR);
-			int e1 = tb_ref_nearest_level(l1, top + 1, TB_REF_ROUND_FLOOR);
-			for (int d = d1 > e1 ? d1 : e1; d >= (d0 < e0 ? d0 : e0); d--)
+			int first, last;
+			nearest_levels(a, l1, top + 1, &first, &last);
+			for (int d = last; d >= first; d--)
 				TRY(single_allows(q, c, d, s->min_filter, st));
 			break;
 		}
