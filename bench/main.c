@@ -260,6 +260,7 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 
 int main(int argc, char **argv)
 {
+	tb_ref_memory_tune();
 	if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
 		fputs(usage, argc < 2 ? stderr : stdout);
 		return argc < 2 ? 2 : 0;

@@ -161,7 +161,7 @@ static void lod_interval(const tb_ref_target *ref, int x, int y, int k, const tb
 			 float *l1)
 {
 	const tb_ref_pixel *px = &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x];
-	const tb_ref_lookup *l = &px->lookup[k];
+	const tb_ref_lookup *l = &tb_ref_pixel_lookups(ref, px)[k];
 	const tb_sampler_desc *s = &ref->draw[px->draw].samplers[l->unit];
 	int w, h;
 	tb_ref_lookup_size(ref, px, k, &w, &h);
@@ -172,10 +172,11 @@ static void lod_interval(const tb_ref_target *ref, int x, int y, int k, const tb
 			if (nx < 0 || ny < 0 || nx >= ref->width || ny >= ref->height)
 				continue;
 			const tb_ref_pixel *q = &ref->pixels[(size_t)ny * (size_t)ref->width + (size_t)nx];
-			if (!q->recorded || q->draw != px->draw || q->lookups <= k || q->lookup[k].unit != l->unit)
+			const tb_ref_lookup *ql = tb_ref_pixel_lookups(ref, q);
+			if (!q->recorded || q->draw != px->draw || q->lookups <= k || ql[k].unit != l->unit)
 				continue;
 			float d[4], lo, hi;
-			tb_ref_lookup_texel_derivs(&q->lookup[k], w, h, d);
+			tb_ref_lookup_texel_derivs(&ql[k], w, h, d);
 			tb_ref_rho_bounds(d[0], d[1], d[2], d[3], p->vulkan_rho, &lo, &hi);
 			/* Anisotropy: lambda = log2(Pmax / N), N = min(ceil(Pmax /
 			 * Pmin), max anisotropy) (Vulkan's eta): never below the
@@ -238,7 +239,7 @@ static bool lookup_box_of(const verify_ctx *v, int x, int y, int k, const tb_ver
 {
 	const tb_ref_target *ref = v->ref;
 	const tb_ref_pixel *px = &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x];
-	const tb_ref_lookup *l = &px->lookup[k];
+	const tb_ref_lookup *l = &tb_ref_pixel_lookups(ref, px)[k];
 	if (px->draw >= TB_REF_MAX_DRAWS || !v->present[px->draw][l->unit])
 		return false;
 	b->l = l;
@@ -342,6 +343,8 @@ static int record_allows_exact(const verify_ctx *v, int x, int y, const uint8_t 
 	return -1;
 }
 
+#define MAX_FREE_CHANNELS 12
+
 /* Does the fragment shader of the record at (x, y), fed with any colours its
  * lookups may return, give the rendered pixel? *boxed: the per-channel box
  * decided. */
@@ -353,7 +356,7 @@ static bool record_allows(const verify_ctx *v, int x, int y, const uint8_t rende
 	const tb_ref_draw_desc *d = &ref->draw[px->draw];
 	bool linear = false;
 	for (int k = 0; k < px->lookups; k++)
-		linear |= sampler_is_linear(&d->samplers[px->lookup[k].unit]);
+		linear |= sampler_is_linear(&d->samplers[tb_ref_pixel_lookups(ref, px)[k].unit]);
 	float thr = ldexpf(1.0f, -(p->color_bits - (linear ? 1 : 0)));
 	if (px->lookups == 1 && widen == 0) {
 		int r = record_allows_exact(v, x, y, rendered, p, thr);
@@ -375,6 +378,10 @@ static bool record_allows(const verify_ctx *v, int x, int y, const uint8_t rende
 				free_k[nfree] = k;
 				free_c[nfree++] = c;
 			}
+	/* 2^nfree shader runs: past MAX_FREE_CHANNELS this method cannot judge
+	 * the pixel, which then fails (loudly, never a silent pass). */
+	if (nfree > MAX_FREE_CHANNELS)
+		return false;
 	float olo[4] = { INFINITY, INFINITY, INFINITY, INFINITY }, ohi[4] = { -INFINITY, -INFINITY, -INFINITY, -INFINITY };
 	for (int corner = 0; corner < (1 << nfree); corner++) {
 		float in[TB_REF_MAX_LOOKUPS][4], out[4];
@@ -437,7 +444,7 @@ static void debug_pixel(const verify_ctx *v, int x, int y, const uint8_t *r, con
 	fprintf(stderr, "verify: %s pixel (%d,%d) covered %d uncertain %d rendered %d,%d,%d,%d reference %d,%d,%d,%d\n", what, x, y,
 		px->covered, ref->uncertain[(size_t)y * (size_t)ref->width + (size_t)x], r[0], r[1], r[2], r[3], expect[0], expect[1], expect[2], expect[3]);
 	for (int k = 0; k < px->lookups; k++) {
-		const tb_ref_lookup *l = &px->lookup[k];
+		const tb_ref_lookup *l = &tb_ref_pixel_lookups(ref, px)[k];
 		float l0, l1, lo[4], hi[4];
 		lod_interval(ref, x, y, k, p, &l0, &l1);
 		lookup_range(v, x, y, k, p, 0, lo, hi);

@@ -82,6 +82,7 @@ int main(int argc, char **argv)
 		fprintf(stderr, "usage: bench_check BACKEND [REPS] [SPEC...]\n");
 		return 2;
 	}
+	tb_ref_memory_tune();
 	const char *images = strcmp(argv[1], "--images") == 0 && argc > 2 ? argv[2] : NULL;
 	if (images) { /* --images DIR takes the backend's place */
 		argv++;

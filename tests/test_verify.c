@@ -431,7 +431,7 @@ static void test_coordinate_slack(void)
 	quad_scene q;
 	quad_make(&q, &tex, &smp, s0, s0 + ds * W, 0.25f, 0.75f);
 	const tb_ref_pixel *p = &q.ref->pixels[(H / 2) * W + 64];
-	float u = p->lookup[0].coord[0] * TW;
+	float u = tb_ref_pixel_lookups(q.ref, p)[0].coord[0] * TW;
 	CHECK(fabsf(u - 320.006f) < 2e-4f, "the centre lies at u = %.5f", u);
 	uint8_t *img = malloc(W * H * 4);
 	memcpy(img, q.px, W * H * 4);
@@ -519,9 +519,11 @@ static void test_raster(void)
 		const tb_ref_pixel *a = &s.ref->pixels[10 * W + 40], *b = &s.ref->pixels[10 * W + 41];
 		const tb_ref_pixel *c = &s.ref->pixels[11 * W + 40];
 		CHECK(a->covered && a->lookups == 1, "floor pixel records one lookup");
-		CHECK(fabsf(a->lookup[0].ddx[0] - (b->lookup[0].coord[0] - a->lookup[0].coord[0])) < 1e-6f,
+		const tb_ref_lookup *la = tb_ref_pixel_lookups(s.ref, a), *lb = tb_ref_pixel_lookups(s.ref, b);
+		const tb_ref_lookup *lc = tb_ref_pixel_lookups(s.ref, c);
+		CHECK(fabsf(la[0].ddx[0] - (lb[0].coord[0] - la[0].coord[0])) < 1e-6f,
 		      "ddx is the difference across the quad");
-		CHECK(fabsf(a->lookup[0].ddy[1] - (c->lookup[0].coord[1] - a->lookup[0].coord[1])) < 1e-6f,
+		CHECK(fabsf(la[0].ddy[1] - (lc[0].coord[1] - la[0].coord[1])) < 1e-6f,
 		      "ddy is the difference across the quad");
 		const tb_ref_pixel *sky = &s.ref->pixels[(H - 2) * W + 5];
 		CHECK(!sky->covered, "the sky is not covered");
@@ -531,8 +533,84 @@ static void test_raster(void)
 	scene_free(&s);
 }
 
+/* Dependent lookups: the coordinate of the second comes from the colour of
+ * the first (as parallax or a perturbed reflection take it). Texture A's
+ * texels are coordinates into B; the reference must sample B where A
+ * points, with the second lookup's own quad derivatives. The capture pass
+ * once returned zeros there, so the second lookup sampled B at (0, 0). */
+static void dep_fs(const void *u, tb_ref_frag *f, float out[4])
+{
+	(void)u;
+	float c[4];
+	tb_ref_texture_2d(f, 0, f->var, 0, c);
+	tb_ref_texture_2d(f, 1, (const float[2]){ c[0], c[1] }, 0, out);
+}
+
+static void many_fs(const void *u, tb_ref_frag *f, float out[4])
+{
+	(void)u;
+	for (int k = 0; k <= TB_REF_MAX_LOOKUPS; k++)
+		tb_ref_texture_2d(f, 0, f->var, 0, out);
+}
+
+static void test_dependent_lookups(void)
+{
+	check_section = "dependent lookups";
+	/* A: 2x1, left texel points at B's texel (3, 0), right at (1, 1) (texel
+	 * centres of a 4x2 B: s = (i + 0.5) / 4, t = (j + 0.5) / 2) */
+	static const uint8_t a_px[2 * 4] = { 223, 64, 0, 255, 96, 191, 0, 255 };
+	static uint8_t b_px[4 * 2 * 4];
+	for (int i = 0; i < 8; i++) {
+		b_px[i * 4] = (uint8_t)(i * 30);
+		b_px[i * 4 + 1] = (uint8_t)(255 - i * 30);
+		b_px[i * 4 + 2] = 77;
+		b_px[i * 4 + 3] = 255;
+	}
+	tb_ref_texture ta = { .type = TB_TEXTURE_2D, .levels = 1 }, tbx = { .type = TB_TEXTURE_2D, .levels = 1 };
+	ta.image[0][0] = (tb_ref_image){ 2, 1, a_px };
+	tbx.image[0][0] = (tb_ref_image){ 4, 2, b_px };
+	tb_sampler_desc nearest = tb_sampler_desc_defaults(&(tb_sampler_desc){ .min_filter = TB_FILTER_NEAREST,
+		.mag_filter = TB_FILTER_NEAREST });
+	const float v[] = { -1, -1, 0, 1, 0, 0.5f, 1, -1, 0, 1, 1, 0.5f, 1, 1, 0, 1, 1, 0.5f, -1, 1, 0, 1, 0, 0.5f };
+	static const uint32_t idx[] = { 0, 1, 2, 0, 2, 3 };
+	tb_ref_target *t = tb_ref_target_create(16, 16);
+	tb_ref_clear(t, (float[4]){ 0, 0, 0, 1 });
+	bool ok = tb_ref_draw(t, &(tb_ref_draw_desc){ .vs = quad_vs, .fs = dep_fs, .vertices = v, .floats_per_vertex = 6,
+						      .indices = idx, .count = 6, .varyings = 2,
+						      .textures = { &ta, &tbx }, .samplers = { nearest, nearest } });
+	CHECK(ok, "a draw with a dependent lookup: %s", t->error);
+	static const int want[2] = { 3, 5 }; /* B texel (3, 0) and (1, 1) */
+	int wrong = 0;
+	for (int y = 0; y < 16; y++)
+		for (int x = 0; x < 16; x++) {
+			int texel = want[x < 8 ? 0 : 1];
+			const float *c = &t->color[(y * 16 + x) * 4];
+			wrong += fabsf(c[0] * 255 - b_px[texel * 4]) > 0.5f || fabsf(c[1] * 255 - b_px[texel * 4 + 1]) > 0.5f;
+		}
+	CHECK(wrong == 0, "the second lookup samples where the first points: %d of 256 pixels wrong", wrong);
+	const tb_ref_pixel *p = &t->pixels[4 * 16 + 7];
+	const tb_ref_lookup *l = tb_ref_pixel_lookups(t, p);
+	CHECK(p->lookups == 2 && fabsf(l[1].coord[0] - 223 / 255.0f) < 1e-6f,
+	      "the second lookup records its own coordinate: %d lookups, s %g", p->lookups, l[1].coord[0]);
+	/* pixel 7 and 6 share A's left texel, 7 and 8 do not: x differences of
+	 * the second lookup's s are 0 in quad (6, 7) and nonzero in (8, 9) only
+	 * where A changes; quad (6,7) lies wholly left */
+	CHECK(l[1].ddx[0] == 0.0f, "its derivative is the quad difference of its own coordinate: %g", l[1].ddx[0]);
+
+	tb_ref_clear(t, (float[4]){ 0, 0, 0, 1 });
+	ok = tb_ref_draw(t, &(tb_ref_draw_desc){ .vs = quad_vs, .fs = many_fs, .vertices = v, .floats_per_vertex = 6,
+						 .indices = idx, .count = 6, .varyings = 2, .textures = { &ta },
+						 .samplers = { nearest } });
+	CHECK(!ok && strstr(t->error, "more than 8 texture lookups"),
+	      "a fragment with %d lookups fails its draw loudly: %s (%s)", TB_REF_MAX_LOOKUPS + 1, ok ? "drawn" : "refused",
+	      t->error);
+	tb_ref_target_destroy(t);
+	check_section = NULL;
+}
+
 int main(void)
 {
+	test_dependent_lookups();
 	test_weights_held();
 	test_coordinate_slack();
 	test_aniso_lod_floor();

@@ -7,7 +7,9 @@
  */
 #include "raster.h"
 
+#include <malloc.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -16,6 +18,12 @@ enum { MODE_CAPTURE, MODE_SHADE, MODE_OVERRIDE };
 /* The maximum LOD bias the reference assumes (llvmpipe, lavapipe and most
  * GPUs report 16; the verifier clamps with the device's own value). */
 #define REF_MAX_LOD_BIAS 16.0f
+
+void tb_ref_memory_tune(void)
+{
+	mallopt(M_MMAP_THRESHOLD, 256 << 20);
+	mallopt(M_TRIM_THRESHOLD, 512 << 20);
+}
 
 tb_ref_target *tb_ref_target_create(int width, int height)
 {
@@ -32,7 +40,10 @@ tb_ref_target *tb_ref_target_create(int width, int height)
 	t->pixels = calloc(n, sizeof *t->pixels);
 	t->uncertain = calloc(n, 1);
 	t->cover_tmp = calloc(n * 2, sizeof *t->cover_tmp);
-	if (!t->color || !t->depth || !t->pixels || !t->uncertain || !t->cover_tmp) {
+	/* room for one lookup per pixel and some overdraw: grown when needed */
+	t->pool_cap = n + n / 4 + TB_REF_MAX_LOOKUPS;
+	t->pool = malloc(t->pool_cap * sizeof *t->pool);
+	if (!t->color || !t->depth || !t->pixels || !t->uncertain || !t->cover_tmp || !t->pool) {
 		tb_ref_target_destroy(t);
 		return NULL;
 	}
@@ -49,6 +60,7 @@ void tb_ref_target_destroy(tb_ref_target *t)
 	free(t->pixels);
 	free(t->uncertain);
 	free(t->cover_tmp);
+	free(t->pool);
 	free(t);
 }
 
@@ -62,7 +74,26 @@ void tb_ref_clear(tb_ref_target *t, const float rgba[4])
 	}
 	memset(t->pixels, 0, n * sizeof *t->pixels);
 	memset(t->uncertain, 0, n);
+	t->pool_len = 0;
+	t->error[0] = 0;
 	t->draws = 0;
+}
+
+/* Appends a pixel's lookups to the pool; false when out of memory. */
+static bool pool_add(tb_ref_target *t, tb_ref_pixel *px, const tb_ref_lookup *l)
+{
+	if (t->pool_len + px->lookups > t->pool_cap) {
+		size_t cap = t->pool_cap * 2;
+		tb_ref_lookup *p = realloc(t->pool, cap * sizeof *p);
+		if (!p)
+			return false;
+		t->pool = p;
+		t->pool_cap = cap;
+	}
+	px->lookup_at = (uint32_t)t->pool_len;
+	memcpy(t->pool + t->pool_len, l, px->lookups * sizeof *l);
+	t->pool_len += px->lookups;
+	return true;
 }
 
 void tb_ref_target_rgba8(const tb_ref_target *t, uint8_t *out)
@@ -79,9 +110,11 @@ void tb_ref_target_rgba8(const tb_ref_target *t, uint8_t *out)
 
 static tb_ref_lookup *next_lookup(tb_ref_frag *f)
 {
-	if (f->next >= TB_REF_MAX_LOOKUPS)
+	if (f->next >= TB_REF_MAX_LOOKUPS) {
+		f->overflow = true;
 		return NULL;
-	return &f->pixel->lookup[f->next++];
+	}
+	return &f->lookups[f->next++];
 }
 
 /* Face coordinates of r on a given face (Table 8.19), for derivatives that
@@ -170,6 +203,10 @@ static void shade_lookup(const tb_ref_draw_desc *draw, const tb_ref_lookup *l, f
 	memcpy(out, acc, sizeof acc);
 }
 
+/* Capture: lookups before f->resolved sample with their derivatives (so a
+ * dependent lookup sees the colour it depends on), lookup f->resolved
+ * records its coordinate, later ones return zeros. Shade: every lookup
+ * samples at the coordinate it is asked for with the quad's derivatives. */
 static void lookup(tb_ref_frag *f, int unit, bool cube, const float *coord, float bias, float out[4])
 {
 	out[0] = out[1] = out[2] = out[3] = 0;
@@ -179,17 +216,17 @@ static void lookup(tb_ref_frag *f, int unit, bool cube, const float *coord, floa
 		f->next++;
 		return;
 	}
+	int k = f->next;
 	tb_ref_lookup *l = next_lookup(f);
 	if (!l || unit < 0 || unit >= TB_MAX_TEXTURES || !f->draw->textures[unit])
 		return;
-	if (f->mode == MODE_CAPTURE) {
-		l->unit = unit;
-		l->cube = cube;
-		l->bias = bias;
-		memset(l->coord, 0, sizeof l->coord);
-		memcpy(l->coord, coord, (cube ? 3 : 2) * sizeof(float));
+	l->unit = unit;
+	l->cube = cube;
+	l->bias = bias;
+	memset(l->coord, 0, sizeof l->coord);
+	memcpy(l->coord, coord, (cube ? 3 : 2) * sizeof(float));
+	if (f->mode == MODE_CAPTURE && k >= f->resolved)
 		return;
-	}
 	shade_lookup(f->draw, l, out);
 }
 
@@ -206,7 +243,8 @@ void tb_ref_texture_cube(tb_ref_frag *f, int unit, const float r[3], float bias,
 void tb_ref_shade_override(const tb_ref_target *t, int x, int y, const float (*lookup_colors)[4], float out[4])
 {
 	tb_ref_pixel px = t->pixels[(size_t)y * (size_t)t->width + (size_t)x];
-	tb_ref_frag f = { .x = x, .y = y, .mode = MODE_OVERRIDE, .pixel = &px, .draw = &t->draw[px.draw],
+	tb_ref_lookup scratch[TB_REF_MAX_LOOKUPS];
+	tb_ref_frag f = { .x = x, .y = y, .mode = MODE_OVERRIDE, .lookups = scratch, .draw = &t->draw[px.draw],
 			  .override = lookup_colors };
 	memcpy(f.var, px.var, sizeof f.var);
 	f.draw->fs(f.draw->uniforms, &f, out);
@@ -214,7 +252,7 @@ void tb_ref_shade_override(const tb_ref_target *t, int x, int y, const float (*l
 
 void tb_ref_lookup_size(const tb_ref_target *t, const tb_ref_pixel *px, int k, int *w, int *h)
 {
-	const tb_ref_texture *tex = t->draw[px->draw].textures[px->lookup[k].unit];
+	const tb_ref_texture *tex = t->draw[px->draw].textures[tb_ref_pixel_lookups(t, px)[k].unit];
 	*w = tex ? tex->image[0][0].width : 1;
 	*h = tex ? tex->image[0][0].height : 1;
 }
@@ -371,25 +409,39 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 			}
 			if (!any)
 				continue;
-			/* Capture every quad pixel's coordinates (helpers included). */
-			for (int k = 0; k < 4; k++) {
-				tb_ref_frag f = { .x = qx + (k & 1), .y = qy + (k >> 1), .mode = MODE_CAPTURE,
-						  .pixel = &rec[k], .draw = d };
-				memcpy(f.var, var[k], sizeof f.var);
-				float ignored[4];
-				d->fs(d->uniforms, &f, ignored);
-				rec[k].lookups = (uint8_t)(f.next < TB_REF_MAX_LOOKUPS ? f.next : TB_REF_MAX_LOOKUPS);
-			}
-			/* Derivatives within the quad (fine: the pixel's own row / column). */
-			for (int k = 0; k < 4; k++) {
-				int row = k & 2, col = k & 1;
-				for (int j = 0; j < rec[k].lookups; j++)
+			/* Capture every quad pixel's coordinates (helpers included), one
+			 * lookup at a time: pass r records lookup r of all four, whose
+			 * quad differences are then its derivatives, while lookups
+			 * before r sample for real (a dependent coordinate sees them). */
+			tb_ref_lookup recl[4][TB_REF_MAX_LOOKUPS];
+			int most = 0;
+			/* pass r fixes lookup r's coordinate (later ones are provisional
+			 * until their own pass); a shader without lookups takes one */
+			for (int r = 0; r == 0 || (r < most && r < TB_REF_MAX_LOOKUPS); r++) {
+				for (int k = 0; k < 4; k++) /* a pixel that skips lookup r reads as zeros */
+					memset(&recl[k][r], 0, sizeof recl[k][r]);
+				for (int k = 0; k < 4; k++) {
+					tb_ref_frag f = { .x = qx + (k & 1), .y = qy + (k >> 1), .mode = MODE_CAPTURE,
+							  .resolved = r, .lookups = recl[k], .draw = d };
+					memcpy(f.var, var[k], sizeof f.var);
+					float ignored[4];
+					d->fs(d->uniforms, &f, ignored);
+					if (f.overflow && !t->error[0])
+						snprintf(t->error, sizeof t->error,
+							 "draw %d: a fragment made more than %d texture lookups (the reference's "
+							 "limit, TB_REF_MAX_LOOKUPS)", draw_index, TB_REF_MAX_LOOKUPS);
+					rec[k].lookups = (uint8_t)(f.next < TB_REF_MAX_LOOKUPS ? f.next : TB_REF_MAX_LOOKUPS);
+					most = rec[k].lookups > most ? rec[k].lookups : most;
+				}
+				/* Derivatives of lookup r within the quad (fine: the pixel's
+				 * own row / column). */
+				for (int k = 0; k < 4 && r < TB_REF_MAX_LOOKUPS; k++) {
+					int row = k & 2, col = k & 1;
 					for (int c = 0; c < 3; c++) {
-						rec[k].lookup[j].ddx[c] =
-							rec[row | 1].lookup[j].coord[c] - rec[row].lookup[j].coord[c];
-						rec[k].lookup[j].ddy[c] =
-							rec[2 | col].lookup[j].coord[c] - rec[col].lookup[j].coord[c];
+						recl[k][r].ddx[c] = recl[row | 1][r].coord[c] - recl[row][r].coord[c];
+						recl[k][r].ddy[c] = recl[2 | col][r].coord[c] - recl[col][r].coord[c];
 					}
+				}
 			}
 			for (int k = 0; k < 4; k++) {
 				int x = qx + (k & 1), y = qy + (k >> 1);
@@ -401,11 +453,12 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 				rec[k].draw = (uint8_t)draw_index;
 				memcpy(rec[k].var, var[k], sizeof rec[k].var);
 				if (!cov[k] || (d->depth_test && !(z[k] < t->depth[idx] * 2 - 1))) {
-					if (!px->recorded) /* keep helpers for the verifier's edge pixels */
+					/* keep helpers for the verifier's edge pixels */
+					if (!px->recorded && pool_add(t, &rec[k], recl[k]))
 						*px = rec[k];
 					continue;
 				}
-				tb_ref_frag f = { .x = x, .y = y, .mode = MODE_SHADE, .pixel = &rec[k], .draw = d };
+				tb_ref_frag f = { .x = x, .y = y, .mode = MODE_SHADE, .lookups = recl[k], .draw = d };
 				memcpy(f.var, var[k], sizeof f.var);
 				float c[4];
 				d->fs(d->uniforms, &f, c);
@@ -413,6 +466,10 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 				if (d->depth_test)
 					t->depth[idx] = z[k] * 0.5f + 0.5f;
 				rec[k].covered = 1;
+				if (!pool_add(t, &rec[k], recl[k])) {
+					snprintf(t->error, sizeof t->error, "out of memory for the pixels' lookups");
+					continue;
+				}
 				*px = rec[k];
 			}
 		}
@@ -420,9 +477,17 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 
 bool tb_ref_draw(tb_ref_target *t, const tb_ref_draw_desc *desc)
 {
-	if (t->draws >= TB_REF_MAX_DRAWS || !desc->vs || !desc->fs || !desc->vertices || desc->count % 3 != 0 ||
-	    desc->varyings > TB_REF_MAX_VARYINGS)
+	if (t->draws >= TB_REF_MAX_DRAWS) {
+		snprintf(t->error, sizeof t->error, "more than %d draws in one reference target", TB_REF_MAX_DRAWS);
 		return false;
+	}
+	if (!desc->vs || !desc->fs || !desc->vertices || desc->count % 3 != 0 ||
+	    desc->varyings > TB_REF_MAX_VARYINGS) {
+		snprintf(t->error, sizeof t->error,
+			 "draw %d: invalid description (shaders and vertices required, count %d a multiple of 3, "
+			 "varyings %d at most %d)", t->draws, desc->count, desc->varyings, TB_REF_MAX_VARYINGS);
+		return false;
+	}
 	int di = t->draws++;
 	tb_ref_draw_desc *d = &t->draw[di];
 	*d = *desc;
@@ -456,5 +521,5 @@ bool tb_ref_draw(tb_ref_target *t, const tb_ref_draw_desc *desc)
 		}
 		t->cover_tmp[i * 2] = t->cover_tmp[i * 2 + 1] = 0;
 	}
-	return true;
+	return !t->error[0];
 }

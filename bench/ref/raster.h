@@ -25,7 +25,9 @@
 #include "sample.h"
 
 #define TB_REF_MAX_VARYINGS 16
-#define TB_REF_MAX_LOOKUPS 2
+/* Texture lookups one fragment may make; a shader making more fails its
+ * draw with a message (tb_ref_target.error), never a silent zero. */
+#define TB_REF_MAX_LOOKUPS 8
 #define TB_REF_MAX_DRAWS 16
 
 typedef struct tb_ref_vertex_out {
@@ -71,7 +73,7 @@ typedef struct tb_ref_pixel {
 	uint8_t lookups;
 	uint8_t draw;      /* index of the draw that wrote (or touched) it */
 	float var[TB_REF_MAX_VARYINGS]; /* the varyings it was shaded with */
-	tb_ref_lookup lookup[TB_REF_MAX_LOOKUPS];
+	uint32_t lookup_at; /* its lookups: tb_ref_pixel_lookups(target, pixel)[0 .. lookups-1] */
 } tb_ref_pixel;
 
 /* Coverage tolerances, in pixels: how far an edge may move (vertex snapping
@@ -93,6 +95,9 @@ typedef struct tb_ref_target {
 	 * there). Shared edges inside a draw do not count. */
 	uint8_t *uncertain;
 	uint16_t *cover_tmp; /* private: the draw's masks of 9 points per tolerance */
+	tb_ref_lookup *pool; /* every recorded pixel's lookups, appended (private) */
+	size_t pool_len, pool_cap;
+	char error[160];     /* why the last tb_ref_draw failed ("" when it did not) */
 	float clear[4];
 	int draws;
 	tb_ref_draw_desc draw[TB_REF_MAX_DRAWS];
@@ -104,15 +109,27 @@ struct tb_ref_frag {
 	/* private to the rasterizer and the verifier */
 	int mode;            /* capture, shade, or override */
 	int next;            /* lookup counter within one invocation */
-	tb_ref_pixel *pixel;
+	int resolved;        /* capture: lookups before this one have their derivatives */
+	bool overflow;       /* more than TB_REF_MAX_LOOKUPS lookups */
+	tb_ref_lookup *lookups; /* this fragment's records */
 	const tb_ref_draw_desc *draw;
 	const float (*override)[4]; /* override mode: the colour each lookup returns */
 };
 
+/* Once per process, before the first target: keeps the targets' buffers
+ * (tens of MB per case) in the heap for reuse instead of fresh mappings
+ * from the kernel each case, whose page faults cost about 10 us each on
+ * this VM (measured: 1875 more faults, about 25 ms, per 256x256 case). */
+void tb_ref_memory_tune(void);
+
 tb_ref_target *tb_ref_target_create(int width, int height);
 void tb_ref_target_destroy(tb_ref_target *t);
 void tb_ref_clear(tb_ref_target *t, const float rgba[4]);
-/* Draws; false when the description is invalid or there are too many draws. */
+/* Draws; false when the description is invalid, there are too many draws,
+ * or a fragment made more than TB_REF_MAX_LOOKUPS lookups (t->error says
+ * which). Dependent lookups are exact: the quad's fragments run in step,
+ * one lookup at a time, so a lookup whose coordinate comes from an earlier
+ * lookup's colour sees that colour and gets its own derivatives. */
 bool tb_ref_draw(tb_ref_target *t, const tb_ref_draw_desc *desc);
 /* Colours as RGBA8 (round to nearest), row 0 = NDC y = -1. */
 void tb_ref_target_rgba8(const tb_ref_target *t, uint8_t *out);
@@ -120,6 +137,12 @@ void tb_ref_target_rgba8(const tb_ref_target *t, uint8_t *out);
 /* For fragment shaders: a lookup in the texture bound at `unit`. */
 void tb_ref_texture_2d(tb_ref_frag *f, int unit, const float st[2], float bias, float out[4]);
 void tb_ref_texture_cube(tb_ref_frag *f, int unit, const float r[3], float bias, float out[4]);
+
+/* A pixel's lookups (px->lookups of them). */
+static inline const tb_ref_lookup *tb_ref_pixel_lookups(const tb_ref_target *t, const tb_ref_pixel *px)
+{
+	return t->pool + px->lookup_at;
+}
 
 /* For the verifier: rerun a pixel's fragment shader with each lookup k
  * returning lookup_colors[k]. */
