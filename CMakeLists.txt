@@ -64,6 +64,8 @@ add_library(tb_core STATIC
   bench/ref/envmap.c
   bench/ref/raster.c
   bench/ref/mathx.c
+  bench/ref/mesh.c
+  bench/mesh_gpu.c
   bench/verify.c
   bench/stats.c
   bench/image.cpp

@@ -85,3 +85,9 @@ set_tests_properties(texenv_rgb_alpha PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
 # Not a test: the cost of the reference and the verifier per case
 # (scripts/bench_check.sh).
 tb_test(bench_check)
+
+# Meshes, cameras and math (issue 7): every mesh's counts, normals,
+# tangents and handedness against its texture-coordinate derivatives,
+# winding and watertightness; the matrix and camera identities.
+tb_test(test_mesh)
+add_test(NAME mesh COMMAND test_mesh)

@@ -1,16 +1,18 @@
 /* envmap.c - reflection vector and sphere-map coordinates (envmap.h,
  * ../shared/SPEC.md "Sphere map"). Computed in double and rounded to float
- * once, so the float inputs' own precision is all that limits the result.
+ * once (the reflection by mathx.h's tb_vec3_reflect), so the float inputs'
+ * own precision is all that limits the result.
  */
 #include "envmap.h"
 
+#include "mathx.h"
+
 #include <math.h>
 
+/* The one reflect of the reference: tb_vec3_reflect, on arrays. */
 void tb_ref_reflect(const float i[3], const float n[3], float r[3])
 {
-	double d = (double)n[0] * i[0] + (double)n[1] * i[1] + (double)n[2] * i[2];
-	for (int k = 0; k < 3; k++)
-		r[k] = (float)(i[k] - 2.0 * d * n[k]);
+	tb_vec3_store(tb_vec3_reflect(tb_vec3_load(i), tb_vec3_load(n)), r);
 }
 
 void tb_ref_sphere_map_st(const float r[3], float st[2])
