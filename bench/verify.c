@@ -296,8 +296,9 @@ static bool shader_affine(const tb_ref_target *ref, int x, int y, float a[4], fl
 		for (int i = 0; i < 4; i++)
 			m[i][j] = out[i] - a[i];
 	}
-	static const float probes[2][4] = { { 0.3f, 0.65f, 0.9f, 0.2f }, { 0.85f, 0.1f, 0.45f, 0.7f } };
-	for (int n = 0; n < 2; n++) {
+	static const float probes[][4] = { { 0.3f, 0.65f, 0.9f, 0.2f }, { 0.85f, 0.1f, 0.45f, 0.7f },
+					   { 0.5f, 0.5f, 0.5f, 0.5f }, { 0.5f, 0.5f, 1.0f, 1.0f }, { 1, 1, 1, 1 } };
+	for (size_t n = 0; n < sizeof probes / sizeof probes[0]; n++) {
 		memcpy(in[0], probes[n], sizeof probes[n]);
 		tb_ref_shade_override(ref, x, y, (const float(*)[4])in, out);
 		for (int i = 0; i < 4; i++) {
@@ -319,7 +320,9 @@ static int record_allows_exact(const verify_ctx *v, int x, int y, const uint8_t 
 	const tb_ref_target *ref = v->ref;
 	lookup_box b;
 	tb_ref_accept acc;
-	if (!lookup_box_of(v, x, y, 0, p, 0, &b) || !shader_affine(ref, x, y, acc.a, acc.m))
+	/* a shader with an interval twin is not affine, its technique says */
+	if (ref->draw[ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x].draw].fs_interval ||
+	    !lookup_box_of(v, x, y, 0, p, 0, &b) || !shader_affine(ref, x, y, acc.a, acc.m))
 		return -1;
 	/* anisotropic taps are the implementation's: level ranges, one blend */
 	acc.boxes = b.s->max_anisotropy > 1;
@@ -344,6 +347,49 @@ static int record_allows_exact(const verify_ctx *v, int x, int y, const uint8_t 
 }
 
 #define MAX_FREE_CHANNELS 12
+/* Interval evaluations one pixel may take while splitting its boxes. */
+#define INTERVAL_BUDGET 256
+
+/* Shading judged with the shader's interval twin: the outputs over the
+ * lookups' boxes enclose every legal result, so a rendered colour outside
+ * them (plus the threshold) fails. Inside, the boxes are halved along their
+ * widest channel while the budget lasts, and the colour must lie in the
+ * enclosure of some piece: sound (a piece holds every legal input), and
+ * sharper the smaller the pieces (less of interval arithmetic's excess). */
+static bool interval_allows(const tb_ref_draw_desc *d, const tb_ref_pixel *px, float lo[][4], float hi[][4],
+			    const uint8_t rendered[4], float thr, int *budget)
+{
+	tb_ival in[TB_REF_MAX_LOOKUPS][4], out[4];
+	for (int k = 0; k < px->lookups; k++)
+		for (int c = 0; c < 4; c++)
+			in[k][c] = tb_iv2(lo[k][c], hi[k][c]);
+	d->fs_interval(d->uniforms, px->var, (const tb_ival(*)[4])in, out);
+	(*budget)--;
+	for (int c = 0; c < 4; c++)
+		if (!tb_iv_contains(tb_iv_clamp01(out[c]), rendered[c] / 255.0f, thr))
+			return false;
+	int wk = -1, wc = 0;
+	float widest = 1.0f / 512; /* narrower than this: the enclosure is as good as it gets */
+	for (int k = 0; k < px->lookups; k++)
+		for (int c = 0; c < 4; c++)
+			if (hi[k][c] - lo[k][c] > widest) {
+				widest = hi[k][c] - lo[k][c];
+				wk = k;
+				wc = c;
+			}
+	if (wk < 0 || *budget < 2)
+		return true;
+	float save_lo = lo[wk][wc], save_hi = hi[wk][wc], mid = 0.5f * (save_lo + save_hi);
+	hi[wk][wc] = mid;
+	bool ok = interval_allows(d, px, lo, hi, rendered, thr, budget);
+	hi[wk][wc] = save_hi;
+	if (!ok) {
+		lo[wk][wc] = mid;
+		ok = interval_allows(d, px, lo, hi, rendered, thr, budget);
+		lo[wk][wc] = save_lo;
+	}
+	return ok;
+}
 
 /* Does the fragment shader of the record at (x, y), fed with any colours its
  * lookups may return, give the rendered pixel? *boxed: the per-channel box
@@ -368,6 +414,10 @@ static bool record_allows(const verify_ctx *v, int x, int y, const uint8_t rende
 	for (int k = 0; k < px->lookups; k++)
 		if (!lookup_range(v, x, y, k, p, widen, lo[k], hi[k]))
 			return false;
+	if (d->fs_interval) {
+		int budget = INTERVAL_BUDGET;
+		return interval_allows(d, px, lo, hi, rendered, thr, &budget);
+	}
 	/* Every corner of the box of lookup colours, channel by channel: the
 	 * shader may mix channels (DECAL blends by the texture's alpha), and a
 	 * function monotonic in each input takes its extremes at corners. */

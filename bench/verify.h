@@ -10,8 +10,10 @@
  *    precision, every candidate level and both NEAREST_MIPMAP roundings,
  *    anisotropy between log2(Pmax/N) and log2(Pmax); the fragment shader is
  *    rerun with each lookup channel at either end of its range, every
- *    combination (valid for shaders monotonic in each texture channel,
- *    which texture environment and lighting shaders are).
+ *    combination (valid for shaders monotonic in each texture channel, as
+ *    the texture environment is); a shader that is not (normalize, dot,
+ *    pow: lighting) gives its interval twin (tb_ref_draw_desc.fs_interval),
+ *    evaluated over the ranges and their halves.
  *    A pixel with one lookup whose shader is affine in it (identity,
  *    REPLACE, MODULATE, BLEND) is judged with one set of filter weights for
  *    all channels (tb_ref_lookup_allows): per-channel ranges would accept

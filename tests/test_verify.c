@@ -608,8 +608,109 @@ static void test_dependent_lookups(void)
 	check_section = NULL;
 }
 
+/* Shading that is not monotonic in its texel: a normal from the texture,
+ * n = normalize(2c - 1), lit as pow(max(n . L, 0), 256) with L = +z. The
+ * texture's two texels tilt the normal 30 degrees either way, so the light
+ * peaks between them, inside the colour box of a lookup whose weight the
+ * relaxed precision leaves uncertain. A device that samples 0.03 texels off
+ * the reference (legal at 4 sub-texel bits, not at 8) renders that peak;
+ * the box's corners never reach it, the interval twin does. */
+static float lit_of(const float c[4])
+{
+	float n[3] = { 2 * c[0] - 1, 2 * c[1] - 1, 2 * c[2] - 1 };
+	float len = sqrtf(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+	float d = fmaxf(n[2] / len, 0);
+	return powf(d, 256);
+}
+
+static void lit_fs(const void *u, tb_ref_frag *f, float out[4])
+{
+	const int *missing_normalize = u;
+	float c[4];
+	tb_ref_texture_2d(f, 0, f->var, 0, c);
+	float v = lit_of(c);
+	if (*missing_normalize)
+		v = powf(fmaxf(2 * c[2] - 1, 0), 256);
+	out[0] = out[1] = out[2] = v;
+	out[3] = 1;
+}
+
+static void lit_fs_interval(const void *u, const float *var, const tb_ival (*l)[4], tb_ival out[4])
+{
+	(void)u, (void)var;
+	tb_ival n[3];
+	for (int i = 0; i < 3; i++)
+		n[i] = tb_iv_sub(tb_iv_scale(l[0][i], 2), tb_iv(1));
+	tb_iv_normalize3(n, n);
+	tb_ival v = tb_iv_pow(tb_iv_max(n[2], tb_iv(0)), 256);
+	out[0] = out[1] = out[2] = v;
+	out[3] = tb_iv(1);
+}
+
+static void test_non_monotonic_shading(void)
+{
+	check_section = "non-monotonic shading";
+	/* normals (+-sin 30, 0, cos 30) as colours (n + 1) / 2 */
+	static const uint8_t px[2 * 4] = { 191, 128, 238, 255, 64, 128, 238, 255 };
+	tb_ref_texture tex = { .type = TB_TEXTURE_2D, .levels = 1 };
+	tex.image[0][0] = (tb_ref_image){ 2, 1, px };
+	tb_sampler_desc smp = tb_sampler_desc_defaults(&(tb_sampler_desc){ .min_filter = TB_FILTER_LINEAR,
+		.mag_filter = TB_FILTER_LINEAR, .wrap_s = TB_WRAP_CLAMP_TO_EDGE, .wrap_t = TB_WRAP_CLAMP_TO_EDGE });
+	/* 0.01 texels per pixel; column 64's centre at u = 1.03 (weight 0.53) */
+	float ds = 0.01f / 2, s0 = 1.03f / 2 - 64.5f * ds;
+	const float v[] = { -1, -1, 0, 1, s0, 0.5f, 1, -1, 0, 1, s0 + ds * W, 0.5f,
+			    1, 1, 0, 1, s0 + ds * W, 0.5f, -1, 1, 0, 1, s0, 0.5f };
+	static const uint32_t idx[] = { 0, 1, 2, 0, 2, 3 };
+	static const int correct = 0, wrong = 1;
+	tb_ref_target *ref = tb_ref_target_create(W, H), *dev = tb_ref_target_create(W, H);
+	uint8_t *refpx = malloc(W * H * 4), *img = malloc(W * H * 4);
+	for (int with_twin = 0; with_twin < 2; with_twin++) {
+		tb_ref_draw_desc dd = { .vs = quad_vs, .fs = lit_fs, .fs_interval = with_twin ? lit_fs_interval : NULL,
+					.uniforms = &correct, .vertices = v, .floats_per_vertex = 6, .indices = idx,
+					.count = 6, .varyings = 2, .textures = { &tex }, .samplers = { smp } };
+		tb_ref_clear(ref, (float[4]){ 0, 0, 0, 1 });
+		tb_ref_draw(ref, &dd);
+		tb_ref_target_rgba8(ref, refpx);
+		/* the device: the reference image, column 64 at the peak (weight 0.5) */
+		memcpy(img, refpx, W * H * 4);
+		const float mid[4] = { (191 + 64) / 510.0f, 128 / 255.0f, 238 / 255.0f, 1 };
+		uint8_t peak = (uint8_t)lrintf(lit_of(mid) * 255);
+		for (int y = 0; y < H; y++)
+			memset(&img[((size_t)y * W + 64) * 4], peak, 3);
+		tb_verify_profile strict = tb_verify_strict(&gl_caps), relaxed = tb_verify_relaxed(&gl_caps);
+		tb_verify_result r;
+		tb_verify(ref, refpx, img, &strict, &relaxed, NULL, &r);
+		uint8_t at = refpx[(H / 2 * W + 64) * 4];
+		if (with_twin)
+			CHECK(r.status == TB_STATUS_QUALITY_WARNING && r.warned_pixels == H,
+			      "the peak (%d, reference %d) with the interval twin: %s, %d warned, %d failed", peak, at,
+			      tb_status_name(r.status), r.warned_pixels, r.failed_pixels);
+		else /* the corner method: what the twin is for (it fails a legal result) */
+			CHECK(r.status == TB_STATUS_FAIL, "the peak (%d, reference %d) judged at the box's corners: %s", peak,
+			      at, tb_status_name(r.status));
+		if (!with_twin)
+			continue;
+		/* a wrong formula (normalize missing) fails with the twin too */
+		tb_ref_draw_desc wd = dd;
+		wd.uniforms = &wrong;
+		tb_ref_clear(dev, (float[4]){ 0, 0, 0, 1 });
+		tb_ref_draw(dev, &wd);
+		tb_ref_target_rgba8(dev, img);
+		tb_verify(ref, refpx, img, &strict, &relaxed, NULL, &r);
+		CHECK(r.status == TB_STATUS_FAIL && r.failed_pixels > 8 * H, /* the lit band, some 16 columns */
+		      "a missing normalize with the interval twin: %s, %d of %d failed", tb_status_name(r.status),
+		      r.failed_pixels, W * H);
+	}
+	free(refpx);
+	free(img);
+	tb_ref_target_destroy(ref);
+	tb_ref_target_destroy(dev);
+	check_section = NULL;
+}
+
 int main(void)
 {
+	test_non_monotonic_shading();
 	test_dependent_lookups();
 	test_weights_held();
 	test_coordinate_slack();

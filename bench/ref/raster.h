@@ -22,6 +22,7 @@
 #ifndef TB_REF_RASTER_H
 #define TB_REF_RASTER_H
 
+#include "interval.h"
 #include "sample.h"
 
 #define TB_REF_MAX_VARYINGS 16
@@ -49,10 +50,20 @@ typedef struct tb_ref_frag tb_ref_frag;
 typedef void (*tb_ref_vs_fn)(const void *uniforms, const float *vertex, tb_ref_vertex_out *out);
 /* Reads frag->var, calls tb_ref_texture_2d / _cube, writes out (RGBA). */
 typedef void (*tb_ref_fs_fn)(const void *uniforms, tb_ref_frag *frag, float out[4]);
+/* The interval twin of a fragment shader (interval.h): from the varyings
+ * and an interval per channel of each lookup's colour (in the order the
+ * shader makes them), an enclosure of every output channel. */
+typedef void (*tb_ref_fs_interval_fn)(const void *uniforms, const float *var, const tb_ival (*lookups)[4],
+				      tb_ival out[4]);
 
 typedef struct tb_ref_draw_desc {
 	tb_ref_vs_fn vs;
 	tb_ref_fs_fn fs;
+	/* Optional, required for shaders not monotonic in each lookup channel
+	 * (normalize, dot, max, pow, reflect): the verifier bounds them with it.
+	 * Without it, it takes the shader's extremes at the corners of the
+	 * lookups' colour boxes, which only monotonic shaders have there. */
+	tb_ref_fs_interval_fn fs_interval;
 	const void *uniforms;
 	const float *vertices;     /* floats_per_vertex floats each */
 	int floats_per_vertex;
