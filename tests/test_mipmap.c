@@ -13,10 +13,13 @@
  * box generator and its planted picking defect (TB_NULL_MIPGEN=pick).
  */
 #include "bench/image.h"
+#include "bench/ref/mathx.h"
 #include "bench/ref/mipgen.h"
+#include "bench/ref/raster.h"
 #include "bench/render.h"
 #include "check.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -381,8 +384,101 @@ static void test_null_backend(bool pick)
 	unsetenv("TB_NULL_MIPGEN");
 }
 
+/* A dynamic cube map's orientation: the six faces rendered with SPEC's
+ * face cameras from the centre of a box whose walls are coloured by their
+ * world position, (p + 5) / 10, then built into a cube texture and sampled:
+ * every direction must read the colour of the wall point it points at (a
+ * face flipped or swapped reads another). With the device's chain given,
+ * the levels are those; else the box chain. */
+static void cube_vs(const void *u, const float *v, tb_ref_vertex_out *out)
+{
+	tb_mat4_apply(*(const tb_mat4 *)u, v, 1, out->clip);
+	for (int i = 0; i < 3; i++)
+		out->var[i] = v[i];
+}
+
+static void cube_fs(const void *u, tb_ref_frag *f, float out[4])
+{
+	(void)u;
+	for (int i = 0; i < 3; i++)
+		out[i] = (f->var[i] + 5) / 10;
+	out[3] = 1;
+}
+
+static void test_cube_from_faces(void)
+{
+	check_section = "dynamic cube";
+	enum { N = 32 };
+	/* the box |x|,|y|,|z| <= 5: 8 corners, 12 triangles */
+	float v[8][3];
+	for (int i = 0; i < 8; i++)
+		for (int a = 0; a < 3; a++)
+			v[i][a] = (i >> a) & 1 ? 5.0f : -5.0f;
+	static const uint32_t idx[36] = { 0, 2, 6, 0, 6, 4, 1, 5, 7, 1, 7, 3, 0, 4, 5, 0, 5, 1,
+					  2, 3, 7, 2, 7, 6, 0, 1, 3, 0, 3, 2, 4, 6, 7, 4, 7, 5 };
+	uint8_t *faces[6];
+	tb_ref_target *t = tb_ref_target_create(N, N);
+	for (int f = 0; f < 6; f++) {
+		tb_camera cam = tb_camera_make(&(tb_camera_desc){ .target = tb_vec3_load(tb_cube_face_look[f]),
+								    .up = tb_vec3_load(tb_cube_face_up[f]), .fovy_deg = 90,
+								    .aspect = 1, .znear = 0.1f, .zfar = 100 });
+		tb_ref_clear(t, (float[4]){ 0, 0, 0, 1 });
+		bool ok = tb_ref_draw(t, &(tb_ref_draw_desc){ .vs = cube_vs, .fs = cube_fs, .uniforms = &cam.view_proj,
+							   .vertices = &v[0][0], .floats_per_vertex = 3, .indices = idx,
+							   .count = 36, .varyings = 3 });
+		CHECK(ok, "face %d drawn: %s", f, t->error);
+		faces[f] = malloc(N * N * 4);
+		tb_ref_target_rgba8(t, faces[f]);
+	}
+	tb_ref_target_destroy(t);
+	tb_mip_cube cube;
+	if (!CHECK(tb_mip_cube_from_faces((const uint8_t *const *)faces, N, 0, NULL, &cube) && cube.levels == 6,
+		   "a cube from six faces, full chain: %d levels", cube.levels))
+		return;
+	tb_sampler_desc s = tb_sampler_desc_defaults(&(tb_sampler_desc){ .mag_filter = TB_FILTER_NEAREST,
+									.min_filter = TB_FILTER_NEAREST });
+	float worst = 0;
+	unsigned seed = 7;
+	for (int k = 0; k < 2000; k++) {
+		float r[3], out[4], m = 0;
+		for (int i = 0; i < 3; i++) {
+			seed = seed * 1103515245u + 12345u;
+			r[i] = (float)((seed >> 8) & 0xffff) / 32768.0f - 1.0f;
+			m = fmaxf(m, fabsf(r[i]));
+		}
+		if (m < 0.05f)
+			continue;
+		tb_ref_sample_cube(&cube.tex, &s, r, 0, TB_REF_ROUND_GL, out);
+		for (int i = 0; i < 3; i++) /* the wall point: r scaled to |r|max = 5 */
+			worst = fmaxf(worst, fabsf(out[i] - (r[i] * 5 / m + 5) / 10));
+	}
+	/* a NEAREST texel spans 10/32 units of wall: 1/32 of colour */
+	CHECK(worst <= 1.0f / 32 + 2.0f / 255, "every direction reads the wall it points at: worst error %.4f", worst);
+	uint8_t *box1[TB_MAX_LEVELS];
+	int nb = tb_mip_box_chain(faces[2], N, N, 0, box1);
+	CHECK(nb == 6 && memcmp(cube.data[2][1], box1[1], 16 * 16 * 4) == 0, "without a device chain: the box chain");
+	tb_mip_free_chain(box1, nb);
+	tb_mip_free_cube(&cube);
+	/* the device's chain: taken as given */
+	static uint8_t dev[6][TB_MAX_LEVELS][N * N * 4];
+	const uint8_t *chain[6][TB_MAX_LEVELS];
+	for (int f = 0; f < 6; f++)
+		for (int l = 0; l < TB_MAX_LEVELS; l++) {
+			memset(dev[f][l], 10 * f + l, sizeof dev[f][l]);
+			chain[f][l] = dev[f][l];
+		}
+	CHECK(tb_mip_cube_from_faces((const uint8_t *const *)faces, N, 3, chain, &cube) && cube.levels == 3 &&
+		      cube.data[4][2][5] == 42 && cube.data[4][0][0] == faces[4][0],
+	      "with a device chain of 3 levels: its levels, level 0 the faces");
+	tb_mip_free_cube(&cube);
+	for (int f = 0; f < 6; f++)
+		free(faces[f]);
+	check_section = NULL;
+}
+
 int main(void)
 {
+	test_cube_from_faces();
 	test_box_2x2();
 	test_box_odd();
 	test_counts_and_chain();

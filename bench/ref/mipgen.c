@@ -313,3 +313,44 @@ const char *tb_mip_verdict_name(tb_mip_verdict v)
 	}
 	return "unknown";
 }
+
+/* --- dynamic cube maps ------------------------------------------------------ */
+
+const float tb_cube_face_look[6][3] = { { 1, 0, 0 }, { -1, 0, 0 }, { 0, 1, 0 }, { 0, -1, 0 }, { 0, 0, 1 }, { 0, 0, -1 } };
+const float tb_cube_face_up[6][3] = { { 0, -1, 0 }, { 0, -1, 0 }, { 0, 0, 1 }, { 0, 0, -1 }, { 0, -1, 0 }, { 0, -1, 0 } };
+
+void tb_mip_free_cube(tb_mip_cube *c)
+{
+	for (int f = 0; f < 6; f++)
+		tb_mip_free_chain(c->data[f], c->levels);
+	memset(c, 0, sizeof *c);
+}
+
+bool tb_mip_cube_from_faces(const uint8_t *const faces[6], int n, int levels,
+			    const uint8_t *const (*chain)[TB_MAX_LEVELS], tb_mip_cube *out)
+{
+	memset(out, 0, sizeof *out);
+	int full = tb_mip_level_count(n, n);
+	out->levels = levels <= 0 || levels > full ? full : levels;
+	out->tex = (tb_ref_texture){ .type = TB_TEXTURE_CUBE, .levels = out->levels };
+	for (int f = 0; f < 6; f++) {
+		if (chain) {
+			for (int k = 0; k < out->levels; k++) {
+				int m = tb_level_size(n, k);
+				size_t bytes = (size_t)m * (size_t)m * 4;
+				out->data[f][k] = malloc(bytes);
+				if (!out->data[f][k]) {
+					tb_mip_free_cube(out);
+					return false;
+				}
+				memcpy(out->data[f][k], k == 0 ? faces[f] : chain[f][k], bytes);
+			}
+		} else if (tb_mip_box_chain(faces[f], n, n, out->levels, out->data[f]) != out->levels) {
+			tb_mip_free_cube(out);
+			return false;
+		}
+		for (int k = 0; k < out->levels; k++)
+			out->tex.image[f][k] = (tb_ref_image){ tb_level_size(n, k), tb_level_size(n, k), out->data[f][k] };
+	}
+	return true;
+}

@@ -118,4 +118,28 @@ void tb_mip_judge_level_chain(const tb_ref_image *src, const tb_ref_image *dst, 
 bool tb_mip_judge_chain(const tb_ref_image *levels, int n, tb_mip_judgment *out);
 const char *tb_mip_verdict_name(tb_mip_verdict v);
 
+/* --- dynamic cube maps ------------------------------------------------------ */
+
+/* The cameras that render a dynamic cube map's faces (SPEC.md, "Cube
+ * maps"): face f = +X, -X, +Y, -Y, +Z, -Z looks along look[f] with up
+ * up[f], 90 degree field of view, aspect 1. A face rendered so reads back
+ * (row 0 = NDC y = -1) with its texel rows in t order, columns in s. */
+extern const float tb_cube_face_look[6][3], tb_cube_face_up[6][3];
+
+/* A cube texture built from six rendered faces, owning its texels. */
+typedef struct tb_mip_cube {
+	tb_ref_texture tex;
+	int levels;
+	uint8_t *data[6][TB_MAX_LEVELS];
+} tb_mip_cube;
+
+/* faces[f]: n x n RGBA8 as read back from face f's target. Level 0 is a
+ * copy; levels 1 .. levels-1 (0: the full chain) are the device's own
+ * read-back chain when chain is given (chain[f][k], judge it first with
+ * tb_mip_judge_chain as mipmap_auto does), else the box chain of each
+ * face. Returns false when out of memory (nothing kept). */
+bool tb_mip_cube_from_faces(const uint8_t *const faces[6], int n, int levels,
+			    const uint8_t *const (*chain)[TB_MAX_LEVELS], tb_mip_cube *out);
+void tb_mip_free_cube(tb_mip_cube *c);
+
 #endif
