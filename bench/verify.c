@@ -157,10 +157,12 @@ static bool within(const float lo[4], const float hi[4], const uint8_t px[4], fl
  * pixel and its recorded neighbours (GPUs may take derivatives from either
  * row or column of the quad, coarse or fine), anisotropy's lower end, the
  * bias, the LOD precision, then the sampler's clamps. */
-static void lod_interval(const tb_ref_target *ref, int x, int y, int k, const tb_verify_profile *p, float *l0,
-			 float *l1)
+static void lod_interval(const tb_ref_target *ref, const tb_ref_pixel *px, int x, int y, int k,
+			 const tb_verify_profile *p, float *l0, float *l1)
 {
-	const tb_ref_pixel *px = &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x];
+	/* an alternative fragment (not the pixel's own record) has only its own
+	 * derivatives: its neighbours' records belong to other fragments */
+	bool own = px == &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x];
 	const tb_ref_lookup *l = &tb_ref_pixel_lookups(ref, px)[k];
 	const tb_sampler_desc *s = &ref->draw[px->draw].samplers[l->unit];
 	int w, h;
@@ -169,9 +171,9 @@ static void lod_interval(const tb_ref_target *ref, int x, int y, int k, const tb
 	for (int dy = -1; dy <= 1; dy++)
 		for (int dx = -1; dx <= 1; dx++) {
 			int nx = x + dx, ny = y + dy;
-			if (nx < 0 || ny < 0 || nx >= ref->width || ny >= ref->height)
+			if (nx < 0 || ny < 0 || nx >= ref->width || ny >= ref->height || (!own && (dx || dy)))
 				continue;
-			const tb_ref_pixel *q = &ref->pixels[(size_t)ny * (size_t)ref->width + (size_t)nx];
+			const tb_ref_pixel *q = dx || dy ? &ref->pixels[(size_t)ny * (size_t)ref->width + (size_t)nx] : px;
 			const tb_ref_lookup *ql = tb_ref_pixel_lookups(ref, q);
 			if (!q->recorded || q->draw != px->draw || q->lookups <= k || ql[k].unit != l->unit)
 				continue;
@@ -234,11 +236,10 @@ typedef struct lookup_box {
 	float l0, l1, tol[3];
 } lookup_box;
 
-static bool lookup_box_of(const verify_ctx *v, int x, int y, int k, const tb_verify_profile *p, float widen,
-			  lookup_box *b)
+static bool lookup_box_of(const verify_ctx *v, const tb_ref_pixel *px, int x, int y, int k,
+			  const tb_verify_profile *p, float widen, lookup_box *b)
 {
 	const tb_ref_target *ref = v->ref;
-	const tb_ref_pixel *px = &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x];
 	const tb_ref_lookup *l = &tb_ref_pixel_lookups(ref, px)[k];
 	if (px->draw >= TB_REF_MAX_DRAWS || !v->present[px->draw][l->unit])
 		return false;
@@ -247,7 +248,7 @@ static bool lookup_box_of(const verify_ctx *v, int x, int y, int k, const tb_ver
 	b->s = &ref->draw[px->draw].samplers[l->unit];
 	int w, h;
 	tb_ref_lookup_size(ref, px, k, &w, &h);
-	lod_interval(ref, x, y, k, p, &b->l0, &b->l1);
+	lod_interval(ref, px, x, y, k, p, &b->l0, &b->l1);
 	/* Coordinate slack (VK-GL-CTS computeNonNormalizedCoordBounds): the
 	 * float error of the interpolated coordinate, the sub-texel precision,
 	 * the anisotropic footprint along the major axis, and any extra pixel
@@ -268,11 +269,11 @@ static bool lookup_box_of(const verify_ctx *v, int x, int y, int k, const tb_ver
 }
 
 /* Colour range of lookup k of the record at (x, y), channel by channel. */
-static bool lookup_range(const verify_ctx *v, int x, int y, int k, const tb_verify_profile *p, float widen,
-			 float lo[4], float hi[4])
+static bool lookup_range(const verify_ctx *v, const tb_ref_pixel *px, int x, int y, int k,
+			 const tb_verify_profile *p, float widen, float lo[4], float hi[4])
 {
 	lookup_box b;
-	if (!lookup_box_of(v, x, y, k, p, widen, &b))
+	if (!lookup_box_of(v, px, x, y, k, p, widen, &b))
 		return false;
 	const float *c = b.l->coord;
 	if (b.l->cube)
@@ -285,14 +286,15 @@ static bool lookup_range(const verify_ctx *v, int x, int y, int k, const tb_veri
 
 /* The fragment shader of the record at (x, y) as a function of its one
  * lookup's colour: affine (out = a + m c) when probing says so. */
-static bool shader_affine(const tb_ref_target *ref, int x, int y, float a[4], float m[4][4])
+static bool shader_affine(const tb_ref_target *ref, const tb_ref_pixel *px, int x, int y, float a[4],
+			  float m[4][4])
 {
 	float in[TB_REF_MAX_LOOKUPS][4] = { { 0 } }, out[4];
-	tb_ref_shade_override(ref, x, y, (const float(*)[4])in, a);
+	tb_ref_shade_record(ref, px, x, y, (const float(*)[4])in, a);
 	for (int j = 0; j < 4; j++) {
 		memset(in, 0, sizeof in);
 		in[0][j] = 1;
-		tb_ref_shade_override(ref, x, y, (const float(*)[4])in, out);
+		tb_ref_shade_record(ref, px, x, y, (const float(*)[4])in, out);
 		for (int i = 0; i < 4; i++)
 			m[i][j] = out[i] - a[i];
 	}
@@ -300,7 +302,7 @@ static bool shader_affine(const tb_ref_target *ref, int x, int y, float a[4], fl
 					   { 0.5f, 0.5f, 0.5f, 0.5f }, { 0.5f, 0.5f, 1.0f, 1.0f }, { 1, 1, 1, 1 } };
 	for (size_t n = 0; n < sizeof probes / sizeof probes[0]; n++) {
 		memcpy(in[0], probes[n], sizeof probes[n]);
-		tb_ref_shade_override(ref, x, y, (const float(*)[4])in, out);
+		tb_ref_shade_record(ref, px, x, y, (const float(*)[4])in, out);
 		for (int i = 0; i < 4; i++) {
 			float e = a[i];
 			for (int j = 0; j < 4; j++)
@@ -314,15 +316,15 @@ static bool shader_affine(const tb_ref_target *ref, int x, int y, float a[4], fl
 
 /* One set of filter weights for all channels: 1 allowed, 0 not, -1 this
  * method cannot decide (the caller uses the box). */
-static int record_allows_exact(const verify_ctx *v, int x, int y, const uint8_t rendered[4],
+static int record_allows_exact(const verify_ctx *v, const tb_ref_pixel *px, int x, int y, const uint8_t rendered[4],
 			       const tb_verify_profile *p, float thr)
 {
 	const tb_ref_target *ref = v->ref;
 	lookup_box b;
 	tb_ref_accept acc;
 	/* a shader with an interval twin is not affine, its technique says */
-	if (ref->draw[ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x].draw].fs_interval ||
-	    !lookup_box_of(v, x, y, 0, p, 0, &b) || !shader_affine(ref, x, y, acc.a, acc.m))
+	if (ref->draw[px->draw].fs_interval || !lookup_box_of(v, px, x, y, 0, p, 0, &b) ||
+	    !shader_affine(ref, px, x, y, acc.a, acc.m))
 		return -1;
 	/* anisotropic taps are the implementation's: level ranges, one blend */
 	acc.boxes = b.s->max_anisotropy > 1;
@@ -394,25 +396,24 @@ static bool interval_allows(const tb_ref_draw_desc *d, const tb_ref_pixel *px, f
 /* Does the fragment shader of the record at (x, y), fed with any colours its
  * lookups may return, give the rendered pixel? *boxed: the per-channel box
  * decided. */
-static bool record_allows(const verify_ctx *v, int x, int y, const uint8_t rendered[4], const tb_verify_profile *p,
-			  float widen, bool *boxed)
+static bool record_allows(const verify_ctx *v, const tb_ref_pixel *px, int x, int y, const uint8_t rendered[4],
+			  const tb_verify_profile *p, float widen, bool *boxed)
 {
 	const tb_ref_target *ref = v->ref;
-	const tb_ref_pixel *px = &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x];
 	const tb_ref_draw_desc *d = &ref->draw[px->draw];
 	bool linear = false;
 	for (int k = 0; k < px->lookups; k++)
 		linear |= sampler_is_linear(&d->samplers[tb_ref_pixel_lookups(ref, px)[k].unit]);
 	float thr = ldexpf(1.0f, -(p->color_bits - (linear ? 1 : 0)));
 	if (px->lookups == 1 && widen == 0) {
-		int r = record_allows_exact(v, x, y, rendered, p, thr);
+		int r = record_allows_exact(v, px, x, y, rendered, p, thr);
 		if (r >= 0)
 			return r == 1;
 	}
 	*boxed = true;
 	float lo[TB_REF_MAX_LOOKUPS][4], hi[TB_REF_MAX_LOOKUPS][4];
 	for (int k = 0; k < px->lookups; k++)
-		if (!lookup_range(v, x, y, k, p, widen, lo[k], hi[k]))
+		if (!lookup_range(v, px, x, y, k, p, widen, lo[k], hi[k]))
 			return false;
 	if (d->fs_interval) {
 		int budget = INTERVAL_BUDGET;
@@ -439,7 +440,7 @@ static bool record_allows(const verify_ctx *v, int x, int y, const uint8_t rende
 		for (int f = 0; f < nfree; f++)
 			if ((corner >> f) & 1)
 				in[free_k[f]][free_c[f]] = hi[free_k[f]][free_c[f]];
-		tb_ref_shade_override(ref, x, y, (const float(*)[4])in, out);
+		tb_ref_shade_record(ref, px, x, y, (const float(*)[4])in, out);
 		for (int c = 0; c < 4; c++) {
 			float val = fmaxf(0, fminf(1, out[c]));
 			olo[c] = fminf(olo[c], val);
@@ -455,8 +456,14 @@ static bool pixel_ok(const verify_ctx *v, int x, int y, const uint8_t rendered[4
 	const tb_ref_target *ref = v->ref;
 	size_t idx = (size_t)y * (size_t)ref->width + (size_t)x;
 	const tb_ref_pixel *px = &ref->pixels[idx];
-	if (px->covered && record_allows(v, x, y, rendered, p, 0, boxed))
+	if (px->covered && record_allows(v, px, x, y, rendered, p, 0, boxed))
 		return true;
+	/* Inside a mesh or where surfaces overlap: every fragment whose
+	 * triangle's edge passes within the coverage tolerance of the centre
+	 * could have won the pixel (tb_ref_pixel_alt). */
+	for (const tb_ref_alt *a = tb_ref_pixel_alt(ref, idx, NULL); a; a = tb_ref_pixel_alt(ref, idx, a))
+		if ((p->loose_coverage || a->strict) && record_allows(v, &a->rec, x, y, rendered, p, 0, boxed))
+			return true;
 	float thr = ldexpf(1.0f, -p->color_bits);
 	if (!px->covered && within(ref->clear, ref->clear, rendered, thr))
 		return true;
@@ -471,7 +478,8 @@ static bool pixel_ok(const verify_ctx *v, int x, int y, const uint8_t rendered[4
 			int nx = x + dx, ny = y + dy;
 			if ((dx || dy) && nx >= 0 && ny >= 0 && nx < ref->width && ny < ref->height &&
 			    ref->pixels[(size_t)ny * (size_t)ref->width + (size_t)nx].covered &&
-			    record_allows(v, nx, ny, rendered, p, 1, boxed))
+			    record_allows(v, &ref->pixels[(size_t)ny * (size_t)ref->width + (size_t)nx], nx, ny, rendered, p,
+					  1, boxed))
 				return true;
 		}
 	return false;
@@ -496,8 +504,8 @@ static void debug_pixel(const verify_ctx *v, int x, int y, const uint8_t *r, con
 	for (int k = 0; k < px->lookups; k++) {
 		const tb_ref_lookup *l = &tb_ref_pixel_lookups(ref, px)[k];
 		float l0, l1, lo[4], hi[4];
-		lod_interval(ref, x, y, k, p, &l0, &l1);
-		lookup_range(v, x, y, k, p, 0, lo, hi);
+		lod_interval(ref, px, x, y, k, p, &l0, &l1);
+		lookup_range(v, px, x, y, k, p, 0, lo, hi);
 		fprintf(stderr, "  lookup %d coord %.5f,%.5f ddx %.5f,%.5f ddy %.5f,%.5f lambda [%.3f, %.3f]\n"
 			"  allowed [%.1f..%.1f] [%.1f..%.1f] [%.1f..%.1f] [%.1f..%.1f]\n",
 			k, l->coord[0], l->coord[1], l->ddx[0], l->ddx[1], l->ddy[0], l->ddy[1], l0, l1, lo[0] * 255,

@@ -43,7 +43,10 @@ tb_ref_target *tb_ref_target_create(int width, int height)
 	/* room for one lookup per pixel and some overdraw: grown when needed */
 	t->pool_cap = n + n / 4 + TB_REF_MAX_LOOKUPS;
 	t->pool = malloc(t->pool_cap * sizeof *t->pool);
-	if (!t->color || !t->depth || !t->pixels || !t->uncertain || !t->cover_tmp || !t->pool) {
+	t->alt_head = calloc(n, sizeof *t->alt_head);
+	t->certain = calloc(n, 1);
+	if (!t->color || !t->depth || !t->pixels || !t->uncertain || !t->cover_tmp || !t->pool || !t->alt_head ||
+	    !t->certain) {
 		tb_ref_target_destroy(t);
 		return NULL;
 	}
@@ -61,6 +64,9 @@ void tb_ref_target_destroy(tb_ref_target *t)
 	free(t->uncertain);
 	free(t->cover_tmp);
 	free(t->pool);
+	free(t->alts);
+	free(t->alt_head);
+	free(t->certain);
 	free(t);
 }
 
@@ -75,6 +81,9 @@ void tb_ref_clear(tb_ref_target *t, const float rgba[4])
 	memset(t->pixels, 0, n * sizeof *t->pixels);
 	memset(t->uncertain, 0, n);
 	t->pool_len = 0;
+	t->alt_len = 0;
+	memset(t->alt_head, 0, n * sizeof *t->alt_head);
+	memset(t->certain, 0, n);
 	t->error[0] = 0;
 	t->draws = 0;
 }
@@ -240,14 +249,20 @@ void tb_ref_texture_cube(tb_ref_frag *f, int unit, const float r[3], float bias,
 	lookup(f, unit, true, r, bias, out);
 }
 
-void tb_ref_shade_override(const tb_ref_target *t, int x, int y, const float (*lookup_colors)[4], float out[4])
+void tb_ref_shade_record(const tb_ref_target *t, const tb_ref_pixel *rec, int x, int y,
+			 const float (*lookup_colors)[4], float out[4])
 {
-	tb_ref_pixel px = t->pixels[(size_t)y * (size_t)t->width + (size_t)x];
+	tb_ref_pixel px = *rec;
 	tb_ref_lookup scratch[TB_REF_MAX_LOOKUPS];
 	tb_ref_frag f = { .x = x, .y = y, .mode = MODE_OVERRIDE, .lookups = scratch, .draw = &t->draw[px.draw],
 			  .override = lookup_colors };
 	memcpy(f.var, px.var, sizeof f.var);
 	f.draw->fs(f.draw->uniforms, &f, out);
+}
+
+void tb_ref_shade_override(const tb_ref_target *t, int x, int y, const float (*lookup_colors)[4], float out[4])
+{
+	tb_ref_shade_record(t, &t->pixels[(size_t)y * (size_t)t->width + (size_t)x], x, y, lookup_colors, out);
 }
 
 void tb_ref_lookup_size(const tb_ref_target *t, const tb_ref_pixel *px, int k, int *w, int *h)
@@ -314,6 +329,47 @@ static double edge(const screen_vertex *a, const screen_vertex *b, double px, do
 	return (b->x - a->x) * (py - a->y) - (b->y - a->y) * (px - a->x);
 }
 
+/* Adds an alternative fragment to pixel idx (its lookups into the pool);
+ * false when out of memory. */
+static bool alt_add(tb_ref_target *t, size_t idx, const tb_ref_pixel *rec, const tb_ref_lookup *l, float z,
+		    bool strict)
+{
+	if (t->alt_len == t->alt_cap) {
+		size_t cap = t->alt_cap ? t->alt_cap * 2 : 1024;
+		tb_ref_alt *a = realloc(t->alts, cap * sizeof *a);
+		if (!a)
+			return false;
+		t->alts = a;
+		t->alt_cap = cap;
+	}
+	tb_ref_alt *a = &t->alts[t->alt_len];
+	tb_ref_lookup copy[TB_REF_MAX_LOOKUPS]; /* l may lie in the pool, which may move */
+	memcpy(copy, l, rec->lookups * sizeof *l);
+	a->rec = *rec;
+	a->rec.covered = 1;
+	if (!pool_add(t, &a->rec, copy))
+		return false;
+	a->z = z;
+	a->strict = strict;
+	a->next = t->alt_head[idx];
+	t->alt_head[idx] = (uint32_t)++t->alt_len;
+	return true;
+}
+
+/* A winner that covers the whole tolerance disc at depth z hides the
+ * alternatives behind it. */
+static void alt_drop_behind(tb_ref_target *t, size_t idx, float z)
+{
+	uint32_t *link = &t->alt_head[idx];
+	while (*link) {
+		tb_ref_alt *a = &t->alts[*link - 1];
+		if (a->z > z)
+			*link = a->next;
+		else
+			link = &a->next;
+	}
+}
+
 static void blend_write(const tb_ref_draw_desc *d, float *dst, const float src[4])
 {
 	if (d->blend == TB_BLEND_ALPHA) {
@@ -330,8 +386,22 @@ static void blend_write(const tb_ref_draw_desc *d, float *dst, const float src[4
  * it, at radius r / cos(22.5 deg) so that any edge within r of the centre
  * separates one of them from it) the triangle covers; ORed over the draw's
  * triangles in t->cover_tmp. inv_len: 1 / |edge| per edge. */
+static void tri_masks(const screen_vertex *const vv[3], const double inv_len[3], double px, double py,
+		      uint16_t mask[2]);
+
 static void cover_points(tb_ref_target *t, size_t idx, const screen_vertex *const vv[3], const double inv_len[3],
 			 double px, double py)
+{
+	uint16_t m[2];
+	tri_masks(vv, inv_len, px, py, m);
+	t->cover_tmp[idx * 2] |= m[0];
+	t->cover_tmp[idx * 2 + 1] |= m[1];
+}
+
+/* The triangle's 9-point masks of the disc around (px, py), strict and
+ * relaxed (0x1FF: all inside). */
+static void tri_masks(const screen_vertex *const vv[3], const double inv_len[3], double px, double py,
+		      uint16_t mask[2])
 {
 	static const double tol[2] = { TB_REF_COVER_STRICT, TB_REF_COVER_RELAXED };
 	static const double dir[8][2] = { { 1, 0 }, { 0.70710678, 0.70710678 }, { 0, 1 }, { -0.70710678, 0.70710678 },
@@ -353,7 +423,7 @@ static void cover_points(tb_ref_target *t, size_t idx, const screen_vertex *cons
 				m |= (uint16_t)(in << p);
 			}
 		}
-		t->cover_tmp[idx * 2 + (size_t)k] |= m;
+		mask[k] = m;
 	}
 }
 
@@ -452,12 +522,33 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 				rec[k].recorded = 1;
 				rec[k].draw = (uint8_t)draw_index;
 				memcpy(rec[k].var, var[k], sizeof rec[k].var);
+				/* this triangle's coverage of the pixel's tolerance discs */
+				uint16_t m[2];
+				tri_masks(vv, inv_len, x + 0.5, y + 0.5, m);
+				bool partial = m[1] != 0 && m[1] != 0x1FF, partial_strict = m[0] != 0 && m[0] != 0x1FF;
+				float zw = d->depth_test ? z[k] * 0.5f + 0.5f : -INFINITY;
+				bool ok = true;
 				if (!cov[k] || (d->depth_test && !(z[k] < t->depth[idx] * 2 - 1))) {
+					/* could it win where its edge passes? in front, or
+					 * behind a winner that may not cover */
+					if (partial && (!px->covered || zw < t->depth[idx] || !t->certain[idx]))
+						ok = alt_add(t, idx, &rec[k], recl[k], zw, partial_strict);
 					/* keep helpers for the verifier's edge pixels */
 					if (!px->recorded && pool_add(t, &rec[k], recl[k]))
 						*px = rec[k];
+					if (!ok)
+						snprintf(t->error, sizeof t->error, "out of memory for the pixels' alternatives");
 					continue;
 				}
+				/* the winner so far shows where this one's edge misses */
+				if (px->covered && partial)
+					ok = alt_add(t, idx, px, tb_ref_pixel_lookups(t, px),
+						     d->depth_test ? t->depth[idx] : -INFINITY, partial_strict);
+				if (!partial)
+					alt_drop_behind(t, idx, zw);
+				t->certain[idx] = !partial;
+				if (!ok)
+					snprintf(t->error, sizeof t->error, "out of memory for the pixels' alternatives");
 				tb_ref_frag f = { .x = x, .y = y, .mode = MODE_SHADE, .lookups = recl[k], .draw = d };
 				memcpy(f.var, var[k], sizeof f.var);
 				float c[4];

@@ -95,6 +95,18 @@ typedef struct tb_ref_pixel {
 #define TB_REF_COVER_RELAXED (1.0 / 16)
 enum { TB_REF_UNCERTAIN_STRICT = 1, TB_REF_UNCERTAIN_RELAXED = 2 };
 
+/* Another fragment that could have won a pixel: its triangle's edge passes
+ * within the coverage tolerance of the centre (a torus occluding itself, a
+ * sphere's rim over a floor), in front of the winner or behind one whose
+ * own coverage is uncertain. The record holds its values at the pixel
+ * centre (extrapolated like a helper's). */
+typedef struct tb_ref_alt {
+	tb_ref_pixel rec;
+	float z;       /* its window depth (0..1), or -inf without a depth test */
+	bool strict;   /* uncertain at the strict tolerance too, not only the relaxed */
+	uint32_t next; /* the pixel's next alternative, index + 1; 0 ends */
+} tb_ref_alt;
+
 typedef struct tb_ref_target {
 	int width, height;
 	float *color;        /* RGBA float, width * height * 4 */
@@ -108,6 +120,10 @@ typedef struct tb_ref_target {
 	uint16_t *cover_tmp; /* private: the draw's masks of 9 points per tolerance */
 	tb_ref_lookup *pool; /* every recorded pixel's lookups, appended (private) */
 	size_t pool_len, pool_cap;
+	tb_ref_alt *alts;    /* alternatives, linked per pixel from alt_head (private) */
+	size_t alt_len, alt_cap;
+	uint32_t *alt_head;  /* per pixel: index + 1 of its first alternative, 0 none */
+	uint8_t *certain;    /* per pixel: its winner's triangle covers the whole tolerance disc */
 	char error[160];     /* why the last tb_ref_draw failed ("" when it did not) */
 	float clear[4];
 	int draws;
@@ -155,6 +171,18 @@ static inline const tb_ref_lookup *tb_ref_pixel_lookups(const tb_ref_target *t, 
 	return t->pool + px->lookup_at;
 }
 
+/* The alternatives of pixel idx (y * width + x): the first with prev NULL,
+ * then the one after prev; NULL at the end. */
+static inline const tb_ref_alt *tb_ref_pixel_alt(const tb_ref_target *t, size_t idx, const tb_ref_alt *prev)
+{
+	uint32_t n = prev ? prev->next : t->alt_head[idx];
+	return n ? &t->alts[n - 1] : NULL;
+}
+
+/* For the verifier: rerun a record's fragment shader (the pixel's own, or
+ * one of its alternatives) with each lookup k returning lookup_colors[k]. */
+void tb_ref_shade_record(const tb_ref_target *t, const tb_ref_pixel *px, int x, int y,
+			 const float (*lookup_colors)[4], float out[4]);
 /* For the verifier: rerun a pixel's fragment shader with each lookup k
  * returning lookup_colors[k]. */
 void tb_ref_shade_override(const tb_ref_target *t, int x, int y, const float (*lookup_colors)[4], float out[4]);
