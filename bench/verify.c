@@ -269,18 +269,65 @@ static bool lookup_box_of(const verify_ctx *v, const tb_ref_pixel *px, int x, in
 }
 
 /* Colour range of lookup k of the record at (x, y), channel by channel. */
+/* Dependent lookups: lookup k's coordinate may follow the colours of the
+ * lookups before it. Its slack grows by how far the coordinate moves when
+ * those take the corners of their ranges (every corner up to
+ * MAX_PROBE_CHANNELS free channels; a coordinate monotonic in each colour
+ * channel takes its extremes there, as parallax offsets and perturbed
+ * reflections over a small range do). */
+#define MAX_PROBE_CHANNELS 8
+
+static void dependent_slack(const verify_ctx *v, const tb_ref_pixel *px, int x, int y, int k, float lo[][4],
+			    float hi[][4], float extra[3])
+{
+	extra[0] = extra[1] = extra[2] = 0;
+	int free_j[MAX_PROBE_CHANNELS], free_c[MAX_PROBE_CHANNELS], nfree = 0;
+	for (int j = 0; j < k; j++)
+		for (int c = 0; c < 4; c++)
+			if (lo[j][c] != hi[j][c]) {
+				if (nfree == MAX_PROBE_CHANNELS) {
+					/* too many to probe: any coordinate (the range of the whole level) */
+					extra[0] = extra[1] = extra[2] = INFINITY;
+					return;
+				}
+				free_j[nfree] = j;
+				free_c[nfree++] = c;
+			}
+	const float *rec = tb_ref_pixel_lookups(v->ref, px)[k].coord;
+	for (int corner = 0; corner < (1 << nfree); corner++) {
+		float in[TB_REF_MAX_LOOKUPS][4] = { { 0 } }, coords[TB_REF_MAX_LOOKUPS][3];
+		for (int j = 0; j < k; j++)
+			memcpy(in[j], lo[j], sizeof in[j]);
+		for (int f = 0; f < nfree; f++)
+			if ((corner >> f) & 1)
+				in[free_j[f]][free_c[f]] = hi[free_j[f]][free_c[f]];
+		tb_ref_probe_coords(v->ref, px, x, y, (const float(*)[4])in, coords);
+		for (int c = 0; c < 3; c++)
+			extra[c] = fmaxf(extra[c], fabsf(coords[k][c] - rec[c]));
+	}
+}
+
 static bool lookup_range(const verify_ctx *v, const tb_ref_pixel *px, int x, int y, int k,
-			 const tb_verify_profile *p, float widen, float lo[4], float hi[4])
+			 const tb_verify_profile *p, float widen, float lo[][4], float hi[][4])
 {
 	lookup_box b;
 	if (!lookup_box_of(v, px, x, y, k, p, widen, &b))
 		return false;
+	if (k > 0) {
+		float extra[3];
+		dependent_slack(v, px, x, y, k, lo, hi, extra);
+		for (int c = 0; c < 3; c++)
+			b.tol[c] += extra[c];
+	}
+	lo += k;
+	hi += k;
 	const float *c = b.l->coord;
 	if (b.l->cube)
-		tb_ref_lookup_range_cube(b.tex, b.s, c, fmaxf(b.tol[0], fmaxf(b.tol[1], b.tol[2])), b.l0, b.l1, lo, hi);
+		tb_ref_lookup_range_cube(b.tex, b.s, c, fmaxf(b.tol[0], fmaxf(b.tol[1], b.tol[2])), b.l0, b.l1, lo[0],
+					 hi[0]);
 	else
 		tb_ref_lookup_range(b.tex, b.s, c[0] - b.tol[0], c[0] + b.tol[0], c[1] - b.tol[1], c[1] + b.tol[1], b.l0,
-				    b.l1, lo, hi);
+				    b.l1, lo[0], hi[0]);
 	return true;
 }
 
@@ -413,7 +460,7 @@ static bool record_allows(const verify_ctx *v, const tb_ref_pixel *px, int x, in
 	*boxed = true;
 	float lo[TB_REF_MAX_LOOKUPS][4], hi[TB_REF_MAX_LOOKUPS][4];
 	for (int k = 0; k < px->lookups; k++)
-		if (!lookup_range(v, px, x, y, k, p, widen, lo[k], hi[k]))
+		if (!lookup_range(v, px, x, y, k, p, widen, lo, hi))
 			return false;
 	if (d->fs_interval) {
 		int budget = INTERVAL_BUDGET;
@@ -501,15 +548,17 @@ static void debug_pixel(const verify_ctx *v, int x, int y, const uint8_t *r, con
 	const tb_ref_pixel *px = &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x];
 	fprintf(stderr, "verify: %s pixel (%d,%d) covered %d uncertain %d rendered %d,%d,%d,%d reference %d,%d,%d,%d\n", what, x, y,
 		px->covered, ref->uncertain[(size_t)y * (size_t)ref->width + (size_t)x], r[0], r[1], r[2], r[3], expect[0], expect[1], expect[2], expect[3]);
+	float lo[TB_REF_MAX_LOOKUPS][4], hi[TB_REF_MAX_LOOKUPS][4];
 	for (int k = 0; k < px->lookups; k++) {
 		const tb_ref_lookup *l = &tb_ref_pixel_lookups(ref, px)[k];
-		float l0, l1, lo[4], hi[4];
+		float l0, l1;
 		lod_interval(ref, px, x, y, k, p, &l0, &l1);
 		lookup_range(v, px, x, y, k, p, 0, lo, hi);
+		float *lk = lo[k], *hk = hi[k];
 		fprintf(stderr, "  lookup %d coord %.5f,%.5f ddx %.5f,%.5f ddy %.5f,%.5f lambda [%.3f, %.3f]\n"
 			"  allowed [%.1f..%.1f] [%.1f..%.1f] [%.1f..%.1f] [%.1f..%.1f]\n",
-			k, l->coord[0], l->coord[1], l->ddx[0], l->ddx[1], l->ddy[0], l->ddy[1], l0, l1, lo[0] * 255,
-			hi[0] * 255, lo[1] * 255, hi[1] * 255, lo[2] * 255, hi[2] * 255, lo[3] * 255, hi[3] * 255);
+			k, l->coord[0], l->coord[1], l->ddx[0], l->ddx[1], l->ddy[0], l->ddy[1], l0, l1, lk[0] * 255,
+			hk[0] * 255, lk[1] * 255, hk[1] * 255, lk[2] * 255, hk[2] * 255, lk[3] * 255, hk[3] * 255);
 	}
 }
 

@@ -759,8 +759,66 @@ static void test_occlusion_edges(void)
 	check_section = NULL;
 }
 
+/* A dependent lookup judged where its coordinate may go: A (LINEAR) points
+ * into B (NEAREST, 8 texels); at column 64 A's weight is 0.53, sending the
+ * second lookup to B's texel 4. A device 0.06 texels off in A (legal at
+ * 4 sub-texel bits, not at 8) reads B's texel 3 there: the second lookup's
+ * coordinate follows the first's colour, so that is a QUALITY_WARNING, not
+ * a FAIL (once it was judged at the reference's coordinate alone). */
+static void test_dependent_judged(void)
+{
+	check_section = "dependent lookups judged";
+	static const uint8_t a_px[2 * 4] = { 64, 128, 0, 255, 191, 128, 0, 255 };
+	static uint8_t b_px[8 * 4];
+	for (int i = 0; i < 8; i++) {
+		b_px[i * 4] = (uint8_t)(20 + i * 30);
+		b_px[i * 4 + 1] = (uint8_t)(240 - i * 30);
+		b_px[i * 4 + 2] = 90;
+		b_px[i * 4 + 3] = 255;
+	}
+	tb_ref_texture ta = { .type = TB_TEXTURE_2D, .levels = 1 }, tbx = { .type = TB_TEXTURE_2D, .levels = 1 };
+	ta.image[0][0] = (tb_ref_image){ 2, 1, a_px };
+	tbx.image[0][0] = (tb_ref_image){ 8, 1, b_px };
+	tb_sampler_desc lin = tb_sampler_desc_defaults(&(tb_sampler_desc){ .min_filter = TB_FILTER_LINEAR,
+		.mag_filter = TB_FILTER_LINEAR, .wrap_s = TB_WRAP_CLAMP_TO_EDGE, .wrap_t = TB_WRAP_CLAMP_TO_EDGE });
+	tb_sampler_desc near = tb_sampler_desc_defaults(&(tb_sampler_desc){ .min_filter = TB_FILTER_NEAREST,
+		.mag_filter = TB_FILTER_NEAREST });
+	float ds = 0.0001f / 2, s0 = 1.03f / 2 - 64.5f * ds; /* A barely changes across the screen */
+	const float v[] = { -1, -1, 0, 1, s0, 0.5f, 1, -1, 0, 1, s0 + ds * W, 0.5f,
+			    1, 1, 0, 1, s0 + ds * W, 0.5f, -1, 1, 0, 1, s0, 0.5f };
+	static const uint32_t idx[] = { 0, 1, 2, 0, 2, 3 };
+	tb_ref_target *ref = tb_ref_target_create(W, H);
+	tb_ref_clear(ref, (float[4]){ 0, 0, 0, 1 });
+	tb_ref_draw(ref, &(tb_ref_draw_desc){ .vs = quad_vs, .fs = dep_fs, .vertices = v, .floats_per_vertex = 6,
+					      .indices = idx, .count = 6, .varyings = 2, .textures = { &ta, &tbx },
+					      .samplers = { lin, near } });
+	uint8_t *refpx = malloc(W * H * 4), *img = malloc(W * H * 4);
+	tb_ref_target_rgba8(ref, refpx);
+	CHECK(refpx[(H / 2 * W + 64) * 4] == b_px[4 * 4], "the reference reads B's texel 4 at column 64");
+	tb_verify_profile strict = tb_verify_strict(&gl_caps), relaxed = tb_verify_relaxed(&gl_caps);
+	static const struct {
+		int texel;
+		tb_status want;
+	} cases[] = { { 3, TB_STATUS_QUALITY_WARNING }, { 1, TB_STATUS_FAIL } };
+	for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+		memcpy(img, refpx, W * H * 4);
+		for (int y = 0; y < H; y++)
+			memcpy(&img[((size_t)y * W + 64) * 4], &b_px[cases[c].texel * 4], 4);
+		tb_verify_result r;
+		tb_verify(ref, refpx, img, &strict, &relaxed, NULL, &r);
+		CHECK(r.status == cases[c].want, "column 64 showing B's texel %d: %s (%d failed, %d warned), expected %s",
+		      cases[c].texel, tb_status_name(r.status), r.failed_pixels, r.warned_pixels,
+		      tb_status_name(cases[c].want));
+	}
+	free(refpx);
+	free(img);
+	tb_ref_target_destroy(ref);
+	check_section = NULL;
+}
+
 int main(void)
 {
+	test_dependent_judged();
 	test_occlusion_edges();
 	test_non_monotonic_shading();
 	test_dependent_lookups();

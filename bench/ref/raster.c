@@ -220,8 +220,12 @@ static void lookup(tb_ref_frag *f, int unit, bool cube, const float *coord, floa
 {
 	out[0] = out[1] = out[2] = out[3] = 0;
 	if (f->mode == MODE_OVERRIDE) {
-		if (f->next < TB_REF_MAX_LOOKUPS)
+		if (f->next < TB_REF_MAX_LOOKUPS) {
 			memcpy(out, f->override[f->next], 4 * sizeof(float));
+			/* the coordinate asked for (tb_ref_probe_coords) */
+			memset(f->lookups[f->next].coord, 0, sizeof f->lookups[f->next].coord);
+			memcpy(f->lookups[f->next].coord, coord, (cube ? 3 : 2) * sizeof(float));
+		}
 		f->next++;
 		return;
 	}
@@ -258,6 +262,21 @@ void tb_ref_shade_record(const tb_ref_target *t, const tb_ref_pixel *rec, int x,
 			  .override = lookup_colors };
 	memcpy(f.var, px.var, sizeof f.var);
 	f.draw->fs(f.draw->uniforms, &f, out);
+}
+
+void tb_ref_probe_coords(const tb_ref_target *t, const tb_ref_pixel *rec, int x, int y,
+			 const float (*lookup_colors)[4], float (*coords)[3])
+{
+	tb_ref_pixel px = *rec;
+	tb_ref_lookup scratch[TB_REF_MAX_LOOKUPS];
+	memset(scratch, 0, sizeof scratch);
+	tb_ref_frag f = { .x = x, .y = y, .mode = MODE_OVERRIDE, .lookups = scratch, .draw = &t->draw[px.draw],
+			  .override = lookup_colors };
+	memcpy(f.var, px.var, sizeof f.var);
+	float out[4];
+	f.draw->fs(f.draw->uniforms, &f, out);
+	for (int k = 0; k < px.lookups; k++)
+		memcpy(coords[k], scratch[k].coord, sizeof coords[k]);
 }
 
 void tb_ref_shade_override(const tb_ref_target *t, int x, int y, const float (*lookup_colors)[4], float out[4])

@@ -183,6 +183,12 @@ static inline const tb_ref_alt *tb_ref_pixel_alt(const tb_ref_target *t, size_t 
  * one of its alternatives) with each lookup k returning lookup_colors[k]. */
 void tb_ref_shade_record(const tb_ref_target *t, const tb_ref_pixel *px, int x, int y,
 			 const float (*lookup_colors)[4], float out[4]);
+/* For the verifier: rerun a record's fragment shader with lookup k
+ * returning lookup_colors[k] and write the coordinate each lookup asks for
+ * into coords[k]: where a dependent lookup goes when the colours it
+ * depends on change. */
+void tb_ref_probe_coords(const tb_ref_target *t, const tb_ref_pixel *px, int x, int y,
+			 const float (*lookup_colors)[4], float (*coords)[3]);
 /* For the verifier: rerun a pixel's fragment shader with each lookup k
  * returning lookup_colors[k]. */
 void tb_ref_shade_override(const tb_ref_target *t, int x, int y, const float (*lookup_colors)[4], float out[4]);
