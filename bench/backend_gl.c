@@ -21,17 +21,17 @@
  * at binding 0, seamless cube filtering switched at draw time (GL has one
  * global switch, no per-sampler one).
  *
- * Order of calls, checked here the way a Vulkan command buffer needs it:
- * passes only inside a frame, draws only inside a pass; uploads, mipmap
- * generation and target creation are allowed between passes; texture_read
- * and target_read only outside a frame.
+ * Calls arrive checked by render.c (call order, handles, ranges, bindings,
+ * uniform sizes: render_impl.h), so the ops only translate them to GL and
+ * report what GL itself refuses (a GL error, an incomplete framebuffer, a
+ * shader the driver does not compile) or a feature the context lacks.
  *
  * Shaders arrive as GLSL 450; for an older context the #version line is
  * rewritten and the extensions that make bindings and varying locations
  * legal there are required (program_create fails naming a missing one).
  */
 #include "gl_context.h"
-#include "render.h"
+#include "render_impl.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -101,9 +101,6 @@ typedef struct gl_sampler {
 typedef struct gl_buffer {
 	bool used;
 	GLuint name;
-	tb_buffer_type type;
-	size_t size;
-	uint32_t *indices; /* CPU copy of an index buffer, to check draws */
 	char label[64];
 } gl_buffer;
 
@@ -112,7 +109,7 @@ typedef struct gl_program {
 	GLuint program, vao;
 	tb_program_desc desc; /* technique, name and defines cleared (see label) */
 	bool fixed;           /* fixed function: no program object, desc.fixed */
-	GLint block_size;     /* data size of the block at binding 0; 0: none */
+	GLint block_size;     /* GL's data size of the block at binding 0; 0: none */
 	char label[160];      /* "technique/name" */
 } gl_program;
 
@@ -122,8 +119,6 @@ typedef struct gl_target {
 	int width, height;
 	uint32_t texture; /* 0: own colour renderbuffer */
 	int face, level;
-	bool texture_gone; /* its texture was destroyed */
-	uint32_t texture_gone_id;
 } gl_target;
 
 typedef struct gl_state {
@@ -137,8 +132,7 @@ typedef struct gl_state {
 	GLintptr ubo_offset;
 	GLsizeiptr ubo_size, ubo_slot;
 	GLuint query;
-	bool in_frame, in_pass, timing;
-	uint32_t pass_target;
+	bool timing; /* a GL_TIME_ELAPSED query is open (inside a frame) */
 	int seamless_on; /* -1 unknown, 0 off, 1 on */
 	uint8_t staging[TB_MAX_UNIFORM_BYTES];
 } gl_state;
@@ -397,7 +391,7 @@ static void gl_close(tb_device *dev)
 	if (!s)
 		return;
 	if (s->major) {
-		if (s->in_frame && s->timing)
+		if (s->timing)
 			glEndQuery(GL_TIME_ELAPSED);
 		for (uint32_t i = 1; i <= s->targets.count; i++)
 			target_destroy(dev, i);
@@ -428,11 +422,13 @@ static void gl_close(tb_device *dev)
 
 /* --- textures ------------------------------------------------------------- */
 
+/* Ids come from render.c, which hands in only live ones; NULL (with a
+ * message) would mean the two disagree. */
 static gl_texture *get_texture(tb_device *dev, uint32_t id, const char *op)
 {
 	gl_texture *t = pool_get(&S(dev)->textures, id);
 	if (!t)
-		tb__device_fail(dev, "%s: texture %u does not exist", op, id);
+		tb__device_fail(dev, "%s: internal error: GL texture %u does not exist", op, id);
 	return t;
 }
 
@@ -441,34 +437,9 @@ static GLenum face_target(const gl_texture *t, int face)
 	return t->target == GL_TEXTURE_CUBE_MAP ? (GLenum)(GL_TEXTURE_CUBE_MAP_POSITIVE_X + face) : GL_TEXTURE_2D;
 }
 
-/* Checks face and level of texture id against its description. */
-static bool check_face_level(tb_device *dev, const gl_texture *t, uint32_t id, const char *op, int face, int level)
-{
-	int faces = t->target == GL_TEXTURE_CUBE_MAP ? 6 : 1;
-	if (face < 0 || face >= faces)
-		return tb__device_fail(dev, "texture %u: %s face %d out of range (faces 0..%d)", id, op, face,
-				       faces - 1);
-	if (level < 0 || level >= t->desc.levels)
-		return tb__device_fail(dev, "texture %u: %s level %d out of range (levels 0..%d)", id, op, level,
-				       t->desc.levels - 1);
-	return true;
-}
-
 static uint32_t texture_create(tb_device *dev, const tb_texture_desc *desc)
 {
 	gl_state *s = S(dev);
-	if (desc->type != TB_TEXTURE_2D && desc->type != TB_TEXTURE_CUBE) {
-		tb__device_fail(dev, "texture '%s': unknown type %d", desc->label ? desc->label : "", (int)desc->type);
-		return 0;
-	}
-	if (desc->format != TB_FORMAT_RGBA8 && desc->format != TB_FORMAT_RGB8) {
-		tb__device_fail(dev, "texture '%s': unknown format %d", desc->label ? desc->label : "", (int)desc->format);
-		return 0;
-	}
-	if (s->in_pass) {
-		tb__device_fail(dev, "texture '%s': created inside a pass", desc->label ? desc->label : "");
-		return 0;
-	}
 	/* RGB8: base format RGB, so sampling and glGetTexImage give alpha 1 and
 	 * the texture environment uses its RGB formulas; data still travels as
 	 * GL_RGBA / GL_UNSIGNED_BYTE (the alpha bytes are dropped). */
@@ -513,81 +484,55 @@ static uint32_t texture_create(tb_device *dev, const tb_texture_desc *desc)
 
 static bool texture_upload(tb_device *dev, uint32_t id, int face, int level, const uint8_t *rgba)
 {
-	gl_state *s = S(dev);
 	gl_texture *t = get_texture(dev, id, "upload");
 	if (!t)
 		return false;
-	if (!check_face_level(dev, t, id, "upload", face, level))
-		return false;
-	if (!rgba)
-		return tb__device_fail(dev, "texture %u: upload face %d level %d without data", id, face, level);
-	if (s->in_pass)
-		return tb__device_fail(dev, "texture %u: upload inside a pass", id);
 	gl_clear_errors();
 	glActiveTexture(GL_TEXTURE0);
 	glBindTexture(t->target, t->name);
 	glTexSubImage2D(face_target(t, face), level, 0, 0, tb_level_size(t->desc.width, level),
 			tb_level_size(t->desc.height, level), GL_RGBA, GL_UNSIGNED_BYTE, rgba);
 	glBindTexture(t->target, 0);
-	char what[96];
-	snprintf(what, sizeof what, "texture %u: upload face %d level %d", id, face, level);
+	char what[128];
+	snprintf(what, sizeof what, "texture '%s': upload face %d level %d", t->label, face, level);
 	return gl_ok(dev, what);
 }
 
 static bool texture_generate_mipmaps(tb_device *dev, uint32_t id)
 {
-	gl_state *s = S(dev);
 	gl_texture *t = get_texture(dev, id, "generate mipmaps");
 	if (!t)
 		return false;
-	if (s->in_pass)
-		return tb__device_fail(dev, "texture %u: generate mipmaps inside a pass", id);
 	gl_clear_errors();
 	glActiveTexture(GL_TEXTURE0);
 	glBindTexture(t->target, t->name);
 	glGenerateMipmap(t->target);
 	glBindTexture(t->target, 0);
-	char what[64];
-	snprintf(what, sizeof what, "texture %u: generate mipmaps", id);
+	char what[128];
+	snprintf(what, sizeof what, "texture '%s': generate mipmaps", t->label);
 	return gl_ok(dev, what);
 }
 
 static bool texture_read(tb_device *dev, uint32_t id, int face, int level, uint8_t *rgba)
 {
-	gl_state *s = S(dev);
 	gl_texture *t = get_texture(dev, id, "read");
 	if (!t)
 		return false;
-	if (!check_face_level(dev, t, id, "read", face, level))
-		return false;
-	if (s->in_frame)
-		return tb__device_fail(dev, "texture %u: read inside a frame (read after frame_end)", id);
 	gl_clear_errors();
 	glActiveTexture(GL_TEXTURE0);
 	glBindTexture(t->target, t->name);
 	glGetTexImage(face_target(t, face), level, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
 	glBindTexture(t->target, 0);
-	char what[96];
-	snprintf(what, sizeof what, "texture %u: read face %d level %d", id, face, level);
+	char what[128];
+	snprintf(what, sizeof what, "texture '%s': read face %d level %d", t->label, face, level);
 	return gl_ok(dev, what);
 }
 
 static void texture_destroy(tb_device *dev, uint32_t id)
 {
-	gl_state *s = S(dev);
-	gl_texture *t = pool_get(&s->textures, id);
+	gl_texture *t = pool_get(&S(dev)->textures, id);
 	if (!t)
 		return;
-	/* Targets rendering into it fail from now on instead of drawing into
-	 * a texture nobody can see. */
-	for (uint32_t i = 1; i <= s->targets.count; i++) {
-		gl_target *g = pool_get(&s->targets, i);
-		if (g && g->texture == id) {
-			g->texture = 0;
-			g->texture_gone = true;
-			g->texture_gone_id = id;
-		}
-	}
 	glDeleteTextures(1, &t->name);
 	t->used = false;
 }
@@ -688,33 +633,13 @@ static uint32_t buffer_create(tb_device *dev, const tb_buffer_desc *d)
 {
 	gl_state *s = S(dev);
 	const char *label = d->label ? d->label : "";
-	if (d->type != TB_BUFFER_VERTEX && d->type != TB_BUFFER_INDEX) {
-		tb__device_fail(dev, "buffer '%s': unknown type %d", label, (int)d->type);
-		return 0;
-	}
-	if (d->type == TB_BUFFER_INDEX && d->size % 4) {
-		tb__device_fail(dev, "index buffer '%s': %zu bytes, not a whole number of uint32 indices", label,
-				d->size);
-		return 0;
-	}
 	uint32_t id = pool_add(&s->buffers);
 	if (!id) {
 		tb__device_fail(dev, "buffer '%s': out of memory", label);
 		return 0;
 	}
 	gl_buffer *b = pool_get(&s->buffers, id);
-	b->type = d->type;
-	b->size = d->size;
 	snprintf(b->label, sizeof b->label, "%s", label);
-	if (d->type == TB_BUFFER_INDEX) {
-		b->indices = malloc(d->size);
-		if (!b->indices) {
-			b->used = false;
-			tb__device_fail(dev, "index buffer '%s': out of memory for %zu bytes", label, d->size);
-			return 0;
-		}
-		memcpy(b->indices, d->data, d->size);
-	}
 	GLenum target = d->type == TB_BUFFER_INDEX ? GL_ELEMENT_ARRAY_BUFFER : GL_ARRAY_BUFFER;
 	gl_clear_errors();
 	glBindVertexArray(0);
@@ -738,8 +663,6 @@ static void buffer_destroy(tb_device *dev, uint32_t id)
 	if (!b)
 		return;
 	glDeleteBuffers(1, &b->name);
-	free(b->indices);
-	b->indices = NULL;
 	b->used = false;
 }
 
@@ -934,38 +857,17 @@ static uint32_t fixed_program_create(tb_device *dev, const tb_program_desc *d, c
 	return id;
 }
 
-static uint32_t program_create(tb_device *dev, const tb_program_desc *d, const char *vs_src, const char *fs_src)
+/* GLSL from code->vs / fs, adapted to the context; the SPIR-V (render.c's
+ * reflection) is not used: the driver compiles the GLSL itself. */
+static uint32_t program_create(tb_device *dev, const tb_program_desc *d, const tb__shader_code *code)
 {
 	gl_state *s = S(dev);
+	const char *vs_src = code->vs, *fs_src = code->fs;
 	char label[160];
 	if (d->fixed.enabled && !d->technique && !d->name)
 		snprintf(label, sizeof label, "fixed-function");
 	else
 		snprintf(label, sizeof label, "%s/%s", d->technique ? d->technique : "", d->name ? d->name : "");
-	if (d->primitive != TB_PRIM_TRIANGLES && d->primitive != TB_PRIM_TRIANGLE_STRIP) {
-		tb__device_fail(dev, "program %s: unknown primitive %d", label, (int)d->primitive);
-		return 0;
-	}
-	if (d->blend != TB_BLEND_NONE && d->blend != TB_BLEND_ALPHA) {
-		tb__device_fail(dev, "program %s: unknown blend mode %d", label, (int)d->blend);
-		return 0;
-	}
-	GLint max_attribs = 16;
-	glGetIntegerv(GL_MAX_VERTEX_ATTRIBS, &max_attribs);
-	for (int i = 0; i < TB_MAX_ATTRIBS && d->attribs[i].components; i++) {
-		const tb_vertex_attrib *a = &d->attribs[i];
-		if (a->components < 1 || a->components > 4 || a->location < 0 || a->location >= max_attribs ||
-		    a->offset < 0 || d->stride <= 0 || a->offset + 4 * a->components > d->stride) {
-			tb__device_fail(dev, "program %s: attribute %d (location %d, %d floats at offset %d) does not fit "
-					"stride %d (or location >= %d)", label, i, a->location, a->components,
-					a->offset, d->stride, max_attribs);
-			return 0;
-		}
-	}
-	if (s->in_pass) {
-		tb__device_fail(dev, "program %s: created inside a pass", label);
-		return 0;
-	}
 	if (d->fixed.enabled)
 		return fixed_program_create(dev, d, label);
 	if (!vs_src || !fs_src) {
@@ -1022,12 +924,8 @@ static uint32_t program_create(tb_device *dev, const tb_program_desc *d, const c
 		if (binding == 0 && size > p->block_size)
 			p->block_size = size;
 	}
-	if (p->block_size > TB_MAX_UNIFORM_BYTES) {
-		tb__device_fail(dev, "program %s: uniform block of %d bytes, at most %d", label, p->block_size,
-				TB_MAX_UNIFORM_BYTES);
-		program_destroy(dev, id);
-		return 0;
-	}
+	if (p->block_size > TB_MAX_UNIFORM_BYTES) /* render.c's reflection allowed it; GL pads more */
+		p->block_size = TB_MAX_UNIFORM_BYTES;
 	glGenVertexArrays(1, &p->vao);
 	glBindVertexArray(p->vao);
 	for (int i = 0; i < TB_MAX_ATTRIBS && d->attribs[i].components; i++)
@@ -1057,20 +955,13 @@ static void program_destroy(tb_device *dev, uint32_t id)
 
 /* --- targets -------------------------------------------------------------- */
 
-static uint32_t target_create(tb_device *dev, const tb_target_desc *d)
+static uint32_t target_create(tb_device *dev, const tb__target_call *d)
 {
 	gl_state *s = S(dev);
 	gl_texture *t = NULL;
 	int w = d->width, h = d->height;
-	if (d->texture.id) {
-		t = get_texture(dev, d->texture.id, "render target");
-		if (!t)
-			return 0;
-		if (!check_face_level(dev, t, d->texture.id, "render target", d->face, d->level))
-			return 0;
-		w = tb_level_size(t->desc.width, d->level);
-		h = tb_level_size(t->desc.height, d->level);
-	}
+	if (d->texture && !(t = get_texture(dev, d->texture, "render target")))
+		return 0;
 	GLint max_rb = 0;
 	glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_rb);
 	if (w > max_rb || h > max_rb) {
@@ -1085,7 +976,7 @@ static uint32_t target_create(tb_device *dev, const tb_target_desc *d)
 	gl_target *g = pool_get(&s->targets, id);
 	g->width = w;
 	g->height = h;
-	g->texture = d->texture.id;
+	g->texture = d->texture;
 	g->face = d->face;
 	g->level = d->level;
 	gl_clear_errors();
@@ -1108,11 +999,10 @@ static uint32_t target_create(tb_device *dev, const tb_target_desc *d)
 	glDrawBuffers(1, &draw);
 	glReadBuffer(GL_COLOR_ATTACHMENT0);
 	GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
-	gl_target *cur = s->in_pass ? pool_get(&s->targets, s->pass_target) : NULL;
-	glBindFramebuffer(GL_FRAMEBUFFER, cur ? cur->fbo : 0);
-	char what[128];
+	glBindFramebuffer(GL_FRAMEBUFFER, 0); /* targets are made outside passes */
+	char what[160];
 	if (t)
-		snprintf(what, sizeof what, "render target on texture %u face %d level %d (%dx%d)", d->texture.id,
+		snprintf(what, sizeof what, "render target on texture '%s' face %d level %d (%dx%d)", t->label,
 			 d->face, d->level, w, h);
 	else
 		snprintf(what, sizeof what, "render target %dx%d", w, h);
@@ -1131,26 +1021,16 @@ static uint32_t target_create(tb_device *dev, const tb_target_desc *d)
 static gl_target *get_target(tb_device *dev, uint32_t id, const char *op)
 {
 	gl_target *g = pool_get(&S(dev)->targets, id);
-	if (!g) {
-		tb__device_fail(dev, "%s: render target %u does not exist", op, id);
-		return NULL;
-	}
-	if (g->texture_gone) {
-		tb__device_fail(dev, "%s: render target %u: its texture %u was destroyed", op, id, g->texture_gone_id);
-		return NULL;
-	}
+	if (!g)
+		tb__device_fail(dev, "%s: internal error: GL render target %u does not exist", op, id);
 	return g;
 }
 
 static bool target_read(tb_device *dev, uint32_t id, uint8_t *rgba)
 {
-	gl_state *s = S(dev);
 	gl_target *g = get_target(dev, id, "target read");
 	if (!g)
 		return false;
-	if (s->in_frame)
-		return tb__device_fail(dev, "target read: render target %u read inside a frame (read after frame_end)",
-				       id);
 	gl_clear_errors();
 	glBindFramebuffer(GL_READ_FRAMEBUFFER, g->fbo);
 	glReadPixels(0, 0, g->width, g->height, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
@@ -1162,14 +1042,9 @@ static bool target_read(tb_device *dev, uint32_t id, uint8_t *rgba)
 
 static void target_destroy(tb_device *dev, uint32_t id)
 {
-	gl_state *s = S(dev);
-	gl_target *g = pool_get(&s->targets, id);
+	gl_target *g = pool_get(&S(dev)->targets, id);
 	if (!g)
 		return;
-	if (s->in_pass && s->pass_target == id) {
-		glBindFramebuffer(GL_FRAMEBUFFER, 0);
-		s->in_pass = false;
-	}
 	glDeleteFramebuffers(1, &g->fbo);
 	if (g->color_rb)
 		glDeleteRenderbuffers(1, &g->color_rb);
@@ -1183,10 +1058,7 @@ static void target_destroy(tb_device *dev, uint32_t id)
 static bool frame_begin(tb_device *dev)
 {
 	gl_state *s = S(dev);
-	if (s->in_frame)
-		return tb__device_fail(dev, "frame begin: a frame is already open");
 	gl_clear_errors();
-	s->in_frame = true;
 	s->timing = s->trusted_timer;
 	if (s->timing)
 		glBeginQuery(GL_TIME_ELAPSED, s->query);
@@ -1195,16 +1067,10 @@ static bool frame_begin(tb_device *dev)
 
 static bool pass_begin(tb_device *dev, uint32_t id, const float clear_rgba[4])
 {
-	gl_state *s = S(dev);
-	if (!s->in_frame)
-		return tb__device_fail(dev, "pass begin: outside a frame (call frame_begin first)");
-	if (s->in_pass)
-		return tb__device_fail(dev, "pass begin: the previous pass was not ended");
 	gl_target *g = get_target(dev, id, "pass begin");
 	if (!g)
 		return false;
-	static const float black[4] = { 0, 0, 0, 0 };
-	const float *c = clear_rgba ? clear_rgba : black;
+	const float *c = clear_rgba;
 	gl_clear_errors();
 	glBindFramebuffer(GL_FRAMEBUFFER, g->fbo);
 	glViewport(0, 0, g->width, g->height);
@@ -1214,32 +1080,9 @@ static bool pass_begin(tb_device *dev, uint32_t id, const float clear_rgba[4])
 	glClearColor(c[0], c[1], c[2], c[3]);
 	glClearDepth(1.0);
 	glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-	s->in_pass = true;
-	s->pass_target = id;
 	char what[64];
 	snprintf(what, sizeof what, "pass begin: render target %u", id);
 	return gl_ok(dev, what);
-}
-
-/* The texture and sampler of binding b (named `unit` in messages): both
- * exist and the texture is not the pass's render target. */
-static bool resolve_binding(tb_device *dev, const tb_binding *b, GLuint unit, const gl_target *pass, gl_texture **tex,
-			    gl_sampler **sampler)
-{
-	gl_state *s = S(dev);
-	gl_texture *t = pool_get(&s->textures, b->texture.id);
-	if (!t)
-		return tb__device_fail(dev, "draw: binding %u: texture %u does not exist", unit, b->texture.id);
-	gl_sampler *smp = pool_get(&s->samplers, b->sampler.id);
-	if (!smp)
-		return tb__device_fail(dev, "draw: binding %u: texture %u without a valid sampler (sampler %u)", unit,
-				       b->texture.id, b->sampler.id);
-	if (pass && pass->texture == b->texture.id)
-		return tb__device_fail(dev, "draw: binding %u: texture %u is also the pass's render target", unit,
-				       b->texture.id);
-	*tex = t;
-	*sampler = smp;
-	return true;
 }
 
 /* GL's one seamless-cube switch: 1 on, 0 off, -1 (no cube texture) off. */
@@ -1256,7 +1099,7 @@ static void set_seamless(gl_state *s, int seamless)
 }
 
 /* Levels base..base+count-1 of texture t, bound on the active unit, are
- * what it samples (checked by tb__draw_levels before). */
+ * what it samples (checked by render.c). */
 static void set_levels(const gl_texture *t, int base, int count)
 {
 	if (base != 0 || count != t->desc.levels) {
@@ -1267,12 +1110,12 @@ static void set_levels(const gl_texture *t, int base, int count)
 
 /* After a draw: the textures of bindings 0..n-1 (on units unit0 + i,
  * still bound) back to their whole level range. */
-static void reset_levels(gl_state *s, const tb_draw_desc *d, int n, GLuint unit0)
+static void reset_levels(gl_state *s, const tb__draw_call *d, int n, GLuint unit0)
 {
 	for (int i = 0; i < n; i++) {
-		const tb_level_range *r = &d->levels[i];
-		gl_texture *t = d->textures[i].texture.id ? pool_get(&s->textures, d->textures[i].texture.id) : NULL;
-		if (!t || (r->base == 0 && (r->count == 0 || r->count == t->desc.levels)))
+		const tb__draw_binding *b = &d->textures[i];
+		gl_texture *t = b->texture ? pool_get(&s->textures, b->texture) : NULL;
+		if (!t || (b->base == 0 && b->count == t->desc.levels))
 			continue;
 		glActiveTexture(GL_TEXTURE0 + unit0 + (GLuint)i);
 		glTexParameteri(t->target, GL_TEXTURE_BASE_LEVEL, 0);
@@ -1280,24 +1123,32 @@ static void reset_levels(gl_state *s, const tb_draw_desc *d, int n, GLuint unit0
 	}
 }
 
+/* The texture and sampler of binding b, looked up by their GL pools. */
+static bool resolve_binding(tb_device *dev, const tb__draw_binding *b, gl_texture **tex, gl_sampler **sampler)
+{
+	gl_state *s = S(dev);
+	*tex = pool_get(&s->textures, b->texture);
+	*sampler = pool_get(&s->samplers, b->sampler);
+	return (*tex && *sampler) ||
+	       tb__device_fail(dev, "draw: internal error: GL texture %u / sampler %u does not exist", b->texture,
+			       b->sampler);
+}
+
 /* Binds the draw's textures and samplers to units 1..; sets the seamless
  * switch from the cube samplers and each binding's level range. Every
- * binding is checked before any state changes. */
-static bool bind_textures(tb_device *dev, const tb_draw_desc *d, const gl_target *pass)
+ * binding is resolved before any state changes. */
+static bool bind_textures(tb_device *dev, const tb__draw_call *d)
 {
 	gl_state *s = S(dev);
 	int seamless = -1; /* -1: no cube texture */
 	int seamless_from = 0;
 	gl_texture *tex[TB_MAX_TEXTURES] = { 0 };
 	gl_sampler *smp[TB_MAX_TEXTURES] = { 0 };
-	int base[TB_MAX_TEXTURES], count[TB_MAX_TEXTURES];
 	for (int i = 0; i < TB_MAX_TEXTURES; i++) {
-		const tb_binding *b = &d->textures[i];
 		GLuint unit = (GLuint)(1 + i);
-		if (!b->texture.id)
+		if (!d->textures[i].texture)
 			continue;
-		if (!resolve_binding(dev, b, unit, pass, &tex[i], &smp[i]) ||
-		    !tb__draw_levels(dev, d, i, tex[i]->desc.levels, &base[i], &count[i]))
+		if (!resolve_binding(dev, &d->textures[i], &tex[i], &smp[i]))
 			return false;
 		if (tex[i]->target == GL_TEXTURE_CUBE_MAP) {
 			int want = smp[i]->seamless ? 1 : 0;
@@ -1322,17 +1173,19 @@ static bool bind_textures(tb_device *dev, const tb_draw_desc *d, const gl_target
 		glBindTexture(t->target == GL_TEXTURE_CUBE_MAP ? GL_TEXTURE_2D : GL_TEXTURE_CUBE_MAP, 0);
 		glBindTexture(t->target, t->name);
 		glBindSampler(unit, smp[i]->name);
-		set_levels(t, base[i], count[i]);
+		set_levels(t, d->textures[i].base, d->textures[i].count);
 	}
 	set_seamless(s, seamless);
 	return true;
 }
 
-/* Copies the uniforms into the next slot of the ring and binds it at 0. */
-static void bind_uniforms(gl_state *s, const tb_draw_desc *d, const gl_program *p)
+/* Copies the uniforms into the next slot of the ring, zero up to the
+ * block's size, and binds it at 0. */
+static void bind_uniforms(gl_state *s, const tb__draw_call *d, const gl_program *p)
 {
 	size_t size = d->uniforms ? d->uniforms_size : 0;
-	size_t bind = size > (size_t)p->block_size ? size : (size_t)p->block_size;
+	size_t block = d->block_size > (size_t)p->block_size ? d->block_size : (size_t)p->block_size;
+	size_t bind = size > block ? size : block;
 	if (bind == 0)
 		return;
 	bind = (bind + 15) / 16 * 16;
@@ -1361,7 +1214,7 @@ static void bind_uniforms(gl_state *s, const tb_draw_desc *d, const gl_program *
 
 /* Depth and blend state of program p, then the draw call itself (the
  * program's VAO is bound, its vertex arrays set). */
-static void raster_and_draw(const tb_draw_desc *d, const gl_program *p, const gl_buffer *ib)
+static void raster_and_draw(const tb__draw_call *d, const gl_program *p, const gl_buffer *ib)
 {
 	if (p->desc.depth_test) {
 		glEnable(GL_DEPTH_TEST);
@@ -1388,10 +1241,10 @@ static void raster_and_draw(const tb_draw_desc *d, const gl_program *p, const gl
 
 /* An all-zero matrix (the field left unset) means identity: a zero matrix
  * would collapse every vertex onto one point. */
-static const GLfloat *matrix_or_identity(const float m[16])
+static const GLfloat *matrix_or_identity(const float *m)
 {
 	static const GLfloat identity[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
-	for (int i = 0; i < 16; i++)
+	for (int i = 0; m && i < 16; i++)
 		if (m[i] != 0)
 			return m;
 	return identity;
@@ -1402,20 +1255,14 @@ static const GLfloat *matrix_or_identity(const float m[16])
  * on unit 0 with its sampler, the program's texture environment and texgen;
  * lighting off. Everything switched on here is switched off again before
  * returning, so shader draws are unaffected. */
-static bool draw_fixed(tb_device *dev, const tb_draw_desc *d, const gl_program *p, const gl_buffer *vb,
-		       const gl_buffer *ib, const gl_target *pass)
+static bool draw_fixed(tb_device *dev, const tb__draw_call *d, const gl_program *p, const gl_buffer *vb,
+		       const gl_buffer *ib)
 {
 	gl_state *s = S(dev);
 	const tb_fixed_desc *f = &p->desc.fixed;
-	for (int i = 1; i < TB_MAX_TEXTURES; i++)
-		if (d->textures[i].texture.id)
-			return tb__device_fail(dev, "draw %s: fixed-function programs sample textures[0] only (unit 0); "
-						    "textures[%d] is set", p->label, i);
 	gl_texture *t = NULL;
 	gl_sampler *smp = NULL;
-	int base = 0, count = 0;
-	if (d->textures[0].texture.id && (!resolve_binding(dev, &d->textures[0], 0, pass, &t, &smp) ||
-					  !tb__draw_levels(dev, d, 0, t->desc.levels, &base, &count)))
+	if (d->textures[0].texture && !resolve_binding(dev, &d->textures[0], &t, &smp))
 		return false;
 	set_seamless(s, t && t->target == GL_TEXTURE_CUBE_MAP ? smp->seamless : -1);
 	glUseProgram(0);
@@ -1476,7 +1323,7 @@ static bool draw_fixed(tb_device *dev, const tb_draw_desc *d, const gl_program *
 		};
 		glBindTexture(t->target == GL_TEXTURE_CUBE_MAP ? GL_TEXTURE_2D : GL_TEXTURE_CUBE_MAP, 0);
 		glBindTexture(t->target, t->name);
-		set_levels(t, base, count);
+		set_levels(t, d->textures[0].base, d->textures[0].count);
 		glBindSampler(0, smp->name);
 		glEnable(t->target);
 		glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, env_modes[f->texenv]);
@@ -1532,44 +1379,19 @@ static bool draw_fixed(tb_device *dev, const tb_draw_desc *d, const gl_program *
 	return gl_ok(dev, what);
 }
 
-static bool draw(tb_device *dev, const tb_draw_desc *d)
+static bool draw(tb_device *dev, const tb__draw_call *d)
 {
 	gl_state *s = S(dev);
-	if (!s->in_pass)
-		return tb__device_fail(dev, "draw: outside a pass (call pass_begin first)");
-	gl_program *p = pool_get(&s->programs, d->program.id);
-	if (!p)
-		return tb__device_fail(dev, "draw: program %u does not exist", d->program.id);
-	gl_buffer *vb = pool_get(&s->buffers, d->vertices.id);
-	if (!vb || vb->type != TB_BUFFER_VERTEX)
-		return tb__device_fail(dev, "draw %s: buffer %u is not a vertex buffer", p->label, d->vertices.id);
-	gl_buffer *ib = NULL;
-	if (d->indices.id) {
-		ib = pool_get(&s->buffers, d->indices.id);
-		if (!ib || ib->type != TB_BUFFER_INDEX)
-			return tb__device_fail(dev, "draw %s: buffer %u is not an index buffer", p->label, d->indices.id);
-	}
-	if (d->first < 0 || d->count < 0)
-		return tb__device_fail(dev, "draw %s: first %d, count %d", p->label, d->first, d->count);
-	size_t vertices = p->desc.stride > 0 ? vb->size / (size_t)p->desc.stride : SIZE_MAX;
-	size_t limit = ib ? ib->size / 4 : vertices;
-	if ((size_t)d->first + (size_t)d->count > limit)
-		return tb__device_fail(dev, "draw %s: %s %d..%d past the end of buffer '%s' (%zu)", p->label,
-				       ib ? "indices" : "vertices", d->first, d->first + d->count - 1,
-				       ib ? ib->label : vb->label, limit);
-	if (ib) {
-		for (int i = d->first; i < d->first + d->count; i++)
-			if (ib->indices[i] >= vertices)
-				return tb__device_fail(dev, "draw %s: index %u at %d is past the %zu vertices of '%s'",
-						       p->label, ib->indices[i], i, vertices, vb->label);
-	}
-	if (d->count == 0)
-		return true;
-	gl_target *pass = pool_get(&s->targets, s->pass_target);
+	gl_program *p = pool_get(&s->programs, d->program);
+	gl_buffer *vb = pool_get(&s->buffers, d->vertices);
+	gl_buffer *ib = d->indices ? pool_get(&s->buffers, d->indices) : NULL;
+	if (!p || !vb || (d->indices && !ib))
+		return tb__device_fail(dev, "draw: internal error: GL program %u / buffers %u, %u do not exist",
+				       d->program, d->vertices, d->indices);
 	gl_clear_errors();
 	if (p->fixed)
-		return draw_fixed(dev, d, p, vb, ib, pass);
-	if (!bind_textures(dev, d, pass))
+		return draw_fixed(dev, d, p, vb, ib);
+	if (!bind_textures(dev, d))
 		return false;
 	glUseProgram(p->program);
 	bind_uniforms(s, d, p);
@@ -1590,11 +1412,6 @@ static bool draw(tb_device *dev, const tb_draw_desc *d)
 
 static bool pass_end(tb_device *dev)
 {
-	gl_state *s = S(dev);
-	if (!s->in_pass)
-		return tb__device_fail(dev, "pass end: no pass is open");
-	s->in_pass = false;
-	s->pass_target = 0;
 	glBindFramebuffer(GL_FRAMEBUFFER, 0);
 	return gl_ok(dev, "pass end");
 }
@@ -1603,11 +1420,6 @@ static bool frame_end(tb_device *dev, double *gpu_ms)
 {
 	gl_state *s = S(dev);
 	*gpu_ms = -1;
-	if (!s->in_frame)
-		return tb__device_fail(dev, "frame end: no frame is open");
-	if (s->in_pass)
-		return tb__device_fail(dev, "frame end: pass not ended");
-	s->in_frame = false;
 	if (s->timing)
 		glEndQuery(GL_TIME_ELAPSED);
 	glFinish();

@@ -1,10 +1,12 @@
 /* backend_null.c - a backend that draws nothing, for testing the harness on
  * any machine (sokol_gfx's dummy backend).
  *
- * Objects get ids and are checked like real ones; textures keep what was
+ * Every call is checked by render.c as on the other backends (call order,
+ * handles, ranges, bindings, uniform sizes; shaders are compiled there for
+ * reflection), so only what it keeps is here: textures keep what was
  * uploaded so reads return it (RGB8 ones with alpha 255, as they sample);
  * a target holds the colour of its last clear, and draws leave it
- * unchanged (they check their bindings' textures and level ranges). Capabilities are a fixed, plausible set.
+ * unchanged. Capabilities are a fixed, plausible set.
  * Generated mipmaps are box filtered level by level (tb_mip_box_level).
  *
  * Test-only defect: with the environment variable TB_NULL_MIPGEN=pick,
@@ -13,7 +15,7 @@
  * control of the mipmap_auto judge (tests/mipmaps.sh). Never set it
  * outside tests.
  */
-#include "render.h"
+#include "render_impl.h"
 #include "ref/mipgen.h"
 
 #include <stdlib.h>
@@ -37,7 +39,6 @@ typedef struct null_state {
 	null_texture tex[NULL_MAX_OBJECTS];
 	null_target target[NULL_MAX_OBJECTS];
 	uint32_t next_id;
-	uint32_t pass_target;
 } null_state;
 
 static null_state *st(tb_device *dev)
@@ -87,7 +88,8 @@ static void null_close(tb_device *dev)
 	dev->impl = NULL;
 }
 
-/* Ids 1..NULL_MAX_OBJECTS index the slot arrays directly. */
+/* Ids 1..NULL_MAX_OBJECTS index the slot arrays directly; render.c hands
+ * in only ids this backend gave out and has not destroyed. */
 static uint32_t take_slot(tb_device *dev, bool *used_flags, size_t stride)
 {
 	for (uint32_t i = 0; i < NULL_MAX_OBJECTS; i++) {
@@ -119,15 +121,6 @@ static uint32_t null_texture_create(tb_device *dev, const tb_texture_desc *desc)
 	return id;
 }
 
-static bool check_face_level(tb_device *dev, const null_texture *t, int face, int level)
-{
-	int faces = t->desc.type == TB_TEXTURE_CUBE ? 6 : 1;
-	if (face < 0 || face >= faces || level < 0 || level >= t->desc.levels)
-		return tb__device_fail(dev, "null backend: face %d level %d out of range (faces 0..%d, levels 0..%d)",
-				       face, level, faces - 1, t->desc.levels - 1);
-	return true;
-}
-
 static size_t level_bytes(const null_texture *t, int level)
 {
 	return (size_t)tb_level_size(t->desc.width, level) * (size_t)tb_level_size(t->desc.height, level) * 4;
@@ -136,7 +129,7 @@ static size_t level_bytes(const null_texture *t, int level)
 static bool null_texture_upload(tb_device *dev, uint32_t id, int face, int level, const uint8_t *rgba)
 {
 	null_texture *t = get_tex(dev, id);
-	if (!t || !check_face_level(dev, t, face, level))
+	if (!t)
 		return false;
 	size_t n = level_bytes(t, level);
 	if (!t->data[face][level] && !(t->data[face][level] = malloc(n)))
@@ -155,8 +148,6 @@ static bool null_texture_generate_mipmaps(tb_device *dev, uint32_t id)
 	null_texture *t = get_tex(dev, id);
 	if (!t)
 		return false;
-	if (st(dev)->pass_target)
-		return tb__device_fail(dev, "null backend: texture %u: generate mipmaps inside a pass", id);
 	const char *mode = getenv("TB_NULL_MIPGEN");
 	bool pick = mode && strcmp(mode, "pick") == 0;
 	int faces = t->desc.type == TB_TEXTURE_CUBE ? 6 : 1;
@@ -180,7 +171,7 @@ static bool null_texture_generate_mipmaps(tb_device *dev, uint32_t id)
 static bool null_texture_read(tb_device *dev, uint32_t id, int face, int level, uint8_t *rgba)
 {
 	null_texture *t = get_tex(dev, id);
-	if (!t || !check_face_level(dev, t, face, level))
+	if (!t)
 		return false;
 	if (!t->data[face][level])
 		return tb__device_fail(dev, "null backend: texture %u face %d level %d was never uploaded", id, face,
@@ -213,9 +204,9 @@ static uint32_t null_buffer_create(tb_device *dev, const tb_buffer_desc *desc)
 	return null_new_id(dev);
 }
 
-static uint32_t null_program_create(tb_device *dev, const tb_program_desc *desc, const char *vs, const char *fs)
+static uint32_t null_program_create(tb_device *dev, const tb_program_desc *desc, const tb__shader_code *code)
 {
-	(void)desc, (void)vs, (void)fs;
+	(void)desc, (void)code;
 	return null_new_id(dev);
 }
 
@@ -224,17 +215,10 @@ static void null_forget(tb_device *dev, uint32_t id)
 	(void)dev, (void)id;
 }
 
-static uint32_t null_target_create(tb_device *dev, const tb_target_desc *desc)
+static uint32_t null_target_create(tb_device *dev, const tb__target_call *desc)
 {
 	null_state *s = st(dev);
 	int w = desc->width, h = desc->height;
-	if (desc->texture.id) {
-		null_texture *t = get_tex(dev, desc->texture.id);
-		if (!t)
-			return 0;
-		w = tb_level_size(t->desc.width, desc->level);
-		h = tb_level_size(t->desc.height, desc->level);
-	}
 	uint32_t id = take_slot(dev, &s->target[0].used, sizeof s->target[0]);
 	if (!id)
 		return 0;
@@ -295,31 +279,19 @@ static bool null_pass_begin(tb_device *dev, uint32_t target, const float clear[4
 	}
 	for (size_t i = 0; i < (size_t)t->width * (size_t)t->height; i++)
 		memcpy(&t->rgba[i * 4], c, 4);
-	st(dev)->pass_target = target;
 	return true;
 }
 
-/* Draws nothing, but checks what a real backend would: the pass, and each
- * binding's texture and level range. */
-static bool null_draw(tb_device *dev, const tb_draw_desc *desc)
+/* Draws nothing (render.c has checked it as for any backend). */
+static bool null_draw(tb_device *dev, const tb__draw_call *call)
 {
-	if (!st(dev)->pass_target)
-		return tb__device_fail(dev, "null backend: draw outside a pass");
-	for (int i = 0; i < TB_MAX_TEXTURES; i++) {
-		const tb_binding *b = &desc->textures[i];
-		int base, count;
-		if (!b->texture.id)
-			continue;
-		null_texture *t = get_tex(dev, b->texture.id);
-		if (!t || !tb__draw_levels(dev, desc, i, t->desc.levels, &base, &count))
-			return false;
-	}
+	(void)dev, (void)call;
 	return true;
 }
 
 static bool null_pass_end(tb_device *dev)
 {
-	st(dev)->pass_target = 0;
+	(void)dev;
 	return true;
 }
 

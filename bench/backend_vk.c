@@ -12,9 +12,12 @@
  *   and later sampling and transfers after it, so a texture rendered into can
  *   be sampled (or mipmapped) later in the same frame.
  * - Uploads and readbacks use their own command buffer, submitted and waited
- *   at once; they are refused inside a frame, where their order against the
- *   frame's recorded commands would differ from GL's. Mipmap generation inside
- *   a frame is recorded into the frame (dynamic cube maps).
+ *   at once; render.c refuses them inside a frame (on every backend), where
+ *   their order against the frame's recorded commands would differ from GL's.
+ *   Mipmap generation inside a frame is recorded into the frame (dynamic cube
+ *   maps).
+ * - Calls arrive checked by render.c (call order, handles, ranges, bindings,
+ *   uniform sizes: render_impl.h); programs arrive compiled to SPIR-V there.
  * - Per draw, the uniforms are copied into a host-visible ring and a fresh
  *   descriptor set is written, from pools reset at every frame_begin.
  * - Objects live in small growable pools indexed by handle id (0 invalid).
@@ -23,7 +26,7 @@
  *   everywhere; render-target views keep the identity swizzle (attachments
  *   require it).
  */
-#include "render.h"
+#include "render_impl.h"
 
 #include <vulkan/vulkan.h>
 
@@ -121,8 +124,7 @@ typedef struct {
 	VkDeviceSize ring_used;
 	vk_tex dummy; /* 1x1, bound to unused texture slots */
 	VkSampler default_smp;
-	bool in_frame;
-	uint32_t pass_target; /* target of the open pass, 0 when none */
+	bool in_frame; /* mipmap generation is recorded into the frame */
 	pool textures, samplers, buffers, programs, targets;
 } vk_state;
 
@@ -170,7 +172,7 @@ static void *slot_get(tb_device *dev, pool *p, uint32_t id)
 {
 	void *s = slot_find(p, id);
 	if (!s)
-		tb__device_fail(dev, "%s %u is not a live handle", p->what, id);
+		tb__device_fail(dev, "internal error: Vulkan %s %u does not exist", p->what, id);
 	return s;
 }
 
@@ -321,13 +323,6 @@ static bool submit_wait(tb_device *dev, VkCommandBuffer cb, const char *what)
 	       ok(dev, vkResetFences(v->dev, 1, &v->fence), "vkResetFences for %s", what);
 }
 
-static bool outside_frame(tb_device *dev, const char *what)
-{
-	vk_state *v = dev->impl;
-	return !v->in_frame ||
-	       tb__device_fail(dev, "%s: not allowed between frame_begin and frame_end on Vulkan", what);
-}
-
 static bool staging_fit(tb_device *dev, VkDeviceSize size)
 {
 	vk_state *v = dev->impl;
@@ -432,10 +427,6 @@ static uint32_t vk_texture_create(tb_device *dev, const tb_texture_desc *d)
 	char what[160];
 	uint32_t id = 0;
 	snprintf(what, sizeof what, "texture '%s'", d->label ? d->label : "");
-	if (d->format != TB_FORMAT_RGBA8 && d->format != TB_FORMAT_RGB8) {
-		tb__device_fail(dev, "%s: unknown format %d", what, (int)d->format);
-		return 0;
-	}
 	vk_tex *t = slot_new(dev, &v->textures, &id);
 	if (t && !tex_init(dev, t, d->width, d->height, d->levels, d->type == TB_TEXTURE_CUBE,
 			   d->format == TB_FORMAT_RGB8, what)) {
@@ -445,19 +436,11 @@ static uint32_t vk_texture_create(tb_device *dev, const tb_texture_desc *d)
 	return id;
 }
 
-static bool check_sub(tb_device *dev, const vk_tex *t, int face, int level, const char *what)
-{
-	if (face >= 0 && face < t->layers && level >= 0 && level < t->levels)
-		return true;
-	return tb__device_fail(dev, "%s: face %d level %d out of range (%d faces, %d levels)", what, face, level,
-			       t->layers, t->levels);
-}
-
 static bool vk_texture_upload(tb_device *dev, uint32_t id, int face, int level, const uint8_t *rgba)
 {
 	vk_state *v = dev->impl;
 	vk_tex *t = slot_get(dev, &v->textures, id);
-	if (!t || !check_sub(dev, t, face, level, "texture upload") || !outside_frame(dev, "texture upload"))
+	if (!t)
 		return false;
 	uint32_t w = (uint32_t)tb_level_size(t->w, level), h = (uint32_t)tb_level_size(t->h, level);
 	if (!staging_fit(dev, (VkDeviceSize)w * h * 4))
@@ -479,7 +462,7 @@ static bool image_read(tb_device *dev, VkImage img, int face, int level, int w, 
 {
 	vk_state *v = dev->impl;
 	size_t bytes = (size_t)w * (size_t)h * 4;
-	if (!outside_frame(dev, what) || !staging_fit(dev, bytes))
+	if (!staging_fit(dev, bytes))
 		return false;
 	VkCommandBuffer cb = once_begin(dev, what);
 	if (!cb)
@@ -512,8 +495,7 @@ static bool vk_texture_read(tb_device *dev, uint32_t id, int face, int level, ui
 	vk_state *v = dev->impl;
 	vk_tex *t = slot_get(dev, &v->textures, id);
 	int w = t ? tb_level_size(t->w, level) : 0, h = t ? tb_level_size(t->h, level) : 0;
-	if (!t || !check_sub(dev, t, face, level, "texture read") ||
-	    !image_read(dev, t->image, face, level, w, h, rgba, "texture read"))
+	if (!t || !image_read(dev, t->image, face, level, w, h, rgba, "texture read"))
 		return false;
 	if (t->rgb)
 		force_alpha(rgba, (size_t)w * (size_t)h);
@@ -534,8 +516,6 @@ static bool vk_texture_generate_mipmaps(tb_device *dev, uint32_t id)
 	if ((fp.optimalTilingFeatures & need) != need)
 		return tb__device_unsupported(dev, "generate mipmaps: R8G8B8A8_UNORM lacks linear blits here (features 0x%x)",
 				       (unsigned)fp.optimalTilingFeatures);
-	if (v->pass_target)
-		return tb__device_fail(dev, "generate mipmaps: not allowed inside a pass");
 	VkCommandBuffer cb = v->in_frame ? v->frame_cb : once_begin(dev, "generate mipmaps");
 	if (!cb)
 		return false;
@@ -680,22 +660,6 @@ static uint32_t vk_buffer_create(tb_device *dev, const tb_buffer_desc *d)
 
 /* --- programs ------------------------------------------------------------- */
 
-/* The source with `defines` inserted after the #version line and a #line
- * directive that keeps the compiler's line numbers those of the file. */
-static char *with_defines(const char *src, const char *defines)
-{
-	const char *ver = strstr(src, "#version");
-	const char *eol = ver ? strchr(ver, '\n') : NULL;
-	size_t head = eol ? (size_t)(eol + 1 - src) : 0, n = strlen(src) + strlen(defines) + 32;
-	int line = 1;
-	for (size_t i = 0; i < head; i++)
-		line += src[i] == '\n';
-	char *out = malloc(n);
-	if (out)
-		snprintf(out, n, "%.*s%s\n#line %d\n%s", (int)head, src, defines, line, src + head);
-	return out;
-}
-
 static void vk_program_destroy(tb_device *dev, uint32_t id)
 {
 	vk_state *v = dev->impl;
@@ -706,35 +670,27 @@ static void vk_program_destroy(tb_device *dev, uint32_t id)
 	}
 }
 
-static uint32_t vk_program_create(tb_device *dev, const tb_program_desc *d, const char *vs_src, const char *fs_src)
+/* From the SPIR-V render.c compiled (Vulkan flavour, defines included). */
+static uint32_t vk_program_create(tb_device *dev, const tb_program_desc *d, const tb__shader_code *code)
 {
 	vk_state *v = dev->impl;
-	const char *srcs[2] = { vs_src, fs_src };
+	const uint32_t *spv[2] = { code->vs_spirv, code->fs_spirv };
+	size_t words[2] = { code->vs_words, code->fs_words };
 	VkShaderModule mods[2] = { VK_NULL_HANDLE, VK_NULL_HANDLE };
 	VkPipelineShaderStageCreateInfo stages[2];
 	VkVertexInputAttributeDescription attrs[TB_MAX_ATTRIBS];
 	static const VkFormat formats[4] = { VK_FORMAT_R32_SFLOAT, VK_FORMAT_R32G32_SFLOAT, VK_FORMAT_R32G32B32_SFLOAT,
 					     VK_FORMAT_R32G32B32A32_SFLOAT };
 	uint32_t id = 0, nattr = 0;
-	char err[TB_ERR_LEN];
 	VkPipeline pipe = VK_NULL_HANDLE;
+	if (!spv[0] || !spv[1]) {
+		tb__device_fail(dev, "program '%s/%s': no SPIR-V (fixed function is GL's only)", d->technique, d->name);
+		return 0;
+	}
 	for (int i = 0; i < 2; i++) {
-		char *text = d->defines ? with_defines(srcs[i], d->defines) : NULL;
-		size_t words = 0;
-		uint32_t *spv = NULL;
-		if (d->defines && !text)
-			snprintf(err, sizeof err, "out of memory");
-		else
-			spv = tb__glsl_to_spirv(i ? 'f' : 'v', text ? text : srcs[i], true, &words, err, sizeof err);
-		free(text);
-		if (!spv) {
-			tb__device_fail(dev, "program '%s/%s': %s", d->technique, d->name, err);
-			goto done;
-		}
 		VkShaderModuleCreateInfo mi = { .sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO,
-						.codeSize = words * sizeof *spv, .pCode = spv };
+						.codeSize = words[i] * sizeof *spv[i], .pCode = spv[i] };
 		VkResult r = vkCreateShaderModule(v->dev, &mi, NULL, &mods[i]);
-		free(spv);
 		if (!ok(dev, r, "vkCreateShaderModule for program '%s/%s'", d->technique, d->name))
 			goto done;
 		stages[i] = (VkPipelineShaderStageCreateInfo){
@@ -745,11 +701,6 @@ static uint32_t vk_program_create(tb_device *dev, const tb_program_desc *d, cons
 	}
 	for (; nattr < TB_MAX_ATTRIBS && d->attribs[nattr].components; nattr++) {
 		const tb_vertex_attrib *a = &d->attribs[nattr];
-		if (a->components < 1 || a->components > 4 || a->location < 0 || a->offset < 0) {
-			tb__device_fail(dev, "program '%s/%s': attribute %u has %d components at location %d offset %d",
-					d->technique, d->name, nattr, a->components, a->location, a->offset);
-			goto done;
-		}
 		attrs[nattr] = (VkVertexInputAttributeDescription){ (uint32_t)a->location, 0, formats[a->components - 1],
 								    (uint32_t)a->offset };
 	}
@@ -826,22 +777,21 @@ static void vk_target_destroy(tb_device *dev, uint32_t id)
 	t->used = false;
 }
 
-static uint32_t vk_target_create(tb_device *dev, const tb_target_desc *d)
+static uint32_t vk_target_create(tb_device *dev, const tb__target_call *d)
 {
 	vk_state *v = dev->impl;
 	vk_tex *tex = NULL;
 	uint32_t id = 0;
-	if (d->texture.id &&
-	    (!(tex = slot_get(dev, &v->textures, d->texture.id)) || !check_sub(dev, tex, d->face, d->level, "render target")))
+	if (d->texture && !(tex = slot_get(dev, &v->textures, d->texture)))
 		return 0;
 	vk_target *t = slot_new(dev, &v->targets, &id);
 	if (!t)
 		return 0;
-	t->tex = d->texture.id;
-	t->face = tex ? d->face : 0;
-	t->level = tex ? d->level : 0;
-	t->w = tex ? tb_level_size(tex->w, d->level) : d->width;
-	t->h = tex ? tb_level_size(tex->h, d->level) : d->height;
+	t->tex = d->texture;
+	t->face = d->face;
+	t->level = d->level;
+	t->w = d->width;
+	t->h = d->height;
 	if (!tex && !tex_init(dev, &t->own, t->w, t->h, 1, false, false, "render target"))
 		goto fail;
 	VkImageCreateInfo ci = { .sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO, .imageType = VK_IMAGE_TYPE_2D,
@@ -887,8 +837,6 @@ static bool vk_frame_begin(tb_device *dev)
 	vk_state *v = dev->impl;
 	VkCommandBufferBeginInfo bi = { .sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO,
 					.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT };
-	if (v->in_frame)
-		return tb__device_fail(dev, "frame begin: a frame is already open");
 	for (uint32_t i = 0; i < v->npools; i++)
 		if (!ok(dev, vkResetDescriptorPool(v->dev, v->pools[i], 0), "vkResetDescriptorPool"))
 			return false;
@@ -910,11 +858,8 @@ static bool vk_pass_begin(tb_device *dev, uint32_t id, const float c[4])
 	vk_target *t = slot_get(dev, &v->targets, id);
 	if (!t)
 		return false;
-	if (!v->in_frame || v->pass_target)
-		return tb__device_fail(dev, "pass begin: needs an open frame and no open pass");
 	VkClearValue clear[2] = { { .color.float32 = { 0, 0, 0, 0 } }, { .depthStencil = { 1, 0 } } };
-	if (c)
-		memcpy(clear[0].color.float32, c, sizeof clear[0].color.float32);
+	memcpy(clear[0].color.float32, c, sizeof clear[0].color.float32);
 	VkRect2D area = { { 0, 0 }, { (uint32_t)t->w, (uint32_t)t->h } };
 	VkRenderPassBeginInfo bi = { .sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO, .renderPass = v->pass,
 				     .framebuffer = t->fb, .renderArea = area, .clearValueCount = 2,
@@ -924,7 +869,6 @@ static bool vk_pass_begin(tb_device *dev, uint32_t id, const float c[4])
 	vkCmdBeginRenderPass(v->frame_cb, &bi, VK_SUBPASS_CONTENTS_INLINE);
 	vkCmdSetViewport(v->frame_cb, 0, 1, &vp);
 	vkCmdSetScissor(v->frame_cb, 0, 1, &area);
-	v->pass_target = id;
 	return true;
 }
 
@@ -967,29 +911,23 @@ static VkDescriptorSet set_alloc(tb_device *dev)
 	}
 }
 
-static bool vk_draw(tb_device *dev, const tb_draw_desc *d)
+static bool vk_draw(tb_device *dev, const tb__draw_call *d)
 {
 	vk_state *v = dev->impl;
 	VkDescriptorImageInfo img[TB_MAX_TEXTURES];
-	if (!v->pass_target)
-		return tb__device_fail(dev, "draw: no open pass");
-	vk_prog *p = slot_get(dev, &v->programs, d->program.id);
-	vk_bufobj *vb = p ? slot_get(dev, &v->buffers, d->vertices.id) : NULL;
-	vk_bufobj *ib = vb && d->indices.id ? slot_get(dev, &v->buffers, d->indices.id) : NULL;
-	if (!vb || (d->indices.id && !ib))
+	vk_prog *p = slot_get(dev, &v->programs, d->program);
+	vk_bufobj *vb = p ? slot_get(dev, &v->buffers, d->vertices) : NULL;
+	vk_bufobj *ib = vb && d->indices ? slot_get(dev, &v->buffers, d->indices) : NULL;
+	if (!vb || (d->indices && !ib))
 		return false;
-	if (d->first < 0 || d->count < 0 || (ib && ((VkDeviceSize)d->first + (VkDeviceSize)d->count) * 4 > ib->b.size))
-		return tb__device_fail(dev, "draw: indices %d + %d out of range", d->first, d->count);
 	for (int i = 0; i < TB_MAX_TEXTURES; i++) {
-		const tb_binding *b = &d->textures[i];
-		vk_tex *t = b->texture.id ? slot_get(dev, &v->textures, b->texture.id) : &v->dummy;
-		vk_smp *s = b->sampler.id ? slot_get(dev, &v->samplers, b->sampler.id) : NULL;
-		int base = 0, count = 1;
+		const tb__draw_binding *b = &d->textures[i];
+		vk_tex *t = b->texture ? slot_get(dev, &v->textures, b->texture) : &v->dummy;
+		vk_smp *s = b->texture ? slot_get(dev, &v->samplers, b->sampler) : NULL;
 		VkImageView view = t ? t->view : VK_NULL_HANDLE;
-		if (!t || (b->sampler.id && !s))
+		if (!t || (b->texture && !s))
 			return false;
-		if (b->texture.id && (!tb__draw_levels(dev, d, i, t->levels, &base, &count) ||
-				      !tex_range_view(dev, t, base, count, &view)))
+		if (b->texture && !tex_range_view(dev, t, b->base, b->count, &view))
 			return false;
 		img[i] = (VkDescriptorImageInfo){ s ? s->smp : v->default_smp, view, SHADER_READ };
 	}
@@ -998,9 +936,12 @@ static bool vk_draw(tb_device *dev, const tb_draw_desc *d)
 	if (off + TB_MAX_UNIFORM_BYTES > v->ring.size)
 		return tb__device_fail(dev, "draw: the %u-byte uniform ring is full: too many draws in one frame",
 				       RING_BYTES);
+	/* The block as GL gets it: the draw's bytes, then zeros to the block's size. */
 	if (d->uniforms_size)
 		memcpy((char *)v->ring.map + off, d->uniforms, d->uniforms_size);
-	v->ring_used = off + d->uniforms_size;
+	if (d->block_size > d->uniforms_size)
+		memset((char *)v->ring.map + off + d->uniforms_size, 0, d->block_size - d->uniforms_size);
+	v->ring_used = off + (d->block_size > d->uniforms_size ? d->block_size : d->uniforms_size);
 	VkDescriptorSet set = set_alloc(dev);
 	if (!set)
 		return false;
@@ -1031,10 +972,7 @@ static bool vk_draw(tb_device *dev, const tb_draw_desc *d)
 static bool vk_pass_end(tb_device *dev)
 {
 	vk_state *v = dev->impl;
-	if (!v->pass_target)
-		return tb__device_fail(dev, "pass end: no open pass");
 	vkCmdEndRenderPass(v->frame_cb); /* leaves the colour image in SHADER_READ */
-	v->pass_target = 0;
 	return true;
 }
 
@@ -1042,8 +980,6 @@ static bool vk_frame_end(tb_device *dev, double *gpu_ms)
 {
 	vk_state *v = dev->impl;
 	uint64_t ts[2];
-	if (!v->in_frame || v->pass_target)
-		return tb__device_fail(dev, "frame end: needs an open frame with its pass ended");
 	if (v->queries)
 		vkCmdWriteTimestamp(v->frame_cb, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, v->queries, 1);
 	v->in_frame = false;
@@ -1363,7 +1299,7 @@ static bool vk_open(tb_device *dev, const tb_device_opts *opts)
 }
 
 const tb_backend_ops tb__vk_ops = {
-	.name = "vk", .open = vk_open, .close = vk_close, .texture_create = vk_texture_create,
+	.name = "vk", .spirv_vulkan = true, .open = vk_open, .close = vk_close, .texture_create = vk_texture_create,
 	.texture_upload = vk_texture_upload, .texture_generate_mipmaps = vk_texture_generate_mipmaps,
 	.texture_read = vk_texture_read, .texture_destroy = vk_texture_destroy, .sampler_create = vk_sampler_create,
 	.sampler_destroy = vk_sampler_destroy, .buffer_create = vk_buffer_create, .buffer_destroy = vk_buffer_destroy,

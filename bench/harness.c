@@ -366,7 +366,7 @@ void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_
 {
 	memset(r, 0, sizeof *r);
 	r->c = c;
-	r->backend = dev->backend_name;
+	r->backend = tb_device_backend_name(dev);
 	r->status = TB_STATUS_INTERNAL_ERROR;
 	int w = cfg->width, h = cfg->height;
 	size_t bytes = (size_t)w * (size_t)h * 4;
@@ -388,7 +388,7 @@ void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_
 		fail_case(r, status_of(res), env.reason);
 		goto out;
 	}
-	dev->error_unsupported = false;
+	tb_device_clear_error(dev);
 	res = c->tech->create(state, dev, &env);
 	created = true;
 	if (res == TB_ERROR && tb_device_error_unsupported(dev))

@@ -12,8 +12,36 @@
  *   ...
  *   tb_device_close(dev);
  *
- * Ownership: whoever creates destroys; destroying an invalid (id 0) handle is a
- * no-op. A failed create returns id 0 and leaves the reason in tb_device_error().
+ * Ownership: whoever creates destroys; destroying an invalid (id 0) or an
+ * already destroyed handle is a no-op. A failed create or call returns 0 /
+ * false and leaves the reason in tb_device_error().
+ *
+ * Handles: a slot index and the slot's generation packed in the id (as
+ * sokol_gfx does), so a handle used after its object was destroyed, even
+ * once its slot holds a new object, fails with a message naming the kind of
+ * object instead of reaching the new one.
+ *
+ * Validation (render.c, the same checks and messages on every backend, one
+ * O(1) look-up per handle; nothing walks indices or texels in a frame):
+ * - Call order: frame_begin, then passes (pass_begin, draws, pass_end),
+ *   then frame_end. Uploads and reads (tb_texture_upload, tb_texture_read,
+ *   tb_target_read) happen outside a frame; mipmap generation outside a
+ *   pass (between passes it is part of the frame); objects are made outside
+ *   a pass. A destroy asked inside a frame takes effect for the handle at
+ *   once and for the device object after frame_end.
+ * - A draw must not sample the texture the pass renders into (for a cube,
+ *   any of its faces); each bound texture needs a sampler, and its type must
+ *   be the one the program samples at that binding; a texture the program
+ *   samples must be bound.
+ * - Buffers: an index buffer's largest index is recorded when it is made;
+ *   a draw's index range must lie in the index buffer and its indices below
+ *   the vertex buffer's vertex count (size / the program's stride), a
+ *   non-indexed draw's vertices in the vertex buffer.
+ * - Programs: shaders are compiled to SPIR-V once when made (reflection):
+ *   one uniform block at binding 0 of at most TB_MAX_UNIFORM_BYTES,
+ *   samplers at bindings 1..TB_MAX_TEXTURES; a draw's uniforms must fit the
+ *   block (bytes the draw leaves out read as zero).
+ * - Level ranges and faces are checked against the texture they name.
  *
  * Conventions shared by all backends and the reference:
  * - Texel data: RGBA8, tightly packed, row 0 is t = 0 (the first row in memory
@@ -23,13 +51,9 @@
  *   #ifdef VULKAN. Readback row 0 is the row at NDC y = -1 on every backend.
  * - Shaders: shaders/<technique>/<name>.vert|frag, GLSL 450, uniform block at
  *   binding 0 (std140), textures at bindings 1..TB_MAX_TEXTURES.
- * - Call order, checked by every backend with a message: frame_begin, then
- *   passes (pass_begin, draws, pass_end), then frame_end. Object creation,
- *   uploads and reads happen outside a frame (Vulkan submits them at once);
- *   mipmap generation outside a pass. A draw must not sample the texture it
- *   renders into. Blending is (SRC_ALPHA, ONE_MINUS_SRC_ALPHA) on all four
- *   channels. One GL device per process (the GL loader's pointers are
- *   global); several Vulkan devices are fine.
+ * - Blending is (SRC_ALPHA, ONE_MINUS_SRC_ALPHA) on all four channels. One
+ *   GL device per process (the GL loader's pointers are global); several
+ *   Vulkan devices are fine.
  */
 #ifndef TB_RENDER_H
 #define TB_RENDER_H
@@ -44,7 +68,7 @@
 #define TB_MAX_UNIFORM_BYTES 4096
 #define TB_ERR_LEN 512
 
-/* Handles: 0 is invalid. Backends own the id space of each type. */
+/* Handles: 0 is invalid; else slot | generation << 16 (render.c owns them). */
 typedef struct { uint32_t id; } tb_texture;
 typedef struct { uint32_t id; } tb_sampler;
 typedef struct { uint32_t id; } tb_buffer;
@@ -156,6 +180,7 @@ typedef struct tb_target_desc {
 	int face, level;
 } tb_target_desc;
 
+/* A texture and the sampler it is sampled with (a texture needs one). */
 typedef struct tb_binding {
 	tb_texture texture;
 	tb_sampler sampler;
@@ -179,7 +204,7 @@ typedef struct tb_draw_desc {
 	tb_buffer indices;     /* 0: non-indexed; else uint32 indices */
 	int first, count;      /* vertices or indices */
 	const void *uniforms;  /* copied at draw time into the binding-0 block */
-	size_t uniforms_size;  /* <= TB_MAX_UNIFORM_BYTES */
+	size_t uniforms_size;  /* at most the program's block; the rest of the block reads 0 */
 	tb_binding textures[TB_MAX_TEXTURES]; /* binding 1 + i */
 	float ff_modelview[16], ff_projection[16]; /* fixed-function programs only */
 	tb_level_range levels[TB_MAX_TEXTURES]; /* the levels textures[i] samples; zero: all */
@@ -216,57 +241,10 @@ typedef struct tb_device_opts {
 	bool debug;             /* validation layers / debug output when available */
 } tb_device_opts;
 
+/* The device and the backends' ops table are private to the render layer
+ * (bench/render_impl.h). */
 typedef struct tb_device tb_device;
-
-/* The ops table a backend fills (designated initializers, NULL = absent).
- * Every op reports failure by returning 0 / false and writing the reason
- * with tb__device_fail(). Descriptions arrive with their defaults filled. */
-typedef struct tb_backend_ops {
-	const char *name;
-	bool (*open)(tb_device *dev, const tb_device_opts *opts);
-	void (*close)(tb_device *dev);
-
-	uint32_t (*texture_create)(tb_device *dev, const tb_texture_desc *desc);
-	bool (*texture_upload)(tb_device *dev, uint32_t tex, int face, int level, const uint8_t *rgba);
-	bool (*texture_generate_mipmaps)(tb_device *dev, uint32_t tex);
-	bool (*texture_read)(tb_device *dev, uint32_t tex, int face, int level, uint8_t *rgba);
-	void (*texture_destroy)(tb_device *dev, uint32_t tex);
-
-	uint32_t (*sampler_create)(tb_device *dev, const tb_sampler_desc *desc);
-	void (*sampler_destroy)(tb_device *dev, uint32_t smp);
-
-	uint32_t (*buffer_create)(tb_device *dev, const tb_buffer_desc *desc);
-	void (*buffer_destroy)(tb_device *dev, uint32_t buf);
-
-	/* Sources are complete GLSL 450 texts as loaded from shaders/; the backend
-	 * adapts (GL) or compiles them to SPIR-V (Vulkan). */
-	uint32_t (*program_create)(tb_device *dev, const tb_program_desc *desc, const char *vs_src, const char *fs_src);
-	void (*program_destroy)(tb_device *dev, uint32_t prog);
-
-	uint32_t (*target_create)(tb_device *dev, const tb_target_desc *desc);
-	bool (*target_read)(tb_device *dev, uint32_t target, uint8_t *rgba);
-	void (*target_destroy)(tb_device *dev, uint32_t target);
-
-	/* A frame: frame_begin, then passes of draws, then frame_end, which
-	 * submits, waits for completion (finish) and returns the GPU time of the
-	 * frame in ms, or a negative value when there is none to trust. */
-	bool (*frame_begin)(tb_device *dev);
-	bool (*pass_begin)(tb_device *dev, uint32_t target, const float clear_rgba[4]);
-	bool (*draw)(tb_device *dev, const tb_draw_desc *desc);
-	bool (*pass_end)(tb_device *dev);
-	bool (*frame_end)(tb_device *dev, double *gpu_ms);
-} tb_backend_ops;
-
-struct tb_device {
-	const tb_backend_ops *ops;
-	void *impl;              /* the backend's own state */
-	tb_caps caps;
-	char backend_name[32];
-	char error[TB_ERR_LEN];  /* last error */
-	bool error_unsupported;  /* it was a missing feature */
-	const char *shader_dir;
-	const char *defines;     /* from tb_device_opts */
-};
+typedef struct tb_backend_ops tb_backend_ops;
 
 /* Registry of backends ("gl", "gl:egl", "gl:compat", "vk", "null");
  * tb_backend_names lists them for messages. */
@@ -277,7 +255,13 @@ const char *tb_backend_names(void); /* "gl, gl:egl, gl:compat, vk, null" */
 tb_device *tb_device_open(const char *backend, const tb_device_opts *opts, char *err, size_t errlen);
 void tb_device_close(tb_device *dev);
 const char *tb_device_error(const tb_device *dev);
+/* True when the last failure came from a feature the device lacks (the
+ * harness reports NOT_SUPPORTED); tb_device_clear_error forgets the last
+ * failure (message and flag), e.g. before a step whose failure is judged. */
+bool tb_device_error_unsupported(const tb_device *dev);
+void tb_device_clear_error(tb_device *dev);
 const tb_caps *tb_device_caps(const tb_device *dev);
+const char *tb_device_backend_name(const tb_device *dev); /* as given to tb_device_open */
 
 /* The defaults, in one place. */
 tb_texture_desc tb_texture_desc_defaults(const tb_texture_desc *desc);
@@ -310,27 +294,5 @@ bool tb_pass_begin(tb_device *dev, tb_target target, const float clear_rgba[4]);
 bool tb_draw(tb_device *dev, const tb_draw_desc *desc);
 bool tb_pass_end(tb_device *dev);
 bool tb_frame_end(tb_device *dev, double *gpu_ms);
-
-/* For backends: record the reason of a failure (printf-style). Returns false. */
-bool tb__device_fail(tb_device *dev, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-/* The same for a failure caused by a feature the device lacks: the harness
- * reports the case NOT_SUPPORTED (with the reason) instead of an error. */
-bool tb__device_unsupported(tb_device *dev, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-/* True when the last failure came from tb__device_unsupported. */
-bool tb_device_error_unsupported(const tb_device *dev);
-
-/* For backends: the levels textures[i] of draw d samples, from a texture
- * of `levels` levels, defaults resolved (count 0: every level from base
- * on). False with the reason when the range does not fit the texture. */
-bool tb__draw_levels(tb_device *dev, const tb_draw_desc *d, int i, int levels, int *base, int *count);
-
-/* Reads shaders/<technique>/<name>.<ext> into a malloc'd string (caller
- * frees); NULL with the reason in dev->error when missing. */
-char *tb__load_shader(tb_device *dev, const char *technique, const char *name, const char *ext);
-
-/* Compiles GLSL to SPIR-V with glslang (bench/spirv.c). stage: 'v' or 'f'.
- * vulkan: target Vulkan 1.1 (defines VULKAN) or else OpenGL SPIR-V. Returns
- * malloc'd words (caller frees) or NULL with the log in err. */
-uint32_t *tb__glsl_to_spirv(char stage, const char *src, bool vulkan, size_t *word_count, char *err, size_t errlen);
 
 #endif

@@ -91,3 +91,12 @@ tb_test(bench_check)
 # winding and watertightness; the matrix and camera identities.
 tb_test(test_mesh)
 add_test(NAME mesh COMMAND test_mesh)
+
+# One validation layer (issue 7): each misuse of the render interface fails
+# with the same message on every backend, and the device recovers.
+tb_test(test_misuse)
+foreach(be null gl gl:compat gl:egl vk)
+  string(REPLACE ":" "_" tname ${be})
+  add_test(NAME misuse_${tname} COMMAND test_misuse ${be})
+  set_tests_properties(misuse_${tname} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()

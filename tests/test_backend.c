@@ -232,12 +232,12 @@ static void check_upload_read(tb_device *dev, tb_texture_type type, int w, int h
 	char level_n[32], face_n[32];
 	snprintf(level_n, sizeof level_n, "level %d", levels);
 	snprintf(face_n, sizeof face_n, "face %d", faces);
-	dev->error[0] = 0;
+	tb_device_clear_error(dev);
 	CHECK(!tb_texture_upload(dev, tex, 0, levels, p), "upload of level %d (of %d) succeeded", levels, levels);
 	CHECK(strstr(tb_device_error(dev), level_n) && strstr(tb_device_error(dev), "out of range"),
 	      "failed upload of level %d: message '%s' does not say '%s' is out of range", levels, tb_device_error(dev),
 	      level_n);
-	dev->error[0] = 0;
+	tb_device_clear_error(dev);
 	CHECK(!tb_texture_upload(dev, tex, faces, 0, p), "upload of face %d (of %d) succeeded", faces, faces);
 	CHECK(strstr(tb_device_error(dev), face_n) && strstr(tb_device_error(dev), "out of range"),
 	      "failed upload of face %d: message '%s' does not say '%s' is out of range", faces, tb_device_error(dev),
@@ -872,7 +872,7 @@ done:
 static void check_fixed_unsupported(tb_device *dev)
 {
 	begin("fixed function unsupported");
-	dev->error[0] = 0;
+	tb_device_clear_error(dev);
 	tb_program p = tb_make_program(dev, &(tb_program_desc){
 		.attribs = { { .location = 0, .components = 2, .offset = 0 } }, .stride = 8,
 		.fixed = { .enabled = true, .texenv = TB_TEXENV_REPLACE } });
@@ -1100,7 +1100,7 @@ static void check_fixed(fixture *f)
 		d.textures[1] = (tb_binding){ .texture = f->tex64, .sampler = f->nearest };
 		CHECK(tb_frame_begin(dev), "frame begin: %s", tb_device_error(dev));
 		CHECK(tb_pass_begin(dev, t, clear), "pass begin: %s", tb_device_error(dev));
-		dev->error[0] = 0;
+		tb_device_clear_error(dev);
 		CHECK(!tb_draw(dev, &d), "fixed-function draw with textures[1] set succeeded");
 		CHECK(strstr(tb_device_error(dev), "textures[1]") != NULL,
 		      "fixed-function draw with textures[1]: message does not name it: '%s'", tb_device_error(dev));
@@ -1110,7 +1110,7 @@ static void check_fixed(fixture *f)
 	tb_destroy_program(dev, p);
 
 	/* An attribute outside the convention fails with a reason. */
-	dev->error[0] = 0;
+	tb_device_clear_error(dev);
 	p = tb_make_program(dev, &(tb_program_desc){
 		.attribs = { { .location = 0, .components = 2, .offset = 0 }, { .location = 5, .components = 2, .offset = 8 } },
 		.stride = 16, .fixed = { .enabled = true } });

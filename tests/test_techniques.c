@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "bench/harness.h"
+#include "bench/render_impl.h" /* lower() writes the device's caps: the struct is private now */
 #include "check.h"
 
 typedef struct limit {
