@@ -992,7 +992,7 @@ static uint32_t target_create(tb_device *dev, const tb__target_call *d)
 	}
 	glGenRenderbuffers(1, &g->depth_rb);
 	glBindRenderbuffer(GL_RENDERBUFFER, g->depth_rb);
-	glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+	glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, w, h); /* as Vulkan's and the reference's */
 	glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, g->depth_rb);
 	glBindRenderbuffer(GL_RENDERBUFFER, 0);
 	const GLenum draw = GL_COLOR_ATTACHMENT0;
@@ -1216,6 +1216,13 @@ static void bind_uniforms(gl_state *s, const tb__draw_call *d, const gl_program 
  * program's VAO is bound, its vertex arrays set). */
 static void raster_and_draw(const tb__draw_call *d, const gl_program *p, const gl_buffer *ib)
 {
+	if (p->desc.cull == TB_CULL_BACK || p->desc.cull == TB_CULL_FRONT) {
+		glEnable(GL_CULL_FACE);
+		glFrontFace(GL_CCW); /* the FBO's y is NDC's: counter-clockwise in NDC is front */
+		glCullFace(p->desc.cull == TB_CULL_BACK ? GL_BACK : GL_FRONT);
+	} else {
+		glDisable(GL_CULL_FACE);
+	}
 	if (p->desc.depth_test) {
 		glEnable(GL_DEPTH_TEST);
 		glDepthFunc(GL_LESS);

@@ -719,8 +719,13 @@ static uint32_t vk_program_create(tb_device *dev, const tb_program_desc *d, cons
 						 .viewportCount = 1, .scissorCount = 1 };
 	VkPipelineRasterizationStateCreateInfo rs = { .sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO,
 						      .polygonMode = VK_POLYGON_MODE_FILL,
-						      .cullMode = VK_CULL_MODE_NONE,
-						      .frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE, .lineWidth = 1 };
+						      .cullMode = d->cull == TB_CULL_BACK    ? VK_CULL_MODE_BACK_BIT
+								  : d->cull == TB_CULL_FRONT ? VK_CULL_MODE_FRONT_BIT
+											      : VK_CULL_MODE_NONE,
+						      /* Vulkan's facing area has the opposite sign to
+						       * GL's, and our viewport keeps NDC's y: a triangle
+						       * counter-clockwise in NDC is clockwise to Vulkan */
+						      .frontFace = VK_FRONT_FACE_CLOCKWISE, .lineWidth = 1 };
 	VkPipelineMultisampleStateCreateInfo ms = { .sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
 						    .rasterizationSamples = VK_SAMPLE_COUNT_1_BIT };
 	VkPipelineDepthStencilStateCreateInfo ds = { .sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO,

@@ -450,6 +450,8 @@ tb_program_desc tb_program_desc_defaults(const tb_program_desc *desc)
 		d.primitive = TB_PRIM_TRIANGLES;
 	if (d.blend == TB_BLEND_DEFAULT)
 		d.blend = TB_BLEND_NONE;
+	if (d.cull == TB_CULL_DEFAULT)
+		d.cull = TB_CULL_NONE;
 	if (d.fixed.texenv == TB_TEXENV_DEFAULT)
 		d.fixed.texenv = TB_TEXENV_MODULATE;
 	if (d.fixed.texgen == TB_TEXGEN_DEFAULT)

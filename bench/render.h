@@ -89,6 +89,9 @@ typedef enum {
 typedef enum { TB_BUFFER_DEFAULT = 0, TB_BUFFER_VERTEX, TB_BUFFER_INDEX } tb_buffer_type;
 typedef enum { TB_PRIM_DEFAULT = 0, TB_PRIM_TRIANGLES, TB_PRIM_TRIANGLE_STRIP } tb_primitive;
 typedef enum { TB_BLEND_DEFAULT = 0, TB_BLEND_NONE, TB_BLEND_ALPHA } tb_blend;
+/* Face culling. Front faces wind counter-clockwise in NDC (x right, y up)
+ * on every backend and in the reference. */
+typedef enum { TB_CULL_DEFAULT = 0, TB_CULL_NONE, TB_CULL_BACK, TB_CULL_FRONT } tb_cull;
 /* Texel formats. Data is always uploaded and read back as RGBA8; an RGB8
  * texture has no alpha: it samples (and reads back) alpha 1, and the
  * fixed-function texture environment uses its RGB formulas. */
@@ -165,7 +168,9 @@ typedef struct tb_program_desc {
 	tb_vertex_attrib attribs[TB_MAX_ATTRIBS];
 	int stride;            /* bytes per vertex */
 	tb_primitive primitive; /* default TRIANGLES */
-	bool depth_test;       /* LESS, with depth writes */
+	bool depth_test;       /* LESS, with depth writes; depth is 32-bit float (D32F) on every
+				* backend, as the reference keeps it, so ties resolve alike */
+	tb_cull cull;          /* default NONE */
 	tb_blend blend;        /* default NONE */
 	const char *defines;   /* extra "#define ..." lines, may be NULL */
 	tb_fixed_desc fixed;   /* fixed function instead of shaders (gl:compat only) */

@@ -100,3 +100,11 @@ foreach(be null gl gl:compat gl:egl vk)
   add_test(NAME misuse_${tname} COMMAND test_misuse ${be})
   set_tests_properties(misuse_${tname} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
+
+# One culling and one depth behaviour on every backend and in the reference.
+tb_test(test_cull)
+foreach(be null gl gl:compat vk)
+  string(REPLACE ":" "_" tname ${be})
+  add_test(NAME cull_${tname} COMMAND test_cull ${be})
+  set_tests_properties(cull_${tname} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()

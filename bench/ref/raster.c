@@ -453,6 +453,9 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 	double area = edge(v0, v1, v2->x, v2->y);
 	if (fabs(area) < 1e-12)
 		return;
+	/* window y is NDC y: a positive area is counter-clockwise, front */
+	if ((d->cull == TB_CULL_BACK && area < 0) || (d->cull == TB_CULL_FRONT && area > 0))
+		return;
 	if (area < 0) { /* make it counter-clockwise */
 		const screen_vertex *tmp = v1;
 		v1 = v2;

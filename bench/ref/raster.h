@@ -70,7 +70,8 @@ typedef struct tb_ref_draw_desc {
 	const uint32_t *indices;   /* NULL: vertices in order */
 	int count;                 /* vertices or indices; a multiple of 3 */
 	int varyings;              /* how many of var[] the vertex shader writes */
-	bool depth_test;           /* LESS */
+	bool depth_test;           /* LESS, float depth (as D32F) */
+	tb_cull cull;              /* default NONE; front = counter-clockwise in NDC */
 	tb_blend blend;
 	const tb_ref_texture *textures[TB_MAX_TEXTURES]; /* unit i = binding 1 + i */
 	tb_sampler_desc samplers[TB_MAX_TEXTURES];       /* defaults filled by tb_ref_draw */
