@@ -40,6 +40,8 @@
 #define SETS_PER_POOL 1024u
 #define COLOR_FORMAT VK_FORMAT_R8G8B8A8_UNORM
 #define DEPTH_FORMAT VK_FORMAT_D32_SFLOAT
+/* Timestamps: the frame's begin and end, then each pass's. */
+#define QUERY_COUNT (2 + 2 * TB_MAX_PASSES)
 #define SHADER_READ VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL
 #define TRANSFER_SRC VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL
 #define TRANSFER_DST VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL
@@ -114,7 +116,8 @@ typedef struct {
 	VkCommandPool cmd_pool;
 	VkCommandBuffer frame_cb, once_cb;
 	VkFence fence;
-	VkQueryPool queries; /* 2 timestamps, or none */
+	VkQueryPool queries; /* 2 for the frame, then 2 per pass; or none */
+	int passes;          /* passes begun in the current frame */
 	VkRenderPass pass;
 	VkDescriptorSetLayout set_layout;
 	VkPipelineLayout pipe_layout;
@@ -850,9 +853,10 @@ static bool vk_frame_begin(tb_device *dev)
 	if (!ok(dev, vkBeginCommandBuffer(v->frame_cb, &bi), "vkBeginCommandBuffer for a frame"))
 		return false;
 	if (v->queries) {
-		vkCmdResetQueryPool(v->frame_cb, v->queries, 0, 2);
+		vkCmdResetQueryPool(v->frame_cb, v->queries, 0, QUERY_COUNT);
 		vkCmdWriteTimestamp(v->frame_cb, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, v->queries, 0);
 	}
+	v->passes = 0;
 	v->in_frame = true;
 	return true;
 }
@@ -863,6 +867,9 @@ static bool vk_pass_begin(tb_device *dev, uint32_t id, const float c[4])
 	vk_target *t = slot_get(dev, &v->targets, id);
 	if (!t)
 		return false;
+	if (v->queries && v->passes < TB_MAX_PASSES)
+		vkCmdWriteTimestamp(v->frame_cb, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, v->queries,
+				    2 + 2 * (uint32_t)v->passes);
 	VkClearValue clear[2] = { { .color.float32 = { 0, 0, 0, 0 } }, { .depthStencil = { 1, 0 } } };
 	memcpy(clear[0].color.float32, c, sizeof clear[0].color.float32);
 	VkRect2D area = { { 0, 0 }, { (uint32_t)t->w, (uint32_t)t->h } };
@@ -978,13 +985,17 @@ static bool vk_pass_end(tb_device *dev)
 {
 	vk_state *v = dev->impl;
 	vkCmdEndRenderPass(v->frame_cb); /* leaves the colour image in SHADER_READ */
+	if (v->queries && v->passes < TB_MAX_PASSES)
+		vkCmdWriteTimestamp(v->frame_cb, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, v->queries,
+				    3 + 2 * (uint32_t)v->passes);
+	v->passes++;
 	return true;
 }
 
 static bool vk_frame_end(tb_device *dev, double *gpu_ms)
 {
 	vk_state *v = dev->impl;
-	uint64_t ts[2];
+	uint64_t ts[QUERY_COUNT];
 	if (v->queries)
 		vkCmdWriteTimestamp(v->frame_cb, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, v->queries, 1);
 	v->in_frame = false;
@@ -992,13 +1003,19 @@ static bool vk_frame_end(tb_device *dev, double *gpu_ms)
 		return false;
 	if (!v->queries)
 		return true;
+	/* the frame's pair, then each pass's (only those written) */
+	uint32_t passes = v->passes <= TB_MAX_PASSES ? (uint32_t)v->passes : 0;
 	if (!ok(dev,
-		vkGetQueryPoolResults(v->dev, v->queries, 0, 2, sizeof ts, ts, sizeof ts[0],
+		vkGetQueryPoolResults(v->dev, v->queries, 0, 2 + 2 * passes, sizeof ts, ts, sizeof ts[0],
 				      VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
 		"vkGetQueryPoolResults"))
 		return false;
 	uint64_t mask = v->timestamp_bits >= 64 ? ~0ull : (1ull << v->timestamp_bits) - 1;
-	*gpu_ms = (double)((ts[1] - ts[0]) & mask) * v->props.limits.timestampPeriod / 1e6;
+	double period = v->props.limits.timestampPeriod / 1e6;
+	*gpu_ms = (double)((ts[1] - ts[0]) & mask) * period;
+	for (uint32_t p = 0; p < passes; p++)
+		dev->pass_ms[p] = (double)((ts[3 + 2 * p] - ts[2 + 2 * p]) & mask) * period;
+	dev->pass_timed = (int)passes;
 	return true;
 }
 
@@ -1189,7 +1206,7 @@ static bool open_device(tb_device *dev, const tb_device_opts *opts)
 	VkFenceCreateInfo fci = { .sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO };
 	bool timestamps = p->limits.timestampComputeAndGraphics && v->timestamp_bits;
 	VkQueryPoolCreateInfo qpi = { .sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO,
-				      .queryType = VK_QUERY_TYPE_TIMESTAMP, .queryCount = 2 };
+				      .queryType = VK_QUERY_TYPE_TIMESTAMP, .queryCount = QUERY_COUNT };
 	if (!ok(dev, vkCreateCommandPool(v->dev, &cpi, NULL, &v->cmd_pool), "vkCreateCommandPool") ||
 	    !(cai.commandPool = v->cmd_pool) ||
 	    !ok(dev, vkAllocateCommandBuffers(v->dev, &cai, cbs), "vkAllocateCommandBuffers") ||

@@ -1026,6 +1026,7 @@ bool tb_frame_begin(tb_device *dev)
 	struct tb__validation *v = dev->val;
 	if (v->in_frame)
 		return tb__device_fail(dev, "frame begin: a frame is already open (call tb_frame_end first)");
+	dev->pass_timed = 0;
 	if (!dev->ops->frame_begin(dev))
 		return false;
 	v->in_frame = true;
@@ -1082,7 +1083,17 @@ bool tb_frame_end(tb_device *dev, double *gpu_ms)
 	bool ok = dev->ops->frame_end(dev, gpu_ms);
 	v->in_frame = false; /* submitted (or failed) either way */
 	flush_pending(dev);
+	if (!ok || !dev->caps.timestamps_trusted)
+		dev->pass_timed = 0;
 	return ok;
+}
+
+int tb_frame_pass_ms(const tb_device *dev, double *ms, int max)
+{
+	int n = dev->pass_timed < max ? dev->pass_timed : max;
+	for (int i = 0; i < n; i++)
+		ms[i] = dev->pass_ms[i];
+	return dev->pass_timed;
 }
 
 /* --- draws ---------------------------------------------------------------- */

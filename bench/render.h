@@ -64,6 +64,7 @@
 
 #define TB_MAX_LEVELS 16
 #define TB_MAX_TEXTURES 4
+#define TB_MAX_PASSES 16    /* passes per frame with their own GPU time */
 #define TB_MAX_ATTRIBS 8
 #define TB_MAX_UNIFORM_BYTES 4096
 #define TB_ERR_LEN 512
@@ -299,5 +300,10 @@ bool tb_pass_begin(tb_device *dev, tb_target target, const float clear_rgba[4]);
 bool tb_draw(tb_device *dev, const tb_draw_desc *desc);
 bool tb_pass_end(tb_device *dev);
 bool tb_frame_end(tb_device *dev, double *gpu_ms);
+/* The GPU time of each pass of the last frame, in order, where the timer is
+ * trusted (caps.timestamps_trusted): copies up to max into ms and returns
+ * how many passes were timed (0 when none: an untrusted timer, or more
+ * than TB_MAX_PASSES passes). */
+int tb_frame_pass_ms(const tb_device *dev, double *ms, int max);
 
 #endif

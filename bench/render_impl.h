@@ -94,7 +94,9 @@ struct tb_backend_ops {
 
 	/* A frame: frame_begin, then passes of draws, then frame_end, which
 	 * submits, waits for completion (finish) and returns the GPU time of the
-	 * frame in ms, or a negative value when there is none to trust. Uploads
+	 * frame in ms, or a negative value when there is none to trust, and
+	 * each pass's in dev->pass_ms (dev->pass_timed, reset to 0 by render.c
+	 * before frame_begin). Uploads
 	 * and reads never happen inside a frame; mipmap generation may happen
 	 * between passes. */
 	bool (*frame_begin)(tb_device *dev);
@@ -116,6 +118,10 @@ struct tb_device {
 	bool error_unsupported;  /* it was a missing feature */
 	const char *shader_dir;
 	const char *defines;     /* from tb_device_opts */
+	/* GPU time of each pass of the last frame, filled by the backend's
+	 * frame_end where its timer is trusted (pass_timed of them; 0: none) */
+	double pass_ms[TB_MAX_PASSES];
+	int pass_timed;
 };
 
 /* Record the reason of a failure (printf-style). Returns false. */

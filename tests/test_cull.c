@@ -3,6 +3,8 @@
  * drawn with each cull mode, and two coplanar quads with LESS (the tie
  * keeps the first), compared pixel by pixel with the reference rasterizer
  * drawing the same.
+ * Also the GPU time of each pass: a frame of three passes reports three
+ * times within the frame's where the timer is trusted, none elsewhere.
  * Usage: test_cull BACKEND (exit 77 when it cannot open).
  */
 #include <stdio.h>
@@ -114,6 +116,28 @@ int main(int argc, char **argv)
 	for (int i = 9; i < 18; i += 3)
 		nearer[i + 2] = 0.2499f;
 	compare(dev, "a nearer second wins", TB_CULL_NONE, true, nearer, 2, colors, null ? -1 : 1);
+	/* per-pass GPU time */
+	const tb_caps *caps = tb_device_caps(dev);
+	tb_target tg = tb_make_target(dev, &(tb_target_desc){ .width = N, .height = N });
+	static const float clear[4] = { 0, 0, 0, 1 };
+	double frame_ms = -1, pass[TB_MAX_PASSES];
+	bool ok = tg.id && tb_frame_begin(dev);
+	for (int i = 0; ok && i < 3; i++)
+		ok = tb_pass_begin(dev, tg, clear) && tb_pass_end(dev);
+	ok = ok && tb_frame_end(dev, &frame_ms);
+	int n = tb_frame_pass_ms(dev, pass, TB_MAX_PASSES);
+	if (CHECK(ok, "a frame of three passes: %s", tb_device_error(dev))) {
+		if (caps->timestamps_trusted) {
+			double sum = 0;
+			for (int i = 0; i < n; i++)
+				sum += pass[i] >= 0 ? pass[i] : 1e9;
+			CHECK(n == 3 && sum <= frame_ms + 1e-6, "three passes timed within the frame: %d, sum %.4f of %.4f ms",
+			      n, sum, frame_ms);
+		} else {
+			CHECK(n == 0, "an untrusted timer times no pass: %d", n);
+		}
+	}
+	tb_destroy_target(dev, tg);
 	tb_device_close(dev);
 	printf("test_cull %s: ", backend);
 	return check_summary();
