@@ -7,6 +7,7 @@
 #include <math.h>
 #include <poll.h>
 #include <signal.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -316,24 +317,92 @@ out:
 	return px;
 }
 
-/* Timed frames: adaptive unless cfg->frames is set. */
-static bool time_frames(const tb_run_config *cfg, tb_device *dev, const tb_case *c, void *state, tb_target target,
-			tb_case_env *env, tb_case_result *r)
+/* --- requirements --------------------------------------------------------------- */
+
+static bool power_of_two(int n)
+{
+	return n > 0 && (n & (n - 1)) == 0;
+}
+
+/* Appends one clause to why ("; " after the first). */
+static void unmet(char *why, size_t len, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+
+static void unmet(char *why, size_t len, const char *fmt, ...)
+{
+	size_t used = strlen(why);
+	if (used && used + 2 < len)
+		used += (size_t)snprintf(why + used, len - used, "; ");
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(why + used, len - used, fmt, ap);
+	va_end(ap);
+}
+
+bool tb_requirements_check(const tb_requirements *n, const tb_caps *c, char *why, size_t whylen)
+{
+	char name[TB_PATH_LEN + 4] = "";
+	int w = n->texture_width, h = n->texture_height, max = c->max_texture_size, cube = n->cube_size;
+	why[0] = 0;
+	if (n->texture_name)
+		snprintf(name, sizeof name, " '%s'", n->texture_name);
+	if (w > max || h > max)
+		unmet(why, whylen, "needs a %dx%d texture%s, the device's maximum is %dx%d", w, h, name, max, max);
+	if (w > 0 && h > 0 && !(power_of_two(w) && power_of_two(h)) && !c->npot)
+		unmet(why, whylen, "needs a non-power-of-two %dx%d texture%s, the device has no NPOT support", w, h,
+		      name);
+	if (cube > c->max_cube_size)
+		unmet(why, whylen, "needs a %dx%d cube map, the device's maximum is %dx%d", cube, cube,
+		      c->max_cube_size, c->max_cube_size);
+	if (cube > 0 && !power_of_two(cube) && !c->npot)
+		unmet(why, whylen, "needs a non-power-of-two %dx%d cube map, the device has no NPOT support", cube,
+		      cube);
+	if (n->anisotropy > c->max_anisotropy)
+		unmet(why, whylen, "needs anisotropy %g, the device's maximum is %g", (double)n->anisotropy,
+		      (double)c->max_anisotropy);
+	if (fabsf(n->lod_bias) > c->max_lod_bias)
+		unmet(why, whylen, "needs LOD bias %g, the device's maximum is %g", (double)n->lod_bias,
+		      (double)c->max_lod_bias);
+	if (n->seamless_cube && !c->seamless_cube)
+		unmet(why, whylen, "needs seamless cube-map filtering, the device has none");
+	if (n->fixed_function && !c->fixed_function)
+		unmet(why, whylen, "needs the fixed-function stage, the device has none (gl:compat has it)");
+	return why[0] == 0;
+}
+
+/* --- timing ----------------------------------------------------------------------- */
+
+/* One timed repetition: a frame around the draw (op < 0) or around timed
+ * operation op. */
+static bool repetition(tb_device *dev, const tb_case *c, void *state, tb_target target, int op, tb_case_env *env,
+		       double *gpu_ms)
+{
+	if (!tb_frame_begin(dev))
+		return false;
+	tb_result res = op < 0 ? c->tech->draw(state, dev, target, env) : c->tech->timed_op(state, dev, op, env);
+	return res == TB_OK && tb_frame_end(dev, gpu_ms);
+}
+
+/* cfg->warmup untimed repetitions, then cfg->frames timed ones, or (0)
+ * until the median's 95% CI is within 2% of it or cap_s seconds have
+ * passed. The GPU statistics only when every repetition had a GPU time. */
+static bool time_repetitions(const tb_run_config *cfg, double cap_s, tb_device *dev, const tb_case *c, void *state,
+			     tb_target target, int op, tb_case_env *env, bool *has_ms, tb_stats *ms, bool *has_gpu,
+			     tb_stats *gpu_ms)
 {
 	int cap = cfg->frames > 0 ? cfg->frames : 100000;
 	double *cpu = malloc((size_t)cap * sizeof *cpu), *gpu = malloc((size_t)cap * sizeof *gpu);
 	bool ok = cpu && gpu;
 	if (!ok)
-		snprintf(env->reason, sizeof env->reason, "out of memory for %d frame times", cap);
+		snprintf(env->reason, sizeof env->reason, "out of memory for %d repetition times", cap);
 	for (int i = 0; ok && i < cfg->warmup; i++) {
 		double g;
-		ok = tb_frame_begin(dev) && c->tech->draw(state, dev, target, env) == TB_OK && tb_frame_end(dev, &g);
+		ok = repetition(dev, c, state, target, op, env, &g);
 	}
 	int n = 0, ngpu = 0;
 	double start = now_s();
 	while (ok && n < cap) {
 		double g, t0 = now_s();
-		ok = tb_frame_begin(dev) && c->tech->draw(state, dev, target, env) == TB_OK && tb_frame_end(dev, &g);
+		ok = repetition(dev, c, state, target, op, env, &g);
 		double t1 = now_s();
 		if (!ok)
 			break;
@@ -342,7 +411,7 @@ static bool time_frames(const tb_run_config *cfg, tb_device *dev, const tb_case 
 			gpu[ngpu++] = g;
 		if (cfg->frames > 0)
 			continue;
-		if (t1 - start >= cfg->time_cap)
+		if (t1 - start >= cap_s)
 			break;
 		if (n >= 10 && (n & 7) == 0) {
 			tb_stats s;
@@ -354,12 +423,38 @@ static bool time_frames(const tb_run_config *cfg, tb_device *dev, const tb_case 
 	if (!ok && !env->reason[0])
 		snprintf(env->reason, sizeof env->reason, "%s", tb_device_error(dev));
 	if (n > 0)
-		r->has_frame = tb_stats_compute(cpu, n, &r->frame_ms);
+		*has_ms = tb_stats_compute(cpu, n, ms);
 	if (ngpu > 0 && ngpu == n)
-		r->has_gpu = tb_stats_compute(gpu, ngpu, &r->gpu_ms);
+		*has_gpu = tb_stats_compute(gpu, ngpu, gpu_ms);
 	free(cpu);
 	free(gpu);
 	return ok;
+}
+
+/* The declared operations, each timed like the frames; together they get
+ * one --time-cap. False with the reason in env->reason. */
+static bool time_ops(const tb_run_config *cfg, tb_device *dev, const tb_case *c, void *state, tb_case_env *env,
+		     tb_case_result *r)
+{
+	if (env->op_count > 0 && !c->tech->timed_op) {
+		snprintf(env->reason, sizeof env->reason, "%s declares %d timed operations but has no timed_op",
+			 c->tech->name, env->op_count);
+		return false;
+	}
+	for (int i = 0; i < env->op_count; i++) {
+		tb_op_result *o = &r->ops[r->op_count++];
+		snprintf(o->name, sizeof o->name, "%s", env->ops[i].name);
+		o->bytes = env->ops[i].bytes;
+		if (!time_repetitions(cfg, cfg->time_cap / env->op_count, dev, c, state, (tb_target){ 0 }, i, env,
+				      &o->has_ms, &o->ms, &o->has_gpu, &o->gpu_ms)) {
+			char why[TB_ERR_LEN];
+			int used = snprintf(why, sizeof why, "timed operation '%s': ", o->name);
+			snprintf(why + used, sizeof why - (size_t)used, "%s", env->reason);
+			memcpy(env->reason, why, sizeof why);
+			return false;
+		}
+	}
+	return true;
 }
 
 void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_case_result *r)
@@ -388,6 +483,10 @@ void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_
 		fail_case(r, status_of(res), env.reason);
 		goto out;
 	}
+	if (!tb_requirements_check(&env.needs, env.caps, env.reason, sizeof env.reason)) {
+		fail_case(r, TB_STATUS_NOT_SUPPORTED, env.reason);
+		goto out;
+	}
 	tb_device_clear_error(dev);
 	res = c->tech->create(state, dev, &env);
 	created = true;
@@ -402,12 +501,17 @@ void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_
 		fail_case(r, TB_STATUS_INTERNAL_ERROR, tb_device_error(dev));
 		goto out;
 	}
-	if (!time_frames(cfg, dev, c, state, target, &env, r)) {
+	if (!time_repetitions(cfg, cfg->time_cap, dev, c, state, target, -1, &env, &r->has_frame, &r->frame_ms,
+			      &r->has_gpu, &r->gpu_ms)) {
 		fail_case(r, TB_STATUS_INTERNAL_ERROR, env.reason);
 		goto out;
 	}
 	if (!tb_target_read(dev, target, rendered)) {
 		fail_case(r, TB_STATUS_INTERNAL_ERROR, tb_device_error(dev));
+		goto out;
+	}
+	if (!time_ops(cfg, dev, c, state, &env, r)) {
+		fail_case(r, TB_STATUS_INTERNAL_ERROR, env.reason);
 		goto out;
 	}
 	double t0 = now_s();

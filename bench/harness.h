@@ -1,4 +1,12 @@
-/* harness.h - runs cases: times frames, verifies, reports.
+/* harness.h - runs cases: checks their needs, times frames and timed
+ * operations, verifies, reports.
+ *
+ * A case: prepare; NOT_SUPPORTED when the device does not meet env.needs
+ * (tb_requirements_check); create; --warmup untimed frames, then timed
+ * frames (--frames N, or until the 95% CI of the median is within 2% of
+ * it, or --time-cap); the image read back; each timed operation the same
+ * way, one frame around each run, the operations sharing one --time-cap;
+ * the reference and the verification; the technique's validate.
  *
  * Each backend's cases run in a child process (deqp-runner style): the
  * child opens the device and runs case after case, sending a line per case
@@ -37,9 +45,9 @@ typedef struct tb_run_config {
 	const char *backends[TB_MAX_BACKENDS];
 	int backend_count;
 	int width, height;      /* default 256x256 */
-	int frames;             /* 0: adaptive (CI of the median within 2%, or the time cap) */
+	int frames;             /* 0: adaptive (CI of the median within 2%, or the time cap); also timed operations */
 	int warmup;             /* default 5 */
-	double time_cap;        /* seconds of timed frames per case, default 2 */
+	double time_cap;        /* seconds of timed frames per case, default 2; as much again for its operations */
 	double timeout;         /* seconds before a case is TIMEOUT, default 60 + time_cap */
 	const char *out_dir;    /* default "results" */
 	const char *shader_dir; /* override folder searched before the built-in shaders */
@@ -53,6 +61,14 @@ typedef struct tb_run_config {
 	char **argv;
 } tb_run_config;
 
+/* A timed operation's cost (tb_technique.timed_op), in ms per run. */
+typedef struct tb_op_result {
+	char name[TB_OP_NAME_LEN];
+	double bytes;           /* declared data per run; 0: none (no throughput) */
+	bool has_ms, has_gpu;
+	tb_stats ms, gpu_ms;
+} tb_op_result;
+
 /* One finished case, as the child measured it. */
 typedef struct tb_case_result {
 	const tb_case *c;
@@ -61,6 +77,8 @@ typedef struct tb_case_result {
 	char reason[TB_ERR_LEN];
 	bool has_frame, has_gpu;
 	tb_stats frame_ms, gpu_ms;
+	int op_count;
+	tb_op_result ops[TB_MAX_OPS];
 	bool verified;
 	tb_verify_result verify;
 	double ref_ms, verify_ms;

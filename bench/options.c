@@ -1,7 +1,11 @@
 /* options.c - technique option strings ("min=linear:wrap=repeat", as in
- * glmark2), dotted case names, and the failure report techniques share. */
+ * glmark2) parsed once into typed values, the accessors that read them,
+ * dotted case names, and the helpers techniques share (a device failure's
+ * reason, timed operations). */
 #include "technique.h"
 
+#include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,21 +18,27 @@ static int option_index(const tb_technique *t, const char *name, size_t len)
 	return -1;
 }
 
-static bool value_allowed(const char *allowed, const char *v)
+/* The index of v among the names of allowed ("a|b|c"), or -1. */
+static int value_index(const char *allowed, const char *v)
 {
-	if (!allowed)
-		return true;
 	size_t n = strlen(v);
-	for (const char *a = allowed; *a;) {
+	int k = 0;
+	for (const char *a = allowed; a; k++) {
 		const char *bar = strchr(a, '|');
 		size_t len = bar ? (size_t)(bar - a) : strlen(a);
 		if (len == n && strncmp(a, v, n) == 0)
-			return true;
-		if (!bar)
-			break;
-		a = bar + 1;
+			return k;
+		a = bar ? bar + 1 : NULL;
 	}
-	return false;
+	return -1;
+}
+
+/* The number v spells in full, or NAN. */
+static double number_of(const char *v)
+{
+	char *end;
+	double num = strtod(v, &end);
+	return end == v || *end ? NAN : num;
 }
 
 static void list_names(const tb_technique *t, char *out, size_t outlen)
@@ -39,13 +49,88 @@ static void list_names(const tb_technique *t, char *out, size_t outlen)
 		used += (size_t)snprintf(out + used, outlen - used, "%s%s", i ? ", " : "", t->options[i].name);
 }
 
+/* The rules of tb_option that no option string can break: names that are
+ * not empty and not repeated, one map entry per name. */
+static bool option_table_ok(const tb_technique *t, const tb_option *o, char *err, size_t errlen)
+{
+	if (!o->allowed) {
+		if (!(o->min <= o->max)) {
+			snprintf(err, errlen, "%s: option '%s' takes numbers in [%g, %g], an empty range "
+				 "(expected min <= max)", t->name, o->name, (double)o->min, (double)o->max);
+			return false;
+		}
+		return true;
+	}
+	int names = 0;
+	for (const char *a = o->allowed; a; names++) {
+		const char *bar = strchr(a, '|');
+		size_t len = bar ? (size_t)(bar - a) : strlen(a);
+		char one[TB_VALUE_LEN];
+		snprintf(one, sizeof one, "%.*s", (int)len, a);
+		if (len == 0 || len >= TB_VALUE_LEN || value_index(o->allowed, one) != names) {
+			snprintf(err, errlen, "%s: option '%s' allows '%s': value %d is empty, too long or repeated",
+				 t->name, o->name, o->allowed, names + 1);
+			return false;
+		}
+		a = bar ? bar + 1 : NULL;
+	}
+	int mapped = 0;
+	while (o->map && o->map[mapped] != TB_MAP_END)
+		mapped++;
+	if (o->map && mapped != names) {
+		snprintf(err, errlen, "%s: option '%s' allows %d values (%s) but maps %d (expected one map entry "
+			 "per value)", t->name, o->name, names, o->allowed, mapped);
+		return false;
+	}
+	return true;
+}
+
+/* Sets option idx of p to v, or writes why v is not a value it takes. */
+static bool set_value(const tb_technique *t, tb_params *p, int idx, const char *v, char *err, size_t errlen)
+{
+	const tb_option *o = &t->options[idx];
+	int k = o->allowed ? value_index(o->allowed, v) : -1;
+	double num = number_of(v);
+	if (o->allowed && k < 0) {
+		snprintf(err, errlen, "%s: option '%s' has no value '%s' (allowed: %s)", t->name, o->name, v,
+			 o->allowed);
+		return false;
+	}
+	if (!o->allowed && !(num >= o->min && num <= o->max)) {
+		snprintf(err, errlen, "%s: option '%s' has value '%s', expected a number in [%g, %g]", t->name,
+			 o->name, v, (double)o->min, (double)o->max);
+		return false;
+	}
+	snprintf(p->value[idx], TB_VALUE_LEN, "%s", v);
+	p->index[idx] = k;
+	p->number[idx] = num;
+	return true;
+}
+
 bool tb_params_parse(const tb_technique *t, const char *spec, tb_params *p, char *err, size_t errlen)
 {
 	memset(p, 0, sizeof *p);
+	if (t->option_count > TB_MAX_OPTIONS) {
+		snprintf(err, errlen, "%s: %d options, at most %d", t->name, t->option_count, TB_MAX_OPTIONS);
+		return false;
+	}
 	p->count = t->option_count;
+	p->technique = t->name;
 	p->defs = t->options;
-	for (int i = 0; i < t->option_count; i++)
-		snprintf(p->value[i], TB_VALUE_LEN, "%s", t->options[i].def);
+	for (int i = 0; i < t->option_count; i++) {
+		char why[TB_ERR_LEN];
+		const char *name = t->options[i].name;
+		if (option_index(t, name, strlen(name)) != i) {
+			snprintf(err, errlen, "%s: two options are called '%s'", t->name, name);
+			return false;
+		}
+		if (!option_table_ok(t, &t->options[i], err, errlen))
+			return false;
+		if (!set_value(t, p, i, t->options[i].def, why, sizeof why)) {
+			snprintf(err, errlen, "%s (the option's default)", why);
+			return false;
+		}
+	}
 	const char *s = spec ? spec : "";
 	while (*s) {
 		const char *end = strchr(s, ':');
@@ -77,36 +162,90 @@ bool tb_params_parse(const tb_technique *t, const char *spec, tb_params *p, char
 		char v[TB_VALUE_LEN];
 		memcpy(v, eq + 1, vlen);
 		v[vlen] = 0;
-		if (!value_allowed(t->options[idx].allowed, v)) {
-			snprintf(err, errlen, "%s: option '%s' has no value '%s' (allowed: %s)", t->name,
-				 t->options[idx].name, v, t->options[idx].allowed);
+		if (!set_value(t, p, idx, v, err, errlen))
 			return false;
-		}
-		const tb_option *o = &t->options[idx];
-		char *num_end;
-		float num = strtof(v, &num_end);
-		if (o->numeric && (num_end == v || *num_end || !(num >= o->min && num <= o->max))) {
-			snprintf(err, errlen, "%s: option '%s' has value '%s', expected a number in [%g, %g]", t->name,
-				 o->name, v, o->min, o->max);
-			return false;
-		}
-		memcpy(p->value[idx], v, vlen + 1);
 		s = end ? end + 1 : s + len;
 	}
 	return true;
 }
 
-const char *tb_param(const tb_params *p, const char *name)
+/* A technique asked for something its options do not have: says what and
+ * stops, so that the tests that run every case catch it. */
+static void misuse(const tb_params *p, const char *fmt, ...) __attribute__((format(printf, 2, 3), noreturn));
+
+static void misuse(const tb_params *p, const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	fprintf(stderr, "texbench: programming error in technique '%s': ", p->technique ? p->technique : "?");
+	vfprintf(stderr, fmt, ap);
+	fprintf(stderr, "\n");
+	va_end(ap);
+	abort();
+}
+
+static int find(const tb_params *p, const char *name)
 {
 	for (int i = 0; i < p->count; i++)
 		if (strcmp(p->defs[i].name, name) == 0)
-			return p->value[i];
-	return "";
+			return i;
+	return -1;
+}
+
+/* The option called name; a misuse when there is none. */
+static int find_declared(const tb_params *p, const char *name, const char *accessor)
+{
+	int i = find(p, name);
+	if (i < 0) {
+		char names[512] = "";
+		size_t used = 0;
+		for (int k = 0; k < p->count && used < sizeof names; k++)
+			used += (size_t)snprintf(names + used, sizeof names - used, "%s%s", k ? ", " : "",
+						 p->defs[k].name);
+		misuse(p, "%s: no option '%s' (options: %s)", accessor, name, names);
+	}
+	return i;
+}
+
+int tb_param_enum(const tb_params *p, const char *name)
+{
+	int i = find_declared(p, name, "tb_param_enum");
+	const tb_option *o = &p->defs[i];
+	if (!o->allowed)
+		misuse(p, "tb_param_enum: option '%s' is a number in [%g, %g], not one of a list (read it with "
+		       "tb_param_num)", name, (double)o->min, (double)o->max);
+	return o->map ? o->map[p->index[i]] : p->index[i];
+}
+
+double tb_param_num(const tb_params *p, const char *name)
+{
+	int i = find_declared(p, name, "tb_param_num");
+	if (isnan(p->number[i]))
+		misuse(p, "tb_param_num: option '%s' is '%s', not a number (allowed: %s)", name, p->value[i],
+		       p->defs[i].allowed ? p->defs[i].allowed : "numbers");
+	return p->number[i];
+}
+
+const char *tb_param_text(const tb_params *p, const char *name)
+{
+	return p->value[find_declared(p, name, "tb_param_text")];
+}
+
+const char *tb_param(const tb_params *p, const char *name)
+{
+	int i = find(p, name);
+	return i < 0 ? "" : p->value[i];
 }
 
 bool tb_param_is(const tb_params *p, const char *name, const char *value)
 {
-	return strcmp(tb_param(p, name), value) == 0;
+	int i = find(p, name);
+	if (i < 0)
+		return false;
+	const tb_option *o = &p->defs[i];
+	if (o->allowed && value_index(o->allowed, value) < 0)
+		misuse(p, "tb_param_is: option '%s' has no value '%s' (allowed: %s)", name, value, o->allowed);
+	return strcmp(p->value[i], value) == 0;
 }
 
 void tb_case_name(const tb_technique *t, const tb_params *p, char *out, size_t outlen)
@@ -127,4 +266,17 @@ tb_result tb_case_device_failure(tb_case_env *env, tb_device *dev, const char *w
 {
 	snprintf(env->reason, sizeof env->reason, "%s%s%s", what ? what : "", what ? ": " : "", tb_device_error(dev));
 	return TB_ERROR;
+}
+
+bool tb_case_add_op(tb_case_env *env, const char *name, double bytes)
+{
+	if (env->op_count == TB_MAX_OPS) {
+		snprintf(env->reason, sizeof env->reason, "timed operation '%s': already %d, at most %d", name,
+			 env->op_count, TB_MAX_OPS);
+		return false;
+	}
+	tb_timed_op *op = &env->ops[env->op_count++];
+	snprintf(op->name, sizeof op->name, "%s", name);
+	op->bytes = bytes;
+	return true;
 }

@@ -4,15 +4,23 @@
  * scenes: it declares its options as data, lists its default cases as
  * option strings (the default suite, `make run`) and optionally the
  * matrix of its full suite (`--suite full`) as option strings whose values
- * may name several alternatives, builds its scene on the CPU (prepare), creates its GPU
- * resources through the render interface (create), draws one frame (draw),
- * draws the same frame with the reference rasterizer and its C shaders
- * (reference), and frees what it made (destroy, release). The harness, never
- * the technique, times, verifies and reports.
+ * may name several alternatives, builds its scene on the CPU and declares
+ * what it needs from the device (prepare), creates its GPU resources
+ * through the render interface (create), draws one frame (draw),
+ * optionally runs other operations to be timed (timed_op), draws the same
+ * frame with the reference rasterizer and its C shaders (reference), and
+ * frees what it made (destroy, release). The harness, never the technique,
+ * checks the needs, times, verifies and reports.
  *
- *   static const tb_option opts[] = { { .name = "wrap", .def = "repeat", .allowed = "repeat|clamp_to_edge" }, ... };
+ *   static const tb_option opts[] = {
+ *           { .name = "wrap", .def = "repeat", .allowed = "repeat|clamp_to_edge",
+ *             .map = TB_MAP(TB_WRAP_REPEAT, TB_WRAP_CLAMP_TO_EDGE) },
+ *           { .name = "bias", .def = "0", .min = -4, .max = 4 },   // no allowed list: a number
+ *   };
  *   static const char *const full[] = { "min=*:wrap=repeat|clamp_to_edge", NULL };  // 6 x 2 cases
  *   const tb_technique tb_technique_filters = { .name = "filters", .options = opts, .full_cases = full, ... };
+ *   prepare: sd.wrap_s = tb_param_enum(p, "wrap");  sd.lod_bias = tb_param_num(p, "bias");
+ *            env->needs.anisotropy = ...;           // checked before create
  *
  * Ownership: prepare allocates the state; release frees it; destroy frees
  * only the GPU objects create made (it must cope with a partial create).
@@ -28,24 +36,66 @@
 
 #define TB_MAX_OPTIONS 16
 #define TB_VALUE_LEN 64
+#define TB_MAX_OPS 8
+#define TB_OP_NAME_LEN 48
 
+/* The end of a TB_MAP list (no option value may be this). */
+#define TB_MAP_END (-2147483647 - 1)
+/* The value each allowed name stands for, in the order of `allowed` (a
+ * compound literal: in option tables at file scope). */
+#define TB_MAP(...) ((const int[]){ __VA_ARGS__, TB_MAP_END })
+
+/* One option. With `allowed` the value is one of its names, and
+ * tb_param_enum gives the map entry of that name (its index without a
+ * map); without, it is a number in [min, max] (tb_param_num). A name that
+ * is a number ("16") also reads with tb_param_num. The default must be a
+ * value the option takes, and a map has one entry per name: the parser
+ * refuses an option table that breaks either (a programming error). */
 typedef struct tb_option {
 	const char *name;
 	const char *def;          /* default value */
-	const char *allowed;      /* "a|b|c"; NULL: any value */
+	const char *allowed;      /* "a|b|c"; NULL: a number in [min, max] */
+	const int *map;           /* TB_MAP(...): what each allowed name stands for; NULL: its index */
 	const char *help;
 	const char *case_prefix;  /* in case names: prefix + value ("min_" + "linear") */
 	bool omit_default;        /* leave the option out of case names when default */
-	bool numeric;             /* the value must be a number in [min, max] */
 	float min, max;
 } tb_option;
 
-/* Option values of one case, in the order of the technique's options. */
+/* Option values of one case, in the order of the technique's options:
+ * the text as given (case names, results) and, parsed once, the allowed
+ * name's index (-1 for a number) and the number (NAN when the text is not
+ * one). */
 typedef struct tb_params {
 	int count;
+	const char *technique;
 	const tb_option *defs;
 	char value[TB_MAX_OPTIONS][TB_VALUE_LEN];
+	int index[TB_MAX_OPTIONS];
+	double number[TB_MAX_OPTIONS];
 } tb_params;
+
+/* What a case needs from the device, declared by prepare in env->needs;
+ * zero needs nothing. The harness checks it against the device's
+ * capabilities before create and reports the case NOT_SUPPORTED with one
+ * reason per unmet need: "needs <what the case asks>, the device <what it
+ * has>" (tb_requirements_check). */
+typedef struct tb_requirements {
+	int texture_width, texture_height; /* the largest 2D texture: max_texture_size, and npot for a
+					      side that is not a power of two */
+	const char *texture_name;          /* names it in the reason (a user's file); NULL: none */
+	int cube_size;                     /* a cube map's face size: max_cube_size (npot likewise) */
+	float anisotropy;                  /* the sampler's maximum anisotropy; 0 or 1: none */
+	float lod_bias;                    /* the largest LOD bias in magnitude (sampler or shader) */
+	bool seamless_cube;                /* seamless cube-map filtering */
+	bool fixed_function;               /* the render interface's fixed-function stage */
+} tb_requirements;
+
+/* An operation the harness times apart from the frames (tb_technique.timed_op). */
+typedef struct tb_timed_op {
+	char name[TB_OP_NAME_LEN]; /* its key under "ops" in the results */
+	double bytes;              /* data it processes, for a throughput in MB/s; 0: none */
+} tb_timed_op;
 
 /* What the harness tells a technique about the case it runs. */
 typedef struct tb_case_env {
@@ -54,6 +104,9 @@ typedef struct tb_case_env {
 	const char *texture_path;  /* --texture: a user image for techniques that take one */
 	const char *mip_base_path; /* --mip-base: the base image of a manual mip chain */
 	cJSON *metrics;        /* the technique adds its own results here ("metrics" in the JSON) */
+	tb_requirements needs; /* prepare declares what the case needs (checked before create) */
+	int op_count;          /* prepare or create declares the timed operations (tb_case_add_op) */
+	tb_timed_op ops[TB_MAX_OPS];
 	char reason[TB_ERR_LEN]; /* the technique explains NOT_SUPPORTED / errors here */
 } tb_case_env;
 
@@ -83,6 +136,11 @@ typedef struct tb_technique {
 	tb_result (*reference)(void *state, tb_ref_target *ref, tb_case_env *env);
 	void (*destroy)(void *state, tb_device *dev);
 	void (*release)(void *state);
+	/* Optional: runs operation `index` of env->ops once (e.g. generates a
+	 * texture's mipmaps). After the timed frames the harness times each
+	 * declared operation as it times frames, one frame around each run,
+	 * and reports "ops": {name: {ms, gpu_ms, bytes, mb_per_s}}. */
+	tb_result (*timed_op)(void *state, tb_device *dev, int index, tb_case_env *env);
 	/* Optional: the technique's own judgment after the timed frames (e.g.
 	 * mip levels read back and compared). Returns PASS, QUALITY_WARNING,
 	 * FAIL or NOT_SUPPORTED with the reason in env->reason; the case's
@@ -98,13 +156,33 @@ const tb_technique *tb_technique_find(const char *name);
 
 /* Fills p with the technique's defaults, then applies "k=v:k=v" (may be
  * empty). On a bad key or value writes a message naming it and listing the
- * allowed ones, and returns false. */
+ * allowed ones, and returns false; likewise for an option table that
+ * breaks the rules of tb_option. */
 bool tb_params_parse(const tb_technique *t, const char *spec, tb_params *p, char *err, size_t errlen);
-const char *tb_param(const tb_params *p, const char *name); /* "" when absent */
+/* The typed values techniques read. Asking for an option the technique
+ * does not declare, tb_param_enum of a number, tb_param_num of a name that
+ * is not a number, is a programming error: the message names the option
+ * and the technique, and the process aborts (the case is a CRASH; the
+ * tests run every case and value through prepare to catch it first). */
+int tb_param_enum(const tb_params *p, const char *name);   /* the map entry (or index) of the value */
+double tb_param_num(const tb_params *p, const char *name); /* the value as a number */
+const char *tb_param_text(const tb_params *p, const char *name); /* the value as given, for messages */
+/* For code that handles every technique (tests, tools): the value, or ""
+ * when the technique has no such option; tb_param_is is false then, and
+ * aborts when the option exists but does not allow `value`. */
+const char *tb_param(const tb_params *p, const char *name);
 bool tb_param_is(const tb_params *p, const char *name, const char *value);
 /* Dotted case name: technique.prefix+value... ('.' in values becomes 'p',
  * '-' becomes 'm', so "-1.5" reads "m1p5"). */
 void tb_case_name(const tb_technique *t, const tb_params *p, char *out, size_t outlen);
+
+/* Declares a timed operation (tb_technique.timed_op) in prepare or create;
+ * false with env->reason set when there are already TB_MAX_OPS. */
+bool tb_case_add_op(tb_case_env *env, const char *name, double bytes);
+
+/* bench/harness.c: whether caps meet needs; false with one "needs ..., the
+ * device ..." clause per unmet need ("; " between them) in why. */
+bool tb_requirements_check(const tb_requirements *needs, const tb_caps *caps, char *why, size_t whylen);
 
 /* A render-interface call failed: env->reason becomes "what: <device
  * error>" (just the error when what is NULL). Returns TB_ERROR; the harness

@@ -40,6 +40,21 @@ cJSON *tb_json_case(const tb_case_result *r)
 	cJSON_AddStringToObject(o, "reason", r->reason);
 	cJSON_AddItemToObject(o, "frame_ms", stats_json(r->has_frame, &r->frame_ms));
 	cJSON_AddItemToObject(o, "gpu_ms", stats_json(r->has_gpu, &r->gpu_ms));
+	cJSON *ops = cJSON_AddObjectToObject(o, "ops");
+	for (int i = 0; i < r->op_count; i++) {
+		const tb_op_result *op = &r->ops[i];
+		cJSON *e = cJSON_AddObjectToObject(ops, op->name);
+		cJSON_AddItemToObject(e, "ms", stats_json(op->has_ms, &op->ms));
+		cJSON_AddItemToObject(e, "gpu_ms", stats_json(op->has_gpu, &op->gpu_ms));
+		if (op->bytes <= 0)
+			continue;
+		/* MB = 10^6 bytes, from the median */
+		cJSON_AddNumberToObject(e, "bytes", op->bytes);
+		if (op->has_ms && op->ms.median > 0)
+			cJSON_AddNumberToObject(e, "mb_per_s", op->bytes / 1e6 / (op->ms.median / 1e3));
+		else
+			cJSON_AddNullToObject(e, "mb_per_s");
+	}
 	if (r->verified) {
 		cJSON *v = cJSON_AddObjectToObject(o, "verify");
 		cJSON_AddStringToObject(v, "profile", r->verify.profile);

@@ -40,42 +40,52 @@
  * mipmapped filters; biases -4..4 in both stages; LOD clamps; base and
  * max levels; the tiny sizes).
  * Scene, shaders and their C twins: bench/floor.c (shaders/floor/floor.*).
- * Requires: the render interface only; anisotropy and bias within the
- * device's limits (else NOT_SUPPORTED).
+ * Requires: the render interface only; declares its texture's size,
+ * anisotropy and bias (env->needs: NOT_SUPPORTED beyond the device's
+ * limits).
  */
 #include "bench/floor.h"
 #include "bench/inputs.h"
 #include "bench/ref/mipgen.h"
 #include "bench/technique.h"
 
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+enum { FLOOR, CLOSEUP, IN_SAMPLER, IN_SHADER, TEX_POT, TEX_NPOT };
+#define MIN_FILTER(min, mip) ((min) << 8 | (mip)) /* the six GL min filters as (min, mip) pairs */
+#define TEX_SIZE(w, h) ((w) << 16 | (h))          /* the tiny sizes */
+
 static const tb_option options[] = {
-	{ .name = "view", .def = "floor", .allowed = "floor|closeup", .omit_default = true,
-	  .help = "floor receding to the horizon, or a magnified close-up" },
+	{ .name = "view", .def = "floor", .allowed = "floor|closeup", .map = TB_MAP(FLOOR, CLOSEUP),
+	  .omit_default = true, .help = "floor receding to the horizon, or a magnified close-up" },
 	{ .name = "min", .def = "linear_mipmap_linear", .case_prefix = "min_",
 	  .allowed = "nearest|linear|nearest_mipmap_nearest|linear_mipmap_nearest|nearest_mipmap_linear|linear_mipmap_linear",
+	  .map = TB_MAP(MIN_FILTER(TB_FILTER_NEAREST, TB_MIP_NONE), MIN_FILTER(TB_FILTER_LINEAR, TB_MIP_NONE),
+			MIN_FILTER(TB_FILTER_NEAREST, TB_MIP_NEAREST), MIN_FILTER(TB_FILTER_LINEAR, TB_MIP_NEAREST),
+			MIN_FILTER(TB_FILTER_NEAREST, TB_MIP_LINEAR), MIN_FILTER(TB_FILTER_LINEAR, TB_MIP_LINEAR)),
 	  .help = "minification filter" },
 	{ .name = "mag", .def = "linear", .allowed = "nearest|linear", .case_prefix = "mag_",
-	  .help = "magnification filter" },
+	  .map = TB_MAP(TB_FILTER_NEAREST, TB_FILTER_LINEAR), .help = "magnification filter" },
 	{ .name = "wrap", .def = "repeat", .allowed = "repeat|clamp_to_edge|clamp_to_border|mirrored_repeat",
+	  .map = TB_MAP(TB_WRAP_REPEAT, TB_WRAP_CLAMP_TO_EDGE, TB_WRAP_CLAMP_TO_BORDER, TB_WRAP_MIRRORED_REPEAT),
 	  .help = "wrap mode on s and t (the border is transparent black)" },
 	{ .name = "tex", .def = "pot", .allowed = "pot|npot|1x1|2x3|3x1|1x64",
+	  .map = TB_MAP(TEX_POT, TEX_NPOT, TEX_SIZE(1, 1), TEX_SIZE(2, 3), TEX_SIZE(3, 1), TEX_SIZE(1, 64)),
 	  .help = "power-of-two (128x128, close-up 8x8), non-power-of-two (100x60, close-up 7x5) or a tiny "
 		  "texture of that size in both views; ignored with --texture" },
 	{ .name = "aniso", .def = "1", .allowed = "1|2|4|8|16", .case_prefix = "aniso", .omit_default = true,
 	  .help = "maximum anisotropy" },
-	{ .name = "bias", .def = "0", .case_prefix = "bias_", .omit_default = true, .numeric = true, .min = -4,
-	  .max = 4, .help = "LOD bias, a number in [-4, 4]" },
-	{ .name = "bias_stage", .def = "sampler", .allowed = "sampler|shader", .case_prefix = "in_",
-	  .omit_default = true, .help = "where the bias is applied: sampler object or texture() argument" },
-	{ .name = "min_lod", .def = "0", .case_prefix = "minlod_", .omit_default = true, .numeric = true, .min = 0,
-	  .max = 16, .help = "the sampler's MIN_LOD: lambda's lower clamp, a number in [0, 16]" },
-	{ .name = "max_lod", .def = "1000", .case_prefix = "maxlod_", .omit_default = true, .numeric = true,
-	  .min = 0.125f, .max = 1000, .help = "the sampler's MAX_LOD: lambda's upper clamp, a number in [0.125, 1000]" },
+	{ .name = "bias", .def = "0", .case_prefix = "bias_", .omit_default = true, .min = -4, .max = 4,
+	  .help = "LOD bias, a number in [-4, 4]" },
+	{ .name = "bias_stage", .def = "sampler", .allowed = "sampler|shader", .map = TB_MAP(IN_SAMPLER, IN_SHADER),
+	  .case_prefix = "in_", .omit_default = true,
+	  .help = "where the bias is applied: sampler object or texture() argument" },
+	{ .name = "min_lod", .def = "0", .case_prefix = "minlod_", .omit_default = true, .min = 0, .max = 16,
+	  .help = "the sampler's MIN_LOD: lambda's lower clamp, a number in [0, 16]" },
+	{ .name = "max_lod", .def = "1000", .case_prefix = "maxlod_", .omit_default = true, .min = 0.125f, .max = 1000,
+	  .help = "the sampler's MAX_LOD: lambda's upper clamp, a number in [0.125, 1000]" },
 	{ .name = "base_level", .def = "0", .allowed = "0|1|2|3|4|5|6|7", .case_prefix = "base", .omit_default = true,
 	  .help = "the first level sampled (TEXTURE_BASE_LEVEL); it must exist in the texture" },
 	{ .name = "max_level", .def = "1000", .allowed = "0|1|2|3|4|5|6|7|1000", .case_prefix = "maxlevel",
@@ -146,36 +156,11 @@ typedef struct state {
 	uint8_t *level_data[TB_MAX_LEVELS];
 	tb_ref_texture ref_tex;
 	tb_sampler_desc sampler;
-	float aniso, bias;
 	bool user; /* --texture */
 	/* GPU side */
 	tb_texture tex;
 	tb_sampler smp;
 } state;
-
-static tb_filter filter_of(const char *v)
-{
-	return strcmp(v, "nearest") == 0 ? TB_FILTER_NEAREST : TB_FILTER_LINEAR;
-}
-
-static tb_wrap wrap_of(const char *v)
-{
-	if (strcmp(v, "clamp_to_edge") == 0)
-		return TB_WRAP_CLAMP_TO_EDGE;
-	if (strcmp(v, "clamp_to_border") == 0)
-		return TB_WRAP_CLAMP_TO_BORDER;
-	if (strcmp(v, "mirrored_repeat") == 0)
-		return TB_WRAP_MIRRORED_REPEAT;
-	return TB_WRAP_REPEAT;
-}
-
-/* The six GL min filters as (min, mip) pairs. */
-static void min_of(const char *v, tb_filter *min, tb_mip_filter *mip)
-{
-	*min = strncmp(v, "linear", 6) == 0 ? TB_FILTER_LINEAR : TB_FILTER_NEAREST;
-	const char *m = strstr(v, "_mipmap_");
-	*mip = !m ? TB_MIP_NONE : strcmp(m, "_mipmap_linear") == 0 ? TB_MIP_LINEAR : TB_MIP_NEAREST;
-}
 
 /* Level 0: unique colour per texel over an 8-texel checker; level k > 0: its
  * own tint over a 2-texel checker, unlike any filtered version of level 0. */
@@ -234,14 +219,14 @@ static void release(void *sp)
 /* The built-in texture's size for the view and option tex. */
 static void built_size(const tb_params *p, int *w, int *h)
 {
-	bool closeup = tb_param_is(p, "view", "closeup");
-	const char *tex = tb_param(p, "tex");
-	if (strcmp(tex, "pot") == 0)
+	bool closeup = tb_param_enum(p, "view") == CLOSEUP;
+	int tex = tb_param_enum(p, "tex");
+	if (tex == TEX_POT)
 		*w = *h = closeup ? 8 : 128;
-	else if (strcmp(tex, "npot") == 0)
+	else if (tex == TEX_NPOT)
 		*w = closeup ? 7 : 100, *h = closeup ? 5 : 60;
-	else if (sscanf(tex, "%dx%d", w, h) != 2) /* the allowed values are WxH */
-		*w = *h = 1;
+	else
+		*w = tex >> 16, *h = tex & 0xffff;
 }
 
 static int chain_levels(int w, int h)
@@ -253,7 +238,7 @@ static int chain_levels(int w, int h)
  * `levels` (max_level past the last level means the last, as in GL). */
 static tb_level_range level_range(const tb_params *p, int levels)
 {
-	int base = atoi(tb_param(p, "base_level")), top = atoi(tb_param(p, "max_level"));
+	int base = (int)tb_param_num(p, "base_level"), top = (int)tb_param_num(p, "max_level");
 	if (top > levels - 1)
 		top = levels - 1;
 	return (tb_level_range){ .base = base, .count = base == 0 && top == levels - 1 ? 0 : top - base + 1 };
@@ -263,13 +248,13 @@ static tb_level_range level_range(const tb_params *p, int levels)
  * and LOD clamps in order. */
 static bool check(const tb_params *p, char *err, size_t errlen)
 {
-	int w, h, base = atoi(tb_param(p, "base_level")), top = atoi(tb_param(p, "max_level"));
+	int w, h, base = (int)tb_param_num(p, "base_level"), top = (int)tb_param_num(p, "max_level");
 	built_size(p, &w, &h);
 	int levels = chain_levels(w, h);
-	float min_lod = strtof(tb_param(p, "min_lod"), NULL), max_lod = strtof(tb_param(p, "max_lod"), NULL);
+	double min_lod = tb_param_num(p, "min_lod"), max_lod = tb_param_num(p, "max_lod");
 	if (base > levels - 1) {
 		snprintf(err, errlen, "filters: base_level %d, the %s %dx%d texture has levels 0..%d", base,
-			 tb_param(p, "view"), w, h, levels - 1);
+			 tb_param_text(p, "view"), w, h, levels - 1);
 		return false;
 	}
 	if (top < base) {
@@ -278,8 +263,8 @@ static bool check(const tb_params *p, char *err, size_t errlen)
 		return false;
 	}
 	if (min_lod > max_lod) {
-		snprintf(err, errlen, "filters: min_lod %g is above max_lod %g (expected min_lod <= max_lod)",
-			 (double)min_lod, (double)max_lod);
+		snprintf(err, errlen, "filters: min_lod %g is above max_lod %g (expected min_lod <= max_lod)", min_lod,
+			 max_lod);
 		return false;
 	}
 	return true;
@@ -289,7 +274,7 @@ static bool check(const tb_params *p, char *err, size_t errlen)
  * memory. */
 static tb_result built_texture(state *s, const tb_params *p)
 {
-	bool closeup = tb_param_is(p, "view", "closeup");
+	bool closeup = tb_param_enum(p, "view") == CLOSEUP;
 	built_size(p, &s->width, &s->height);
 	s->levels = chain_levels(s->width, s->height);
 	for (int k = 0; k < s->levels; k++) {
@@ -326,18 +311,21 @@ static tb_result user_texture(state *s, tb_case_env *env, bool require_pot)
 
 static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 {
-	float bias = strtof(tb_param(p, "bias"), NULL); /* checked by the option parser */
+	float bias = (float)tb_param_num(p, "bias");
+	int base = (int)tb_param_num(p, "base_level");
 	state *s = calloc(1, sizeof *s);
 	if (!s) {
 		snprintf(env->reason, sizeof env->reason, "filters: out of memory");
 		return TB_ERROR;
 	}
-	bool closeup = tb_param_is(p, "view", "closeup");
+	bool closeup = tb_param_enum(p, "view") == CLOSEUP;
 	s->user = env->texture_path && env->texture_path[0];
-	tb_result res = s->user ? user_texture(s, env, tb_param_is(p, "pot", "require")) : built_texture(s, p);
-	if (res == TB_OK && s->user && atoi(tb_param(p, "base_level")) > s->levels - 1) {
-		snprintf(env->reason, sizeof env->reason, "filters: base_level %s, texture '%s' (%dx%d) has levels 0..%d",
-			 tb_param(p, "base_level"), env->texture_path, s->width, s->height, s->levels - 1);
+	/* pot is allow|require: 1 refuses a user image whose sides are not powers of two */
+	tb_result res = s->user ? user_texture(s, env, tb_param_enum(p, "pot") == 1) : built_texture(s, p);
+	if (res == TB_OK && s->user && base > s->levels - 1) {
+		snprintf(env->reason, sizeof env->reason,
+			 "filters: base_level %d, texture '%s' (%dx%d) has levels 0..%d", base, env->texture_path,
+			 s->width, s->height, s->levels - 1);
 		res = TB_BAD_INPUT;
 	}
 	if (res != TB_OK) {
@@ -347,14 +335,15 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 		return res;
 	}
 	s->ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->level_data);
-	tb_sampler_desc sd = { .mag_filter = filter_of(tb_param(p, "mag")) };
-	min_of(tb_param(p, "min"), &sd.min_filter, &sd.mip_filter);
-	sd.wrap_s = sd.wrap_t = sd.wrap_r = wrap_of(tb_param(p, "wrap"));
-	bool clamp = sd.wrap_s == TB_WRAP_CLAMP_TO_EDGE || sd.wrap_s == TB_WRAP_CLAMP_TO_BORDER;
-	s->aniso = strtof(tb_param(p, "aniso"), NULL);
-	sd.max_anisotropy = s->aniso;
-	sd.min_lod = strtof(tb_param(p, "min_lod"), NULL);
-	sd.max_lod = strtof(tb_param(p, "max_lod"), NULL); /* at least 0.125: never the "0 = default" */
+	int min = tb_param_enum(p, "min");
+	tb_wrap wrap = tb_param_enum(p, "wrap");
+	/* max_lod is at least 0.125: never the "0 = default" */
+	tb_sampler_desc sd = { .mag_filter = tb_param_enum(p, "mag"), .min_filter = min >> 8,
+			       .mip_filter = min & 0xff, .wrap_s = wrap, .wrap_t = wrap, .wrap_r = wrap,
+			       .max_anisotropy = (float)tb_param_num(p, "aniso"),
+			       .min_lod = (float)tb_param_num(p, "min_lod"),
+			       .max_lod = (float)tb_param_num(p, "max_lod") };
+	bool clamp = wrap == TB_WRAP_CLAMP_TO_EDGE || wrap == TB_WRAP_CLAMP_TO_BORDER;
 	if (closeup) {
 		/* a user image keeps its aspect ratio in pixels on any target */
 		float ax = 1, ay = 1;
@@ -382,12 +371,17 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 				      (float[2]){ 10, 19 });
 	}
 	s->floor.levels = level_range(p, s->levels);
-	s->bias = bias;
-	if (tb_param_is(p, "bias_stage", "shader"))
+	if (tb_param_enum(p, "bias_stage") == IN_SHADER)
 		s->floor.u.shader_bias = bias;
 	else
 		sd.lod_bias = bias;
 	s->sampler = tb_sampler_desc_defaults(&sd);
+	env->needs = (tb_requirements){ .texture_width = s->width, .texture_height = s->height,
+					.texture_name = s->user ? env->texture_path : NULL,
+					.anisotropy = sd.max_anisotropy, .lod_bias = bias };
+	cJSON *input = cJSON_GetObjectItemCaseSensitive(env->metrics, "input");
+	if (input && env->caps) /* pot=allow: whether this device takes the user's size */
+		cJSON_AddBoolToObject(input, "device_npot", env->caps->npot);
 	*out = s;
 	return TB_OK;
 }
@@ -395,31 +389,6 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 {
 	state *s = sp;
-	const tb_caps *caps = tb_device_caps(dev);
-	if (s->aniso > caps->max_anisotropy) {
-		snprintf(env->reason, sizeof env->reason, "anisotropy %g asked, the device's maximum is %g", s->aniso,
-			 caps->max_anisotropy);
-		return TB_NOT_SUPPORTED;
-	}
-	if (fabsf(s->bias) > caps->max_lod_bias) {
-		snprintf(env->reason, sizeof env->reason, "LOD bias %g asked, the device's maximum is %g", s->bias,
-			 caps->max_lod_bias);
-		return TB_NOT_SUPPORTED;
-	}
-	bool npot = (s->width & (s->width - 1)) || (s->height & (s->height - 1));
-	cJSON *input = cJSON_GetObjectItemCaseSensitive(env->metrics, "input");
-	if (s->user && input) /* pot=allow: whether this device takes the user's size */
-		cJSON_AddBoolToObject(input, "device_npot", caps->npot);
-	if (s->user && (s->width > caps->max_texture_size || s->height > caps->max_texture_size)) {
-		snprintf(env->reason, sizeof env->reason, "texture '%s' is %dx%d: the device's maximum is %dx%d",
-			 env->texture_path, s->width, s->height, caps->max_texture_size, caps->max_texture_size);
-		return TB_NOT_SUPPORTED;
-	}
-	if (!caps->npot && npot) {
-		snprintf(env->reason, sizeof env->reason, "non-power-of-two texture %dx%d: the device has no NPOT support",
-			 s->width, s->height);
-		return TB_NOT_SUPPORTED;
-	}
 	s->tex = tb_make_texture(dev, &(tb_texture_desc){ .width = s->width, .height = s->height, .label = "filters" });
 	if (!s->tex.id)
 		goto fail;

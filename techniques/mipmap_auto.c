@@ -3,8 +3,9 @@
  * level by level (../shared/SPEC.md, "Automatic mipmaps").
  *
  * create uploads level 0 only, generates the chain (NOT_SUPPORTED where the
- * device cannot: Vulkan without linear blits for RGBA8), reads every level
- * back and times the generation. The drawn image is a trilinear floor
+ * device cannot: Vulkan without linear blits for RGBA8) and reads every
+ * level back; the harness times the generation (timed_op). The drawn image
+ * is a trilinear floor
  * receding to the horizon (bench/floor.c); its reference samples the levels
  * read back, so the image verdict judges sampling while validate judges
  * generation:
@@ -25,12 +26,12 @@
  * (0..255, against the better of box and bilinear) and PSNR (dB, RGB)
  * against a lanczos3 downsample of level 0 made with OpenImageIO
  * (psnr_vs_lanczos3), next to the PSNR a box chain gets
- * (psnr_box_vs_lanczos3); "generation": per size the median CPU wall time
- * of generate inside an otherwise empty frame (frame_end finishes), the
- * GPU time where the device has a trusted timer, and the throughput (bytes
- * of the whole chain / time, MB = 10^6 bytes). cost=on adds square sizes
- * 256 to 4096 (those within the device's limit; "sweep": true) to the
- * case's own size.
+ * (psnr_box_vs_lanczos3).
+ * Timed operations ("ops" in the results, each generation inside an
+ * otherwise empty frame, MB/s from the bytes of the whole chain):
+ * "generate", the case's own texture; with cost=on "sweep_NxN" for the
+ * square sizes 256 to 4096 within the device's limit (metric
+ * "sweep_skipped" lists those beyond it).
  * view=clear draws nothing but a clear (the image always passes: the case
  * judges generation alone, e.g. on the null backend, which draws nothing).
  */
@@ -42,18 +43,22 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
+
+enum { STRIPES, PHOTO, FLOOR, CLEAR };
+#define SIZE(w, h) ((w) << 16 | (h))
 
 static const tb_option options[] = {
 	{ .name = "size", .def = "256", .allowed = "64|256|1024|200x120|61x37",
+	  .map = TB_MAP(SIZE(64, 64), SIZE(256, 256), SIZE(1024, 1024), SIZE(200, 120), SIZE(61, 37)),
 	  .help = "level 0 size: square powers of two, or non-power-of-two sizes with odd dimensions at some level" },
-	{ .name = "content", .def = "stripes", .allowed = "stripes|photo",
+	{ .name = "content", .def = "stripes", .allowed = "stripes|photo", .map = TB_MAP(STRIPES, PHOTO),
 	  .help = "stripes of period 8 (exposes a generator that picks instead of filtering), or photo-like "
 		  "ramps and noise" },
-	{ .name = "cost", .def = "off", .allowed = "off|on", .case_prefix = "cost_", .omit_default = true,
+	{ .name = "cost", .def = "off", .allowed = "off|on", .map = TB_MAP(false, true), .case_prefix = "cost_",
+	  .omit_default = true,
 	  .help = "also time the generation of square chains 256 to 4096 (the cost sweep; seconds on software "
 		  "renderers)" },
-	{ .name = "view", .def = "floor", .allowed = "floor|clear", .omit_default = true,
+	{ .name = "view", .def = "floor", .allowed = "floor|clear", .map = TB_MAP(FLOOR, CLEAR), .omit_default = true,
 	  .help = "a trilinear floor sampling the generated chain, or only a clear (generation judged alone)" },
 };
 
@@ -65,10 +70,9 @@ static const char *const cases[] = {
 	NULL,
 };
 
-#define REPS_SMALL 5 /* generation timings per size up to 1024 */
-#define REPS_LARGE 3 /* above */
 #define SWEEP_MIN 256
 #define SWEEP_MAX 4096
+#define SWEEPS 5 /* 256, 512, 1024, 2048, 4096 */
 
 typedef struct state {
 	tb_floor floor; /* the trilinear floor, or view=clear (bench/floor.h) */
@@ -78,18 +82,11 @@ typedef struct state {
 	uint8_t *read[TB_MAX_LEVELS]; /* the device's levels, read back */
 	tb_ref_texture ref_tex;
 	tb_sampler_desc sampler;
-	cJSON *generation; /* timings, moved into the metrics by validate */
 	/* GPU side */
 	tb_texture tex;
+	tb_texture sweep[SWEEPS]; /* timed operation k > 0 generates sweep[k - 1] */
 	tb_sampler smp;
 } state;
-
-static double now_ms(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
-}
 
 static uint8_t clamp8(int v)
 {
@@ -135,7 +132,6 @@ static void release(void *sp)
 	tb_mip_free_chain(s->box, TB_MAX_LEVELS);
 	for (int k = 0; k < TB_MAX_LEVELS; k++)
 		free(s->read[k]);
-	cJSON_Delete(s->generation);
 	free(s);
 }
 
@@ -146,15 +142,14 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 		snprintf(env->reason, sizeof env->reason, "mipmap_auto: out of memory");
 		return TB_ERROR;
 	}
-	const char *size = tb_param(p, "size");
-	if (sscanf(size, "%dx%d", &s->width, &s->height) != 2)
-		s->width = s->height = atoi(size);
-	s->stripes = tb_param_is(p, "content", "stripes");
-	s->cost = tb_param_is(p, "cost", "on");
+	int size = tb_param_enum(p, "size");
+	s->width = size >> 16;
+	s->height = size & 0xffff;
+	s->stripes = tb_param_enum(p, "content") == STRIPES;
+	s->cost = tb_param_enum(p, "cost");
 	s->levels = tb_mip_level_count(s->width, s->height);
 	uint8_t *base = malloc((size_t)s->width * (size_t)s->height * 4);
-	s->generation = cJSON_CreateArray();
-	bool ok = base && s->generation;
+	bool ok = base != NULL;
 	if (ok) {
 		fill(base, s->width, s->height, s->stripes);
 		ok = tb_mip_box_chain(base, s->width, s->height, 0, s->box) == s->levels;
@@ -170,21 +165,10 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 								   .min_filter = TB_FILTER_LINEAR,
 								   .mip_filter = TB_MIP_LINEAR });
 	tb_floor_plane(&s->floor, "mipmap_auto", env->width, env->height, 20);
-	s->floor.clear_only = tb_param_is(p, "view", "clear");
+	s->floor.clear_only = tb_param_enum(p, "view") == CLEAR;
+	env->needs = (tb_requirements){ .texture_width = s->width, .texture_height = s->height };
 	*out = s;
 	return TB_OK;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-	double x = *(const double *)a, y = *(const double *)b;
-	return x < y ? -1 : x > y;
-}
-
-static double median(double *v, int n)
-{
-	qsort(v, (size_t)n, sizeof *v, cmp_double);
-	return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
 }
 
 static size_t chain_bytes(int w, int h)
@@ -195,75 +179,35 @@ static size_t chain_bytes(int w, int h)
 	return b;
 }
 
-/* Generates tex's chain reps times, each inside an otherwise empty frame
- * (frame_end waits for completion); appends {size, ...} to s->generation. */
-static tb_result time_generation(state *s, tb_device *dev, tb_texture tex, int w, int h, int reps, bool in_sweep,
-				 tb_case_env *env)
-{
-	double cpu[REPS_SMALL], gpu[REPS_SMALL];
-	int ngpu = 0;
-	for (int r = 0; r < reps; r++) {
-		double g = -1, t0 = now_ms();
-		if (!tb_frame_begin(dev) || !tb_texture_generate_mipmaps(dev, tex) || !tb_frame_end(dev, &g))
-			return tb_case_device_failure(env, dev, "generate mipmaps");
-		cpu[r] = now_ms() - t0;
-		if (g >= 0)
-			gpu[ngpu++] = g;
-	}
-	double ms = median(cpu, reps);
-	size_t bytes = chain_bytes(w, h);
-	char size[32];
-	snprintf(size, sizeof size, "%dx%d", w, h);
-	cJSON *o = cJSON_CreateObject();
-	cJSON_AddStringToObject(o, "size", size);
-	cJSON_AddBoolToObject(o, "sweep", in_sweep);
-	cJSON_AddNumberToObject(o, "width", w);
-	cJSON_AddNumberToObject(o, "height", h);
-	cJSON_AddNumberToObject(o, "levels", tb_mip_level_count(w, h));
-	cJSON_AddNumberToObject(o, "chain_bytes", (double)bytes);
-	cJSON_AddNumberToObject(o, "repetitions", reps);
-	cJSON_AddNumberToObject(o, "ms", ms);
-	if (ngpu == reps)
-		cJSON_AddNumberToObject(o, "gpu_ms", median(gpu, ngpu));
-	else
-		cJSON_AddNullToObject(o, "gpu_ms");
-	cJSON_AddNumberToObject(o, "mb_per_s", ms > 0 ? (double)bytes / 1e6 / (ms / 1e3) : 0);
-	cJSON_AddItemToArray(s->generation, o);
-	return TB_OK;
-}
-
-/* The cost sweep: square chains 256 to 4096 within the device's limit. */
+/* The cost sweep: square textures 256 to 4096 within the device's limit,
+ * level 0 uploaded, each a timed operation; the larger ones are listed in
+ * the metric "sweep_skipped". */
 static tb_result sweep(state *s, tb_device *dev, tb_case_env *env)
 {
 	int max = tb_device_caps(dev)->max_texture_size;
-	for (int n = SWEEP_MIN; n <= SWEEP_MAX; n *= 2) {
+	cJSON *skipped = cJSON_AddArrayToObject(env->metrics, "sweep_skipped");
+	for (int k = 0, n = SWEEP_MIN; n <= SWEEP_MAX; k++, n *= 2) {
+		char name[32];
+		snprintf(name, sizeof name, "%dx%d", n, n);
 		if (n > max) {
-			cJSON *o = cJSON_CreateObject();
-			char size[32];
-			snprintf(size, sizeof size, "%dx%d", n, n);
-			cJSON_AddStringToObject(o, "size", size);
-			cJSON_AddBoolToObject(o, "sweep", true);
-			cJSON_AddStringToObject(o, "skipped", "larger than the device's maximum texture size");
-			cJSON_AddItemToArray(s->generation, o);
+			cJSON_AddItemToArray(skipped, cJSON_CreateString(name));
 			continue;
 		}
 		uint8_t *px = malloc((size_t)n * (size_t)n * 4);
 		if (!px) {
-			snprintf(env->reason, sizeof env->reason, "mipmap_auto: out of memory for a %dx%d level", n, n);
+			snprintf(env->reason, sizeof env->reason, "mipmap_auto: out of memory for a %s level", name);
 			return TB_ERROR;
 		}
 		fill(px, n, n, true);
-		tb_texture t =
-			tb_make_texture(dev, &(tb_texture_desc){ .width = n, .height = n, .label = "mipmap_cost" });
-		tb_result r = TB_OK;
-		if (!t.id || !tb_texture_upload(dev, t, 0, 0, px))
-			r = tb_case_device_failure(env, dev, "cost sweep");
-		else
-			r = time_generation(s, dev, t, n, n, n <= 1024 ? REPS_SMALL : REPS_LARGE, true, env);
-		tb_destroy_texture(dev, t);
+		s->sweep[k] = tb_make_texture(dev,
+					      &(tb_texture_desc){ .width = n, .height = n, .label = "mipmap_cost" });
+		bool ok = s->sweep[k].id && tb_texture_upload(dev, s->sweep[k], 0, 0, px);
 		free(px);
-		if (r != TB_OK)
-			return r;
+		if (!ok)
+			return tb_case_device_failure(env, dev, "cost sweep");
+		snprintf(name, sizeof name, "sweep_%dx%d", n, n);
+		if (!tb_case_add_op(env, name, (double)chain_bytes(n, n)))
+			return TB_ERROR;
 	}
 	return TB_OK;
 }
@@ -271,22 +215,18 @@ static tb_result sweep(state *s, tb_device *dev, tb_case_env *env)
 static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 {
 	state *s = sp;
-	const tb_caps *caps = tb_device_caps(dev);
-	if (!caps->npot && ((s->width & (s->width - 1)) || (s->height & (s->height - 1)))) {
-		snprintf(env->reason, sizeof env->reason,
-			 "non-power-of-two texture %dx%d: the device has no NPOT support", s->width, s->height);
-		return TB_NOT_SUPPORTED;
-	}
 	s->tex = tb_make_texture(dev,
 				 &(tb_texture_desc){ .width = s->width, .height = s->height, .label = "mipmap_auto" });
 	if (!s->tex.id || !tb_texture_upload(dev, s->tex, 0, 0, s->box[0]))
 		return tb_case_device_failure(env, dev, "mipmap_auto texture");
-	tb_result r = time_generation(s, dev, s->tex, s->width, s->height, REPS_SMALL, false, env);
-	if (r != TB_OK)
-		return r;
+	if (!tb_texture_generate_mipmaps(dev, s->tex))
+		return tb_case_device_failure(env, dev, "generate mipmaps");
 	if (!tb_texture_read_levels(dev, s->tex, s->width, s->height, s->levels, s->read))
 		return tb_case_device_failure(env, dev, "read back the generated levels");
 	s->ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->read);
+	if (!tb_case_add_op(env, "generate", (double)chain_bytes(s->width, s->height)))
+		return TB_ERROR;
+	tb_result r;
 	if (s->cost && (r = sweep(s, dev, env)) != TB_OK)
 		return r;
 	if (s->floor.clear_only)
@@ -294,6 +234,15 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 	s->smp = tb_make_sampler(dev, &s->sampler);
 	if (!tb_floor_create(&s->floor, dev) || !s->smp.id)
 		return tb_case_device_failure(env, dev, "mipmap_auto");
+	return TB_OK;
+}
+
+/* Timed operation 0 regenerates the case's chain, k > 0 sweep texture k - 1. */
+static tb_result timed_op(void *sp, tb_device *dev, int index, tb_case_env *env)
+{
+	state *s = sp;
+	if (!tb_texture_generate_mipmaps(dev, index == 0 ? s->tex : s->sweep[index - 1]))
+		return tb_case_device_failure(env, dev, "generate mipmaps");
 	return TB_OK;
 }
 
@@ -313,8 +262,6 @@ static tb_status validate(void *sp, tb_device *dev, tb_case_env *env)
 {
 	state *s = sp;
 	(void)dev;
-	cJSON_AddItemToObject(env->metrics, "generation", s->generation);
-	s->generation = NULL;
 	/* validate runs only after create succeeded: every level was read back. */
 	return tb_mip_check_generated(s->read, s->box[0], s->box, s->width, s->height, s->levels, env->metrics,
 				      env->reason, sizeof env->reason);
@@ -326,6 +273,9 @@ static void destroy(void *sp, tb_device *dev)
 	tb_floor_destroy(&s->floor, dev);
 	tb_destroy_sampler(dev, s->smp);
 	tb_destroy_texture(dev, s->tex);
+	for (int k = 0; k < SWEEPS; k++)
+		tb_destroy_texture(dev, s->sweep[k]);
+	memset(s->sweep, 0, sizeof s->sweep);
 	s->smp = (tb_sampler){ 0 };
 	s->tex = (tb_texture){ 0 };
 }
@@ -340,6 +290,7 @@ const tb_technique tb_technique_mipmap_auto = {
 	.create = create,
 	.draw = draw,
 	.reference = reference,
+	.timed_op = timed_op,
 	.destroy = destroy,
 	.release = release,
 	.validate = validate,

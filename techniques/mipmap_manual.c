@@ -41,16 +41,17 @@
 #include <string.h>
 #include <sys/stat.h>
 
+enum { FLOOR, CLEAR };
+
 static const tb_option options[] = {
-	{ .name = "levels", .def = "0", .case_prefix = "levels", .omit_default = true, .numeric = true, .min = 0,
-	  .max = TB_MAX_LEVELS,
+	{ .name = "levels", .def = "0", .case_prefix = "levels", .omit_default = true, .min = 0, .max = TB_MAX_LEVELS,
 	  .help = "levels uploaded: 0 = the full chain from max(width, height), else N (a partial chain, "
 		  "maximum level N-1)" },
-	{ .name = "replace_level", .def = "0", .case_prefix = "replace", .omit_default = true, .numeric = true,
-	  .min = 0, .max = TB_MAX_LEVELS - 1,
+	{ .name = "replace_level", .def = "0", .case_prefix = "replace", .omit_default = true, .min = 0,
+	  .max = TB_MAX_LEVELS - 1,
 	  .help = "negative control: K > 0 uploads the box filter of level K-1 instead of the user's level K, so the "
 		  "exact readback check must FAIL (0: off)" },
-	{ .name = "view", .def = "floor", .allowed = "floor|clear", .omit_default = true,
+	{ .name = "view", .def = "floor", .allowed = "floor|clear", .map = TB_MAP(FLOOR, CLEAR), .omit_default = true,
 	  .help = "a floor showing which level is sampled where, or only a clear (the levels are still judged)" },
 	TB_OPTION_POT,
 };
@@ -161,9 +162,10 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	}
 	say(s->base_path, sizeof s->base_path, "%s",
 		 env->mip_base_path && *env->mip_base_path ? env->mip_base_path : TB_ASSET_DIR "/mip/brick.tga");
-	s->replace = atoi(tb_param(p, "replace_level"));
+	s->replace = (int)tb_param_num(p, "replace_level");
 	tb_input in;
-	tb_result r = tb_input_load(s->base_path, tb_param_is(p, "pot", "require"), &in, env->metrics, env->reason,
+	/* pot is allow|require: 1 refuses a base whose sides are not powers of two */
+	tb_result r = tb_input_load(s->base_path, tb_param_enum(p, "pot") == 1, &in, env->metrics, env->reason,
 				    sizeof env->reason);
 	if (r != TB_OK) {
 		release(s);
@@ -172,7 +174,7 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	s->width = in.width;
 	s->height = in.height;
 	s->user[0] = in.rgba; /* ownership moves to the state */
-	int full = tb_mip_level_count(s->width, s->height), asked = atoi(tb_param(p, "levels"));
+	int full = tb_mip_level_count(s->width, s->height), asked = (int)tb_param_num(p, "levels");
 	if (asked > full) {
 		say(env->reason, sizeof env->reason, "levels=%d asked, but '%s' (%dx%d) has only %d levels", asked,
 			 s->base_path, s->width, s->height, full);
@@ -224,7 +226,9 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 								   .min_filter = TB_FILTER_LINEAR,
 								   .mip_filter = TB_MIP_NEAREST });
 	tb_floor_plane(&s->floor, "mipmap_manual", env->width, env->height, 40);
-	s->floor.clear_only = tb_param_is(p, "view", "clear");
+	s->floor.clear_only = tb_param_enum(p, "view") == CLEAR;
+	env->needs = (tb_requirements){ .texture_width = s->width, .texture_height = s->height,
+					.texture_name = s->base_path };
 	*out = s;
 	return TB_OK;
 }
@@ -232,17 +236,6 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 {
 	state *s = sp;
-	const tb_caps *caps = tb_device_caps(dev);
-	if (!caps->npot && ((s->width & (s->width - 1)) || (s->height & (s->height - 1)))) {
-		say(env->reason, sizeof env->reason, "non-power-of-two base '%s' %dx%d: the device has no NPOT support",
-			 s->base_path, s->width, s->height);
-		return TB_NOT_SUPPORTED;
-	}
-	if (s->width > caps->max_texture_size || s->height > caps->max_texture_size) {
-		say(env->reason, sizeof env->reason, "base '%s' %dx%d exceeds the device's maximum texture size %d",
-			 s->base_path, s->width, s->height, caps->max_texture_size);
-		return TB_NOT_SUPPORTED;
-	}
 	s->tex = tb_make_texture(dev, &(tb_texture_desc){ .width = s->width, .height = s->height, .levels = s->levels,
 							  .label = "mipmap_manual" });
 	if (!s->tex.id || !tb_texture_upload(dev, s->tex, 0, 0, s->user[0]))

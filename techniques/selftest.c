@@ -19,20 +19,25 @@
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 #include <time.h>
+
+/* The planted validate statuses are the behaviours' values. */
+enum { PASS = TB_STATUS_PASS, VALIDATE_ERROR = TB_STATUS_INTERNAL_ERROR, VALIDATE_FAIL = TB_STATUS_FAIL,
+       VALIDATE_WARNING = TB_STATUS_QUALITY_WARNING, FAIL = TB_STATUS_COUNT, CRASH, HANG, ERROR, UNSUPPORTED, SLOW };
 
 static const tb_option options[] = {
 	{ .name = "behaviour", .def = "pass", .allowed = "pass|fail|crash|hang|error|unsupported|slow|validate_error|validate_fail|validate_warning",
+	  .map = TB_MAP(PASS, FAIL, CRASH, HANG, ERROR, UNSUPPORTED, SLOW, VALIDATE_ERROR, VALIDATE_FAIL,
+			VALIDATE_WARNING),
 	  .help = "the fault to plant" },
-	{ .name = "ms", .def = "1", .case_prefix = "ms", .omit_default = true, .numeric = true, .min = 0, .max = 10000,
+	{ .name = "ms", .def = "1", .case_prefix = "ms", .omit_default = true, .min = 0, .max = 10000,
 	  .help = "frame time in milliseconds for behaviour=slow" },
 };
 
 static const char *const cases[] = { "behaviour=pass", "behaviour=fail", NULL };
 
 typedef struct state {
-	const char *behaviour;
+	int behaviour;
 	double ms;
 } state;
 
@@ -43,8 +48,8 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 		snprintf(env->reason, sizeof env->reason, "selftest: out of memory");
 		return TB_ERROR;
 	}
-	s->behaviour = tb_param(p, "behaviour");
-	s->ms = atof(tb_param(p, "ms"));
+	s->behaviour = tb_param_enum(p, "behaviour");
+	s->ms = tb_param_num(p, "ms");
 	*out = s;
 	return TB_OK;
 }
@@ -53,11 +58,11 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 {
 	state *s = sp;
 	(void)dev;
-	if (strcmp(s->behaviour, "error") == 0) {
+	if (s->behaviour == ERROR) {
 		snprintf(env->reason, sizeof env->reason, "selftest: planted create failure");
 		return TB_ERROR;
 	}
-	if (strcmp(s->behaviour, "unsupported") == 0) {
+	if (s->behaviour == UNSUPPORTED) {
 		snprintf(env->reason, sizeof env->reason, "selftest: planted missing feature");
 		return TB_NOT_SUPPORTED;
 	}
@@ -70,15 +75,15 @@ static const float fail_colour[4] = { 0.75f, 0.5f, 0.25f, 1.0f };
 static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *env)
 {
 	state *s = sp;
-	if (strcmp(s->behaviour, "crash") == 0)
+	if (s->behaviour == CRASH)
 		raise(SIGSEGV);
-	while (strcmp(s->behaviour, "hang") == 0)
+	while (s->behaviour == HANG)
 		nanosleep(&(struct timespec){ 1, 0 }, NULL);
-	if (strcmp(s->behaviour, "slow") == 0) {
+	if (s->behaviour == SLOW) {
 		long ns = (long)(s->ms * 1e6);
 		nanosleep(&(struct timespec){ ns / 1000000000L, ns % 1000000000L }, NULL);
 	}
-	const float *c = strcmp(s->behaviour, "fail") == 0 ? fail_colour : pass_colour;
+	const float *c = s->behaviour == FAIL ? fail_colour : pass_colour;
 	if (!tb_pass_begin(dev, target, c) || !tb_pass_end(dev))
 		return tb_case_device_failure(env, dev, NULL);
 	return TB_OK;
@@ -95,19 +100,10 @@ static tb_status validate(void *sp, tb_device *dev, tb_case_env *env)
 {
 	state *s = sp;
 	(void)dev;
-	static const struct {
-		const char *behaviour;
-		tb_status status;
-	} planted[] = { { "validate_error", TB_STATUS_INTERNAL_ERROR },
-			{ "validate_fail", TB_STATUS_FAIL },
-			{ "validate_warning", TB_STATUS_QUALITY_WARNING } };
-	for (size_t i = 0; i < sizeof planted / sizeof planted[0]; i++)
-		if (strcmp(s->behaviour, planted[i].behaviour) == 0) {
-			snprintf(env->reason, sizeof env->reason, "selftest: planted %s in validate",
-				 tb_status_name(planted[i].status));
-			return planted[i].status;
-		}
-	return TB_STATUS_PASS;
+	if (s->behaviour != VALIDATE_ERROR && s->behaviour != VALIDATE_FAIL && s->behaviour != VALIDATE_WARNING)
+		return TB_STATUS_PASS;
+	snprintf(env->reason, sizeof env->reason, "selftest: planted %s in validate", tb_status_name(s->behaviour));
+	return (tb_status)s->behaviour;
 }
 
 static void destroy(void *sp, tb_device *dev)

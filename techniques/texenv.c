@@ -19,7 +19,8 @@
  * and the reference's texels say 1. The RGB rows of the table are computed
  * from the sampled alpha (as the RGBA rows at As = 1), so a device that
  * returns the stored alpha of an RGB texture fails every RGB case.
- * Requires: the render interface; fixed: its fixed-function stage.
+ * Requires: the render interface; fixed: its fixed-function stage
+ * (declared in env->needs, with the texture's size).
  */
 #include "bench/inputs.h"
 #include "bench/ref/mathx.h"
@@ -29,14 +30,18 @@
 #include <stdlib.h>
 #include <string.h>
 
+enum { SHADER, FIXED };
+
 static const tb_option options[] = {
 	{ .name = "mode", .def = "modulate", .allowed = "replace|modulate|decal|blend",
+	  .map = TB_MAP(TB_TEXENV_REPLACE, TB_TEXENV_MODULATE, TB_TEXENV_DECAL, TB_TEXENV_BLEND),
 	  .help = "texture environment mode (BLEND's constant colour is 0.2, 0.6, 0.9, 0.5)" },
-	{ .name = "format", .def = "rgba", .allowed = "rgb|rgba", .help = "texture format: RGB8 or RGBA8" },
-	{ .name = "variant", .def = "shader", .allowed = "shader|fixed",
+	{ .name = "format", .def = "rgba", .allowed = "rgb|rgba", .map = TB_MAP(TB_FORMAT_RGB8, TB_FORMAT_RGBA8),
+	  .help = "texture format: RGB8 or RGBA8" },
+	{ .name = "variant", .def = "shader", .allowed = "shader|fixed", .map = TB_MAP(SHADER, FIXED),
 	  .help = "the mode computed in GLSL, or glTexEnv on a compatibility context (gl:compat)" },
 	{ .name = "filter", .def = "linear", .allowed = "nearest|linear", .omit_default = true,
-	  .help = "min and mag filter (level 0 only)" },
+	  .map = TB_MAP(TB_FILTER_NEAREST, TB_FILTER_LINEAR), .help = "min and mag filter (level 0 only)" },
 	TB_OPTION_POT,
 };
 
@@ -84,17 +89,6 @@ typedef struct state {
 	tb_program prog;
 } state;
 
-static tb_texenv_mode mode_of(const char *v)
-{
-	if (strcmp(v, "replace") == 0)
-		return TB_TEXENV_REPLACE;
-	if (strcmp(v, "decal") == 0)
-		return TB_TEXENV_DECAL;
-	if (strcmp(v, "blend") == 0)
-		return TB_TEXENV_BLEND;
-	return TB_TEXENV_MODULATE;
-}
-
 /* Colour ramps on both axes, a checker in blue, and an alpha pattern of its
  * own (a ramp plus a 4-step cycle) so alpha is not a function of colour. */
 static void fill_texture(uint8_t *px)
@@ -141,12 +135,12 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 		snprintf(env->reason, sizeof env->reason, "texenv: out of memory");
 		return TB_ERROR;
 	}
-	bool rgba = tb_param_is(p, "format", "rgba");
-	s->fixed = tb_param_is(p, "variant", "fixed");
-	s->u = (uniforms){ .env_color = { 0.2f, 0.6f, 0.9f, 0.5f }, .mode = (int32_t)mode_of(tb_param(p, "mode")),
-			   .rgba = rgba };
+	bool rgba = tb_param_enum(p, "format") == TB_FORMAT_RGBA8;
+	s->fixed = tb_param_enum(p, "variant") == FIXED;
+	s->u = (uniforms){ .env_color = { 0.2f, 0.6f, 0.9f, 0.5f }, .mode = tb_param_enum(p, "mode"), .rgba = rgba };
 	if (env->texture_path && env->texture_path[0]) {
-		tb_result r = tb_input_load(env->texture_path, tb_param_is(p, "pot", "require"), &s->input, env->metrics,
+		/* pot is allow|require: 1 refuses an image whose sides are not powers of two */
+		tb_result r = tb_input_load(env->texture_path, tb_param_enum(p, "pot") == 1, &s->input, env->metrics,
 					    env->reason, sizeof env->reason);
 		if (r != TB_OK) {
 			release(s);
@@ -181,7 +175,7 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	}
 	s->ref_tex = (tb_ref_texture){ .type = TB_TEXTURE_2D, .levels = 1 };
 	s->ref_tex.image[0][0] = (tb_ref_image){ s->width, s->height, s->texels };
-	tb_filter f = tb_param_is(p, "filter", "nearest") ? TB_FILTER_NEAREST : TB_FILTER_LINEAR;
+	tb_filter f = tb_param_enum(p, "filter");
 	s->sampler = tb_sampler_desc_defaults(&(tb_sampler_desc){ .mag_filter = f, .min_filter = f,
 								  .mip_filter = TB_MIP_NONE,
 								  .wrap_s = TB_WRAP_CLAMP_TO_EDGE,
@@ -193,6 +187,9 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	set_vertex(&s->vertices[27], -1, 1, 0, 1, (float[4]){ 0.95f, 0.9f, 0.6f, 0.0f });
 	memcpy(s->indices, (uint32_t[6]){ 0, 1, 2, 0, 2, 3 }, sizeof s->indices);
 	memcpy(s->clear, (float[4]){ 0.1f, 0.1f, 0.1f, 1.0f }, sizeof s->clear);
+	env->needs = (tb_requirements){ .texture_width = s->width, .texture_height = s->height,
+					.texture_name = s->input.rgba ? env->texture_path : NULL,
+					.fixed_function = s->fixed };
 	*out = s;
 	return TB_OK;
 }
@@ -217,18 +214,7 @@ static tb_program make_program(tb_device *dev, const state *s, bool fixed)
 static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 {
 	state *s = sp;
-	const tb_caps *caps = tb_device_caps(dev);
-	if (s->width > caps->max_texture_size || s->height > caps->max_texture_size) {
-		snprintf(env->reason, sizeof env->reason, "texture %dx%d: the device's maximum size is %d", s->width,
-			 s->height, caps->max_texture_size);
-		return TB_NOT_SUPPORTED;
-	}
-	if (!caps->npot && ((s->width & (s->width - 1)) || (s->height & (s->height - 1)))) {
-		snprintf(env->reason, sizeof env->reason, "non-power-of-two texture %dx%d: the device has no NPOT support",
-			 s->width, s->height);
-		return TB_NOT_SUPPORTED;
-	}
-	s->prog = make_program(dev, s, s->fixed); /* first: an unsupported stage is the reason to give */
+	s->prog = make_program(dev, s, s->fixed);
 	if (!s->prog.id)
 		goto fail;
 	s->tex = tb_make_texture(dev, &(tb_texture_desc){ .width = s->width, .height = s->height, .levels = 1,

@@ -108,3 +108,9 @@ foreach(be null gl gl:compat vk)
   add_test(NAME cull_${tname} COMMAND test_cull ${be})
   set_tests_properties(cull_${tname} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
+
+# Typed options (issue 7): every technique's option table, every allowed
+# value and every case of both suites through prepare; misspelt names and
+# mismatched reads abort; case names as before.
+tb_test(test_options)
+add_test(NAME options COMMAND test_options)

@@ -1,7 +1,8 @@
 #!/bin/sh
 # mipmaps.sh TEXBENCH OUTDIR ASSETS - mipmap_auto and mipmap_manual end to
 # end: the default cases on gl and vk are PASS or QUALITY_WARNING and carry
-# the generation cost and per-level PSNR; the negative controls FAIL
+# the generation cost (timed operations, "ops", with MB/s from the median)
+# and per-level PSNR; the negative controls FAIL
 # (mipmap_manual replace_level=2, the null backend's picking generator
 # TB_NULL_MIPGEN=pick) while the null backend's box generator PASSes; the
 # missing-level and wrong-size sets fall back to automatic mipmaps with the
@@ -24,14 +25,18 @@ check "defaults on gl and vk exit 0" test $? -eq 0
 check "defaults: every case PASS or QUALITY_WARNING, on both backends" json "$out/defaults/results.json" \
 	"len(cs) >= 12 and all(c['status'] in ('PASS','QUALITY_WARNING') for c in cs) \
 	 and sorted(set(c['backend'] for c in cs)) == ['gl','vk']"
-check "mipmap_auto: generation cost (ms, MB/s) for every case" json "$out/defaults/results.json" \
-	"all(g['ms'] > 0 and g['mb_per_s'] > 0 for c in cs if c['technique']=='mipmap_auto' \
-	     for g in c['metrics']['generation'] if 'skipped' not in g) \
-	 and all(len(c['metrics']['generation']) >= 1 for c in cs if c['technique']=='mipmap_auto')"
+check "mipmap_auto: generation cost (ms, MB/s from the median) for every case" json "$out/defaults/results.json" \
+	"all(o['ms']['median'] > 0 and o['ms']['n'] == 3 and o['bytes'] > 0 \
+	     and abs(o['mb_per_s'] - o['bytes'] / 1e3 / o['ms']['median']) < 1e-6 * o['mb_per_s'] \
+	     for c in cs if c['technique']=='mipmap_auto' for o in c['ops'].values()) \
+	 and all('generate' in c['ops'] for c in cs if c['technique']=='mipmap_auto') \
+	 and all(c['ops'] == {} for c in cs if c['technique']=='mipmap_manual')"
 check "mipmap_auto: the cost sweep covers 256 to 4096" json "$out/defaults/results.json" \
-	"all([g['size'] for g in c['metrics']['generation'] if g['sweep']] == \
-	     ['%dx%d' % (n, n) for n in (256, 512, 1024, 2048, 4096)] \
-	     for c in cs if c['case'].endswith('cost_on'))"
+	"all(list(c['ops']) == ['generate'] + ['sweep_%dx%d' % (n, n) for n in (256, 512, 1024, 2048, 4096)] \
+	     and c['metrics']['sweep_skipped'] == [] and c['ops']['sweep_4096x4096']['bytes'] == 89478484 \
+	     for c in cs if c['case'].endswith('cost_on')) \
+	 and all(list(c['ops']) == ['generate'] for c in cs if c['technique']=='mipmap_auto' \
+	     and not c['case'].endswith('cost_on'))"
 check "mipmap_auto: per-level verdicts and PSNR against lanczos3" json "$out/defaults/results.json" \
 	"all(len(c['metrics']['levels']) >= 4 and c['metrics']['level0_unchanged'] \
 	     and all(l['verdict'] in ('box','bilinear','within_bounds') and l['psnr_vs_lanczos3'] > 10 \
