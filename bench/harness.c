@@ -378,6 +378,7 @@ static bool repetition(tb_device *dev, const tb_case *c, void *state, tb_target 
 {
 	if (!tb_frame_begin(dev))
 		return false;
+	env->time_s = env->frame / TB_FRAME_HZ;
 	tb_result res = op < 0 ? c->tech->draw(state, dev, target, env) : c->tech->timed_op(state, dev, op, env);
 	return res == TB_OK && tb_frame_end(dev, gpu_ms);
 }
@@ -394,18 +395,24 @@ static bool time_repetitions(const tb_run_config *cfg, double cap_s, tb_device *
 	bool ok = cpu && gpu;
 	if (!ok)
 		snprintf(env->reason, sizeof env->reason, "out of memory for %d repetition times", cap);
+	/* frames are numbered as drawn; the last one drawn is the image kept */
+	int drawn = 0, frame = env->frame;
 	for (int i = 0; ok && i < cfg->warmup; i++) {
 		double g;
+		env->frame = op < 0 ? drawn : frame;
 		ok = repetition(dev, c, state, target, op, env, &g);
+		drawn += ok;
 	}
 	int n = 0, ngpu = 0;
 	double start = now_s();
 	while (ok && n < cap) {
 		double g, t0 = now_s();
+		env->frame = op < 0 ? drawn : frame;
 		ok = repetition(dev, c, state, target, op, env, &g);
 		double t1 = now_s();
 		if (!ok)
 			break;
+		drawn++;
 		cpu[n++] = (t1 - t0) * 1e3;
 		if (g >= 0)
 			gpu[ngpu++] = g;
@@ -422,6 +429,8 @@ static bool time_repetitions(const tb_run_config *cfg, double cap_s, tb_device *
 	}
 	if (!ok && !env->reason[0])
 		snprintf(env->reason, sizeof env->reason, "%s", tb_device_error(dev));
+	env->frame = op < 0 && drawn > 0 ? drawn - 1 : frame;
+	env->time_s = env->frame / TB_FRAME_HZ;
 	if (n > 0)
 		*has_ms = tb_stats_compute(cpu, n, ms);
 	if (ngpu > 0 && ngpu == n)

@@ -107,8 +107,16 @@ typedef struct tb_case_env {
 	tb_requirements needs; /* prepare declares what the case needs (checked before create) */
 	int op_count;          /* prepare or create declares the timed operations (tb_case_add_op) */
 	tb_timed_op ops[TB_MAX_OPS];
+	/* The frame being drawn: 0, 1, ... over the warm-up and timed frames,
+	 * and its time on a TB_FRAME_HZ clock (frame / TB_FRAME_HZ), so that an
+	 * animated scene is the same in draw and reference. The reference is
+	 * asked for the frame drawn last, the image verified (goldens: 0). */
+	int frame;
+	double time_s;
 	char reason[TB_ERR_LEN]; /* the technique explains NOT_SUPPORTED / errors here */
 } tb_case_env;
+
+#define TB_FRAME_HZ 60.0
 
 /* TB_BAD_INPUT: a user-supplied input (image file) is unusable: the case
  * is FAIL with the reason, never an internal error. */

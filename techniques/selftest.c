@@ -10,6 +10,8 @@
  *   error       - create fails (INTERNAL_ERROR, never FAIL)
  *   unsupported - create reports NOT_SUPPORTED
  *   slow        - each frame sleeps `ms` milliseconds (timing tests)
+ *   animate, animate_stale - the clear colour follows the frame index; the
+ *                 stale reference ignores it (env->frame, env->time_s)
  *   validate_error, validate_fail, validate_warning - the image passes, the
  *                 technique's own validate reports that status (the case
  *                 must rank it: INTERNAL_ERROR above FAIL above PASS)
@@ -23,12 +25,15 @@
 
 /* The planted validate statuses are the behaviours' values. */
 enum { PASS = TB_STATUS_PASS, VALIDATE_ERROR = TB_STATUS_INTERNAL_ERROR, VALIDATE_FAIL = TB_STATUS_FAIL,
-       VALIDATE_WARNING = TB_STATUS_QUALITY_WARNING, FAIL = TB_STATUS_COUNT, CRASH, HANG, ERROR, UNSUPPORTED, SLOW };
+       VALIDATE_WARNING = TB_STATUS_QUALITY_WARNING, FAIL = TB_STATUS_COUNT, CRASH, HANG, ERROR, UNSUPPORTED, SLOW,
+       ANIMATE, ANIMATE_STALE };
 
 static const tb_option options[] = {
-	{ .name = "behaviour", .def = "pass", .allowed = "pass|fail|crash|hang|error|unsupported|slow|validate_error|validate_fail|validate_warning",
+	{ .name = "behaviour", .def = "pass",
+	  .allowed = "pass|fail|crash|hang|error|unsupported|slow|validate_error|validate_fail|validate_warning|animate|"
+		     "animate_stale",
 	  .map = TB_MAP(PASS, FAIL, CRASH, HANG, ERROR, UNSUPPORTED, SLOW, VALIDATE_ERROR, VALIDATE_FAIL,
-			VALIDATE_WARNING),
+			VALIDATE_WARNING, ANIMATE, ANIMATE_STALE),
 	  .help = "the fault to plant" },
 	{ .name = "ms", .def = "1", .case_prefix = "ms", .omit_default = true, .min = 0, .max = 10000,
 	  .help = "frame time in milliseconds for behaviour=slow" },
@@ -72,6 +77,18 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 static const float pass_colour[4] = { 0.25f, 0.5f, 0.75f, 1.0f };
 static const float fail_colour[4] = { 0.75f, 0.5f, 0.25f, 1.0f };
 
+/* animate: the clear colour follows the frame's time, in draw and
+ * reference alike; animate_stale: the reference ignores it (always frame
+ * 0), a planted defect that fails once more than one frame is drawn. */
+static void animated(double time_s, float out[4])
+{
+	int frame = (int)(time_s * TB_FRAME_HZ + 0.5);
+	out[0] = (float)(frame % 8) / 8.0f;
+	out[1] = 0.5f;
+	out[2] = (float)((frame / 8) % 8) / 8.0f;
+	out[3] = 1.0f;
+}
+
 static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *env)
 {
 	state *s = sp;
@@ -83,7 +100,11 @@ static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *e
 		long ns = (long)(s->ms * 1e6);
 		nanosleep(&(struct timespec){ ns / 1000000000L, ns % 1000000000L }, NULL);
 	}
-	const float *c = s->behaviour == FAIL ? fail_colour : pass_colour;
+	float anim[4];
+	animated(env->time_s, anim);
+	const float *c = s->behaviour == FAIL					   ? fail_colour
+			 : s->behaviour == ANIMATE || s->behaviour == ANIMATE_STALE ? anim
+										    : pass_colour;
 	if (!tb_pass_begin(dev, target, c) || !tb_pass_end(dev))
 		return tb_case_device_failure(env, dev, NULL);
 	return TB_OK;
@@ -91,8 +112,10 @@ static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *e
 
 static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
 {
-	(void)sp, (void)env;
-	tb_ref_clear(ref, pass_colour);
+	state *s = sp;
+	float anim[4];
+	animated(s->behaviour == ANIMATE_STALE ? 0.0 : env->time_s, anim);
+	tb_ref_clear(ref, s->behaviour == ANIMATE || s->behaviour == ANIMATE_STALE ? anim : pass_colour);
 	return TB_OK;
 }
 

@@ -54,6 +54,13 @@ check "validate's verdict ranks over the image's" jsonl "$out/validate/results.j
 	"[r['status'] for r in rows]==['INTERNAL_ERROR','FAIL','QUALITY_WARNING'] \
 	 and all('planted' in r['reason'] for r in rows)"
 
+# Frames are numbered as drawn and the reference is asked for the last one:
+# an animated case passes; one whose reference ignores the frame fails.
+"$tb" run --backend null selftest:behaviour=animate selftest:behaviour=animate_stale --frames 3 --warmup 2 \
+	--out "$out/animate" --quiet >/dev/null 2>&1
+check "draw and reference see the same frame" jsonl "$out/animate/results.jsonl" \
+	"[r['status'] for r in rows]==['PASS','FAIL']"
+
 "$tb" run --backend null selftest:behaviour=pass --frames 7 --warmup 2 --out "$out/frames" --quiet >/dev/null 2>&1
 check "--frames N times exactly N frames" json "$out/frames/results.json" "d['cases'][0]['frame_ms']['n']==7"
 "$tb" run --backend null selftest:behaviour=slow:ms=20 --time-cap 0.3 --out "$out/cap" --quiet >/dev/null 2>&1
