@@ -263,8 +263,8 @@ static void path_safe(const char *in, char *out, size_t outlen)
 			*p = '_';
 }
 
-static void save_images(const tb_run_config *cfg, tb_case_result *r, int w, int h, const uint8_t *rendered,
-			const uint8_t *reference, const uint8_t *mask)
+static void save_images(const tb_run_config *cfg, tb_case_result *r, const char *image, cJSON *paths, int w, int h,
+			const uint8_t *rendered, const uint8_t *reference, const uint8_t *mask)
 {
 	char be[64], dir[512], err[TB_ERR_LEN];
 	path_safe(r->backend, be, sizeof be);
@@ -277,13 +277,76 @@ static void save_images(const tb_run_config *cfg, tb_case_result *r, int w, int 
 	const char *kind[3] = { "rendered", "reference", "mask" };
 	const uint8_t *px[3] = { rendered, reference, mask };
 	for (int i = 0; i < 3; i++) {
-		char *path = r->images[r->image_count];
-		snprintf(path, TB_PATH_LEN, "%s/%s.%s.png", dir, r->c->name, kind[i]);
-		if (tb_image_write_png(path, w, h, px[i], true, err, sizeof err))
-			r->image_count++;
-		else
+		char extra[TB_PATH_LEN], *path = image ? extra : r->images[r->image_count];
+		snprintf(path, TB_PATH_LEN, "%s/%s%s%s.%s.png", dir, r->c->name, image ? "." : "", image ? image : "",
+			 kind[i]);
+		if (!tb_image_write_png(path, w, h, px[i], true, err, sizeof err))
 			snprintf(r->reason + strlen(r->reason), sizeof r->reason - strlen(r->reason), "; %s", err);
+		else if (image)
+			cJSON_AddStringToObject(paths, kind[i], path);
+		else
+			r->image_count++;
 	}
+}
+
+/* The case's other images (technique.image), each verified like the frame:
+ * its pixels add to the case's, its verdict ranks into the case's, and
+ * "metrics.images" lists each with its verdict (and files when kept).
+ * False with the reason when the technique could not give one. */
+static bool verify_images(const tb_run_config *cfg, const tb_case *c, void *state, tb_device *dev, tb_case_env *env,
+			  const tb_verify_profile *strict, const tb_verify_profile *relaxed, tb_case_result *r)
+{
+	cJSON *list = env->image_count > 0 ? cJSON_AddArrayToObject(r->metrics, "images") : NULL;
+	for (int i = 0; i < env->image_count; i++) {
+		tb_case_image im = { .name = "" };
+		if (!c->tech->image || c->tech->image(state, dev, i, &im, env) != TB_OK || !im.rendered || !im.ref) {
+			if (!env->reason[0])
+				snprintf(env->reason, sizeof env->reason, "%s: image %d of %d: not given", c->name, i,
+					 env->image_count);
+			free(im.rendered);
+			tb_ref_target_destroy(im.ref);
+			return false;
+		}
+		size_t bytes = (size_t)im.ref->width * (size_t)im.ref->height * 4;
+		uint8_t *refpx = malloc(bytes), *mask = malloc(bytes);
+		bool ok = refpx && mask && im.width == im.ref->width && im.height == im.ref->height;
+		if (ok) {
+			tb_verify_result v;
+			tb_ref_target_rgba8(im.ref, refpx);
+			tb_verify(im.ref, refpx, im.rendered, strict, relaxed, mask, &v);
+			r->verify.total_pixels += v.total_pixels;
+			r->verify.failed_pixels += v.failed_pixels;
+			r->verify.warned_pixels += v.warned_pixels;
+			r->verify.fast_path_pixels += v.fast_path_pixels;
+			r->verify.box_pixels += v.box_pixels;
+			r->status = tb_status_worse(r->status, v.status);
+			cJSON *o = cJSON_CreateObject();
+			cJSON_AddStringToObject(o, "name", im.name);
+			cJSON_AddStringToObject(o, "status", tb_status_name(v.status));
+			cJSON_AddNumberToObject(o, "failed_pixels", v.failed_pixels);
+			cJSON_AddNumberToObject(o, "warned_pixels", v.warned_pixels);
+			cJSON_AddNumberToObject(o, "total_pixels", v.total_pixels);
+			if (v.status != TB_STATUS_PASS) {
+				size_t used = strlen(r->reason);
+				snprintf(r->reason + used, sizeof r->reason - used, "%simage %s: %d of %d pixels fail, %d warn",
+					 used ? "; " : "", im.name, v.failed_pixels, v.total_pixels, v.warned_pixels);
+				save_images(cfg, r, im.name, cJSON_AddObjectToObject(o, "files"), im.width, im.height,
+					    im.rendered, refpx, mask);
+			}
+			cJSON_AddItemToArray(list, o);
+		} else {
+			snprintf(env->reason, sizeof env->reason, "%s: image '%s': %dx%d rendered against a %dx%d reference%s",
+				 c->name, im.name, im.width, im.height, im.ref->width, im.ref->height,
+				 refpx && mask ? "" : " (out of memory)");
+		}
+		free(refpx);
+		free(mask);
+		free(im.rendered);
+		tb_ref_target_destroy(im.ref);
+		if (!ok)
+			return false;
+	}
+	return true;
 }
 
 uint8_t *tb_case_reference(const tb_case *c, int w, int h, char *err, size_t errlen)
@@ -541,7 +604,11 @@ void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_
 	if (r->status != TB_STATUS_PASS) {
 		snprintf(r->reason, sizeof r->reason, "%d of %d pixels fail the relaxed profile, %d pass only it",
 			 r->verify.failed_pixels, r->verify.total_pixels, r->verify.warned_pixels);
-		save_images(cfg, r, w, h, rendered, refpx, mask);
+		save_images(cfg, r, NULL, NULL, w, h, rendered, refpx, mask);
+	}
+	if (!verify_images(cfg, c, state, dev, &env, &strict, &relaxed, r)) {
+		fail_case(r, TB_STATUS_INTERNAL_ERROR, env.reason);
+		goto out;
 	}
 	if (c->tech->validate) {
 		env.reason[0] = 0;

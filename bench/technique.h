@@ -113,10 +113,22 @@ typedef struct tb_case_env {
 	 * asked for the frame drawn last, the image verified (goldens: 0). */
 	int frame;
 	double time_s;
+	int image_count;       /* prepare or create: images to verify besides the frame's (technique.image) */
 	char reason[TB_ERR_LEN]; /* the technique explains NOT_SUPPORTED / errors here */
 } tb_case_env;
 
 #define TB_FRAME_HZ 60.0
+
+/* One more image a case hands the harness to verify (the faces of a
+ * dynamic cube map, say): what the device drew, read back (RGBA8, row 0 =
+ * NDC y = -1, malloc'd) and its reference (tb_ref_target_create'd); the
+ * harness verifies it like the frame, and frees both. */
+typedef struct tb_case_image {
+	char name[48];           /* in file names and results: [A-Za-z0-9_-] */
+	int width, height;
+	uint8_t *rendered;
+	tb_ref_target *ref;
+} tb_case_image;
 
 /* TB_BAD_INPUT: a user-supplied input (image file) is unusable: the case
  * is FAIL with the reason, never an internal error. */
@@ -154,6 +166,10 @@ typedef struct tb_technique {
 	 * FAIL or NOT_SUPPORTED with the reason in env->reason; the case's
 	 * status is the worse of this and the image verdict. */
 	tb_status (*validate)(void *state, tb_device *dev, tb_case_env *env);
+	/* Optional: image index (0 .. env->image_count - 1) to verify besides
+	 * the frame's, after the timed frames; each is counted in the case's
+	 * verdict and pixels, and kept on failure under its own name. */
+	tb_result (*image)(void *state, tb_device *dev, int index, tb_case_image *out, tb_case_env *env);
 } tb_technique;
 
 /* techniques/registry.c: the explicit list. */

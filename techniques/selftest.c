@@ -12,6 +12,9 @@
  *   slow        - each frame sleeps `ms` milliseconds (timing tests)
  *   animate, animate_stale - the clear colour follows the frame index; the
  *                 stale reference ignores it (env->frame, env->time_s)
+ *   images, images_fail - a second target, cleared in its own pass, handed
+ *                 to the harness as one more image (technique.image); the
+ *                 failing one clears it to another colour than its reference
  *   validate_error, validate_fail, validate_warning - the image passes, the
  *                 technique's own validate reports that status (the case
  *                 must rank it: INTERNAL_ERROR above FAIL above PASS)
@@ -26,14 +29,14 @@
 /* The planted validate statuses are the behaviours' values. */
 enum { PASS = TB_STATUS_PASS, VALIDATE_ERROR = TB_STATUS_INTERNAL_ERROR, VALIDATE_FAIL = TB_STATUS_FAIL,
        VALIDATE_WARNING = TB_STATUS_QUALITY_WARNING, FAIL = TB_STATUS_COUNT, CRASH, HANG, ERROR, UNSUPPORTED, SLOW,
-       ANIMATE, ANIMATE_STALE };
+       ANIMATE, ANIMATE_STALE, IMAGES, IMAGES_FAIL };
 
 static const tb_option options[] = {
 	{ .name = "behaviour", .def = "pass",
 	  .allowed = "pass|fail|crash|hang|error|unsupported|slow|validate_error|validate_fail|validate_warning|animate|"
-		     "animate_stale",
+		     "animate_stale|images|images_fail",
 	  .map = TB_MAP(PASS, FAIL, CRASH, HANG, ERROR, UNSUPPORTED, SLOW, VALIDATE_ERROR, VALIDATE_FAIL,
-			VALIDATE_WARNING, ANIMATE, ANIMATE_STALE),
+			VALIDATE_WARNING, ANIMATE, ANIMATE_STALE, IMAGES, IMAGES_FAIL),
 	  .help = "the fault to plant" },
 	{ .name = "ms", .def = "1", .case_prefix = "ms", .omit_default = true, .min = 0, .max = 10000,
 	  .help = "frame time in milliseconds for behaviour=slow" },
@@ -44,7 +47,10 @@ static const char *const cases[] = { "behaviour=pass", "behaviour=fail", NULL };
 typedef struct state {
 	int behaviour;
 	double ms;
+	tb_target second; /* images, images_fail */
 } state;
+
+enum { SECOND_SIZE = 16 };
 
 static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 {
@@ -55,6 +61,8 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	}
 	s->behaviour = tb_param_enum(p, "behaviour");
 	s->ms = tb_param_num(p, "ms");
+	if (s->behaviour == IMAGES || s->behaviour == IMAGES_FAIL)
+		env->image_count = 1;
 	*out = s;
 	return TB_OK;
 }
@@ -62,7 +70,6 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 {
 	state *s = sp;
-	(void)dev;
 	if (s->behaviour == ERROR) {
 		snprintf(env->reason, sizeof env->reason, "selftest: planted create failure");
 		return TB_ERROR;
@@ -70,6 +77,11 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 	if (s->behaviour == UNSUPPORTED) {
 		snprintf(env->reason, sizeof env->reason, "selftest: planted missing feature");
 		return TB_NOT_SUPPORTED;
+	}
+	if (env->image_count) {
+		s->second = tb_make_target(dev, &(tb_target_desc){ .width = SECOND_SIZE, .height = SECOND_SIZE });
+		if (!s->second.id)
+			return tb_case_device_failure(env, dev, "selftest: second target");
 	}
 	return TB_OK;
 }
@@ -107,6 +119,22 @@ static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *e
 										    : pass_colour;
 	if (!tb_pass_begin(dev, target, c) || !tb_pass_end(dev))
 		return tb_case_device_failure(env, dev, NULL);
+	if (s->second.id && (!tb_pass_begin(dev, s->second, s->behaviour == IMAGES_FAIL ? fail_colour : pass_colour) ||
+			     !tb_pass_end(dev)))
+		return tb_case_device_failure(env, dev, "selftest: second pass");
+	return TB_OK;
+}
+
+static tb_result image(void *sp, tb_device *dev, int index, tb_case_image *out, tb_case_env *env)
+{
+	state *s = sp;
+	snprintf(out->name, sizeof out->name, "second%d", index);
+	out->width = out->height = SECOND_SIZE;
+	out->rendered = malloc(SECOND_SIZE * SECOND_SIZE * 4);
+	out->ref = tb_ref_target_create(SECOND_SIZE, SECOND_SIZE);
+	if (!out->rendered || !out->ref || !tb_target_read(dev, s->second, out->rendered))
+		return tb_case_device_failure(env, dev, "selftest: second image");
+	tb_ref_clear(out->ref, pass_colour);
 	return TB_OK;
 }
 
@@ -131,7 +159,9 @@ static tb_status validate(void *sp, tb_device *dev, tb_case_env *env)
 
 static void destroy(void *sp, tb_device *dev)
 {
-	(void)sp, (void)dev;
+	state *s = sp;
+	tb_destroy_target(dev, s->second);
+	s->second = (tb_target){ 0 };
 }
 
 static void release(void *sp)
@@ -151,6 +181,7 @@ const tb_technique tb_technique_selftest = {
 	.draw = draw,
 	.reference = reference,
 	.validate = validate,
+	.image = image,
 	.destroy = destroy,
 	.release = release,
 };

@@ -61,6 +61,16 @@ check "validate's verdict ranks over the image's" jsonl "$out/validate/results.j
 check "draw and reference see the same frame" jsonl "$out/animate/results.jsonl" \
 	"[r['status'] for r in rows]==['PASS','FAIL']"
 
+# A case's other images (technique.image) are verified, counted and kept
+# under their own names.
+"$tb" run --backend null selftest:behaviour=images selftest:behaviour=images_fail --frames 2 --warmup 1 \
+	--out "$out/images" --quiet >/dev/null 2>&1
+check "a second image is verified and counted" jsonl "$out/images/results.jsonl" \
+	"[r['status'] for r in rows]==['PASS','FAIL'] and rows[0]['verify']['total_pixels']==256*256+16*16 \
+	 and rows[1]['verify']['failed_pixels']==16*16 and 'image second0' in rows[1]['reason'] \
+	 and rows[1]['metrics']['images'][0]['status']=='FAIL'"
+check "the failing image is kept under its name" test -s "$out/images/images/null/selftest.images_fail.second0.mask.png"
+
 "$tb" run --backend null selftest:behaviour=pass --frames 7 --warmup 2 --out "$out/frames" --quiet >/dev/null 2>&1
 check "--frames N times exactly N frames" json "$out/frames/results.json" "d['cases'][0]['frame_ms']['n']==7"
 "$tb" run --backend null selftest:behaviour=slow:ms=20 --time-cap 0.3 --out "$out/cap" --quiet >/dev/null 2>&1
