@@ -451,10 +451,13 @@ static bool repetition(tb_device *dev, const tb_case *c, void *state, tb_target 
  * passed. The GPU statistics only when every repetition had a GPU time. */
 static bool time_repetitions(const tb_run_config *cfg, double cap_s, tb_device *dev, const tb_case *c, void *state,
 			     tb_target target, int op, tb_case_env *env, bool *has_ms, tb_stats *ms, bool *has_gpu,
-			     tb_stats *gpu_ms)
+			     tb_stats *gpu_ms, int *pass_count, tb_stats *pass_ms)
 {
 	int cap = cfg->frames > 0 ? cfg->frames : 100000;
 	double *cpu = malloc((size_t)cap * sizeof *cpu), *gpu = malloc((size_t)cap * sizeof *gpu);
+	/* per pass, when the device times passes: allocated at the first frame */
+	double *passes = NULL;
+	int npass = -1; /* passes timed in every frame so far; -1 before the first */
 	bool ok = cpu && gpu;
 	if (!ok)
 		snprintf(env->reason, sizeof env->reason, "out of memory for %d repetition times", cap);
@@ -476,6 +479,15 @@ static bool time_repetitions(const tb_run_config *cfg, double cap_s, tb_device *
 		if (!ok)
 			break;
 		drawn++;
+		if (pass_count) {
+			double p[TB_MAX_PASSES];
+			int k = tb_frame_pass_ms(dev, p, TB_MAX_PASSES);
+			if (npass < 0 && k > 0 && k <= TB_MAX_PASSES)
+				passes = malloc((size_t)cap * TB_MAX_PASSES * sizeof *passes);
+			npass = npass < 0 ? (passes ? k : 0) : (k == npass ? npass : 0);
+			for (int i = 0; i < npass; i++)
+				passes[(size_t)i * (size_t)cap + (size_t)n] = p[i];
+		}
 		cpu[n++] = (t1 - t0) * 1e3;
 		if (g >= 0)
 			gpu[ngpu++] = g;
@@ -498,6 +510,13 @@ static bool time_repetitions(const tb_run_config *cfg, double cap_s, tb_device *
 		*has_ms = tb_stats_compute(cpu, n, ms);
 	if (ngpu > 0 && ngpu == n)
 		*has_gpu = tb_stats_compute(gpu, ngpu, gpu_ms);
+	if (pass_count) {
+		*pass_count = 0;
+		for (int i = 0; n > 0 && i < npass; i++)
+			if (tb_stats_compute(&passes[(size_t)i * (size_t)cap], n, &pass_ms[i]))
+				*pass_count = i + 1;
+	}
+	free(passes);
 	free(cpu);
 	free(gpu);
 	return ok;
@@ -518,7 +537,7 @@ static bool time_ops(const tb_run_config *cfg, tb_device *dev, const tb_case *c,
 		snprintf(o->name, sizeof o->name, "%s", env->ops[i].name);
 		o->bytes = env->ops[i].bytes;
 		if (!time_repetitions(cfg, cfg->time_cap / env->op_count, dev, c, state, (tb_target){ 0 }, i, env,
-				      &o->has_ms, &o->ms, &o->has_gpu, &o->gpu_ms)) {
+				      &o->has_ms, &o->ms, &o->has_gpu, &o->gpu_ms, NULL, NULL)) {
 			char why[TB_ERR_LEN];
 			int used = snprintf(why, sizeof why, "timed operation '%s': ", o->name);
 			snprintf(why + used, sizeof why - (size_t)used, "%s", env->reason);
@@ -574,7 +593,7 @@ void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_
 		goto out;
 	}
 	if (!time_repetitions(cfg, cfg->time_cap, dev, c, state, target, -1, &env, &r->has_frame, &r->frame_ms,
-			      &r->has_gpu, &r->gpu_ms)) {
+			      &r->has_gpu, &r->gpu_ms, &r->pass_count, r->pass_gpu_ms)) {
 		fail_case(r, TB_STATUS_INTERNAL_ERROR, env.reason);
 		goto out;
 	}

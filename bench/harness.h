@@ -77,6 +77,8 @@ typedef struct tb_case_result {
 	char reason[TB_ERR_LEN];
 	bool has_frame, has_gpu;
 	tb_stats frame_ms, gpu_ms;
+	int pass_count;         /* passes with their own GPU time in every timed frame (0: none) */
+	tb_stats pass_gpu_ms[TB_MAX_PASSES];
 	int op_count;
 	tb_op_result ops[TB_MAX_OPS];
 	bool verified;

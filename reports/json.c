@@ -40,6 +40,14 @@ cJSON *tb_json_case(const tb_case_result *r)
 	cJSON_AddStringToObject(o, "reason", r->reason);
 	cJSON_AddItemToObject(o, "frame_ms", stats_json(r->has_frame, &r->frame_ms));
 	cJSON_AddItemToObject(o, "gpu_ms", stats_json(r->has_gpu, &r->gpu_ms));
+	/* each pass's GPU time, where the device times passes (null elsewhere) */
+	if (r->pass_count > 0) {
+		cJSON *passes = cJSON_AddArrayToObject(o, "gpu_pass_ms");
+		for (int i = 0; i < r->pass_count; i++)
+			cJSON_AddItemToArray(passes, stats_json(true, &r->pass_gpu_ms[i]));
+	} else {
+		cJSON_AddNullToObject(o, "gpu_pass_ms");
+	}
 	cJSON *ops = cJSON_AddObjectToObject(o, "ops");
 	for (int i = 0; i < r->op_count; i++) {
 		const tb_op_result *op = &r->ops[i];

@@ -71,6 +71,15 @@ check "a second image is verified and counted" jsonl "$out/images/results.jsonl"
 	 and rows[1]['metrics']['images'][0]['status']=='FAIL'"
 check "the failing image is kept under its name" test -s "$out/images/images/null/selftest.images_fail.second0.mask.png"
 
+# Per-pass GPU time where the device times passes (Vulkan's timestamps):
+# the images case draws two passes a frame; gl's timer is not trusted here.
+"$tb" run --backend vk,gl selftest:behaviour=images --frames 4 --warmup 1 --out "$out/passes" --quiet >/dev/null 2>&1
+check "each pass's GPU time where timestamps are trusted, none elsewhere" json "$out/passes/results.json" \
+	"all((c['status']=='NOT_SUPPORTED') or \
+	     (c['backend']=='vk' and len(c['gpu_pass_ms'])==2 and all(p['n']==4 for p in c['gpu_pass_ms']) \
+	      and sum(p['p5'] for p in c['gpu_pass_ms']) <= c['gpu_ms']['p99'] + 1e-6) or \
+	     (c['backend']=='gl' and c['gpu_pass_ms'] is None) for c in d['cases'])"
+
 "$tb" run --backend null selftest:behaviour=pass --frames 7 --warmup 2 --out "$out/frames" --quiet >/dev/null 2>&1
 check "--frames N times exactly N frames" json "$out/frames/results.json" "d['cases'][0]['frame_ms']['n']==7"
 "$tb" run --backend null selftest:behaviour=slow:ms=20 --time-cap 0.3 --out "$out/cap" --quiet >/dev/null 2>&1
