@@ -231,17 +231,16 @@ const char *tb_param_text(const tb_params *p, const char *name)
 	return p->value[find_declared(p, name, "tb_param_text")];
 }
 
-const char *tb_param(const tb_params *p, const char *name)
+bool tb_param_has(const tb_params *p, const char *name)
 {
-	int i = find(p, name);
-	return i < 0 ? "" : p->value[i];
+	return find(p, name) >= 0;
 }
 
 bool tb_param_is(const tb_params *p, const char *name, const char *value)
 {
 	int i = find(p, name);
 	if (i < 0)
-		return false;
+		misuse(p, "tb_param_is: no option '%s'", name);
 	const tb_option *o = &p->defs[i];
 	if (o->allowed && value_index(o->allowed, value) < 0)
 		misuse(p, "tb_param_is: option '%s' has no value '%s' (allowed: %s)", name, value, o->allowed);

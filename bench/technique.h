@@ -191,10 +191,11 @@ bool tb_params_parse(const tb_technique *t, const char *spec, tb_params *p, char
 int tb_param_enum(const tb_params *p, const char *name);   /* the map entry (or index) of the value */
 double tb_param_num(const tb_params *p, const char *name); /* the value as a number */
 const char *tb_param_text(const tb_params *p, const char *name); /* the value as given, for messages */
-/* For code that handles every technique (tests, tools): the value, or ""
- * when the technique has no such option; tb_param_is is false then, and
- * aborts when the option exists but does not allow `value`. */
-const char *tb_param(const tb_params *p, const char *name);
+/* Whether the technique has the option: for code that handles every
+ * technique (tests, tools), which asks before it reads. */
+bool tb_param_has(const tb_params *p, const char *name);
+/* The value equals `value`; a misuse (no such option, or a value it does
+ * not allow) aborts as above. */
 bool tb_param_is(const tb_params *p, const char *name, const char *value);
 /* Dotted case name: technique.prefix+value... ('.' in values becomes 'p',
  * '-' becomes 'm', so "-1.5" reads "m1p5"). */

@@ -183,10 +183,10 @@ static bool run(const char *backend, const defect *d, const tb_case *tc, variant
 	char defines[256] = "", err[TB_ERR_LEN];
 	bool shader = var != CLEAN && d->define;
 	if (shader) {
-		const char *aniso = tb_param(&tc->params, "aniso");
-		snprintf(defines, sizeof defines, "#define %s 1\n#define TB_MAX_ANISO %s\n%s%s", d->define,
-			 aniso[0] ? aniso : "1",
-			 tb_param_is(&tc->params, "mag", "nearest") ? "#define TB_MAG_NEAREST 1\n" : "",
+		const char *aniso = tb_param_has(&tc->params, "aniso") ? tb_param_text(&tc->params, "aniso") : "1";
+		bool mag_nearest = tb_param_has(&tc->params, "mag") && tb_param_is(&tc->params, "mag", "nearest");
+		snprintf(defines, sizeof defines, "#define %s 1\n#define TB_MAX_ANISO %s\n%s%s", d->define, aniso,
+			 mag_nearest ? "#define TB_MAG_NEAREST 1\n" : "",
 			 var == EXACT ? "#define TB_EXACT 1\n" : "");
 	}
 	tb_device *dev = tb_device_open(

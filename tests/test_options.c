@@ -249,6 +249,11 @@ static void value_not_in_table(void)
 	tb_param_is(misused, "wrap", "tile");
 }
 
+static void is_misspelt(void)
+{
+	tb_param_is(misused, "mode", "decal");
+}
+
 static void proper_use(void)
 {
 	if (tb_param_enum(misused, "wrap") != TB_WRAP_REPEAT || tb_param_num(misused, "bias") != 0)
@@ -301,6 +306,7 @@ static void check_misuse(void)
 		{ "a list read as a number", enum_as_number, "option 'wrap' is 'repeat', not a number" },
 		{ "a value the table lacks", value_not_in_table,
 		  "tb_param_is: option 'wrap' has no value 'tile' (allowed: " },
+		{ "a name the technique lacks (tb_param_is)", is_misspelt, "tb_param_is: no option 'mode'" },
 		{ "proper use (the control)", proper_use, NULL },
 	};
 	char err[TB_ERR_LEN];
@@ -315,8 +321,7 @@ static void check_misuse(void)
 		      uses[i].message ? uses[i].message : "", uses[i].message ? "'" : "", out);
 	}
 	/* The lookups for code that handles every technique. */
-	CHECK(strcmp(tb_param(&p, "mode"), "") == 0 && !tb_param_is(&p, "mode", "decal"),
-	      "filters has no option 'mode': tb_param gives '%s'", tb_param(&p, "mode"));
+	CHECK(!tb_param_has(&p, "mode") && tb_param_has(&p, "wrap"), "filters has 'wrap' and no option 'mode'");
 }
 
 /* Option tables that break the rules (at file scope: TB_MAP needs static storage). */
