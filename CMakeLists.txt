@@ -84,6 +84,7 @@ add_library(tb_core STATIC
   techniques/mipmap_auto.c
   techniques/mipmap_manual.c
   techniques/selftest.c
+  techniques/lit_torus.c
 )
 
 target_include_directories(tb_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/bench)

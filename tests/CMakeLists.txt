@@ -114,3 +114,9 @@ endforeach()
 # mismatched reads abort; case names as before.
 tb_test(test_options)
 add_test(NAME options COMMAND test_options)
+
+# The hidden lit_torus technique (issue 7): a two-pass lit, normal-mapped,
+# reflecting torus conformant on gl and vk; its planted shading defects FAIL.
+add_test(NAME lit_torus COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/lit_torus.sh ${TB_BIN}
+  ${CMAKE_CURRENT_BINARY_DIR}/lit_torus)
+set_tests_properties(lit_torus PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -73,9 +73,10 @@ static const char *const default_names[] = {
 	"mipmap_manual.levels4",
 	"selftest.pass",
 	"selftest.fail",
+	"lit_torus.none",
 };
-#define FULL_COUNT 410
-#define FULL_HASH 0x8960c7a9dfbceb80u /* FNV-1a 64 of the names in order, each followed by '\n' */
+#define FULL_COUNT 411
+#define FULL_HASH 0xd0b0160f9eaf1da5u /* FNV-1a 64 of the names in order, each followed by '\n' */
 
 static uint64_t fnv1a(uint64_t h, const char *s)
 {
