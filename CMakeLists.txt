@@ -54,30 +54,30 @@ endif()
 set(TB_ASSET_DIR ${CMAKE_BINARY_DIR}/assets)
 
 add_library(tb_core STATIC
-  bench/render.c
-  bench/spirv.c
-  bench/backend_null.c
-  bench/backend_gl.c
-  bench/gl_context.c
-  bench/backend_vk.c
+  bench/render/render.c
+  bench/render/spirv.c
+  bench/render/backend_null.c
+  bench/render/backend_gl.c
+  bench/render/gl_context.c
+  bench/render/backend_vk.c
   bench/ref/sample.c
   bench/ref/envmap.c
   bench/ref/raster.c
   bench/ref/mathx.c
   bench/ref/mesh.c
-  bench/mesh_gpu.c
-  bench/verify.c
-  bench/stats.c
-  bench/image.cpp
-  bench/options.c
-  bench/harness.c
-  bench/environment.c
+  bench/render/mesh_gpu.c
+  bench/judge/verify.c
+  bench/run/stats.c
+  bench/io/image.cpp
+  bench/run/options.c
+  bench/run/harness.c
+  bench/run/environment.c
   reports/json.c
   reports/summary.c
   bench/ref/mipgen.c
-  bench/mipcheck.c
-  bench/inputs.c
-  bench/floor.c
+  bench/judge/mipcheck.c
+  bench/io/inputs.c
+  bench/scene/floor.c
   techniques/registry.c
   techniques/filters.c
   techniques/texenv.c
@@ -87,7 +87,7 @@ add_library(tb_core STATIC
   techniques/lit_torus.c
 )
 
-target_include_directories(tb_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/bench)
+target_include_directories(tb_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(tb_core PRIVATE ${TB_WARN})
 target_compile_definitions(tb_core PUBLIC
   TB_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders"
@@ -101,13 +101,13 @@ target_link_libraries(tb_core PUBLIC
   Vulkan::Vulkan glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits
   Threads::Threads m ${CMAKE_DL_LIBS})
 
-add_executable(texbench bench/main.c)
+add_executable(texbench bench/run/main.c)
 target_compile_options(texbench PRIVATE ${TB_WARN})
 target_link_libraries(texbench PRIVATE tb_core)
 
-# The assets (TB_ASSET_DIR): written by bench/mkassets.c, a standalone
+# The assets (TB_ASSET_DIR): written by bench/io/mkassets.c, a standalone
 # program, on every build where it changed; a stamp file marks them done.
-add_executable(mkassets bench/mkassets.c)
+add_executable(mkassets bench/io/mkassets.c)
 target_compile_options(mkassets PRIVATE ${TB_WARN})
 add_custom_command(
   OUTPUT ${TB_ASSET_DIR}/.stamp

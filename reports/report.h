@@ -14,11 +14,11 @@
 #include <cjson/cJSON.h>
 #include <stdio.h>
 
-#include "bench/result.h"
+#include "bench/run/result.h"
 
 cJSON *tb_json_case(const tb_case_result *r);
 cJSON *tb_json_caps(const tb_caps *caps);
-/* bench/environment.c: CPU, cores, driver variables, versions, command line. */
+/* bench/run/environment.c: CPU, cores, driver variables, versions, command line. */
 cJSON *tb_json_environment(int argc, char **argv);
 
 /* Writes the whole results document (takes ownership of nothing). */

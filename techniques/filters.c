@@ -39,15 +39,15 @@
  * view, filter pair, wrap mode and size kind; anisotropy 2..16 with the
  * mipmapped filters; biases -4..4 in both stages; LOD clamps; base and
  * max levels; the tiny sizes).
- * Scene, shaders and their C twins: bench/floor.c (shaders/floor/floor.*).
+ * Scene, shaders and their C twins: bench/scene/floor.c (shaders/floor/floor.*).
  * Requires: the render interface only; declares its texture's size,
  * anisotropy and bias (env->needs: NOT_SUPPORTED beyond the device's
  * limits).
  */
-#include "bench/floor.h"
-#include "bench/inputs.h"
+#include "bench/scene/floor.h"
+#include "bench/io/inputs.h"
 #include "bench/ref/mipgen.h"
-#include "bench/technique.h"
+#include "bench/run/technique.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -118,7 +118,7 @@ static const char *const cases[] = {
 	NULL,
 };
 
-/* The full suite: every combination of each line (bench/technique.h). */
+/* The full suite: every combination of each line (bench/run/technique.h). */
 static const char *const full[] = {
 	/* view x mag x min x wrap x size kind */
 	"view=*:mag=*:min=*:wrap=*:tex=pot|npot",
@@ -151,7 +151,7 @@ static const char *const full[] = {
 };
 
 typedef struct state {
-	tb_floor floor; /* the scene: floor or close-up (bench/floor.h); floor.levels from base/max_level */
+	tb_floor floor; /* the scene: floor or close-up (bench/scene/floor.h); floor.levels from base/max_level */
 	int width, height, levels;
 	uint8_t *level_data[TB_MAX_LEVELS];
 	tb_ref_texture ref_tex;

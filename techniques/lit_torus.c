@@ -19,11 +19,11 @@
  * GLSL only (a #define), never in the C twin: those cases must FAIL.
  * Requires: a 16x16 cube map with seamless filtering.
  */
-#include "bench/mesh_gpu.h"
+#include "bench/render/mesh_gpu.h"
 #include "bench/ref/mathx.h"
 #include "bench/ref/mesh.h"
 #include "bench/ref/mipgen.h"
-#include "bench/technique.h"
+#include "bench/run/technique.h"
 
 #include <math.h>
 #include <stdio.h>

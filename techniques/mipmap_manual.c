@@ -9,7 +9,7 @@
  * (the texture has N levels, the maximum level N-1).
  *
  * The shipped levels are distinct solid colours and patterns, unlike a box
- * filter of the level above: the floor (bench/floor.c) shows which level is
+ * filter of the level above: the floor (bench/scene/floor.c) shows which level is
  * sampled where (LINEAR_MIPMAP_NEAREST, the reference samples the user's
  * levels), and
  * validate reads every level back and compares it exactly with the file,
@@ -27,12 +27,12 @@
  * instead of the user's level K; the exact readback check then FAILs.
  * view=clear draws only a clear (the levels are still judged).
  */
-#include "bench/floor.h"
-#include "bench/image.h"
-#include "bench/inputs.h"
-#include "bench/mipcheck.h"
+#include "bench/scene/floor.h"
+#include "bench/io/image.h"
+#include "bench/io/inputs.h"
+#include "bench/judge/mipcheck.h"
 #include "bench/ref/mipgen.h"
-#include "bench/technique.h"
+#include "bench/run/technique.h"
 
 #include <errno.h>
 #include <stdarg.h>
@@ -63,7 +63,7 @@ static const char *const cases[] = {
 };
 
 typedef struct state {
-	tb_floor floor; /* the floor, or view=clear (bench/floor.h) */
+	tb_floor floor; /* the floor, or view=clear (bench/scene/floor.h) */
 	int width, height, levels, replace;
 	char base_path[1024];
 	char paths[TB_MAX_LEVELS][1024];

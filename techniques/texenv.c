@@ -22,9 +22,9 @@
  * Requires: the render interface; fixed: its fixed-function stage
  * (declared in env->needs, with the texture's size).
  */
-#include "bench/inputs.h"
+#include "bench/io/inputs.h"
 #include "bench/ref/mathx.h"
-#include "bench/technique.h"
+#include "bench/run/technique.h"
 
 #include <stdio.h>
 #include <stdlib.h>

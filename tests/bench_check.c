@@ -16,8 +16,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bench/harness.h"
-#include "bench/image.h"
+#include "bench/run/harness.h"
+#include "bench/io/image.h"
 
 #include <time.h>
 

@@ -1,6 +1,6 @@
 #!/bin/sh
 # inputs.sh TEXBENCH ASSETDIR OUTDIR - user images through --texture
-# (bench/inputs.c, bench/image.cpp) on the assets bench/mkassets.c writes:
+# (bench/io/inputs.c, bench/io/image.cpp) on the assets bench/io/mkassets.c writes:
 # every good format PASSes a filters case on gl and the result names the
 # user image; pot=require refuses a 100x60 image with a message naming it
 # and its size, and takes a 64x64 one; every bad file (truncated, header

@@ -18,7 +18,7 @@
  * (NOT_SUPPORTED naming gl:compat) on every other backend.
  */
 #include "check.h"
-#include "render.h"
+#include "bench/render/render.h"
 
 #include <math.h>
 #include <stddef.h>

@@ -12,7 +12,7 @@
 #include <string.h>
 
 #include "bench/ref/raster.h"
-#include "bench/render.h"
+#include "bench/render/render.h"
 #include "check.h"
 
 enum { N = 32 };

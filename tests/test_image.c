@@ -1,4 +1,4 @@
-/* test_image.c - bench/image.cpp on files this test writes itself.
+/* test_image.c - bench/io/image.cpp on files this test writes itself.
  *
  * Standalone: writes BMP and TGA files by hand (little-endian headers, raw
  * and RLE, both TGA origins) and a PNG through tb_image_write_png into a
@@ -9,7 +9,7 @@
  * going, ends with "N checks, M failed" and exits 1 if any failed.
  */
 #include "check.h"
-#include "image.h"
+#include "bench/io/image.h"
 
 #include <math.h>
 #include <stdio.h>

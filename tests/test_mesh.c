@@ -1,4 +1,4 @@
-/* test_mesh.c - the meshes (bench/ref/mesh.h, bench/mesh_gpu.h) and the
+/* test_mesh.c - the meshes (bench/ref/mesh.h, bench/render/mesh_gpu.h) and the
  * vector, matrix and camera math (bench/ref/mathx.h).
  *
  * Meshes, each shape at its defaults and at other options: vertex and
@@ -19,11 +19,11 @@
  * Standalone: exit status 0 when every check passes.
  */
 #include "check.h"
-#include "mesh_gpu.h"
-#include "ref/envmap.h"
-#include "ref/mathx.h"
-#include "ref/mesh.h"
-#include "ref/raster.h"
+#include "bench/render/mesh_gpu.h"
+#include "bench/ref/envmap.h"
+#include "bench/ref/mathx.h"
+#include "bench/ref/mesh.h"
+#include "bench/ref/raster.h"
 
 #include <math.h>
 #include <stdint.h>

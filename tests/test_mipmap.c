@@ -12,11 +12,11 @@
  * random garbage OUT_OF_BOUNDS; OpenImageIO resizing; the null backend's
  * box generator and its planted picking defect (TB_NULL_MIPGEN=pick).
  */
-#include "bench/image.h"
+#include "bench/io/image.h"
 #include "bench/ref/mathx.h"
 #include "bench/ref/mipgen.h"
 #include "bench/ref/raster.h"
-#include "bench/render.h"
+#include "bench/render/render.h"
 #include "check.h"
 
 #include <math.h>

@@ -16,7 +16,7 @@
  * shaders/test_backend/quad.* and shaders/test_misuse/.
  */
 #include "check.h"
-#include "render.h"
+#include "bench/render/render.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -25,7 +25,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "bench/harness.h"
+#include "bench/run/harness.h"
 #include "check.h"
 
 static const char *const default_names[] = {

@@ -9,8 +9,8 @@
  * Standalone: exit status 0 when every check passes.
  */
 #include "check.h"
-#include "ref/envmap.h"
-#include "ref/sample.h"
+#include "bench/ref/envmap.h"
+#include "bench/ref/sample.h"
 
 #include <math.h>
 #include <stdint.h>

@@ -1,4 +1,4 @@
-/* test_stats.c - bench/stats.c against hand-computed examples.
+/* test_stats.c - bench/run/stats.c against hand-computed examples.
  *
  * Standalone: prints every failed check with expected and actual values,
  * keeps going after a failure, ends with "N checks, M failed" and exits 1 if
@@ -7,7 +7,7 @@
  * convergence, and that the input is left alone.
  */
 #include "check.h"
-#include "stats.h"
+#include "bench/run/stats.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -3,9 +3,9 @@
  * once (the reflection by mathx.h's tb_vec3_reflect), so the float inputs'
  * own precision is all that limits the result.
  */
-#include "envmap.h"
+#include "bench/ref/envmap.h"
 
-#include "mathx.h"
+#include "bench/ref/mathx.h"
 
 #include <math.h>
 

@@ -4,7 +4,7 @@
  * their float arithmetic: the golden images depend on it. Inverses and
  * normalization work in double and round once.
  */
-#include "mathx.h"
+#include "bench/ref/mathx.h"
 
 #include <math.h>
 

@@ -6,7 +6,7 @@
  * into (a, b, c) and (a, c, d), counter-clockwise seen from outside because
  * cross(dP/ds, dP/dt) points along N.
  */
-#include "mesh.h"
+#include "bench/ref/mesh.h"
 
 #include <math.h>
 #include <stdarg.h>

@@ -7,7 +7,7 @@
  * The same holds for rows. All arithmetic is on integers except the
  * bilinear downsample, which uses the lerp form of sample.c.
  */
-#include "mipgen.h"
+#include "bench/ref/mipgen.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -49,7 +49,7 @@
 #ifndef TB_REF_MIPGEN_H
 #define TB_REF_MIPGEN_H
 
-#include "sample.h"
+#include "bench/ref/sample.h"
 
 #define TB_MIP_THRESHOLD 2 /* per channel, in 1/255 */
 

@@ -5,7 +5,7 @@
  * perspective-correct varyings, shading per 2x2 quad so derivatives are
  * taken as GPUs take them.
  */
-#include "raster.h"
+#include "bench/ref/raster.h"
 
 #include <malloc.h>
 #include <math.h>

@@ -8,7 +8,7 @@
  * derivatives are the differences within the quad, then the covered pixels
  * run again and sample with the resulting LOD. For each pixel the target
  * keeps the sampling inputs (coordinates, derivatives, bias, draw) the
- * lookup verifier needs (bench/verify.h).
+ * lookup verifier needs (bench/judge/verify.h).
  *
  *   tb_ref_target *t = tb_ref_target_create(256, 256);
  *   tb_ref_clear(t, clear_rgba);
@@ -22,8 +22,8 @@
 #ifndef TB_REF_RASTER_H
 #define TB_REF_RASTER_H
 
-#include "interval.h"
-#include "sample.h"
+#include "bench/ref/interval.h"
+#include "bench/ref/sample.h"
 
 #define TB_REF_MAX_VARYINGS 16
 /* Texture lookups one fragment may make; a shader making more fails its

@@ -9,7 +9,7 @@
  * value) and is shared by the exact and the range paths, so an exact sample
  * is bit-identical to the corner of its own degenerate range.
  */
-#include "sample.h"
+#include "bench/ref/sample.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -17,7 +17,7 @@
 #ifndef TB_REF_SAMPLE_H
 #define TB_REF_SAMPLE_H
 
-#include "../render.h"
+#include "bench/render/render.h"
 
 typedef struct tb_ref_image {
 	int width, height;

@@ -1,7 +1,7 @@
-/* inputs.c - user images as textures (bench/inputs.h).
+/* inputs.c - user images as textures (bench/io/inputs.h).
  *
  * What: loads a user's file (--texture, --mip-base) through OpenImageIO
- * (bench/image.cpp), checks the power-of-two rule when asked, flips the rows
+ * (bench/io/image.cpp), checks the power-of-two rule when asked, flips the rows
  * to the texture convention (row 0 = t = 0 = the bottom of the picture, so
  * it appears upright) and records the input in the case's metrics.
  * Why here: every technique that takes an image needs the same checks and
@@ -10,9 +10,9 @@
  * image loader already refuses missing files, folders, empty, truncated or
  * corrupt files and absurd declared sizes before allocating pixels.
  */
-#include "inputs.h"
+#include "bench/io/inputs.h"
 
-#include "image.h"
+#include "bench/io/image.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -7,9 +7,9 @@
 #ifndef TB_RESULT_H
 #define TB_RESULT_H
 
-#include "stats.h"
-#include "technique.h"
-#include "verify.h"
+#include "bench/run/stats.h"
+#include "bench/run/technique.h"
+#include "bench/judge/verify.h"
 
 #define TB_CASE_NAME_LEN 256
 #define TB_PATH_LEN 1024

@@ -14,7 +14,7 @@
 #ifndef TB_MIPCHECK_H
 #define TB_MIPCHECK_H
 
-#include "technique.h"
+#include "bench/run/technique.h"
 
 /* read: the levels read back from the device; level0: what was uploaded;
  * box: a CPU box chain of level0 for comparison ("psnr_box_vs_lanczos3"),

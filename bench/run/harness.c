@@ -1,6 +1,6 @@
 /* harness.c - case lists, the per-case run (timing, verification, images),
  * the crash-isolating runner, and goldens. See harness.h. */
-#include "harness.h"
+#include "bench/run/harness.h"
 
 #include <errno.h>
 #include <fnmatch.h>
@@ -16,7 +16,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "image.h"
+#include "bench/io/image.h"
 #include "reports/report.h"
 
 tb_run_config tb_run_config_defaults(void)

@@ -1,4 +1,4 @@
-/* stats.c - per-case frame-time statistics (bench/stats.h).
+/* stats.c - per-case frame-time statistics (bench/run/stats.h).
  *
  * Everything is computed from one sorted copy of the samples, so the caller's
  * array is never touched. Percentiles interpolate linearly between order
@@ -8,7 +8,7 @@
  * n/2 -+ 1.96 sqrt(n)/2); when r < 1 the sample is too small and the CI is
  * min..max.
  */
-#include "stats.h"
+#include "bench/run/stats.h"
 
 #include <math.h>
 #include <stdlib.h>

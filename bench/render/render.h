@@ -248,7 +248,7 @@ typedef struct tb_device_opts {
 } tb_device_opts;
 
 /* The device and the backends' ops table are private to the render layer
- * (bench/render_impl.h). */
+ * (bench/render/render_impl.h). */
 typedef struct tb_device tb_device;
 typedef struct tb_backend_ops tb_backend_ops;
 

@@ -22,7 +22,7 @@
 #ifndef TB_HARNESS_H
 #define TB_HARNESS_H
 
-#include "result.h"
+#include "bench/run/result.h"
 
 #define TB_MAX_BACKENDS 8
 

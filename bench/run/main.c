@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "harness.h"
+#include "bench/run/harness.h"
 
 static const char usage[] =
 	"usage: texbench list [--all] [--suite default|full]\n"

@@ -27,8 +27,8 @@
 #ifndef TB_MESH_GPU_H
 #define TB_MESH_GPU_H
 
-#include "render.h"
-#include "ref/mesh.h"
+#include "bench/render/render.h"
+#include "bench/ref/mesh.h"
 
 enum {
 	TB_MESH_LOC_POSITION = 0,

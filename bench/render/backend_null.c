@@ -15,8 +15,8 @@
  * control of the mipmap_auto judge (tests/mipmaps.sh). Never set it
  * outside tests.
  */
-#include "render_impl.h"
-#include "ref/mipgen.h"
+#include "bench/render/render_impl.h"
+#include "bench/ref/mipgen.h"
 
 #include <stdlib.h>
 #include <string.h>

@@ -2,7 +2,7 @@
  * glmark2) parsed once into typed values, the accessors that read them,
  * dotted case names, and the helpers techniques share (a device failure's
  * reason, timed operations). */
-#include "technique.h"
+#include "bench/run/technique.h"
 
 #include <math.h>
 #include <stdarg.h>

@@ -12,7 +12,7 @@
  * the compatibility profile tries 4.5 ... 3.0 the same way.
  * glad's <glad/gl.h> must come before the platform headers.
  */
-#include "gl_context.h"
+#include "bench/render/gl_context.h"
 
 #include <GL/osmesa.h>
 #include <EGL/egl.h>

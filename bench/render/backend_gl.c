@@ -30,8 +30,8 @@
  * rewritten and the extensions that make bindings and varying locations
  * legal there are required (program_create fails naming a missing one).
  */
-#include "gl_context.h"
-#include "render_impl.h"
+#include "bench/render/gl_context.h"
+#include "bench/render/render_impl.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -19,10 +19,10 @@
  * Per-draw cost: one look-up per handle and a few compares per binding. What
  * would need a walk is done when the object is made: an index buffer's
  * largest index, a program's uniform block size and sampler bindings (its
- * SPIR-V, bench/spirv.c). Only a draw whose index buffer holds indices past
+ * SPIR-V, bench/render/spirv.c). Only a draw whose index buffer holds indices past
  * its vertex buffer walks its own index range (once per range).
  */
-#include "render_impl.h"
+#include "bench/render/render_impl.h"
 
 #include <errno.h>
 #include <stdarg.h>

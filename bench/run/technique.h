@@ -30,9 +30,9 @@
 
 #include <cjson/cJSON.h>
 
-#include "ref/raster.h"
-#include "render.h"
-#include "verify.h"
+#include "bench/ref/raster.h"
+#include "bench/render/render.h"
+#include "bench/judge/verify.h"
 
 #define TB_MAX_OPTIONS 16
 #define TB_VALUE_LEN 64
@@ -176,7 +176,7 @@ typedef struct tb_technique {
 const tb_technique *const *tb_techniques(int *count);
 const tb_technique *tb_technique_find(const char *name);
 
-/* bench/options.c: option strings and case names. */
+/* bench/run/options.c: option strings and case names. */
 
 /* Fills p with the technique's defaults, then applies "k=v:k=v" (may be
  * empty). On a bad key or value writes a message naming it and listing the
@@ -205,7 +205,7 @@ void tb_case_name(const tb_technique *t, const tb_params *p, char *out, size_t o
  * false with env->reason set when there are already TB_MAX_OPS. */
 bool tb_case_add_op(tb_case_env *env, const char *name, double bytes);
 
-/* bench/harness.c: whether caps meet needs; false with one "needs ..., the
+/* bench/run/harness.c: whether caps meet needs; false with one "needs ..., the
  * device ..." clause per unmet need ("; " between them) in why. */
 bool tb_requirements_check(const tb_requirements *needs, const tb_caps *caps, char *why, size_t whylen);
 

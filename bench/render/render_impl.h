@@ -20,7 +20,7 @@
 #ifndef TB_RENDER_IMPL_H
 #define TB_RENDER_IMPL_H
 
-#include "render.h"
+#include "bench/render/render.h"
 
 /* One binding of a draw as the backend gets it: ids and the level range
  * resolved (count >= 1). texture 0: nothing bound there. */
@@ -134,7 +134,7 @@ bool tb__device_unsupported(tb_device *dev, const char *fmt, ...) __attribute__(
  * frees); NULL with the reason in dev->error when missing. */
 char *tb__load_shader(tb_device *dev, const char *technique, const char *name, const char *ext);
 
-/* Compiles GLSL to SPIR-V with glslang (bench/spirv.c). stage: 'v' or 'f'.
+/* Compiles GLSL to SPIR-V with glslang (bench/render/spirv.c). stage: 'v' or 'f'.
  * vulkan: target Vulkan 1.1 (defines VULKAN) or else OpenGL SPIR-V. Returns
  * malloc'd words (caller frees) or NULL with the log in err. */
 uint32_t *tb__glsl_to_spirv(char stage, const char *src, bool vulkan, size_t *word_count, char *err, size_t errlen);

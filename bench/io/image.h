@@ -1,4 +1,4 @@
-/* image.h - images in and out, through OpenImageIO (bench/image.cpp).
+/* image.h - images in and out, through OpenImageIO (bench/io/image.cpp).
  *
  * One small C++ file behind a C API so the rest of texbench stays C11.
  * Pixels are RGBA8, tightly packed, straight (unassociated) alpha; row 0 of

@@ -7,13 +7,13 @@
  *   ... in.rgba (texture rows: row 0 = t = 0, so the image appears upright) ...
  *   tb_input_free(&in);
  *
- * Loading goes through OpenImageIO (bench/image.h), straight alpha, RGBA8.
+ * Loading goes through OpenImageIO (bench/io/image.h), straight alpha, RGBA8.
  * Ownership: tb_input_load allocates in->rgba; tb_input_free releases it.
  */
 #ifndef TB_INPUTS_H
 #define TB_INPUTS_H
 
-#include "technique.h"
+#include "bench/run/technique.h"
 
 typedef struct tb_input {
 	int width, height;

@@ -33,7 +33,7 @@
 #ifndef TB_VERIFY_H
 #define TB_VERIFY_H
 
-#include "ref/raster.h"
+#include "bench/ref/raster.h"
 
 typedef enum {
 	TB_STATUS_PASS = 0,

@@ -11,7 +11,7 @@
  * the specification for the numbers), so render.c checks uniform sizes and
  * texture bindings the same way on every backend.
  */
-#include "render_impl.h"
+#include "bench/render/render_impl.h"
 
 #include <glslang/Include/glslang_c_interface.h>
 #include <glslang/Public/resource_limits_c.h>

@@ -1,10 +1,10 @@
-/* floor.c - the textured floor / close-up quad (bench/floor.h): geometry,
+/* floor.c - the textured floor / close-up quad (bench/scene/floor.h): geometry,
  * GPU objects, the draw, and the reference draw with the C twins of
  * shaders/floor/floor.vert and floor.frag.
  */
-#include "floor.h"
+#include "bench/scene/floor.h"
 
-#include "ref/mathx.h"
+#include "bench/ref/mathx.h"
 
 #include <stdio.h>
 #include <string.h>

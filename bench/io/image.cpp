@@ -1,4 +1,4 @@
-/* image.cpp - images in and out through OpenImageIO 2.4 (bench/image.h).
+/* image.cpp - images in and out through OpenImageIO 2.4 (bench/io/image.h).
  *
  * The only C++ in texbench: OpenImageIO has no C API, so this file wraps it
  * behind extern "C" functions that never throw. Loading checks the file with
@@ -12,7 +12,7 @@
  * messages never pile up across calls. tb_image_resize wraps the caller's
  * pixels in an ImageBuf (no copy) and runs ImageBufAlgo::resize.
  */
-#include "image.h"
+#include "bench/io/image.h"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>

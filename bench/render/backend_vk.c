@@ -26,7 +26,7 @@
  *   everywhere; render-target views keep the identity swizzle (attachments
  *   require it).
  */
-#include "render_impl.h"
+#include "bench/render/render_impl.h"
 
 #include <vulkan/vulkan.h>
 

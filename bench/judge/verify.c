@@ -1,6 +1,6 @@
 /* verify.c - fast colour threshold, then the per-pixel lookup verifier
  * (see verify.h for the method). */
-#include "verify.h"
+#include "bench/judge/verify.h"
 
 #include <math.h>
 #include <pthread.h>

@@ -1,13 +1,13 @@
 /* mipcheck.c - the verdict on a device-generated mip chain (see mipcheck.h). */
-#include "mipcheck.h"
+#include "bench/judge/mipcheck.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "image.h"
-#include "ref/mipgen.h"
+#include "bench/io/image.h"
+#include "bench/ref/mipgen.h"
 
 static cJSON *psnr_json(double db)
 {
