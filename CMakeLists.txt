@@ -65,7 +65,7 @@ add_library(tb_core STATIC
   bench/ref/raster.c
   bench/ref/mathx.c
   bench/ref/mesh.c
-  bench/render/mesh_gpu.c
+  bench/scene/mesh_gpu.c
   bench/judge/verify.c
   bench/run/stats.c
   bench/io/image.cpp

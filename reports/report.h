@@ -14,7 +14,7 @@
 #include <cjson/cJSON.h>
 #include <stdio.h>
 
-#include "bench/run/result.h"
+#include "bench/run/run.h"
 
 cJSON *tb_json_case(const tb_case_result *r);
 cJSON *tb_json_caps(const tb_caps *caps);

@@ -44,10 +44,10 @@
  * anisotropy and bias (env->needs: NOT_SUPPORTED beyond the device's
  * limits).
  */
-#include "bench/scene/floor.h"
-#include "bench/io/inputs.h"
-#include "bench/ref/mipgen.h"
-#include "bench/run/technique.h"
+#include "bench/scene/scene.h"
+#include "bench/io/io.h"
+#include "bench/ref/ref.h"
+#include "bench/run/run.h"
 
 #include <stdio.h>
 #include <stdlib.h>

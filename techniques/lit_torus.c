@@ -19,11 +19,9 @@
  * GLSL only (a #define), never in the C twin: those cases must FAIL.
  * Requires: a 16x16 cube map with seamless filtering.
  */
-#include "bench/render/mesh_gpu.h"
-#include "bench/ref/mathx.h"
-#include "bench/ref/mesh.h"
-#include "bench/ref/mipgen.h"
-#include "bench/run/technique.h"
+#include "bench/scene/scene.h"
+#include "bench/ref/ref.h"
+#include "bench/run/run.h"
 
 #include <math.h>
 #include <stdio.h>

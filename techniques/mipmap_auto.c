@@ -35,10 +35,10 @@
  * view=clear draws nothing but a clear (the image always passes: the case
  * judges generation alone, e.g. on the null backend, which draws nothing).
  */
-#include "bench/scene/floor.h"
-#include "bench/judge/mipcheck.h"
-#include "bench/ref/mipgen.h"
-#include "bench/run/technique.h"
+#include "bench/scene/scene.h"
+#include "bench/judge/judge.h"
+#include "bench/ref/ref.h"
+#include "bench/run/run.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -27,12 +27,11 @@
  * instead of the user's level K; the exact readback check then FAILs.
  * view=clear draws only a clear (the levels are still judged).
  */
-#include "bench/scene/floor.h"
-#include "bench/io/image.h"
-#include "bench/io/inputs.h"
-#include "bench/judge/mipcheck.h"
-#include "bench/ref/mipgen.h"
-#include "bench/run/technique.h"
+#include "bench/scene/scene.h"
+#include "bench/io/io.h"
+#include "bench/judge/judge.h"
+#include "bench/ref/ref.h"
+#include "bench/run/run.h"
 
 #include <errno.h>
 #include <stdarg.h>

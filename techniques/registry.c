@@ -1,6 +1,6 @@
 /* registry.c - the explicit list of techniques (no constructor tricks).
  * A new technique adds one extern line and one entry. */
-#include "bench/run/technique.h"
+#include "bench/run/run.h"
 
 #include <string.h>
 

@@ -19,7 +19,7 @@
  *                 technique's own validate reports that status (the case
  *                 must rank it: INTERNAL_ERROR above FAIL above PASS)
  */
-#include "bench/run/technique.h"
+#include "bench/run/run.h"
 
 #include <signal.h>
 #include <stdio.h>

@@ -22,9 +22,9 @@
  * Requires: the render interface; fixed: its fixed-function stage
  * (declared in env->needs, with the texture's size).
  */
-#include "bench/io/inputs.h"
-#include "bench/ref/mathx.h"
-#include "bench/run/technique.h"
+#include "bench/io/io.h"
+#include "bench/ref/ref.h"
+#include "bench/run/run.h"
 
 #include <stdio.h>
 #include <stdlib.h>

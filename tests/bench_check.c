@@ -16,8 +16,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bench/run/harness.h"
-#include "bench/io/image.h"
+#include "bench/run/run.h"
+#include "bench/io/io.h"
 
 #include <time.h>
 

@@ -29,7 +29,7 @@
 #ifndef TB_TEST_REF_PLAIN_H
 #define TB_TEST_REF_PLAIN_H
 
-#include "bench/ref/sample.h"
+#include "bench/ref/ref.h"
 
 /* One 2D lookup as a shader issues it. */
 typedef struct tb_plain_lookup {

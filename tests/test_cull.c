@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bench/ref/raster.h"
+#include "bench/ref/ref.h"
 #include "bench/render/render.h"
 #include "check.h"
 

@@ -9,7 +9,7 @@
  * going, ends with "N checks, M failed" and exits 1 if any failed.
  */
 #include "check.h"
-#include "bench/io/image.h"
+#include "bench/io/io.h"
 
 #include <math.h>
 #include <stdio.h>

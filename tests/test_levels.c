@@ -17,7 +17,7 @@
  * The null backend draws nothing: it gets the reference and the refusals.
  * Exit 0: all passed; 1: a check failed; 77: the backend cannot open here.
  */
-#include "bench/scene/floor.h"
+#include "bench/scene/scene.h"
 #include "check.h"
 
 #include <stdlib.h>

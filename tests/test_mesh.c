@@ -1,4 +1,4 @@
-/* test_mesh.c - the meshes (bench/ref/mesh.h, bench/render/mesh_gpu.h) and the
+/* test_mesh.c - the meshes (bench/ref/mesh.h, bench/scene/mesh_gpu.h) and the
  * vector, matrix and camera math (bench/ref/mathx.h).
  *
  * Meshes, each shape at its defaults and at other options: vertex and
@@ -19,11 +19,8 @@
  * Standalone: exit status 0 when every check passes.
  */
 #include "check.h"
-#include "bench/render/mesh_gpu.h"
-#include "bench/ref/envmap.h"
-#include "bench/ref/mathx.h"
-#include "bench/ref/mesh.h"
-#include "bench/ref/raster.h"
+#include "bench/scene/scene.h"
+#include "bench/ref/ref.h"
 
 #include <math.h>
 #include <stdint.h>

@@ -12,10 +12,8 @@
  * random garbage OUT_OF_BOUNDS; OpenImageIO resizing; the null backend's
  * box generator and its planted picking defect (TB_NULL_MIPGEN=pick).
  */
-#include "bench/io/image.h"
-#include "bench/ref/mathx.h"
-#include "bench/ref/mipgen.h"
-#include "bench/ref/raster.h"
+#include "bench/io/io.h"
+#include "bench/ref/ref.h"
 #include "bench/render/render.h"
 #include "check.h"
 

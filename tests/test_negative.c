@@ -28,7 +28,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "bench/run/harness.h"
+#include "bench/run/run.h"
 
 #define MAX_DEFECT_CASES 6
 

@@ -25,7 +25,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "bench/run/harness.h"
+#include "bench/run/run.h"
 #include "check.h"
 
 static const char *const default_names[] = {

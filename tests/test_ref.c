@@ -8,7 +8,7 @@
  * prints what was expected and what came out, and the run goes on.
  */
 #include "check.h"
-#include "bench/ref/sample.h"
+#include "bench/ref/ref.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -38,7 +38,7 @@
  * status 0 when everything agrees.
  */
 #include "check.h"
-#include "bench/ref/sample.h"
+#include "bench/ref/ref.h"
 #include "ref_plain.h"
 
 #include <math.h>

@@ -9,8 +9,7 @@
  * Standalone: exit status 0 when every check passes.
  */
 #include "check.h"
-#include "bench/ref/envmap.h"
-#include "bench/ref/sample.h"
+#include "bench/ref/ref.h"
 
 #include <math.h>
 #include <stdint.h>

@@ -7,7 +7,7 @@
  * convergence, and that the input is left alone.
  */
 #include "check.h"
-#include "bench/run/stats.h"
+#include "bench/run/run.h"
 
 #include <math.h>
 #include <stdio.h>

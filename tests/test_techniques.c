@@ -12,7 +12,7 @@
  */
 #include <string.h>
 
-#include "bench/run/harness.h"
+#include "bench/run/run.h"
 #include "check.h"
 
 typedef struct limit {

@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bench/run/harness.h"
+#include "bench/run/run.h"
 #include "check.h"
 
 #define W 128

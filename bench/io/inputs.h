@@ -13,7 +13,7 @@
 #ifndef TB_INPUTS_H
 #define TB_INPUTS_H
 
-#include "bench/run/technique.h"
+#include "bench/run/run.h"
 
 typedef struct tb_input {
 	int width, height;

@@ -6,8 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bench/io/image.h"
-#include "bench/ref/mipgen.h"
+#include "bench/io/io.h"
+#include "bench/ref/ref.h"
 
 static cJSON *psnr_json(double db)
 {

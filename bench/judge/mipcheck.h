@@ -14,7 +14,9 @@
 #ifndef TB_MIPCHECK_H
 #define TB_MIPCHECK_H
 
-#include "bench/run/technique.h"
+#include <cjson/cJSON.h>
+
+#include "bench/judge/verify.h"
 
 /* read: the levels read back from the device; level0: what was uploaded;
  * box: a CPU box chain of level0 for comparison ("psnr_box_vs_lanczos3"),

@@ -33,7 +33,7 @@
 #ifndef TB_VERIFY_H
 #define TB_VERIFY_H
 
-#include "bench/ref/raster.h"
+#include "bench/ref/ref.h"
 
 typedef enum {
 	TB_STATUS_PASS = 0,

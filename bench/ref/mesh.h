@@ -1,6 +1,6 @@
 /* mesh.h - the meshes techniques draw: a plane, a sphere, a torus and a cube
  * with positions, normals, tangents and texture coordinates, built once on
- * the CPU and drawn from the same arrays by the GPU (bench/render/mesh_gpu.h) and
+ * the CPU and drawn from the same arrays by the GPU (bench/scene/mesh_gpu.h) and
  * the reference rasterizer (tb_mesh_ref_geometry).
  *
  *   tb_mesh m;

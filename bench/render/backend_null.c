@@ -16,7 +16,7 @@
  * outside tests.
  */
 #include "bench/render/render_impl.h"
-#include "bench/ref/mipgen.h"
+#include "bench/ref/ref.h"
 
 #include <stdlib.h>
 #include <string.h>

@@ -16,7 +16,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "bench/io/image.h"
+#include "bench/io/io.h"
 #include "reports/report.h"
 
 tb_run_config tb_run_config_defaults(void)

@@ -9,7 +9,7 @@
 
 #include "bench/run/stats.h"
 #include "bench/run/technique.h"
-#include "bench/judge/verify.h"
+#include "bench/judge/judge.h"
 
 #define TB_CASE_NAME_LEN 256
 #define TB_PATH_LEN 1024

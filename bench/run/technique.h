@@ -30,9 +30,9 @@
 
 #include <cjson/cJSON.h>
 
-#include "bench/ref/raster.h"
+#include "bench/ref/ref.h"
 #include "bench/render/render.h"
-#include "bench/judge/verify.h"
+#include "bench/judge/judge.h"
 
 #define TB_MAX_OPTIONS 16
 #define TB_VALUE_LEN 64

@@ -4,7 +4,7 @@
  */
 #include "bench/scene/floor.h"
 
-#include "bench/ref/mathx.h"
+#include "bench/ref/ref.h"
 
 #include <stdio.h>
 #include <string.h>

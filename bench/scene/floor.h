@@ -29,7 +29,7 @@
 #ifndef TB_FLOOR_H
 #define TB_FLOOR_H
 
-#include "bench/run/technique.h"
+#include "bench/run/run.h"
 
 #define TB_FLOOR_FLOATS_PER_VERTEX 5 /* position xyz, texture coordinate st */
 

@@ -2,7 +2,7 @@
  * render interface (mesh_gpu.h). Kept out of bench/ref/ so the reference
  * side of the mesh needs no device.
  */
-#include "bench/render/mesh_gpu.h"
+#include "bench/scene/mesh_gpu.h"
 
 #include <string.h>
 

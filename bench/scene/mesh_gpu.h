@@ -28,7 +28,7 @@
 #define TB_MESH_GPU_H
 
 #include "bench/render/render.h"
-#include "bench/ref/mesh.h"
+#include "bench/ref/ref.h"
 
 enum {
 	TB_MESH_LOC_POSITION = 0,

@@ -1,0 +1,9 @@
+/* scene.h - the one header of bench/scene/ that other rooms include:
+ * scenes techniques share: the textured floor, mesh upload. */
+#ifndef TB_SCENE_ROOM_H
+#define TB_SCENE_ROOM_H
+
+#include "bench/scene/floor.h"
+#include "bench/scene/mesh_gpu.h"
+
+#endif
