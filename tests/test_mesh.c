@@ -786,8 +786,27 @@ static void test_vectors(void)
 	CHECK(h.x == 2 && h.y == 3 && h.z == 4 && h.w == 5, "apply4 (%g, %g, %g, %g)", h.x, h.y, h.z, h.w);
 }
 
+/* tb_mesh_quad (the floor's quad): normal from the corners, tangent along
+ * dP/ds, handedness from dP/dt; mirrored coordinates flip it. */
+static void test_quad(void)
+{
+	float v[4 * TB_MESH_FLOATS_PER_VERTEX];
+	uint32_t idx[6];
+	const float corners[4][3] = { { -40, 0, 0 }, { 40, 0, 0 }, { 40, 0, -80 }, { -40, 0, -80 } };
+	tb_mesh m = tb_mesh_quad(v, idx, corners, (const float[4][2]){ { 0, 0 }, { 20, 0 }, { 20, 20 }, { 0, 20 } });
+	const float *a = v, *c = v + 2 * TB_MESH_FLOATS_PER_VERTEX;
+	CHECK(m.vertex_count == 4 && m.index_count == 6 && idx[2] == 2 && idx[5] == 3, "a quad: 4 vertices, 6 indices");
+	CHECK(a[TB_MESH_NORMAL + 1] == 1 && a[TB_MESH_TANGENT] == 1 && a[TB_MESH_TANGENT + 3] == 1,
+	      "the floor's normal +y, tangent +x, w +1: (%g %g %g), (%g %g %g %g)", a[3], a[4], a[5], a[6], a[7], a[8],
+	      a[9]);
+	CHECK(c[TB_MESH_POSITION + 2] == -80 && c[TB_MESH_TEXCOORD] == 20, "corners and coordinates kept");
+	tb_mesh_quad(v, idx, corners, (const float[4][2]){ { 0, 20 }, { 20, 20 }, { 20, 0 }, { 0, 0 } });
+	CHECK(v[TB_MESH_TANGENT + 3] == -1, "t running against the bitangent: w -1 (%g)", v[TB_MESH_TANGENT + 3]);
+}
+
 int main(void)
 {
+	test_quad();
 	test_plane();
 	test_sphere();
 	test_torus();

@@ -298,3 +298,46 @@ void tb_mesh_ref_geometry(const tb_mesh *m, tb_ref_draw_desc *d)
 	d->indices = m->indices;
 	d->count = m->index_count;
 }
+
+tb_mesh tb_mesh_quad(float *vertices, uint32_t indices[6], const float corners[4][3], const float st[4][2])
+{
+	double e1[3], e2[3], n[3], t[3], b[3];
+	for (int k = 0; k < 3; k++) {
+		e1[k] = (double)corners[1][k] - corners[0][k];
+		e2[k] = (double)corners[2][k] - corners[0][k];
+	}
+	n[0] = e1[1] * e2[2] - e1[2] * e2[1];
+	n[1] = e1[2] * e2[0] - e1[0] * e2[2];
+	n[2] = e1[0] * e2[1] - e1[1] * e2[0];
+	double du1 = (double)st[1][0] - st[0][0], dv1 = (double)st[1][1] - st[0][1];
+	double du2 = (double)st[2][0] - st[0][0], dv2 = (double)st[2][1] - st[0][1], det = du1 * dv2 - du2 * dv1;
+	for (int k = 0; k < 3; k++) {
+		t[k] = det != 0 ? (e1[k] * dv2 - e2[k] * dv1) / det : e1[k];
+		b[k] = det != 0 ? (e2[k] * du1 - e1[k] * du2) / det : 0;
+	}
+	double nl = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+	for (int k = 0; k < 3; k++)
+		n[k] = nl > 0 ? n[k] / nl : (k == 2);
+	double tn = t[0] * n[0] + t[1] * n[1] + t[2] * n[2]; /* Gram-Schmidt against the normal */
+	for (int k = 0; k < 3; k++)
+		t[k] -= tn * n[k];
+	double tl = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+	for (int k = 0; k < 3; k++)
+		t[k] = tl > 0 ? t[k] / tl : (k == 0);
+	double c[3] = { n[1] * t[2] - n[2] * t[1], n[2] * t[0] - n[0] * t[2], n[0] * t[1] - n[1] * t[0] };
+	float w = c[0] * b[0] + c[1] * b[1] + c[2] * b[2] < 0 ? -1.0f : 1.0f;
+	for (int v = 0; v < 4; v++) {
+		float *o = vertices + v * TB_MESH_FLOATS_PER_VERTEX;
+		for (int k = 0; k < 3; k++) {
+			o[TB_MESH_POSITION + k] = corners[v][k];
+			o[TB_MESH_NORMAL + k] = (float)n[k];
+			o[TB_MESH_TANGENT + k] = (float)t[k];
+		}
+		o[TB_MESH_TANGENT + 3] = w;
+		o[TB_MESH_TEXCOORD] = st[v][0];
+		o[TB_MESH_TEXCOORD + 1] = st[v][1];
+	}
+	static const uint32_t quad[6] = { 0, 1, 2, 0, 2, 3 };
+	memcpy(indices, quad, sizeof quad);
+	return (tb_mesh){ .vertices = vertices, .indices = indices, .vertex_count = 4, .index_count = 6 };
+}

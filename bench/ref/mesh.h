@@ -68,6 +68,14 @@ typedef struct tb_mesh {
 	char error[96];     /* why a builder failed */
 } tb_mesh;
 
+/* A quad written into caller storage: vertices[4 * TB_MESH_FLOATS_PER_VERTEX]
+ * from the four corners (counter-clockwise seen from the front) and their
+ * texture coordinates, indices[6] = 0, 1, 2, 0, 2, 3; the normal from the
+ * corners, the tangent along dP/ds with its handedness (along the first
+ * edge when the coordinates are degenerate). Returns the mesh viewing that
+ * storage: not owned, never tb_mesh_free it. */
+tb_mesh tb_mesh_quad(float *vertices, uint32_t indices[6], const float corners[4][3], const float st[4][2]);
+
 /* Builders; each resets *m first. False with the reason in m->error (a
  * value out of range, no memory), the arrays then NULL.
  * plane: the square [-size/2, size/2]^2 in the x-z plane at y = 0, facing

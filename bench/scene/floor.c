@@ -9,9 +9,16 @@
 #include <stdio.h>
 #include <string.h>
 
-static void set_vertex(float *v, float x, float y, float z, float s, float t)
+/* The floor's quad: corners counter-clockwise from above (or the front),
+ * each with its texture coordinate, as a mesh (bench/ref/mesh.h). */
+static void set_quad(tb_floor *f, const float corners[4][3], const float st[4][2])
 {
-	v[0] = x, v[1] = y, v[2] = z, v[3] = s, v[4] = t;
+	tb_mesh_quad(f->vertices, f->indices, corners, st);
+}
+
+static tb_mesh floor_mesh(tb_floor *f)
+{
+	return (tb_mesh){ .vertices = f->vertices, .indices = f->indices, .vertex_count = 4, .index_count = 6 };
 }
 
 /* What both setups share: a fresh struct, two triangles, the sky-blue clear. */
@@ -19,7 +26,6 @@ static void reset(tb_floor *f, const char *name)
 {
 	memset(f, 0, sizeof *f);
 	f->name = name;
-	memcpy(f->indices, (uint32_t[6]){ 0, 1, 2, 0, 2, 3 }, sizeof f->indices);
 	memcpy(f->clear, (float[4]){ 0.2f, 0.3f, 0.5f, 1.0f }, sizeof f->clear);
 }
 
@@ -31,10 +37,8 @@ void tb_floor_plane_window(tb_floor *f, const char *name, int width, int height,
 	tb_mat4 proj = tb_mat4_perspective(60, (float)width / (float)height, 0.1f, 200);
 	tb_mat4 view = tb_mat4_look_at((float[3]){ 0, 1.5f, 0 }, (float[3]){ 0, 0.5f, -6 }, (float[3]){ 0, 1, 0 });
 	memcpy(f->u.mvp, tb_mat4_mul(proj, view).m, sizeof f->u.mvp);
-	set_vertex(&f->vertices[0], -half, 0, 0, st0[0], st0[1]);
-	set_vertex(&f->vertices[5], half, 0, 0, st1[0], st0[1]);
-	set_vertex(&f->vertices[10], half, 0, -2 * half, st1[0], st1[1]);
-	set_vertex(&f->vertices[15], -half, 0, -2 * half, st0[0], st1[1]);
+	set_quad(f, (const float[4][3]){ { -half, 0, 0 }, { half, 0, 0 }, { half, 0, -2 * half }, { -half, 0, -2 * half } },
+		 (const float[4][2]){ { st0[0], st0[1] }, { st1[0], st0[1] }, { st1[0], st1[1] }, { st0[0], st1[1] } });
 }
 
 void tb_floor_plane(tb_floor *f, const char *name, int width, int height, float tiles)
@@ -46,25 +50,18 @@ void tb_floor_closeup(tb_floor *f, const char *name, float ax, float ay, float l
 {
 	reset(f, name);
 	memcpy(f->u.mvp, tb_mat4_identity().m, sizeof f->u.mvp);
-	set_vertex(&f->vertices[0], -ax, -ay, 0, lo, lo);
-	set_vertex(&f->vertices[5], ax, -ay, 0, hi, lo);
-	set_vertex(&f->vertices[10], ax, ay, 0, hi, hi);
-	set_vertex(&f->vertices[15], -ax, ay, 0, lo, hi);
+	set_quad(f, (const float[4][3]){ { -ax, -ay, 0 }, { ax, -ay, 0 }, { ax, ay, 0 }, { -ax, ay, 0 } },
+		 (const float[4][2]){ { lo, lo }, { hi, lo }, { hi, hi }, { lo, hi } });
 }
 
 bool tb_floor_create(tb_floor *f, tb_device *dev)
 {
-	f->vbuf = tb_make_buffer(dev, &(tb_buffer_desc){ .data = f->vertices, .size = sizeof f->vertices });
-	f->ibuf = tb_make_buffer(dev, &(tb_buffer_desc){ .type = TB_BUFFER_INDEX, .data = f->indices,
-						      .size = sizeof f->indices });
-	f->prog = tb_make_program(dev, &(tb_program_desc){
-					       .technique = "floor",
-					       .name = "floor",
-					       .attribs = { { .location = 0, .components = 3, .offset = 0 },
-							    { .location = 1, .components = 2, .offset = 12 } },
-					       .stride = TB_FLOOR_FLOATS_PER_VERTEX * sizeof(float),
-				       });
-	return f->vbuf.id && f->ibuf.id && f->prog.id;
+	tb_mesh m = floor_mesh(f);
+	f->gpu = tb_mesh_gpu_create(dev, &m);
+	tb_program_desc pd = { .technique = "floor", .name = "floor" };
+	tb_mesh_layout(&pd, TB_MESH_ATTR_POSITION | TB_MESH_ATTR_TEXCOORD);
+	f->prog = tb_make_program(dev, &pd);
+	return f->gpu.vertices.id && f->prog.id;
 }
 
 tb_result tb_floor_draw(const tb_floor *f, tb_device *dev, tb_target target, tb_texture tex, tb_sampler smp,
@@ -73,8 +70,8 @@ tb_result tb_floor_draw(const tb_floor *f, tb_device *dev, tb_target target, tb_
 	if (!tb_pass_begin(dev, target, f->clear))
 		return tb_case_device_failure(env, dev, NULL);
 	bool ok = f->clear_only ||
-		  tb_draw(dev, &(tb_draw_desc){ .program = f->prog, .vertices = f->vbuf, .indices = f->ibuf, .count = 6,
-						.uniforms = &f->u, .uniforms_size = sizeof f->u,
+		  tb_draw(dev, &(tb_draw_desc){ .program = f->prog, .vertices = f->gpu.vertices, .indices = f->gpu.indices,
+						.count = f->gpu.count, .uniforms = &f->u, .uniforms_size = sizeof f->u,
 						.textures = { { tex, smp } }, .levels = { f->levels } });
 	if (!ok) /* the draw's reason, and the pass closed all the same */
 		tb_case_device_failure(env, dev, NULL);
@@ -90,8 +87,8 @@ static void floor_vs(const void *up, const float *v, tb_ref_vertex_out *out)
 	tb_mat4 m;
 	memcpy(m.m, u->mvp, sizeof m.m);
 	tb_mat4_apply(m, v, 1, out->clip);
-	out->var[0] = v[3];
-	out->var[1] = v[4];
+	out->var[0] = v[TB_MESH_TEXCOORD];
+	out->var[1] = v[TB_MESH_TEXCOORD + 1];
 }
 
 static void floor_fs(const void *up, tb_ref_frag *f, float out[4])
@@ -125,11 +122,11 @@ tb_result tb_floor_reference(tb_floor *f, tb_ref_target *ref, const tb_ref_textu
 			 f->name, f->levels.count, f->levels.base, tex->levels);
 		return TB_ERROR;
 	}
-	bool ok = tb_ref_draw(ref, &(tb_ref_draw_desc){ .vs = floor_vs, .fs = floor_fs, .uniforms = &f->u,
-							 .vertices = f->vertices,
-							 .floats_per_vertex = TB_FLOOR_FLOATS_PER_VERTEX,
-							 .indices = f->indices, .count = 6, .varyings = 2,
-							 .textures = { &f->ref_view }, .samplers = { *smp } });
+	tb_ref_draw_desc d = { .vs = floor_vs, .fs = floor_fs, .uniforms = &f->u, .varyings = 2,
+			       .textures = { &f->ref_view }, .samplers = { *smp } };
+	tb_mesh m = floor_mesh(f);
+	tb_mesh_ref_geometry(&m, &d);
+	bool ok = tb_ref_draw(ref, &d);
 	if (!ok)
 		snprintf(env->reason, sizeof env->reason, "%s: the reference rejected the draw", f->name);
 	return ok ? TB_OK : TB_ERROR;
@@ -138,8 +135,6 @@ tb_result tb_floor_reference(tb_floor *f, tb_ref_target *ref, const tb_ref_textu
 void tb_floor_destroy(tb_floor *f, tb_device *dev)
 {
 	tb_destroy_program(dev, f->prog);
-	tb_destroy_buffer(dev, f->ibuf);
-	tb_destroy_buffer(dev, f->vbuf);
+	tb_mesh_gpu_destroy(dev, &f->gpu);
 	f->prog = (tb_program){ 0 };
-	f->ibuf = f->vbuf = (tb_buffer){ 0 };
 }

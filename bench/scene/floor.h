@@ -29,9 +29,10 @@
 #ifndef TB_FLOOR_H
 #define TB_FLOOR_H
 
+#include "bench/ref/ref.h"
 #include "bench/run/run.h"
+#include "bench/scene/mesh_gpu.h"
 
-#define TB_FLOOR_FLOATS_PER_VERTEX 5 /* position xyz, texture coordinate st */
 
 /* std140 twin of the Params block in shaders/floor/floor.*. */
 typedef struct tb_floor_uniforms {
@@ -42,7 +43,8 @@ typedef struct tb_floor_uniforms {
 
 typedef struct tb_floor {
 	tb_floor_uniforms u;
-	float vertices[4 * TB_FLOOR_FLOATS_PER_VERTEX];
+	/* the quad as a tb_mesh (tb_mesh_quad): vertices in its layout */
+	float vertices[4 * TB_MESH_FLOATS_PER_VERTEX];
 	uint32_t indices[6];
 	float clear[4];
 	bool clear_only;  /* draw and reference only clear (view=clear) */
@@ -50,7 +52,7 @@ typedef struct tb_floor {
 	tb_ref_texture ref_view; /* those levels as the reference samples them (tb_floor_reference) */
 	const char *name; /* the technique, in reasons */
 	/* GPU side */
-	tb_buffer vbuf, ibuf;
+	tb_mesh_gpu gpu;
 	tb_program prog;
 } tb_floor;
 
