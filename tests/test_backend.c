@@ -95,13 +95,7 @@ static bool same_solid(const uint8_t *got, int w, int h, const uint8_t rgba[4], 
 	return ok;
 }
 
-/* The uniform block of shaders/test_backend/quad.*, std140. */
-typedef struct params {
-	float color_mul[4];
-	float color_add[4];
-	float xform[4];
-	float depth[4];
-} params;
+#include "quad_params.h"
 
 static params textured(void)
 {

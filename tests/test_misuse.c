@@ -22,13 +22,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The uniform block of the test_backend/quad and test_misuse shaders, std140. */
-typedef struct params {
-	float color_mul[4];
-	float color_add[4];
-	float xform[4];
-	float depth[4];
-} params;
+#include "quad_params.h"
 
 /* What every entry uses; made in this order on a fresh device, so slot
  * numbers in the messages ("render target #1") are the same everywhere. */
