@@ -1,5 +1,5 @@
 /* quad_params.h - the std140 twin of the uniform block of the
- * shaders/test_backend/quad.* and shaders/test_misuse/* shaders, shared by
+ * shaders/test_backend/quad and shaders/test_misuse shaders, shared by
  * the tests that draw them (test_backend.c, test_misuse.c). */
 #ifndef TB_TEST_QUAD_PARAMS_H
 #define TB_TEST_QUAD_PARAMS_H
