@@ -38,7 +38,10 @@ cJSON *tb_json_case(const tb_case_result *r)
 		cJSON_AddStringToObject(params, c->params.defs[i].name, c->params.value[i]);
 	cJSON_AddStringToObject(o, "status", tb_status_name(r->status));
 	cJSON_AddStringToObject(o, "reason", r->reason);
-	cJSON_AddItemToObject(o, "frame_ms", stats_json(r->has_frame, &r->frame_ms));
+	cJSON *frame = stats_json(r->has_frame, &r->frame_ms);
+	if (r->has_frame && r->frame_samples) /* every timed frame, in order, for comparisons and plots */
+		cJSON_AddItemToObject(frame, "samples", cJSON_CreateDoubleArray(r->frame_samples, r->frame_sample_count));
+	cJSON_AddItemToObject(o, "frame_ms", frame);
 	cJSON_AddItemToObject(o, "gpu_ms", stats_json(r->has_gpu, &r->gpu_ms));
 	/* each pass's GPU time, where the device times passes (null elsewhere) */
 	if (r->pass_count > 0) {

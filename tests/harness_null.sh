@@ -82,6 +82,9 @@ check "each pass's GPU time where timestamps are trusted, none elsewhere" json "
 
 "$tb" run --backend null selftest:behaviour=pass --frames 7 --warmup 2 --out "$out/frames" --quiet >/dev/null 2>&1
 check "--frames N times exactly N frames" json "$out/frames/results.json" "d['cases'][0]['frame_ms']['n']==7"
+check "every frame's time is kept, in order (frame_ms.samples)" json "$out/frames/results.json" \
+	"len(d['cases'][0]['frame_ms']['samples'])==7 \
+	 and abs(sorted(d['cases'][0]['frame_ms']['samples'])[3]-d['cases'][0]['frame_ms']['median']) < 1e-9"
 "$tb" run --backend null selftest:behaviour=slow:ms=20 --time-cap 0.3 --out "$out/cap" --quiet >/dev/null 2>&1
 check "the time cap ends an adaptive run" json "$out/cap/results.json" \
 	"5 <= d['cases'][0]['frame_ms']['n'] <= 20 and abs(d['cases'][0]['frame_ms']['median']-20) < 10"

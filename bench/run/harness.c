@@ -238,6 +238,9 @@ void tb_case_result_free(tb_case_result *r)
 {
 	cJSON_Delete(r->metrics);
 	r->metrics = NULL;
+	free(r->frame_samples);
+	r->frame_samples = NULL;
+	r->frame_sample_count = 0;
 }
 
 static bool make_dirs(const char *path)
@@ -451,7 +454,7 @@ static bool repetition(tb_device *dev, const tb_case *c, void *state, tb_target 
  * passed. The GPU statistics only when every repetition had a GPU time. */
 static bool time_repetitions(const tb_run_config *cfg, double cap_s, tb_device *dev, const tb_case *c, void *state,
 			     tb_target target, int op, tb_case_env *env, bool *has_ms, tb_stats *ms, bool *has_gpu,
-			     tb_stats *gpu_ms, int *pass_count, tb_stats *pass_ms)
+			     tb_stats *gpu_ms, int *pass_count, tb_stats *pass_ms, double **samples, int *nsamples)
 {
 	int cap = cfg->frames > 0 ? cfg->frames : 100000;
 	double *cpu = malloc((size_t)cap * sizeof *cpu), *gpu = malloc((size_t)cap * sizeof *gpu);
@@ -517,6 +520,11 @@ static bool time_repetitions(const tb_run_config *cfg, double cap_s, tb_device *
 				*pass_count = i + 1;
 	}
 	free(passes);
+	if (samples && n > 0) { /* the caller keeps the times, in order */
+		*samples = cpu;
+		*nsamples = n;
+		cpu = NULL;
+	}
 	free(cpu);
 	free(gpu);
 	return ok;
@@ -537,7 +545,7 @@ static bool time_ops(const tb_run_config *cfg, tb_device *dev, const tb_case *c,
 		snprintf(o->name, sizeof o->name, "%s", env->ops[i].name);
 		o->bytes = env->ops[i].bytes;
 		if (!time_repetitions(cfg, cfg->time_cap / env->op_count, dev, c, state, (tb_target){ 0 }, i, env,
-				      &o->has_ms, &o->ms, &o->has_gpu, &o->gpu_ms, NULL, NULL)) {
+				      &o->has_ms, &o->ms, &o->has_gpu, &o->gpu_ms, NULL, NULL, NULL, NULL)) {
 			char why[TB_ERR_LEN];
 			int used = snprintf(why, sizeof why, "timed operation '%s': ", o->name);
 			snprintf(why + used, sizeof why - (size_t)used, "%s", env->reason);
@@ -593,7 +601,8 @@ void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_
 		goto out;
 	}
 	if (!time_repetitions(cfg, cfg->time_cap, dev, c, state, target, -1, &env, &r->has_frame, &r->frame_ms,
-			      &r->has_gpu, &r->gpu_ms, &r->pass_count, r->pass_gpu_ms)) {
+			      &r->has_gpu, &r->gpu_ms, &r->pass_count, r->pass_gpu_ms, &r->frame_samples,
+			      &r->frame_sample_count)) {
 		fail_case(r, TB_STATUS_INTERNAL_ERROR, env.reason);
 		goto out;
 	}

@@ -36,6 +36,8 @@ typedef struct tb_case_result {
 	char reason[TB_ERR_LEN];
 	bool has_frame, has_gpu;
 	tb_stats frame_ms, gpu_ms;
+	double *frame_samples;  /* the timed frames' times in order, ms (owned; frame_ms.samples) */
+	int frame_sample_count;
 	int pass_count;         /* passes with their own GPU time in every timed frame (0: none) */
 	tb_stats pass_gpu_ms[TB_MAX_PASSES];
 	int op_count;
