@@ -82,6 +82,8 @@ check "each pass's GPU time where timestamps are trusted, none elsewhere" json "
 
 "$tb" run --backend null selftest:behaviour=pass --frames 7 --warmup 2 --out "$out/frames" --quiet >/dev/null 2>&1
 check "--frames N times exactly N frames" json "$out/frames/results.json" "d['cases'][0]['frame_ms']['n']==7"
+check "the harness's own cost: an empty frame per backend" json "$out/frames/results.json" \
+	"d['backends'][0]['empty_frame_ms']['n']==100 and 0 < d['backends'][0]['empty_frame_ms']['median'] < 1000"
 check "every frame's time is kept, in order (frame_ms.samples)" json "$out/frames/results.json" \
 	"len(d['cases'][0]['frame_ms']['samples'])==7 \
 	 and abs(sorted(d['cases'][0]['frame_ms']['samples'])[3]-d['cases'][0]['frame_ms']['median']) < 1e-9"

@@ -746,6 +746,38 @@ static cJSON *backend_entry(const char *name, const tb_caps *caps, const char *r
 	return b;
 }
 
+/* The harness's own cost on this backend: frames of one pass that only
+ * clears a target of the run's size, after a warm-up, timed as cases' frames
+ * are ("empty_frame_ms" in the backend's entry). Techniques' times are not
+ * corrected by it; it says how much of a short frame is the harness's. */
+#define EMPTY_WARMUP 20
+#define EMPTY_FRAMES 100
+
+static void empty_frame_cost(const tb_run_config *cfg, tb_device *dev, cJSON *entry)
+{
+	static const float clear[4] = { 0, 0, 0, 1 };
+	tb_target t = tb_make_target(dev, &(tb_target_desc){ .width = cfg->width, .height = cfg->height });
+	double ms[EMPTY_FRAMES], gpu;
+	bool ok = t.id;
+	for (int i = 0; ok && i < EMPTY_WARMUP + EMPTY_FRAMES; i++) {
+		double t0 = now_s();
+		ok = tb_frame_begin(dev) && tb_pass_begin(dev, t, clear) && tb_pass_end(dev) && tb_frame_end(dev, &gpu);
+		if (i >= EMPTY_WARMUP)
+			ms[i - EMPTY_WARMUP] = (now_s() - t0) * 1e3;
+	}
+	tb_stats st;
+	if (ok && tb_stats_compute(ms, EMPTY_FRAMES, &st)) {
+		cJSON *o = cJSON_AddObjectToObject(entry, "empty_frame_ms");
+		cJSON_AddNumberToObject(o, "median", st.median);
+		cJSON_AddNumberToObject(o, "p5", st.p5);
+		cJSON_AddNumberToObject(o, "p95", st.p95);
+		cJSON_AddNumberToObject(o, "n", st.n);
+	} else {
+		cJSON_AddNullToObject(entry, "empty_frame_ms");
+	}
+	tb_destroy_target(dev, t);
+}
+
 /* --device picks a Vulkan device; the other backends take none. */
 static tb_device *open_device(const tb_run_config *cfg, const char *backend, char *err, size_t errlen)
 {
@@ -764,7 +796,9 @@ static void child_main(const tb_run_config *cfg, const tb_case_list *list, const
 		send_json(fd, "B", backend_entry(backend, NULL, err));
 		return;
 	}
-	send_json(fd, "B", backend_entry(backend, tb_device_caps(dev), NULL));
+	cJSON *b = backend_entry(backend, tb_device_caps(dev), NULL);
+	empty_frame_cost(cfg, dev, b);
+	send_json(fd, "B", b);
 	for (int i = first; i < list->count; i++) {
 		char idx[16];
 		snprintf(idx, sizeof idx, "%d", i);
