@@ -42,6 +42,10 @@ cJSON *tb_json_case(const tb_case_result *r)
 	if (r->has_frame && r->frame_samples) /* every timed frame, in order, for comparisons and plots */
 		cJSON_AddItemToObject(frame, "samples", cJSON_CreateDoubleArray(r->frame_samples, r->frame_sample_count));
 	cJSON_AddItemToObject(o, "frame_ms", frame);
+	cJSON *w = cJSON_AddObjectToObject(o, "warmup");
+	cJSON_AddNumberToObject(w, "frames", r->warmup.frames);
+	cJSON_AddNumberToObject(w, "ms", r->warmup.ms);
+	cJSON_AddBoolToObject(w, "steady", r->warmup.steady);
 	cJSON_AddItemToObject(o, "gpu_ms", stats_json(r->has_gpu, &r->gpu_ms));
 	/* each pass's GPU time, where the device times passes (null elsewhere) */
 	if (r->pass_count > 0) {

@@ -82,6 +82,11 @@ check "each pass's GPU time where timestamps are trusted, none elsewhere" json "
 
 "$tb" run --backend null selftest:behaviour=pass --frames 7 --warmup 2 --out "$out/frames" --quiet >/dev/null 2>&1
 check "--frames N times exactly N frames" json "$out/frames/results.json" "d['cases'][0]['frame_ms']['n']==7"
+check "--warmup N warms up exactly N frames" json "$out/frames/results.json" \
+	"d['cases'][0]['warmup']['frames']==2 and d['cases'][0]['warmup']['steady']"
+check "by default the warm-up runs until steady: at least 100 frames and 0.1 s" json "$out/pass/results.json" \
+	"d['cases'][0]['warmup']['frames']>=100 and d['cases'][0]['warmup']['ms']>=100 \
+	 and d['cases'][0]['warmup']['ms'] < 1100"
 check "the harness's own cost: an empty frame per backend" json "$out/frames/results.json" \
 	"d['backends'][0]['empty_frame_ms']['n']==100 and 0 < d['backends'][0]['empty_frame_ms']['median'] < 1000"
 check "every frame's time is kept, in order (frame_ms.samples)" json "$out/frames/results.json" \

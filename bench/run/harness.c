@@ -26,7 +26,7 @@ tb_run_config tb_run_config_defaults(void)
 		.backend_count = 3,
 		.width = 256,
 		.height = 256,
-		.warmup = 5,
+		.warmup = -1, /* until steady */
 		.time_cap = 2,
 		.out_dir = "results",
 	};
@@ -449,12 +449,33 @@ static bool repetition(tb_device *dev, const tb_case *c, void *state, tb_target 
 	return res == TB_OK && tb_frame_end(dev, gpu_ms);
 }
 
-/* cfg->warmup untimed repetitions, then cfg->frames timed ones, or (0)
+/* Warm-up (cfg->warmup repetitions, or until steady when negative), then
+ * cfg->frames timed ones, or (0)
  * until the median's 95% CI is within 2% of it or cap_s seconds have
  * passed. The GPU statistics only when every repetition had a GPU time. */
+#define WARMUP_MIN_FRAMES 100
+#define WARMUP_MIN_S 0.1
+#define WARMUP_WINDOW 20
+#define WARMUP_CAP_S 1.0
+
+static int cmp_ms(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	return x < y ? -1 : x > y;
+}
+
+static double window_median(const double *t)
+{
+	double w[WARMUP_WINDOW];
+	memcpy(w, t, sizeof w);
+	qsort(w, WARMUP_WINDOW, sizeof w[0], cmp_ms);
+	return 0.5 * (w[WARMUP_WINDOW / 2 - 1] + w[WARMUP_WINDOW / 2]);
+}
+
 static bool time_repetitions(const tb_run_config *cfg, double cap_s, tb_device *dev, const tb_case *c, void *state,
 			     tb_target target, int op, tb_case_env *env, bool *has_ms, tb_stats *ms, bool *has_gpu,
-			     tb_stats *gpu_ms, int *pass_count, tb_stats *pass_ms, double **samples, int *nsamples)
+			     tb_stats *gpu_ms, int *pass_count, tb_stats *pass_ms, double **samples, int *nsamples,
+			     tb_warmup *warmup)
 {
 	int cap = cfg->frames > 0 ? cfg->frames : 100000;
 	double *cpu = malloc((size_t)cap * sizeof *cpu), *gpu = malloc((size_t)cap * sizeof *gpu);
@@ -466,12 +487,44 @@ static bool time_repetitions(const tb_run_config *cfg, double cap_s, tb_device *
 		snprintf(env->reason, sizeof env->reason, "out of memory for %d repetition times", cap);
 	/* frames are numbered as drawn; the last one drawn is the image kept */
 	int drawn = 0, frame = env->frame;
-	for (int i = 0; ok && i < cfg->warmup; i++) {
-		double g;
-		env->frame = op < 0 ? drawn : frame;
-		ok = repetition(dev, c, state, target, op, env, &g);
-		drawn += ok;
+	tb_warmup w = { 0 };
+	double wstart = now_s();
+	if (cfg->warmup >= 0) {
+		for (int i = 0; ok && i < cfg->warmup; i++) {
+			double g;
+			env->frame = op < 0 ? drawn : frame;
+			ok = repetition(dev, c, state, target, op, env, &g);
+			drawn += ok;
+			w.frames += ok;
+		}
+		w.steady = true; /* as asked */
+	} else {
+		/* until steady: at least WARMUP_MIN_FRAMES and WARMUP_MIN_S (llvmpipe
+		 * runs its first 50-100 frames steadily slow), then until the
+		 * medians of two consecutive windows agree within 1%; at most
+		 * WARMUP_CAP_S. The warm-up times go into cpu[], overwritten after. */
+		double prev = -1;
+		while (ok && !w.steady && w.frames < cap) {
+			double g, t0 = now_s();
+			env->frame = op < 0 ? drawn : frame;
+			ok = repetition(dev, c, state, target, op, env, &g);
+			if (!ok)
+				break;
+			cpu[w.frames++] = (now_s() - t0) * 1e3;
+			drawn++;
+			double spent = now_s() - wstart;
+			if (spent >= WARMUP_CAP_S)
+				break;
+			if (w.frames < WARMUP_MIN_FRAMES || spent < WARMUP_MIN_S || w.frames % WARMUP_WINDOW)
+				continue;
+			double m = window_median(&cpu[w.frames - WARMUP_WINDOW]);
+			w.steady = prev > 0 && fabs(m - prev) <= 0.01 * m;
+			prev = m;
+		}
 	}
+	w.ms = (now_s() - wstart) * 1e3;
+	if (warmup)
+		*warmup = w;
 	int n = 0, ngpu = 0;
 	double start = now_s();
 	while (ok && n < cap) {
@@ -545,7 +598,7 @@ static bool time_ops(const tb_run_config *cfg, tb_device *dev, const tb_case *c,
 		snprintf(o->name, sizeof o->name, "%s", env->ops[i].name);
 		o->bytes = env->ops[i].bytes;
 		if (!time_repetitions(cfg, cfg->time_cap / env->op_count, dev, c, state, (tb_target){ 0 }, i, env,
-				      &o->has_ms, &o->ms, &o->has_gpu, &o->gpu_ms, NULL, NULL, NULL, NULL)) {
+				      &o->has_ms, &o->ms, &o->has_gpu, &o->gpu_ms, NULL, NULL, NULL, NULL, NULL)) {
 			char why[TB_ERR_LEN];
 			int used = snprintf(why, sizeof why, "timed operation '%s': ", o->name);
 			snprintf(why + used, sizeof why - (size_t)used, "%s", env->reason);
@@ -602,7 +655,7 @@ void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_
 	}
 	if (!time_repetitions(cfg, cfg->time_cap, dev, c, state, target, -1, &env, &r->has_frame, &r->frame_ms,
 			      &r->has_gpu, &r->gpu_ms, &r->pass_count, r->pass_gpu_ms, &r->frame_samples,
-			      &r->frame_sample_count)) {
+			      &r->frame_sample_count, &r->warmup)) {
 		fail_case(r, TB_STATUS_INTERNAL_ERROR, env.reason);
 		goto out;
 	}

@@ -37,7 +37,8 @@ typedef struct tb_run_config {
 	int backend_count;
 	int width, height;      /* default 256x256 */
 	int frames;             /* 0: adaptive (CI of the median within 2%, or the time cap); also timed operations */
-	int warmup;             /* default 5 */
+	int warmup;             /* untimed frames; default -1: until steady (at least 100 frames and
+				 * 0.1 s, then until two windows of 20 agree within 1%, at most 1 s) */
 	double time_cap;        /* seconds of timed frames per case, default 2; as much again for its operations */
 	double timeout;         /* seconds before a case is TIMEOUT, default 60 + time_cap */
 	const char *out_dir;    /* default "results" */

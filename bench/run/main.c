@@ -23,7 +23,7 @@ static const char usage[] =
 	"  --size WxH        render target size (default 256x256)\n"
 	"  --frames N        exactly N timed frames (default: until the 95%% CI of the\n"
 	"                    median is within 2%% of it, or the time cap)\n"
-	"  --warmup N        untimed frames before timing (default 5)\n"
+	"  --warmup N|auto   untimed frames before timing (default auto: until steady)\n"
 	"  --time-cap S      seconds of timed frames per case (default 2)\n"
 	"  --timeout S       seconds before a case is a TIMEOUT (default 60 + time cap)\n"
 	"  --out DIR         results folder (default results)\n"
@@ -211,8 +211,10 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 				return usage_error("--frames: bad value '%s' (expected an integer 1..1000000)%s", v, "");
 			i++;
 		} else if (strcmp(a, "--warmup") == 0) {
-			if (!parse_int(v, 0, 100000, &c->cfg.warmup))
-				return usage_error("--warmup: bad value '%s' (expected an integer 0..100000)%s", v, "");
+			if (strcmp(v, "auto") == 0)
+				c->cfg.warmup = -1;
+			else if (!parse_int(v, 0, 100000, &c->cfg.warmup))
+				return usage_error("--warmup: bad value '%s' (expected auto or an integer 0..100000)%s", v, "");
 			i++;
 		} else if (strcmp(a, "--time-cap") == 0) {
 			if (!parse_seconds(v, &c->cfg.time_cap))

@@ -28,6 +28,13 @@ typedef struct tb_op_result {
 	tb_stats ms, gpu_ms;
 } tb_op_result;
 
+/* How a case warmed up before its timed frames. */
+typedef struct tb_warmup {
+	int frames;  /* frames drawn untimed */
+	double ms;   /* how long they took */
+	bool steady; /* the last two windows agreed (or --warmup N was given) */
+} tb_warmup;
+
 /* One finished case, as the child measured it. */
 typedef struct tb_case_result {
 	const tb_case *c;
@@ -37,6 +44,7 @@ typedef struct tb_case_result {
 	bool has_frame, has_gpu;
 	tb_stats frame_ms, gpu_ms;
 	double *frame_samples;  /* the timed frames' times in order, ms (owned; frame_ms.samples) */
+	tb_warmup warmup;
 	int frame_sample_count;
 	int pass_count;         /* passes with their own GPU time in every timed frame (0: none) */
 	tb_stats pass_gpu_ms[TB_MAX_PASSES];
