@@ -49,6 +49,7 @@
 #include "bench/ref/ref.h"
 #include "bench/run/run.h"
 
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -154,13 +155,11 @@ typedef struct state {
 	tb_floor floor; /* the scene: floor or close-up (bench/scene/floor.h); floor.levels from base/max_level */
 	int width, height, levels;
 	uint8_t *level_data[TB_MAX_LEVELS];
-	tb_ref_texture ref_tex;
-	tb_sampler_desc sampler;
 	bool user; /* --texture */
-	/* GPU side */
-	tb_texture tex;
-	tb_sampler smp;
 } state;
+
+/* the floor first: the technique draws, references and destroys as the floor (tb_floor_state_*) */
+_Static_assert(offsetof(state, floor) == 0, "state must begin with its tb_floor");
 
 /* Level 0: unique colour per texel over an 8-texel checker; level k > 0: its
  * own tint over a 2-texel checker, unlike any filtered version of level 0. */
@@ -334,7 +333,6 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 		release(s);
 		return res;
 	}
-	s->ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->level_data);
 	int min = tb_param_enum(p, "min");
 	tb_wrap wrap = tb_param_enum(p, "wrap");
 	/* max_lod is at least 0.125: never the "0 = default" */
@@ -371,11 +369,12 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 				      (float[2]){ 10, 19 });
 	}
 	s->floor.levels = level_range(p, s->levels);
+	s->floor.ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->level_data);
 	if (tb_param_enum(p, "bias_stage") == IN_SHADER)
 		s->floor.u.shader_bias = bias;
 	else
 		sd.lod_bias = bias;
-	s->sampler = tb_sampler_desc_defaults(&sd);
+	s->floor.sampler = tb_sampler_desc_defaults(&sd);
 	env->needs = (tb_requirements){ .texture_width = s->width, .texture_height = s->height,
 					.texture_name = s->user ? env->texture_path : NULL,
 					.anisotropy = sd.max_anisotropy, .lod_bias = bias };
@@ -389,40 +388,17 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 {
 	state *s = sp;
-	s->tex = tb_make_texture(dev, &(tb_texture_desc){ .width = s->width, .height = s->height, .label = "filters" });
-	if (!s->tex.id)
+	s->floor.tex = tb_make_texture(dev, &(tb_texture_desc){ .width = s->width, .height = s->height, .label = "filters" });
+	if (!s->floor.tex.id)
 		goto fail;
 	for (int k = 0; k < s->levels; k++)
-		if (!tb_texture_upload(dev, s->tex, 0, k, s->level_data[k]))
+		if (!tb_texture_upload(dev, s->floor.tex, 0, k, s->level_data[k]))
 			goto fail;
-	s->smp = tb_make_sampler(dev, &s->sampler);
-	if (!tb_floor_create(&s->floor, dev) || !s->smp.id)
+	if (!tb_floor_create(&s->floor, dev))
 		goto fail;
 	return TB_OK;
 fail:
 	return tb_case_device_failure(env, dev, NULL);
-}
-
-static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *env)
-{
-	state *s = sp;
-	return tb_floor_draw(&s->floor, dev, target, s->tex, s->smp, env);
-}
-
-static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
-{
-	state *s = sp;
-	return tb_floor_reference(&s->floor, ref, &s->ref_tex, &s->sampler, env);
-}
-
-static void destroy(void *sp, tb_device *dev)
-{
-	state *s = sp;
-	tb_floor_destroy(&s->floor, dev);
-	tb_destroy_sampler(dev, s->smp);
-	tb_destroy_texture(dev, s->tex);
-	s->smp = (tb_sampler){ 0 };
-	s->tex = (tb_texture){ 0 };
 }
 
 const tb_technique tb_technique_filters = {
@@ -435,8 +411,8 @@ const tb_technique tb_technique_filters = {
 	.check = check,
 	.prepare = prepare,
 	.create = create,
-	.draw = draw,
-	.reference = reference,
-	.destroy = destroy,
+	.draw = tb_floor_state_draw,
+	.reference = tb_floor_state_reference,
+	.destroy = tb_floor_state_destroy,
 	.release = release,
 };

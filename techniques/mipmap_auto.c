@@ -40,6 +40,7 @@
 #include "bench/ref/ref.h"
 #include "bench/run/run.h"
 
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -80,13 +81,12 @@ typedef struct state {
 	int width, height, levels;
 	uint8_t *box[TB_MAX_LEVELS];  /* a box chain of level 0 (box[0] is level 0 as uploaded) */
 	uint8_t *read[TB_MAX_LEVELS]; /* the device's levels, read back */
-	tb_ref_texture ref_tex;
-	tb_sampler_desc sampler;
 	/* GPU side */
-	tb_texture tex;
 	tb_texture sweep[SWEEPS]; /* timed operation k > 0 generates sweep[k - 1] */
-	tb_sampler smp;
 } state;
+
+/* the floor first: the technique draws, references and destroys as the floor (tb_floor_state_*) */
+_Static_assert(offsetof(state, floor) == 0, "state must begin with its tb_floor");
 
 static uint8_t clamp8(int v)
 {
@@ -160,11 +160,11 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 		snprintf(env->reason, sizeof env->reason, "mipmap_auto: out of memory");
 		return TB_ERROR;
 	}
-	s->ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->box);
-	s->sampler = tb_sampler_desc_defaults(&(tb_sampler_desc){ .mag_filter = TB_FILTER_LINEAR,
+	tb_floor_plane(&s->floor, "mipmap_auto", env->width, env->height, 20);
+	s->floor.ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->box);
+	s->floor.sampler = tb_sampler_desc_defaults(&(tb_sampler_desc){ .mag_filter = TB_FILTER_LINEAR,
 								   .min_filter = TB_FILTER_LINEAR,
 								   .mip_filter = TB_MIP_LINEAR });
-	tb_floor_plane(&s->floor, "mipmap_auto", env->width, env->height, 20);
 	s->floor.clear_only = tb_param_enum(p, "view") == CLEAR;
 	env->needs = (tb_requirements){ .texture_width = s->width, .texture_height = s->height };
 	*out = s;
@@ -215,15 +215,15 @@ static tb_result sweep(state *s, tb_device *dev, tb_case_env *env)
 static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 {
 	state *s = sp;
-	s->tex = tb_make_texture(dev,
+	s->floor.tex = tb_make_texture(dev,
 				 &(tb_texture_desc){ .width = s->width, .height = s->height, .label = "mipmap_auto" });
-	if (!s->tex.id || !tb_texture_upload(dev, s->tex, 0, 0, s->box[0]))
+	if (!s->floor.tex.id || !tb_texture_upload(dev, s->floor.tex, 0, 0, s->box[0]))
 		return tb_case_device_failure(env, dev, "mipmap_auto texture");
-	if (!tb_texture_generate_mipmaps(dev, s->tex))
+	if (!tb_texture_generate_mipmaps(dev, s->floor.tex))
 		return tb_case_device_failure(env, dev, "generate mipmaps");
-	if (!tb_texture_read_levels(dev, s->tex, s->width, s->height, s->levels, s->read))
+	if (!tb_texture_read_levels(dev, s->floor.tex, s->width, s->height, s->levels, s->read))
 		return tb_case_device_failure(env, dev, "read back the generated levels");
-	s->ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->read);
+	s->floor.ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->read);
 	if (!tb_case_add_op(env, "generate", (double)chain_bytes(s->width, s->height)))
 		return TB_ERROR;
 	tb_result r;
@@ -231,8 +231,7 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 		return r;
 	if (s->floor.clear_only)
 		return TB_OK;
-	s->smp = tb_make_sampler(dev, &s->sampler);
-	if (!tb_floor_create(&s->floor, dev) || !s->smp.id)
+	if (!tb_floor_create(&s->floor, dev))
 		return tb_case_device_failure(env, dev, "mipmap_auto");
 	return TB_OK;
 }
@@ -241,21 +240,9 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 static tb_result timed_op(void *sp, tb_device *dev, int index, tb_case_env *env)
 {
 	state *s = sp;
-	if (!tb_texture_generate_mipmaps(dev, index == 0 ? s->tex : s->sweep[index - 1]))
+	if (!tb_texture_generate_mipmaps(dev, index == 0 ? s->floor.tex : s->sweep[index - 1]))
 		return tb_case_device_failure(env, dev, "generate mipmaps");
 	return TB_OK;
-}
-
-static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *env)
-{
-	state *s = sp;
-	return tb_floor_draw(&s->floor, dev, target, s->tex, s->smp, env);
-}
-
-static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
-{
-	state *s = sp;
-	return tb_floor_reference(&s->floor, ref, &s->ref_tex, &s->sampler, env);
 }
 
 static tb_status validate(void *sp, tb_device *dev, tb_case_env *env)
@@ -271,13 +258,9 @@ static void destroy(void *sp, tb_device *dev)
 {
 	state *s = sp;
 	tb_floor_destroy(&s->floor, dev);
-	tb_destroy_sampler(dev, s->smp);
-	tb_destroy_texture(dev, s->tex);
 	for (int k = 0; k < SWEEPS; k++)
 		tb_destroy_texture(dev, s->sweep[k]);
 	memset(s->sweep, 0, sizeof s->sweep);
-	s->smp = (tb_sampler){ 0 };
-	s->tex = (tb_texture){ 0 };
 }
 
 const tb_technique tb_technique_mipmap_auto = {
@@ -288,8 +271,8 @@ const tb_technique tb_technique_mipmap_auto = {
 	.cases = cases,
 	.prepare = prepare,
 	.create = create,
-	.draw = draw,
-	.reference = reference,
+	.draw = tb_floor_state_draw,
+	.reference = tb_floor_state_reference,
 	.timed_op = timed_op,
 	.destroy = destroy,
 	.release = release,

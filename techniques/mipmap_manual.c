@@ -35,6 +35,7 @@
 
 #include <errno.h>
 #include <stdarg.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -72,12 +73,10 @@ typedef struct state {
 	char fallback_reason[TB_ERR_LEN];
 	uint8_t *box[TB_MAX_LEVELS];  /* fallback: a box chain of the base (the reference without a device) */
 	uint8_t *read[TB_MAX_LEVELS]; /* fallback: the generated levels, read back */
-	tb_ref_texture ref_tex;
-	tb_sampler_desc sampler;
-	/* GPU side */
-	tb_texture tex;
-	tb_sampler smp;
 } state;
+
+/* the floor first: the technique draws, references and destroys as the floor (tb_floor_state_*) */
+_Static_assert(offsetof(state, floor) == 0, "state must begin with its tb_floor");
 
 /* snprintf for messages that may be cut at the buffer's end (long paths). */
 static void say(char *out, size_t len, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
@@ -197,10 +196,11 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 		s->fallback = !load_level(s, k);
 	record_fallback(s, env->metrics);
 
+	tb_floor_plane(&s->floor, "mipmap_manual", env->width, env->height, 40);
 	bool ok = true;
 	if (s->fallback) {
 		ok = tb_mip_box_chain(s->user[0], s->width, s->height, s->levels, s->box) == s->levels;
-		s->ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->box);
+		s->floor.ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->box);
 	} else {
 		for (int k = 0; k < s->levels; k++)
 			s->upload[k] = s->user[k];
@@ -214,17 +214,16 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 								  tb_level_size(s->height, k - 1), s->user[k - 1] },
 						 s->upload[k]);
 		}
-		s->ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->user);
+		s->floor.ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->user);
 	}
 	if (!ok) {
 		release(s);
 		say(env->reason, sizeof env->reason, "mipmap_manual: out of memory");
 		return TB_ERROR;
 	}
-	s->sampler = tb_sampler_desc_defaults(&(tb_sampler_desc){ .mag_filter = TB_FILTER_LINEAR,
+	s->floor.sampler = tb_sampler_desc_defaults(&(tb_sampler_desc){ .mag_filter = TB_FILTER_LINEAR,
 								   .min_filter = TB_FILTER_LINEAR,
 								   .mip_filter = TB_MIP_NEAREST });
-	tb_floor_plane(&s->floor, "mipmap_manual", env->width, env->height, 40);
 	s->floor.clear_only = tb_param_enum(p, "view") == CLEAR;
 	env->needs = (tb_requirements){ .texture_width = s->width, .texture_height = s->height,
 					.texture_name = s->base_path };
@@ -235,39 +234,26 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 {
 	state *s = sp;
-	s->tex = tb_make_texture(dev, &(tb_texture_desc){ .width = s->width, .height = s->height, .levels = s->levels,
+	s->floor.tex = tb_make_texture(dev, &(tb_texture_desc){ .width = s->width, .height = s->height, .levels = s->levels,
 							  .label = "mipmap_manual" });
-	if (!s->tex.id || !tb_texture_upload(dev, s->tex, 0, 0, s->user[0]))
+	if (!s->floor.tex.id || !tb_texture_upload(dev, s->floor.tex, 0, 0, s->user[0]))
 		return tb_case_device_failure(env, dev, "mipmap_manual texture");
 	if (s->fallback) {
-		if (!tb_texture_generate_mipmaps(dev, s->tex))
+		if (!tb_texture_generate_mipmaps(dev, s->floor.tex))
 			return tb_case_device_failure(env, dev, "fallback to automatic mipmaps");
-		if (!tb_texture_read_levels(dev, s->tex, s->width, s->height, s->levels, s->read))
+		if (!tb_texture_read_levels(dev, s->floor.tex, s->width, s->height, s->levels, s->read))
 			return tb_case_device_failure(env, dev, "read back the generated levels");
-		s->ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->read);
+		s->floor.ref_tex = tb_mip_ref_texture(s->width, s->height, s->levels, s->read);
 	} else {
 		for (int k = 1; k < s->levels; k++)
-			if (!tb_texture_upload(dev, s->tex, 0, k, s->upload[k]))
+			if (!tb_texture_upload(dev, s->floor.tex, 0, k, s->upload[k]))
 				return tb_case_device_failure(env, dev, "upload a user level");
 	}
 	if (s->floor.clear_only)
 		return TB_OK;
-	s->smp = tb_make_sampler(dev, &s->sampler);
-	if (!tb_floor_create(&s->floor, dev) || !s->smp.id)
+	if (!tb_floor_create(&s->floor, dev))
 		return tb_case_device_failure(env, dev, "mipmap_manual");
 	return TB_OK;
-}
-
-static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *env)
-{
-	state *s = sp;
-	return tb_floor_draw(&s->floor, dev, target, s->tex, s->smp, env);
-}
-
-static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
-{
-	state *s = sp;
-	return tb_floor_reference(&s->floor, ref, &s->ref_tex, &s->sampler, env);
 }
 
 /* Fallback: the generated chain judged as mipmap_auto judges it; at best
@@ -300,7 +286,7 @@ static tb_status validate(void *sp, tb_device *dev, tb_case_env *env)
 	}
 	for (int k = 0; k < s->levels; k++) {
 		int w = tb_level_size(s->width, k), h = tb_level_size(s->height, k), diff = 0;
-		if (!tb_texture_read(dev, s->tex, 0, k, px)) {
+		if (!tb_texture_read(dev, s->floor.tex, 0, k, px)) {
 			say(env->reason, sizeof env->reason, "read back level %d: %s", k, tb_device_error(dev));
 			free(px);
 			return TB_STATUS_FAIL;
@@ -331,16 +317,6 @@ static tb_status validate(void *sp, tb_device *dev, tb_case_env *env)
 	return TB_STATUS_FAIL;
 }
 
-static void destroy(void *sp, tb_device *dev)
-{
-	state *s = sp;
-	tb_floor_destroy(&s->floor, dev);
-	tb_destroy_sampler(dev, s->smp);
-	tb_destroy_texture(dev, s->tex);
-	s->smp = (tb_sampler){ 0 };
-	s->tex = (tb_texture){ 0 };
-}
-
 const tb_technique tb_technique_mipmap_manual = {
 	.name = "mipmap_manual",
 	.summary = "user images as mip levels (brick.tga, brick1.tga, ...), read back and compared exactly",
@@ -349,9 +325,9 @@ const tb_technique tb_technique_mipmap_manual = {
 	.cases = cases,
 	.prepare = prepare,
 	.create = create,
-	.draw = draw,
-	.reference = reference,
-	.destroy = destroy,
+	.draw = tb_floor_state_draw,
+	.reference = tb_floor_state_reference,
+	.destroy = tb_floor_state_destroy,
 	.release = release,
 	.validate = validate,
 };

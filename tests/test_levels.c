@@ -89,15 +89,17 @@ static void run_row(fixture *fx, const row *r)
 	tb_floor floor;
 	tb_floor_closeup(&floor, "test_levels", 1, 1, 0, r->span);
 	floor.levels = r->range;
-	tb_sampler_desc sd = tb_sampler_desc_defaults(&(tb_sampler_desc){
+	floor.sampler = tb_sampler_desc_defaults(&(tb_sampler_desc){
 		.mag_filter = TB_FILTER_NEAREST, .min_filter = TB_FILTER_NEAREST, .mip_filter = TB_MIP_NEAREST,
 		.min_lod = r->min_lod, .max_lod = r->max_lod });
+	floor.ref_tex = fx->ref_tex;
+	floor.tex = fx->tex; /* the fixture's: taken back before tb_floor_destroy */
 	uint8_t px[TARGET * TARGET * 4];
 
 	/* the reference */
 	tb_ref_target *ref = tb_ref_target_create(TARGET, TARGET);
 	tb_case_env env = { .width = TARGET, .height = TARGET };
-	if (CHECK(ref && tb_floor_reference(&floor, ref, &fx->ref_tex, &sd, &env) == TB_OK, "reference: %s: %s",
+	if (CHECK(ref && tb_floor_reference(&floor, ref, &env) == TB_OK, "reference: %s: %s",
 		  r->what, env.reason)) {
 		tb_ref_target_rgba8(ref, px);
 		if (!all_colour(px, TARGET * TARGET, colours[r->level], "reference", r->what))
@@ -106,18 +108,16 @@ static void run_row(fixture *fx, const row *r)
 	tb_ref_target_destroy(ref);
 
 	/* the device */
-	tb_sampler smp = tb_make_sampler(fx->dev, &sd);
-	bool ok = CHECK(smp.id, "%s: sampler: %s", r->what, tb_device_error(fx->dev)) &&
-		  CHECK(tb_floor_create(&floor, fx->dev), "%s: floor: %s", r->what, tb_device_error(fx->dev));
+	bool ok = CHECK(tb_floor_create(&floor, fx->dev), "%s: floor: %s", r->what, tb_device_error(fx->dev));
 	double gpu_ms;
-	ok = ok && CHECK(tb_frame_begin(fx->dev) && tb_floor_draw(&floor, fx->dev, fx->target, fx->tex, smp, &env) == TB_OK &&
+	ok = ok && CHECK(tb_frame_begin(fx->dev) && tb_floor_draw(&floor, fx->dev, fx->target, &env) == TB_OK &&
 				 tb_frame_end(fx->dev, &gpu_ms),
 			 "%s: draw: %s", r->what, tb_device_error(fx->dev));
 	ok = ok && CHECK(tb_target_read(fx->dev, fx->target, px), "%s: read: %s", r->what, tb_device_error(fx->dev));
 	if (ok && fx->draws && !all_colour(px, TARGET * TARGET, colours[r->level], tb_device_caps(fx->dev)->api, r->what))
 		printf("    the device shows level %d\n", level_of(px));
+	floor.tex = (tb_texture){ 0 };
 	tb_floor_destroy(&floor, fx->dev);
-	tb_destroy_sampler(fx->dev, smp);
 }
 
 /* A range past the texture's levels fails the draw, naming the value. */
@@ -126,19 +126,19 @@ static void refused(fixture *fx, tb_level_range range, const char *needle)
 	tb_floor floor;
 	tb_floor_closeup(&floor, "test_levels", 1, 1, 0, 1);
 	floor.levels = range;
-	tb_sampler smp = tb_make_sampler(fx->dev, &(tb_sampler_desc){ .mip_filter = TB_MIP_NEAREST });
+	floor.sampler = tb_sampler_desc_defaults(&(tb_sampler_desc){ .mip_filter = TB_MIP_NEAREST });
+	floor.tex = fx->tex; /* the fixture's: taken back before tb_floor_destroy */
 	tb_case_env env = { .width = TARGET, .height = TARGET };
 	double gpu_ms;
-	if (CHECK(smp.id && tb_floor_create(&floor, fx->dev) && tb_frame_begin(fx->dev), "setup: %s",
-		  tb_device_error(fx->dev))) {
-		tb_result res = tb_floor_draw(&floor, fx->dev, fx->target, fx->tex, smp, &env);
+	if (CHECK(tb_floor_create(&floor, fx->dev) && tb_frame_begin(fx->dev), "setup: %s", tb_device_error(fx->dev))) {
+		tb_result res = tb_floor_draw(&floor, fx->dev, fx->target, &env);
 		CHECK(res == TB_ERROR && strstr(env.reason, needle), "range base %d count %d: expected a failed draw "
 		      "naming '%s', got %s '%s'", range.base, range.count, needle, res == TB_OK ? "success" : "failure",
 		      env.reason);
 		tb_frame_end(fx->dev, &gpu_ms);
 	}
+	floor.tex = (tb_texture){ 0 };
 	tb_floor_destroy(&floor, fx->dev);
-	tb_destroy_sampler(fx->dev, smp);
 }
 
 int main(int argc, char **argv)

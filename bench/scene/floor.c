@@ -61,18 +61,18 @@ bool tb_floor_create(tb_floor *f, tb_device *dev)
 	tb_program_desc pd = { .technique = "floor", .name = "floor" };
 	tb_mesh_layout(&pd, TB_MESH_ATTR_POSITION | TB_MESH_ATTR_TEXCOORD);
 	f->prog = tb_make_program(dev, &pd);
-	return f->gpu.vertices.id && f->prog.id;
+	f->smp = tb_make_sampler(dev, &f->sampler);
+	return f->gpu.vertices.id && f->prog.id && f->smp.id;
 }
 
-tb_result tb_floor_draw(const tb_floor *f, tb_device *dev, tb_target target, tb_texture tex, tb_sampler smp,
-			tb_case_env *env)
+tb_result tb_floor_draw(const tb_floor *f, tb_device *dev, tb_target target, tb_case_env *env)
 {
 	if (!tb_pass_begin(dev, target, f->clear))
 		return tb_case_device_failure(env, dev, NULL);
 	bool ok = f->clear_only ||
 		  tb_draw(dev, &(tb_draw_desc){ .program = f->prog, .vertices = f->gpu.vertices, .indices = f->gpu.indices,
 						.count = f->gpu.count, .uniforms = &f->u, .uniforms_size = sizeof f->u,
-						.textures = { { tex, smp } }, .levels = { f->levels } });
+						.textures = { { f->tex, f->smp } }, .levels = { f->levels } });
 	if (!ok) /* the draw's reason, and the pass closed all the same */
 		tb_case_device_failure(env, dev, NULL);
 	if (!tb_pass_end(dev) && ok)
@@ -111,9 +111,9 @@ static bool level_view(const tb_ref_texture *tex, tb_level_range r, tb_ref_textu
 	return true;
 }
 
-tb_result tb_floor_reference(tb_floor *f, tb_ref_target *ref, const tb_ref_texture *tex, const tb_sampler_desc *smp,
-			     tb_case_env *env)
+tb_result tb_floor_reference(tb_floor *f, tb_ref_target *ref, tb_case_env *env)
 {
+	const tb_ref_texture *tex = &f->ref_tex;
 	tb_ref_clear(ref, f->clear);
 	if (f->clear_only)
 		return TB_OK;
@@ -123,7 +123,7 @@ tb_result tb_floor_reference(tb_floor *f, tb_ref_target *ref, const tb_ref_textu
 		return TB_ERROR;
 	}
 	tb_ref_draw_desc d = { .vs = floor_vs, .fs = floor_fs, .uniforms = &f->u, .varyings = 2,
-			       .textures = { &f->ref_view }, .samplers = { *smp } };
+			       .textures = { &f->ref_view }, .samplers = { f->sampler } };
 	tb_mesh m = floor_mesh(f);
 	tb_mesh_ref_geometry(&m, &d);
 	bool ok = tb_ref_draw(ref, &d);
@@ -136,5 +136,24 @@ void tb_floor_destroy(tb_floor *f, tb_device *dev)
 {
 	tb_destroy_program(dev, f->prog);
 	tb_mesh_gpu_destroy(dev, &f->gpu);
+	tb_destroy_sampler(dev, f->smp);
+	tb_destroy_texture(dev, f->tex);
 	f->prog = (tb_program){ 0 };
+	f->smp = (tb_sampler){ 0 };
+	f->tex = (tb_texture){ 0 };
+}
+
+tb_result tb_floor_state_draw(void *state, tb_device *dev, tb_target target, tb_case_env *env)
+{
+	return tb_floor_draw(state, dev, target, env);
+}
+
+tb_result tb_floor_state_reference(void *state, tb_ref_target *ref, tb_case_env *env)
+{
+	return tb_floor_reference(state, ref, env);
+}
+
+void tb_floor_state_destroy(void *state, tb_device *dev)
+{
+	tb_floor_destroy(state, dev);
 }

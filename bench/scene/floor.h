@@ -15,10 +15,12 @@
  *              s->floor.u.shader_bias = bias;      // optional, after the setup
  *              s->floor.levels = (tb_level_range){ .base = 2 };   // optional: levels sampled
  *   create:    s->smp = tb_make_sampler(dev, &s->sampler);
- *              if (!tb_floor_create(&s->floor, dev) || !s->smp.id) ... tb_device_error(dev) ...
- *   draw:      return tb_floor_draw(&s->floor, dev, target, s->tex, s->smp, env);
- *   reference: return tb_floor_reference(&s->floor, ref, &s->ref_tex, &s->sampler, env);
- *   destroy:   tb_floor_destroy(&s->floor, dev); then the technique's sampler and texture
+ *              s->floor.ref_tex = ...; s->floor.sampler = ...;  // what it samples
+ *   create:    s->floor.tex = tb_make_texture(...); upload its levels;
+ *              if (!tb_floor_create(&s->floor, dev)) ... tb_device_error(dev) ...
+ *   a state that begins with its tb_floor takes tb_floor_state_draw,
+ *   _reference and _destroy as the technique's own (or calls tb_floor_draw,
+ *   tb_floor_reference, tb_floor_destroy from its own)
  *
  * Ownership: a tb_floor is plain data inside the technique's state (no
  * allocation). tb_floor_create makes its vertex and index buffers and its
@@ -50,6 +52,13 @@ typedef struct tb_floor {
 	bool clear_only;  /* draw and reference only clear (view=clear) */
 	tb_level_range levels; /* the texture's levels the draw samples; zero: all */
 	tb_ref_texture ref_view; /* those levels as the reference samples them (tb_floor_reference) */
+	/* What the floor samples: set by the technique (ref_tex, sampler in
+	 * prepare; tex, made and uploaded, in create); the floor owns tex from
+	 * then on and makes smp from sampler (tb_floor_create). */
+	tb_ref_texture ref_tex;
+	tb_sampler_desc sampler;
+	tb_texture tex;
+	tb_sampler smp;
 	const char *name; /* the technique, in reasons */
 	/* GPU side */
 	tb_mesh_gpu gpu;
@@ -71,18 +80,23 @@ void tb_floor_plane_window(tb_floor *f, const char *name, int width, int height,
 			   const float st1[2]);
 void tb_floor_closeup(tb_floor *f, const char *name, float ax, float ay, float lo, float hi);
 
-/* Makes the buffers and the program; false: tb_device_error(dev) says why. */
+/* Makes the buffers, the program and the sampler; false: tb_device_error(dev) says why. */
 bool tb_floor_create(tb_floor *f, tb_device *dev);
-/* One pass on target: the clear, then the floor with tex/smp at binding 1,
- * sampling f->levels of tex (TB_ERROR with the device's error in
+/* One pass on target: the clear, then the floor with f->tex / f->smp at
+ * binding 1, sampling f->levels of it (TB_ERROR with the device's error in
  * env->reason). */
-tb_result tb_floor_draw(const tb_floor *f, tb_device *dev, tb_target target, tb_texture tex, tb_sampler smp,
-			tb_case_env *env);
-/* The same pass by the reference rasterizer with tex and smp; f->ref_view
- * becomes the f->levels of tex (it must outlive ref, as tex must).
- * TB_ERROR when the range does not fit tex. */
-tb_result tb_floor_reference(tb_floor *f, tb_ref_target *ref, const tb_ref_texture *tex, const tb_sampler_desc *smp,
-			     tb_case_env *env);
+tb_result tb_floor_draw(const tb_floor *f, tb_device *dev, tb_target target, tb_case_env *env);
+/* The same pass by the reference rasterizer with f->ref_tex and f->sampler;
+ * f->ref_view becomes their f->levels (the ref_tex's pixels must outlive
+ * ref). TB_ERROR when the range does not fit. */
+tb_result tb_floor_reference(tb_floor *f, tb_ref_target *ref, tb_case_env *env);
+/* Frees what tb_floor_create made and f->tex. */
 void tb_floor_destroy(tb_floor *f, tb_device *dev);
+
+/* A technique's draw, reference and destroy for a state whose first member
+ * is its tb_floor (each technique asserts that with offsetof). */
+tb_result tb_floor_state_draw(void *state, tb_device *dev, tb_target target, tb_case_env *env);
+tb_result tb_floor_state_reference(void *state, tb_ref_target *ref, tb_case_env *env);
+void tb_floor_state_destroy(void *state, tb_device *dev);
 
 #endif
