@@ -228,11 +228,6 @@ static void built_size(const tb_params *p, int *w, int *h)
 		*w = tex >> 16, *h = tex & 0xffff;
 }
 
-static int chain_levels(int w, int h)
-{
-	return tb_texture_desc_defaults(&(tb_texture_desc){ .width = w, .height = h }).levels;
-}
-
 /* The level range of options base_level and max_level for a chain of
  * `levels` (max_level past the last level means the last, as in GL). */
 static tb_level_range level_range(const tb_params *p, int levels)
@@ -249,7 +244,7 @@ static bool check(const tb_params *p, char *err, size_t errlen)
 {
 	int w, h, base = (int)tb_param_num(p, "base_level"), top = (int)tb_param_num(p, "max_level");
 	built_size(p, &w, &h);
-	int levels = chain_levels(w, h);
+	int levels = tb_mip_level_count(w, h);
 	double min_lod = tb_param_num(p, "min_lod"), max_lod = tb_param_num(p, "max_lod");
 	if (base > levels - 1) {
 		snprintf(err, errlen, "filters: base_level %d, the %s %dx%d texture has levels 0..%d", base,
@@ -275,7 +270,7 @@ static tb_result built_texture(state *s, const tb_params *p)
 {
 	bool closeup = tb_param_enum(p, "view") == CLOSEUP;
 	built_size(p, &s->width, &s->height);
-	s->levels = chain_levels(s->width, s->height);
+	s->levels = tb_mip_level_count(s->width, s->height);
 	for (int k = 0; k < s->levels; k++) {
 		int w = tb_level_size(s->width, k), h = tb_level_size(s->height, k);
 		s->level_data[k] = malloc((size_t)w * (size_t)h * 4);
@@ -297,7 +292,7 @@ static tb_result user_texture(state *s, tb_case_env *env, bool require_pot)
 		return res;
 	s->width = in.width;
 	s->height = in.height;
-	s->levels = chain_levels(s->width, s->height);
+	s->levels = tb_mip_level_count(s->width, s->height);
 	int n = tb_mip_box_chain(in.rgba, in.width, in.height, s->levels, s->level_data);
 	tb_input_free(&in);
 	if (n != s->levels) {

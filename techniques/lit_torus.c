@@ -395,11 +395,6 @@ static void destroy(void *sp, tb_device *dev)
 	tb_destroy_texture(dev, s->albedo_tex);
 	tb_destroy_texture(dev, s->normal_tex);
 	tb_destroy_texture(dev, s->cube);
-	s->face_target = (tb_target){ 0 };
-	s->face_prog = s->torus_prog = (tb_program){ 0 };
-	s->face_vbuf = s->face_ibuf = (tb_buffer){ 0 };
-	s->tex_smp = s->cube_smp = (tb_sampler){ 0 };
-	s->albedo_tex = s->normal_tex = s->cube = (tb_texture){ 0 };
 }
 
 const tb_technique tb_technique_lit_torus = {

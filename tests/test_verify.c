@@ -816,8 +816,58 @@ static void test_dependent_judged(void)
 	check_section = NULL;
 }
 
+/* Four lookups whose every channel is uncertain: 16 free channels, past
+ * what the corner method can run (2^12): such a pixel is refused, never
+ * passed unjudged. The image is the reference's, one pixel nudged off the
+ * fast path by 3/255 (well inside the colour threshold). */
+static void four_fs(const void *u, tb_ref_frag *f, float out[4])
+{
+	(void)u;
+	float c[4], sum[4] = { 0 };
+	for (int k = 0; k < 4; k++) {
+		tb_ref_texture_2d(f, 0, (const float[2]){ f->var[0] + 0.01f * (float)k, f->var[1] }, 0, c);
+		for (int ch = 0; ch < 4; ch++)
+			sum[ch] += c[ch] / 4;
+	}
+	memcpy(out, sum, sizeof sum);
+}
+
+static void test_unjudgeable_refused(void)
+{
+	check_section = "too many free channels";
+	static const uint8_t px[2 * 4] = { 40, 60, 80, 100, 200, 180, 160, 140 };
+	tb_ref_texture tex = { .type = TB_TEXTURE_2D, .levels = 1 };
+	tex.image[0][0] = (tb_ref_image){ 2, 1, px };
+	tb_sampler_desc smp = tb_sampler_desc_defaults(&(tb_sampler_desc){ .min_filter = TB_FILTER_LINEAR,
+		.mag_filter = TB_FILTER_LINEAR, .wrap_s = TB_WRAP_CLAMP_TO_EDGE, .wrap_t = TB_WRAP_CLAMP_TO_EDGE });
+	const float v[] = { -1, -1, 0, 1, 0.3f, 0.5f, 1, -1, 0, 1, 0.7f, 0.5f,
+			    1, 1, 0, 1, 0.7f, 0.5f, -1, 1, 0, 1, 0.3f, 0.5f };
+	static const uint32_t idx[] = { 0, 1, 2, 0, 2, 3 };
+	tb_ref_target *ref = tb_ref_target_create(W, H);
+	tb_ref_clear(ref, (float[4]){ 0, 0, 0, 1 });
+	tb_ref_draw(ref, &(tb_ref_draw_desc){ .vs = quad_vs, .fs = four_fs, .vertices = v, .floats_per_vertex = 6,
+					      .indices = idx, .count = 6, .varyings = 2, .textures = { &tex },
+					      .samplers = { smp } });
+	uint8_t *refpx = malloc(W * H * 4), *img = malloc(W * H * 4);
+	tb_ref_target_rgba8(ref, refpx);
+	memcpy(img, refpx, W * H * 4);
+	size_t at = ((size_t)(H / 2) * W + W / 2) * 4;
+	img[at] = (uint8_t)(img[at] + 3);
+	tb_verify_profile strict = tb_verify_strict(&gl_caps), relaxed = tb_verify_relaxed(&gl_caps);
+	tb_verify_result r;
+	tb_verify(ref, refpx, img, &strict, &relaxed, NULL, &r);
+	CHECK(r.status == TB_STATUS_FAIL && r.failed_pixels == 1 && r.box_pixels == 1,
+	      "a pixel of 16 free channels: %s, %d failed, %d by the box", tb_status_name(r.status), r.failed_pixels,
+	      r.box_pixels);
+	free(refpx);
+	free(img);
+	tb_ref_target_destroy(ref);
+	check_section = NULL;
+}
+
 int main(void)
 {
+	test_unjudgeable_refused();
 	test_dependent_judged();
 	test_occlusion_edges();
 	test_non_monotonic_shading();
