@@ -77,21 +77,13 @@ static const char *const full[] = {
 	NULL,
 };
 
-/* std140 twin of the Params block in shaders/cem_static/reflect.*. */
-typedef struct uniforms {
-	float mvp[16];
-	float view[16];
-	float eye[4];
-	float mix_bias[4];
-} uniforms;
-
 #define MAX_FACE 2048
 
 static const char *const face_names[6] = { "posx", "negx", "posy", "negy", "posz", "negz" };
 
 typedef struct state {
 	tb_reflector_scene sc;     /* the reflector, camera, base texture */
-	uniforms u;
+	tb_reflector_cube_uniforms u;
 	int defect, n, levels;
 	bool seamless, user;
 	uint8_t *faces[6];         /* level 0 of each face, n x n */
@@ -202,10 +194,7 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 		release(s);
 		return res;
 	}
-	memcpy(s->u.mvp, s->sc.cam.view_proj.m, sizeof s->u.mvp);
-	memcpy(s->u.view, s->sc.cam.view.m, sizeof s->u.view);
-	memcpy(s->u.eye, (float[4]){ s->sc.eye[0], s->sc.eye[1], s->sc.eye[2], 1 }, sizeof s->u.eye);
-	memcpy(s->u.mix_bias, (float[4]){ mix, bias, 0, 0 }, sizeof s->u.mix_bias);
+	s->u = tb_reflector_cube_uniforms_make(&s->sc, bias);
 	tb_filter fl = filter == F_NEAREST ? TB_FILTER_NEAREST : TB_FILTER_LINEAR;
 	s->cube_sampler = tb_sampler_desc_defaults(&(tb_sampler_desc){
 		.mag_filter = fl, .min_filter = fl, .mip_filter = filter == F_TRILINEAR ? TB_MIP_LINEAR : TB_MIP_NONE,
@@ -235,8 +224,7 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 		return TB_NOT_SUPPORTED;
 	}
 	static const char *const defines[] = { NULL, NULL, NULL, "#define DEFECT_EYE_SPACE_R 1\n", NULL };
-	tb_program_desc pd = { .technique = "cem_static", .name = "reflect", .depth_test = true,
-			       .cull = TB_CULL_BACK, .defines = defines[s->defect] };
+	tb_program_desc pd = tb_reflector_cube_program(defines[s->defect]);
 	s->cube_tex = tb_make_texture(dev, &(tb_texture_desc){ .type = TB_TEXTURE_CUBE, .width = s->n, .height = s->n,
 								.levels = s->levels, .label = "cem_static cube" });
 	if (!tb_reflector_gpu_create(&s->gpu, &s->sc, dev, &pd) || !s->cube_tex.id)
@@ -280,43 +268,11 @@ static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *e
 	return TB_OK;
 }
 
-/* C twins of shaders/cem_static/reflect.vert and reflect.frag. */
-enum { VAR_POS = 0, VAR_NORMAL = 3, VAR_ST = 6, VARYINGS = 8 };
-
-static void reflect_vs(const void *up, const float *v, tb_ref_vertex_out *out)
-{
-	const uniforms *u = up;
-	tb_mat4 mvp;
-	memcpy(mvp.m, u->mvp, sizeof mvp.m);
-	tb_mat4_apply(mvp, &v[TB_MESH_POSITION], 1, out->clip);
-	memcpy(&out->var[VAR_POS], &v[TB_MESH_POSITION], 3 * sizeof(float));
-	memcpy(&out->var[VAR_NORMAL], &v[TB_MESH_NORMAL], 3 * sizeof(float));
-	memcpy(&out->var[VAR_ST], &v[TB_MESH_TEXCOORD], 2 * sizeof(float));
-}
-
-static void reflect_fs(const void *up, tb_ref_frag *f, float out[4])
-{
-	const uniforms *u = up;
-	tb_vec3 n = tb_vec3_normalize(tb_vec3_load(&f->var[VAR_NORMAL]));
-	tb_vec3 i = tb_vec3_normalize(tb_vec3_sub(tb_vec3_load(&f->var[VAR_POS]), tb_vec3_load(u->eye)));
-	float r[3], base[4], env[4];
-	tb_vec3_store(tb_vec3_reflect(i, n), r);
-	tb_ref_texture_2d(f, 0, &f->var[VAR_ST], 0, base);
-	tb_ref_texture_cube(f, 1, r, u->mix_bias[1], env);
-	float m = u->mix_bias[0];
-	for (int c = 0; c < 3; c++)
-		out[c] = base[c] * (1 - m) + env[c] * m;
-	out[3] = 1;
-}
-
 static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
 {
 	state *s = sp;
 	tb_ref_clear(ref, s->sc.clear);
-	tb_ref_draw_desc d = { .vs = reflect_vs, .fs = reflect_fs, .uniforms = &s->u, .varyings = VARYINGS,
-			       .depth_test = true, .cull = TB_CULL_BACK, .textures = { &s->sc.ref_base, &s->cube.tex },
-			       .samplers = { s->sc.base_sampler, s->cube_sampler } };
-	tb_mesh_ref_geometry(&s->sc.mesh, &d);
+	tb_ref_draw_desc d = tb_reflector_cube_ref_draw(&s->sc, &s->u, &s->cube.tex, s->cube_sampler);
 	if (!tb_ref_draw(ref, &d)) {
 		snprintf(env->reason, sizeof env->reason, "cem_static: the reference rejected the draw: %s", ref->error);
 		return TB_ERROR;

@@ -855,7 +855,8 @@ void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_
 	r->metrics = cJSON_CreateObject();
 	tb_case_env env = { .width = w, .height = h, .caps = tb_device_caps(dev), .texture_path = cfg->texture_path,
 			    .mip_base_path = cfg->mip_base_path, .cube_faces_pattern = cfg->cube_faces_pattern,
-			    .metrics = r->metrics };
+			    .normal_map_path = cfg->normal_map_path, .height_map_path = cfg->height_map_path,
+			    .base_map_path = cfg->base_map_path, .metrics = r->metrics };
 	void *state = NULL;
 	bool created = false;
 	tb_target target = { 0 };
@@ -901,6 +902,10 @@ void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_
 		time_throughput(cfg, cfg->time_cap / (cfg->trials > 0 ? cfg->trials : 1), dev, c, state, target, &env, r);
 	if (!tb_target_read(dev, target, rendered)) {
 		fail_case(r, TB_STATUS_INTERNAL_ERROR, tb_device_error(dev));
+		goto out;
+	}
+	if (c->tech->readback && (res = c->tech->readback(state, dev, &env)) != TB_OK) {
+		fail_case(r, status_of(res), env.reason);
 		goto out;
 	}
 	if (!time_ops(cfg, dev, c, state, &env, r)) {

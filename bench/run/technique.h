@@ -104,6 +104,9 @@ typedef struct tb_case_env {
 	const char *texture_path;  /* --texture: a user image for techniques that take one */
 	const char *mip_base_path; /* --mip-base: the base image of a manual mip chain */
 	const char *cube_faces_pattern; /* --cube-faces: six images, "{face}" for posx, negx, ... */
+	const char *normal_map_path; /* --normal-map: bump's tangent-space normal map */
+	const char *height_map_path; /* --height-map: bump's height map (red channel) */
+	const char *base_map_path;   /* --base-map: bump's base (albedo) map */
 	cJSON *metrics;        /* the technique adds its own results here ("metrics" in the JSON) */
 	tb_requirements needs; /* prepare declares what the case needs (checked before create) */
 	int op_count;          /* prepare or create declares the timed operations (tb_case_add_op) */
@@ -168,6 +171,12 @@ typedef struct tb_technique {
 	 * declared operation as it times frames, one frame around each run,
 	 * and reports "ops": {name: {ms, gpu_ms, bytes, mb_per_s}}. */
 	tb_result (*timed_op)(void *state, tb_device *dev, int index, tb_case_env *env);
+	/* Optional: reads back, right after the frame verified (before the
+	 * timed operations and the reference), what the reference needs from
+	 * the device: e.g. the faces of a dynamic cube map that the frame
+	 * sampled, which the reference then samples in turn (so the final
+	 * image is judged on its own and the faces apart, as images). */
+	tb_result (*readback)(void *state, tb_device *dev, tb_case_env *env);
 	/* Optional: the technique's own judgment after the timed frames (e.g.
 	 * mip levels read back and compared). Returns PASS, QUALITY_WARNING,
 	 * FAIL or NOT_SUPPORTED with the reason in env->reason; the case's

@@ -449,8 +449,70 @@ static void reflect_unit(const double i[3], const double n[3], double r[3])
 		r[c] = i[c] - k * n[c];
 }
 
+void tb_env_ball_shade(const float rgb[3], const float n[3], float out[3])
+{
+	float l = n[0] * tb_env_sun_dir[0] + n[1] * tb_env_sun_dir[1] + n[2] * tb_env_sun_dir[2];
+	float k = TB_ENV_BALL_AMBIENT + (1 - TB_ENV_BALL_AMBIENT) * fmaxf(l, 0);
+	for (int c = 0; c < 3; c++)
+		out[c] = rgb[c] * k;
+}
+
+/* What a ray meets first: nothing, the reflector or ball `ball`. */
+typedef struct ray_hit {
+	enum { HIT_NONE, HIT_REFLECTOR, HIT_BALL } what;
+	int ball;
+	double t, n[3], st[2];
+} ray_hit;
+
+static void trace(const tb_env_ideal_desc *d, const double o[3], const double dir[3], bool reflector, ray_hit *h)
+{
+	h->what = HIT_NONE;
+	h->t = INFINITY;
+	double t, n[3], st[2];
+	if (reflector && hit_unit(d->reflector, o, dir, &t, n, st)) {
+		*h = (ray_hit){ .what = HIT_REFLECTOR, .t = t };
+		memcpy(h->n, n, sizeof n), memcpy(h->st, st, sizeof st);
+	}
+	for (int b = 0; b < d->ball_count; b++) {
+		const tb_env_ball *ball = &d->balls[b];
+		double oc[3] = { o[0] - ball->center[0], o[1] - ball->center[1], o[2] - ball->center[2] };
+		if (!sphere_t(ball->radius, oc, dir, &t) || t >= h->t)
+			continue;
+		*h = (ray_hit){ .what = HIT_BALL, .ball = b, .t = t };
+		for (int k = 0; k < 3; k++)
+			h->n[k] = (oc[k] + t * dir[k]) / ball->radius;
+	}
+}
+
+/* The environment along unit R: the given faces (level 0, bilinear,
+ * seamless) or the function. */
+static void env_along(const tb_env_ideal_desc *d, const double R[3], double env[3])
+{
+	if (!d->env_cube) {
+		env_dir(R, env);
+		return;
+	}
+	float r[3] = { (float)R[0], (float)R[1], (float)R[2] }, e[4];
+	tb_sampler_desc s = tb_sampler_desc_defaults(&(tb_sampler_desc){
+		.mag_filter = TB_FILTER_LINEAR, .min_filter = TB_FILTER_LINEAR, .mip_filter = TB_MIP_NONE,
+		.wrap_s = TB_WRAP_CLAMP_TO_EDGE, .wrap_t = TB_WRAP_CLAMP_TO_EDGE, .seamless_cube = true });
+	tb_ref_sample_cube(d->env_cube, &s, r, 0, TB_REF_ROUND_GL, e);
+	for (int k = 0; k < 3; k++)
+		env[k] = e[k];
+}
+
+static void ball_color(const tb_env_ideal_desc *d, const ray_hit *h, double c[3])
+{
+	float n[3] = { (float)h->n[0], (float)h->n[1], (float)h->n[2] }, out[3];
+	tb_env_ball_shade(d->balls[h->ball].rgb, n, out);
+	for (int k = 0; k < 3; k++)
+		c[k] = out[k];
+}
+
 /* The reflector's colour at a hit seen along unit d: mix * env(R) + (1 -
- * mix) * base(st); with bounce, R first meets the reflector again if it can. */
+ * mix) * base(st), where R first meets a ball, or with bounce the
+ * reflector again, if it can (the second reflection goes to the
+ * environment whatever it meets). */
 static void surface_color(const tb_env_ideal_desc *d, const double p[3], const double dir[3], const double n[3],
 			  const double st[2], bool bounce, double c[3])
 {
@@ -459,23 +521,19 @@ static void surface_color(const tb_env_ideal_desc *d, const double p[3], const d
 	double l = sqrt(dot3(R, R));
 	for (int k = 0; k < 3; k++)
 		R[k] /= l;
-	double t2, n2[3], st2[2];
 	/* start a hair off the surface (R leaves it: R . n >= 0) so as not to find p again */
 	double eps = 1e-5 * d->reflector->radius;
 	double o2[3] = { p[0] + eps * n[0], p[1] + eps * n[1], p[2] + eps * n[2] };
-	if (bounce && hit_unit(d->reflector, o2, R, &t2, n2, st2)) {
-		double p2[3] = { o2[0] + t2 * R[0], o2[1] + t2 * R[1], o2[2] + t2 * R[2] };
-		surface_color(d, p2, R, n2, st2, false, env);
-	} else if (d->env_cube) { /* the given faces: level 0, bilinear, seamless */
-		float r[3] = { (float)R[0], (float)R[1], (float)R[2] }, e[4];
-		tb_sampler_desc s = tb_sampler_desc_defaults(&(tb_sampler_desc){
-			.mag_filter = TB_FILTER_LINEAR, .min_filter = TB_FILTER_LINEAR, .mip_filter = TB_MIP_NONE,
-			.wrap_s = TB_WRAP_CLAMP_TO_EDGE, .wrap_t = TB_WRAP_CLAMP_TO_EDGE, .seamless_cube = true });
-		tb_ref_sample_cube(d->env_cube, &s, r, 0, TB_REF_ROUND_GL, e);
-		for (int k = 0; k < 3; k++)
-			env[k] = e[k];
+	ray_hit h = { .what = HIT_NONE };
+	if (bounce)
+		trace(d, o2, R, d->second_bounce, &h);
+	if (h.what == HIT_REFLECTOR) {
+		double p2[3] = { o2[0] + h.t * R[0], o2[1] + h.t * R[1], o2[2] + h.t * R[2] };
+		surface_color(d, p2, R, h.n, h.st, false, env);
+	} else if (h.what == HIT_BALL) {
+		ball_color(d, &h, env);
 	} else {
-		env_dir(R, env);
+		env_along(d, R, env);
 	}
 	if (d->base) {
 		float fst[2] = { (float)st[0], (float)st[1] }, b[3];
@@ -519,6 +577,12 @@ bool tb_env_ideal(const tb_env_ideal_desc *d, uint8_t *out, char *err, size_t er
 		return fail(err, errlen, "env ideal: ss %d, expected 1..16 (0: 4)", d->ss);
 	if (!(d->mix >= 0 && d->mix <= 1))
 		return fail(err, errlen, "env ideal: mix %g, expected 0..1", d->mix);
+	if (d->ball_count < 0 || d->ball_count > TB_ENV_MAX_BALLS || (d->ball_count && !d->balls))
+		return fail(err, errlen, "env ideal: %d balls%s, expected 0..%d", d->ball_count,
+			    d->ball_count && !d->balls ? " and no array" : "", TB_ENV_MAX_BALLS);
+	for (int b = 0; b < d->ball_count; b++)
+		if (!(d->balls[b].radius > 0))
+			return fail(err, errlen, "env ideal: ball %d has radius %g, expected > 0", b, d->balls[b].radius);
 	tb_mat4 inv = tb_mat4_inverse(d->view_proj);
 	double eye[3] = { d->eye[0], d->eye[1], d->eye[2] }, nc[3], fc[3];
 	bool singular = true;
@@ -543,7 +607,7 @@ bool tb_env_ideal(const tb_env_ideal_desc *d, uint8_t *out, char *err, size_t er
 				for (int sx = 0; sx < ss; sx++) {
 					double x = (px + (sx + 0.5) / ss) / d->width * 2 - 1;
 					double y = (py + (sy + 0.5) / ss) / d->height * 2 - 1;
-					double np[3], fp[3], dir[3], c[3], t, n[3], st[2];
+					double np[3], fp[3], dir[3], c[3];
 					if (!unproject(&inv, x, y, np, fp))
 						continue; /* w = 0 there: no ray, black */
 					for (int k = 0; k < 3; k++)
@@ -551,10 +615,14 @@ bool tb_env_ideal(const tb_env_ideal_desc *d, uint8_t *out, char *err, size_t er
 					double l = sqrt(dot3(dir, dir));
 					for (int k = 0; k < 3; k++)
 						dir[k] /= l;
-					if (hit_unit(d->reflector, eye, dir, &t, n, st)) {
-						double p[3] = { eye[0] + t * dir[0], eye[1] + t * dir[1],
-								eye[2] + t * dir[2] };
-						surface_color(d, p, dir, n, st, d->second_bounce, c);
+					ray_hit h;
+					trace(d, eye, dir, true, &h);
+					if (h.what == HIT_REFLECTOR) {
+						double p[3] = { eye[0] + h.t * dir[0], eye[1] + h.t * dir[1],
+								eye[2] + h.t * dir[2] };
+						surface_color(d, p, dir, h.n, h.st, true, c);
+					} else if (h.what == HIT_BALL) {
+						ball_color(d, &h, c);
 					} else if (d->background) {
 						for (int k = 0; k < 3; k++)
 							c[k] = d->background[k];

@@ -139,6 +139,20 @@ typedef struct tb_env_reflector {
  * ray that exactly grazes the surface (a double root) can be missed. */
 bool tb_env_hit(const tb_env_reflector *r, const float o[3], const float d[3], float *t, float n[3], float st[2]);
 
+/* Objects near the reflector (cem_dynamic's moving balls): spheres of a
+ * plain colour lit by the sun, rgb * (A + (1 - A) max(n . sun, 0)) at unit
+ * normal n, A = TB_ENV_BALL_AMBIENT (tb_env_ball_shade; the GLSL of
+ * shaders/cem_dynamic/ball.frag is its twin). */
+#define TB_ENV_BALL_AMBIENT 0.35f
+#define TB_ENV_MAX_BALLS 16
+typedef struct tb_env_ball {
+	float center[3];
+	float radius;
+	float rgb[3];
+} tb_env_ball;
+
+void tb_env_ball_shade(const float rgb[3], const float n[3], float out[3]);
+
 /* The ideal image of the reflector in the environment at infinity.
  * For each pixel of a width x height image (row 0 the bottom, NDC y = -1),
  * ss x ss rays at the centres of an ss x ss grid of sub-pixels: the NDC
@@ -157,6 +171,10 @@ bool tb_env_hit(const tb_env_reflector *r, const float o[3], const float d[3], f
  * a reflected ray that hits the reflector again takes that point's colour,
  * mix * env(R2) + (1 - mix) * base(st2), R2 the second reflection, which
  * goes to the environment whatever it meets (at most two bounces).
+ * Near objects (balls): a primary ray or a first reflected ray that meets
+ * a ball before anything else takes its colour (tb_env_ball_shade with the
+ * exact normal); that is what a dynamic cube map, rendered from the
+ * reflector's centre rather than from each surface point, approximates.
  * Zero means default: ss 0 is 4. */
 typedef struct tb_env_ideal_desc {
 	const tb_env_reflector *reflector;
@@ -171,6 +189,8 @@ typedef struct tb_env_ideal_desc {
 	bool second_bounce;      /* reflections of the reflector in itself (see above) */
 	const tb_ref_texture *env_cube; /* the environment as six faces (a user's set) looked up at level 0,
 					 * bilinear, seamless; NULL: the environment function */
+	const tb_env_ball *balls; /* near objects, ball_count of them (0 .. TB_ENV_MAX_BALLS) */
+	int ball_count;
 } tb_env_ideal_desc;
 
 /* Fills out (width * height RGBA8) with the ideal of d. False, out

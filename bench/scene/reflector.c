@@ -69,11 +69,16 @@ bool tb_reflector_gpu_create(tb_reflector_gpu *g, const tb_reflector_scene *s, t
 bool tb_reflector_gpu_draw(const tb_reflector_gpu *g, const tb_reflector_scene *s, tb_device *dev, tb_target target,
 			   tb_draw_desc *d)
 {
+	return tb_pass_begin(dev, target, s->clear) && tb_reflector_gpu_submit(g, dev, d) && tb_pass_end(dev);
+}
+
+bool tb_reflector_gpu_submit(const tb_reflector_gpu *g, tb_device *dev, tb_draw_desc *d)
+{
 	d->program = g->prog;
 	if (!d->textures[0].texture.id) /* unless the technique put its own there (sem's fixed stage) */
 		d->textures[0] = (tb_binding){ g->base_tex, g->base_smp };
 	tb_mesh_gpu_geometry(&g->mesh, d);
-	return tb_pass_begin(dev, target, s->clear) && tb_draw(dev, d) && tb_pass_end(dev);
+	return tb_draw(dev, d);
 }
 
 void tb_reflector_gpu_destroy(tb_reflector_gpu *g, tb_device *dev)
@@ -113,4 +118,61 @@ const char *tb_reflector_ideal_method(bool env_cube)
 			  "given faces at level 0 (bilinear, seamless); a torus reflects itself once"
 			: "ray-traced: the true reflector, 4x4 rays a pixel, each reflected ray evaluating the "
 			  "environment function (bench/scene/envscene.h); a torus reflects itself once";
+}
+
+/* --- the cube-mapping reflector ------------------------------------------------ */
+
+tb_reflector_cube_uniforms tb_reflector_cube_uniforms_make(const tb_reflector_scene *s, float bias)
+{
+	tb_reflector_cube_uniforms u;
+	memcpy(u.mvp, s->cam.view_proj.m, sizeof u.mvp);
+	memcpy(u.view, s->cam.view.m, sizeof u.view);
+	memcpy(u.eye, (float[4]){ s->eye[0], s->eye[1], s->eye[2], 1 }, sizeof u.eye);
+	memcpy(u.mix_bias, (float[4]){ s->mix, bias, 0, 0 }, sizeof u.mix_bias);
+	return u;
+}
+
+tb_program_desc tb_reflector_cube_program(const char *defines)
+{
+	return (tb_program_desc){ .technique = "reflector", .name = "reflect", .depth_test = true,
+				  .cull = TB_CULL_BACK, .defines = defines };
+}
+
+/* C twins of shaders/reflector/reflect.vert and reflect.frag. */
+enum { VAR_POS = 0, VAR_NORMAL = 3, VAR_ST = 6, VARYINGS = 8 };
+
+static void cube_vs(const void *up, const float *v, tb_ref_vertex_out *out)
+{
+	const tb_reflector_cube_uniforms *u = up;
+	tb_mat4 mvp;
+	memcpy(mvp.m, u->mvp, sizeof mvp.m);
+	tb_mat4_apply(mvp, &v[TB_MESH_POSITION], 1, out->clip);
+	memcpy(&out->var[VAR_POS], &v[TB_MESH_POSITION], 3 * sizeof(float));
+	memcpy(&out->var[VAR_NORMAL], &v[TB_MESH_NORMAL], 3 * sizeof(float));
+	memcpy(&out->var[VAR_ST], &v[TB_MESH_TEXCOORD], 2 * sizeof(float));
+}
+
+static void cube_fs(const void *up, tb_ref_frag *f, float out[4])
+{
+	const tb_reflector_cube_uniforms *u = up;
+	tb_vec3 n = tb_vec3_normalize(tb_vec3_load(&f->var[VAR_NORMAL]));
+	tb_vec3 i = tb_vec3_normalize(tb_vec3_sub(tb_vec3_load(&f->var[VAR_POS]), tb_vec3_load(u->eye)));
+	float r[3], base[4], env[4];
+	tb_vec3_store(tb_vec3_reflect(i, n), r);
+	tb_ref_texture_2d(f, 0, &f->var[VAR_ST], 0, base);
+	tb_ref_texture_cube(f, 1, r, u->mix_bias[1], env);
+	float m = u->mix_bias[0];
+	for (int c = 0; c < 3; c++)
+		out[c] = base[c] * (1 - m) + env[c] * m;
+	out[3] = 1;
+}
+
+tb_ref_draw_desc tb_reflector_cube_ref_draw(const tb_reflector_scene *s, const tb_reflector_cube_uniforms *u,
+					    const tb_ref_texture *cube, tb_sampler_desc cube_sampler)
+{
+	tb_ref_draw_desc d = { .vs = cube_vs, .fs = cube_fs, .uniforms = u, .varyings = VARYINGS,
+			       .depth_test = true, .cull = TB_CULL_BACK, .textures = { &s->ref_base, cube },
+			       .samplers = { s->base_sampler, cube_sampler } };
+	tb_mesh_ref_geometry(&s->mesh, &d);
+	return d;
 }

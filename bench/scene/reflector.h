@@ -80,7 +80,30 @@ bool tb_reflector_gpu_create(tb_reflector_gpu *g, const tb_reflector_scene *s, t
  * the technique left it empty. */
 bool tb_reflector_gpu_draw(const tb_reflector_gpu *g, const tb_reflector_scene *s, tb_device *dev, tb_target target,
 			   tb_draw_desc *d);
+/* The same draw inside a pass the caller opened (to add more draws). */
+bool tb_reflector_gpu_submit(const tb_reflector_gpu *g, tb_device *dev, tb_draw_desc *d);
 void tb_reflector_gpu_destroy(tb_reflector_gpu *g, tb_device *dev);
+
+/* The cube-mapping reflector of cem_static and cem_dynamic: the program
+ * shaders/reflector/reflect.* (the base texture on unit 0, the cube on
+ * unit 1 along R = I - 2 (N.I) N in world space with the LOD bias, mixed by
+ * the reflection factor) and its C twins. */
+typedef struct tb_reflector_cube_uniforms { /* std140 twin of its Params block */
+	float mvp[16];
+	float view[16];
+	float eye[4];
+	float mix_bias[4];
+} tb_reflector_cube_uniforms;
+
+/* The uniforms for the scene's camera and reflection factor, with bias. */
+tb_reflector_cube_uniforms tb_reflector_cube_uniforms_make(const tb_reflector_scene *s, float bias);
+/* Its program (depth test, back faces culled); defines: the planted
+ * DEFECT_EYE_SPACE_R or NULL. */
+tb_program_desc tb_reflector_cube_program(const char *defines);
+/* The reference's draw of the reflector with the C twins, sampling cube
+ * with cube_sampler; u must outlive the draw. */
+tb_ref_draw_desc tb_reflector_cube_ref_draw(const tb_reflector_scene *s, const tb_reflector_cube_uniforms *u,
+					    const tb_ref_texture *cube, tb_sampler_desc cube_sampler);
 
 /* The ray-traced ideal (RGBA8, row 0 = NDC y = -1): 4x4 rays a pixel; the
  * environment from env_cube (level 0, bilinear, seamless) when given, else

@@ -1,10 +1,10 @@
 #version 450
-// cem_static: the base texture (unit 0) and the environment cube (unit 1)
+// reflector (cem_static, cem_dynamic): the base texture (unit 0) and the environment cube (unit 1)
 // looked up along R = I - 2 (N.I) N, world space, mixed by the reflection
 // factor; the environment lookup carries the LOD bias. Planted defect
 // DEFECT_EYE_SPACE_R: R computed in eye space and used as a world-space cube
 // coordinate (the inverse view rotation forgotten). C twin:
-// techniques/cem_static.c, reflect_fs().
+// bench/scene/reflector.c, tb_reflector_cube_fs().
 layout(std140, binding = 0) uniform Params {
 	mat4 mvp;
 	mat4 view;

@@ -1,6 +1,7 @@
 #version 450
-// cem_static: the reflector in world space (the model is the identity).
-// C twin: techniques/cem_static.c, reflect_vs().
+// reflector: the reflector in world space (the model is the identity), for
+// the cube-mapping techniques (cem_static, cem_dynamic). C twin:
+// bench/scene/reflector.c, tb_reflector_cube_vs().
 layout(std140, binding = 0) uniform Params {
 	mat4 mvp;
 	mat4 view;        // world to eye (planted defect EYE_SPACE_R only)
