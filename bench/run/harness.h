@@ -55,6 +55,9 @@ typedef struct tb_run_config {
 	const char *texture_path;  /* --texture */
 	const char *mip_base_path; /* --mip-base */
 	const char *cube_faces_pattern; /* --cube-faces */
+	const char *normal_map_path; /* --normal-map (bump) */
+	const char *height_map_path; /* --height-map (bump) */
+	const char *base_map_path;   /* --base-map (bump) */
 	bool no_fork;           /* run in-process (debugging) */
 	bool quiet;             /* no summary table */
 	int argc;               /* the command line, recorded in results.json */

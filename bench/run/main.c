@@ -40,6 +40,9 @@ static const char usage[] =
 	"  --mip-base PATH   base image of a manual mip chain (PATH1.ext, PATH2.ext... are the levels)\n"
 	"  --cube-faces PAT  six cube faces for cem_static: {face} in PAT becomes posx, negx,\n"
 	"                    posy, negy, posz, negz (e.g. sky_{face}.png)\n"
+	"  --normal-map PATH your own tangent-space normal map for bump\n"
+	"  --height-map PATH your own height map for bump (height in the red channel)\n"
+	"  --base-map PATH   your own base (albedo) map for bump\n"
 	"  --no-fork         run in-process (no crash isolation; for debuggers)\n"
 	"  --quiet           no summary table\n"
 	"\n"
@@ -188,7 +191,8 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 		const char *v = i + 1 < argc ? argv[i + 1] : NULL;
 		static const char *const with_value[] = { "--case", "--size", "--backend", "--frames", "--warmup", "--batch", "--trials", "--pipelined",
 							  "--time-cap", "--timeout", "--out", "--device", "--define",
-							  "--shader-dir", "--dir", "--texture", "--mip-base", "--cube-faces" };
+							  "--shader-dir", "--dir", "--texture", "--mip-base", "--cube-faces",
+							  "--normal-map", "--height-map", "--base-map" };
 		bool takes = false;
 		for (size_t k = 0; k < sizeof with_value / sizeof with_value[0]; k++)
 			takes |= strcmp(a, with_value[k]) == 0;
@@ -265,6 +269,12 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 			c->cfg.mip_base_path = argv[++i];
 		} else if (strcmp(a, "--cube-faces") == 0) {
 			c->cfg.cube_faces_pattern = argv[++i];
+		} else if (strcmp(a, "--normal-map") == 0) {
+			c->cfg.normal_map_path = argv[++i];
+		} else if (strcmp(a, "--height-map") == 0) {
+			c->cfg.height_map_path = argv[++i];
+		} else if (strcmp(a, "--base-map") == 0) {
+			c->cfg.base_map_path = argv[++i];
 		} else if (strcmp(a, "--shader-dir") == 0) {
 			c->cfg.shader_dir = argv[++i];
 		} else if (strcmp(a, "--no-fork") == 0) {
