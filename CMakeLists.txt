@@ -92,6 +92,9 @@ add_library(tb_core STATIC
   techniques/cem_static.c
   techniques/selftest.c
   techniques/lit_torus.c
+  techniques/bump.c
+  bench/scene/relief.c
+  bench/scene/relief_ideal.c
 )
 
 target_include_directories(tb_core PUBLIC ${CMAKE_SOURCE_DIR})
@@ -114,8 +117,10 @@ target_link_libraries(texbench PRIVATE tb_core)
 
 # The assets (TB_ASSET_DIR): written by bench/io/mkassets.c, a standalone
 # program, on every build where it changed; a stamp file marks them done.
-add_executable(mkassets bench/io/mkassets.c)
+add_executable(mkassets bench/io/mkassets.c bench/scene/relief.c)
 target_compile_options(mkassets PRIVATE ${TB_WARN})
+target_include_directories(mkassets PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(mkassets PRIVATE m)
 add_custom_command(
   OUTPUT ${TB_ASSET_DIR}/.stamp
   COMMAND mkassets ${TB_ASSET_DIR}

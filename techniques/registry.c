@@ -12,6 +12,7 @@ extern const tb_technique tb_technique_sem;
 extern const tb_technique tb_technique_cem_static;
 extern const tb_technique tb_technique_selftest;
 extern const tb_technique tb_technique_lit_torus;
+extern const tb_technique tb_technique_bump;
 
 static const tb_technique *const all[] = {
 	&tb_technique_filters,
@@ -22,6 +23,7 @@ static const tb_technique *const all[] = {
 	&tb_technique_cem_static,
 	&tb_technique_selftest,
 	&tb_technique_lit_torus,
+	&tb_technique_bump,
 };
 
 const tb_technique *const *tb_techniques(int *count)

@@ -90,9 +90,16 @@ static const char *const default_names[] = {
 	"selftest.pass",
 	"selftest.fail",
 	"lit_torus.none",
+	"bump.torus.none_per_vertex",
+	"bump.torus.none_per_pixel",
+	"bump.torus.normal_map",
+	"bump.plane.normal_map.space_world",
+	"bump.torus.height_map.tapssobel",
+	"bump.plane.parallax.cam_grazing",
+	"bump.plane.parallax_occlusion.cam_grazing",
 };
-#define FULL_COUNT 498
-#define FULL_HASH 0x232a450fcc54936au /* FNV-1a 64 of the names in order, each followed by '\n' */
+#define FULL_COUNT 548
+#define FULL_HASH 0x8b3602197d84c936u /* FNV-1a 64 of the names in order, each followed by '\n' */
 
 static uint64_t fnv1a(uint64_t h, const char *s)
 {

@@ -26,6 +26,10 @@
  *                      swapped, flipped or rotated face shows), missing_
  *                      (no negx), nonsquare_ (posy 32x16), mixed_ (negz
  *                      16x16), npot_ (all 24x24)
+ * OUTDIR/bump/         bump's maps from the height field of bench/scene/relief.c
+ *                      (the same the technique builds in): height.png (grey),
+ *                      normal.png (tangent space, green up), normal_down.png
+ *                      (green down), base.png (the bricks' colours), 256x256
  * OUTDIR/bad/          files that must be refused with a clear error:
  *                      truncated.tga, header_only.tga, wrong_magic.png,
  *                      wrong_magic.bmp, zero.tga, huge.tga (65535x65535),
@@ -45,6 +49,8 @@
 
 #include <sys/stat.h>
 #include <unistd.h>
+
+#include "bench/scene/relief.h" /* bump's height field: the shipped maps */
 
 static const char *outdir;
 static int errors;
@@ -585,6 +591,34 @@ static void cube_set(const char *set, int size, int skip, int odd, int odd_w, in
 	}
 }
 
+/* OUTDIR/bump/: the maps tb_relief_bake_* make, rows flipped from texture
+ * order (row 0 = t = 0) to file order (top first), so that loading one
+ * gives the technique's built-in map. */
+static void bump_maps(void)
+{
+	static const char *const names[4] = { "bump/height.png", "bump/normal.png", "bump/normal_down.png",
+					      "bump/base.png" };
+	int n = TB_RELIEF_SIZE;
+	uint8_t *tex = xmalloc((size_t)n * (size_t)n * 4);
+	make_dir("bump");
+	for (int k = 0; k < 4; k++) {
+		if (k == 0)
+			tb_relief_bake_height(n, tex);
+		else if (k < 3)
+			tb_relief_bake_normal(n, TB_RELIEF_SCALE, k == 1 ? 1 : -1, tex);
+		else
+			tb_relief_bake_base(n, tex);
+		image img = new_image(n, n);
+		for (int y = 0; y < n; y++)
+			memcpy(at(&img, 0, y), &tex[(size_t)(n - 1 - y) * (size_t)n * 4], (size_t)n * 4);
+		buf o = { 0 };
+		png(&o, &img, false);
+		save(names[k], &o);
+		free(img.px);
+	}
+	free(tex);
+}
+
 static void bad_files(void)
 {
 	buf o = { 0 };
@@ -650,6 +684,7 @@ int main(int argc, char **argv)
 	cube_set("nonsquare", 32, -1, 2, 32, 16);
 	cube_set("mixed", 32, -1, 5, 16, 16);
 	cube_set("npot", 24, -1, -1, 0, 0);
+	bump_maps();
 	bad_files();
 	return errors ? 1 : 0;
 }
