@@ -83,6 +83,7 @@ add_library(tb_core STATIC
   bench/scene/floor.c
   bench/scene/envscene.c
   bench/scene/reflector.c
+  bench/scene/dynscene.c
   techniques/registry.c
   techniques/filters.c
   techniques/texenv.c
@@ -90,9 +91,11 @@ add_library(tb_core STATIC
   techniques/mipmap_manual.c
   techniques/sem.c
   techniques/cem_static.c
+  techniques/cem_dynamic.c
   techniques/selftest.c
   techniques/lit_torus.c
   techniques/bump.c
+  techniques/bump_twin.c
   bench/scene/relief.c
   bench/scene/relief_ideal.c
 )

@@ -45,10 +45,8 @@ static const tb_option options[] = {
 	{ .name = "seamless", .def = "on", .allowed = "off|on", .map = TB_MAP(SEAMLESS_OFF, SEAMLESS_ON),
 	  .omit_default = true, .case_prefix = "seamless_",
 	  .help = "seamless cube filtering (GL's switch; Vulkan is always seamless)" },
-	{ .name = "mix", .def = "0.8", .min = 0, .max = 1, .omit_default = true, .case_prefix = "mix",
-	  .help = "the reflection factor: 0 the base texture only, 1 the reflection only" },
-	{ .name = "bias", .def = "0", .min = -4, .max = 4, .omit_default = true, .case_prefix = "bias_",
-	  .help = "LOD bias of the environment lookup, a number in [-4, 4]" },
+	TB_OPTION_MIX,
+	TB_OPTION_BIAS,
 	{ .name = "defect", .def = "none", .allowed = "none|swap_faces|flip_face|eye_space_r|no_seamless",
 	  .map = TB_MAP(DEFECT_NONE, DEFECT_SWAP_FACES, DEFECT_FLIP_FACE, DEFECT_EYE_SPACE_R, DEFECT_NO_SEAMLESS),
 	  .omit_default = true, .case_prefix = "defect_",
@@ -171,19 +169,11 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	int filter = tb_param_enum(p, "filter");
 	s->user = env->cube_faces_pattern && env->cube_faces_pattern[0];
 	tb_result res = TB_OK;
-	if (s->user) {
+	if (s->user)
 		res = user_faces(s, env->cube_faces_pattern, tb_param_enum(p, "pot") == 1, env);
-	} else {
+	else
 		s->n = (int)tb_param_num(p, "size");
-		for (int f = 0; f < 6 && res == TB_OK; f++)
-			if (!(s->faces[f] = malloc((size_t)s->n * (size_t)s->n * 4)))
-				res = TB_ERROR;
-		if (res == TB_OK && !tb_env_cube_faces(s->n, s->faces))
-			res = TB_ERROR;
-	}
 	s->levels = filter == F_TRILINEAR ? tb_mip_level_count(s->n, s->n) : 1;
-	if (res == TB_OK && !tb_mip_cube_from_faces((const uint8_t *const *)s->faces, s->n, s->levels, NULL, &s->cube))
-		res = TB_ERROR;
 	float mix = (float)tb_param_num(p, "mix"), bias = (float)tb_param_num(p, "bias");
 	if (res == TB_OK && !tb_reflector_scene_init(&s->sc, tb_param_enum(p, "object"), tb_param_enum(p, "view"),
 						     env->width, env->height, mix, env->reason, sizeof env->reason))
@@ -210,9 +200,28 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	return TB_OK;
 }
 
+/* The cube's chain, made on first use (create, or the reference without a
+ * device) rather than in prepare: the built-in faces cost seconds at
+ * size=2048, and every case is prepared when case lists are checked. */
+static bool ensure_cube(state *s, tb_case_env *env)
+{
+	if (s->cube.levels)
+		return true;
+	bool ok = true;
+	for (int f = 0; f < 6 && !s->user && ok; f++)
+		ok = (s->faces[f] = malloc((size_t)s->n * (size_t)s->n * 4)) != NULL;
+	ok = ok && (s->user || tb_env_cube_faces(s->n, s->faces)) &&
+	     tb_mip_cube_from_faces((const uint8_t *const *)s->faces, s->n, s->levels, NULL, &s->cube);
+	if (!ok)
+		snprintf(env->reason, sizeof env->reason, "cem_static: out of memory for %dx%d faces", s->n, s->n);
+	return ok;
+}
+
 static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 {
 	state *s = sp;
+	if (!ensure_cube(s, env))
+		return TB_ERROR;
 	if (!s->seamless && env->caps && env->caps->seamless_always) {
 		snprintf(env->reason, sizeof env->reason,
 			 "seamless=off: this API always filters cube maps seamlessly (Vulkan has no switch)");
@@ -271,6 +280,8 @@ static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *e
 static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
 {
 	state *s = sp;
+	if (!ensure_cube(s, env))
+		return TB_ERROR;
 	tb_ref_clear(ref, s->sc.clear);
 	tb_ref_draw_desc d = tb_reflector_cube_ref_draw(&s->sc, &s->u, &s->cube.tex, s->cube_sampler);
 	if (!tb_ref_draw(ref, &d)) {
@@ -286,6 +297,8 @@ static tb_result ideal(void *sp, uint8_t *out, const char **method, tb_case_env 
 {
 	state *s = sp;
 	*method = tb_reflector_ideal_method(s->user);
+	if (s->user && !ensure_cube(s, env))
+		return TB_ERROR;
 	return tb_reflector_ideal(&s->sc, s->user ? &s->cube.tex : NULL, out, env->width, env->height, env->reason,
 				  sizeof env->reason)
 		       ? TB_OK

@@ -10,6 +10,7 @@ extern const tb_technique tb_technique_mipmap_auto;
 extern const tb_technique tb_technique_mipmap_manual;
 extern const tb_technique tb_technique_sem;
 extern const tb_technique tb_technique_cem_static;
+extern const tb_technique tb_technique_cem_dynamic;
 extern const tb_technique tb_technique_selftest;
 extern const tb_technique tb_technique_lit_torus;
 extern const tb_technique tb_technique_bump;
@@ -21,6 +22,7 @@ static const tb_technique *const all[] = {
 	&tb_technique_mipmap_manual,
 	&tb_technique_sem,
 	&tb_technique_cem_static,
+	&tb_technique_cem_dynamic,
 	&tb_technique_selftest,
 	&tb_technique_lit_torus,
 	&tb_technique_bump,

@@ -6,7 +6,8 @@
  * reflection), so only what it keeps is here: textures keep what was
  * uploaded so reads return it (RGB8 ones with alpha 255, as they sample);
  * a target holds the colour of its last clear, and draws leave it
- * unchanged. Capabilities are a fixed, plausible set.
+ * unchanged; a target onto a texture's face and level clears that level
+ * too (so a rendered cube face reads back, and can be mipmapped). Capabilities are a fixed, plausible set.
  * Generated mipmaps are box filtered level by level (tb_mip_box_level).
  *
  * Test-only defect: with the environment variable TB_NULL_MIPGEN=pick,
@@ -33,6 +34,8 @@ typedef struct null_target {
 	bool used;
 	int width, height;
 	uint8_t *rgba;
+	uint32_t texture; /* 0: its own image only */
+	int face, level;
 } null_target;
 
 typedef struct null_state {
@@ -225,6 +228,9 @@ static uint32_t null_target_create(tb_device *dev, const tb__target_call *desc)
 	null_target *tg = &s->target[id - 1];
 	tg->width = w;
 	tg->height = h;
+	tg->texture = desc->texture;
+	tg->face = desc->face;
+	tg->level = desc->level;
 	tg->rgba = calloc((size_t)w * (size_t)h, 4);
 	if (!tg->rgba) {
 		tg->used = false;
@@ -279,6 +285,15 @@ static bool null_pass_begin(tb_device *dev, uint32_t target, const float clear[4
 	}
 	for (size_t i = 0; i < (size_t)t->width * (size_t)t->height; i++)
 		memcpy(&t->rgba[i * 4], c, 4);
+	if (t->texture) {
+		null_texture *tex = get_tex(dev, t->texture);
+		if (!tex)
+			return false;
+		uint8_t **level = &tex->data[t->face][t->level];
+		if (!*level && !(*level = malloc(level_bytes(tex, t->level))))
+			return tb__device_fail(dev, "null backend: out of memory");
+		memcpy(*level, t->rgba, level_bytes(tex, t->level));
+	}
 	return true;
 }
 

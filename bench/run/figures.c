@@ -26,7 +26,10 @@ static bool ideal_image(const tb_run_config *cfg, const tb_ref_target *ref, cons
 	int w = ref->width, h = ref->height;
 	char path[TB_PATH_LEN] = "", err[TB_ERR_LEN];
 	if (cfg->ideal_cache) {
-		snprintf(path, sizeof path, "%s/%s.%dx%d.png", cfg->ideal_cache, name, w, h);
+		if (c->tech->animated)
+			snprintf(path, sizeof path, "%s/%s.%dx%d.frame%d.png", cfg->ideal_cache, name, w, h, env->frame);
+		else
+			snprintf(path, sizeof path, "%s/%s.%dx%d.png", cfg->ideal_cache, name, w, h);
 		tb_image img;
 		char mpath[TB_PATH_LEN + 8];
 		snprintf(mpath, sizeof mpath, "%s.txt", path);

@@ -36,7 +36,7 @@
 
 #define TB_MAX_OPTIONS 16
 #define TB_VALUE_LEN 64
-#define TB_MAX_OPS 8
+#define TB_MAX_OPS 12
 #define TB_OP_NAME_LEN 48
 
 /* The end of a TB_MAP list (no option value may be this). */
@@ -156,6 +156,7 @@ typedef struct tb_technique {
 	 * value). The full suite is the default cases plus these. */
 	const char *const *full_cases;
 	bool hidden;              /* left out of the default suite and of `list` unless asked */
+	bool animated;            /* its images depend on env->frame: a cached ideal is the frame's */
 	/* Optional: whether the options of a case fit together (e.g. a base
 	 * level the texture has), asked when the case list is built; false with
 	 * a message naming the values, which makes the command a usage error. */

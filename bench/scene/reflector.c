@@ -100,16 +100,29 @@ static void ideal_base(const void *ctx, const float st[2], float rgb[3])
 	memcpy(rgb, c, 3 * sizeof(float));
 }
 
-bool tb_reflector_ideal(const tb_reflector_scene *s, const tb_ref_texture *env_cube, uint8_t *out, int width,
-			int height, char *err, size_t errlen)
+static bool ideal_of(const tb_reflector_scene *s, const tb_ref_texture *env_cube, const tb_env_ball *balls,
+		     int ball_count, uint8_t *out, int width, int height, char *err, size_t errlen)
 {
 	tb_env_ideal_desc d = { .reflector = &s->reflector, .view_proj = s->cam.view_proj, .width = width,
 				.height = height, .ss = 4, .mix = s->mix, .base = ideal_base, .base_ctx = s,
-				.background = s->clear, .env_cube = env_cube,
+				.background = s->clear, .env_cube = env_cube, .balls = balls,
+				.ball_count = ball_count,
 				/* the torus sees itself on its inner side: what an environment map cannot show */
 				.second_bounce = s->shape == TB_ENV_TORUS };
 	memcpy(d.eye, s->eye, sizeof d.eye);
 	return tb_env_ideal(&d, out, err, errlen);
+}
+
+bool tb_reflector_ideal(const tb_reflector_scene *s, const tb_ref_texture *env_cube, uint8_t *out, int width,
+			int height, char *err, size_t errlen)
+{
+	return ideal_of(s, env_cube, NULL, 0, out, width, height, err, errlen);
+}
+
+bool tb_reflector_ideal_balls(const tb_reflector_scene *s, const tb_env_ball *balls, int ball_count, uint8_t *out,
+			      int width, int height, char *err, size_t errlen)
+{
+	return ideal_of(s, NULL, balls, ball_count, out, width, height, err, errlen);
 }
 
 const char *tb_reflector_ideal_method(bool env_cube)

@@ -40,6 +40,15 @@ enum { TB_VIEW_FRONT, TB_VIEW_SIDE, TB_VIEW_ABOVE };
 	  .map = TB_MAP(TB_VIEW_FRONT, TB_VIEW_SIDE, TB_VIEW_ABOVE), .omit_default = true, .case_prefix = "view_",     \
 	  .help = "where the camera is: front (on +z, the view a sphere map is made for), side, above" }
 
+/* The reflection factor and the environment lookup's LOD bias (the
+ * source document's lodBias), declared alike by the cube-map techniques. */
+#define TB_OPTION_MIX                                                                                                  \
+	{ .name = "mix", .def = "0.8", .min = 0, .max = 1, .omit_default = true, .case_prefix = "mix",               \
+	  .help = "the reflection factor: 0 the base texture only, 1 the reflection only" }
+#define TB_OPTION_BIAS                                                                                                 \
+	{ .name = "bias", .def = "0", .min = -4, .max = 4, .omit_default = true, .case_prefix = "bias_",             \
+	  .help = "LOD bias of the environment lookup, a number in [-4, 4]" }
+
 #define TB_REFLECTOR_BASE 64 /* the base texture's side */
 
 typedef struct tb_reflector_scene {
@@ -110,6 +119,10 @@ tb_ref_draw_desc tb_reflector_cube_ref_draw(const tb_reflector_scene *s, const t
  * from tb_env_color. */
 bool tb_reflector_ideal(const tb_reflector_scene *s, const tb_ref_texture *env_cube, uint8_t *out, int width,
 			int height, char *err, size_t errlen);
+/* The same with balls near the reflector (cem_dynamic), from the
+ * environment function. */
+bool tb_reflector_ideal_balls(const tb_reflector_scene *s, const tb_env_ball *balls, int ball_count, uint8_t *out,
+			      int width, int height, char *err, size_t errlen);
 /* One line on how that ideal is made, for the results. */
 const char *tb_reflector_ideal_method(bool env_cube);
 
