@@ -351,6 +351,9 @@ static tb_result readback(void *sp, tb_device *dev, tb_case_env *env)
 		}
 	}
 	s->have_device = true;
+	/* the frame verified, and the frame each face shows (the schedule's work) */
+	cJSON_AddNumberToObject(env->metrics, "frame", env->frame);
+	cJSON_AddItemToObject(env->metrics, "face_frames", cJSON_CreateIntArray(s->shown, 6));
 	return TB_OK;
 }
 

@@ -144,6 +144,18 @@ set_tests_properties(quality_order PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 tb_test(test_envscene)
 add_test(NAME envscene COMMAND test_envscene)
 
+# The scene of the dynamic cube map: face cameras against Table 8.19, the
+# reference's faces against the environment cube, the balls' motion.
+tb_test(test_dynscene)
+add_test(NAME dynscene COMMAND test_dynscene)
+
+# Dynamic cube environment mapping (issue 9): the default cases with their
+# faces, mip chains, schedule, ops and the face-size sweep; the planted
+# wrong up vector and stale face; an animated ideal per frame.
+add_test(NAME cem_dynamic COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cem_dynamic.sh ${TB_BIN}
+  ${CMAKE_CURRENT_BINARY_DIR}/cem_dynamic)
+set_tests_properties(cem_dynamic PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # Static cube environment mapping (issue 9): the default cases, planted
 # faults, a user's six faces and every bad set, on gl and vk.
 add_test(NAME cem_static COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cem_static.sh ${TB_BIN}
