@@ -22,7 +22,7 @@
  * specular, light, camera; defect plants a GLSL-only fault (negative
  * controls, never in the default suite).
  *
- * Verification: the reference shades with the C twins below; lookups are
+ * Verification: the reference shades with the C twins (bump_twin.c); lookups are
  * judged by the lookup rules, the lighting by the interval twin fs_interval
  * (normalize, dot, max, pow, reflect are not monotonic in the texels).
  * Tolerance: the verifier's colour threshold, 2^-(8 - 1) strict (one less
@@ -43,6 +43,7 @@
 #include "bench/ref/ref.h"
 #include "bench/io/inputs.h"
 #include "bench/run/run.h"
+#include "techniques/bump.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -50,9 +51,6 @@
 #include <string.h>
 
 enum { MESH_TORUS, MESH_PLANE };
-enum { R_NONE_VERTEX, R_NONE_PIXEL, R_NORMAL_MAP, R_HEIGHT_MAP, R_PARALLAX, R_POM };
-enum { SPACE_TANGENT, SPACE_WORLD };
-enum { TAPS_3 = 3, TAPS_4 = 4, TAPS_SOBEL = 5 };
 enum { AT_HIGH, AT_LOW, AT_GRAZING };
 enum {
 	DEFECT_NONE,
@@ -65,90 +63,126 @@ enum {
 };
 
 static const tb_option options[] = {
-	{ .name = "mesh", .def = "torus", .allowed = "torus|plane", .map = TB_MAP(MESH_TORUS, MESH_PLANE),
-	  .help = "a torus, or a plane mirrored at x = 0 (tangent handedness -1 on its right half)" },
-	{ .name = "relief", .def = "normal_map",
-	  .allowed = "none_per_vertex|none_per_pixel|normal_map|height_map|parallax|parallax_occlusion",
-	  .help = "Phong per vertex (Gouraud) or per pixel without relief; the normal from a normal map, from a height "
-		  "map by finite differences; the normal map at a parallax-offset coordinate, or where a ray march "
-		  "through the height field meets it" },
-	{ .name = "space", .def = "tangent", .allowed = "tangent|world", .map = TB_MAP(SPACE_TANGENT, SPACE_WORLD),
-	  .omit_default = true, .case_prefix = "space_",
-	  .help = "light and eye moved into tangent space per vertex, or the normal into world space per pixel" },
-	{ .name = "normal_y", .def = "up", .allowed = "up|down", .omit_default = true, .case_prefix = "y_",
-	  .help = "the normal map's green: along +t (OpenGL's convention) or -t (the built-in map is made to match)" },
-	{ .name = "taps", .def = "4", .allowed = "3|4|sobel", .map = TB_MAP(TAPS_3, TAPS_4, TAPS_SOBEL),
-	  .omit_default = true, .case_prefix = "taps",
-	  .help = "height_map: forward differences (3 taps), central (4), or Sobel (as 4 bilinear taps)" },
-	{ .name = "scale", .def = "0.03", .min = 0, .max = 0.2f, .omit_default = true, .case_prefix = "scale",
-	  .help = "the relief's depth in texture units (the built-in normal map is made for it)" },
-	{ .name = "steps", .def = "5", .allowed = "1|2|3|4|5", .omit_default = true, .case_prefix = "steps",
-	  .help = "parallax_occlusion: layers of the ray march (5 at most: 6 height lookups, the base and the normal "
-		  "fill the reference's 8 per fragment)" },
-	{ .name = "shininess", .def = "32", .min = 1, .max = 256, .omit_default = true, .case_prefix = "shine",
-	  .help = "the specular power f" },
-	{ .name = "ambient", .def = "0.15", .min = 0, .max = 1, .omit_default = true, .case_prefix = "amb",
-	  .help = "the ambient light Al (grey)" },
-	{ .name = "diffuse", .def = "0.85", .min = 0, .max = 1, .omit_default = true, .case_prefix = "dif",
-	  .help = "the diffuse light Dl (grey)" },
-	{ .name = "specular", .def = "0.5", .min = 0, .max = 1, .omit_default = true, .case_prefix = "spec",
-	  .help = "the specular light Sl (grey; the material's Sm is 1)" },
-	{ .name = "light", .def = "high", .allowed = "high|low|grazing", .map = TB_MAP(AT_HIGH, AT_LOW, AT_GRAZING),
-	  .omit_default = true, .case_prefix = "light_",
-	  .help = "the point light's orbit: 55, 25 or 8 degrees above the surface's plane (it moves with the frame)" },
-	{ .name = "camera", .def = "low", .allowed = "high|low|grazing", .map = TB_MAP(AT_HIGH, AT_LOW, AT_GRAZING),
-	  .omit_default = true, .case_prefix = "cam_",
-	  .help = "the camera's elevation: 65, 35 or 12 degrees (grazing: where parallax matters)" },
-	{ .name = "defect", .def = "none",
-	  .allowed = "none|green_flip|handedness|world_light|reflect_sign|no_renormalize|deriv_scale",
-	  .map = TB_MAP(DEFECT_NONE, DEFECT_GREEN_FLIP, DEFECT_HANDEDNESS, DEFECT_WORLD_LIGHT, DEFECT_REFLECT_SIGN,
-			DEFECT_NO_RENORMALIZE, DEFECT_DERIV_SCALE),
-	  .omit_default = true, .case_prefix = "defect_",
-	  .help = "a fault planted in the GLSL only (negative controls): the green channel flipped, the tangent's "
-		  "handedness ignored, the light vector left in world space, reflect(L, N), the normal not "
-		  "renormalised, the height difference not scaled by the map's size" },
-	TB_OPTION_POT,
+    {.name = "mesh",
+     .def = "torus",
+     .allowed = "torus|plane",
+     .map = TB_MAP(MESH_TORUS, MESH_PLANE),
+     .help = "a torus, or a plane mirrored at x = 0 (tangent handedness -1 on its right half)"},
+    {.name = "relief",
+     .def = "normal_map",
+     .allowed = "none_per_vertex|none_per_pixel|normal_map|height_map|parallax|parallax_occlusion",
+     .help = "Phong per vertex (Gouraud) or per pixel without relief; the normal from a normal map, from a height "
+             "map by finite differences; the normal map at a parallax-offset coordinate, or where a ray march "
+             "through the height field meets it"},
+    {.name = "space",
+     .def = "tangent",
+     .allowed = "tangent|world",
+     .map = TB_MAP(TB__BUMP_TANGENT, TB__BUMP_WORLD),
+     .omit_default = true,
+     .case_prefix = "space_",
+     .help = "light and eye moved into tangent space per vertex, or the normal into world space per pixel"},
+    {.name = "normal_y",
+     .def = "up",
+     .allowed = "up|down",
+     .omit_default = true,
+     .case_prefix = "y_",
+     .help = "the normal map's green: along +t (OpenGL's convention) or -t (the built-in map is made to match)"},
+    {.name = "taps",
+     .def = "4",
+     .allowed = "3|4|sobel",
+     .map = TB_MAP(TB__BUMP_TAPS_3, TB__BUMP_TAPS_4, TB__BUMP_TAPS_SOBEL),
+     .omit_default = true,
+     .case_prefix = "taps",
+     .help = "height_map: forward differences (3 taps), central (4), or Sobel (as 4 bilinear taps)"},
+    {.name = "scale",
+     .def = "0.03",
+     .min = 0,
+     .max = 0.2f,
+     .omit_default = true,
+     .case_prefix = "scale",
+     .help = "the relief's depth in texture units (the built-in normal map is made for it)"},
+    {.name = "steps",
+     .def = "5",
+     .allowed = "1|2|3|4|5",
+     .omit_default = true,
+     .case_prefix = "steps",
+     .help = "parallax_occlusion: layers of the ray march (5 at most: 6 height lookups, the base and the normal "
+             "fill the reference's 8 per fragment)"},
+    {.name = "shininess",
+     .def = "32",
+     .min = 1,
+     .max = 256,
+     .omit_default = true,
+     .case_prefix = "shine",
+     .help = "the specular power f"},
+    {.name = "ambient",
+     .def = "0.15",
+     .min = 0,
+     .max = 1,
+     .omit_default = true,
+     .case_prefix = "amb",
+     .help = "the ambient light Al (grey)"},
+    {.name = "diffuse",
+     .def = "0.85",
+     .min = 0,
+     .max = 1,
+     .omit_default = true,
+     .case_prefix = "dif",
+     .help = "the diffuse light Dl (grey)"},
+    {.name = "specular",
+     .def = "0.5",
+     .min = 0,
+     .max = 1,
+     .omit_default = true,
+     .case_prefix = "spec",
+     .help = "the specular light Sl (grey; the material's Sm is 1)"},
+    {.name = "light",
+     .def = "high",
+     .allowed = "high|low|grazing",
+     .map = TB_MAP(AT_HIGH, AT_LOW, AT_GRAZING),
+     .omit_default = true,
+     .case_prefix = "light_",
+     .help = "the point light's orbit: 55, 25 or 8 degrees above the surface's plane (it moves with the frame)"},
+    {.name = "camera",
+     .def = "low",
+     .allowed = "high|low|grazing",
+     .map = TB_MAP(AT_HIGH, AT_LOW, AT_GRAZING),
+     .omit_default = true,
+     .case_prefix = "cam_",
+     .help = "the camera's elevation: 65, 35 or 12 degrees (grazing: where parallax matters)"},
+    {.name = "defect",
+     .def = "none",
+     .allowed = "none|green_flip|handedness|world_light|reflect_sign|no_renormalize|deriv_scale",
+     .map = TB_MAP(DEFECT_NONE, DEFECT_GREEN_FLIP, DEFECT_HANDEDNESS, DEFECT_WORLD_LIGHT, DEFECT_REFLECT_SIGN,
+                   DEFECT_NO_RENORMALIZE, DEFECT_DERIV_SCALE),
+     .omit_default = true,
+     .case_prefix = "defect_",
+     .help = "a fault planted in the GLSL only (negative controls): the green channel flipped, the tangent's "
+             "handedness ignored, the light vector left in world space, reflect(L, N), the normal not "
+             "renormalised, the height difference not scaled by the map's size"},
+    TB_OPTION_POT,
 };
 
 static const char *const cases[] = {
-	"mesh=torus:relief=none_per_vertex",
-	"mesh=torus:relief=none_per_pixel",
-	"mesh=torus:relief=normal_map",
-	"mesh=plane:relief=normal_map:space=world",
-	"mesh=torus:relief=height_map:taps=sobel",
-	"mesh=plane:relief=parallax:camera=grazing",
-	"mesh=plane:relief=parallax_occlusion:camera=grazing",
-	NULL,
+    "mesh=torus:relief=none_per_vertex",
+    "mesh=torus:relief=none_per_pixel",
+    "mesh=torus:relief=normal_map",
+    "mesh=plane:relief=normal_map:space=world",
+    "mesh=torus:relief=height_map:taps=sobel",
+    "mesh=plane:relief=parallax:camera=grazing",
+    "mesh=plane:relief=parallax_occlusion:camera=grazing",
+    NULL,
 };
 
 static const char *const full[] = {
-	"mesh=*:relief=*:camera=high|grazing",
-	"mesh=torus:relief=normal_map|parallax_occlusion:light=*:shininess=8|128",
-	"mesh=plane:relief=height_map:taps=*",
-	"mesh=plane:relief=parallax_occlusion:camera=grazing:steps=2|3",
-	"mesh=torus:relief=normal_map|height_map|parallax:space=world",
-	"mesh=plane:relief=normal_map:normal_y=down",
-	NULL,
+    "mesh=*:relief=*:camera=high|grazing",
+    "mesh=torus:relief=normal_map|parallax_occlusion:light=*:shininess=8|128",
+    "mesh=plane:relief=height_map:taps=*",
+    "mesh=plane:relief=parallax_occlusion:camera=grazing:steps=2|3",
+    "mesh=torus:relief=normal_map|height_map|parallax:space=world",
+    "mesh=plane:relief=normal_map:normal_y=down",
+    NULL,
 };
-
-/* std140 twin of the Params block in shaders/bump/bump.*. */
-typedef struct uniforms {
-	float mvp[16];
-	float eye[4];
-	float light[4];
-	float ambient[4];
-	float diffuse[4];
-	float specular[4]; /* w: shininess */
-	float relief[4];   /* scale, green sign, height map width, height */
-} uniforms;
-
-/* What the C twins read: the block and the program's #defines. */
-typedef struct twin {
-	uniforms u;
-	int relief, space, taps, steps, heights; /* heights: the height lookups before the base map's */
-} twin;
-
-enum { UNIT_BASE, UNIT_NORMAL, UNIT_HEIGHT };
 
 typedef struct map {
 	int w, h, levels;
@@ -158,12 +192,12 @@ typedef struct map {
 } map;
 
 #define PI 3.14159265358979323846
-#define PLANE_CELLS 8   /* quads per side of each mirrored half */
-#define LIGHT_SPIN 0.5  /* radians per second of the frame clock */
-#define IDEAL_RAYS 3    /* a side, per pixel */
+#define PLANE_CELLS 8  /* quads per side of each mirrored half */
+#define LIGHT_SPIN 0.5 /* radians per second of the frame clock */
+#define IDEAL_RAYS 3   /* a side, per pixel */
 
 typedef struct state {
-	twin tw;
+	tb__bump_twin tw;
 	int mesh, defect, light_at;
 	float light_radius, light_elev, lambda;
 	tb_mesh geo;
@@ -187,7 +221,7 @@ typedef struct state {
 static bool mirrored_plane(tb_mesh *m)
 {
 	int quads = 2 * PLANE_CELLS * 2 * PLANE_CELLS;
-	*m = (tb_mesh){ 0 };
+	*m = (tb_mesh){0};
 	m->vertices = malloc((size_t)quads * 4 * TB_MESH_STRIDE);
 	m->indices = malloc((size_t)quads * 6 * sizeof(uint32_t));
 	if (!m->vertices || !m->indices) {
@@ -199,7 +233,7 @@ static bool mirrored_plane(tb_mesh *m)
 	for (int j = 0; j < 2 * PLANE_CELLS; j++)
 		for (int i = 0; i < 2 * PLANE_CELLS; i++, q++) {
 			float x0 = -1 + step * (float)i, x1 = x0 + step, z0 = 1 - step * (float)j, z1 = z0 - step;
-			float corners[4][3] = { { x0, 0, z0 }, { x1, 0, z0 }, { x1, 0, z1 }, { x0, 0, z1 } }, st[4][2];
+			float corners[4][3] = {{x0, 0, z0}, {x1, 0, z0}, {x1, 0, z1}, {x0, 0, z1}}, st[4][2];
 			for (int k = 0; k < 4; k++) {
 				double s, t; /* both halves give s = 1 on the seam x = 0 */
 				tb_relief_plane_st(corners[k][0], corners[k][2], &s, &t);
@@ -207,8 +241,8 @@ static bool mirrored_plane(tb_mesh *m)
 				st[k][1] = (float)t;
 			}
 			uint32_t idx[6];
-			tb_mesh_quad(m->vertices + (size_t)q * 4 * TB_MESH_FLOATS_PER_VERTEX, idx, (const float(*)[3])corners,
-				     (const float(*)[2])st);
+			tb_mesh_quad(m->vertices + (size_t)q * 4 * TB_MESH_FLOATS_PER_VERTEX, idx,
+			             (const float(*)[3])corners, (const float(*)[2])st);
 			for (int k = 0; k < 6; k++)
 				m->indices[q * 6 + k] = idx[k] + (uint32_t)q * 4;
 		}
@@ -221,251 +255,9 @@ static bool mirrored_plane(tb_mesh *m)
 static void place_light(state *s, double time_s)
 {
 	double a = 4.2 + LIGHT_SPIN * time_s, e = s->light_elev;
-	float p[4] = { (float)(s->light_radius * cos(e) * cos(a)), (float)(s->light_radius * sin(e)),
-		       (float)(s->light_radius * cos(e) * sin(a)), 1 };
+	float p[4] = {(float)(s->light_radius * cos(e) * cos(a)), (float)(s->light_radius * sin(e)),
+	              (float)(s->light_radius * cos(e) * sin(a)), 1};
 	memcpy(s->tw.u.light, p, sizeof p);
-}
-
-/* --- C twins of shaders/bump/bump.vert and bump.frag ------------------------ */
-
-/* Varyings: st, then per variant the Phong factors (Gouraud), the world
- * frame (position, normal, tangent xyzw), or tangent-space L and E. */
-enum { VAR_ST = 0, VAR_LIT = 2, VAR_POS = 2, VAR_N = 5, VAR_T = 8, VAR_L = 2, VAR_E = 5 };
-
-static tb_vec3 reflect_light(tb_vec3 l, tb_vec3 n)
-{
-	return tb_vec3_reflect(tb_vec3_neg(l), n);
-}
-
-static void vs_common(const uniforms *u, const float *v, tb_ref_vertex_out *out)
-{
-	tb_mat4 mvp;
-	memcpy(mvp.m, u->mvp, sizeof mvp.m);
-	tb_mat4_apply(mvp, &v[TB_MESH_POSITION], 1, out->clip);
-	memcpy(&out->var[VAR_ST], &v[TB_MESH_TEXCOORD], 2 * sizeof(float));
-}
-
-static void vs_vertex(const void *up, const float *v, tb_ref_vertex_out *out)
-{
-	const uniforms *u = up;
-	vs_common(u, v, out);
-	tb_vec3 p = tb_vec3_load(&v[TB_MESH_POSITION]), n = tb_vec3_normalize(tb_vec3_load(&v[TB_MESH_NORMAL]));
-	tb_vec3 l = tb_vec3_normalize(tb_vec3_sub(tb_vec3_load(u->light), p));
-	tb_vec3 e = tb_vec3_normalize(tb_vec3_sub(tb_vec3_load(u->eye), p));
-	out->var[VAR_LIT] = fmaxf(tb_vec3_dot(n, l), 0);
-	out->var[VAR_LIT + 1] = powf(fmaxf(tb_vec3_dot(reflect_light(l, n), e), 0), u->specular[3]);
-}
-
-static void vs_world(const void *up, const float *v, tb_ref_vertex_out *out)
-{
-	vs_common(up, v, out);
-	memcpy(&out->var[VAR_POS], &v[TB_MESH_POSITION], 3 * sizeof(float));
-	memcpy(&out->var[VAR_N], &v[TB_MESH_NORMAL], 3 * sizeof(float));
-	memcpy(&out->var[VAR_T], &v[TB_MESH_TANGENT], 4 * sizeof(float));
-}
-
-static void vs_tangent(const void *up, const float *v, tb_ref_vertex_out *out)
-{
-	const uniforms *u = up;
-	vs_common(u, v, out);
-	tb_vec3 p = tb_vec3_load(&v[TB_MESH_POSITION]), n = tb_vec3_normalize(tb_vec3_load(&v[TB_MESH_NORMAL]));
-	tb_vec3 t = tb_vec3_normalize(tb_vec3_load(&v[TB_MESH_TANGENT]));
-	tb_vec3 b = tb_vec3_scale(tb_vec3_cross(n, t), v[TB_MESH_TANGENT + 3]);
-	tb_vec3 l = tb_vec3_sub(tb_vec3_load(u->light), p), e = tb_vec3_sub(tb_vec3_load(u->eye), p);
-	tb_vec3_store(tb_v3(tb_vec3_dot(t, l), tb_vec3_dot(b, l), tb_vec3_dot(n, l)), &out->var[VAR_L]);
-	tb_vec3_store(tb_v3(tb_vec3_dot(t, e), tb_vec3_dot(b, e), tb_vec3_dot(n, e)), &out->var[VAR_E]);
-}
-
-/* What the fragment shader takes from its varyings: unit l and e in the
- * lighting's space, e in tangent space, and the world frame (world only). */
-typedef struct frame {
-	tb_vec3 l, e, et, t, b, n0;
-} frame;
-
-static frame frame_of(const twin *w, const float *var)
-{
-	frame f;
-	if (w->space == SPACE_WORLD) {
-		tb_vec3 p = tb_vec3_load(&var[VAR_POS]);
-		f.n0 = tb_vec3_normalize(tb_vec3_load(&var[VAR_N]));
-		f.t = tb_vec3_normalize(tb_vec3_load(&var[VAR_T]));
-		f.b = tb_vec3_scale(tb_vec3_cross(f.n0, f.t), var[VAR_T + 3]);
-		f.l = tb_vec3_normalize(tb_vec3_sub(tb_vec3_load(w->u.light), p));
-		f.e = tb_vec3_normalize(tb_vec3_sub(tb_vec3_load(w->u.eye), p));
-		f.et = tb_v3(tb_vec3_dot(f.t, f.e), tb_vec3_dot(f.b, f.e), tb_vec3_dot(f.n0, f.e));
-	} else {
-		f.l = tb_vec3_normalize(tb_vec3_load(&var[VAR_L]));
-		f.e = f.et = tb_vec3_normalize(tb_vec3_load(&var[VAR_E]));
-		f.t = f.b = f.n0 = tb_v3(0, 0, 0);
-	}
-	return f;
-}
-
-static float height(tb_ref_frag *f, float s, float t)
-{
-	float c[4];
-	tb_ref_texture_2d(f, UNIT_HEIGHT, (float[2]){ s, t }, 0, c);
-	return c[0];
-}
-
-static tb_vec3 map_normal(const twin *w, tb_ref_frag *f, const float st[2])
-{
-	float c[4];
-	tb_ref_texture_2d(f, UNIT_NORMAL, st, 0, c);
-	return tb_vec3_normalize(tb_v3(c[0] * 2 - 1, (c[1] * 2 - 1) * w->u.relief[1], c[2] * 2 - 1));
-}
-
-static void phong(const uniforms *u, const float base[3], tb_vec3 n, tb_vec3 l, tb_vec3 e, float out[4])
-{
-	float d = fmaxf(tb_vec3_dot(n, l), 0);
-	float s = powf(fmaxf(tb_vec3_dot(reflect_light(l, n), e), 0), u->specular[3]);
-	for (int c = 0; c < 3; c++)
-		out[c] = base[c] * (u->ambient[c] + u->diffuse[c] * d) + u->specular[c] * s;
-	out[3] = 1;
-}
-
-/* The height map's gradient per texel by the chosen taps (lookups in the
- * shader's order). */
-static void height_gradient(const twin *w, tb_ref_frag *f, const float st[2], float g[2])
-{
-	float tx = 1.0f / w->u.relief[2], ty = 1.0f / w->u.relief[3];
-	if (w->taps == TAPS_3) {
-		float h0 = height(f, st[0], st[1]), hs = height(f, st[0] + tx, st[1]), ht = height(f, st[0], st[1] + ty);
-		g[0] = hs - h0;
-		g[1] = ht - h0;
-	} else if (w->taps == TAPS_4) {
-		float hr = height(f, st[0] + tx, st[1]), hl = height(f, st[0] - tx, st[1]);
-		float hu = height(f, st[0], st[1] + ty), hd = height(f, st[0], st[1] - ty);
-		g[0] = 0.5f * (hr - hl);
-		g[1] = 0.5f * (hu - hd);
-	} else {
-		float qx = 0.5f * tx, qy = 0.5f * ty;
-		float ha = height(f, st[0] + qx, st[1] + qy), hb = height(f, st[0] + qx, st[1] - qy);
-		float hc = height(f, st[0] - qx, st[1] + qy), hd = height(f, st[0] - qx, st[1] - qy);
-		g[0] = 0.5f * (ha + hb - hc - hd);
-		g[1] = 0.5f * (ha - hb + hc - hd);
-	}
-}
-
-/* Parallax occlusion: the point where the march meets the height field. */
-static void march(const twin *w, tb_ref_frag *f, tb_vec3 et, float st[2])
-{
-	float k = w->u.relief[0] / fmaxf(et.z, 0.1f), dir[2] = { -et.x * k, -et.y * k }, n = (float)w->steps;
-	float prev = height(f, st[0], st[1]) - 1;
-	bool found = prev >= 0;
-	float hit[2] = { found ? st[0] : st[0] + dir[0], found ? st[1] : st[1] + dir[1] };
-	for (int i = 1; i <= w->steps; i++) {
-		float d = (float)i / n;
-		float a = d - (1 - height(f, st[0] + dir[0] * d, st[1] + dir[1] * d));
-		if (!found && a >= 0) {
-			float at = d - 1 / n + prev / (prev - a) / n;
-			hit[0] = st[0] + dir[0] * at;
-			hit[1] = st[1] + dir[1] * at;
-			found = true;
-		}
-		prev = a;
-	}
-	st[0] = hit[0];
-	st[1] = hit[1];
-}
-
-static void fs(const void *up, tb_ref_frag *f, float out[4])
-{
-	const twin *w = up;
-	const uniforms *u = &w->u;
-	float base[4], st[2] = { f->var[VAR_ST], f->var[VAR_ST + 1] };
-	if (w->relief == R_NONE_VERTEX) {
-		tb_ref_texture_2d(f, UNIT_BASE, st, 0, base);
-		for (int c = 0; c < 3; c++)
-			out[c] = base[c] * (u->ambient[c] + u->diffuse[c] * f->var[VAR_LIT]) +
-				 u->specular[c] * f->var[VAR_LIT + 1];
-		out[3] = 1;
-		return;
-	}
-	frame fr = frame_of(w, f->var);
-	tb_vec3 n = tb_v3(0, 0, 1);
-	if (w->relief == R_NONE_PIXEL || w->relief == R_NORMAL_MAP) {
-		tb_ref_texture_2d(f, UNIT_BASE, st, 0, base);
-		if (w->relief == R_NORMAL_MAP)
-			n = map_normal(w, f, st);
-	} else if (w->relief == R_HEIGHT_MAP) {
-		float g[2];
-		height_gradient(w, f, st, g);
-		g[0] *= u->relief[2];
-		g[1] *= u->relief[3];
-		n = tb_vec3_normalize(tb_v3(-u->relief[0] * g[0], -u->relief[0] * g[1], 1));
-		tb_ref_texture_2d(f, UNIT_BASE, st, 0, base);
-	} else {
-		if (w->relief == R_PARALLAX) {
-			float d = u->relief[0] * (1 - height(f, st[0], st[1]));
-			st[0] -= fr.et.x * d;
-			st[1] -= fr.et.y * d;
-		} else {
-			march(w, f, fr.et, st);
-		}
-		tb_ref_texture_2d(f, UNIT_BASE, st, 0, base);
-		n = map_normal(w, f, st);
-	}
-	if (w->space == SPACE_WORLD)
-		n = tb_vec3_normalize(tb_vec3_add(tb_vec3_add(tb_vec3_scale(fr.t, n.x), tb_vec3_scale(fr.b, n.y)),
-						  tb_vec3_scale(fr.n0, n.z)));
-	phong(u, base, n, fr.l, fr.e, out);
-}
-
-static tb_ival dot_iv(const tb_ival a[3], tb_vec3 v)
-{
-	return tb_iv_add(tb_iv_add(tb_iv_scale(a[0], v.x), tb_iv_scale(a[1], v.y)), tb_iv_scale(a[2], v.z));
-}
-
-/* The interval twin of fs for the variants with a normal from a map:
- * lookups are the height taps (w->heights of them; for parallax only their
- * coordinates depend on them, which the verifier follows itself), then
- * the base map, then the normal map (not for height_map). */
-static void fs_interval(const void *up, const float *var, const tb_ival (*lk)[4], tb_ival out[4])
-{
-	const twin *w = up;
-	const uniforms *u = &w->u;
-	frame fr = frame_of(w, var);
-	tb_ival n[3];
-	if (w->relief == R_HEIGHT_MAP) {
-		tb_ival g[2], k = tb_iv(0.5f);
-		if (w->taps == TAPS_3) {
-			g[0] = tb_iv_sub(lk[1][0], lk[0][0]);
-			g[1] = tb_iv_sub(lk[2][0], lk[0][0]);
-		} else if (w->taps == TAPS_4) {
-			g[0] = tb_iv_mul(k, tb_iv_sub(lk[0][0], lk[1][0]));
-			g[1] = tb_iv_mul(k, tb_iv_sub(lk[2][0], lk[3][0]));
-		} else {
-			g[0] = tb_iv_mul(k, tb_iv_sub(tb_iv_add(lk[0][0], lk[1][0]), tb_iv_add(lk[2][0], lk[3][0])));
-			g[1] = tb_iv_mul(k, tb_iv_sub(tb_iv_add(lk[0][0], lk[2][0]), tb_iv_add(lk[1][0], lk[3][0])));
-		}
-		n[0] = tb_iv_scale(g[0], -u->relief[0] * u->relief[2]);
-		n[1] = tb_iv_scale(g[1], -u->relief[0] * u->relief[3]);
-		n[2] = tb_iv(1);
-	} else {
-		const tb_ival *c = lk[w->heights + 1];
-		for (int i = 0; i < 3; i++)
-			n[i] = tb_iv_sub(tb_iv_scale(c[i], 2), tb_iv(1));
-		n[1] = tb_iv_scale(n[1], u->relief[1]);
-	}
-	tb_iv_normalize3(n, n);
-	if (w->space == SPACE_WORLD) {
-		tb_ival m[3];
-		float t[3], b[3], n0[3];
-		tb_vec3_store(fr.t, t), tb_vec3_store(fr.b, b), tb_vec3_store(fr.n0, n0);
-		for (int i = 0; i < 3; i++)
-			m[i] = tb_iv_add(tb_iv_add(tb_iv_scale(n[0], t[i]), tb_iv_scale(n[1], b[i])), tb_iv_scale(n[2], n0[i]));
-		tb_iv_normalize3(m, n);
-	}
-	const tb_ival *base = lk[w->heights];
-	tb_ival nl = dot_iv(n, fr.l), d = tb_iv_max(nl, tb_iv(0));
-	/* R.E with R = reflect(-L, N) = 2 (N.L) N - L, N of unit length */
-	tb_ival re = tb_iv_sub(tb_iv_scale(tb_iv_mul(nl, dot_iv(n, fr.e)), 2), tb_iv(tb_vec3_dot(fr.l, fr.e)));
-	tb_ival s = tb_iv_pow(tb_iv_max(re, tb_iv(0)), u->specular[3]);
-	for (int c = 0; c < 3; c++)
-		out[c] = tb_iv_add(tb_iv_mul(base[c], tb_iv_add(tb_iv(u->ambient[c]), tb_iv_scale(d, u->diffuse[c]))),
-				   tb_iv_scale(s, u->specular[c]));
-	out[3] = tb_iv(1);
 }
 
 /* --- maps ------------------------------------------------------------------- */
@@ -482,7 +274,7 @@ static bool map_finish(map *m, uint8_t *level0, bool mips)
 	m->chain[0] = level0;
 	m->levels = 1;
 	if (mips) {
-		uint8_t *chain[TB_MAX_LEVELS] = { 0 };
+		uint8_t *chain[TB_MAX_LEVELS] = {0};
 		int n = tb_mip_box_chain(level0, m->w, m->h, 0, chain);
 		if (!n)
 			return false;
@@ -497,7 +289,7 @@ static bool map_finish(map *m, uint8_t *level0, bool mips)
 /* One map: the user's file (TB_BAD_INPUT naming it) or the built-in bake. */
 static tb_result load_map(state *s, int unit, const char *path, bool pot, int ysign, float scale, tb_case_env *env)
 {
-	static const char *const names[3] = { "base", "normal", "height" };
+	static const char *const names[3] = {"base", "normal", "height"};
 	map *m = &s->maps[unit];
 	uint8_t *px;
 	if (path && path[0]) {
@@ -524,17 +316,17 @@ static tb_result load_map(state *s, int unit, const char *path, bool pot, int ys
 		m->w = m->h = TB_RELIEF_SIZE;
 		if (!(px = malloc((size_t)TB_RELIEF_SIZE * TB_RELIEF_SIZE * 4)))
 			return TB_ERROR;
-		if (unit == UNIT_BASE)
+		if (unit == TB__BUMP_UNIT_BASE)
 			tb_relief_bake_base(m->w, px);
-		else if (unit == UNIT_NORMAL)
+		else if (unit == TB__BUMP_UNIT_NORMAL)
 			tb_relief_bake_normal(m->w, scale, ysign, px);
 		else
 			tb_relief_bake_height(m->w, px);
 	}
-	if (unit == UNIT_HEIGHT) /* red only: one channel a tap */
+	if (unit == TB__BUMP_UNIT_HEIGHT) /* red only: one channel a tap */
 		for (size_t i = 0; i < (size_t)m->w * (size_t)m->h; i++)
 			px[i * 4 + 1] = px[i * 4 + 2] = 0, px[i * 4 + 3] = 255;
-	return map_finish(m, px, unit != UNIT_HEIGHT) ? TB_OK : TB_ERROR;
+	return map_finish(m, px, unit != TB__BUMP_UNIT_HEIGHT) ? TB_OK : TB_ERROR;
 }
 
 /* --- the technique ---------------------------------------------------------- */
@@ -542,18 +334,18 @@ static tb_result load_map(state *s, int unit, const char *path, bool pot, int ys
 static bool check(const tb_params *p, char *err, size_t errlen)
 {
 	int relief = tb_param_enum(p, "relief"), defect = tb_param_enum(p, "defect");
-	bool mapped = relief == R_NORMAL_MAP || relief == R_PARALLAX || relief == R_POM;
-	bool tangent = tb_param_enum(p, "space") == SPACE_TANGENT && relief != R_NONE_VERTEX;
+	bool mapped = relief == TB__BUMP_NORMAL_MAP || relief == TB__BUMP_PARALLAX || relief == TB__BUMP_POM;
+	bool tangent = tb_param_enum(p, "space") == TB__BUMP_TANGENT && relief != TB__BUMP_NONE_VERTEX;
 	const char *need = NULL;
 	if ((defect == DEFECT_GREEN_FLIP || defect == DEFECT_NO_RENORMALIZE) && !mapped)
 		need = "a relief with a normal map (normal_map, parallax, parallax_occlusion)";
 	else if ((defect == DEFECT_HANDEDNESS || defect == DEFECT_WORLD_LIGHT) && !tangent)
 		need = "space=tangent and a per-pixel relief";
-	else if (defect == DEFECT_DERIV_SCALE && relief != R_HEIGHT_MAP)
+	else if (defect == DEFECT_DERIV_SCALE && relief != TB__BUMP_HEIGHT_MAP)
 		need = "relief=height_map";
 	if (need)
-		snprintf(err, errlen, "bump: defect=%s needs %s (relief=%s, space=%s)", tb_param_text(p, "defect"), need,
-			 tb_param_text(p, "relief"), tb_param_text(p, "space"));
+		snprintf(err, errlen, "bump: defect=%s needs %s (relief=%s, space=%s)", tb_param_text(p, "defect"),
+		         need, tb_param_text(p, "relief"), tb_param_text(p, "space"));
 	return need == NULL;
 }
 
@@ -575,25 +367,29 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 		snprintf(env->reason, sizeof env->reason, "bump: out of memory");
 		return TB_ERROR;
 	}
-	twin *w = &s->tw;
+	tb__bump_twin *w = &s->tw;
 	s->mesh = tb_param_enum(p, "mesh");
 	s->defect = tb_param_enum(p, "defect");
 	w->relief = tb_param_enum(p, "relief");
 	w->space = tb_param_enum(p, "space");
 	w->taps = tb_param_enum(p, "taps");
 	w->steps = (int)tb_param_num(p, "steps");
-	w->heights = w->relief == R_HEIGHT_MAP ? (w->taps == TAPS_3 ? 3 : 4)
-		     : w->relief == R_PARALLAX ? 1
-		     : w->relief == R_POM	 ? w->steps + 1
-					 : 0;
+	w->heights = w->relief == TB__BUMP_HEIGHT_MAP ? (w->taps == TB__BUMP_TAPS_3 ? 3 : 4)
+	             : w->relief == TB__BUMP_PARALLAX ? 1
+	             : w->relief == TB__BUMP_POM      ? w->steps + 1
+	                                              : 0;
 	int ysign = tb_param_is(p, "normal_y", "down") ? -1 : 1;
 	float scale = (float)tb_param_num(p, "scale");
 	bool pot = tb_param_enum(p, "pot") == 1;
-	bool ok = s->mesh == MESH_PLANE ? mirrored_plane(&s->geo)
-					: tb_mesh_torus(&s->geo, &(tb_mesh_desc){ .segments = 64, .rings = 32, .radius = 1,
-										  .minor_radius = 0.4f, .repeat = { 5, 2 } });
+	bool ok =
+	    s->mesh == MESH_PLANE
+	        ? mirrored_plane(&s->geo)
+	        : tb_mesh_torus(&s->geo,
+	                        &(tb_mesh_desc){
+	                            .segments = 64, .rings = 32, .radius = 1, .minor_radius = 0.4f, .repeat = {5, 2}});
 	if (!ok) {
-		snprintf(env->reason, sizeof env->reason, "bump: the mesh: %s", s->geo.error[0] ? s->geo.error : "no memory");
+		snprintf(env->reason, sizeof env->reason, "bump: the mesh: %s",
+		         s->geo.error[0] ? s->geo.error : "no memory");
 		release(s);
 		return TB_ERROR;
 	}
@@ -601,7 +397,7 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	 * torus's tube 2 pi 0.4 / 2 (around its ring it varies with the tube's
 	 * angle: the mapping is not conformal, as a real asset's is not) */
 	s->lambda = s->mesh == MESH_PLANE ? 1.0f : (float)(2 * PI * 0.4 / 2);
-	const char *paths[3] = { env->base_map_path, env->normal_map_path, env->height_map_path };
+	const char *paths[3] = {env->base_map_path, env->normal_map_path, env->height_map_path};
 	for (int k = 0; k < 3; k++) {
 		tb_result r = load_map(s, k, paths[k], pot, ysign, scale, env);
 		if (r != TB_OK) {
@@ -611,50 +407,56 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 			return r;
 		}
 	}
-	static const float elev_deg[3] = { 65, 35, 12 }, light_deg[3] = { 55, 25, 8 };
+	static const float elev_deg[3] = {65, 35, 12}, light_deg[3] = {55, 25, 8};
 	/* the plane seen closer the lower the camera, so that it fills the view */
-	static const float plane_dist[3] = { 2.6f, 2.3f, 1.6f };
+	static const float plane_dist[3] = {2.6f, 2.3f, 1.6f};
 	int at = tb_param_enum(p, "camera");
 	float ce = elev_deg[at] * (float)PI / 180, dist = s->mesh == MESH_PLANE ? plane_dist[at] : 3.2f;
-	s->cam = tb_camera_make(&(tb_camera_desc){ .eye = { 0, dist * sinf(ce), dist * cosf(ce) }, .fovy_deg = 45,
-						  .aspect = (float)env->width / (float)env->height, .znear = 0.3f,
-						  .zfar = 10 });
+	s->cam = tb_camera_make(&(tb_camera_desc){.eye = {0, dist * sinf(ce), dist * cosf(ce)},
+	                                          .fovy_deg = 45,
+	                                          .aspect = (float)env->width / (float)env->height,
+	                                          .znear = 0.3f,
+	                                          .zfar = 10});
 	s->light_elev = light_deg[tb_param_enum(p, "light")] * (float)PI / 180;
 	s->light_radius = s->mesh == MESH_PLANE ? 2.0f : 2.6f;
-	uniforms *u = &w->u;
+	tb__bump_uniforms *u = &w->u;
 	memcpy(u->mvp, s->cam.view_proj.m, sizeof u->mvp);
-	memcpy(u->eye, (float[4]){ s->cam.desc.eye.x, s->cam.desc.eye.y, s->cam.desc.eye.z, 1 }, sizeof u->eye);
+	memcpy(u->eye, (float[4]){s->cam.desc.eye.x, s->cam.desc.eye.y, s->cam.desc.eye.z, 1}, sizeof u->eye);
 	float a = (float)tb_param_num(p, "ambient"), d = (float)tb_param_num(p, "diffuse"),
 	      sp = (float)tb_param_num(p, "specular");
-	memcpy(u->ambient, (float[4]){ a, a, a, 0 }, sizeof u->ambient);
-	memcpy(u->diffuse, (float[4]){ d, d, d, 0 }, sizeof u->diffuse);
-	memcpy(u->specular, (float[4]){ sp, sp, sp, (float)tb_param_num(p, "shininess") }, sizeof u->specular);
-	memcpy(u->relief, (float[4]){ scale, (float)ysign, (float)s->maps[UNIT_HEIGHT].w, (float)s->maps[UNIT_HEIGHT].h },
+	memcpy(u->ambient, (float[4]){a, a, a, 0}, sizeof u->ambient);
+	memcpy(u->diffuse, (float[4]){d, d, d, 0}, sizeof u->diffuse);
+	memcpy(u->specular, (float[4]){sp, sp, sp, (float)tb_param_num(p, "shininess")}, sizeof u->specular);
+	memcpy(u->relief,
+	       (float[4]){scale, (float)ysign, (float)s->maps[TB__BUMP_UNIT_HEIGHT].w,
+	                  (float)s->maps[TB__BUMP_UNIT_HEIGHT].h},
 	       sizeof u->relief);
 	place_light(s, 0);
-	s->mip_sampler = tb_sampler_desc_defaults(&(tb_sampler_desc){ .mag_filter = TB_FILTER_LINEAR,
-								      .min_filter = TB_FILTER_LINEAR,
-								      .mip_filter = TB_MIP_LINEAR });
-	s->height_sampler = tb_sampler_desc_defaults(&(tb_sampler_desc){ .mag_filter = TB_FILTER_LINEAR,
-									 .min_filter = TB_FILTER_LINEAR,
-									 .mip_filter = TB_MIP_NONE });
-	memcpy(s->clear, (float[4]){ 0.05f, 0.06f, 0.08f, 1 }, sizeof s->clear);
-	static const char *const defect_defines[] = { "", "#define DEFECT_GREEN_FLIP 1\n",
-						      "#define DEFECT_HANDEDNESS 1\n", "#define DEFECT_WORLD_LIGHT 1\n",
-						      "#define DEFECT_REFLECT_SIGN 1\n", "#define DEFECT_NO_RENORMALIZE 1\n",
-						      "#define DEFECT_DERIV_SCALE 1\n" };
+	s->mip_sampler = tb_sampler_desc_defaults(&(tb_sampler_desc){
+	    .mag_filter = TB_FILTER_LINEAR, .min_filter = TB_FILTER_LINEAR, .mip_filter = TB_MIP_LINEAR});
+	s->height_sampler = tb_sampler_desc_defaults(&(tb_sampler_desc){
+	    .mag_filter = TB_FILTER_LINEAR, .min_filter = TB_FILTER_LINEAR, .mip_filter = TB_MIP_NONE});
+	memcpy(s->clear, (float[4]){0.05f, 0.06f, 0.08f, 1}, sizeof s->clear);
+	static const char *const defect_defines[] = {"",
+	                                             "#define DEFECT_GREEN_FLIP 1\n",
+	                                             "#define DEFECT_HANDEDNESS 1\n",
+	                                             "#define DEFECT_WORLD_LIGHT 1\n",
+	                                             "#define DEFECT_REFLECT_SIGN 1\n",
+	                                             "#define DEFECT_NO_RENORMALIZE 1\n",
+	                                             "#define DEFECT_DERIV_SCALE 1\n"};
 	snprintf(s->defines, sizeof s->defines, "#define RELIEF %d\n#define TAPS %d\n#define STEPS %d\n%s%s", w->relief,
-		 w->taps, w->steps, w->space == SPACE_WORLD ? "#define SPACE_WORLD 1\n" : "", defect_defines[s->defect]);
+	         w->taps, w->steps, w->space == TB__BUMP_WORLD ? "#define SPACE_WORLD 1\n" : "",
+	         defect_defines[s->defect]);
 	int mw = 0, mh = 0;
 	for (int k = 0; k < 3; k++) {
 		mw = s->maps[k].w > mw ? s->maps[k].w : mw;
 		mh = s->maps[k].h > mh ? s->maps[k].h : mh;
 	}
 	const char *user = env->normal_map_path && env->normal_map_path[0]   ? env->normal_map_path
-			   : env->height_map_path && env->height_map_path[0] ? env->height_map_path
-									     : env->base_map_path;
-	env->needs = (tb_requirements){ .texture_width = mw, .texture_height = mh,
-					.texture_name = user && user[0] ? user : NULL };
+	                   : env->height_map_path && env->height_map_path[0] ? env->height_map_path
+	                                                                     : env->base_map_path;
+	env->needs =
+	    (tb_requirements){.texture_width = mw, .texture_height = mh, .texture_name = user && user[0] ? user : NULL};
 	cJSON_AddNumberToObject(env->metrics, "height_lookups", w->heights);
 	*out = s;
 	return TB_OK;
@@ -663,17 +465,20 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 {
 	state *s = sp;
-	tb_program_desc pd = { .technique = "bump", .name = "bump", .depth_test = true,
-			       .cull = s->mesh == MESH_TORUS ? TB_CULL_BACK : TB_CULL_NONE, .defines = s->defines };
+	tb_program_desc pd = {.technique = "bump",
+	                      .name = "bump",
+	                      .depth_test = true,
+	                      .cull = s->mesh == MESH_TORUS ? TB_CULL_BACK : TB_CULL_NONE,
+	                      .defines = s->defines};
 	tb_mesh_layout(&pd, TB_MESH_ATTR_ALL);
 	s->prog = tb_make_program(dev, &pd);
 	if (!s->prog.id)
 		goto fail;
-	static const char *const labels[3] = { "bump base", "bump normal", "bump height" };
+	static const char *const labels[3] = {"bump base", "bump normal", "bump height"};
 	for (int k = 0; k < 3; k++) {
 		map *m = &s->maps[k];
-		s->tex[k] = tb_make_texture(dev, &(tb_texture_desc){ .width = m->w, .height = m->h, .levels = m->levels,
-								      .label = labels[k] });
+		s->tex[k] = tb_make_texture(
+		    dev, &(tb_texture_desc){.width = m->w, .height = m->h, .levels = m->levels, .label = labels[k]});
 		if (!s->tex[k].id)
 			goto fail;
 		for (int l = 0; l < m->levels; l++)
@@ -694,9 +499,12 @@ static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *e
 {
 	state *s = sp;
 	place_light(s, env->time_s);
-	tb_draw_desc d = { .program = s->prog, .uniforms = &s->tw.u, .uniforms_size = sizeof s->tw.u,
-			   .textures = { { s->tex[UNIT_BASE], s->mip_smp }, { s->tex[UNIT_NORMAL], s->mip_smp },
-					 { s->tex[UNIT_HEIGHT], s->height_smp } } };
+	tb_draw_desc d = {.program = s->prog,
+	                  .uniforms = &s->tw.u,
+	                  .uniforms_size = sizeof s->tw.u,
+	                  .textures = {{s->tex[TB__BUMP_UNIT_BASE], s->mip_smp},
+	                               {s->tex[TB__BUMP_UNIT_NORMAL], s->mip_smp},
+	                               {s->tex[TB__BUMP_UNIT_HEIGHT], s->height_smp}}};
 	tb_mesh_gpu_geometry(&s->gpu_mesh, &d);
 	if (!tb_pass_begin(dev, target, s->clear) || !tb_draw(dev, &d) || !tb_pass_end(dev))
 		return tb_case_device_failure(env, dev, "bump");
@@ -708,14 +516,20 @@ static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
 	state *s = sp;
 	place_light(s, env->time_s);
 	tb_ref_clear(ref, s->clear);
-	static const tb_ref_vs_fn vs[2] = { vs_tangent, vs_world };
-	bool lit_by_map = s->tw.relief >= R_NORMAL_MAP;
-	tb_ref_draw_desc d = { .vs = s->tw.relief == R_NONE_VERTEX ? vs_vertex : vs[s->tw.space], .fs = fs,
-			       .fs_interval = lit_by_map ? fs_interval : NULL, .uniforms = &s->tw,
-			       .varyings = s->tw.relief == R_NONE_VERTEX ? 4 : s->tw.space == SPACE_WORLD ? 12 : 8,
-			       .depth_test = true, .cull = s->mesh == MESH_TORUS ? TB_CULL_BACK : TB_CULL_NONE,
-			       .textures = { &s->maps[UNIT_BASE].ref, &s->maps[UNIT_NORMAL].ref, &s->maps[UNIT_HEIGHT].ref },
-			       .samplers = { s->mip_sampler, s->mip_sampler, s->height_sampler } };
+	static const tb_ref_vs_fn vs[2] = {tb__bump_vs_tangent, tb__bump_vs_world};
+	bool lit_by_map = s->tw.relief >= TB__BUMP_NORMAL_MAP;
+	tb_ref_draw_desc d = {.vs = s->tw.relief == TB__BUMP_NONE_VERTEX ? tb__bump_vs_vertex : vs[s->tw.space],
+	                      .fs = tb__bump_fs,
+	                      .fs_interval = lit_by_map ? tb__bump_fs_interval : NULL,
+	                      .uniforms = &s->tw,
+	                      .varyings = s->tw.relief == TB__BUMP_NONE_VERTEX ? TB__BUMP_VARYINGS_VERTEX
+	                                  : s->tw.space == TB__BUMP_WORLD      ? TB__BUMP_VARYINGS_WORLD
+	                                                                       : TB__BUMP_VARYINGS_TANGENT,
+	                      .depth_test = true,
+	                      .cull = s->mesh == MESH_TORUS ? TB_CULL_BACK : TB_CULL_NONE,
+	                      .textures = {&s->maps[TB__BUMP_UNIT_BASE].ref, &s->maps[TB__BUMP_UNIT_NORMAL].ref,
+	                                   &s->maps[TB__BUMP_UNIT_HEIGHT].ref},
+	                      .samplers = {s->mip_sampler, s->mip_sampler, s->height_sampler}};
 	tb_mesh_ref_geometry(&s->geo, &d);
 	if (!tb_ref_draw(ref, &d)) {
 		snprintf(env->reason, sizeof env->reason, "bump: the reference rejected the draw: %s", ref->error);
@@ -746,15 +560,14 @@ static void user_height(const void *ctx, double u, double v, double *h, double *
 	*du = *dv = 0; /* the ray caster takes its normal from the implicit function */
 }
 
-static void ideal_shade(const void *ctx, const double p[3], const double n[3], double st_s, double st_t,
-			double rgb[3])
+static void ideal_shade(const void *ctx, const double p[3], const double n[3], double st_s, double st_t, double rgb[3])
 {
 	const state *s = ((const ideal_ctx *)ctx)->s;
-	const uniforms *u = &s->tw.u;
-	const map *bm = &s->maps[UNIT_BASE];
+	const tb__bump_uniforms *u = &s->tw.u;
+	const map *bm = &s->maps[TB__BUMP_UNIT_BASE];
 	float base[4];
 	tb_ref_filter_level(&bm->ref.image[0][0], &s->mip_sampler, TB_FILTER_LINEAR, (float)(st_s * bm->w),
-			    (float)(st_t * bm->h), base);
+	                    (float)(st_t * bm->h), base);
 	double l[3], e[3], ll = 0, el = 0;
 	for (int c = 0; c < 3; c++) {
 		l[c] = u->light[c] - p[c];
@@ -780,20 +593,25 @@ static tb_result ideal(void *sp, uint8_t *out, const char **method, tb_case_env 
 {
 	state *s = sp;
 	place_light(s, env->time_s);
-	const map *hm = &s->maps[UNIT_HEIGHT];
-	tb_relief_surface surf = { .shape = s->mesh == MESH_PLANE ? TB_RELIEF_PLANE : TB_RELIEF_TORUS, .radius = 1,
-				   .minor = 0.4, .repeat = { 5, 2 }, .depth = s->tw.u.relief[0] * s->lambda,
-				   .height = hm->user ? user_height : NULL, .height_ctx = hm };
+	const map *hm = &s->maps[TB__BUMP_UNIT_HEIGHT];
+	tb_relief_surface surf = {.shape = s->mesh == MESH_PLANE ? TB_RELIEF_PLANE : TB_RELIEF_TORUS,
+	                          .radius = 1,
+	                          .minor = 0.4,
+	                          .repeat = {5, 2},
+	                          .depth = s->tw.u.relief[0] * s->lambda,
+	                          .height = hm->user ? user_height : NULL,
+	                          .height_ctx = hm};
 	tb_mat4 inv = tb_mat4_inverse(s->cam.view_proj);
-	*method = hm->user ? "ray-cast true surface: the mesh displaced by the user's height map (bilinear), exact "
-			     "normals, the same Phong, 3x3 rays a pixel"
-			   : "ray-cast true surface: the mesh displaced by the built-in height field, exact normals, the "
-			     "same Phong, 3x3 rays a pixel";
-	ideal_ctx ctx = { s };
+	*method = hm->user
+	              ? "ray-cast true surface: the mesh displaced by the user's height map (bilinear), exact "
+	                "normals, the same Phong, 3x3 rays a pixel"
+	              : "ray-cast true surface: the mesh displaced by the built-in height field, exact normals, the "
+	                "same Phong, 3x3 rays a pixel";
+	ideal_ctx ctx = {s};
 	return tb_relief_ideal(&surf, inv.m, ideal_shade, &ctx, s->clear, env->width, env->height, IDEAL_RAYS, out,
-			       env->reason, sizeof env->reason)
-		       ? TB_OK
-		       : TB_ERROR;
+	                       env->reason, sizeof env->reason)
+	           ? TB_OK
+	           : TB_ERROR;
 }
 
 static void destroy(void *sp, tb_device *dev)
@@ -808,18 +626,19 @@ static void destroy(void *sp, tb_device *dev)
 }
 
 const tb_technique tb_technique_bump = {
-	.name = "bump",
-	.summary = "bump mapping: normal maps, height maps, parallax and parallax occlusion under a moving Phong light",
-	.options = options,
-	.option_count = sizeof options / sizeof options[0],
-	.cases = cases,
-	.full_cases = full,
-	.check = check,
-	.prepare = prepare,
-	.create = create,
-	.draw = draw,
-	.reference = reference,
-	.ideal = ideal,
-	.destroy = destroy,
-	.release = release,
+    .name = "bump",
+    .summary = "bump mapping: normal maps, height maps, parallax and parallax occlusion under a moving Phong light",
+    .options = options,
+    .option_count = sizeof options / sizeof options[0],
+    .cases = cases,
+    .full_cases = full,
+    .animated = true, /* the light moves with the frame: the ideal is the verified frame's */
+    .check = check,
+    .prepare = prepare,
+    .create = create,
+    .draw = draw,
+    .reference = reference,
+    .ideal = ideal,
+    .destroy = destroy,
+    .release = release,
 };

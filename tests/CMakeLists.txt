@@ -166,3 +166,10 @@ set_tests_properties(cem_static PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 # quality, SEM's view dependence measured, the factor-2 slip planted.
 add_test(NAME sem COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sem.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/sem)
 set_tests_properties(sem PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# Bump mapping (issue 10): the default cases with their quality against
+# the ray-cast true surface, world space against tangent space, the six
+# planted shading faults, the shipped maps as user maps, bad map files.
+add_test(NAME bump COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bump.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/bump
+  ${TB_ASSET_DIR})
+set_tests_properties(bump PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -4,16 +4,16 @@
 
 #include <math.h>
 
-#define ROWS 4            /* brick rows per tile (along v) */
-#define COLS 2            /* bricks per row (along u) */
-#define MORTAR 0.012      /* half the mortar's width, texture units */
-#define BEVEL 0.02        /* the bevel's width */
+#define ROWS 4       /* brick rows per tile (along v) */
+#define COLS 2       /* bricks per row (along u) */
+#define MORTAR 0.012 /* half the mortar's width, texture units */
+#define BEVEL 0.02   /* the bevel's width */
 #define BUMP_RADIUS 0.06
 #define BUMP_HEIGHT (1.0 - TB_RELIEF_BRICK)
-#define SUB 4             /* points per texel side the maps average */
+#define SUB 4 /* points per texel side the maps average */
 
 /* Brick centres that carry a round bump (row, column). */
-static const int bumps[][2] = { { 0, 0 }, { 1, 1 }, { 2, 0 }, { 3, 1 } };
+static const int bumps[][2] = {{0, 0}, {1, 1}, {2, 0}, {3, 1}};
 
 /* The brick under (u, v): its row and column (wrapped) and the distances
  * to its nearest vertical and horizontal joint, with their derivatives
@@ -85,9 +85,9 @@ void tb_relief_base(double u, double v, double rgb[3])
 	/* each brick its own shade of red-brown, from a small hash of its place */
 	unsigned k = (unsigned)(b.row * 7 + b.col * 3) * 2654435761u;
 	double shade = 0.8 + 0.2 * (double)(k >> 24) / 255.0;
-	double brick_rgb[3] = { 0.72 * shade, 0.34 * shade, 0.24 * shade };
+	double brick_rgb[3] = {0.72 * shade, 0.34 * shade, 0.24 * shade};
 	double grain = 0.06 * sin(40.0 * u + 7.0 * sin(23.0 * v)) * sin(31.0 * v);
-	static const double mortar[3] = { 0.66, 0.64, 0.6 };
+	static const double mortar[3] = {0.66, 0.64, 0.6};
 	for (int c = 0; c < 3; c++)
 		rgb[c] = mortar[c] + on * (brick_rgb[c] + grain - mortar[c]);
 }
@@ -101,11 +101,11 @@ static uint8_t unorm8(double x)
 /* Calls fn at SUB x SUB points of texel (i, j) and writes the average of
  * its first three outputs as the texel. */
 static void bake(int n, uint8_t *rgba, void (*fn)(double u, double v, const double *arg, double out[3]),
-		 const double *arg)
+                 const double *arg)
 {
 	for (int j = 0; j < n; j++)
 		for (int i = 0; i < n; i++) {
-			double sum[3] = { 0, 0, 0 }, o[3];
+			double sum[3] = {0, 0, 0}, o[3];
 			for (int y = 0; y < SUB; y++)
 				for (int x = 0; x < SUB; x++) {
 					fn((i + (x + 0.5) / SUB) / n, (j + (y + 0.5) / SUB) / n, arg, o);
@@ -132,7 +132,7 @@ static void normal_fn(double u, double v, const double *arg, double out[3])
 {
 	double h, du, dv;
 	tb_relief_height(u, v, &h, &du, &dv);
-	double n[3] = { -arg[0] * du, -arg[0] * dv * arg[1], 1 };
+	double n[3] = {-arg[0] * du, -arg[0] * dv * arg[1], 1};
 	double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
 	for (int c = 0; c < 3; c++)
 		out[c] = (n[c] / len + 1) / 2;
@@ -151,7 +151,7 @@ void tb_relief_bake_height(int n, uint8_t *rgba)
 
 void tb_relief_bake_normal(int n, double scale, int ysign, uint8_t *rgba)
 {
-	double arg[2] = { scale, ysign < 0 ? -1 : 1 };
+	double arg[2] = {scale, ysign < 0 ? -1 : 1};
 	bake(n, rgba, normal_fn, arg);
 }
 

@@ -114,7 +114,7 @@ static void normal_at(const tb_relief_surface *sf, const double p[3], double n[3
 	const double e = 1e-5;
 	double len = 0;
 	for (int c = 0; c < 3; c++) {
-		double a[3] = { p[0], p[1], p[2] }, b[3] = { p[0], p[1], p[2] };
+		double a[3] = {p[0], p[1], p[2]}, b[3] = {p[0], p[1], p[2]};
 		a[c] += e;
 		b[c] -= e;
 		n[c] = (implicit(sf, a) - implicit(sf, b)) / (2 * e);
@@ -136,8 +136,8 @@ static void unproject(const float m[16], double x, double y, double z, double ou
 }
 
 bool tb_relief_ideal(const tb_relief_surface *surf, const float inv_view_proj[16], tb_relief_shade_fn shade,
-		     const void *ctx, const float clear[4], int width, int height, int ss, uint8_t *out, char *err,
-		     size_t errlen)
+                     const void *ctx, const float clear[4], int width, int height, int ss, uint8_t *out, char *err,
+                     size_t errlen)
 {
 	if (width <= 0 || height <= 0 || ss <= 0) {
 		snprintf(err, errlen, "relief ideal: bad size %dx%d, %d rays a side", width, height, ss);
@@ -145,10 +145,11 @@ bool tb_relief_ideal(const tb_relief_surface *surf, const float inv_view_proj[16
 	}
 	for (int y = 0; y < height; y++)
 		for (int x = 0; x < width; x++) {
-			double sum[3] = { 0, 0, 0 };
+			double sum[3] = {0, 0, 0};
 			for (int j = 0; j < ss; j++)
 				for (int i = 0; i < ss; i++) {
-					double nx = 2 * (x + (i + 0.5) / ss) / width - 1, ny = 2 * (y + (j + 0.5) / ss) / height - 1;
+					double nx = 2 * (x + (i + 0.5) / ss) / width - 1,
+					       ny = 2 * (y + (j + 0.5) / ss) / height - 1;
 					double o[3], f[3], d[3], len = 0, t, p[3], n[3], s, tt, rgb[3];
 					unproject(inv_view_proj, nx, ny, -1, o);
 					unproject(inv_view_proj, nx, ny, 1, f);
@@ -162,7 +163,8 @@ bool tb_relief_ideal(const tb_relief_surface *surf, const float inv_view_proj[16
 					bool hit = trace(surf, o, d, len, &t);
 					if (hit) {
 						at(o, d, t, p);
-						hit = surf->shape != TB_RELIEF_PLANE || (fabs(p[0]) <= 1 && fabs(p[2]) <= 1);
+						hit = surf->shape != TB_RELIEF_PLANE ||
+						      (fabs(p[0]) <= 1 && fabs(p[2]) <= 1);
 					}
 					if (!hit) {
 						for (int c = 0; c < 3; c++)

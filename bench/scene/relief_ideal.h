@@ -40,14 +40,14 @@ typedef struct tb_relief_surface {
 	 * TB_RELIEF_TORUS: tb_mesh_torus's ring (radius, minor, repeat). */
 	double radius, minor;
 	double repeat[2];
-	double depth;                /* world units below the mesh where h = 0 */
-	tb_relief_height_fn height;  /* NULL: tb_relief_height */
+	double depth;               /* world units below the mesh where h = 0 */
+	tb_relief_height_fn height; /* NULL: tb_relief_height */
 	const void *height_ctx;
 } tb_relief_surface;
 
 /* Colour of a hit: world point p, unit normal n, texture coordinate. */
 typedef void (*tb_relief_shade_fn)(const void *ctx, const double p[3], const double n[3], double s, double t,
-				   double rgb[3]);
+                                   double rgb[3]);
 
 /* The plane's texture coordinate at x, z (the mirrored mapping). */
 void tb_relief_plane_st(double x, double z, double *s, double *t);
@@ -55,7 +55,7 @@ void tb_relief_plane_st(double x, double z, double *s, double *t);
 /* ss x ss rays a pixel through the inverse of the view-projection matrix
  * (column-major); misses take clear. False with err when out of memory. */
 bool tb_relief_ideal(const tb_relief_surface *surf, const float inv_view_proj[16], tb_relief_shade_fn shade,
-		     const void *ctx, const float clear[4], int width, int height, int ss, uint8_t *out, char *err,
-		     size_t errlen);
+                     const void *ctx, const float clear[4], int width, int height, int ss, uint8_t *out, char *err,
+                     size_t errlen);
 
 #endif
