@@ -19,6 +19,10 @@
  * controls (never in the default suite): two faces swapped, one face upside
  * down, R left in eye space, seamless filtering off while it is asked for
  * (GL only: Vulkan cannot switch it off, the case is NOT_SUPPORTED there).
+ * variant=fixed (gl:compat only) draws the cube alone through the
+ * fixed-function stage: GL_REFLECTION_MAP generates R per vertex in eye
+ * space and the texture matrix (the inverse view rotation) takes it to
+ * world space; its eye_space_r fault leaves the texture matrix out.
  */
 #include "bench/scene/scene.h"
 #include "bench/ref/ref.h"
@@ -33,6 +37,7 @@
 enum { F_NEAREST, F_LINEAR, F_TRILINEAR };
 enum { SEAMLESS_OFF, SEAMLESS_ON };
 enum { DEFECT_NONE, DEFECT_SWAP_FACES, DEFECT_FLIP_FACE, DEFECT_EYE_SPACE_R, DEFECT_NO_SEAMLESS };
+enum { SHADER, FIXED };
 
 static const tb_option options[] = {
 	TB_OPTION_OBJECT,
@@ -47,6 +52,11 @@ static const tb_option options[] = {
 	  .help = "seamless cube filtering (GL's switch; Vulkan is always seamless)" },
 	TB_OPTION_MIX,
 	TB_OPTION_BIAS,
+	{ .name = "variant", .def = "shader", .allowed = "shader|fixed", .map = TB_MAP(SHADER, FIXED),
+	  .omit_default = true, .case_prefix = "",
+	  .help = "GLSL, or fixed-function GL_REFLECTION_MAP texture generation with the inverse view rotation "
+		  "as texture matrix (gl:compat only): the cube alone (texture environment REPLACE), so it needs "
+		  "mix=1, bias=0 and defect=none (or eye_space_r: the texture matrix left out)" },
 	{ .name = "defect", .def = "none", .allowed = "none|swap_faces|flip_face|eye_space_r|no_seamless",
 	  .map = TB_MAP(DEFECT_NONE, DEFECT_SWAP_FACES, DEFECT_FLIP_FACE, DEFECT_EYE_SPACE_R, DEFECT_NO_SEAMLESS),
 	  .omit_default = true, .case_prefix = "defect_",
@@ -62,6 +72,7 @@ static const char *const cases[] = {
 	"object=sphere:view=side:filter=trilinear:bias=1.5",
 	"object=torus:view=above",
 	"object=sphere:seamless=off:size=16",
+	"object=sphere:mix=1:variant=fixed",
 	NULL,
 };
 
@@ -72,6 +83,7 @@ static const char *const full[] = {
 	"object=sphere:filter=trilinear:size=1024",
 	"object=sphere:filter=trilinear:bias=-2|-1|1|2|3",
 	"object=sphere|torus:filter=linear|trilinear:seamless=off:size=16|64",
+	"object=*:view=*:filter=*:mix=1:variant=fixed",
 	NULL,
 };
 
@@ -87,11 +99,29 @@ typedef struct state {
 	uint8_t *faces[6];         /* level 0 of each face, n x n */
 	tb_mip_cube cube;          /* the chain the device gets and the reference samples */
 	tb_sampler_desc cube_sampler;
+	bool fixed;                /* variant=fixed: GL_REFLECTION_MAP on gl:compat */
+	float tex_matrix[16];      /* its texture matrix: eye-space R to world space */
 	/* GPU side */
 	tb_reflector_gpu gpu;      /* base texture, mesh, program */
 	tb_texture cube_tex;
 	tb_sampler cube_smp;
 } state;
+
+/* The fixed-function stage draws one texture, REPLACE, no shader bias. */
+static bool check(const tb_params *p, char *err, size_t errlen)
+{
+	if (tb_param_enum(p, "variant") != FIXED)
+		return true;
+	int defect = tb_param_enum(p, "defect");
+	if (tb_param_num(p, "mix") != 1 || tb_param_num(p, "bias") != 0 ||
+	    (defect != DEFECT_NONE && defect != DEFECT_EYE_SPACE_R)) {
+		snprintf(err, errlen, "cem_static: variant=fixed draws the cube alone (expected mix=1, bias=0, "
+			 "defect=none or eye_space_r; got mix=%s, bias=%s, defect=%s)", tb_param_text(p, "mix"), tb_param_text(p, "bias"),
+			 tb_param_text(p, "defect"));
+		return false;
+	}
+	return true;
+}
 
 static void release(void *sp)
 {
@@ -185,6 +215,9 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 		return res;
 	}
 	s->u = tb_reflector_cube_uniforms_make(&s->sc, bias);
+	s->fixed = tb_param_enum(p, "variant") == FIXED;
+	memcpy(s->tex_matrix, s->sc.cam.inv_view.m, sizeof s->tex_matrix);
+	s->tex_matrix[12] = s->tex_matrix[13] = s->tex_matrix[14] = 0; /* the rotation alone */
 	tb_filter fl = filter == F_NEAREST ? TB_FILTER_NEAREST : TB_FILTER_LINEAR;
 	s->cube_sampler = tb_sampler_desc_defaults(&(tb_sampler_desc){
 		.mag_filter = fl, .min_filter = fl, .mip_filter = filter == F_TRILINEAR ? TB_MIP_LINEAR : TB_MIP_NONE,
@@ -193,7 +226,7 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	env->needs = (tb_requirements){ .texture_width = TB_REFLECTOR_BASE, .texture_height = TB_REFLECTOR_BASE,
 					.cube_size = s->n,
 					.texture_name = s->user ? env->cube_faces_pattern : NULL,
-					.seamless_cube = s->seamless, .lod_bias = bias };
+					.seamless_cube = s->seamless, .lod_bias = bias, .fixed_function = s->fixed };
 	cJSON_AddNumberToObject(env->metrics, "face_size", s->n);
 	cJSON_AddBoolToObject(env->metrics, "user_faces", s->user);
 	*out = s;
@@ -234,6 +267,9 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 	}
 	static const char *const defines[] = { NULL, NULL, NULL, "#define DEFECT_EYE_SPACE_R 1\n", NULL };
 	tb_program_desc pd = tb_reflector_cube_program(defines[s->defect]);
+	if (s->fixed) /* the cube on unit 0, GL_REFLECTION_MAP on s, t and r */
+		pd.fixed = (tb_fixed_desc){ .enabled = true, .texenv = TB_TEXENV_REPLACE,
+					    .texgen = TB_TEXGEN_REFLECTION_MAP };
 	s->cube_tex = tb_make_texture(dev, &(tb_texture_desc){ .type = TB_TEXTURE_CUBE, .width = s->n, .height = s->n,
 								.levels = s->levels, .label = "cem_static cube" });
 	if (!tb_reflector_gpu_create(&s->gpu, &s->sc, dev, &pd) || !s->cube_tex.id)
@@ -272,9 +308,44 @@ static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *e
 	state *s = sp;
 	tb_draw_desc d = { .uniforms = &s->u, .uniforms_size = sizeof s->u,
 			   .textures = { [1] = { s->cube_tex, s->cube_smp } } };
+	if (s->fixed) { /* one unit: the cube alone, R generated in eye space, the texture matrix to world */
+		d.textures[0] = d.textures[1];
+		d.textures[1] = (tb_binding){ 0 };
+		memcpy(d.ff_modelview, s->sc.cam.view.m, sizeof d.ff_modelview);
+		memcpy(d.ff_projection, s->sc.cam.proj.m, sizeof d.ff_projection);
+		if (s->defect != DEFECT_EYE_SPACE_R) /* the planted fault: R left in eye space */
+			memcpy(d.ff_texture, s->tex_matrix, sizeof d.ff_texture);
+	}
 	if (!tb_reflector_gpu_draw(&s->gpu, &s->sc, dev, target, &d))
 		return tb_case_device_failure(env, dev, "cem_static");
 	return TB_OK;
+}
+
+/* C twins of the fixed-function stage's variant=fixed (GL compatibility
+ * 2.12.4, GL_REFLECTION_MAP): per vertex, u the unit eye-space position,
+ * n the eye-space normal (the view is a rotation and a translation, the
+ * mesh's normals unit: no GL_NORMALIZE needed), r = u - 2 n (n . u), then
+ * the texture matrix (the inverse view rotation) takes r to world space;
+ * (s, t, r) interpolated; REPLACE with the cube's texel. */
+static void fixed_vs(const void *sp, const float *v, tb_ref_vertex_out *out)
+{
+	const state *s = sp;
+	tb_mat4_apply(s->sc.cam.view_proj, &v[TB_MESH_POSITION], 1, out->clip);
+	float pe[4], u[3], n[3], r[3], rw[4];
+	tb_mat4_apply(s->sc.cam.view, &v[TB_MESH_POSITION], 1, pe);
+	tb_vec3_store(tb_vec3_normalize(tb_vec3_load(pe)), u);
+	tb_vec3_store(tb_mat3_apply(tb_mat3_from_mat4(s->sc.cam.view), tb_vec3_load(&v[TB_MESH_NORMAL])), n);
+	tb_ref_reflect(u, n, r);
+	tb_mat4 tm;
+	memcpy(tm.m, s->tex_matrix, sizeof tm.m);
+	tb_mat4_apply(tm, r, 0, rw);
+	memcpy(out->var, rw, 3 * sizeof(float));
+}
+
+static void fixed_fs(const void *sp, tb_ref_frag *f, float out[4])
+{
+	(void)sp;
+	tb_ref_texture_cube(f, 0, f->var, 0, out);
 }
 
 static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
@@ -284,6 +355,15 @@ static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
 		return TB_ERROR;
 	tb_ref_clear(ref, s->sc.clear);
 	tb_ref_draw_desc d = tb_reflector_cube_ref_draw(&s->sc, &s->u, &s->cube.tex, s->cube_sampler);
+	if (s->fixed) {
+		d.vs = fixed_vs;
+		d.fs = fixed_fs;
+		d.uniforms = s;
+		d.varyings = 3;
+		d.textures[0] = &s->cube.tex;
+		d.textures[1] = NULL;
+		d.samplers[0] = s->cube_sampler;
+	}
 	if (!tb_ref_draw(ref, &d)) {
 		snprintf(env->reason, sizeof env->reason, "cem_static: the reference rejected the draw: %s", ref->error);
 		return TB_ERROR;
@@ -320,6 +400,7 @@ const tb_technique tb_technique_cem_static = {
 	.option_count = sizeof options / sizeof options[0],
 	.cases = cases,
 	.full_cases = full,
+	.check = check,
 	.prepare = prepare,
 	.create = create,
 	.draw = draw,

@@ -11,7 +11,9 @@
 #   FAILs its case with a message naming the file and what was expected
 #   (a missing face, a face not square, faces of different sizes, a size
 #   not a power of two under pot=require, a pattern without {face}), and
-#   the run goes on.
+#   the run goes on;
+# - variant=fixed on gl:compat (GL_REFLECTION_MAP, the texture matrix taking
+#   R to world space) passes, and FAILs with the texture matrix left out.
 # Exit 77 (skip) when neither backend starts.
 set -u
 tb=$1
@@ -34,6 +36,10 @@ run nonsquare --cube-faces "$assets/cube/nonsquare_{face}.png" cem_static:object
 run mixed --cube-faces "$assets/cube/mixed_{face}.png" cem_static:object=sphere
 run npot --cube-faces "$assets/cube/npot_{face}.png" cem_static:object=sphere:pot=require
 run nopattern --cube-faces "$assets/cube/good.png" cem_static:object=sphere
+"$tb" run --backend gl:compat --frames 2 --warmup 1 --trials 1 --quiet --out "$out/fixed" \
+	cem_static:object=sphere:mix=1:variant=fixed cem_static:object=torus:view=side:filter=trilinear:mix=1:variant=fixed \
+	cem_static:object=torus:view=side:mix=1:variant=fixed:defect=eye_space_r >"$out.fixed.log" 2>&1
+echo "texbench fixed: exit status $?"
 python3 - "$out" "$assets" <<'PY'
 import json, sys
 out, assets = sys.argv[1], sys.argv[2]
@@ -52,6 +58,10 @@ def check(ok, msg):
 check(sorted(started) == ["gl", "vk"], "gl and vk start (%s)" % started)
 for c in d["cases"]:
     name = "%s %s" % (c["backend"], c["case"])
+    if c["params"]["variant"] == "fixed":
+        check(c["status"] == "NOT_SUPPORTED" and "fixed-function" in c["reason"],
+              name + ": NOT_SUPPORTED without the fixed-function stage")
+        continue
     if "seamless_off" in c["case"] and c["backend"] == "vk":
         check(c["status"] == "NOT_SUPPORTED" and "seamless" in c["reason"], name + ": NOT_SUPPORTED on vk")
         continue
@@ -83,6 +93,14 @@ for name, needle in want.items():
     check(len(cs) == 2 and all(c["status"] == "FAIL" and needle in c["reason"] and what[name] in c["reason"]
                                for c in cs),
           "bad set %s: FAIL naming %s (%s)" % (name, needle, [c["reason"] for c in cs][:1]))
+fx = load("fixed")
+if [b for b in fx["backends"] if b["started"]]:
+    for c in fx["cases"]:
+        want_fail = "defect" in c["case"]
+        check(c["status"] == "FAIL" if want_fail else c["status"] in ("PASS", "QUALITY_WARNING"),
+              "fixed-function (GL_REFLECTION_MAP and the texture matrix) %s: %s %s" % (c["case"], c["status"], c["reason"]))
+else:
+    print("note: gl:compat did not start; the fixed-function variant is not checked")
 print("cem_static: %d problems" % len(bad))
 sys.exit(1 if bad else 0)
 PY

@@ -87,6 +87,7 @@ static const char *const default_names[] = {
 	"cem_static.sphere.view_side.size128.trilinear.bias_1p5",
 	"cem_static.torus.view_above.size128.linear",
 	"cem_static.sphere.size16.linear.seamless_off",
+	"cem_static.sphere.size128.linear.mix1.fixed",
 	"cem_dynamic.sphere.face256.linear.cost_on",
 	"cem_dynamic.torus.view_above.face128.trilinear",
 	"cem_dynamic.sphere.view_side.face128.one_face_per_frame.linear",
@@ -102,8 +103,8 @@ static const char *const default_names[] = {
 	"bump.plane.parallax.cam_grazing",
 	"bump.plane.parallax_occlusion.cam_grazing",
 };
-#define FULL_COUNT 585
-#define FULL_HASH 0x89d043d91ed02025u /* FNV-1a 64 of the names in order, each followed by '\n' */
+#define FULL_COUNT 588
+#define FULL_HASH 0x9b3b08607c9d0c3bu /* FNV-1a 64 of the names in order, each followed by '\n' */
 
 static uint64_t fnv1a(uint64_t h, const char *s)
 {

@@ -1319,7 +1319,7 @@ static bool draw_fixed(tb_device *dev, const tb__draw_call *d, const gl_program 
 	/* Unit 0: the texture, environment and coordinate generation. */
 	glActiveTexture(GL_TEXTURE0);
 	glMatrixMode(GL_TEXTURE);
-	glLoadIdentity();
+	glLoadMatrixf(matrix_or_identity(d->ff_texture));
 	glMatrixMode(GL_MODELVIEW);
 	glDisable(GL_TEXTURE_2D);
 	glDisable(GL_TEXTURE_CUBE_MAP);

@@ -1269,6 +1269,7 @@ bool tb_draw(tb_device *dev, const tb_draw_desc *desc)
 		.block_size = p->block_size,
 		.ff_modelview = desc->ff_modelview,
 		.ff_projection = desc->ff_projection,
+		.ff_texture = desc->ff_texture,
 	};
 	for (int i = 0; i < TB_MAX_TEXTURES; i++)
 		if (!check_binding(dev, desc, prog, i, &call.textures[i]))

@@ -118,8 +118,8 @@ typedef enum {
 
 /* With enabled, a program has no shaders: vertex attributes follow the
  * fixed-function convention (location 0 position, 1 texture coordinate,
- * 2 colour RGBA, 3 normal), the draw's ff_modelview / ff_projection are the
- * matrices (all zero means identity), texture unit 0 is textures[0] (the
+ * 2 colour RGBA, 3 normal), the draw's ff_modelview / ff_projection /
+ * ff_texture are the matrices (all zero means identity), texture unit 0 is textures[0] (the
  * others must be empty), lighting is off, uniforms are ignored. */
 typedef struct tb_fixed_desc {
 	bool enabled;
@@ -213,6 +213,8 @@ typedef struct tb_draw_desc {
 	size_t uniforms_size;  /* at most the program's block; the rest of the block reads 0 */
 	tb_binding textures[TB_MAX_TEXTURES]; /* binding 1 + i */
 	float ff_modelview[16], ff_projection[16]; /* fixed-function programs only */
+	float ff_texture[16];  /* fixed function: unit 0's texture matrix (all zero: identity), applied to
+				* the generated or given coordinates (e.g. eye-space reflection vectors to world) */
 	tb_level_range levels[TB_MAX_TEXTURES]; /* the levels textures[i] samples; zero: all */
 } tb_draw_desc;
 

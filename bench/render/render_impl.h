@@ -41,7 +41,7 @@ typedef struct tb__draw_call {
 	size_t uniforms_size;
 	size_t block_size; /* the program's uniform block (std140, rounded up to 16 bytes); 0: none */
 	tb__draw_binding textures[TB_MAX_TEXTURES]; /* binding 1 + i */
-	const float *ff_modelview, *ff_projection;  /* fixed-function programs only */
+	const float *ff_modelview, *ff_projection, *ff_texture; /* fixed-function programs only */
 } tb__draw_call;
 
 /* A checked render target: texture is the backend's id (0: the target owns
