@@ -8,8 +8,9 @@
  * grooves, round bumps); the built-in maps are made from it here the way
  * bench/io/mkassets.c makes the shipped ones (assets/bump/), or they are
  * the user's (--normal-map, --height-map, --base-map; a bad file FAILs the
- * case, naming it). Units: base map 1 (trilinear, box mipmaps), normal map
- * 2 (trilinear, box mipmaps of the stored vectors), height map 3 (LINEAR,
+ * case, naming it). Units: base map 1 and normal map 2 (LINEAR on level
+ * 0, or with filter=trilinear over box mipmaps, of the stored vectors for
+ * the normal map), height map 3 (LINEAR,
  * one level: the finite differences are one level-0 texel wide; red only,
  * green and blue cleared so that a tap's colour range is one channel).
  * The plane is mirrored at x = 0 (s runs backwards on x > 0, tangent w =
@@ -52,6 +53,7 @@
 
 enum { MESH_TORUS, MESH_PLANE };
 enum { AT_HIGH, AT_LOW, AT_GRAZING };
+enum { FILTER_LINEAR, FILTER_TRILINEAR };
 enum {
 	DEFECT_NONE,
 	DEFECT_GREEN_FLIP,
@@ -160,6 +162,16 @@ static const tb_option options[] = {
      .help = "a fault planted in the GLSL only (negative controls): the green channel flipped, the tangent's "
              "handedness ignored, the light vector left in world space, reflect(L, N), the normal not "
              "renormalised, the height difference not scaled by the map's size"},
+    {.name = "filter",
+     .def = "linear",
+     .allowed = "linear|trilinear",
+     .map = TB_MAP(FILTER_LINEAR, FILTER_TRILINEAR),
+     .omit_default = true,
+     .case_prefix = "",
+     .help = "the base and normal maps: LINEAR on level 0 (every relief alike, against a supersampled ideal), "
+             "or LINEAR_MIPMAP_LINEAR over box mipmaps (not with parallax_occlusion: its march moves the "
+             "coordinate discontinuously between the pixels of a quad, so the derivatives and the LOD are "
+             "not the surface's there and no two conformant devices agree; that needs textureGrad)"},
     TB_OPTION_POT,
 };
 
@@ -175,12 +187,17 @@ static const char *const cases[] = {
 };
 
 static const char *const full[] = {
-    "mesh=*:relief=*:camera=high|grazing",
-    "mesh=torus:relief=normal_map|parallax_occlusion:light=*:shininess=8|128",
-    "mesh=plane:relief=height_map:taps=*",
-    "mesh=plane:relief=parallax_occlusion:camera=grazing:steps=2|3",
-    "mesh=torus:relief=normal_map|height_map|parallax:space=world",
+    /* the relief family at the three views of the plane (where parallax matters) */
+    "mesh=plane:relief=*:camera=high|grazing",
+    "mesh=torus:relief=normal_map|parallax_occlusion:camera=high",
+    /* the document's parameters as sweeps: where each variant breaks */
+    "mesh=torus:relief=normal_map:light=*:shininess=8|128",
+    "mesh=plane:relief=parallax_occlusion:camera=grazing:light=grazing:shininess=8|128",
+    "mesh=plane:relief=height_map:taps=3|sobel",
+    "mesh=plane:relief=parallax_occlusion:camera=grazing:steps=2",
+    "mesh=torus:relief=height_map|parallax:space=world",
     "mesh=plane:relief=normal_map:normal_y=down",
+    "mesh=torus:relief=normal_map|height_map:filter=trilinear",
     NULL,
 };
 
@@ -287,7 +304,8 @@ static bool map_finish(map *m, uint8_t *level0, bool mips)
 }
 
 /* One map: the user's file (TB_BAD_INPUT naming it) or the built-in bake. */
-static tb_result load_map(state *s, int unit, const char *path, bool pot, int ysign, float scale, tb_case_env *env)
+static tb_result load_map(state *s, int unit, const char *path, bool pot, int ysign, float scale, bool mips,
+                          tb_case_env *env)
 {
 	static const char *const names[3] = {"base", "normal", "height"};
 	map *m = &s->maps[unit];
@@ -326,7 +344,7 @@ static tb_result load_map(state *s, int unit, const char *path, bool pot, int ys
 	if (unit == TB__BUMP_UNIT_HEIGHT) /* red only: one channel a tap */
 		for (size_t i = 0; i < (size_t)m->w * (size_t)m->h; i++)
 			px[i * 4 + 1] = px[i * 4 + 2] = 0, px[i * 4 + 3] = 255;
-	return map_finish(m, px, unit != TB__BUMP_UNIT_HEIGHT) ? TB_OK : TB_ERROR;
+	return map_finish(m, px, mips && unit != TB__BUMP_UNIT_HEIGHT) ? TB_OK : TB_ERROR;
 }
 
 /* --- the technique ---------------------------------------------------------- */
@@ -343,6 +361,11 @@ static bool check(const tb_params *p, char *err, size_t errlen)
 		need = "space=tangent and a per-pixel relief";
 	else if (defect == DEFECT_DERIV_SCALE && relief != TB__BUMP_HEIGHT_MAP)
 		need = "relief=height_map";
+	if (!need && relief == TB__BUMP_POM && tb_param_enum(p, "filter") == FILTER_TRILINEAR) {
+		snprintf(err, errlen, "bump: filter=trilinear does not go with relief=parallax_occlusion (its LOD is "
+		                      "undefined where the march changes layer within a quad; see `texbench list`)");
+		return false;
+	}
 	if (need)
 		snprintf(err, errlen, "bump: defect=%s needs %s (relief=%s, space=%s)", tb_param_text(p, "defect"),
 		         need, tb_param_text(p, "relief"), tb_param_text(p, "space"));
@@ -380,7 +403,7 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	                                              : 0;
 	int ysign = tb_param_is(p, "normal_y", "down") ? -1 : 1;
 	float scale = (float)tb_param_num(p, "scale");
-	bool pot = tb_param_enum(p, "pot") == 1;
+	bool pot = tb_param_enum(p, "pot") == 1, trilinear = tb_param_enum(p, "filter") == FILTER_TRILINEAR;
 	bool ok =
 	    s->mesh == MESH_PLANE
 	        ? mirrored_plane(&s->geo)
@@ -399,7 +422,7 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	s->lambda = s->mesh == MESH_PLANE ? 1.0f : (float)(2 * PI * 0.4 / 2);
 	const char *paths[3] = {env->base_map_path, env->normal_map_path, env->height_map_path};
 	for (int k = 0; k < 3; k++) {
-		tb_result r = load_map(s, k, paths[k], pot, ysign, scale, env);
+		tb_result r = load_map(s, k, paths[k], pot, ysign, scale, trilinear, env);
 		if (r != TB_OK) {
 			if (!env->reason[0])
 				snprintf(env->reason, sizeof env->reason, "bump: out of memory for the maps");
@@ -433,7 +456,8 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	       sizeof u->relief);
 	place_light(s, 0);
 	s->mip_sampler = tb_sampler_desc_defaults(&(tb_sampler_desc){
-	    .mag_filter = TB_FILTER_LINEAR, .min_filter = TB_FILTER_LINEAR, .mip_filter = TB_MIP_LINEAR});
+	    .mag_filter = TB_FILTER_LINEAR, .min_filter = TB_FILTER_LINEAR,
+	    .mip_filter = trilinear ? TB_MIP_LINEAR : TB_MIP_NONE});
 	s->height_sampler = tb_sampler_desc_defaults(&(tb_sampler_desc){
 	    .mag_filter = TB_FILTER_LINEAR, .min_filter = TB_FILTER_LINEAR, .mip_filter = TB_MIP_NONE});
 	memcpy(s->clear, (float[4]){0.05f, 0.06f, 0.08f, 1}, sizeof s->clear);

@@ -192,9 +192,20 @@ void tb__bump_fs(const void *up, tb_ref_frag *f, float out[4])
 	phong(u, base, n, fr.l, fr.e, out);
 }
 
-static tb_ival dot_iv(const tb_ival a[3], tb_vec3 v)
+/* How far the device's unit L and E may lie from the twin's, per
+ * component: they come from interpolated, normalised varyings and GLSL
+ * leaves their float error to the implementation. 2^-13 holds llvmpipe's
+ * (measured: one highlight pixel in 65536 at 5/255 with points, none with
+ * this), and it moves R.E by under 4e-4: 1.5/255 of the specular term at
+ * f = 32. The planted faults move the colour by tens of 1/255. */
+#define LIGHT_VECTOR_ERROR (1.0f / 8192)
+
+/* v as intervals of LIGHT_VECTOR_ERROR around it. */
+static void widen(tb_vec3 v, tb_ival out[3])
 {
-	return tb_iv_add(tb_iv_add(tb_iv_scale(a[0], v.x), tb_iv_scale(a[1], v.y)), tb_iv_scale(a[2], v.z));
+	out[0] = tb_iv2(v.x - LIGHT_VECTOR_ERROR, v.x + LIGHT_VECTOR_ERROR);
+	out[1] = tb_iv2(v.y - LIGHT_VECTOR_ERROR, v.y + LIGHT_VECTOR_ERROR);
+	out[2] = tb_iv2(v.z - LIGHT_VECTOR_ERROR, v.z + LIGHT_VECTOR_ERROR);
 }
 
 /* The interval twin of tb__bump_fs for the variants with a normal from a map:
@@ -208,16 +219,23 @@ void tb__bump_fs_interval(const void *up, const float *var, const tb_ival (*lk)[
 	frame fr = frame_of(w, var);
 	tb_ival n[3];
 	if (w->relief == TB__BUMP_HEIGHT_MAP) {
-		tb_ival g[2], k = tb_iv(0.5f);
+		/* Each tap may come back rounded to the texture's 8 bits (llvmpipe
+		 * filters unorm8 textures in 8-bit arithmetic; the rules leave the
+		 * filter's precision to the implementation). The verifier allows
+		 * that at the output, but the differences multiply it by scale times
+		 * the map's size (7.7 by default): a tap is taken to +-1/255. */
+		tb_ival h[4], g[2], k = tb_iv(0.5f);
+		for (int i = 0; i < w->heights && i < 4; i++)
+			h[i] = tb_iv_add(lk[i][0], tb_iv2(-1.0f / 255, 1.0f / 255));
 		if (w->taps == TB__BUMP_TAPS_3) {
-			g[0] = tb_iv_sub(lk[1][0], lk[0][0]);
-			g[1] = tb_iv_sub(lk[2][0], lk[0][0]);
+			g[0] = tb_iv_sub(h[1], h[0]);
+			g[1] = tb_iv_sub(h[2], h[0]);
 		} else if (w->taps == TB__BUMP_TAPS_4) {
-			g[0] = tb_iv_mul(k, tb_iv_sub(lk[0][0], lk[1][0]));
-			g[1] = tb_iv_mul(k, tb_iv_sub(lk[2][0], lk[3][0]));
+			g[0] = tb_iv_mul(k, tb_iv_sub(h[0], h[1]));
+			g[1] = tb_iv_mul(k, tb_iv_sub(h[2], h[3]));
 		} else {
-			g[0] = tb_iv_mul(k, tb_iv_sub(tb_iv_add(lk[0][0], lk[1][0]), tb_iv_add(lk[2][0], lk[3][0])));
-			g[1] = tb_iv_mul(k, tb_iv_sub(tb_iv_add(lk[0][0], lk[2][0]), tb_iv_add(lk[1][0], lk[3][0])));
+			g[0] = tb_iv_mul(k, tb_iv_sub(tb_iv_add(h[0], h[1]), tb_iv_add(h[2], h[3])));
+			g[1] = tb_iv_mul(k, tb_iv_sub(tb_iv_add(h[0], h[2]), tb_iv_add(h[1], h[3])));
 		}
 		n[0] = tb_iv_scale(g[0], -u->relief[0] * u->relief[2]);
 		n[1] = tb_iv_scale(g[1], -u->relief[0] * u->relief[3]);
@@ -239,9 +257,12 @@ void tb__bump_fs_interval(const void *up, const float *var, const tb_ival (*lk)[
 		tb_iv_normalize3(m, n);
 	}
 	const tb_ival *base = lk[w->heights];
-	tb_ival nl = dot_iv(n, fr.l), d = tb_iv_max(nl, tb_iv(0));
+	tb_ival l[3], e[3];
+	widen(fr.l, l);
+	widen(fr.e, e);
+	tb_ival nl = tb_iv_dot3(n, l), d = tb_iv_max(nl, tb_iv(0));
 	/* R.E with R = reflect(-L, N) = 2 (N.L) N - L, N of unit length */
-	tb_ival re = tb_iv_sub(tb_iv_scale(tb_iv_mul(nl, dot_iv(n, fr.e)), 2), tb_iv(tb_vec3_dot(fr.l, fr.e)));
+	tb_ival re = tb_iv_sub(tb_iv_scale(tb_iv_mul(nl, tb_iv_dot3(n, e)), 2), tb_iv_dot3(l, e));
 	tb_ival s = tb_iv_pow(tb_iv_max(re, tb_iv(0)), u->specular[3]);
 	for (int c = 0; c < 3; c++)
 		out[c] = tb_iv_add(tb_iv_mul(base[c], tb_iv_add(tb_iv(u->ambient[c]), tb_iv_scale(d, u->diffuse[c]))),

@@ -7,7 +7,7 @@
 #include <stdio.h>
 
 #define PI 3.14159265358979323846
-#define BISECTIONS 24
+#define BISECTIONS 12 /* the step / 4096: far below a pixel */
 #define MAX_STEPS 4000
 
 static void field(const tb_relief_surface *sf, double s, double t, double *h)
@@ -80,6 +80,14 @@ static bool trace(const tb_relief_surface *sf, const double o[3], const double d
 		if (fabs(p[0]) > 1 || fabs(p[2]) > 1)
 			return false;
 		tmax = fmin(tmax, (-sf->depth - o[1]) / d[1] + step);
+	}
+	if (sf->shape == TB_RELIEF_TORUS) { /* the bounding sphere: most misses end here */
+		double rb = sf->radius + sf->minor, b = o[0] * d[0] + o[1] * d[1] + o[2] * d[2];
+		double c = o[0] * o[0] + o[1] * o[1] + o[2] * o[2] - rb * rb, disc = b * b - c;
+		if (disc < 0 || -b + sqrt(disc) < 0)
+			return false;
+		t = fmax(0, -b - sqrt(disc));
+		tmax = fmin(tmax, -b + sqrt(disc));
 	}
 	double prev_t = t;
 	for (int n = 0; n < MAX_STEPS && t < tmax; n++) {
