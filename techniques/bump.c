@@ -10,9 +10,9 @@
  * the user's (--normal-map, --height-map, --base-map; a bad file FAILs the
  * case, naming it). Units: base map 1 and normal map 2 (LINEAR on level
  * 0, or with filter=trilinear over box mipmaps, of the stored vectors for
- * the normal map), height map 3 (LINEAR,
- * one level: the finite differences are one level-0 texel wide; red only,
- * green and blue cleared so that a tap's colour range is one channel).
+ * the normal map), height map 3 (LINEAR, one level: the finite
+ * differences are one level-0 texel wide; red only, green and blue
+ * cleared so that a tap's colour range is one channel).
  * The plane is mirrored at x = 0 (s runs backwards on x > 0, tangent w =
  * -1 there), as mirrored UV islands are, so that handedness matters.
  *
@@ -20,19 +20,25 @@
  * height_map, parallax, parallax_occlusion), space (tangent: L and E moved
  * into tangent space per vertex; world: the normal moved to world space
  * per pixel), normal_y, taps, scale, steps, shininess, ambient, diffuse,
- * specular, light, camera; defect plants a GLSL-only fault (negative
- * controls, never in the default suite).
+ * specular, light, camera, filter; defect plants a GLSL-only fault
+ * (negative controls, never in the default suite). The light orbits at
+ * LIGHT_SPIN radians a second of the frame clock; an animated technique is
+ * verified at the same frame on every backend.
  *
- * Verification: the reference shades with the C twins (bump_twin.c); lookups are
- * judged by the lookup rules, the lighting by the interval twin fs_interval
- * (normalize, dot, max, pow, reflect are not monotonic in the texels).
- * Tolerance: the verifier's colour threshold, 2^-(8 - 1) strict (one less
- * bit for linear filtering; 2^-4 relaxed), on top of the interval enclosure
- * of every legal lookup result. The float arithmetic of the lighting is
- * far inside it: GLSL's pow is exp2(f log2 x), relative error about
- * f 2^-21 (3e-5 at f = 64), normalize and the interpolated vectors a few
- * ulp (1e-6 relative, times f in the specular term): below 1e-3 of a
- * colour for f <= 256, against 7.8e-3.
+ * Verification: the reference shades with the C twins (bump_twin.c);
+ * lookups are judged by the lookup rules, the lighting by the interval twin
+ * tb__bump_fs_interval (normalize, dot, max, pow, reflect are not monotonic
+ * in the texels). Tolerance, and where it comes from: the verifier's colour
+ * threshold, 2^-7 strict (an 8-bit framebuffer less one bit; 2^-6 where a
+ * lookup filters linearly) around the interval enclosure of the shading
+ * over every legal lookup result, plus two widenings in the twin for float
+ * error GLSL leaves to the implementation: the unit L and E by 2^-13 per
+ * component (interpolated, normalised varyings and pow = exp2(f log2 x):
+ * measured on llvmpipe, one highlight pixel in 65536 was 5/255 off with
+ * exact vectors), and each height tap by 1/255 (8-bit filtering arithmetic,
+ * which the finite differences multiply by scale times the map's size).
+ * What is left is far inside the threshold: under 4e-4 in R.E, 1.5/255 of
+ * the specular term at f = 32; the planted faults move tens of 1/255.
  *
  * Quality: the ideal is the surface the maps describe, ray-cast
  * (bench/scene/relief_ideal.h), its exact normals, the same Phong and the
