@@ -108,7 +108,7 @@ static const tb_option options[] = {
      .max = 0.2f,
      .omit_default = true,
      .case_prefix = "scale",
-     .help = "the relief's depth in texture units (the built-in normal map is made for it)"},
+     .help = "the relief's depth in texture units, a number in [0, 0.2] (the built-in normal map is made for it)"},
     {.name = "steps",
      .def = "5",
      .allowed = "1|2|3|4|5",
@@ -122,28 +122,28 @@ static const tb_option options[] = {
      .max = 256,
      .omit_default = true,
      .case_prefix = "shine",
-     .help = "the specular power f"},
+     .help = "the specular power f, a number in [1, 256]"},
     {.name = "ambient",
      .def = "0.15",
      .min = 0,
      .max = 1,
      .omit_default = true,
      .case_prefix = "amb",
-     .help = "the ambient light Al (grey)"},
+     .help = "the ambient light Al (grey), a number in [0, 1]"},
     {.name = "diffuse",
      .def = "0.85",
      .min = 0,
      .max = 1,
      .omit_default = true,
      .case_prefix = "dif",
-     .help = "the diffuse light Dl (grey)"},
+     .help = "the diffuse light Dl (grey), a number in [0, 1]"},
     {.name = "specular",
      .def = "0.5",
      .min = 0,
      .max = 1,
      .omit_default = true,
      .case_prefix = "spec",
-     .help = "the specular light Sl (grey; the material's Sm is 1)"},
+     .help = "the specular light Sl (grey; the material's Sm is 1), a number in [0, 1]"},
     {.name = "light",
      .def = "high",
      .allowed = "high|low|grazing",
@@ -368,8 +368,9 @@ static bool check(const tb_params *p, char *err, size_t errlen)
 	else if (defect == DEFECT_DERIV_SCALE && relief != TB__BUMP_HEIGHT_MAP)
 		need = "relief=height_map";
 	if (!need && relief == TB__BUMP_POM && tb_param_enum(p, "filter") == FILTER_TRILINEAR) {
-		snprintf(err, errlen, "bump: filter=trilinear does not go with relief=parallax_occlusion (its LOD is "
-		                      "undefined where the march changes layer within a quad; see `texbench list`)");
+		snprintf(err, errlen,
+		         "bump: filter=trilinear does not go with relief=parallax_occlusion (its LOD is "
+		         "undefined where the march changes layer within a quad; see `texbench list`)");
 		return false;
 	}
 	if (need)
@@ -461,9 +462,10 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	                  (float)s->maps[TB__BUMP_UNIT_HEIGHT].h},
 	       sizeof u->relief);
 	place_light(s, 0);
-	s->mip_sampler = tb_sampler_desc_defaults(&(tb_sampler_desc){
-	    .mag_filter = TB_FILTER_LINEAR, .min_filter = TB_FILTER_LINEAR,
-	    .mip_filter = trilinear ? TB_MIP_LINEAR : TB_MIP_NONE});
+	s->mip_sampler =
+	    tb_sampler_desc_defaults(&(tb_sampler_desc){.mag_filter = TB_FILTER_LINEAR,
+	                                                .min_filter = TB_FILTER_LINEAR,
+	                                                .mip_filter = trilinear ? TB_MIP_LINEAR : TB_MIP_NONE});
 	s->height_sampler = tb_sampler_desc_defaults(&(tb_sampler_desc){
 	    .mag_filter = TB_FILTER_LINEAR, .min_filter = TB_FILTER_LINEAR, .mip_filter = TB_MIP_NONE});
 	memcpy(s->clear, (float[4]){0.05f, 0.06f, 0.08f, 1}, sizeof s->clear);
