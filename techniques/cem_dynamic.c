@@ -8,8 +8,10 @@
  *
  * Update schedule (`update`): every_frame renders the six faces every
  * frame; one_face_per_frame renders face (frame mod 6) only; every_n all
- * six on frames that are multiples of `n`. The first frame a case draws
- * renders all six, so no face is ever undefined.
+ * six on frames that are multiples of `n`. The first frame a case draws,
+ * and a frame whose index is below a face's (the harness's verification
+ * sequence starting again from 0), renders all six, so no face is ever
+ * undefined or from another sequence.
  *
  * Verification, in three parts:
  * - each face read back (tb_texture_read, right after the frame, by
@@ -310,6 +312,9 @@ static bool final_pass(state *s, tb_device *dev, tb_target target, int frame)
 static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *env)
 {
 	state *s = sp;
+	for (int f = 0; f < 6; f++) /* the frame index went back: a new sequence, every face anew */
+		if (s->face_frame[f] > env->frame)
+			memset(s->face_frame, 0xff, sizeof s->face_frame);
 	if (!update_faces(s, dev, s->cube, s->face_target, env->frame, false, s->face_frame))
 		return tb_case_device_failure(env, dev, "cem_dynamic: the face passes");
 	if (!final_pass(s, dev, target, env->frame))

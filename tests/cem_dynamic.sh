@@ -9,8 +9,8 @@
 #   (every_frame, one_face_per_frame, every_n);
 # - the planted faults FAIL on face +Y alone: the wrong up vector, and a
 #   stale face with update=every_frame;
-# - the ideal is the frame's: with backends that stop at different frames,
-#   the second does not reuse the first's.
+# - whatever the timing drew, an animated case is verified at frame 11 (the
+#   sequence 0..11 drawn anew) on every backend, which share its ideal.
 # Exit 77 (skip) when neither backend starts.
 set -u
 tb=$1
@@ -79,14 +79,13 @@ for c in load("planted")["cases"]:
           "planted %s %s: %s, failing faces %s" % (c["backend"], c["case"], c["status"], failing))
 a = {c["backend"]: c for c in load("animated")["cases"]}
 if sorted(a) == ["gl", "vk"]:
-    fg, fv = a["gl"]["metrics"]["frame"], a["vk"]["metrics"]["frame"]
     for be in ("gl", "vk"):
-        check(a[be]["status"] in ("PASS", "QUALITY_WARNING"), "animated %s: %s" % (be, a[be]["status"]))
-    if fg != fv:
-        check(not a["vk"]["quality"]["ideal_cached"],
-              "animated: vk (frame %d) makes its own ideal, not gl's (frame %d)" % (fv, fg))
-    else:
-        print("note: both backends stopped at frame %d; the per-frame cache key is not exercised" % fg)
+        c = a[be]
+        drawn = c["warmup"]["frames"] + c["frame_ms"]["n"] * c["timing"]["batch"]
+        check(c["status"] in ("PASS", "QUALITY_WARNING") and c["metrics"]["frame"] == 11 and drawn > 12,
+              "animated %s: %s, verified at frame %s (the sequence 0..11 drawn anew after %d timed frames)"
+              % (be, c["status"], c["metrics"]["frame"], drawn))
+    check(a["vk"]["quality"]["ideal_cached"], "animated: vk, at the same frame, reuses gl's ideal")
 else:
     check(False, "animated: both backends ran (%s)" % sorted(a))
 if bad:

@@ -708,21 +708,17 @@ static void test_non_monotonic_shading(void)
 	check_section = NULL;
 }
 
-/* A surface occluding another within one draw (a torus over itself): the
- * front quad's right edge passes 0.002 pixels right of column 64's centre,
- * so either surface may win there; the back quad covers every pixel, so the
- * draw's coverage is certain and the clear-colour rule does not apply.
- * Column 64 drawn with the back surface passes; column 60, certainly
- * covered by the front, drawn with the back surface fails. */
-static void test_occlusion_edges(void)
+/* The verdict on the image where `column` is drawn with texel `texel`
+ * (0 the back surface, 1 the front) and the front quad's right edge is at
+ * window x `edge_x`. */
+static tb_status occlusion_verdict(float edge_x, int column, int texel)
 {
-	check_section = "occlusion edges";
 	static const uint8_t px[2 * 4] = { 200, 30, 30, 255, 30, 200, 30, 255 };
 	tb_ref_texture tex = { .type = TB_TEXTURE_2D, .levels = 1 };
 	tex.image[0][0] = (tb_ref_image){ 2, 1, px };
 	tb_sampler_desc smp = tb_sampler_desc_defaults(&(tb_sampler_desc){ .min_filter = TB_FILTER_NEAREST,
 		.mag_filter = TB_FILTER_NEAREST });
-	float edge = (64.5f + 0.002f) / (W / 2.0f) - 1.0f; /* NDC x of window x 64.502 */
+	float edge = edge_x / (W / 2.0f) - 1.0f; /* its NDC x */
 	const float v[] = { /* back: z 0.5, texel 0 */
 			    -1, -1, 0.5f, 1, 0.25f, 0.5f, 1, -1, 0.5f, 1, 0.25f, 0.5f,
 			    1, 1, 0.5f, 1, 0.25f, 0.5f, -1, 1, 0.5f, 1, 0.25f, 0.5f,
@@ -737,25 +733,44 @@ static void test_occlusion_edges(void)
 					      .textures = { &tex }, .samplers = { smp } });
 	uint8_t *refpx = malloc(W * H * 4), *img = malloc(W * H * 4);
 	tb_ref_target_rgba8(ref, refpx);
-	CHECK(refpx[(H / 2 * W + 64) * 4 + 1] == 200 && refpx[(H / 2 * W + 65) * 4] == 200,
-	      "column 64 is the front's, 65 the back's in the reference");
 	tb_verify_profile strict = tb_verify_strict(&gl_caps), relaxed = tb_verify_relaxed(&gl_caps);
-	static const struct {
-		int column;
-		tb_status want;
-	} cases[] = { { 64, TB_STATUS_PASS }, { 60, TB_STATUS_FAIL } };
-	for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
-		memcpy(img, refpx, W * H * 4);
-		for (int y = 0; y < H; y++) /* the back surface's colour */
-			memcpy(&img[((size_t)y * W + (size_t)cases[c].column) * 4], px, 4);
-		tb_verify_result r;
-		tb_verify(ref, refpx, img, &strict, &relaxed, NULL, &r);
-		CHECK(r.status == cases[c].want, "column %d drawn with the surface behind: %s (%d failed), expected %s",
-		      cases[c].column, tb_status_name(r.status), r.failed_pixels, tb_status_name(cases[c].want));
-	}
+	memcpy(img, refpx, W * H * 4);
+	for (int y = 0; y < H; y++)
+		memcpy(&img[((size_t)y * W + (size_t)column) * 4], &px[texel * 4], 4);
+	tb_verify_result r;
+	tb_verify(ref, refpx, img, &strict, &relaxed, NULL, &r);
 	free(refpx);
 	free(img);
 	tb_ref_target_destroy(ref);
+	return r.status;
+}
+
+/* A surface occluding another within one draw (a torus over itself): a
+ * front quad over a back quad, its right edge
+ * passing 0.002 pixels right of column 64's centre, so either surface may
+ * win there; the back quad covers every pixel, so the draw's coverage is
+ * certain and the clear-colour rule does not apply. Column 64 drawn with
+ * the back surface passes; column 60, certainly covered by the front,
+ * drawn with the back surface fails. With the edge 0.002 pixels left of
+ * column 64's centre the front covers no centre of the 2x2 quad of
+ * columns 64 and 65, and column 64 drawn with the front still passes (the
+ * reference once skipped such quads, and a 1024x1024 cube face failed one
+ * pixel at a ball's rim); column 66, far from the edge, fails. */
+static void test_occlusion_edges(void)
+{
+	check_section = "occlusion edges";
+	static const struct {
+		float edge_x;
+		int column, texel;
+		tb_status want;
+	} cases[] = { { 64.502f, 64, 0, TB_STATUS_PASS }, { 64.502f, 60, 0, TB_STATUS_FAIL },
+		      { 64.498f, 64, 1, TB_STATUS_PASS }, { 64.498f, 66, 1, TB_STATUS_FAIL } };
+	for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+		tb_status st = occlusion_verdict(cases[c].edge_x, cases[c].column, cases[c].texel);
+		CHECK(st == cases[c].want, "edge at x %.3f, column %d drawn with the %s surface: %s, expected %s",
+		      cases[c].edge_x, cases[c].column, cases[c].texel ? "front" : "back", tb_status_name(st),
+		      tb_status_name(cases[c].want));
+	}
 	check_section = NULL;
 }
 

@@ -499,7 +499,16 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 							     l[2] * vv[2]->var[i]) / pw);
 				z[k] = (float)(l[0] * vv[0]->z + l[1] * vv[1]->z + l[2] * vv[2]->z);
 			}
-			if (!any)
+			/* this triangle's coverage of each pixel's tolerance discs: a
+			 * quad it covers no centre of still gives alternatives where
+			 * its edge passes within a tolerance of one */
+			uint16_t masks[4][2];
+			bool near_edge = false;
+			for (int k = 0; k < 4; k++) {
+				tri_masks(vv, inv_len, qx + (k & 1) + 0.5, qy + (k >> 1) + 0.5, masks[k]);
+				near_edge |= masks[k][1] != 0;
+			}
+			if (!any && !near_edge)
 				continue;
 			/* Capture every quad pixel's coordinates (helpers included), one
 			 * lookup at a time: pass r records lookup r of all four, whose
@@ -544,9 +553,7 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 				rec[k].recorded = 1;
 				rec[k].draw = (uint8_t)draw_index;
 				memcpy(rec[k].var, var[k], sizeof rec[k].var);
-				/* this triangle's coverage of the pixel's tolerance discs */
-				uint16_t m[2];
-				tri_masks(vv, inv_len, x + 0.5, y + 0.5, m);
+				const uint16_t *m = masks[k];
 				bool partial = m[1] != 0 && m[1] != 0x1FF, partial_strict = m[0] != 0 && m[0] != 0x1FF;
 				float zw = d->depth_test ? z[k] * 0.5f + 0.5f : -INFINITY;
 				bool ok = true;

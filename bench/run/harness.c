@@ -900,6 +900,18 @@ void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_
 	}
 	if (cfg->pipelined > 0)
 		time_throughput(cfg, cfg->time_cap / (cfg->trials > 0 ? cfg->trials : 1), dev, c, state, target, &env, r);
+	/* An animated scene is verified at the same frame on every backend and
+	 * in every case, whatever the timing drew: the sequence 0 ..
+	 * TB_VERIFY_FRAMES - 1 drawn anew (the frame index going back starts
+	 * the technique's history afresh), its last frame read. */
+	for (int k = 0; c->tech->animated && k < TB_VERIFY_FRAMES; k++) {
+		double gpu_ms;
+		env.frame = k;
+		if (!repetition(dev, c, state, target, -1, &env, &gpu_ms)) {
+			fail_case(r, TB_STATUS_INTERNAL_ERROR, env.reason[0] ? env.reason : tb_device_error(dev));
+			goto out;
+		}
+	}
 	if (!tb_target_read(dev, target, rendered)) {
 		fail_case(r, TB_STATUS_INTERNAL_ERROR, tb_device_error(dev));
 		goto out;

@@ -114,7 +114,8 @@ typedef struct tb_case_env {
 	/* The frame being drawn: 0, 1, ... over the warm-up and timed frames,
 	 * and its time on a TB_FRAME_HZ clock (frame / TB_FRAME_HZ), so that an
 	 * animated scene is the same in draw and reference. The reference is
-	 * asked for the frame drawn last, the image verified (goldens: 0). */
+	 * asked for the frame drawn last, the image verified (goldens: 0;
+	 * an animated technique's: TB_VERIFY_FRAMES - 1). */
 	int frame;
 	double time_s;
 	int image_count;       /* prepare or create: images to verify besides the frame's (technique.image) */
@@ -122,6 +123,7 @@ typedef struct tb_case_env {
 } tb_case_env;
 
 #define TB_FRAME_HZ 60.0
+#define TB_VERIFY_FRAMES 12 /* the frames an animated case draws before its verified one (technique.animated) */
 
 /* One more image a case hands the harness to verify (the faces of a
  * dynamic cube map, say): what the device drew, read back (RGBA8, row 0 =
@@ -156,7 +158,12 @@ typedef struct tb_technique {
 	 * value). The full suite is the default cases plus these. */
 	const char *const *full_cases;
 	bool hidden;              /* left out of the default suite and of `list` unless asked */
-	bool animated;            /* its images depend on env->frame: a cached ideal is the frame's */
+	/* Its images depend on env->frame: after the timing the harness draws
+	 * frames 0 .. TB_VERIFY_FRAMES - 1 anew and verifies the last, so the
+	 * verified frame is the same on every backend and in every case (and
+	 * a technique with a history, such as a cube updated one face a frame,
+	 * must start it afresh when the frame index goes back). */
+	bool animated;
 	/* Optional: whether the options of a case fit together (e.g. a base
 	 * level the texture has), asked when the case list is built; false with
 	 * a message naming the values, which makes the command a usage error. */
