@@ -196,6 +196,8 @@ static const char *const full[] = {
     /* the relief family at the three views of the plane (where parallax matters) */
     "mesh=plane:relief=*:camera=high|grazing",
     "mesh=torus:relief=normal_map|parallax_occlusion:camera=high",
+    /* shallow and deep relief: where the normal map is as good as the march, and where not */
+    "mesh=plane:relief=normal_map|parallax_occlusion:scale=0.005|0.08:camera=high|grazing",
     /* the document's parameters as sweeps: where each variant breaks */
     "mesh=torus:relief=normal_map:light=*:shininess=8|128",
     "mesh=plane:relief=parallax_occlusion:camera=grazing:light=grazing:shininess=8|128",
