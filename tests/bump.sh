@@ -46,21 +46,19 @@ run green_down --size 128x128 --normal-map "$assets/bump/normal_down.png" bump:m
 run bad_normal --size 64x64 --normal-map "$assets/bad/truncated.tga" bump:relief=normal_map bump:relief=height_map
 run missing_height --size 64x64 --height-map "$assets/bump/no_such_map.png" bump:relief=height_map
 run npot_base --size 64x64 --base-map "$assets/images/npot_100x60.tga" bump:relief=normal_map:pot=require
-python3 - "$out" "$assets" <<'PY'
-import json, sys
-out, assets = sys.argv[1], sys.argv[2]
+python3 - "$out" "$(dirname "$0")" <<'PY'
+import sys
+out = sys.argv[1]
+sys.path.insert(0, sys.argv[2])
+from results import Checks, load as load_run, started as started_backends, skip
 def load(name):
-    return json.load(open("%s/%s/results.json" % (out, name)))
+    return load_run(out, name)
 d = load("defaults")
-started = [b["name"] for b in d["backends"] if b["started"]]
+started = started_backends(d)
 if not started:
-    print("skip: neither gl nor vk started")
-    sys.exit(77)
-bad = []
-def check(ok, msg):
-    print(("ok   " if ok else "FAIL ") + msg)
-    if not ok:
-        bad.append(msg)
+    skip("neither gl nor vk started")
+t = Checks()
+check = t.check
 ok_status = ("PASS", "QUALITY_WARNING")
 check(sorted(started) == ["gl", "vk"], "gl and vk start (%s)" % started)
 check(len(d["cases"]) == 14, "defaults: 7 cases on 2 backends (%d results)" % len(d["cases"]))
@@ -115,6 +113,5 @@ for run, path, n in (("bad_normal", "bad/truncated.tga", 4), ("missing_height", 
     for c in cs:
         check(c["status"] == "FAIL" and path in c["reason"],
               "%s %s %s: %s (%s)" % (run, c["backend"], c["case"], c["status"], c["reason"]))
-print("bump: %d problems" % len(bad))
-sys.exit(1 if bad else 0)
+t.finish("bump")
 PY
