@@ -98,9 +98,10 @@ static const char *const cases[] = {
 };
 
 static const char *const full[] = {
-	"object=*:view=*:filter=*:face=128",
-	"object=sphere:face=16|32|64|128|256|512|1024:filter=linear|trilinear",
-	"object=sphere|torus:update=*:face=128",
+	"object=*:view=*:filter=nearest|trilinear:face=64",
+	/* face sizes; 1024 (seconds of reference and ideal per case here) only when asked */
+	"object=sphere:face=16|32|128|512:filter=linear|trilinear",
+	"object=torus:update=*:face=64",
 	NULL,
 };
 

@@ -103,8 +103,8 @@ static const char *const default_names[] = {
 	"bump.plane.parallax.cam_grazing",
 	"bump.plane.parallax_occlusion.cam_grazing",
 };
-#define FULL_COUNT 596
-#define FULL_HASH 0x4b77a36a947d258du /* FNV-1a 64 of the names in order, each followed by '\n' */
+#define FULL_COUNT 586
+#define FULL_HASH 0x6a79403432076414u /* FNV-1a 64 of the names in order, each followed by '\n' */
 
 static uint64_t fnv1a(uint64_t h, const char *s)
 {
