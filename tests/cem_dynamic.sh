@@ -26,21 +26,15 @@ run() { # run NAME ARGS...: one run into $out/NAME
 run defaults --frames 9 --warmup 2 cem_dynamic
 run planted --frames 2 --warmup 1 cem_dynamic:defect=wrong_up cem_dynamic:defect=stale_face
 run animated --time-cap 0.3 cem_dynamic:face=16:object=sphere
-python3 - "$out" <<'PY'
-import json, sys
+python3 - "$out" "$(dirname "$0")" <<'PY'
+import sys
+sys.path.insert(0, sys.argv[2])
+from results import begin, load as load_run
 out = sys.argv[1]
 def load(name):
-    return json.load(open("%s/%s/results.json" % (out, name)))
-d = load("defaults")
-started = [b["name"] for b in d["backends"] if b["started"]]
-if not started:
-    print("skip: neither gl nor vk started")
-    sys.exit(77)
-bad = []
-def check(ok, msg):
-    print(("ok   " if ok else "FAIL ") + msg)
-    if not ok:
-        bad.append(msg)
+    return load_run(out, name)
+d, started, t = begin(out)
+check = t.check
 faces = ["posx", "negx", "posy", "negy", "posz", "negz"]
 check(sorted(started) == ["gl", "vk"], "gl and vk start (%s)" % started)
 check(len(d["cases"]) == 8, "4 default cases on 2 backends (%d)" % len(d["cases"]))
@@ -88,8 +82,5 @@ if sorted(a) == ["gl", "vk"]:
     check(a["vk"]["quality"]["ideal_cached"], "animated: vk, at the same frame, reuses gl's ideal")
 else:
     check(False, "animated: both backends ran (%s)" % sorted(a))
-if bad:
-    print("%d checks failed" % len(bad))
-    sys.exit(1)
-print("all checks passed")
+t.finish("cem_dynamic")
 PY

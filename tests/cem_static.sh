@@ -40,21 +40,16 @@ run nopattern --cube-faces "$assets/cube/good.png" cem_static:object=sphere
 	cem_static:object=sphere:mix=1:variant=fixed cem_static:object=torus:view=side:filter=trilinear:mix=1:variant=fixed \
 	cem_static:object=torus:view=side:mix=1:variant=fixed:defect=eye_space_r >"$out.fixed.log" 2>&1
 echo "texbench fixed: exit status $?"
-python3 - "$out" "$assets" <<'PY'
-import json, sys
-out, assets = sys.argv[1], sys.argv[2]
+python3 - "$out" "$(dirname "$0")" "$assets" <<'PY'
+import sys
+sys.path.insert(0, sys.argv[2])
+from results import begin, load as load_run
+out = sys.argv[1]
+assets = sys.argv[3]
 def load(name):
-    return json.load(open("%s/%s/results.json" % (out, name)))
-d = load("defaults")
-started = [b["name"] for b in d["backends"] if b["started"]]
-if not started:
-    print("skip: neither gl nor vk started")
-    sys.exit(77)
-bad = []
-def check(ok, msg):
-    print(("ok   " if ok else "FAIL ") + msg)
-    if not ok:
-        bad.append(msg)
+    return load_run(out, name)
+d, started, t = begin(out)
+check = t.check
 check(sorted(started) == ["gl", "vk"], "gl and vk start (%s)" % started)
 for c in d["cases"]:
     name = "%s %s" % (c["backend"], c["case"])
@@ -101,6 +96,5 @@ if [b for b in fx["backends"] if b["started"]]:
               "fixed-function (GL_REFLECTION_MAP and the texture matrix) %s: %s %s" % (c["case"], c["status"], c["reason"]))
 else:
     print("note: gl:compat did not start; the fixed-function variant is not checked")
-print("cem_static: %d problems" % len(bad))
-sys.exit(1 if bad else 0)
+t.finish("cem_static")
 PY

@@ -2,10 +2,8 @@
 results.json by name, the backends that started, and named checks that
 keep going and count their failures.
 
-    import sys; sys.path.insert(0, TESTS_DIR); from results import Checks, load, started
-    d = load(out, "defaults")
-    if not started(d): skip("neither gl nor vk started")
-    t = Checks()
+    import sys; sys.path.insert(0, TESTS_DIR); from results import begin, load
+    d, names, t = begin(out)  # "defaults": its results, the backends started (or a skip), the checks
     t.check(c["status"] == "PASS", "%s: %s" % (c["case"], c["status"]))
     t.finish("bump")          # prints the count; exits 1 when any check failed
 """
@@ -28,6 +26,16 @@ def skip(why):
     """Exit 77 (ctest's skip code here) with the reason."""
     print("skip: " + why)
     sys.exit(77)
+
+
+def begin(out, name="defaults"):
+    """The run OUT/NAME's results, the backends that started in it (a skip
+    when none did) and a fresh Checks: the start every shell test shares."""
+    d = load(out, name)
+    names = started(d)
+    if not names:
+        skip("no backend started")
+    return d, names, Checks()
 
 
 class Checks:

@@ -16,19 +16,13 @@ echo "texbench defaults: exit status $?"
 "$tb" run --backend gl,vk --frames 2 --warmup 1 --trials 1 --quiet --out "$out/planted" \
 	sem:defect=no_factor_2 sem:defect=no_factor_2:coords=per_vertex
 echo "texbench planted: exit status $?"
-python3 - "$out" <<'PY'
-import json, sys
+python3 - "$out" "$(dirname "$0")" <<'PY'
+import sys
+sys.path.insert(0, sys.argv[2])
+from results import begin, load
 out = sys.argv[1]
-d = json.load(open(out + "/defaults/results.json"))
-started = [b["name"] for b in d["backends"] if b["started"]]
-if not started:
-    print("skip: neither gl nor vk started")
-    sys.exit(77)
-bad = []
-def check(ok, msg):
-    print(("ok   " if ok else "FAIL ") + msg)
-    if not ok:
-        bad.append(msg)
+d, started, t = begin(out)
+check = t.check
 check(sorted(started) == ["gl", "gl:compat", "vk"], "gl, vk and gl:compat start (%s)" % started)
 flip = {}
 for c in d["cases"]:
@@ -46,10 +40,9 @@ for be in ("gl", "vk"):
     side = flip.get((be, "sem.sphere.view_side.per_pixel.size256.linear"))
     check(front is not None and side is not None and side >= 2 * front,
           "%s: the side view is further from the ideal (FLIP %s) than the front (%s)" % (be, side, front))
-p = json.load(open(out + "/planted/results.json"))
+p = load(out, "planted")
 check(len(p["cases"]) == 4, "planted: 4 results")
 for c in p["cases"]:
     check(c["status"] == "FAIL", "planted %s %s: %s (%s)" % (c["backend"], c["case"], c["status"], c["reason"]))
-print("sem: %d problems" % len(bad))
-sys.exit(1 if bad else 0)
+t.finish("sem")
 PY
