@@ -50,14 +50,10 @@ python3 - "$out" "$(dirname "$0")" <<'PY'
 import sys
 out = sys.argv[1]
 sys.path.insert(0, sys.argv[2])
-from results import Checks, load as load_run, started as started_backends, skip
+from results import begin, load as load_run
 def load(name):
     return load_run(out, name)
-d = load("defaults")
-started = started_backends(d)
-if not started:
-    skip("neither gl nor vk started")
-t = Checks()
+d, started, t = begin(out)
 check = t.check
 ok_status = ("PASS", "QUALITY_WARNING")
 check(sorted(started) == ["gl", "vk"], "gl and vk start (%s)" % started)
