@@ -193,7 +193,7 @@ static const char *const cases[] = {
 };
 
 static const char *const full[] = {
-    /* the relief family at the three views of the plane (where parallax matters) */
+    /* the relief family on the plane from high and grazing (the defaults have the low view) */
     "mesh=plane:relief=*:camera=high|grazing",
     "mesh=torus:relief=normal_map|parallax_occlusion:camera=high",
     /* shallow and deep relief: where the normal map is as good as the march, and where not */
@@ -223,7 +223,7 @@ typedef struct map {
 
 typedef struct state {
 	tb__bump_twin tw;
-	int mesh, defect, light_at;
+	int mesh, defect;
 	float light_radius, light_elev, lambda;
 	tb_mesh geo;
 	tb_camera cam;
