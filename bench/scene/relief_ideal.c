@@ -25,8 +25,7 @@ void tb_relief_plane_st(double x, double z, double *s, double *t)
 	*t = 1 - z;
 }
 
-/* The texture coordinate of the point p (its projection on the mesh). */
-static void st_of(const tb_relief_surface *sf, const double p[3], double *s, double *t)
+void tb_relief_surface_st(const tb_relief_surface *sf, const double p[3], double *s, double *t)
 {
 	if (sf->shape == TB_RELIEF_PLANE) {
 		tb_relief_plane_st(p[0], p[2], s, t);
@@ -43,7 +42,7 @@ static void st_of(const tb_relief_surface *sf, const double p[3], double *s, dou
 static double implicit(const tb_relief_surface *sf, const double p[3])
 {
 	double s, t, h;
-	st_of(sf, p, &s, &t);
+	tb_relief_surface_st(sf, p, &s, &t);
 	field(sf, s, t, &h);
 	double below = sf->depth * (1 - h);
 	if (sf->shape == TB_RELIEF_PLANE)
@@ -180,7 +179,7 @@ bool tb_relief_ideal(const tb_relief_surface *surf, const float inv_view_proj[16
 						continue;
 					}
 					normal_at(surf, p, n);
-					st_of(surf, p, &s, &tt);
+					tb_relief_surface_st(surf, p, &s, &tt);
 					shade(ctx, p, n, s, tt, rgb);
 					for (int c = 0; c < 3; c++)
 						sum[c] += fmin(1, fmax(0, rgb[c]));

@@ -51,6 +51,9 @@ typedef void (*tb_relief_shade_fn)(const void *ctx, const double p[3], const dou
 
 /* The plane's texture coordinate at x, z (the mirrored mapping). */
 void tb_relief_plane_st(double x, double z, double *s, double *t);
+/* The texture coordinate of the point p: that of its projection on the
+ * mesh (the torus's s in [0, repeat[0]), t in [0, repeat[1])). */
+void tb_relief_surface_st(const tb_relief_surface *sf, const double p[3], double *s, double *t);
 
 /* ss x ss rays a pixel through the inverse of the view-projection matrix
  * (column-major); misses take clear. False with err when out of memory. */
