@@ -173,3 +173,9 @@ set_tests_properties(sem PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 add_test(NAME bump COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bump.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/bump
   ${TB_ASSET_DIR})
 set_tests_properties(bump PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# Bump mapping's relief (issue 10): the height field's values, period and
+# derivatives, the baked maps at known texels, the torus's texture
+# coordinates, the ray-cast true surface on flat fields.
+tb_test(test_relief)
+add_test(NAME relief COMMAND test_relief)
