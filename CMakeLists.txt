@@ -72,10 +72,12 @@ add_library(tb_core STATIC
   bench/io/image.cpp
   bench/run/options.c
   bench/run/harness.c
+  bench/run/caps.c
   bench/run/figures.c
   bench/run/environment.c
   reports/json.c
   reports/summary.c
+  reports/recommend.c
   bench/ref/mipgen.c
   bench/judge/mipcheck.c
   bench/judge/quality.c

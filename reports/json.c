@@ -219,3 +219,61 @@ bool tb_json_write_results(const char *path, const cJSON *environment, const cJS
 	free(text);
 	return ok;
 }
+
+cJSON *tb_json_load(const char *path, char *err, size_t errlen)
+{
+	FILE *f = fopen(path, "rb");
+	if (!f) {
+		snprintf(err, errlen, "cannot read '%.300s': %s", path, strerror(errno));
+		return NULL;
+	}
+	size_t cap = 1 << 16, len = 0;
+	char *text = malloc(cap);
+	while (text) {
+		len += fread(text + len, 1, cap - len - 1, f);
+		if (len < cap - 1)
+			break;
+		char *more = realloc(text, cap * 2);
+		if (!more) {
+			free(text);
+			text = NULL;
+			break;
+		}
+		text = more;
+		cap *= 2;
+	}
+	bool failed = ferror(f);
+	fclose(f);
+	if (!text || failed) {
+		snprintf(err, errlen, "cannot read '%.300s': %s", path, text ? "read error" : "out of memory");
+		free(text);
+		return NULL;
+	}
+	text[len] = 0;
+	cJSON *doc = cJSON_ParseWithLength(text, len);
+	if (!doc) {
+		const char *at = cJSON_GetErrorPtr();
+		snprintf(err, errlen, "'%.300s' is not JSON (at byte %ld)", path,
+			 at && at >= text && at <= text + len ? (long)(at - text) : -1L);
+	}
+	free(text);
+	return doc;
+}
+
+cJSON *tb_json_load_results(const char *path, char *err, size_t errlen)
+{
+	cJSON *doc = tb_json_load(path, err, errlen);
+	if (!doc)
+		return NULL;
+	const cJSON *schema = cJSON_GetObjectItemCaseSensitive(doc, "schema");
+	if (!cJSON_IsString(schema) || strncmp(schema->valuestring, "texbench-results/", 17) != 0 ||
+	    !cJSON_IsArray(cJSON_GetObjectItemCaseSensitive(doc, "cases")) ||
+	    !cJSON_IsArray(cJSON_GetObjectItemCaseSensitive(doc, "backends"))) {
+		snprintf(err, errlen,
+			 "'%.300s' is not a texbench results file (expected \"schema\": \"texbench-results/1\" with "
+			 "\"backends\" and \"cases\" arrays, as texbench run writes to results.json)", path);
+		cJSON_Delete(doc);
+		return NULL;
+	}
+	return doc;
+}

@@ -25,6 +25,13 @@ cJSON *tb_json_environment(int argc, char **argv);
 bool tb_json_write_results(const char *path, const cJSON *environment, const cJSON *backends, const cJSON *cases,
 			   char *err, size_t errlen);
 
+/* A JSON file parsed; NULL with the reason naming the file in err (cannot
+ * be read, not JSON and where). */
+cJSON *tb_json_load(const char *path, char *err, size_t errlen);
+/* The same for a results file (schema texbench-results/N, with backends
+ * and cases), else NULL with what was expected. */
+cJSON *tb_json_load_results(const char *path, char *err, size_t errlen);
+
 /* The short table at the end of a run: one row per case and backend, then
  * the status counts. */
 void tb_summary_print(FILE *out, const cJSON *cases);

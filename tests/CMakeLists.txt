@@ -179,3 +179,13 @@ set_tests_properties(bump PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 # coordinates, the ray-cast true surface on flat fields.
 tb_test(test_relief)
 add_test(NAME relief COMMAND test_relief)
+
+# texbench caps (issue 11): limits, features and probed formats per backend,
+# the techniques that pass from results, --compare between two devices.
+add_test(NAME caps COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/caps.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/caps)
+set_tests_properties(caps PROPERTIES TIMEOUT 120)
+
+# texbench recommend (issue 11) on results with known costs and qualities.
+add_test(NAME recommend COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/recommend.sh ${TB_BIN}
+  ${CMAKE_CURRENT_BINARY_DIR}/recommend)
+set_tests_properties(recommend PROPERTIES TIMEOUT 60)

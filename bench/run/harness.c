@@ -1331,6 +1331,9 @@ int tb_run(const tb_run_config *user_cfg, const tb_case_list *list)
 	if (rs.jsonl)
 		fclose(rs.jsonl);
 	cJSON *envj = tb_json_environment(cfg->argc, cfg->argv);
+	cJSON *size = cJSON_AddObjectToObject(envj, "size"); /* the render size, for costs scaled to another */
+	cJSON_AddNumberToObject(size, "width", cfg->width);
+	cJSON_AddNumberToObject(size, "height", cfg->height);
 	snprintf(path, sizeof path, "%s/results.json", cfg->out_dir);
 	bool written = tb_json_write_results(path, envj, rs.backends, rs.cases, err, sizeof err);
 	if (!cfg->quiet)

@@ -67,6 +67,12 @@ typedef struct tb_run_config {
 
 tb_run_config tb_run_config_defaults(void);
 
+/* The commands beside run (argv[1] is the command's name): `texbench caps`
+ * (bench/run/caps.c) and `texbench recommend` (reports/recommend.c);
+ * return the exit status. */
+int tb_caps_main(int argc, char **argv);
+int tb_recommend_main(int argc, char **argv);
+
 /* Suites: default (each technique's `cases`: `make run`) and full (those
  * plus each technique's `full_cases` matrix: conformance depth). */
 typedef enum { TB_SUITE_DEFAULT = 0, TB_SUITE_FULL } tb_suite;

@@ -1,4 +1,5 @@
-/* main.c - the texbench command line: list, run, golden. */
+/* main.c - the texbench command line: list, run, golden; caps and recommend
+ * (bench/run/caps.c, reports/recommend.c). */
 #include <errno.h>
 #include <limits.h>
 #include <stdio.h>
@@ -11,6 +12,10 @@ static const char usage[] =
 	"usage: texbench list [--all] [--suite default|full]\n"
 	"       texbench run [options] [TECHNIQUE[:OPTION=VALUE...]]...\n"
 	"       texbench golden [--update] [--dir DIR] [--case GLOB]... [--size WxH]\n"
+	"       texbench caps [--backend LIST] [--device N] [--json] [--results RESULTS.json]\n"
+	"       texbench caps --compare A.json B.json [--json]\n"
+	"       texbench recommend RESULTS.json [--budget-ms X] [--resolution WxH] [--min-quality FLIP]\n"
+	"                [--backend NAME] [--json]\n"
 	"       texbench --help | --version\n"
 	"\n"
 	"run options:\n"
@@ -307,9 +312,14 @@ int main(int argc, char **argv)
 	}
 	if (strcmp(argv[1], "list") == 0)
 		return cmd_list(argc, argv);
+	if (strcmp(argv[1], "caps") == 0)
+		return tb_caps_main(argc, argv);
+	if (strcmp(argv[1], "recommend") == 0)
+		return tb_recommend_main(argc, argv);
 	bool golden = strcmp(argv[1], "golden") == 0;
 	if (!golden && strcmp(argv[1], "run") != 0)
-		return usage_error("unknown command '%s' (allowed: list, run, golden, --help, --version)%s", argv[1], "");
+		return usage_error("unknown command '%s' (allowed: list, run, golden, caps, recommend, --help, "
+				   "--version)%s", argv[1], "");
 	static cli c;
 	int rc = parse_cli(&c, argc, argv, golden);
 	if (rc)

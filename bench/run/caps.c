@@ -1,0 +1,458 @@
+/* caps.c - `texbench caps`: what each backend's device offers for
+ * texturing, as vulkaninfo and glxinfo users expect it, in text or JSON;
+ * with results, which techniques and variants pass there; and the
+ * differences between two devices.
+ *
+ *   texbench caps [--backend LIST] [--json] [--results RESULTS.json]
+ *   texbench caps --compare A.json B.json [--json]
+ *
+ * The document (schema "texbench-caps/1") is built first and the text is
+ * printed from it, so both say the same: { schema, backends: [{ name,
+ * started, reason, caps (tb_json_caps), formats: { probe: { ok, error } } }],
+ * techniques (with --results): { backend: { technique: { cases, PASS, ...,
+ * not_conformant: [{ case, status, reason }] } } } }.
+ * The formats are probed through the render interface, not taken from the
+ * driver's word: each is a texture, target or operation a technique uses,
+ * made (and where it matters drawn or read) once.
+ * --compare takes two such documents or two results files (their
+ * "backends" have the same shape) and lists every field that differs,
+ * backend by backend.
+ * Exit status: 0, or 2 for a usage error or a file that cannot be read.
+ */
+#include "bench/run/harness.h"
+#include "reports/report.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* --- the probes -------------------------------------------------------------- */
+
+typedef bool (*probe_fn)(tb_device *dev);
+
+static bool probe_texture(tb_device *dev, tb_texture_desc d)
+{
+	uint8_t px[16 * 16 * 4];
+	memset(px, 128, sizeof px);
+	tb_texture t = tb_make_texture(dev, &d);
+	bool ok = t.id != 0;
+	for (int f = 0; ok && f < (d.type == TB_TEXTURE_CUBE ? 6 : 1); f++)
+		ok = tb_texture_upload(dev, t, f, 0, px);
+	tb_destroy_texture(dev, t);
+	return ok;
+}
+
+static bool probe_rgba8(tb_device *dev)
+{
+	return probe_texture(dev, (tb_texture_desc){ .width = 16, .height = 16, .levels = 1, .label = "caps rgba8" });
+}
+
+static bool probe_rgb8(tb_device *dev)
+{
+	return probe_texture(dev, (tb_texture_desc){ .width = 16, .height = 16, .levels = 1,
+						     .format = TB_FORMAT_RGB8, .label = "caps rgb8" });
+}
+
+static bool probe_cube(tb_device *dev)
+{
+	return probe_texture(dev, (tb_texture_desc){ .type = TB_TEXTURE_CUBE, .width = 16, .height = 16,
+						     .levels = 1, .label = "caps cube" });
+}
+
+static bool probe_npot(tb_device *dev)
+{
+	return probe_texture(dev, (tb_texture_desc){ .width = 15, .height = 9, .levels = 1, .label = "caps npot" });
+}
+
+/* A pass that clears target, then its pixels read back. */
+static bool clear_and_read(tb_device *dev, tb_target target, int w, int h)
+{
+	uint8_t *px = malloc((size_t)w * (size_t)h * 4);
+	double gpu_ms;
+	bool ok = px && tb_frame_begin(dev) && tb_pass_begin(dev, target, (const float[4]){ 0, 0.5f, 1, 1 }) &&
+		  tb_pass_end(dev) && tb_frame_end(dev, &gpu_ms) && tb_target_read(dev, target, px);
+	ok = ok && px[2] == 255 && px[0] == 0; /* the clear colour came back */
+	free(px);
+	return ok;
+}
+
+static bool probe_render(tb_device *dev)
+{
+	tb_target t = tb_make_target(dev, &(tb_target_desc){ .width = 16, .height = 16 });
+	bool ok = t.id && clear_and_read(dev, t, 16, 16);
+	tb_destroy_target(dev, t);
+	return ok;
+}
+
+static bool probe_render_cube_face(tb_device *dev)
+{
+	tb_texture cube = tb_make_texture(dev, &(tb_texture_desc){ .type = TB_TEXTURE_CUBE, .width = 16,
+								    .height = 16, .levels = 1, .label = "caps cube face" });
+	tb_target t = cube.id ? tb_make_target(dev, &(tb_target_desc){ .texture = cube, .face = 4 }) : (tb_target){ 0 };
+	bool ok = t.id && clear_and_read(dev, t, 16, 16);
+	tb_destroy_target(dev, t);
+	tb_destroy_texture(dev, cube);
+	return ok;
+}
+
+static bool probe_mipmaps(tb_device *dev)
+{
+	uint8_t px[16 * 16 * 4];
+	memset(px, 200, sizeof px);
+	tb_texture t = tb_make_texture(dev, &(tb_texture_desc){ .width = 16, .height = 16, .label = "caps mipmaps" });
+	bool ok = t.id && tb_texture_upload(dev, t, 0, 0, px) && tb_texture_generate_mipmaps(dev, t);
+	tb_destroy_texture(dev, t);
+	return ok;
+}
+
+static const struct {
+	const char *name, *what;
+	probe_fn fn;
+} probes[] = {
+	{ "rgba8_texture", "RGBA8 2D texture", probe_rgba8 },
+	{ "rgb8_texture", "RGB8 2D texture", probe_rgb8 },
+	{ "npot_texture", "15x9 texture", probe_npot },
+	{ "rgba8_cube", "RGBA8 cube map", probe_cube },
+	{ "render_rgba8_d32f", "render to RGBA8 with D32F depth", probe_render },
+	{ "render_cube_face", "render to a cube face", probe_render_cube_face },
+	{ "generate_mipmaps_rgba8", "generate RGBA8 mipmaps", probe_mipmaps },
+};
+
+static cJSON *backend_doc(const char *name, const char *device)
+{
+	cJSON *o = cJSON_CreateObject();
+	cJSON_AddStringToObject(o, "name", name);
+	char err[TB_ERR_LEN] = "";
+	tb_device *dev = tb_device_open(name, &(tb_device_opts){ .device = device }, err, sizeof err);
+	cJSON_AddBoolToObject(o, "started", dev != NULL);
+	if (!dev) {
+		cJSON_AddStringToObject(o, "reason", err);
+		return o;
+	}
+	cJSON_AddItemToObject(o, "caps", tb_json_caps(tb_device_caps(dev)));
+	cJSON *formats = cJSON_AddObjectToObject(o, "formats");
+	for (size_t k = 0; k < sizeof probes / sizeof probes[0]; k++) {
+		tb_device_clear_error(dev);
+		bool ok = probes[k].fn(dev);
+		cJSON *p = cJSON_AddObjectToObject(formats, probes[k].name);
+		cJSON_AddBoolToObject(p, "ok", ok);
+		cJSON_AddStringToObject(p, "what", probes[k].what);
+		if (!ok)
+			cJSON_AddStringToObject(p, "error", tb_device_error(dev)[0] ? tb_device_error(dev) : "wrong result");
+	}
+	tb_device_close(dev);
+	return o;
+}
+
+/* --- the techniques that pass, from results ------------------------------------ */
+
+static const char *str_of(const cJSON *o, const char *key)
+{
+	const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
+	return cJSON_IsString(v) ? v->valuestring : "";
+}
+
+static bool conformant(const char *status)
+{
+	return strcmp(status, "PASS") == 0 || strcmp(status, "QUALITY_WARNING") == 0;
+}
+
+/* { backend: { technique: { cases, <status>: n, not_conformant: [...] } } } */
+static cJSON *techniques_doc(const cJSON *results)
+{
+	cJSON *out = cJSON_CreateObject();
+	const cJSON *c;
+	cJSON_ArrayForEach(c, cJSON_GetObjectItemCaseSensitive(results, "cases"))
+	{
+		const char *be = str_of(c, "backend"), *tech = str_of(c, "technique"), *status = str_of(c, "status");
+		cJSON *b = cJSON_GetObjectItemCaseSensitive(out, be);
+		if (!b)
+			b = cJSON_AddObjectToObject(out, be);
+		cJSON *t = cJSON_GetObjectItemCaseSensitive(b, tech);
+		if (!t) {
+			t = cJSON_AddObjectToObject(b, tech);
+			cJSON_AddNumberToObject(t, "cases", 0);
+			cJSON_AddNumberToObject(t, "conformant", 0);
+			cJSON_AddArrayToObject(t, "not_conformant");
+		}
+		cJSON *n = cJSON_GetObjectItemCaseSensitive(t, "cases");
+		cJSON_SetNumberValue(n, n->valuedouble + 1);
+		cJSON *st = cJSON_GetObjectItemCaseSensitive(t, status);
+		if (!st)
+			st = cJSON_AddNumberToObject(t, status, 0);
+		cJSON_SetNumberValue(st, st->valuedouble + 1);
+		if (conformant(status)) {
+			cJSON *k = cJSON_GetObjectItemCaseSensitive(t, "conformant");
+			cJSON_SetNumberValue(k, k->valuedouble + 1);
+			continue;
+		}
+		cJSON *e = cJSON_CreateObject();
+		cJSON_AddStringToObject(e, "case", str_of(c, "case"));
+		cJSON_AddStringToObject(e, "status", status);
+		cJSON_AddStringToObject(e, "reason", str_of(c, "reason"));
+		cJSON_AddItemToArray(cJSON_GetObjectItemCaseSensitive(t, "not_conformant"), e);
+	}
+	return out;
+}
+
+/* --- text ------------------------------------------------------------------------ */
+
+static double num_of(const cJSON *o, const char *key)
+{
+	const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
+	return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+static const char *yes(const cJSON *o, const char *key)
+{
+	return cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(o, key)) ? "yes" : "no";
+}
+
+static void print_backend(const cJSON *b)
+{
+	const char *name = str_of(b, "name");
+	if (!cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(b, "started"))) {
+		printf("%s: did not start: %s\n\n", name, str_of(b, "reason"));
+		return;
+	}
+	const cJSON *c = cJSON_GetObjectItemCaseSensitive(b, "caps");
+	printf("%s: %s %s, %s (%s), driver %s, device type %s\n", name, str_of(c, "api"), str_of(c, "api_version"),
+	       str_of(c, "renderer"), str_of(c, "vendor"), str_of(c, "driver"), str_of(c, "device_type"));
+	printf("  limits:   max texture %g, max cube %g, max anisotropy %g, max LOD bias %g, sub-texel bits %g, "
+	       "mipmap (LOD) bits %g, GLSL %g\n", num_of(c, "max_texture_size"), num_of(c, "max_cube_size"),
+	       num_of(c, "max_anisotropy"), num_of(c, "max_lod_bias"), num_of(c, "subtexel_bits"),
+	       num_of(c, "mipmap_bits"), num_of(c, "glsl_version"));
+	char ts[200];
+	if (!cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(c, "timestamps")))
+		snprintf(ts, sizeof ts, "no");
+	else if (cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(c, "timestamps_trusted")))
+		snprintf(ts, sizeof ts, "yes (trusted)");
+	else
+		snprintf(ts, sizeof ts, "yes (not trusted: %.160s)", str_of(c, "timestamps_note"));
+	printf("  features: NPOT %s, seamless cube %s%s, fixed-function stage %s, timestamps %s\n", yes(c, "npot"),
+	       yes(c, "seamless_cube"),
+	       cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(c, "seamless_always")) ? " (always on)" : "",
+	       yes(c, "fixed_function"), ts);
+	printf("  formats:  ");
+	const cJSON *f;
+	bool first = true;
+	cJSON_ArrayForEach(f, cJSON_GetObjectItemCaseSensitive(b, "formats"))
+	{
+		bool ok = cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(f, "ok"));
+		printf("%s%s %s", first ? "" : ", ", str_of(f, "what"), ok ? "yes" : "NO");
+		if (!ok)
+			printf(" (%s)", str_of(f, "error"));
+		first = false;
+	}
+	printf("\n\n");
+}
+
+static void print_techniques(const cJSON *techs)
+{
+	const cJSON *b;
+	cJSON_ArrayForEach(b, techs)
+	{
+		printf("%s: techniques and variants that pass (PASS or QUALITY_WARNING):\n", b->string);
+		const cJSON *t;
+		cJSON_ArrayForEach(t, b)
+		{
+			printf("  %-14s %g of %g cases", t->string, num_of(t, "conformant"), num_of(t, "cases"));
+			static const char *const statuses[] = { "PASS",	  "QUALITY_WARNING", "NOT_SUPPORTED", "FAIL",
+								"INTERNAL_ERROR", "TIMEOUT",	     "CRASH" };
+			const char *sep = " (";
+			for (size_t k = 0; k < sizeof statuses / sizeof statuses[0]; k++)
+				if (!isnan(num_of(t, statuses[k]))) {
+					printf("%s%s %g", sep, statuses[k], num_of(t, statuses[k]));
+					sep = ", ";
+				}
+			printf(")\n");
+			const cJSON *e;
+			cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(t, "not_conformant"))
+				printf("    %s %s: %s\n", str_of(e, "status"), str_of(e, "case"), str_of(e, "reason"));
+		}
+		printf("\n");
+	}
+}
+
+/* --- compare ---------------------------------------------------------------------- */
+
+static const cJSON *backend_named(const cJSON *doc, const char *name)
+{
+	const cJSON *b;
+	cJSON_ArrayForEach(b, cJSON_GetObjectItemCaseSensitive(doc, "backends"))
+		if (strcmp(str_of(b, "name"), name) == 0)
+			return b;
+	return NULL;
+}
+
+static char *value_text(const cJSON *v)
+{
+	return v ? cJSON_PrintUnformatted(v) : strdup("(absent)");
+}
+
+/* Every leaf of a and b (objects, by key) that differs, as "path: a -> b". */
+static void diff_leaves(const char *path, const cJSON *a, const cJSON *b, cJSON *out)
+{
+	if (cJSON_IsObject(a) && cJSON_IsObject(b)) {
+		const cJSON *x;
+		char sub[256];
+		cJSON_ArrayForEach(x, a)
+		{
+			snprintf(sub, sizeof sub, "%s.%s", path, x->string);
+			diff_leaves(sub, x, cJSON_GetObjectItemCaseSensitive(b, x->string), out);
+		}
+		cJSON_ArrayForEach(x, b)
+			if (!cJSON_GetObjectItemCaseSensitive(a, x->string)) {
+				snprintf(sub, sizeof sub, "%s.%s", path, x->string);
+				diff_leaves(sub, NULL, x, out);
+			}
+		return;
+	}
+	if (a && b && cJSON_Compare(a, b, true))
+		return;
+	char *ta = value_text(a), *tbv = value_text(b);
+	cJSON *d = cJSON_CreateObject();
+	cJSON_AddStringToObject(d, "field", path);
+	cJSON_AddStringToObject(d, "a", ta ? ta : "?");
+	cJSON_AddStringToObject(d, "b", tbv ? tbv : "?");
+	cJSON_AddItemToArray(out, d);
+	free(ta);
+	free(tbv);
+}
+
+static int compare(const char *pa, const char *pb, bool json)
+{
+	char err[TB_ERR_LEN];
+	cJSON *a = tb_json_load(pa, err, sizeof err), *b = a ? tb_json_load(pb, err, sizeof err) : NULL;
+	const char *bad = !a ? pa : !b ? pb : NULL;
+	for (int k = 0; !bad && k < 2; k++)
+		if (!cJSON_IsArray(cJSON_GetObjectItemCaseSensitive(k ? b : a, "backends"))) {
+			bad = k ? pb : pa;
+			snprintf(err, sizeof err, "'%.300s' has no \"backends\" array (expected the output of texbench caps "
+				 "--json, or a results.json)", bad);
+		}
+	if (bad) {
+		fprintf(stderr, "texbench caps: %s\n", err);
+		cJSON_Delete(a);
+		cJSON_Delete(b);
+		return 2;
+	}
+	cJSON *doc = cJSON_CreateObject(), *list = cJSON_AddArrayToObject(doc, "differences");
+	cJSON_AddStringToObject(doc, "a", pa);
+	cJSON_AddStringToObject(doc, "b", pb);
+	for (int side = 0; side < 2; side++) {
+		const cJSON *x;
+		cJSON_ArrayForEach(x, cJSON_GetObjectItemCaseSensitive(side ? b : a, "backends"))
+		{
+			const char *name = str_of(x, "name");
+			const cJSON *other = backend_named(side ? a : b, name);
+			if (side && other)
+				continue; /* compared from a's side */
+			/* only what describes the device: not timings (empty_frame_ms) */
+			cJSON *ca = cJSON_CreateObject(), *cb = cJSON_CreateObject();
+			static const char *const keys[] = { "started", "reason", "caps", "formats" };
+			for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
+				const cJSON *va = cJSON_GetObjectItemCaseSensitive(side ? other : x, keys[k]);
+				const cJSON *vb = cJSON_GetObjectItemCaseSensitive(side ? x : other, keys[k]);
+				if (va)
+					cJSON_AddItemToObject(ca, keys[k], cJSON_Duplicate(va, true));
+				if (vb)
+					cJSON_AddItemToObject(cb, keys[k], cJSON_Duplicate(vb, true));
+			}
+			diff_leaves(name, other || !side ? ca : NULL, other || side ? cb : NULL, list);
+			cJSON_Delete(ca);
+			cJSON_Delete(cb);
+		}
+	}
+	if (json) {
+		char *text = cJSON_Print(doc);
+		puts(text ? text : "{}");
+		free(text);
+	} else {
+		int n = cJSON_GetArraySize(list);
+		printf("%s -> %s: %d difference%s\n", pa, pb, n, n == 1 ? "" : "s");
+		const cJSON *d;
+		cJSON_ArrayForEach(d, list)
+			printf("  %s: %s -> %s\n", str_of(d, "field"), str_of(d, "a"), str_of(d, "b"));
+	}
+	cJSON_Delete(doc);
+	cJSON_Delete(a);
+	cJSON_Delete(b);
+	return 0;
+}
+
+/* --- the command ---------------------------------------------------------------- */
+
+static int caps_usage(const char *what, const char *value)
+{
+	fprintf(stderr, "texbench caps: %s%s%s\n(usage: texbench caps [--backend LIST] [--device N] [--json] "
+		"[--results RESULTS.json] | texbench caps --compare A.json B.json [--json])\n", what,
+		value ? value : "", value ? "'" : "");
+	return 2;
+}
+
+int tb_caps_main(int argc, char **argv)
+{
+	const char *backends = "gl,vk,gl:compat", *results = NULL, *device = NULL, *cmp[2] = { NULL, NULL };
+	bool json = false;
+	for (int i = 2; i < argc; i++) {
+		const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+		bool valued = strcmp(a, "--backend") == 0 || strcmp(a, "--results") == 0 || strcmp(a, "--device") == 0;
+		if (valued && !v)
+			return caps_usage("option needs a value: '", a);
+		if (strcmp(a, "--json") == 0)
+			json = true;
+		else if (strcmp(a, "--backend") == 0)
+			backends = argv[++i];
+		else if (strcmp(a, "--device") == 0)
+			device = argv[++i];
+		else if (strcmp(a, "--results") == 0)
+			results = argv[++i];
+		else if (strcmp(a, "--compare") == 0) {
+			if (i + 2 >= argc)
+				return caps_usage("--compare needs two files", NULL);
+			cmp[0] = argv[++i];
+			cmp[1] = argv[++i];
+		} else
+			return caps_usage("unknown argument '", a);
+	}
+	if (cmp[0])
+		return compare(cmp[0], cmp[1], json);
+	cJSON *res = NULL;
+	char err[TB_ERR_LEN];
+	if (results && !(res = tb_json_load_results(results, err, sizeof err))) {
+		fprintf(stderr, "texbench caps: %s\n", err);
+		return 2;
+	}
+	cJSON *doc = cJSON_CreateObject(), *list = cJSON_AddArrayToObject(doc, "backends");
+	cJSON_AddStringToObject(doc, "schema", "texbench-caps/1");
+	char names[256];
+	snprintf(names, sizeof names, "%s", backends);
+	for (char *save = NULL, *tok = strtok_r(names, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+		if (!tb_backend_find(tok)) {
+			cJSON_Delete(doc);
+			cJSON_Delete(res);
+			fprintf(stderr, "texbench caps: --backend: unknown backend '%s' (allowed: %s)\n", tok,
+				tb_backend_names());
+			return 2;
+		}
+		cJSON_AddItemToArray(list, backend_doc(tok, device));
+	}
+	if (res)
+		cJSON_AddItemToObject(doc, "techniques", techniques_doc(res));
+	if (json) {
+		char *text = cJSON_Print(doc);
+		puts(text ? text : "{}");
+		free(text);
+	} else {
+		const cJSON *b;
+		cJSON_ArrayForEach(b, list)
+			print_backend(b);
+		if (res)
+			print_techniques(cJSON_GetObjectItemCaseSensitive(doc, "techniques"));
+	}
+	cJSON_Delete(doc);
+	cJSON_Delete(res);
+	return 0;
+}

@@ -1,0 +1,417 @@
+/* recommend.c - `texbench recommend`: for each effect family, the variant
+ * to use on a device: the best quality whose cost fits a frame budget.
+ *
+ *   texbench recommend RESULTS.json [--budget-ms X] [--resolution WxH]
+ *                      [--min-quality FLIP] [--backend NAME] [--json]
+ *
+ * Per backend (device) of the results, per family (filtering, mipmaps,
+ * texture environment, reflections, relief; techniques listed in
+ * `families` below) and per scene (the options that choose no variant:
+ * quality figures compare only against one ideal), the candidates are the
+ * conformant cases (PASS or QUALITY_WARNING) with a frame time and a
+ * quality figure. Their cost is
+ * the median frame time scaled from the measured render size to
+ * --resolution by pixel count (said in the output: fixed costs such as a
+ * dynamic cube map's face passes do not grow with the resolution, so the
+ * scaled figure is an upper bound for them). The pick is the lowest FLIP
+ * among the candidates whose scaled cost is within --budget-ms (default
+ * 16.7, one 60 Hz frame) and whose FLIP is at most --min-quality (default:
+ * any), ties to the cheaper; the runner-up is the next, with why it lost;
+ * and where a better candidate does not fit, the budget it would need.
+ * A planted defect or a failing case is never a candidate (not conformant).
+ * Exit status: 0, or 2 for a usage error or results that cannot be read.
+ */
+#include "bench/run/harness.h"
+#include "report.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Each technique's family, and the options that choose its variant; the
+ * other options (besides defect, cost and pot, which choose nothing) make
+ * the scene, and only variants of one scene are compared: their quality
+ * figures come from one ideal. Families whose techniques draw different
+ * scenes are apart (a dynamic cube map's scene has objects near the
+ * reflector, the static techniques' has none). */
+static const struct {
+	const char *technique, *family, *choice;
+} families[] = {
+	{ "filters", "filtering", "min|mag|aniso|bias|bias_stage|min_lod|max_lod|base_level|max_level" },
+	{ "mipmap_auto", "automatic mipmaps", "" },
+	{ "mipmap_manual", "manual mipmaps", "" },
+	{ "texenv", "texture environment", "variant" },
+	{ "sem", "reflections of the environment", "coords|size|filter|seamless|bias|variant" },
+	{ "cem_static", "reflections of the environment", "coords|size|filter|seamless|bias|variant" },
+	{ "cem_dynamic", "reflections of moving objects", "face|update|n|filter|bias" },
+	{ "bump", "relief", "relief|space|normal_y|taps|steps" },
+};
+static const char *const family_order[] = { "filtering",
+					    "automatic mipmaps",
+					    "manual mipmaps",
+					    "texture environment",
+					    "reflections of the environment",
+					    "reflections of moving objects",
+					    "relief" };
+#define FAMILIES (sizeof family_order / sizeof family_order[0])
+
+typedef struct candidate {
+	const char *name, *status;
+	double measured_ms, cost_ms, flip, psnr;
+} candidate;
+
+static int family_index(const char *technique)
+{
+	for (size_t k = 0; k < sizeof families / sizeof families[0]; k++)
+		if (strcmp(families[k].technique, technique) == 0)
+			return (int)k;
+	return -1;
+}
+
+/* Whether name is one of the '|'-separated words of list. */
+static bool listed(const char *list, const char *name)
+{
+	size_t n = strlen(name);
+	for (const char *p = list; *p;) {
+		size_t len = strcspn(p, "|");
+		if (len == n && strncmp(p, name, n) == 0)
+			return true;
+		p += len + (p[len] == '|');
+	}
+	return false;
+}
+
+/* The case's scene: its options that choose no variant, "k=v k=v" in the
+ * order given; false when the case cannot be compared on quality (filters
+ * with marked levels, whose figures measure the markers, not the filter). */
+static bool scene_of(const cJSON *c, const char *choice, char *out, size_t outlen)
+{
+	const cJSON *p, *params = cJSON_GetObjectItemCaseSensitive(c, "params");
+	const cJSON *levels = cJSON_GetObjectItemCaseSensitive(params, "levels");
+	if (cJSON_IsString(levels) && strcmp(levels->valuestring, "marked") == 0)
+		return false;
+	size_t used = 0;
+	out[0] = 0;
+	cJSON_ArrayForEach(p, params)
+	{
+		if (listed(choice, p->string) || listed("defect|cost|pot", p->string) || !cJSON_IsString(p))
+			continue;
+		int w = snprintf(out + used, outlen - used, "%s%s=%s", used ? " " : "", p->string, p->valuestring);
+		if (w < 0 || (size_t)w >= outlen - used)
+			break;
+		used += (size_t)w;
+	}
+	return true;
+}
+
+static const char *text_of(const cJSON *o, const char *key)
+{
+	const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
+	return cJSON_IsString(v) ? v->valuestring : "";
+}
+
+static double number_at(const cJSON *o, const char *a, const char *b)
+{
+	const cJSON *v = cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(o, a), b);
+	return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+/* Better first: lower FLIP, then cheaper. */
+static int by_quality(const void *pa, const void *pb)
+{
+	const candidate *a = pa, *b = pb;
+	if (a->flip != b->flip)
+		return a->flip < b->flip ? -1 : 1;
+	return (a->cost_ms > b->cost_ms) - (a->cost_ms < b->cost_ms);
+}
+
+static cJSON *candidate_json(const candidate *c)
+{
+	cJSON *o = cJSON_CreateObject();
+	cJSON_AddStringToObject(o, "case", c->name);
+	cJSON_AddStringToObject(o, "status", c->status);
+	cJSON_AddNumberToObject(o, "cost_ms", c->cost_ms);
+	cJSON_AddNumberToObject(o, "measured_ms", c->measured_ms);
+	cJSON_AddNumberToObject(o, "flip", c->flip);
+	if (isfinite(c->psnr))
+		cJSON_AddNumberToObject(o, "psnr_db", c->psnr);
+	return o;
+}
+
+typedef struct ask {
+	double budget_ms, min_quality; /* min_quality: the largest FLIP accepted */
+	double scale;                  /* target pixels over measured pixels */
+} ask;
+
+/* The family's answer on one backend: pick, runner-up, what a larger
+ * budget would buy; NULL when it has no candidates. */
+static cJSON *decide(candidate *cs, int n, const ask *q)
+{
+	if (n == 0)
+		return NULL;
+	qsort(cs, (size_t)n, sizeof *cs, by_quality);
+	cJSON *o = cJSON_CreateObject();
+	cJSON_AddNumberToObject(o, "candidates", n);
+	int pick = -1, runner = -1;
+	for (int i = 0; i < n; i++) {
+		if (cs[i].cost_ms > q->budget_ms || cs[i].flip > q->min_quality)
+			continue;
+		if (pick < 0)
+			pick = i;
+		else if (runner < 0)
+			runner = i;
+	}
+	if (pick >= 0) {
+		cJSON_AddItemToObject(o, "pick", candidate_json(&cs[pick]));
+	} else {
+		int cheapest = 0;
+		for (int i = 1; i < n; i++)
+			if (cs[i].cost_ms < cs[cheapest].cost_ms)
+				cheapest = i;
+		char why[256];
+		snprintf(why, sizeof why, "nothing fits: the cheapest, %.120s, costs %.3f ms (FLIP %.4f)",
+			 cs[cheapest].name, cs[cheapest].cost_ms, cs[cheapest].flip);
+		cJSON_AddNullToObject(o, "pick");
+		cJSON_AddStringToObject(o, "why", why);
+	}
+	if (runner >= 0) {
+		cJSON *r = candidate_json(&cs[runner]);
+		char lost[200];
+		if (cs[runner].flip > cs[pick].flip)
+			snprintf(lost, sizeof lost, "lower quality: FLIP %.4f against %.4f", cs[runner].flip, cs[pick].flip);
+		else
+			snprintf(lost, sizeof lost, "same quality (FLIP %.4f), dearer: %.3f ms against %.3f ms",
+				 cs[runner].flip, cs[runner].cost_ms, cs[pick].cost_ms);
+		cJSON_AddStringToObject(r, "lost", lost);
+		cJSON_AddItemToObject(o, "runner_up", r);
+	}
+	/* the best that does not fit the budget but beats the pick */
+	for (int i = 0; i < n && i != pick; i++)
+		if (cs[i].flip <= q->min_quality && cs[i].cost_ms > q->budget_ms) {
+			cJSON *l = candidate_json(&cs[i]);
+			cJSON_AddNumberToObject(l, "budget_ms_needed", cs[i].cost_ms);
+			cJSON_AddItemToObject(o, "with_larger_budget", l);
+			break;
+		}
+	return o;
+}
+
+static int rec_usage(const char *what, const char *value)
+{
+	fprintf(stderr, "texbench recommend: %s%s%s\n(usage: texbench recommend RESULTS.json [--budget-ms X] "
+		"[--resolution WxH] [--min-quality FLIP] [--backend NAME] [--json])\n", what, value ? value : "",
+		value ? "'" : "");
+	return 2;
+}
+
+static bool parse_positive(const char *s, double lo, double hi, double *out)
+{
+	char *end;
+	double v = s ? strtod(s, &end) : NAN;
+	if (!s || end == s || *end || !(v >= lo && v <= hi))
+		return false;
+	*out = v;
+	return true;
+}
+
+static void print_candidate(const char *label, const cJSON *c)
+{
+	printf("    %-9s %s: %.3f ms (measured %.3f), FLIP %.4f", label, text_of(c, "case"),
+	       cJSON_GetObjectItemCaseSensitive(c, "cost_ms")->valuedouble,
+	       cJSON_GetObjectItemCaseSensitive(c, "measured_ms")->valuedouble,
+	       cJSON_GetObjectItemCaseSensitive(c, "flip")->valuedouble);
+	if (strcmp(text_of(c, "status"), "PASS") != 0)
+		printf(" [%s]", text_of(c, "status"));
+	if (text_of(c, "lost")[0])
+		printf(" - lost: %s", text_of(c, "lost"));
+	printf("\n");
+}
+
+static void print_text(const cJSON *doc)
+{
+	printf("budget %.3f ms a frame at %s; %s\n", cJSON_GetObjectItemCaseSensitive(doc, "budget_ms")->valuedouble,
+	       text_of(doc, "resolution"), text_of(doc, "scaling"));
+	const cJSON *dev;
+	cJSON_ArrayForEach(dev, cJSON_GetObjectItemCaseSensitive(doc, "devices"))
+	{
+		printf("\n%s (%s):\n", text_of(dev, "backend"), text_of(dev, "renderer"));
+		double marked = cJSON_GetObjectItemCaseSensitive(dev, "not_compared_marked_levels")->valuedouble;
+		if (marked > 0)
+			printf("  (%g filters cases with levels=marked not compared: their quality figures measure the "
+			       "levels' markers, not the filter; the full suite has levels=box)\n", marked);
+		const cJSON *f;
+		cJSON_ArrayForEach(f, cJSON_GetObjectItemCaseSensitive(dev, "families"))
+		{
+			printf("  %s, %s (%g candidates)\n", text_of(f, "family"), text_of(f, "scene"),
+			       cJSON_GetObjectItemCaseSensitive(f, "candidates")->valuedouble);
+			const cJSON *pick = cJSON_GetObjectItemCaseSensitive(f, "pick");
+			if (cJSON_IsObject(pick))
+				print_candidate("pick", pick);
+			else
+				printf("    %s\n", text_of(f, "why"));
+			const cJSON *r = cJSON_GetObjectItemCaseSensitive(f, "runner_up");
+			if (r)
+				print_candidate("runner-up", r);
+			const cJSON *l = cJSON_GetObjectItemCaseSensitive(f, "with_larger_budget");
+			if (l)
+				printf("    with %.3f ms: %s (FLIP %.4f)\n",
+				       cJSON_GetObjectItemCaseSensitive(l, "budget_ms_needed")->valuedouble,
+				       text_of(l, "case"), cJSON_GetObjectItemCaseSensitive(l, "flip")->valuedouble);
+		}
+	}
+}
+
+int tb_recommend_main(int argc, char **argv)
+{
+	const char *path = NULL, *only = NULL;
+	double budget = 1000.0 / 60, min_quality = 1;
+	int tw = 0, th = 0;
+	bool json = false;
+	for (int i = 2; i < argc; i++) {
+		const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+		if (strcmp(a, "--json") == 0) {
+			json = true;
+		} else if (strcmp(a, "--budget-ms") == 0) {
+			if (!parse_positive(v, 1e-6, 1e6, &budget))
+				return rec_usage("--budget-ms: expected milliseconds > 0, got '", v ? v : "");
+			i++;
+		} else if (strcmp(a, "--min-quality") == 0) {
+			if (!parse_positive(v, 0, 1, &min_quality))
+				return rec_usage("--min-quality: expected the largest FLIP accepted, 0..1, got '", v ? v : "");
+			i++;
+		} else if (strcmp(a, "--resolution") == 0) {
+			char tail;
+			if (!v || sscanf(v, "%dx%d%c", &tw, &th, &tail) != 2 || tw < 1 || th < 1 || tw > 65536 || th > 65536)
+				return rec_usage("--resolution: expected WxH (e.g. 1920x1080), got '", v ? v : "");
+			i++;
+		} else if (strcmp(a, "--backend") == 0) {
+			if (!v)
+				return rec_usage("option needs a value: '", a);
+			only = argv[++i];
+		} else if (a[0] == '-' || path) {
+			return rec_usage(a[0] == '-' ? "unknown option '" : "one results file, got another: '", a);
+		} else {
+			path = a;
+		}
+	}
+	if (!path)
+		return rec_usage("no results file given", NULL);
+	char err[TB_ERR_LEN];
+	cJSON *res = tb_json_load_results(path, err, sizeof err);
+	if (!res) {
+		fprintf(stderr, "texbench recommend: %s\n", err);
+		return 2;
+	}
+	const cJSON *env = cJSON_GetObjectItemCaseSensitive(res, "environment");
+	double mw = number_at(env, "size", "width"), mh = number_at(env, "size", "height");
+	char scaling[200];
+	if (!(mw > 0 && mh > 0)) { /* results from before the size was recorded: texbench's default */
+		mw = mh = 256;
+		snprintf(scaling, sizeof scaling, "measured size not recorded, taken as 256x256; ");
+	} else {
+		scaling[0] = 0;
+	}
+	if (!tw)
+		tw = (int)mw, th = (int)mh;
+	ask q = { .budget_ms = budget, .min_quality = min_quality, .scale = (double)tw * th / (mw * mh) };
+	size_t used = strlen(scaling);
+	snprintf(scaling + used, sizeof scaling - used,
+		 "costs are the medians measured at %.0fx%.0f times %.3f (pixel count): an upper bound for the work "
+		 "that does not grow with the resolution", mw, mh, q.scale);
+
+	cJSON *doc = cJSON_CreateObject();
+	cJSON_AddStringToObject(doc, "schema", "texbench-recommend/1");
+	cJSON_AddStringToObject(doc, "results", path);
+	cJSON_AddNumberToObject(doc, "budget_ms", budget);
+	char resol[32];
+	snprintf(resol, sizeof resol, "%dx%d", tw, th);
+	cJSON_AddStringToObject(doc, "resolution", resol);
+	cJSON_AddNumberToObject(doc, "min_quality_flip", min_quality);
+	cJSON_AddStringToObject(doc, "scaling", scaling);
+	cJSON *devices = cJSON_AddArrayToObject(doc, "devices");
+	const cJSON *cases = cJSON_GetObjectItemCaseSensitive(res, "cases");
+	candidate *cs = malloc(sizeof *cs * (size_t)(cJSON_GetArraySize(cases) + 1));
+	const cJSON *b;
+	cJSON_ArrayForEach(b, cJSON_GetObjectItemCaseSensitive(res, "backends"))
+	{
+		const char *be = text_of(b, "name");
+		if (!cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(b, "started")) || (only && strcmp(only, be) != 0))
+			continue;
+		cJSON *dev = cJSON_CreateObject();
+		cJSON_AddStringToObject(dev, "backend", be);
+		cJSON_AddStringToObject(dev, "renderer", text_of(cJSON_GetObjectItemCaseSensitive(b, "caps"), "renderer"));
+		cJSON *fams = cJSON_AddArrayToObject(dev, "families");
+		int marked = 0; /* filters cases with marked levels: not compared */
+		for (size_t f = 0; cs && f < FAMILIES; f++) {
+			/* each scene of the family in the order first met */
+			cJSON *scenes = cJSON_CreateArray();
+			const cJSON *c;
+			char scene[512], other[512];
+			cJSON_ArrayForEach(c, cases)
+			{
+				int fi = family_index(text_of(c, "technique"));
+				if (strcmp(text_of(c, "backend"), be) != 0 || fi < 0 ||
+				    strcmp(families[fi].family, family_order[f]) != 0)
+					continue;
+				if (!scene_of(c, families[fi].choice, scene, sizeof scene)) {
+					marked++;
+					continue;
+				}
+				bool seen = false;
+				const cJSON *sc;
+				cJSON_ArrayForEach(sc, scenes)
+					seen |= strcmp(sc->valuestring, scene) == 0;
+				if (!seen)
+					cJSON_AddItemToArray(scenes, cJSON_CreateString(scene));
+			}
+			const cJSON *sc;
+			cJSON_ArrayForEach(sc, scenes)
+			{
+				int n = 0;
+				cJSON_ArrayForEach(c, cases)
+				{
+					int fi = family_index(text_of(c, "technique"));
+					const char *st = text_of(c, "status");
+					double ms = number_at(c, "frame_ms", "median");
+					double flip = number_at(c, "quality", "flip_mean");
+					if (strcmp(text_of(c, "backend"), be) != 0 || fi < 0 ||
+					    strcmp(families[fi].family, family_order[f]) != 0 ||
+					    !scene_of(c, families[fi].choice, other, sizeof other) ||
+					    strcmp(other, sc->valuestring) != 0 ||
+					    (strcmp(st, "PASS") != 0 && strcmp(st, "QUALITY_WARNING") != 0) || !isfinite(ms) ||
+					    !isfinite(flip))
+						continue;
+					cs[n++] = (candidate){ .name = text_of(c, "case"), .status = st, .measured_ms = ms,
+							       .cost_ms = ms * q.scale, .flip = flip,
+							       .psnr = number_at(c, "quality", "psnr_db") };
+				}
+				cJSON *o = decide(cs, n, &q);
+				if (o) {
+					cJSON_AddItemToObjectCS(o, "family", cJSON_CreateString(family_order[f]));
+					cJSON_AddItemToObjectCS(o, "scene", cJSON_CreateString(sc->valuestring));
+					cJSON_AddItemToArray(fams, o);
+				}
+			}
+			cJSON_Delete(scenes);
+		}
+		cJSON_AddNumberToObject(dev, "not_compared_marked_levels", marked);
+		cJSON_AddItemToArray(devices, dev);
+	}
+	free(cs);
+	int shown = cJSON_GetArraySize(devices);
+	if (json) {
+		char *text = cJSON_Print(doc);
+		puts(text ? text : "{}");
+		free(text);
+	} else {
+		print_text(doc);
+	}
+	cJSON_Delete(doc);
+	cJSON_Delete(res);
+	if (only && shown == 0) {
+		fprintf(stderr, "texbench recommend: no started backend '%s' in '%s'\n", only, path);
+		return 2;
+	}
+	return 0;
+}
