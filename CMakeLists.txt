@@ -77,6 +77,14 @@ add_library(tb_core STATIC
   bench/run/environment.c
   reports/json.c
   reports/summary.c
+  reports/load.c
+  reports/junit.c
+  reports/csv.c
+  reports/markdown.c
+  reports/html.c
+  reports/svg.c
+  reports/images.c
+  reports/command.c
   reports/recommend.c
   bench/ref/mipgen.c
   bench/judge/mipcheck.c

@@ -189,3 +189,11 @@ set_tests_properties(caps PROPERTIES TIMEOUT 120)
 add_test(NAME recommend COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/recommend.sh ${TB_BIN}
   ${CMAKE_CURRENT_BINARY_DIR}/recommend)
 set_tests_properties(recommend PROPERTIES TIMEOUT 60)
+
+# Reports (issue 11): JUnit, CSV and Markdown parsed back against a run with
+# planted statuses, two results files, bad files; then the HTML report in
+# headless Chromium (the screenshot stays in report/report.png).
+add_test(NAME report COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/report)
+add_test(NAME report_browser COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.sh ${CMAKE_CURRENT_BINARY_DIR}/report)
+set_tests_properties(report PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 FIXTURES_SETUP report_run)
+set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 FIXTURES_REQUIRED report_run)

@@ -260,6 +260,11 @@ static bool make_dirs(const char *path)
 	return mkdir(buf, 0755) == 0 || errno == EEXIST;
 }
 
+bool tb_make_dirs(const char *path)
+{
+	return make_dirs(path);
+}
+
 /* "gl:egl" -> "gl_egl": backend names in file paths. */
 static void path_safe(const char *in, char *out, size_t outlen)
 {
@@ -964,6 +969,8 @@ void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_
 		if (twin && aq) /* the baseline the frame was judged against */
 			save_images(cfg, r, twin_name, cJSON_AddObjectToObject(aq, "files"), w, h,
 				    (const uint8_t *[]){ twin }, 1);
+	} else if (cfg->keep_rendered) {
+		save_images(cfg, r, NULL, NULL, w, h, (const uint8_t *[]){ rendered }, 1);
 	}
 out:
 	free(twin);

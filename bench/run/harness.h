@@ -60,6 +60,8 @@ typedef struct tb_run_config {
 	const char *base_map_path;   /* --base-map (bump) */
 	bool no_fork;           /* run in-process (debugging) */
 	bool quiet;             /* no summary table */
+	bool keep_rendered;     /* keep every case's rendered image, not only those that did not pass
+				 * (--keep-rendered; --report: the report compares the APIs' images) */
 	int argc;               /* the command line, recorded in results.json */
 	char **argv;
 } tb_run_config;
@@ -95,6 +97,9 @@ void tb_cases_free(tb_case_list *list);
 /* Runs every case on every backend; returns the exit status: 0 when nothing
  * failed, 1 when a case ranks FAIL or worse (tb_status_fails_run). */
 int tb_run(const tb_run_config *cfg, const tb_case_list *list);
+
+/* Creates path and its missing parents; false with errno set. */
+bool tb_make_dirs(const char *path);
 
 /* Runs one case on an open device (the child's work, also used by tests). */
 void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_case_result *r);

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "bench/run/harness.h"
+#include "reports/writers.h"
 
 static const char usage[] =
 	"usage: texbench list [--all] [--suite default|full]\n"
@@ -16,6 +17,7 @@ static const char usage[] =
 	"       texbench caps --compare A.json B.json [--json]\n"
 	"       texbench recommend RESULTS.json [--budget-ms X] [--resolution WxH] [--min-quality FLIP]\n"
 	"                [--backend NAME] [--json]\n"
+	"       texbench report RESULTS.json... [--html F] [--junit F] [--csv F] [--markdown F]\n"
 	"       texbench --help | --version\n"
 	"\n"
 	"run options:\n"
@@ -48,6 +50,10 @@ static const char usage[] =
 	"  --normal-map PATH your own tangent-space normal map for bump\n"
 	"  --height-map PATH your own height map for bump (height in the red channel)\n"
 	"  --base-map PATH   your own base (albedo) map for bump\n"
+	"  --report DIR      write DIR/report.html, junit.xml, results.csv and summary.md\n"
+	"                    at the end (implies --keep-rendered)\n"
+	"  --keep-rendered   keep every case's rendered image, not only those that did not\n"
+	"                    pass (the report compares them across APIs)\n"
 	"  --no-fork         run in-process (no crash isolation; for debuggers)\n"
 	"  --quiet           no summary table\n"
 	"\n"
@@ -160,6 +166,7 @@ typedef struct cli {
 	int nspecs;
 	bool update;
 	const char *golden_dir;
+	const char *report_dir; /* --report DIR */
 	char backend_list[256];
 	char defines[1024];
 } cli;
@@ -197,7 +204,7 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 		static const char *const with_value[] = { "--case", "--size", "--backend", "--frames", "--warmup", "--batch", "--trials", "--pipelined",
 							  "--time-cap", "--timeout", "--out", "--device", "--define",
 							  "--shader-dir", "--dir", "--texture", "--mip-base", "--cube-faces",
-							  "--normal-map", "--height-map", "--base-map" };
+							  "--normal-map", "--height-map", "--base-map", "--report" };
 		bool takes = false;
 		for (size_t k = 0; k < sizeof with_value / sizeof with_value[0]; k++)
 			takes |= strcmp(a, with_value[k]) == 0;
@@ -282,6 +289,11 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 			c->cfg.base_map_path = argv[++i];
 		} else if (strcmp(a, "--shader-dir") == 0) {
 			c->cfg.shader_dir = argv[++i];
+		} else if (strcmp(a, "--report") == 0) {
+			c->report_dir = argv[++i];
+			c->cfg.keep_rendered = true;
+		} else if (strcmp(a, "--keep-rendered") == 0) {
+			c->cfg.keep_rendered = true;
 		} else if (strcmp(a, "--no-fork") == 0) {
 			c->cfg.no_fork = true;
 		} else if (strcmp(a, "--quiet") == 0) {
@@ -312,14 +324,16 @@ int main(int argc, char **argv)
 	}
 	if (strcmp(argv[1], "list") == 0)
 		return cmd_list(argc, argv);
+	if (strcmp(argv[1], "report") == 0)
+		return tb_report_command(argc, argv);
 	if (strcmp(argv[1], "caps") == 0)
 		return tb_caps_main(argc, argv);
 	if (strcmp(argv[1], "recommend") == 0)
 		return tb_recommend_main(argc, argv);
 	bool golden = strcmp(argv[1], "golden") == 0;
 	if (!golden && strcmp(argv[1], "run") != 0)
-		return usage_error("unknown command '%s' (allowed: list, run, golden, caps, recommend, --help, "
-				   "--version)%s", argv[1], "");
+		return usage_error("unknown command '%s' (allowed: list, run, golden, caps, recommend, report, "
+				   "--help, --version)%s", argv[1], "");
 	static cli c;
 	int rc = parse_cli(&c, argc, argv, golden);
 	if (rc)
@@ -332,6 +346,12 @@ int main(int argc, char **argv)
 		rc = tb_golden(&list, c.golden_dir ? c.golden_dir : TB_GOLDEN_DIR, c.update, c.cfg.width, c.cfg.height);
 	else
 		rc = tb_run(&c.cfg, &list);
+	if (!golden && c.report_dir && rc != 2) { /* the report of what ran, failures included */
+		char results[TB_PATH_LEN];
+		snprintf(results, sizeof results, "%s/results.json", c.cfg.out_dir);
+		int report_rc = tb_report_after_run(c.report_dir, results);
+		rc = rc ? rc : report_rc;
+	}
 	tb_cases_free(&list);
 	free(c.globs);
 	free(c.specs);

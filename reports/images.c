@@ -1,0 +1,87 @@
+/* images.c - images in the HTML report: PNG files embedded as data: URIs
+ * (base64), and two backends' renderings of a case compared (the largest
+ * difference, the share of pixels that differ, PSNR, a difference image). */
+#include "writers.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bench/io/image.h"
+
+enum { MAX_EMBED = 4 << 20 };
+
+static void base64(FILE *f, const unsigned char *p, size_t n)
+{
+	static const char digits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+	for (size_t i = 0; i < n; i += 3) {
+		uint32_t v = (uint32_t)p[i] << 16 | (i + 1 < n ? (uint32_t)p[i + 1] << 8 : 0) |
+			     (i + 2 < n ? p[i + 2] : 0);
+		fputc(digits[v >> 18 & 63], f);
+		fputc(digits[v >> 12 & 63], f);
+		fputc(i + 1 < n ? digits[v >> 6 & 63] : '=', f);
+		fputc(i + 2 < n ? digits[v & 63] : '=', f);
+	}
+}
+
+bool tb__embed_png(FILE *f, const char *path, const char *alt)
+{
+	FILE *in = fopen(path, "rb");
+	if (!in)
+		return false;
+	unsigned char *data = malloc(MAX_EMBED + 1);
+	size_t n = data ? fread(data, 1, MAX_EMBED + 1, in) : 0;
+	fclose(in);
+	bool ok = n > 8 && n <= MAX_EMBED && memcmp(data, "\x89PNG", 4) == 0;
+	if (ok) {
+		fputs("<img alt=\"", f);
+		tb__markup_text(f, alt);
+		fputs("\" src=\"data:image/png;base64,", f);
+		base64(f, data, n);
+		fputs("\">", f);
+	}
+	free(data);
+	return ok;
+}
+
+bool tb__compare_images(const char *a, const char *b, const char *tmp, tb__image_diff *d, char *err, size_t errlen)
+{
+	tb_image ia = { 0 }, ib = { 0 };
+	bool ok = tb_image_load(a, &ia, err, errlen) && tb_image_load(b, &ib, err, errlen);
+	if (ok && (ia.width != ib.width || ia.height != ib.height)) {
+		snprintf(err, errlen, "%dx%d against %dx%d", ia.width, ia.height, ib.width, ib.height);
+		ok = false;
+	}
+	size_t pixels = ok ? (size_t)ia.width * (size_t)ia.height : 0;
+	uint8_t *diff = ok ? malloc(pixels * 4) : NULL;
+	if (ok && !diff) {
+		snprintf(err, errlen, "out of memory for a %dx%d difference", ia.width, ia.height);
+		ok = false;
+	}
+	if (ok) {
+		size_t differ = 0;
+		*d = (tb__image_diff){ .width = ia.width, .height = ia.height };
+		for (size_t i = 0; i < pixels; i++) {
+			int m = 0;
+			for (int ch = 0; ch < 4; ch++)
+				m = (int)fmax(m, abs(ia.rgba[i * 4 + ch] - ib.rgba[i * 4 + ch]));
+			differ += m > 0;
+			d->max_diff = m > d->max_diff ? m : d->max_diff;
+			/* black where equal; red from 1/255, to yellow at 48/255 and more */
+			uint8_t *o = diff + i * 4;
+			o[0] = m ? (uint8_t)fmin(255, 160 + 12 * m) : 0;
+			o[1] = (uint8_t)(m > 16 ? fmin(255, (m - 16) * 8) : 0);
+			o[2] = 0;
+			o[3] = 255;
+		}
+		d->share = pixels ? (double)differ / (double)pixels : 0;
+		d->psnr_db = tb_image_psnr(ia.rgba, ib.rgba, ia.width, ia.height);
+		char werr[256];
+		d->image = differ && tb_image_write_png(tmp, ia.width, ia.height, diff, false, werr, sizeof werr);
+	}
+	free(diff);
+	tb_image_free(&ia);
+	tb_image_free(&ib);
+	return ok;
+}

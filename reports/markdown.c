@@ -1,0 +1,73 @@
+/* markdown.c - a short summary for a CI job page: a table with a row per
+ * column (backend and device, the count per status), then the cases that
+ * did not pass with their reasons (the first 30). */
+#include "writers.h"
+
+#include <string.h>
+
+enum { MAX_LISTED = 30 };
+
+/* A table cell: '|' escaped, line breaks as spaces. */
+static void cell(FILE *f, const char *s)
+{
+	for (; *s; s++) {
+		if (*s == '|')
+			fputs("\\|", f);
+		else
+			fputc(*s == '\n' || *s == '\r' ? ' ' : *s, f);
+	}
+}
+
+bool tb__write_markdown(FILE *f, const tb__report *r)
+{
+	fputs("## texbench results\n\n| backend | device |", f);
+	for (int s = 0; s < TB_STATUS_COUNT; s++)
+		fprintf(f, " %s |", tb_status_name((tb_status)s));
+	fputs("\n|---|---|", f);
+	for (int s = 0; s < TB_STATUS_COUNT; s++)
+		fputs("---:|", f);
+	fputc('\n', f);
+	for (int col = 0; col < r->col_count; col++) {
+		int counts[TB_STATUS_COUNT + 1];
+		tb__count(r, col, counts);
+		fputs("| ", f);
+		cell(f, r->cols[col].label);
+		fputs(" | ", f);
+		cell(f, tb__str(r->cols[col].caps, "renderer"));
+		const char *driver = tb__str(r->cols[col].caps, "driver");
+		if (driver[0]) {
+			fputs(", ", f);
+			cell(f, driver);
+		}
+		fputs(" |", f);
+		for (int s = 0; s < TB_STATUS_COUNT; s++)
+			fprintf(f, " %d |", counts[s]);
+		fputc('\n', f);
+	}
+	int listed = 0, more = 0;
+	for (int col = 0; col < r->col_count; col++)
+		for (int row = 0; row < r->row_count; row++) {
+			const cJSON *c = tb__cell(r, row, col);
+			tb_status s = c ? tb__status(c) : TB_STATUS_PASS;
+			if (s == TB_STATUS_PASS || s == TB_STATUS_NOT_SUPPORTED)
+				continue;
+			if (listed == MAX_LISTED) {
+				more++;
+				continue;
+			}
+			if (listed++ == 0)
+				fputs("\n| case | backend | status | reason |\n|---|---|---|---|\n", f);
+			fputs("| ", f);
+			cell(f, r->rows[row]);
+			fputs(" | ", f);
+			cell(f, r->cols[col].label);
+			fprintf(f, " | %s | ", s < TB_STATUS_COUNT ? tb_status_name(s) : "unknown");
+			cell(f, tb__str(c, "reason"));
+			fputs(" |\n", f);
+		}
+	if (more)
+		fprintf(f, "\n... and %d more cases that did not pass (see the CSV or the HTML report).\n", more);
+	if (!listed)
+		fputs("\nEvery case passed or was not supported.\n", f);
+	return !ferror(f);
+}

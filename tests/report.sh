@@ -1,0 +1,123 @@
+#!/bin/sh
+# report.sh TEXBENCH OUTDIR - the report writers (issue 11): a run on gl and
+# vk with planted statuses (selftest: FAIL, CRASH, INTERNAL_ERROR,
+# NOT_SUPPORTED, QUALITY_WARNING; cem_static's swapped faces: FAIL) and a
+# case of each technique family writes, with --report, JUnit XML whose
+# suites, failures, errors and skips match the results, a CSV with a row
+# per case and backend and the results' figures, a Markdown summary and
+# report.html. `texbench report` on two results files (the second moved
+# "from another machine": its image paths point nowhere) gives a column
+# per device and still finds the images; bad files exit 2 naming the file
+# while the good ones are still reported. report_browser.sh then loads
+# the HTML in Chromium. Exit 77 (skip) when neither backend starts.
+set -u
+tb=$1
+out=$2
+rm -rf "$out"
+"$tb" run --backend gl,vk --frames 3 --warmup 1 --trials 1 --quiet --out "$out/run" --report "$out/report" \
+	selftest:behaviour=pass selftest:behaviour=fail selftest:behaviour=crash selftest:behaviour=error \
+	selftest:behaviour=unsupported selftest:behaviour=validate_warning cem_static:defect=swap_faces \
+	filters:min=linear filters:min=nearest sem:object=torus mipmap_auto:size=61x37 texenv:mode=modulate \
+	bump:mesh=plane >"$out.log" 2>&1
+echo "texbench run --report: exit status $? (1 expected: planted failures)"
+cat "$out.log"
+python3 - "$out" "$(dirname "$0")" "$tb" <<'PY'
+import csv, json, math, os, shutil, subprocess, sys
+import xml.etree.ElementTree as ET
+sys.path.insert(0, sys.argv[2])
+from results import begin
+out, tb = sys.argv[1], sys.argv[3]
+d, started, t = begin(out, "run")
+check = t.check
+rep = out + "/report"
+log = open(out + ".log").read()
+check("report: %s/report.html" % rep in log, "the run prints where report.html is")
+cases = d["cases"]
+by = {}
+for c in cases:
+    by.setdefault(c["backend"], []).append(c)
+check(sorted(by) == sorted(started) and len(started) == 2, "results on gl and vk (%s)" % sorted(by))
+
+# JUnit: a suite per backend, the counts from the results, the planted statuses as elements
+root = ET.parse(rep + "/junit.xml").getroot()
+suites = {s.get("name"): s for s in root.iter("testsuite")}
+check(sorted(suites) == sorted(by), "junit: a testsuite per backend (%s)" % sorted(suites))
+kind = {"FAIL": "failure", "CRASH": "error", "TIMEOUT": "error", "INTERNAL_ERROR": "error", "NOT_SUPPORTED": "skipped"}
+for be, cs in by.items():
+    s = suites.get(be)
+    if s is None:
+        continue
+    want = {k: sum(kind.get(c["status"]) == k for c in cs) for k in ("failure", "error", "skipped")}
+    got = {k: int(s.get(k + "s" if k != "skipped" else k)) for k in ("failure", "error", "skipped")}
+    check(got == want and int(s.get("tests")) == len(cs), "junit %s: %d tests, %s (results: %s)" % (be, int(s.get("tests")), got, want))
+    check(want["failure"] >= 2 and want["error"] >= 2 and want["skipped"] >= 1,
+          "junit %s: the planted FAILs, CRASH, INTERNAL_ERROR and NOT_SUPPORTED are there" % be)
+    tcs = {tc.get("name"): tc for tc in s.iter("testcase")}
+    for c in cs:
+        tc = tcs.get(c["case"])
+        el = [e for e in (tc if tc is not None else []) if e.tag in ("failure", "error", "skipped")]
+        wanted = kind.get(c["status"])
+        check(tc is not None and [e.tag for e in el] == ([wanted] if wanted else [])
+              and all(e.get("message") == c["reason"] for e in el),
+              "junit %s %s: %s as %s" % (be, c["case"], c["status"], [e.tag for e in el]))
+
+# CSV: a row per case and backend with the results' figures
+rows = list(csv.DictReader(open(rep + "/results.csv", newline="")))
+check(len(rows) == len(cases), "csv: %d rows for %d results" % (len(rows), len(cases)))
+index = {(r["backend"], r["case"]): r for r in rows}
+def same(text, v):
+    if v is None:
+        return text == ""
+    return text != "" and abs(float(text) - v) <= 1e-4 * max(1, abs(v))
+for c in cases:
+    r = index.get((c["backend"], c["case"]))
+    fm, q = c.get("frame_ms") or {}, c.get("quality") or {}
+    psnr_ok = r is not None and ((r["psnr_db"] == "inf") if q.get("psnr_equal") else same(r["psnr_db"], q.get("psnr_db")))
+    stable = "" if "stable" not in c else ("true" if c["stable"] else "false")
+    check(r is not None and r["status"] == c["status"] and same(r["median_ms"], fm.get("median"))
+          and same(r["p5_ms"], fm.get("p5")) and same(r["p95_ms"], fm.get("p95")) and r["stable"] == stable
+          and psnr_ok and same(r["ssim"], q.get("ssim")) and same(r["flip_mean"], q.get("flip_mean"))
+          and r["reason"] == c["reason"],
+          "csv %s %s: %s" % (c["backend"], c["case"], r and {k: r[k] for k in ("status", "median_ms", "psnr_db", "flip_mean")}))
+
+# Markdown: the table with a row per backend, the planted failure listed
+md = open(rep + "/summary.md").read()
+check("| backend | device |" in md and all("| %s |" % be in md for be in by), "markdown: a summary row per backend")
+check("| selftest.fail |" in md and "| selftest.crash |" in md, "markdown: the failing cases listed")
+
+# Two results files, the second from "another machine": a column per device, images found beside it
+other = out + "/elsewhere/results"
+shutil.copytree(out + "/run", other)
+od = json.load(open(other + "/results.json"))
+for c in od["cases"]:
+    c["images"] = {k: v.replace(out + "/run", "/nowhere/results") for k, v in c["images"].items()}
+json.dump(od, open(other + "/results.json", "w"))
+p = subprocess.run([tb, "report", out + "/run/results.json", other + "/results.json", "--html", out + "/two.html",
+                    "--csv", out + "/two.csv"], capture_output=True, text=True)
+check(p.returncode == 0, "report on two files: exit %d %s" % (p.returncode, p.stderr.strip()))
+two = list(csv.DictReader(open(out + "/two.csv", newline="")))
+check(len(two) == 2 * len(cases), "two files: %d csv rows" % len(two))
+html = open(out + "/two.html").read()
+heads = html.split('<table class="matrix">')[1].split("</tr>")[0].count("<th>") - 1
+check(heads == 4, "two files: the status matrix has a column per device (%d)" % heads)
+failing = sum(c["status"] in ("FAIL", "QUALITY_WARNING") for c in cases)
+imgs = html.split('<section id="failures">')[1].split("</section>")[0].count("<img ")
+check(imgs == 2 * failing * 4, "two files: %d images embedded for %d failing cases (4 each)" % (imgs, 2 * failing))
+
+# Bad input: a clear message naming the file, exit 2, the other files still reported
+open(out + "/notjson.json", "w").write("{ not json")
+json.dump({"schema": "something-else/2"}, open(out + "/other.json", "w"))
+for bad, words in ((out + "/missing.json", "cannot read"), (out + "/notjson.json", "is not JSON"),
+                   (out + "/other.json", "is not a texbench results file")):
+    target = out + "/bad.md"
+    if os.path.exists(target):
+        os.remove(target)
+    p = subprocess.run([tb, "report", bad, out + "/run/results.json", "--markdown", target], capture_output=True, text=True)
+    check(p.returncode == 2 and bad in p.stderr and words in p.stderr and os.path.exists(target),
+          "bad %s: exit %d, '%s', the good file still reported" % (os.path.basename(bad), p.returncode, p.stderr.strip()))
+p = subprocess.run([tb, "report", out + "/missing.json", "--html", out + "/none.html"], capture_output=True, text=True)
+check(p.returncode == 2 and not os.path.exists(out + "/none.html"), "only bad files: exit %d, nothing written" % p.returncode)
+p = subprocess.run([tb, "report", out + "/run/results.json"], capture_output=True, text=True)
+check(p.returncode == 2 and "nothing to write" in p.stderr, "no output named: exit %d" % p.returncode)
+t.finish("report")
+PY
