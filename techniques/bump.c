@@ -20,7 +20,8 @@
  * height_map, parallax, parallax_occlusion), space (tangent: L and E moved
  * into tangent space per vertex; world: the normal moved to world space
  * per pixel), normal_y, taps, scale, steps, shininess, ambient, diffuse,
- * specular, light, camera, filter; defect plants a GLSL-only fault
+ * specular (grey intensities) and their colours (ambient_tint, diffuse_tint,
+ * specular_tint), light, camera, filter; defect plants a GLSL-only fault
  * (negative controls, never in the default suite). The light orbits at
  * LIGHT_SPIN radians a second of the frame clock; an animated technique is
  * verified at the same frame on every backend.
@@ -144,6 +145,26 @@ static const tb_option options[] = {
      .omit_default = true,
      .case_prefix = "spec",
      .help = "the specular light Sl (grey; the material's Sm is 1), a number in [0, 1]"},
+    /* the colours of the document's three terms: a tint times the grey intensity above */
+    {.name = "ambient_tint",
+     .def = "white",
+     .allowed = "white|warm|cool|red|green|blue",
+     .omit_default = true,
+     .case_prefix = "amb_",
+     .help = "the ambient light's colour: Al times white, warm (1, 0.85, 0.6), cool (0.6, 0.8, 1), red, green "
+             "or blue"},
+    {.name = "diffuse_tint",
+     .def = "white",
+     .allowed = "white|warm|cool|red|green|blue",
+     .omit_default = true,
+     .case_prefix = "dif_",
+     .help = "the diffuse light's colour: Dl times white, warm, cool, red, green or blue"},
+    {.name = "specular_tint",
+     .def = "white",
+     .allowed = "white|warm|cool|red|green|blue",
+     .omit_default = true,
+     .case_prefix = "spec_",
+     .help = "the specular light's colour: Sl times white, warm, cool, red, green or blue"},
     {.name = "light",
      .def = "high",
      .allowed = "high|low|grazing",
@@ -200,6 +221,7 @@ static const char *const full[] = {
     "mesh=plane:relief=normal_map|parallax_occlusion:scale=0.005|0.08:camera=high|grazing",
     /* the document's parameters as sweeps: where each variant breaks */
     "mesh=torus:relief=normal_map:light=*:shininess=8|128",
+    "mesh=torus:relief=normal_map|parallax_occlusion:ambient_tint=cool:diffuse_tint=warm:specular_tint=blue",
     "mesh=plane:relief=parallax_occlusion:camera=grazing:light=grazing:shininess=8|128",
     "mesh=plane:relief=height_map:taps=3|sobel",
     "mesh=plane:relief=parallax_occlusion:camera=grazing:steps=2",
@@ -454,11 +476,19 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	tb__bump_uniforms *u = &w->u;
 	memcpy(u->mvp, s->cam.view_proj.m, sizeof u->mvp);
 	memcpy(u->eye, (float[4]){s->cam.desc.eye.x, s->cam.desc.eye.y, s->cam.desc.eye.z, 1}, sizeof u->eye);
-	float a = (float)tb_param_num(p, "ambient"), d = (float)tb_param_num(p, "diffuse"),
-	      sp = (float)tb_param_num(p, "specular");
-	memcpy(u->ambient, (float[4]){a, a, a, 0}, sizeof u->ambient);
-	memcpy(u->diffuse, (float[4]){d, d, d, 0}, sizeof u->diffuse);
-	memcpy(u->specular, (float[4]){sp, sp, sp, (float)tb_param_num(p, "shininess")}, sizeof u->specular);
+	/* each term's colour: its tint (the index of white|warm|cool|red|green|blue) times its intensity */
+	static const float tints[6][3] = {{1, 1, 1}, {1, 0.85f, 0.6f}, {0.6f, 0.8f, 1}, {1, 0.15f, 0.1f},
+	                                  {0.15f, 1, 0.2f}, {0.2f, 0.3f, 1}};
+	static const char *const term[3] = {"ambient", "diffuse", "specular"};
+	float *dst[3] = {u->ambient, u->diffuse, u->specular};
+	for (int k = 0; k < 3; k++) {
+		char tint[32];
+		snprintf(tint, sizeof tint, "%s_tint", term[k]);
+		const float *t = tints[tb_param_enum(p, tint)];
+		float v = (float)tb_param_num(p, term[k]);
+		memcpy(dst[k], (float[4]){v * t[0], v * t[1], v * t[2], 0}, 4 * sizeof(float));
+	}
+	u->specular[3] = (float)tb_param_num(p, "shininess");
 	memcpy(u->relief,
 	       (float[4]){scale, (float)ysign, (float)s->maps[TB__BUMP_UNIT_HEIGHT].w,
 	                  (float)s->maps[TB__BUMP_UNIT_HEIGHT].h},

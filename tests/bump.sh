@@ -14,6 +14,7 @@
 #   built-in field's either way); the shipped height map the same verdicts,
 #   its ideal the map's own surface (bilinear), near the field's; the maps
 #   recorded as the user's; the green-down map with normal_y=down passes;
+# - coloured ambient, diffuse and specular terms (the *_tint options) pass;
 # - a bad, a missing and (pot=require) a non-power-of-two map FAIL their
 #   cases with a reason naming the file, and the run goes on.
 # Exit 77 (skip) when neither backend starts.
@@ -42,6 +43,8 @@ run shipped_user --size 128x128 --normal-map "$assets/bump/normal.png" --base-ma
 	bump:mesh=torus:relief=normal_map bump:mesh=plane:relief=parallax:camera=grazing
 run shipped_height --size 128x128 --height-map "$assets/bump/height.png" bump:mesh=torus:relief=height_map \
 	bump:mesh=plane:relief=parallax:camera=grazing
+run tinted --size 128x128 bump:mesh=torus:relief=normal_map:ambient_tint=cool:diffuse_tint=warm:specular_tint=blue \
+	bump:mesh=torus:relief=none_per_vertex:diffuse_tint=red
 run green_down --size 128x128 --normal-map "$assets/bump/normal_down.png" bump:mesh=torus:relief=normal_map:normal_y=down
 run bad_normal --size 64x64 --normal-map "$assets/bad/truncated.tga" bump:relief=normal_map bump:relief=height_map
 run missing_height --size 64x64 --height-map "$assets/bump/no_such_map.png" bump:relief=height_map
@@ -99,6 +102,10 @@ for run, names, tol, ideal in (("shipped_user", ["base", "normal"], 1e-6, "built
               "%s %s %s with the shipped %s: %s (built in: %s), FLIP %s (built in: %s)" %
               (run, c["backend"], c["case"], "+".join(names), c["status"], b.get("status"), q.get("flip_mean"),
                bq.get("flip_mean")))
+tinted = load("tinted")["cases"]
+check(len(tinted) == 4, "tinted: both cases ran on both backends (%d)" % len(tinted))
+for c in tinted:  # the three terms' colours reach the shaders, twins and ideal alike
+    check(c["status"] in ok_status, "tinted %s %s: %s %s" % (c["backend"], c["case"], c["status"], c["reason"]))
 for c in load("green_down")["cases"]:
     check(c["status"] in ok_status, "%s %s with the green-down map: %s %s" % (c["backend"], c["case"], c["status"],
                                                                              c["reason"]))

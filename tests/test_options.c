@@ -103,8 +103,8 @@ static const char *const default_names[] = {
 	"bump.plane.parallax.cam_grazing",
 	"bump.plane.parallax_occlusion.cam_grazing",
 };
-#define FULL_COUNT 586
-#define FULL_HASH 0x6a79403432076414u /* FNV-1a 64 of the names in order, each followed by '\n' */
+#define FULL_COUNT 588
+#define FULL_HASH 0xf0a33e9f3cd58e49u /* FNV-1a 64 of the names in order, each followed by '\n' */
 
 static uint64_t fnv1a(uint64_t h, const char *s)
 {

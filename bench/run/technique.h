@@ -34,7 +34,7 @@
 #include "bench/render/render.h"
 #include "bench/judge/judge.h"
 
-#define TB_MAX_OPTIONS 16
+#define TB_MAX_OPTIONS 24
 #define TB_VALUE_LEN 64
 #define TB_MAX_OPS 12
 #define TB_OP_NAME_LEN 48
