@@ -42,7 +42,7 @@ static const char css[] =
 	"svg.plot{background:#fff;border:1px solid #ddd}svg .frame{fill:none;stroke:#999}"
 	"svg .grid{stroke:#eee}svg .tick{font-size:10px;fill:#555}svg .axis{font-size:12px;fill:#333}"
 	"svg .lbl{font-size:10px;fill:#222}svg .range{stroke-width:2;opacity:.5}"
-	"svg .front{fill:none;stroke-width:1.5;stroke-dasharray:5 3;opacity:.8}svg circle{stroke-width:2}"
+	"svg .front{fill:none;stroke-width:1.5;stroke-dasharray:5 3;opacity:.8}svg circle{stroke-width:2}svg .ring{stroke-width:1.2}"
 	"svg.box .whisker{stroke:#555}svg.box .iqr{fill:#9cc3e6;stroke:#357}svg.box .med{stroke:#c00;stroke-width:2}"
 	"input.metric{display:none}label.tog{border:1px solid #888;border-radius:4px;padding:1px 8px;"
 	"margin-right:4px;cursor:pointer}"
@@ -194,9 +194,10 @@ static void plots(FILE *f, const tb__report *r)
 		return;
 	}
 	fputs("<section id=\"plots\"><h2>Cost against quality</h2>\n<p>One point per variant and backend: x the median "
-	      "frame time with its p5&ndash;p95 range, y the quality against the ideal image. Filled: conformant "
-	      "(PASS or QUALITY_WARNING); hollow: not. Dashed: each backend's Pareto front among conformant points "
-	      "(no other point is both cheaper and better). Numbers are the keys below each plot. Quality axis: "
+	      "frame time (log scale) with its p5&ndash;p95 range, y the quality against the ideal image. Filled: conformant "
+	      "(PASS or QUALITY_WARNING); hollow: not. Dashed, through ringed points: a backend's Pareto "
+	      "front among the conformant variants of one scene (no other is both cheaper and better; quality "
+	      "figures compare only against one ideal, so each scene has its own front: hover a line to see which). Numbers are the keys below each plot. Quality axis: "
 	      "<label class=\"tog\" for=\"m-flip\">FLIP</label><label class=\"tog\" for=\"m-psnr\">PSNR</label></p>\n",
 	      f);
 	for (int fam = 0; fam < FAMILIES; fam++) {

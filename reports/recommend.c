@@ -117,6 +117,16 @@ static double number_at(const cJSON *o, const char *a, const char *b)
 	return cJSON_IsNumber(v) ? v->valuedouble : NAN;
 }
 
+bool tb_case_scene(const cJSON *c, char *out, size_t outlen)
+{
+	int fi = family_index(text_of(c, "technique"));
+	char scene[512];
+	if (fi < 0 || !scene_of(c, families[fi].choice, scene, sizeof scene))
+		return false;
+	snprintf(out, outlen, "%s: %s", families[fi].family, scene);
+	return true;
+}
+
 /* Better first: lower FLIP, then cheaper. */
 static int by_quality(const void *pa, const void *pb)
 {

@@ -32,6 +32,12 @@ cJSON *tb_json_load(const char *path, char *err, size_t errlen);
  * and cases), else NULL with what was expected. */
 cJSON *tb_json_load_results(const char *path, char *err, size_t errlen);
 
+/* reports/recommend.c: a case's family and scene ("filtering: wrap=repeat
+ * ..."), the group within which its variants' quality figures compare (one
+ * ideal: the HTML report's Pareto fronts); false for a case of no family or
+ * one not compared on quality (filters with marked levels). */
+bool tb_case_scene(const cJSON *c, char *out, size_t outlen);
+
 /* The short table at the end of a run: one row per case and backend, then
  * the status counts. */
 void tb_summary_print(FILE *out, const cJSON *cases);

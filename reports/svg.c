@@ -1,15 +1,18 @@
 /* svg.c - the HTML report's inline SVG: the cost-against-quality plot of a
- * technique family (a point per variant and column, the p5-p95 range as a
- * bar, each column's Pareto front as a staircase) and the per-case box
- * plot of frame times. Elements carry classes and data- attributes that
+ * technique family (a point per variant and column, the frame time on a log
+ * axis with its p5-p95 range as a bar; a Pareto front per column and scene
+ * as a staircase, its points ringed) and the per-case box plot of frame
+ * times. Elements carry classes and data- attributes that
  * the browser test counts: g.pt (a point), path.front (a front). */
 #include "writers.h"
+
+#include "report.h" /* tb_case_scene */
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-enum { W = 560, H = 330, LEFT = 58, RIGHT = 16, TOP = 14, BOTTOM = 44 };
+enum { W = 640, H = 400, LEFT = 58, RIGHT = 16, TOP = 14, BOTTOM = 44 };
 
 const char *tb__col_colour(int col)
 {
@@ -29,14 +32,18 @@ static double tick_step(double range)
 typedef struct point {
 	int row, key, col;
 	double x, p5, p95, y;
-	bool conformant;
+	bool conformant, on_front;
+	bool compared;   /* it has a scene (tb_case_scene): it takes part in a front */
+	char scene[256];
 	const cJSON *c;
 } point;
 
+/* By column, scene, then cost: each front's points in a run. */
 static int by_cost(const void *a, const void *b)
 {
 	const point *p = a, *q = b;
-	return p->col != q->col ? p->col - q->col : (p->x > q->x) - (p->x < q->x);
+	int scene = strcmp(p->scene, q->scene);
+	return p->col != q->col ? p->col - q->col : scene ? scene : (p->x > q->x) - (p->x < q->x);
 }
 
 /* The y value of a case: FLIP mean, or PSNR in dB (finite only). */
@@ -46,26 +53,45 @@ static bool figure(const cJSON *c, bool psnr, double *y)
 	return *y >= 0 && isfinite(*y);
 }
 
-static void axes(FILE *f, double x0, double x1, double y0, double y1, bool psnr)
+/* The plot's scales: x the frame time on a log axis (costs span orders of
+ * magnitude: a 0.3 ms filter beside a 30 ms anisotropic one), y linear. */
+typedef struct scale {
+	double lx0, lx1, y0, y1;
+} scale;
+
+static double px_of(const scale *s, double ms)
 {
-	double sx = (W - LEFT - RIGHT) / (x1 - x0), sy = (H - TOP - BOTTOM) / (y1 - y0);
+	return LEFT + (log10(fmax(ms, 1e-6)) - s->lx0) / (s->lx1 - s->lx0) * (W - LEFT - RIGHT);
+}
+
+static double py_of(const scale *s, double v)
+{
+	return H - BOTTOM - (v - s->y0) / (s->y1 - s->y0) * (H - TOP - BOTTOM);
+}
+
+static void axes(FILE *f, const scale *s, bool psnr)
+{
 	fprintf(f, "<rect x=\"%d\" y=\"%d\" width=\"%d\" height=\"%d\" class=\"frame\"/>\n", LEFT, TOP,
 		W - LEFT - RIGHT, H - TOP - BOTTOM);
-	double step = tick_step(x1 - x0);
-	for (double t = ceil(x0 / step) * step; t <= x1 + 1e-9; t += step) {
-		double px = LEFT + (t - x0) * sx;
-		fprintf(f, "<line x1=\"%.1f\" y1=\"%d\" x2=\"%.1f\" y2=\"%d\" class=\"grid\"/>"
-			   "<text x=\"%.1f\" y=\"%d\" class=\"tick\" text-anchor=\"middle\">%g</text>\n",
-			px, TOP, px, H - BOTTOM, px, H - BOTTOM + 14, t);
-	}
-	step = tick_step(y1 - y0);
-	for (double t = ceil(y0 / step) * step; t <= y1 + 1e-9; t += step) {
-		double py = H - BOTTOM - (t - y0) * sy;
+	/* 1, 2 and 5 x 10^k ms inside the range */
+	for (int k = (int)floor(s->lx0); k <= (int)ceil(s->lx1); k++)
+		for (int m = 0; m < 3; m++) {
+			double t = (m == 0 ? 1 : m == 1 ? 2 : 5) * pow(10, k);
+			if (log10(t) < s->lx0 || log10(t) > s->lx1)
+				continue;
+			double px = px_of(s, t);
+			fprintf(f, "<line x1=\"%.1f\" y1=\"%d\" x2=\"%.1f\" y2=\"%d\" class=\"grid\"/>"
+				   "<text x=\"%.1f\" y=\"%d\" class=\"tick\" text-anchor=\"middle\">%g</text>\n",
+				px, TOP, px, H - BOTTOM, px, H - BOTTOM + 14, t);
+		}
+	double step = tick_step(s->y1 - s->y0);
+	for (double t = ceil(s->y0 / step) * step; t <= s->y1 + 1e-9; t += step) {
+		double py = py_of(s, t);
 		fprintf(f, "<line x1=\"%d\" y1=\"%.1f\" x2=\"%d\" y2=\"%.1f\" class=\"grid\"/>"
 			   "<text x=\"%d\" y=\"%.1f\" class=\"tick\" text-anchor=\"end\">%g</text>\n",
 			LEFT, py, W - RIGHT, py, LEFT - 4, py + 4, t);
 	}
-	fprintf(f, "<text x=\"%d\" y=\"%d\" class=\"axis\" text-anchor=\"middle\">median frame time, ms "
+	fprintf(f, "<text x=\"%d\" y=\"%d\" class=\"axis\" text-anchor=\"middle\">median frame time, ms, log scale "
 		   "(bar: p5 to p95)</text>\n",
 		(W + LEFT - RIGHT) / 2, H - 8);
 	fprintf(f, "<text transform=\"translate(14 %d) rotate(-90)\" class=\"axis\" text-anchor=\"middle\">%s</text>\n",
@@ -88,65 +114,82 @@ int tb__svg_plot(FILE *f, const tb__report *r, const int *rows, const int *keys,
 			p.p95 = tb__frame(c, "p95");
 			tb_status s = tb__status(c);
 			p.conformant = s == TB_STATUS_PASS || s == TB_STATUS_QUALITY_WARNING;
+			p.compared = tb_case_scene(c, p.scene, sizeof p.scene);
 			pts[n++] = p;
 		}
-	double x1 = 0, y0 = psnr ? INFINITY : 0, y1 = 0;
+	double lo = INFINITY, hi = 0;
+	scale sc = { .y0 = psnr ? INFINITY : 0 };
 	for (int i = 0; i < n; i++) {
-		x1 = fmax(x1, fmax(pts[i].x, pts[i].p95));
-		y0 = psnr ? fmin(y0, pts[i].y) : 0;
-		y1 = fmax(y1, pts[i].y);
+		lo = fmin(lo, pts[i].p5 > 0 ? fmin(pts[i].x, pts[i].p5) : pts[i].x);
+		hi = fmax(hi, fmax(pts[i].x, pts[i].p95));
+		sc.y0 = psnr ? fmin(sc.y0, pts[i].y) : 0;
+		sc.y1 = fmax(sc.y1, pts[i].y);
 	}
 	if (psnr) { /* a margin of 2 dB each side, whole dB */
-		y0 = n ? floor(y0 - 2) : 0;
-		y1 = n ? ceil(y1 + 2) : 40;
+		sc.y0 = n ? floor(sc.y0 - 2) : 0;
+		sc.y1 = n ? ceil(sc.y1 + 2) : 40;
 	} else {
-		y1 = fmax(y1 * 1.1, 0.02);
+		sc.y1 = fmax(sc.y1 * 1.1, 0.02);
 	}
-	x1 = fmax(x1 * 1.08, 0.05);
+	/* a margin each side, and at least a factor 2 across */
+	sc.lx0 = n ? log10(fmax(lo, 1e-4)) - 0.08 : -1;
+	sc.lx1 = n ? log10(fmax(hi, 1e-4)) + 0.08 : 1;
+	if (sc.lx1 - sc.lx0 < 0.3) {
+		double mid = (sc.lx0 + sc.lx1) / 2;
+		sc.lx0 = mid - 0.15;
+		sc.lx1 = mid + 0.15;
+	}
 	fprintf(f, "<svg class=\"plot %s\" viewBox=\"0 0 %d %d\" width=\"%d\" height=\"%d\" role=\"img\">\n",
 		psnr ? "q-psnr" : "q-flip", W, H, W, H);
-	axes(f, 0, x1, y0, y1, psnr);
-	double sx = (W - LEFT - RIGHT) / x1, sy = (H - TOP - BOTTOM) / (y1 - y0);
+	axes(f, &sc, psnr);
 	qsort(pts, (size_t)n, sizeof *pts, by_cost);
-	/* Each column's front: its cheapest conformant point, then each costlier
-	 * one better than all before it; drawn as the staircase that bounds
-	 * the region they dominate, from the worse edge of the plot to the
-	 * right-hand one. */
-	double worse_edge = psnr ? H - BOTTOM : TOP;
+	/* A front per column and scene (quality figures compare only against
+	 * one ideal): the scene's cheapest conformant point, then each costlier
+	 * one better than all before it, drawn as a staircase through them where
+	 * the scene has two or more conformant points; those points get a ring. */
 	for (int i = 0; i < n;) {
-		int col = pts[i].col, end = i;
-		while (end < n && pts[end].col == col)
-			end++;
+		int end = i, members = 0;
+		while (end < n && pts[end].col == pts[i].col && strcmp(pts[end].scene, pts[i].scene) == 0)
+			members += pts[end++].conformant;
 		double best = 0;
-		bool any = false;
-		for (int k = i; k < end; k++) {
-			if (!pts[k].conformant || (any && (psnr ? pts[k].y <= best : pts[k].y >= best)))
+		int on = 0;
+		for (int k = i; k < end && members >= 2 && pts[i].compared; k++) {
+			if (!pts[k].conformant || (on && (psnr ? pts[k].y <= best : pts[k].y >= best)))
 				continue;
-			double px = LEFT + pts[k].x * sx, py = H - BOTTOM - (pts[k].y - y0) * sy;
-			if (!any)
-				fprintf(f, "<path class=\"front\" data-col=\"%d\" stroke=\"%s\" d=\"M%.1f %.1f", col,
-					tb__col_colour(col), px, worse_edge);
-			fprintf(f, " H%.1f V%.1f", px, py);
+			double px = px_of(&sc, pts[k].x), py = py_of(&sc, pts[k].y);
+			if (!on)
+				fprintf(f, "<path class=\"front\" data-col=\"%d\" stroke=\"%s\" d=\"M%.1f %.1f", pts[k].col,
+					tb__col_colour(pts[k].col), px, py);
+			else
+				fprintf(f, " H%.1f V%.1f", px, py);
 			best = pts[k].y;
-			any = true;
+			pts[k].on_front = true;
+			on++;
 		}
-		if (any)
-			fprintf(f, " H%d\"/>\n", W - RIGHT);
+		if (on) {
+			fputs("\"><title>front of ", f);
+			tb__markup_text(f, pts[i].scene);
+			fputs("</title></path>\n", f);
+		}
 		i = end;
 	}
 	for (int i = 0; i < n; i++) {
 		const point *p = &pts[i];
-		double px = LEFT + p->x * sx, py = H - BOTTOM - (p->y - y0) * sy;
+		double px = px_of(&sc, p->x), py = py_of(&sc, p->y);
 		const char *colour = tb__col_colour(p->col);
 		fprintf(f, "<g class=\"pt\" data-col=\"%d\" data-status=\"%s\"><title>", p->col, tb__str(p->c, "status"));
 		tb__markup_text(f, r->rows[p->row]);
 		fputs(" on ", f);
 		tb__markup_text(f, r->cols[p->col].label);
-		fprintf(f, ": %s, %.3f ms (p5 %.3f, p95 %.3f), %s %.*f</title>", tb__str(p->c, "status"), p->x, p->p5,
-			p->p95, psnr ? "PSNR" : "FLIP", psnr ? 2 : 4, p->y);
-		if (p->p5 >= 0 && p->p95 >= 0)
+		fprintf(f, ": %s, %.3f ms (p5 %.3f, p95 %.3f), %s %.*f%s</title>", tb__str(p->c, "status"), p->x,
+			p->p5, p->p95, psnr ? "PSNR" : "FLIP", psnr ? 2 : 4, p->y,
+			p->on_front ? "; on its scene's Pareto front" : "");
+		if (p->on_front)
+			fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"7\" stroke=\"%s\" fill=\"none\" class=\"ring\"/>", px,
+				py, colour);
+		if (p->p5 > 0 && p->p95 > 0)
 			fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" class=\"range\"/>",
-				LEFT + p->p5 * sx, py, LEFT + p->p95 * sx, py, colour);
+				px_of(&sc, p->p5), py, px_of(&sc, p->p95), py, colour);
 		fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"4\" stroke=\"%s\" fill=\"%s\"/>", px, py, colour,
 			p->conformant ? colour : "white");
 		fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" class=\"lbl\">%d</text></g>\n", px + 5, py - 5, p->key);

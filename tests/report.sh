@@ -2,7 +2,7 @@
 # report.sh TEXBENCH OUTDIR - the report writers (issue 11): a run on gl and
 # vk with planted statuses (selftest: FAIL, CRASH, INTERNAL_ERROR,
 # NOT_SUPPORTED, QUALITY_WARNING; cem_static's swapped faces: FAIL) and a
-# case of each technique family writes, with --report, JUnit XML whose
+# case of each technique family (two filters of one scene: a Pareto front) writes, with --report, JUnit XML whose
 # suites, failures, errors and skips match the results, a CSV with a row
 # per case and backend and the results' figures, a Markdown summary and
 # report.html. `texbench report` on two results files (the second moved
@@ -17,7 +17,7 @@ rm -rf "$out"
 "$tb" run --backend gl,vk --frames 3 --warmup 1 --trials 1 --quiet --out "$out/run" --report "$out/report" \
 	selftest:behaviour=pass selftest:behaviour=fail selftest:behaviour=crash selftest:behaviour=error \
 	selftest:behaviour=unsupported selftest:behaviour=validate_warning cem_static:defect=swap_faces \
-	filters:min=linear filters:min=nearest sem:object=torus mipmap_auto:size=61x37 texenv:mode=modulate \
+	filters:min=linear:levels=box filters:min=linear_mipmap_linear:levels=box sem:object=torus mipmap_auto:size=61x37 texenv:mode=modulate \
 	bump:mesh=plane >"$out.log" 2>&1
 echo "texbench run --report: exit status $? (1 expected: planted failures)"
 cat "$out.log"

@@ -5,7 +5,8 @@
 # catches one), nothing loaded from outside the file, each embedded image
 # a PNG; after layout (--dump-dom) the cost-against-quality plots hold a
 # point per case and backend with a frame time and a quality figure in each
-# family, the status matrix a row per case with a cell per backend, a block
+# family (and in filtering a Pareto front per backend: two filters of one
+# scene), the status matrix a row per case with a cell per backend, a block
 # per FAIL and QUALITY_WARNING, a box plot per timed case, a row per case
 # compared across the APIs. The screenshot stays in OUTDIR/report.png.
 # Exit 77 (skip) without chromium (scripts/setup.sh installs it) or
@@ -60,8 +61,8 @@ class Count(HTMLParser):
             self.family = a.get("data-family")
         if tag == "svg" and "plot" in cls:
             self.metric = "flip" if "q-flip" in cls else "psnr"
-        if tag == "g" and "pt" in cls:
-            key = (self.family, self.metric)
+        if tag in ("g", "path") and ("pt" in cls or "front" in cls):
+            key = (self.family, self.metric, tag)
             self.per_family[key] = self.per_family.get(key, 0) + 1
         for name in ("mrow", "failcase", "box", "apirow", "front"):
             if name in cls:
@@ -80,7 +81,7 @@ for fam, techs in families.items():
     fc = [c for c in cases if c["technique"] in techs and (c.get("frame_ms") or {}).get("median") is not None]
     flip = sum((c.get("quality") or {}).get("flip_mean") is not None for c in fc)
     psnr = sum((c.get("quality") or {}).get("psnr_db") is not None for c in fc)
-    got = (dom.per_family.get((fam, "flip"), 0), dom.per_family.get((fam, "psnr"), 0))
+    got = (dom.per_family.get((fam, "flip", "g"), 0), dom.per_family.get((fam, "psnr", "g"), 0))
     check(got == (flip, psnr) and flip > 0, "plot %s: %d FLIP and %d PSNR points (results: %d, %d)" % (fam, got[0], got[1], flip, psnr))
 names = list(dict.fromkeys(c["case"] for c in cases))
 check(dom.n.get("mrow") == len(names) and all(n == len(started) for n in dom.cells),
@@ -95,7 +96,8 @@ for c in cases:
         rendered[c["case"]] = rendered.get(c["case"], 0) + 1
 both = sum(n == 2 for n in rendered.values())
 check(dom.n.get("apirow") == both and both > 0, "across APIs: %s rows (cases rendered on both: %d)" % (dom.n.get("apirow"), both))
-check(dom.n.get("front", 0) >= 2, "Pareto fronts drawn: %s" % dom.n.get("front"))
+fronts = [dom.per_family.get(("filtering", m, "path"), 0) for m in ("flip", "psnr")]
+check(fronts == [len(started)] * 2, "filtering: a Pareto front per backend for its two filters of one scene: %s" % fronts)
 shot = out + "/report.png"
 try:
     head = open(shot, "rb").read(24)
