@@ -83,9 +83,8 @@ static void status_cell(FILE *f, const cJSON *c, bool figures)
 		fputs("<td class=\"st\"></td>", f);
 		return;
 	}
-	const char *status = tb__str(c, "status");
-	fprintf(f, "<td class=\"st s-%s\" data-status=\"%s\" title=\"", status, status);
-	tb__markup_text(f, status);
+	const char *status = tb__status_name(c);
+	fprintf(f, "<td class=\"st s-%s\" data-status=\"%s\" title=\"%s", status, status, status);
 	const char *reason = tb__str(c, "reason");
 	if (reason[0]) {
 		fputs(": ", f);
@@ -448,8 +447,11 @@ static void environment(FILE *f, const tb__report *r)
 		tb__markup_text(f, file->label);
 		fputs(": ", f);
 		tb__markup_text(f, file->path);
-		fprintf(f, "</h3><p>texbench %s, commit %s</p>\n<table class=\"env\">", tb__str(tb, "version"),
-			tb__str(tb, "commit"));
+		fputs("</h3><p>texbench ", f);
+		tb__markup_text(f, tb__str(tb, "version"));
+		fputs(", commit ", f);
+		tb__markup_text(f, tb__str(tb, "commit"));
+		fputs("</p>\n<table class=\"env\">", f);
 		cJSON_ArrayForEach(e, tb__obj(file->doc, "environment"))
 		{
 			fputs("<tr>", f);
@@ -515,8 +517,11 @@ bool tb__write_html(FILE *f, const tb__report *r, const char *html_path)
 		fputs(i ? ", " : "Results: ", f);
 		tb__markup_text(f, r->files[i].path);
 		const char *time = tb__str(tb__obj(r->files[i].doc, "environment"), "time");
-		if (time[0])
-			fprintf(f, " (%s)", time);
+		if (time[0]) {
+			fputs(" (", f);
+			tb__markup_text(f, time);
+			fputc(')', f);
+		}
 	}
 	fputs(". <a href=\"#summary\">Summary</a> &middot; <a href=\"#plots\">Cost against quality</a> &middot; "
 	      "<a href=\"#matrix\">Status matrix</a> &middot; <a href=\"#failures\">Failures</a> &middot; "

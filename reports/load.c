@@ -35,6 +35,12 @@ tb_status tb__status(const cJSON *c)
 	return tb_status_from_name(tb__str(c, "status"));
 }
 
+const char *tb__status_name(const cJSON *c)
+{
+	tb_status s = tb__status(c);
+	return s < TB_STATUS_COUNT ? tb_status_name(s) : "unknown";
+}
+
 double tb__frame(const cJSON *c, const char *stat)
 {
 	return tb__num(tb__obj(c, "frame_ms"), stat, -1);

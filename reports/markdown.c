@@ -61,7 +61,7 @@ bool tb__write_markdown(FILE *f, const tb__report *r)
 			cell(f, r->rows[row]);
 			fputs(" | ", f);
 			cell(f, r->cols[col].label);
-			fprintf(f, " | %s | ", s < TB_STATUS_COUNT ? tb_status_name(s) : "unknown");
+			fprintf(f, " | %s | ", tb__status_name(c));
 			cell(f, tb__str(c, "reason"));
 			fputs(" |\n", f);
 		}

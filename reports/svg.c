@@ -177,11 +177,11 @@ int tb__svg_plot(FILE *f, const tb__report *r, const int *rows, const int *keys,
 		const point *p = &pts[i];
 		double px = px_of(&sc, p->x), py = py_of(&sc, p->y);
 		const char *colour = tb__col_colour(p->col);
-		fprintf(f, "<g class=\"pt\" data-col=\"%d\" data-status=\"%s\"><title>", p->col, tb__str(p->c, "status"));
+		fprintf(f, "<g class=\"pt\" data-col=\"%d\" data-status=\"%s\"><title>", p->col, tb__status_name(p->c));
 		tb__markup_text(f, r->rows[p->row]);
 		fputs(" on ", f);
 		tb__markup_text(f, r->cols[p->col].label);
-		fprintf(f, ": %s, %.3f ms (p5 %.3f, p95 %.3f), %s %.*f%s</title>", tb__str(p->c, "status"), p->x,
+		fprintf(f, ": %s, %.3f ms (p5 %.3f, p95 %.3f), %s %.*f%s</title>", tb__status_name(p->c), p->x,
 			p->p5, p->p95, psnr ? "PSNR" : "FLIP", psnr ? 2 : 4, p->y,
 			p->on_front ? "; on its scene's Pareto front" : "");
 		if (p->on_front)

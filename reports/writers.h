@@ -82,6 +82,9 @@ const cJSON *tb__obj(const cJSON *o, const char *key);
  * p5, p95 (< 0 when not timed), quality figures (< 0 when none; psnr
  * INFINITY when equal to the ideal). */
 tb_status tb__status(const cJSON *c);
+/* The status's name, "unknown" for a value texbench does not know (safe to
+ * print unescaped). */
+const char *tb__status_name(const cJSON *c);
 double tb__frame(const cJSON *c, const char *stat);
 double tb__quality(const cJSON *c, const char *figure);
 /* The cases of column col per status; counts[TB_STATUS_COUNT]: unknown

@@ -7,7 +7,8 @@
 # per case and backend and the results' figures, a Markdown summary and
 # report.html. `texbench report` on two results files (the second moved
 # "from another machine": its image paths point nowhere) gives a column
-# per device and still finds the images; bad files exit 2 naming the file
+# per device and still finds the images, markup and an unknown status in
+# a file are escaped (HTML) and an error (JUnit); bad files exit 2 naming the file
 # while the good ones are still reported. report_browser.sh then loads
 # the HTML in Chromium. Exit 77 (skip) when neither backend starts.
 set -u
@@ -91,18 +92,28 @@ shutil.copytree(out + "/run", other)
 od = json.load(open(other + "/results.json"))
 for c in od["cases"]:
     c["images"] = {k: v.replace(out + "/run", "/nowhere/results") for k, v in c["images"].items()}
+hostile = '<script>alert(1)</script> & "quoted" \x01'
+od["cases"][0]["reason"] = hostile  # markup and a control character in a reason,
+od["cases"][1]["status"] = "<b>BOGUS</b>"  # and a status texbench does not know
 json.dump(od, open(other + "/results.json", "w"))
 p = subprocess.run([tb, "report", out + "/run/results.json", other + "/results.json", "--html", out + "/two.html",
-                    "--csv", out + "/two.csv"], capture_output=True, text=True)
+                    "--csv", out + "/two.csv", "--junit", out + "/two.xml"], capture_output=True, text=True)
 check(p.returncode == 0, "report on two files: exit %d %s" % (p.returncode, p.stderr.strip()))
 two = list(csv.DictReader(open(out + "/two.csv", newline="")))
 check(len(two) == 2 * len(cases), "two files: %d csv rows" % len(two))
 html = open(out + "/two.html").read()
+check("<script>" not in html and "<b>BOGUS" not in html and "&lt;script&gt;alert(1)&lt;/script&gt; &amp; &quot;quoted&quot;" in html,
+      "two files: markup in a results file is escaped in the HTML")
+try:
+    unknown = [e.get("type") for e in ET.parse(out + "/two.xml").getroot().iter("error") if "BOGUS" in e.get("type")]
+except ET.ParseError as e:
+    unknown = [str(e)]
+check(unknown == ["<b>BOGUS</b>"], "two files: the JUnit XML parses, the unknown status is an error: %s" % unknown)
 heads = html.split('<table class="matrix">')[1].split("</tr>")[0].count("<th>") - 1
 check(heads == 4, "two files: the status matrix has a column per device (%d)" % heads)
-failing = sum(c["status"] in ("FAIL", "QUALITY_WARNING") for c in cases)
+failing = sum(c["status"] in ("FAIL", "QUALITY_WARNING") for c in cases + od["cases"])
 imgs = html.split('<section id="failures">')[1].split("</section>")[0].count("<img ")
-check(imgs == 2 * failing * 4, "two files: %d images embedded for %d failing cases (4 each)" % (imgs, 2 * failing))
+check(imgs == failing * 4, "two files: %d images embedded for %d failing cases (4 each)" % (imgs, failing))
 
 # Bad input: a clear message naming the file, exit 2, the other files still reported
 open(out + "/notjson.json", "w").write("{ not json")
