@@ -178,7 +178,9 @@ static void summary(FILE *f, const tb__report *r)
 
 static bool in_family(int fam, const char *technique)
 {
-	for (int k = 0; k < 4 && families[fam].techniques[k]; k++)
+	for (size_t k = 0; k < sizeof families[fam].techniques / sizeof families[fam].techniques[0] &&
+			   families[fam].techniques[k];
+	     k++)
 		if (strcmp(families[fam].techniques[k], technique) == 0)
 			return true;
 	return false;
@@ -290,7 +292,8 @@ static void failures(FILE *f, const tb__report *r)
 			fputs("</h3>", f);
 			tag(f, "p", NULL, tb__str(c, "reason"));
 			if (shown == MAX_IMAGE_CASES) {
-				fputs("<p class=\"muted\">images not embedded (the first 40 cases have theirs)</p></div>\n", f);
+				fprintf(f, "<p class=\"muted\">images not embedded (the first %d cases have theirs)</p></div>\n",
+					MAX_IMAGE_CASES);
 				continue;
 			}
 			shown++;

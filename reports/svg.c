@@ -73,10 +73,13 @@ static void axes(FILE *f, const scale *s, bool psnr)
 {
 	fprintf(f, "<rect x=\"%d\" y=\"%d\" width=\"%d\" height=\"%d\" class=\"frame\"/>\n", LEFT, TOP,
 		W - LEFT - RIGHT, H - TOP - BOTTOM);
-	/* 1, 2 and 5 x 10^k ms inside the range */
+	/* 1, 2 and 5 x 10^k ms inside the range; every 1..9 x 10^k when it
+	 * spans less than a factor 10 */
+	static const int wide[] = { 1, 2, 5 }, narrow[] = { 1, 2, 3, 4, 5, 6, 7, 8, 9 };
+	bool few = s->lx1 - s->lx0 < 1;
 	for (int k = (int)floor(s->lx0); k <= (int)ceil(s->lx1); k++)
-		for (int m = 0; m < 3; m++) {
-			double t = (m == 0 ? 1 : m == 1 ? 2 : 5) * pow(10, k);
+		for (int m = 0; m < (few ? 9 : 3); m++) {
+			double t = (few ? narrow[m] : wide[m]) * pow(10, k);
 			if (log10(t) < s->lx0 || log10(t) > s->lx1)
 				continue;
 			double px = px_of(s, t);
