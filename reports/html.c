@@ -1,6 +1,6 @@
 /* html.c - the HTML report: one self-contained file (inline CSS and SVG,
- * images as data: URIs, no script, nothing loaded from anywhere) that opens
- * offline. Sections: summary (devices, drivers, counts per status, the
+ * images as data: URIs in CSS rules, each distinct one once; no script,
+ * nothing loaded from anywhere) that opens offline. Sections: summary (devices, drivers, counts per status, the
  * slowest and the lowest-quality cases), cost against quality per technique
  * family (svg.c; FLIP or PSNR chosen by a CSS-only toggle), the status
  * matrix (cases x columns, the reason on hover), the images of every FAIL
@@ -48,9 +48,9 @@ static const char css[] =
 	"margin-right:4px;cursor:pointer}"
 	"#m-flip:checked~main .q-psnr,#m-psnr:checked~main .q-flip{display:none}"
 	"#m-flip:checked~main label[for=m-flip],#m-psnr:checked~main label[for=m-psnr]{background:#357;color:#fff}"
-	".imgs{display:flex;gap:8px;flex-wrap:wrap}.imgs figure{margin:0}.imgs img{width:192px;"
-	"image-rendering:pixelated;border:1px solid #ccc}figcaption{font-size:12px;color:#555}"
-	"td img{width:160px;image-rendering:pixelated}.unstable{color:#b50}table.env td{word-break:break-all}";
+	".im{display:block;background-size:100% 100%;image-rendering:pixelated;border:1px solid #ccc}"
+	".imgs{display:flex;gap:8px;flex-wrap:wrap}.imgs figure{margin:0}.imgs .im{width:192px}"
+	"figcaption{font-size:12px;color:#555}td .im{width:160px}.unstable{color:#b50}table.env td{word-break:break-all}";
 
 void tb__markup_text(FILE *f, const char *s)
 {
@@ -270,7 +270,7 @@ static void matrix(FILE *f, const tb__report *r)
 
 /* --- the images of cases that did not pass ---------------------------------------- */
 
-static void failures(FILE *f, const tb__report *r)
+static void failures(FILE *f, const tb__report *r, tb__embedded *e)
 {
 	static const char *const kinds[] = { "rendered", "reference", "mask", "flip" };
 	static const char *const captions[] = { "rendered", "reference", "error mask (red: fails, yellow: relaxed only)",
@@ -302,7 +302,7 @@ static void failures(FILE *f, const tb__report *r)
 				char buf[1100];
 				const char *path = tb__image_path(r, col, c, kinds[k], buf, sizeof buf);
 				fputs("<figure>", f);
-				if (!path || !tb__embed_png(f, path, kinds[k]))
+				if (!path || !tb__embed_png(f, e, path, kinds[k]))
 					fputs("<p class=\"muted\">not kept</p>", f);
 				tag(f, "figcaption", NULL, captions[k]);
 				fputs("</figure>", f);
@@ -360,7 +360,7 @@ static void timing(FILE *f, const tb__report *r)
 
 /* --- across APIs -------------------------------------------------------------------- */
 
-static void across_apis(FILE *f, const tb__report *r, const char *html_path)
+static void across_apis(FILE *f, const tb__report *r, const char *html_path, tb__embedded *e)
 {
 	char tmp[1100];
 	snprintf(tmp, sizeof tmp, "%.1000s.diff-%d.png", html_path, (int)getpid());
@@ -412,7 +412,7 @@ static void across_apis(FILE *f, const tb__report *r, const char *html_path)
 				fprintf(f, "%.1f", d.psnr_db);
 			fputs("</td><td>", f);
 			if (d.image) {
-				tb__embed_png(f, tmp, "difference");
+				tb__embed_png(f, e, tmp, "difference");
 				unlink(tmp);
 			} else {
 				fputs("identical", f);
@@ -534,9 +534,11 @@ bool tb__write_html(FILE *f, const tb__report *r, const char *html_path)
 	summary(f, r);
 	plots(f, r);
 	matrix(f, r);
-	failures(f, r);
+	tb__embedded embedded = { 0 };
+	failures(f, r, &embedded);
 	timing(f, r);
-	across_apis(f, r, html_path);
+	across_apis(f, r, html_path, &embedded);
+	tb__embedded_free(&embedded);
 	environment(f, r);
 	fputs("</main></body></html>\n", f);
 	return !ferror(f);

@@ -1,5 +1,5 @@
 /* images.c - images in the HTML report: PNG files embedded as data: URIs
- * (base64), and two backends' renderings of a case compared (the largest
+ * (base64) in CSS rules, each distinct picture once, and two backends' renderings of a case compared (the largest
  * difference, the share of pixels that differ, PSNR, a difference image). */
 #include "writers.h"
 
@@ -25,7 +25,43 @@ static void base64(FILE *f, const unsigned char *p, size_t n)
 	}
 }
 
-bool tb__embed_png(FILE *f, const char *path, const char *alt)
+void tb__embedded_free(tb__embedded *e)
+{
+	free(e->hashes);
+	*e = (tb__embedded){ 0 };
+}
+
+/* FNV-1a over the file's bytes: which embedded image a file repeats. */
+static uint64_t content_hash(const unsigned char *p, size_t n)
+{
+	uint64_t h = 1469598103934665603ull;
+	for (size_t i = 0; i < n; i++)
+		h = (h ^ p[i]) * 1099511628211ull;
+	return h ^ n;
+}
+
+/* The image's number among those embedded, *fresh when it is new (its CSS
+ * rule still to write); false when out of memory. */
+static bool number_of(tb__embedded *e, uint64_t h, int *index, bool *fresh)
+{
+	*fresh = false;
+	for (*index = 0; *index < e->count; ++*index)
+		if (e->hashes[*index] == h)
+			return true;
+	if (e->count == e->capacity) {
+		int cap = e->capacity ? e->capacity * 2 : 64;
+		uint64_t *more = realloc(e->hashes, (size_t)cap * sizeof *more);
+		if (!more)
+			return false;
+		e->hashes = more;
+		e->capacity = cap;
+	}
+	e->hashes[e->count++] = h;
+	*fresh = true;
+	return true;
+}
+
+bool tb__embed_png(FILE *f, tb__embedded *e, const char *path, const char *alt)
 {
 	FILE *in = fopen(path, "rb");
 	if (!in)
@@ -33,13 +69,25 @@ bool tb__embed_png(FILE *f, const char *path, const char *alt)
 	unsigned char *data = malloc(MAX_EMBED + 1);
 	size_t n = data ? fread(data, 1, MAX_EMBED + 1, in) : 0;
 	fclose(in);
-	bool ok = n > 8 && n <= MAX_EMBED && memcmp(data, "\x89PNG", 4) == 0;
+	/* the signature, then IHDR: width and height at bytes 16 and 20 */
+	bool ok = n > 24 && n <= MAX_EMBED && memcmp(data, "\x89PNG\r\n\x1a\n", 8) == 0;
 	if (ok) {
-		fputs("<img alt=\"", f);
-		tb__markup_text(f, alt);
-		fputs("\" src=\"data:image/png;base64,", f);
-		base64(f, data, n);
-		fputs("\">", f);
+		unsigned w = (unsigned)data[16] << 24 | (unsigned)data[17] << 16 | (unsigned)data[18] << 8 | data[19];
+		unsigned h = (unsigned)data[20] << 24 | (unsigned)data[21] << 16 | (unsigned)data[22] << 8 | data[23];
+		int index;
+		bool fresh;
+		ok = number_of(e, content_hash(data, n), &index, &fresh);
+		if (ok && fresh) {
+			fprintf(f, "<style>.im%d{background-image:url(data:image/png;base64,", index);
+			base64(f, data, n);
+			fputs(")}</style>", f);
+		}
+		if (ok) {
+			fprintf(f, "<span class=\"im im%d\" role=\"img\" style=\"aspect-ratio:%u/%u\" aria-label=\"", index,
+				w, h);
+			tb__markup_text(f, alt);
+			fputs("\"></span>", f);
+		}
 	}
 	free(data);
 	return ok;

@@ -17,6 +17,7 @@
 
 #include <cjson/cJSON.h>
 #include <stdbool.h>
+#include <stdint.h>
 #include <stdio.h>
 
 #include "bench/judge/verify.h"
@@ -112,9 +113,19 @@ int tb__svg_plot(FILE *f, const tb__report *r, const int *rows, const int *keys,
  * max whiskers, p5 and p95 ticks, quartile box, median); false when the
  * case has no samples. */
 bool tb__svg_box(FILE *f, const cJSON *c, double lo, double hi);
-/* The PNG file at path as an <img> with a data: URI (alt: what it shows);
- * false (and nothing written) when it cannot be read or is over 4 MB. */
-bool tb__embed_png(FILE *f, const char *path, const char *alt);
+/* The images one HTML file has embedded so far, by content: the same
+ * picture (a case's reference on each backend) is embedded once. Zero is
+ * empty; tb__embedded_free releases it. */
+typedef struct tb__embedded {
+	uint64_t *hashes;
+	int count, capacity;
+} tb__embedded;
+void tb__embedded_free(tb__embedded *e);
+/* The PNG file at path as a <span class="im imN" role="img"> drawn from a
+ * CSS rule holding it as a data: URI, the rule written with its first use
+ * (alt: what it shows); false (and nothing written) when it cannot be read,
+ * is not a PNG or is over 4 MB. */
+bool tb__embed_png(FILE *f, tb__embedded *e, const char *path, const char *alt);
 /* Two same-sized images compared: the largest channel difference, the
  * share of pixels that differ at all, PSNR (INFINITY when equal); when
  * they differ, the difference image written to the PNG file tmp (image:

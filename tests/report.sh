@@ -112,7 +112,7 @@ check(unknown == ["<b>BOGUS</b>"], "two files: the JUnit XML parses, the unknown
 heads = html.split('<table class="matrix">')[1].split("</tr>")[0].count("<th>") - 1
 check(heads == 4, "two files: the status matrix has a column per device (%d)" % heads)
 failing = sum(c["status"] in ("FAIL", "QUALITY_WARNING") for c in cases + od["cases"])
-imgs = html.split('<section id="failures">')[1].split("</section>")[0].count("<img ")
+imgs = html.split('<section id="failures">')[1].split("</section>")[0].count('<span class="im ')
 check(imgs == failing * 4, "two files: %d images embedded for %d failing cases (4 each)" % (imgs, failing))
 
 # Bad input: a clear message naming the file, exit 2, the other files still reported

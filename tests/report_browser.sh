@@ -3,8 +3,8 @@
 # its folder) in headless Chromium: no console message (the page has no
 # script: any message is an error; a planted error shows the check
 # catches one), nothing loaded from outside the file, each embedded image
-# a PNG; after layout (--dump-dom) the cost-against-quality plots hold a
-# point per case and backend with a frame time and a quality figure in each
+# a PNG with one CSS rule per distinct image; after layout (--dump-dom)
+# the cost-against-quality plots hold a point per case and backend with a frame time and a quality figure in each
 # family (and in filtering a Pareto front per backend: two filters of one
 # scene), the status matrix a row per case with a cell per backend, a block
 # per FAIL and QUALITY_WARNING, a box plot per timed case, a row per case
@@ -41,12 +41,17 @@ check(len(console(out + "/planted.html.log")) > 0, "a planted script error shows
 msgs = console(out + "/report/report.html.log")
 check(not msgs, "no console messages from the report: %s" % msgs[:3])
 page = open(out + "/report/report.html").read()
-refs = re.findall(r'(?:src|href)="([^"]*)"', page)
+refs = re.findall(r'(?:src|href)="([^"]*)"|url\(([^)]*)\)', page)
+refs = [a or b for a, b in refs]
 check(refs and all(r.startswith("data:image/png;base64,") or r.startswith("#") for r in refs),
-      "nothing loaded from outside: %d references, all data: or #" % len(refs))
+      "nothing loaded from outside: %d references (src, href, CSS url), all data: or #" % len(refs))
 pngs = [r for r in refs if r.startswith("data:")]
 check(pngs and all(base64.b64decode(r.split(",", 1)[1])[:8] == b"\x89PNG\r\n\x1a\n" for r in pngs),
       "%d embedded images, each a PNG" % len(pngs))
+used = set(re.findall(r'<span class="im (im\d+)"', page))
+rules = re.findall(r'\.(im\d+)\{background-image', page)
+check(used and used == set(rules) and len(rules) == len(set(rules)),
+      "each image shown has its one CSS rule (%d shown, %d rules)" % (len(used), len(rules)))
 
 class Count(HTMLParser):
     """Counts the elements the report marks, in the DOM after the page ran."""
