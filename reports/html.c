@@ -150,9 +150,15 @@ static void summary(FILE *f, const tb__report *r)
 	fputs("<section id=\"summary\"><h2>Summary</h2>\n<table class=\"devices\"><tr><th>column</th><th>API</th>"
 	      "<th>device</th><th>driver</th><th>type</th>",
 	      f);
+	bool unknown = false; /* a status texbench does not know: its own column */
+	for (int col = 0; col < r->col_count; col++) {
+		int counts[TB_STATUS_COUNT + 1];
+		tb__count(r, col, counts);
+		unknown |= counts[TB_STATUS_COUNT] > 0;
+	}
 	for (int s = 0; s < TB_STATUS_COUNT; s++)
 		fprintf(f, "<th class=\"s-%s\">%s</th>", tb_status_name((tb_status)s), tb_status_name((tb_status)s));
-	fputs("</tr>\n", f);
+	fputs(unknown ? "<th>unknown</th></tr>\n" : "</tr>\n", f);
 	for (int col = 0; col < r->col_count; col++) {
 		const tb__column *c = &r->cols[col];
 		int counts[TB_STATUS_COUNT + 1];
@@ -164,7 +170,7 @@ static void summary(FILE *f, const tb__report *r)
 		tag(f, "td", NULL, tb__str(c->caps, "renderer"));
 		tag(f, "td", NULL, tb__str(c->caps, "driver"));
 		tag(f, "td", NULL, tb__str(c->caps, "device_type"));
-		for (int s = 0; s < TB_STATUS_COUNT; s++)
+		for (int s = 0; s < TB_STATUS_COUNT + unknown; s++)
 			fprintf(f, "<td class=\"n\">%d</td>", counts[s]);
 		fputs("</tr>\n", f);
 	}

@@ -38,7 +38,8 @@ int tb_report_after_run(const char *dir, const char *results_json);
 typedef struct tb__results_file {
 	char *path;         /* as given */
 	char *dir;          /* its folder: kept images are looked up there too */
-	char label[64];     /* its folder's name, or "file N" */
+	char label[64];     /* its folder's name ("<parent>/results" for one named results), or
+			     * "file N" when two files' folders have the same name */
 	cJSON *doc;
 } tb__results_file;
 

@@ -102,6 +102,7 @@ check(p.returncode == 0, "report on two files: exit %d %s" % (p.returncode, p.st
 two = list(csv.DictReader(open(out + "/two.csv", newline="")))
 check(len(two) == 2 * len(cases), "two files: %d csv rows" % len(two))
 html = open(out + "/two.html").read()
+check('<th>unknown</th>' in html, "two files: the summary counts the unknown status")
 check("<script>" not in html and "<b>BOGUS" not in html and "&lt;script&gt;alert(1)&lt;/script&gt; &amp; &quot;quoted&quot;" in html,
       "two files: markup in a results file is escaped in the HTML")
 try:
