@@ -74,7 +74,10 @@ add_test(NAME flat_references COMMAND test_flat)
 set_tests_properties(flat_references PROPERTIES TIMEOUT 300)
 add_test(NAME conformance_full COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/conformance.sh ${TB_BIN}
   ${CMAKE_CURRENT_BINARY_DIR}/conformance_full full)
-set_tests_properties(conformance_full PROPERTIES TIMEOUT 600)
+# the longest tests first (ctest -j runs the highest COST first), so that
+# make test's wall time is not a long test started last
+set_tests_properties(conformance_full PROPERTIES TIMEOUT 600 COST 1000)
+set_tests_properties(flat_references PROPERTIES COST 900)
 
 # texenv's RGB cases fail on a device that samples an RGB texture's stored
 # alpha (a planted shader defect, tests/defects/texenv_alpha) and pass without.

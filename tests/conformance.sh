@@ -4,7 +4,9 @@
 # full suite (SUITE=full) on gl and vk: nothing FAILs, every case of every
 # technique ran on every backend (fixed-function variants NOT_SUPPORTED
 # outside gl:compat, seamless=off on vk, with the reason), gl:egl gives gl's verdicts, vk has
-# GPU times. Prints the run's wall time.
+# GPU times; every conformant case has quality figures (the full suite runs
+# with --no-quality: none, except the anisotropic cases whose verdict needs
+# them). Prints the run's wall time.
 set -u
 tb=$1
 out=$2
@@ -13,7 +15,11 @@ backends=gl,gl:egl,gl:compat,vk
 [ "$suite" = full ] && backends=gl,vk
 rm -rf "$out"
 start=$(date +%s)
-"$tb" run --suite "$suite" --backend "$backends" --frames 3 --warmup 1 --out "$out" --quiet
+# the full suite checks verdicts only: its quality figures (more than half
+# its time) are skipped where no verdict needs them
+quality=
+[ "$suite" = full ] && quality=--no-quality
+"$tb" run --suite "$suite" --backend "$backends" --frames 3 --warmup 1 --out "$out" --quiet $quality
 rc=$?
 echo "texbench exit status $rc after $(($(date +%s) - start)) s ($suite suite on $backends)"
 python3 - "$out/results.json" "$backends" <<'PY'
@@ -47,6 +53,19 @@ for c in cases:
         bad.append("vk %s: no GPU time" % c["case"])
     if c["backend"] == "gl" and c["gpu_ms"] is not None:
         bad.append("gl %s: GPU time from an untrusted timer" % c["case"])
+# the full suite's --no-quality: figures skipped, except where the
+# anisotropy verdict needs them (anisotropic cases over real mipmaps)
+full = "--no-quality" in d["environment"]["command"]
+for c in cases:
+    q = c.get("quality") or {}
+    needs = "anisotropy_quality" in (c.get("metrics") or {})
+    if full and not needs and c["status"] in ("PASS", "QUALITY_WARNING") and "--no-quality" not in q.get("why", ""):
+        bad.append("%s %s: quality figures computed under --no-quality (%s)" % (c["backend"], c["case"], q))
+    if (not full or needs) and c["status"] in ("PASS", "QUALITY_WARNING") and q.get("flip_mean") is None:
+        bad.append("%s %s: no quality figures (%s)" % (c["backend"], c["case"], q.get("why")))
+if full and not any("anisotropy_quality" in (c.get("metrics") or {}) and (c.get("quality") or {}).get("flip_mean")
+                    is not None for c in cases):
+    bad.append("--no-quality: no anisotropic case kept its figures for the anisotropy verdict")
 for b in bad:
     print("FAIL", b)
 counts = {}

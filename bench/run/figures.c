@@ -187,6 +187,10 @@ void tb__case_figures(const tb_run_config *cfg, const tb_ref_target *ref, void *
 	memset(q, 0, sizeof *q);
 	q->ideal = tb_ref_ideal_method;
 	*ideal = *heat = NULL;
+	if (cfg->no_quality && !twin) { /* asked for; kept where a verdict needs it (the anisotropy check) */
+		snprintf(q->why, sizeof q->why, "not computed (--no-quality)");
+		return;
+	}
 	size_t px = (size_t)w * (size_t)h;
 	uint8_t *img = malloc(px * 4), *hm = malloc(px * 4);
 	float *map = malloc(px * sizeof *map);

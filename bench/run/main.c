@@ -54,6 +54,8 @@ static const char usage[] =
 	"                    at the end (implies --keep-rendered)\n"
 	"  --keep-rendered   keep every case's rendered image, not only those that did not\n"
 	"                    pass (the report compares them across APIs)\n"
+	"  --no-quality      skip the quality figures against the ideal, except where a verdict\n"
+	"                    needs them (anisotropy): for conformance-only runs\n"
 	"  --no-fork         run in-process (no crash isolation; for debuggers)\n"
 	"  --quiet           no summary table\n"
 	"\n"
@@ -294,6 +296,8 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 			c->cfg.keep_rendered = true;
 		} else if (strcmp(a, "--keep-rendered") == 0) {
 			c->cfg.keep_rendered = true;
+		} else if (strcmp(a, "--no-quality") == 0) {
+			c->cfg.no_quality = true;
 		} else if (strcmp(a, "--no-fork") == 0) {
 			c->cfg.no_fork = true;
 		} else if (strcmp(a, "--quiet") == 0) {
