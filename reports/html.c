@@ -113,7 +113,7 @@ static int by_v_desc(const void *a, const void *b)
 	return (x < y) - (x > y);
 }
 
-/* The TOP_N cells with the largest value of what (a frame or quality figure). */
+/* The TOP_N cells with the largest median frame time, or mean FLIP (quality). */
 static void top_table(FILE *f, const tb__report *r, bool quality, const char *title)
 {
 	ranked *v = calloc((size_t)r->row_count * (size_t)r->col_count + 1, sizeof *v);
