@@ -190,10 +190,11 @@ cJSON *tb_json_caps(const tb_caps *c)
 }
 
 bool tb_json_write_results(const char *path, const cJSON *environment, const cJSON *backends, const cJSON *cases,
-			   char *err, size_t errlen)
+			   bool interrupted, char *err, size_t errlen)
 {
 	cJSON *doc = cJSON_CreateObject();
 	cJSON_AddStringToObject(doc, "schema", "texbench-results/1");
+	cJSON_AddBoolToObject(doc, "interrupted", interrupted);
 	cJSON *tb = cJSON_AddObjectToObject(doc, "texbench");
 	cJSON_AddStringToObject(tb, "version", TB_VERSION);
 	cJSON_AddStringToObject(tb, "commit", TB_GIT_COMMIT);

@@ -21,9 +21,10 @@ cJSON *tb_json_caps(const tb_caps *caps);
 /* bench/run/environment.c: CPU, cores, driver variables, versions, command line. */
 cJSON *tb_json_environment(int argc, char **argv);
 
-/* Writes the whole results document (takes ownership of nothing). */
+/* Writes the whole results document (takes ownership of nothing);
+ * interrupted: the run was stopped by a signal (top-level "interrupted"). */
 bool tb_json_write_results(const char *path, const cJSON *environment, const cJSON *backends, const cJSON *cases,
-			   char *err, size_t errlen);
+			   bool interrupted, char *err, size_t errlen);
 
 /* A JSON file parsed; NULL with the reason naming the file in err (cannot
  * be read, not JSON and where). */

@@ -200,3 +200,9 @@ add_test(NAME report COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report.sh ${TB_BIN} 
 add_test(NAME report_browser COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.sh ${CMAKE_CURRENT_BINARY_DIR}/report)
 set_tests_properties(report PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 FIXTURES_SETUP report_run)
 set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 FIXTURES_REQUIRED report_run)
+
+# A run stopped by SIGTERM or SIGINT (issue 13): the finished cases kept in
+# results.json with "interrupted": true, exit status 143 or 130.
+add_test(NAME interrupt COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.sh ${TB_BIN}
+  ${CMAKE_CURRENT_BINARY_DIR}/interrupt)
+set_tests_properties(interrupt PROPERTIES TIMEOUT 120)

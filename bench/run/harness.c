@@ -1140,6 +1140,18 @@ static void child_main(const tb_run_config *cfg, const tb_case_list *list, const
 
 /* Reads one line from fd into *buf (grown as needed); waits at most
  * timeout_s. Returns 1 on a line, 0 at end of file, -1 on timeout. */
+/* SIGINT or SIGTERM during a run (tb_run installs on_signal): the signal's
+ * number. The current case is abandoned (its child killed), no further
+ * case starts, and results.json is written with the finished ones. */
+static volatile sig_atomic_t interrupted_by;
+
+static void on_signal(int sig)
+{
+	interrupted_by = sig;
+}
+
+/* A line from the child: 1, 0 at its end, -1 after timeout_s without one,
+ * -2 when the run is interrupted. */
 static int read_line(int fd, char **buf, size_t *cap, size_t *have, double timeout_s)
 {
 	for (;;) {
@@ -1148,6 +1160,8 @@ static int read_line(int fd, char **buf, size_t *cap, size_t *have, double timeo
 			return 1;
 		struct pollfd p = { .fd = fd, .events = POLLIN };
 		int pr = poll(&p, 1, (int)(timeout_s * 1000));
+		if (interrupted_by)
+			return -2;
 		if (pr == 0)
 			return -1;
 		if (pr < 0 && errno == EINTR)
@@ -1185,7 +1199,7 @@ static void run_backend(run_state *rs, const char *backend)
 	const tb_case_list *list = rs->list;
 	bool have_backend = false;
 	int first = 0;
-	while (first < list->count) {
+	while (first < list->count && !interrupted_by) {
 		int fds[2];
 		if (pipe(fds) != 0) {
 			for (int i = first; i < list->count; i++)
@@ -1195,6 +1209,8 @@ static void run_backend(run_state *rs, const char *backend)
 		fflush(NULL);
 		pid_t pid = fork();
 		if (pid == 0) {
+			signal(SIGINT, SIG_DFL); /* the child dies of them; the parent records what finished */
+			signal(SIGTERM, SIG_DFL);
 			close(fds[0]);
 			child_main(rs->cfg, list, backend, first, fds[1]);
 			close(fds[1]);
@@ -1209,7 +1225,7 @@ static void run_backend(run_state *rs, const char *backend)
 			double limit = current >= 0 ? rs->cfg->timeout : rs->cfg->timeout + 60;
 			int got = read_line(fds[0], &buf, &cap, &have, limit);
 			if (got < 0) {
-				timed_out = true;
+				timed_out = got == -1;
 				kill(pid, SIGKILL);
 				break;
 			}
@@ -1254,7 +1270,10 @@ static void run_backend(run_state *rs, const char *backend)
 		free(buf);
 		close(fds[0]);
 		int wstatus = 0;
-		waitpid(pid, &wstatus, 0);
+		while (waitpid(pid, &wstatus, 0) < 0 && errno == EINTR)
+			;
+		if (interrupted_by) /* the case under way is not finished: not recorded */
+			return;
 		if (current >= 0) {
 			char why[256];
 			if (timed_out)
@@ -1282,7 +1301,7 @@ static void run_backend_inline(run_state *rs, const char *backend)
 	const tb_run_config *cfg = rs->cfg;
 	tb_device *dev = open_device(cfg, backend, err, sizeof err);
 	cJSON_AddItemToArray(rs->backends, backend_entry(backend, dev ? tb_device_caps(dev) : NULL, dev ? NULL : err));
-	for (int i = 0; i < rs->list->count; i++) {
+	for (int i = 0; i < rs->list->count && !interrupted_by; i++) { /* in-process: the case under way finishes */
 		const tb_case *c = &rs->list->items[i];
 		progress(rs, backend, c->name);
 		if (!dev) {
@@ -1331,8 +1350,16 @@ int tb_run(const tb_run_config *user_cfg, const tb_case_list *list)
 	rs.jsonl = fopen(path, "w");
 	if (!rs.jsonl)
 		fprintf(stderr, "texbench: cannot write '%s': %s (results kept in memory)\n", path, strerror(errno));
-	for (int b = 0; b < cfg->backend_count; b++)
+	interrupted_by = 0;
+	struct sigaction sa = { .sa_handler = on_signal }, old_int, old_term; /* no SA_RESTART: poll wakes */
+	sigemptyset(&sa.sa_mask);
+	sigaction(SIGINT, &sa, &old_int);
+	sigaction(SIGTERM, &sa, &old_term);
+	for (int b = 0; b < cfg->backend_count && !interrupted_by; b++)
 		(cfg->no_fork ? run_backend_inline : run_backend)(&rs, cfg->backends[b]);
+	sigaction(SIGINT, &old_int, NULL);
+	sigaction(SIGTERM, &old_term, NULL);
+	int sig = interrupted_by;
 	if (rs.tty)
 		fprintf(stderr, "\r\033[K");
 	if (rs.jsonl)
@@ -1342,13 +1369,16 @@ int tb_run(const tb_run_config *user_cfg, const tb_case_list *list)
 	cJSON_AddNumberToObject(size, "width", cfg->width);
 	cJSON_AddNumberToObject(size, "height", cfg->height);
 	snprintf(path, sizeof path, "%s/results.json", cfg->out_dir);
-	bool written = tb_json_write_results(path, envj, rs.backends, rs.cases, err, sizeof err);
+	bool written = tb_json_write_results(path, envj, rs.backends, rs.cases, sig != 0, err, sizeof err);
 	if (!cfg->quiet)
 		tb_summary_print(stdout, rs.cases);
 	if (written)
 		printf("results: %s\n", path);
 	else
 		fprintf(stderr, "texbench: %s\n", err);
+	if (sig)
+		fprintf(stderr, "texbench: interrupted by %s: %d of %d cases finished, the rest not run\n",
+			sig == SIGINT ? "SIGINT" : "SIGTERM", cJSON_GetArraySize(rs.cases), rs.total);
 	cJSON_Delete(envj);
 	cJSON_Delete(rs.cases);
 	cJSON_Delete(rs.backends);
@@ -1357,6 +1387,8 @@ int tb_run(const tb_run_config *user_cfg, const tb_case_list *list)
 	bool bad = false;
 	for (int i = 0; i < TB_STATUS_COUNT; i++)
 		bad |= rs.counts[i] > 0 && tb_status_fails_run((tb_status)i);
+	if (sig) /* the shell's convention: 128 + the signal */
+		return 128 + sig;
 	return bad || !written ? 1 : 0;
 }
 

@@ -96,7 +96,10 @@ bool tb_cases_build(tb_case_list *list, char **specs, int nspecs, char **globs, 
 void tb_cases_free(tb_case_list *list);
 
 /* Runs every case on every backend; returns the exit status: 0 when nothing
- * failed, 1 when a case ranks FAIL or worse (tb_status_fails_run). */
+ * failed, 1 when a case ranks FAIL or worse (tb_status_fails_run), 130 or
+ * 143 when SIGINT or SIGTERM stopped it (the case under way killed and not
+ * recorded, results.json written with the finished cases and
+ * "interrupted": true). */
 int tb_run(const tb_run_config *cfg, const tb_case_list *list);
 
 /* Creates path and its missing parents; false with errno set. */
