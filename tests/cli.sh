@@ -37,6 +37,10 @@ expect "bad pipelined" 2 "--pipelined: bad value '1' (expected frames in flight,
 expect "bad time cap" 2 "--time-cap: bad value '-1'" "$tb" run --time-cap -1
 expect "missing value" 2 "option '--out' needs a value" "$tb" run --out
 expect "unknown option" 2 "unknown option '--fast'" "$tb" run --fast
+expect "an output folder that cannot be made" 2 "cannot create the output folder '/proc/texbench-out'" \
+	"$tb" run --backend null --out /proc/texbench-out selftest:behaviour=pass
+expect "an output folder that cannot be written" 2 "cannot write in the output folder: '/proc/self/results.jsonl'" \
+	"$tb" run --backend null --out /proc/self selftest:behaviour=pass
 expect "unknown technique" 2 "unknown technique 'blur' (techniques: filters" "$tb" run blur
 expect "bad option value" 2 "option 'wrap' has no value 'tile' (allowed: repeat|clamp_to_edge" "$tb" run filters:wrap=tile
 expect "bad number" 2 "option 'bias' has value 'lots', expected a number in \[-4, 4\]" "$tb" run filters:bias=lots

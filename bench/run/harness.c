@@ -1337,19 +1337,23 @@ int tb_run(const tb_run_config *user_cfg, const tb_case_list *list)
 	char path[TB_PATH_LEN], err[TB_ERR_LEN], cache[TB_PATH_LEN];
 	tb_run_config run_cfg = *user_cfg;
 	const tb_run_config *cfg = &run_cfg;
+	/* an output folder that cannot take the results: said before any case runs */
 	if (!make_dirs(cfg->out_dir)) {
 		fprintf(stderr, "texbench: cannot create the output folder '%s': %s\n", cfg->out_dir, strerror(errno));
-		return 1;
+		return 2;
+	}
+	snprintf(path, sizeof path, "%s/results.jsonl", cfg->out_dir);
+	FILE *jsonl = fopen(path, "w");
+	if (!jsonl) {
+		fprintf(stderr, "texbench: cannot write in the output folder: '%s': %s\n", path, strerror(errno));
+		return 2;
 	}
 	/* the ideal images of this run, shared by its backends' children */
 	snprintf(cache, sizeof cache, "%s/.ideal-%d", cfg->out_dir, (int)getpid());
 	run_cfg.ideal_cache = make_dirs(cache) ? cache : NULL;
 	run_state rs = { .cfg = cfg, .list = list, .cases = cJSON_CreateArray(), .backends = cJSON_CreateArray(),
 			 .total = list->count * cfg->backend_count, .start = now_s(), .tty = isatty(2) };
-	snprintf(path, sizeof path, "%s/results.jsonl", cfg->out_dir);
-	rs.jsonl = fopen(path, "w");
-	if (!rs.jsonl)
-		fprintf(stderr, "texbench: cannot write '%s': %s (results kept in memory)\n", path, strerror(errno));
+	rs.jsonl = jsonl;
 	interrupted_by = 0;
 	struct sigaction sa = { .sa_handler = on_signal }, old_int, old_term; /* no SA_RESTART: poll wakes */
 	sigemptyset(&sa.sa_mask);
