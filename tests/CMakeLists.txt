@@ -206,3 +206,9 @@ set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 F
 add_test(NAME interrupt COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.sh ${TB_BIN}
   ${CMAKE_CURRENT_BINARY_DIR}/interrupt)
 set_tests_properties(interrupt PROPERTIES TIMEOUT 120)
+
+# A write that fails mid-run (issue 13): under ulimit -f the file is named,
+# results.jsonl keeps whole lines, every case still runs.
+add_test(NAME diskfull COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/diskfull.sh ${TB_BIN}
+  ${CMAKE_CURRENT_BINARY_DIR}/diskfull)
+set_tests_properties(diskfull PROPERTIES TIMEOUT 60)

@@ -994,6 +994,8 @@ typedef struct run_state {
 	const tb_run_config *cfg;
 	const tb_case_list *list;
 	FILE *jsonl;
+	char jsonl_path[TB_PATH_LEN];
+	bool jsonl_failed;      /* a write failed (disk full): said once, the lines before it kept */
 	cJSON *cases, *backends;
 	int done, total;
 	double start;
@@ -1012,9 +1014,18 @@ static void progress(run_state *rs, const char *backend, const char *name)
 static void record(run_state *rs, cJSON *result)
 {
 	char *line = cJSON_PrintUnformatted(result);
-	if (line && rs->jsonl) {
-		fprintf(rs->jsonl, "%s\n", line);
-		fflush(rs->jsonl);
+	if (line && rs->jsonl && !rs->jsonl_failed) {
+		long before = ftell(rs->jsonl);
+		if (fprintf(rs->jsonl, "%s\n", line) < 0 || fflush(rs->jsonl) != 0) {
+			int e = errno;
+			/* no half line: the file ends with the last case written whole */
+			clearerr(rs->jsonl);
+			if (before >= 0 && ftruncate(fileno(rs->jsonl), before) == 0)
+				fseek(rs->jsonl, before, SEEK_SET);
+			fprintf(stderr, "texbench: cannot write '%s': %s (it keeps the %d cases finished before; the run "
+				"goes on)\n", rs->jsonl_path, strerror(e), rs->done);
+			rs->jsonl_failed = true;
+		}
 	}
 	free(line);
 	const cJSON *st = cJSON_GetObjectItemCaseSensitive(result, "status");
@@ -1354,11 +1365,15 @@ int tb_run(const tb_run_config *user_cfg, const tb_case_list *list)
 	run_state rs = { .cfg = cfg, .list = list, .cases = cJSON_CreateArray(), .backends = cJSON_CreateArray(),
 			 .total = list->count * cfg->backend_count, .start = now_s(), .tty = isatty(2) };
 	rs.jsonl = jsonl;
+	snprintf(rs.jsonl_path, sizeof rs.jsonl_path, "%s", path);
 	interrupted_by = 0;
 	struct sigaction sa = { .sa_handler = on_signal }, old_int, old_term; /* no SA_RESTART: poll wakes */
 	sigemptyset(&sa.sa_mask);
 	sigaction(SIGINT, &sa, &old_int);
 	sigaction(SIGTERM, &sa, &old_term);
+	/* a file over the size limit (ulimit -f) fails its write (EFBIG), said with the file's name,
+	 * instead of killing the run */
+	void (*old_xfsz)(int) = signal(SIGXFSZ, SIG_IGN);
 	for (int b = 0; b < cfg->backend_count && !interrupted_by; b++)
 		(cfg->no_fork ? run_backend_inline : run_backend)(&rs, cfg->backends[b]);
 	sigaction(SIGINT, &old_int, NULL);
@@ -1391,9 +1406,10 @@ int tb_run(const tb_run_config *user_cfg, const tb_case_list *list)
 	bool bad = false;
 	for (int i = 0; i < TB_STATUS_COUNT; i++)
 		bad |= rs.counts[i] > 0 && tb_status_fails_run((tb_status)i);
+	signal(SIGXFSZ, old_xfsz); /* after results.json: its write too fails rather than kills */
 	if (sig) /* the shell's convention: 128 + the signal */
 		return 128 + sig;
-	return bad || !written ? 1 : 0;
+	return bad || !written || rs.jsonl_failed ? 1 : 0;
 }
 
 /* --- goldens ------------------------------------------------------------------- */
