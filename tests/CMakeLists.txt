@@ -212,3 +212,8 @@ set_tests_properties(interrupt PROPERTIES TIMEOUT 120)
 add_test(NAME diskfull COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/diskfull.sh ${TB_BIN}
   ${CMAKE_CURRENT_BINARY_DIR}/diskfull)
 set_tests_properties(diskfull PROPERTIES TIMEOUT 60)
+
+# A hang or a crash costs only its case, on gl and vk (issue 13).
+add_test(NAME isolation COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/isolation.sh ${TB_BIN}
+  ${CMAKE_CURRENT_BINARY_DIR}/isolation)
+set_tests_properties(isolation PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
