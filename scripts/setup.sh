@@ -6,7 +6,7 @@ set -eu
 
 PACKAGES="build-essential cmake pkg-config python3-glad libosmesa6-dev libegl-dev libegl1-mesa-dev libgl-dev \
 mesa-vulkan-drivers libvulkan-dev glslang-dev glslang-tools libopenimageio-dev libcjson-dev python3-skimage \
-chromium"
+chromium vulkan-validationlayers"
 
 missing=""
 for p in $PACKAGES; do

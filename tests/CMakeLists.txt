@@ -217,3 +217,8 @@ set_tests_properties(diskfull PROPERTIES TIMEOUT 60)
 add_test(NAME isolation COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/isolation.sh ${TB_BIN}
   ${CMAKE_CURRENT_BINARY_DIR}/isolation)
 set_tests_properties(isolation PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# --debug (issue 13): the default suite gives no validation or KHR_debug
+# message on gl and vk; a planted API misuse reaches the case's status.
+add_test(NAME debug COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/debug.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/debug)
+set_tests_properties(debug PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

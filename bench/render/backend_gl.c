@@ -200,18 +200,19 @@ static void gl_label(gl_state *s, GLenum kind, GLuint name, const char *label)
 		glObjectLabel(kind, name, -1, label);
 }
 
+/* KHR_debug's messages into the device's debug report: GL errors and
+ * undefined behaviour are errors, the rest (notifications aside) warnings. */
 static void GLAD_API_PTR debug_message(GLenum source, GLenum type, GLuint id, GLenum severity, GLsizei length,
 				       const GLchar *message, const void *user)
 {
 	(void)source;
 	(void)id;
 	(void)length;
-	(void)user;
 	if (severity == GL_DEBUG_SEVERITY_NOTIFICATION)
 		return;
-	fprintf(stderr, "texbench gl debug (%s): %s\n",
-		type == GL_DEBUG_TYPE_ERROR ? "error" : type == GL_DEBUG_TYPE_PERFORMANCE ? "performance" : "other",
-		message);
+	bool error = type == GL_DEBUG_TYPE_ERROR || type == GL_DEBUG_TYPE_UNDEFINED_BEHAVIOR;
+	tb__device_debug((tb_device *)user, error,
+			 error ? "error" : type == GL_DEBUG_TYPE_PERFORMANCE ? "performance" : "warning", message);
 }
 
 /* --- open / close --------------------------------------------------------- */
@@ -339,7 +340,8 @@ static bool gl_open(tb_device *dev, const tb_device_opts *opts, tb__gl_provider 
 	if (opts->debug && s->has_debug) {
 		glEnable(GL_DEBUG_OUTPUT);
 		glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS);
-		glDebugMessageCallback(debug_message, NULL);
+		glDebugMessageCallback(debug_message, dev);
+		dev->debugging = true;
 	}
 	glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
 	glPixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -1058,6 +1060,8 @@ static void target_destroy(tb_device *dev, uint32_t id)
 static bool frame_begin(tb_device *dev)
 {
 	gl_state *s = S(dev);
+	if (tb__test_api_misuse())
+		glEnable(0x1234); /* GL_INVALID_ENUM, for KHR_debug to report (cleared below) */
 	gl_clear_errors();
 	s->timing = s->trusted_timer && !dev->pipelined;
 	if (s->timing)

@@ -137,6 +137,7 @@ typedef struct {
 	VkSampler default_smp;
 	bool in_frame; /* mipmap generation is recorded into the frame */
 	pool textures, samplers, buffers, programs, targets;
+	VkDebugUtilsMessengerEXT messenger; /* with tb_device_opts.debug: the validation layer's messages */
 } vk_state;
 
 /* --- helpers -------------------------------------------------------------- */
@@ -889,6 +890,8 @@ static bool vk_frame_begin(tb_device *dev)
 	}
 	if (!ok(dev, vkBeginCommandBuffer(v->frame_cb, &bi), "vkBeginCommandBuffer for a frame"))
 		return false;
+	if (tb__test_api_misuse()) /* a line width without the wideLines feature: for the layer to report */
+		vkCmdSetLineWidth(v->frame_cb, 2.0f);
 	if (v->queries && !dev->pipelined) {
 		vkCmdResetQueryPool(v->frame_cb, v->queries, 0, QUERY_COUNT);
 		vkCmdWriteTimestamp(v->frame_cb, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, v->queries, 0);
@@ -1104,6 +1107,12 @@ static void vk_close(tb_device *dev)
 		vkDestroyCommandPool(v->dev, v->cmd_pool, NULL);
 		vkDestroyDevice(v->dev, NULL);
 	}
+	if (v->messenger) {
+		PFN_vkDestroyDebugUtilsMessengerEXT destroy =
+			(PFN_vkDestroyDebugUtilsMessengerEXT)vkGetInstanceProcAddr(v->inst, "vkDestroyDebugUtilsMessengerEXT");
+		if (destroy)
+			destroy(v->inst, v->messenger, NULL);
+	}
 	if (v->inst)
 		vkDestroyInstance(v->inst, NULL);
 	free(v->targets.v);
@@ -1144,6 +1153,22 @@ static bool has_extension(VkPhysicalDevice phys, const char *name)
 			found = strcmp(e[i].extensionName, name) == 0;
 	free(e);
 	return found;
+}
+
+/* The validation layer's messages into the device's debug report: errors
+ * count, warnings and performance warnings are recorded; info and verbose
+ * messages are dropped. */
+static VKAPI_ATTR VkBool32 VKAPI_CALL debug_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+						    VkDebugUtilsMessageTypeFlagsEXT types,
+						    const VkDebugUtilsMessengerCallbackDataEXT *data, void *user)
+{
+	if (severity < VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT)
+		return VK_FALSE;
+	bool error = severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+	tb__device_debug((tb_device *)user, error,
+			 error ? "error" : types & VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT ? "performance" : "warning",
+			 data && data->pMessage ? data->pMessage : "(no message)");
+	return VK_FALSE;
 }
 
 static bool has_layer(const char *name)
@@ -1187,19 +1212,40 @@ static bool open_device(tb_device *dev, const tb_device_opts *opts)
 	if (vkEnumerateInstanceVersion(&loader) != VK_SUCCESS || loader < VK_API_VERSION_1_1)
 		return tb__device_fail(dev, "the Vulkan loader offers version %u.%u; 1.1 is needed",
 				       VK_API_VERSION_MAJOR(loader), VK_API_VERSION_MINOR(loader));
-	const char *layer = "VK_LAYER_KHRONOS_validation";
+	const char *layer = "VK_LAYER_KHRONOS_validation", *debug_ext = VK_EXT_DEBUG_UTILS_EXTENSION_NAME;
 	bool validate = opts->debug && has_layer(layer);
+	if (opts->debug && !validate)
+		return tb__device_unsupported(dev, "--debug: the Khronos validation layer (%s) is not installed (Debian: "
+					      "vulkan-validationlayers)", layer);
 	uint32_t api = loader < VK_API_VERSION_1_3 ? loader : VK_API_VERSION_1_3;
 	VkApplicationInfo app = { .sType = VK_STRUCTURE_TYPE_APPLICATION_INFO, .pApplicationName = "texbench",
 				  .apiVersion = api };
 	VkInstanceCreateInfo ici = { .sType = VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO, .pApplicationInfo = &app,
-				     .enabledLayerCount = validate ? 1 : 0, .ppEnabledLayerNames = &layer };
+				     .enabledLayerCount = validate ? 1 : 0, .ppEnabledLayerNames = &layer,
+				     .enabledExtensionCount = validate ? 1 : 0, .ppEnabledExtensionNames = &debug_ext };
 	VkResult r = vkCreateInstance(&ici, NULL, &v->inst);
 	if (r == VK_ERROR_INCOMPATIBLE_DRIVER)
 		return tb__device_fail(dev, "no Vulkan driver: vkCreateInstance: VK_ERROR_INCOMPATIBLE_DRIVER (%d) "
 					    "(is mesa-vulkan-drivers installed?)",
 				       (int)r);
-	if (!ok(dev, r, "vkCreateInstance") || !pick_device(dev, opts->device))
+	if (!ok(dev, r, "vkCreateInstance"))
+		return false;
+	if (validate) {
+		PFN_vkCreateDebugUtilsMessengerEXT create =
+			(PFN_vkCreateDebugUtilsMessengerEXT)vkGetInstanceProcAddr(v->inst, "vkCreateDebugUtilsMessengerEXT");
+		VkDebugUtilsMessengerCreateInfoEXT mi = {
+			.sType = VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT,
+			.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
+					   VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT,
+			.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
+				       VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+				       VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT,
+			.pfnUserCallback = debug_message, .pUserData = dev };
+		if (!create || !ok(dev, create(v->inst, &mi, NULL, &v->messenger), "vkCreateDebugUtilsMessengerEXT"))
+			return false;
+		dev->debugging = true;
+	}
+	if (!pick_device(dev, opts->device))
 		return false;
 	vkGetPhysicalDeviceProperties(v->phys, &v->props);
 	vkGetPhysicalDeviceMemoryProperties(v->phys, &v->mem);

@@ -289,6 +289,35 @@ bool tb_device_error_unsupported(const tb_device *dev)
 	return dev->error_unsupported;
 }
 
+void tb__device_debug(tb_device *dev, bool error, const char *kind, const char *text)
+{
+	tb_debug_report *d = &dev->debug;
+	if (error)
+		d->errors++;
+	else
+		d->warnings++;
+	size_t used = strlen(d->text);
+	if (used + 8 < sizeof d->text)
+		snprintf(d->text + used, sizeof d->text - used, "%s: %s\n", kind, text);
+}
+
+void tb_device_debug_take(tb_device *dev, tb_debug_report *out)
+{
+	*out = dev->debug;
+	memset(&dev->debug, 0, sizeof dev->debug);
+}
+
+bool tb_device_debugging(const tb_device *dev)
+{
+	return dev->debugging;
+}
+
+bool tb__test_api_misuse(void)
+{
+	const char *v = getenv("TB_TEST_API_MISUSE");
+	return v && strcmp(v, "1") == 0;
+}
+
 void tb_device_clear_error(tb_device *dev)
 {
 	dev->error[0] = 0;

@@ -308,6 +308,20 @@ bool tb_frame_end(tb_device *dev, double *gpu_ms);
  * than TB_MAX_PASSES passes). */
 int tb_frame_pass_ms(const tb_device *dev, double *ms, int max);
 
+/* The API's own judgment of our calls, with tb_device_opts.debug: the
+ * Khronos validation layer through a debug messenger (vk), KHR_debug (gl).
+ * tb_device_debug_take copies what was said since the last take and
+ * forgets it: errors (a validation error, a GL error), warnings (warnings
+ * and performance messages), and the messages, one a line ("error:
+ * ...", "warning: ...", "performance: ..."), as many as fit.
+ * tb_device_debugging: whether the backend's debug output is on. */
+typedef struct tb_debug_report {
+	int errors, warnings;
+	char text[2048];
+} tb_debug_report;
+void tb_device_debug_take(tb_device *dev, tb_debug_report *out);
+bool tb_device_debugging(const tb_device *dev);
+
 /* Pipelining, for throughput: while on, tb_frame_end submits the frame
  * and returns without waiting for it (no GPU time), so that the next frame
  * is recorded while the device still draws the last; tb_device_finish

@@ -128,7 +128,21 @@ struct tb_device {
 	double pass_ms[TB_MAX_PASSES];
 	int pass_timed;
 	bool pipelined;          /* tb_device_set_pipelined: frames are submitted, not waited for */
+	/* The API's own messages (tb_device_opts.debug) since tb_device_debug_take */
+	bool debugging;          /* the backend's debug output is on */
+	tb_debug_report debug;
 };
+
+/* A message from the API's own checks (a debug callback): error counts
+ * towards the case's INTERNAL_ERROR, anything else is recorded. */
+void tb__device_debug(tb_device *dev, bool error, const char *kind, const char *text);
+
+/* Test-only: with the environment variable TB_TEST_API_MISUSE=1 the gl and
+ * vk backends make one call at each frame's start that their API rejects
+ * (an invalid enum; a viewport count of 0), the planted misuse that proves
+ * a debug message reaches the case's status (tests/debug.sh). Never set it
+ * outside tests. */
+bool tb__test_api_misuse(void);
 
 /* Record the reason of a failure (printf-style). Returns false. */
 bool tb__device_fail(tb_device *dev, const char *fmt, ...) __attribute__((format(printf, 2, 3)));

@@ -858,6 +858,8 @@ void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_
 	int w = cfg->width, h = cfg->height;
 	size_t bytes = (size_t)w * (size_t)h * 4;
 	r->metrics = cJSON_CreateObject();
+	tb_debug_report debug;
+	tb_device_debug_take(dev, &debug); /* what came before this case is not its own */
 	tb_case_env env = { .width = w, .height = h, .caps = tb_device_caps(dev), .texture_path = cfg->texture_path,
 			    .mip_base_path = cfg->mip_base_path, .cube_faces_pattern = cfg->cube_faces_pattern,
 			    .normal_map_path = cfg->normal_map_path, .height_map_path = cfg->height_map_path,
@@ -986,6 +988,24 @@ out:
 	free(rendered);
 	free(refpx);
 	free(mask);
+	/* --debug: the API's own messages during the case, its objects' destruction included; an
+	 * error makes the case INTERNAL_ERROR (texbench misused the API), the rest is recorded */
+	tb_device_debug_take(dev, &debug);
+	if (tb_device_debugging(dev)) {
+		cJSON *o = cJSON_AddObjectToObject(r->metrics, "debug");
+		cJSON_AddNumberToObject(o, "errors", debug.errors);
+		cJSON_AddNumberToObject(o, "warnings", debug.warnings);
+		cJSON_AddStringToObject(o, "messages", debug.text);
+	}
+	if (debug.errors > 0) {
+		char first[300];
+		snprintf(first, sizeof first, "%.*s", (int)strcspn(debug.text, "\n"), debug.text);
+		char reason[TB_ERR_LEN];
+		snprintf(reason, sizeof reason, "the API reported %d error%s (--debug): %.250s%s%.180s", debug.errors,
+			 debug.errors == 1 ? "" : "s", first, r->reason[0] ? "; " : "", r->reason);
+		snprintf(r->reason, sizeof r->reason, "%s", reason);
+		r->status = tb_status_worse(r->status, TB_STATUS_INTERNAL_ERROR);
+	}
 }
 
 /* --- the runner --------------------------------------------------------------- */
@@ -1119,7 +1139,7 @@ static void empty_frame_cost(const tb_run_config *cfg, tb_device *dev, cJSON *en
 /* --device picks a Vulkan device; the other backends take none. */
 static tb_device *open_device(const tb_run_config *cfg, const char *backend, char *err, size_t errlen)
 {
-	tb_device_opts o = { .shader_dir = cfg->shader_dir, .defines = cfg->defines };
+	tb_device_opts o = { .shader_dir = cfg->shader_dir, .defines = cfg->defines, .debug = cfg->debug };
 	if (strcmp(backend, "vk") == 0)
 		o.device = cfg->device;
 	return tb_device_open(backend, &o, err, errlen);

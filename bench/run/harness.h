@@ -61,6 +61,7 @@ typedef struct tb_run_config {
 	bool no_fork;           /* run in-process (debugging) */
 	bool quiet;             /* no summary table */
 	bool no_quality;        /* skip the quality figures where no verdict needs them (--no-quality) */
+	bool debug;             /* --debug: validation layers / KHR_debug; an API error fails the case */
 	bool keep_rendered;     /* keep every case's rendered image, not only those that did not pass
 				 * (--keep-rendered; --report: the report compares the APIs' images) */
 	int argc;               /* the command line, recorded in results.json */

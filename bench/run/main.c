@@ -54,6 +54,8 @@ static const char usage[] =
 	"                    at the end (implies --keep-rendered)\n"
 	"  --keep-rendered   keep every case's rendered image, not only those that did not\n"
 	"                    pass (the report compares them across APIs)\n"
+	"  --debug           the API's own checks: Vulkan's validation layer, GL's KHR_debug; an\n"
+	"                    error they report makes the case INTERNAL_ERROR, warnings are recorded\n"
 	"  --no-quality      skip the quality figures against the ideal, except where a verdict\n"
 	"                    needs them (anisotropy): for conformance-only runs\n"
 	"  --no-fork         run in-process (no crash isolation; for debuggers)\n"
@@ -296,6 +298,8 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 			c->cfg.keep_rendered = true;
 		} else if (strcmp(a, "--keep-rendered") == 0) {
 			c->cfg.keep_rendered = true;
+		} else if (strcmp(a, "--debug") == 0) {
+			c->cfg.debug = true;
 		} else if (strcmp(a, "--no-quality") == 0) {
 			c->cfg.no_quality = true;
 		} else if (strcmp(a, "--no-fork") == 0) {
