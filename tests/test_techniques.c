@@ -84,6 +84,12 @@ static bool needs_of(const char *spec, const tb_caps *caps, tb_requirements *nee
 	bool ok = CHECK(c->tech->prepare(&state, &c->params, &env) == TB_OK, "%s: prepare: %s", spec, env.reason);
 	if (ok) {
 		*needs = env.needs;
+		/* the name may point into the state: keep a copy past release */
+		static char name[TB_PATH_LEN];
+		if (needs->texture_name) {
+			snprintf(name, sizeof name, "%s", needs->texture_name);
+			needs->texture_name = name;
+		}
 		c->tech->release(state);
 	}
 	cJSON_Delete(metrics);
