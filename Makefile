@@ -7,7 +7,7 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?= -DTB_WERROR=ON
 RUN_ARGS ?=
 
-.PHONY: all setup build run test clean
+.PHONY: all setup build run test test-sanitize clean
 
 all: build
 
@@ -25,6 +25,22 @@ run: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The whole test suite on an AddressSanitizer + UndefinedBehaviorSanitizer
+# build (its own folder). Leak checking is off: the GL and Vulkan drivers
+# keep allocations to the process's end; any sanitizer report fails the
+# process (halt_on_error, UBSan's too); ASan leaves SIGSEGV to the kernel
+# (handle_segv=0) so that the planted crash still dies of signal 11 as the
+# isolation tests expect.
+SANITIZE_BUILD ?= build-sanitize
+SANITIZE_FLAGS = -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+test-sanitize: setup
+	cmake -S . -B $(SANITIZE_BUILD) $(CMAKE_FLAGS) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+		-DCMAKE_C_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" \
+		-DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)"
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	cd $(SANITIZE_BUILD) && TB_SANITIZE=1 ASAN_OPTIONS=detect_leaks=0:halt_on_error=1:handle_segv=0 \
+		UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS)
 
 clean:
 	rm -rf $(BUILD)

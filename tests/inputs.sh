@@ -73,12 +73,18 @@ for spec in truncated.tga:"cannot read" header_only.tga:"cannot read" wrong_magi
 done
 
 # --- the absurd size: fast and under a memory cap ------------------------------------
-start=$(date +%s)
-(ulimit -v 2097152 && exec timeout 20 "$tb" run --backend null "$closeup" "$closeup:mag=nearest" \
-	--texture "$assets/bad/huge.tga" --out "$out/huge_capped" --quiet) >"$out/huge_capped.log" 2>&1
-rc=$?
-secs=$(($(date +%s) - start))
-check "65535x65535 under a 2 GiB cap: FAIL, FAIL, exit 1 in ${secs}s" json "$out/huge_capped/results.json" \
-	"$rc==1 and $secs<=10 and [x['status'] for x in c]==['FAIL','FAIL'] and 'exceeds' in c[0]['reason']"
+# (not under AddressSanitizer, TB_SANITIZE=1 from make test-sanitize: its
+# shadow memory cannot be reserved under a 2 GiB address-space cap)
+if [ -z "${TB_SANITIZE:-}" ]; then
+	start=$(date +%s)
+	(ulimit -v 2097152 && exec timeout 20 "$tb" run --backend null "$closeup" "$closeup:mag=nearest" \
+		--texture "$assets/bad/huge.tga" --out "$out/huge_capped" --quiet) >"$out/huge_capped.log" 2>&1
+	rc=$?
+	secs=$(($(date +%s) - start))
+	check "65535x65535 under a 2 GiB cap: FAIL, FAIL, exit 1 in ${secs}s" json "$out/huge_capped/results.json" \
+		"$rc==1 and $secs<=10 and [x['status'] for x in c]==['FAIL','FAIL'] and 'exceeds' in c[0]['reason']"
+else
+	echo "note: the 2 GiB address-space cap is not tried under AddressSanitizer"
+fi
 
 finish
