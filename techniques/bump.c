@@ -262,42 +262,6 @@ typedef struct state {
 
 /* --- the scene -------------------------------------------------------------- */
 
-/* The plane, [-1, 1]^2 at y = 0 facing +y, s = x + 1 on the left half and
- * 1 - x on the right (mirrored: tangent -x, w = -1), t = 1 - z; quads of
- * tb_mesh_quad (their own tangent frames). */
-static bool mirrored_plane(tb_mesh *m)
-{
-	int quads = 2 * PLANE_CELLS * 2 * PLANE_CELLS;
-	*m = (tb_mesh){0};
-	m->vertices = malloc((size_t)quads * 4 * TB_MESH_STRIDE);
-	m->indices = malloc((size_t)quads * 6 * sizeof(uint32_t));
-	if (!m->vertices || !m->indices) {
-		tb_mesh_free(m);
-		return false;
-	}
-	float step = 1.0f / PLANE_CELLS;
-	int q = 0;
-	for (int j = 0; j < 2 * PLANE_CELLS; j++)
-		for (int i = 0; i < 2 * PLANE_CELLS; i++, q++) {
-			float x0 = -1 + step * (float)i, x1 = x0 + step, z0 = 1 - step * (float)j, z1 = z0 - step;
-			float corners[4][3] = {{x0, 0, z0}, {x1, 0, z0}, {x1, 0, z1}, {x0, 0, z1}}, st[4][2];
-			for (int k = 0; k < 4; k++) {
-				double s, t; /* both halves give s = 1 on the seam x = 0 */
-				tb_relief_plane_st(corners[k][0], corners[k][2], &s, &t);
-				st[k][0] = (float)s;
-				st[k][1] = (float)t;
-			}
-			uint32_t idx[6];
-			tb_mesh_quad(m->vertices + (size_t)q * 4 * TB_MESH_FLOATS_PER_VERTEX, idx,
-			             (const float(*)[3])corners, (const float(*)[2])st);
-			for (int k = 0; k < 6; k++)
-				m->indices[q * 6 + k] = idx[k] + (uint32_t)q * 4;
-		}
-	m->vertex_count = quads * 4;
-	m->index_count = quads * 6;
-	return true;
-}
-
 /* The light for the frame at time_s: an orbit around the y axis. */
 static void place_light(state *s, double time_s)
 {
@@ -344,14 +308,9 @@ static tb_result load_map(state *s, int unit, const char *path, bool pot, int ys
 		cJSON *maps = cJSON_GetObjectItemCaseSensitive(env->metrics, "maps");
 		if (!maps)
 			maps = cJSON_AddObjectToObject(env->metrics, "maps");
-		cJSON *rec = cJSON_CreateObject();
 		tb_input in;
 		char why[TB_ERR_LEN];
-		tb_result r = tb_input_load(path, pot, &in, rec, why, sizeof why);
-		cJSON *input = cJSON_DetachItemFromObjectCaseSensitive(rec, "input");
-		cJSON_Delete(rec);
-		if (input)
-			cJSON_AddItemToObject(maps, names[unit], input);
+		tb_result r = tb_input_load_as(path, pot, &in, maps, names[unit], why, sizeof why);
 		if (r != TB_OK) {
 			snprintf(env->reason, sizeof env->reason, "bump: the %s map: %.400s", names[unit], why);
 			return r;
@@ -437,7 +396,7 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	bool pot = tb_param_enum(p, "pot") == 1, trilinear = tb_param_enum(p, "filter") == FILTER_TRILINEAR;
 	bool ok =
 	    s->mesh == MESH_PLANE
-	        ? mirrored_plane(&s->geo)
+	        ? tb_relief_plane_mesh(&s->geo, PLANE_CELLS)
 	        : tb_mesh_torus(&s->geo,
 	                        &(tb_mesh_desc){
 	                            .segments = 64, .rings = 32, .radius = 1, .minor_radius = 0.4f, .repeat = {5, 2}});

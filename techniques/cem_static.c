@@ -152,12 +152,7 @@ static tb_result user_faces(state *s, const char *pattern, bool require_pot, tb_
 		char path[TB_PATH_LEN];
 		snprintf(path, sizeof path, "%.*s%s%s", (int)(at - pattern), pattern, face_names[f], at + 6);
 		tb_input in;
-		cJSON *rec = cJSON_CreateObject();
-		tb_result r = tb_input_load(path, require_pot, &in, rec, env->reason, sizeof env->reason);
-		cJSON *input = cJSON_DetachItemFromObjectCaseSensitive(rec, "input");
-		cJSON_Delete(rec);
-		if (input)
-			cJSON_AddItemToArray(list, input);
+		tb_result r = tb_input_load_as(path, require_pot, &in, list, NULL, env->reason, sizeof env->reason);
 		if (r != TB_OK)
 			return r;
 		const char *bad = in.width != in.height ? "is not square"

@@ -39,14 +39,21 @@ void tb_input_flip_rows(uint8_t *px, int w, int h)
 
 /* "input": {path, user: true[, width, height, pot]} replacing any earlier
  * entry; loaded is false when the file could not be read. */
-static void record(cJSON *metrics, const char *path, const tb_input *in, bool loaded)
+/* The record goes to `into`: appended to an array, else under `key`
+ * (replacing what was there). */
+static void record(cJSON *into, const char *key, const char *path, const tb_input *in, bool loaded)
 {
-	if (!metrics)
+	if (!into)
 		return;
-	cJSON_DeleteItemFromObjectCaseSensitive(metrics, "input");
-	cJSON *o = cJSON_AddObjectToObject(metrics, "input");
+	cJSON *o = cJSON_CreateObject();
 	if (!o)
 		return;
+	if (cJSON_IsArray(into)) {
+		cJSON_AddItemToArray(into, o);
+	} else {
+		cJSON_DeleteItemFromObjectCaseSensitive(into, key);
+		cJSON_AddItemToObject(into, key, o);
+	}
 	cJSON_AddStringToObject(o, "path", path ? path : "");
 	if (loaded) {
 		cJSON_AddNumberToObject(o, "width", in->width);
@@ -60,6 +67,12 @@ static void record(cJSON *metrics, const char *path, const tb_input *in, bool lo
 tb_result tb_input_load(const char *path, bool require_pot, tb_input *in, cJSON *metrics, char *reason,
 			size_t reasonlen)
 {
+	return tb_input_load_as(path, require_pot, in, metrics, "input", reason, reasonlen);
+}
+
+tb_result tb_input_load_as(const char *path, bool require_pot, tb_input *in, cJSON *into, const char *key,
+			   char *reason, size_t reasonlen)
+{
 	char err[TB_ERR_LEN];
 	tb_image img;
 
@@ -67,7 +80,7 @@ tb_result tb_input_load(const char *path, bool require_pot, tb_input *in, cJSON 
 	if (reason && reasonlen)
 		reason[0] = 0;
 	if (!tb_image_load(path, &img, err, sizeof err)) {
-		record(metrics, path, in, false);
+		record(into, key, path, in, false);
 		if (reason && reasonlen)
 			snprintf(reason, reasonlen, "%s", err);
 		return TB_BAD_INPUT;
@@ -76,7 +89,7 @@ tb_result tb_input_load(const char *path, bool require_pot, tb_input *in, cJSON 
 	in->height = img.height;
 	in->pot = is_pot(img.width) && is_pot(img.height);
 	in->has_alpha = img.channels == 2 || img.channels == 4;
-	record(metrics, path, in, true);
+	record(into, key, path, in, true);
 	if (require_pot && !in->pot) {
 		if (reason && reasonlen)
 			snprintf(reason, reasonlen, "texture '%s' is %dx%d: pot=require asks for power-of-two sides",

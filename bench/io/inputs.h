@@ -29,6 +29,11 @@ typedef struct tb_input {
  * expected. */
 tb_result tb_input_load(const char *path, bool require_pot, tb_input *in, cJSON *metrics, char *reason,
 			size_t reasonlen);
+/* The same, the record going to `into` under `key`, or appended when
+ * `into` is an array: for a technique that takes several inputs (a cube's
+ * six faces, bump's three maps). */
+tb_result tb_input_load_as(const char *path, bool require_pot, tb_input *in, cJSON *into, const char *key,
+			   char *reason, size_t reasonlen);
 void tb_input_free(tb_input *in);
 /* Swaps rows i and h-1-i of a w x h RGBA8 image in place: file order (top
  * first) to texture order. For images loaded without tb_input_load (the

@@ -2,6 +2,9 @@
  * (bench/scene/relief_ideal.h). */
 #include "bench/scene/relief_ideal.h"
 #include "bench/scene/relief.h"
+#include "bench/ref/mesh.h"
+
+#include <stdlib.h>
 
 #include <math.h>
 #include <stdio.h>
@@ -189,5 +192,43 @@ bool tb_relief_ideal(const tb_relief_surface *surf, const float inv_view_proj[16
 				px[c] = (uint8_t)lrint(255 * sum[c] / (ss * ss));
 			px[3] = 255;
 		}
+	return true;
+}
+
+bool tb_relief_plane_mesh(tb_mesh *m, int cells)
+{
+	int quads = 2 * cells * 2 * cells;
+	*m = (tb_mesh){0};
+	if (cells < 1 || cells > 1024) {
+		snprintf(m->error, sizeof m->error, "relief plane: %d cells, expected 1..1024", cells);
+		return false;
+	}
+	m->vertices = malloc((size_t)quads * 4 * TB_MESH_STRIDE);
+	m->indices = malloc((size_t)quads * 6 * sizeof(uint32_t));
+	if (!m->vertices || !m->indices) {
+		tb_mesh_free(m);
+		snprintf(m->error, sizeof m->error, "relief plane: out of memory");
+		return false;
+	}
+	float step = 1.0f / cells;
+	int q = 0;
+	for (int j = 0; j < 2 * cells; j++)
+		for (int i = 0; i < 2 * cells; i++, q++) {
+			float x0 = -1 + step * (float)i, x1 = x0 + step, z0 = 1 - step * (float)j, z1 = z0 - step;
+			float corners[4][3] = {{x0, 0, z0}, {x1, 0, z0}, {x1, 0, z1}, {x0, 0, z1}}, st[4][2];
+			for (int k = 0; k < 4; k++) {
+				double s, t; /* both halves give s = 1 on the seam x = 0 */
+				tb_relief_plane_st(corners[k][0], corners[k][2], &s, &t);
+				st[k][0] = (float)s;
+				st[k][1] = (float)t;
+			}
+			uint32_t idx[6];
+			tb_mesh_quad(m->vertices + (size_t)q * 4 * TB_MESH_FLOATS_PER_VERTEX, idx,
+			             (const float(*)[3])corners, (const float(*)[2])st);
+			for (int k = 0; k < 6; k++)
+				m->indices[q * 6 + k] = idx[k] + (uint32_t)q * 4;
+		}
+	m->vertex_count = quads * 4;
+	m->index_count = quads * 6;
 	return true;
 }

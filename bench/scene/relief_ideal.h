@@ -51,6 +51,12 @@ typedef void (*tb_relief_shade_fn)(const void *ctx, const double p[3], const dou
 
 /* The plane's texture coordinate at x, z (the mirrored mapping). */
 void tb_relief_plane_st(double x, double z, double *s, double *t);
+/* The plane bump draws, [-1, 1]^2 at y = 0 facing +y, with that mapping: s
+ * = x + 1 on the left half and 1 - x on the right (mirrored: tangent -x,
+ * handedness w = -1), t = 1 - z; `cells` quads a side of each half, each
+ * a tb_mesh_quad with its own tangent frame. False with m->error set. */
+typedef struct tb_mesh tb_mesh;
+bool tb_relief_plane_mesh(tb_mesh *m, int cells);
 /* The texture coordinate of the point p: that of its projection on the
  * mesh (the torus's s in [0, repeat[0]), t in [0, repeat[1])). */
 void tb_relief_surface_st(const tb_relief_surface *sf, const double p[3], double *s, double *t);
