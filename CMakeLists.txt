@@ -75,6 +75,8 @@ add_library(tb_core STATIC
   bench/run/caps.c
   bench/run/figures.c
   bench/run/environment.c
+  bench/run/expect.c
+  bench/run/shard.c
   reports/json.c
   reports/summary.c
   reports/load.c
@@ -86,6 +88,7 @@ add_library(tb_core STATIC
   reports/images.c
   reports/command.c
   reports/recommend.c
+  reports/merge.c
   bench/ref/mipgen.c
   bench/judge/mipcheck.c
   bench/judge/quality.c

@@ -189,20 +189,9 @@ cJSON *tb_json_caps(const tb_caps *c)
 	return o;
 }
 
-bool tb_json_write_results(const char *path, const cJSON *environment, const cJSON *backends, const cJSON *cases,
-			   bool interrupted, char *err, size_t errlen)
+bool tb_json_write_doc(const char *path, const cJSON *doc, char *err, size_t errlen)
 {
-	cJSON *doc = cJSON_CreateObject();
-	cJSON_AddStringToObject(doc, "schema", "texbench-results/1");
-	cJSON_AddBoolToObject(doc, "interrupted", interrupted);
-	cJSON *tb = cJSON_AddObjectToObject(doc, "texbench");
-	cJSON_AddStringToObject(tb, "version", TB_VERSION);
-	cJSON_AddStringToObject(tb, "commit", TB_GIT_COMMIT);
-	cJSON_AddItemReferenceToObject(doc, "environment", (cJSON *)environment);
-	cJSON_AddItemReferenceToObject(doc, "backends", (cJSON *)backends);
-	cJSON_AddItemReferenceToObject(doc, "cases", (cJSON *)cases);
 	char *text = cJSON_Print(doc);
-	cJSON_Delete(doc);
 	bool ok = false;
 	FILE *f = text ? fopen(path, "w") : NULL;
 	if (!text)
@@ -221,7 +210,27 @@ bool tb_json_write_results(const char *path, const cJSON *environment, const cJS
 	return ok;
 }
 
-cJSON *tb_json_load(const char *path, char *err, size_t errlen)
+bool tb_json_write_results(const char *path, const cJSON *environment, const cJSON *backends, const cJSON *cases,
+			   bool interrupted, const cJSON *extra, char *err, size_t errlen)
+{
+	cJSON *doc = cJSON_CreateObject();
+	cJSON_AddStringToObject(doc, "schema", "texbench-results/1");
+	cJSON_AddBoolToObject(doc, "interrupted", interrupted);
+	cJSON *tb = cJSON_AddObjectToObject(doc, "texbench");
+	cJSON_AddStringToObject(tb, "version", TB_VERSION);
+	cJSON_AddStringToObject(tb, "commit", TB_GIT_COMMIT);
+	const cJSON *member;
+	cJSON_ArrayForEach(member, extra) /* suite, shard, expectations, flakes: read before the long parts */
+		cJSON_AddItemReferenceToObject(doc, member->string, (cJSON *)member);
+	cJSON_AddItemReferenceToObject(doc, "environment", (cJSON *)environment);
+	cJSON_AddItemReferenceToObject(doc, "backends", (cJSON *)backends);
+	cJSON_AddItemReferenceToObject(doc, "cases", (cJSON *)cases);
+	bool ok = tb_json_write_doc(path, doc, err, errlen);
+	cJSON_Delete(doc);
+	return ok;
+}
+
+char *tb_file_read(const char *path, size_t *len_out, char *err, size_t errlen)
 {
 	FILE *f = fopen(path, "rb");
 	if (!f) {
@@ -251,6 +260,16 @@ cJSON *tb_json_load(const char *path, char *err, size_t errlen)
 		return NULL;
 	}
 	text[len] = 0;
+	*len_out = len;
+	return text;
+}
+
+cJSON *tb_json_load(const char *path, char *err, size_t errlen)
+{
+	size_t len;
+	char *text = tb_file_read(path, &len, err, errlen);
+	if (!text)
+		return NULL;
 	cJSON *doc = cJSON_ParseWithLength(text, len);
 	if (!doc) {
 		const char *at = cJSON_GetErrorPtr();

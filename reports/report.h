@@ -22,9 +22,17 @@ cJSON *tb_json_caps(const tb_caps *caps);
 cJSON *tb_json_environment(int argc, char **argv);
 
 /* Writes the whole results document (takes ownership of nothing);
- * interrupted: the run was stopped by a signal (top-level "interrupted"). */
+ * interrupted: the run was stopped by a signal (top-level "interrupted");
+ * extra: more top-level members, written before the environment (the
+ * run's suite, shard, expectations and flakes: bench/run/expect.h), or
+ * NULL. */
 bool tb_json_write_results(const char *path, const cJSON *environment, const cJSON *backends, const cJSON *cases,
-			   bool interrupted, char *err, size_t errlen);
+			   bool interrupted, const cJSON *extra, char *err, size_t errlen);
+/* Writes any JSON document to path, indented; false with the reason. */
+bool tb_json_write_doc(const char *path, const cJSON *doc, char *err, size_t errlen);
+/* A whole file, NUL-terminated, its length in *len (malloc'd: the caller
+ * frees); NULL with "cannot read 'PATH': why" in err. */
+char *tb_file_read(const char *path, size_t *len, char *err, size_t errlen);
 
 /* A JSON file parsed; NULL with the reason naming the file in err (cannot
  * be read, not JSON and where). */

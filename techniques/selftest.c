@@ -20,6 +20,10 @@
  *   validate_error, validate_fail, validate_warning - the image passes, the
  *                 technique's own validate reports that status (the case
  *                 must rank it: INTERNAL_ERROR above FAIL above PASS)
+ *   flaky       - fails its first attempt only (--flakes and --retries
+ *                 tests): the attempt that finds no file at the path in
+ *                 TB_TEST_FLAKY_MARKER creates it and fails, later ones
+ *                 pass; without the variable create fails (INTERNAL_ERROR)
  */
 #include "bench/run/run.h"
 
@@ -27,18 +31,19 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
+#include <unistd.h>
 
 /* The planted validate statuses are the behaviours' values. */
 enum { PASS = TB_STATUS_PASS, VALIDATE_ERROR = TB_STATUS_INTERNAL_ERROR, VALIDATE_FAIL = TB_STATUS_FAIL,
        VALIDATE_WARNING = TB_STATUS_QUALITY_WARNING, FAIL = TB_STATUS_COUNT, CRASH, HANG, ERROR, UNSUPPORTED, SLOW,
-       ANIMATE, ANIMATE_STALE, IMAGES, IMAGES_FAIL, DRIFT };
+       ANIMATE, ANIMATE_STALE, IMAGES, IMAGES_FAIL, DRIFT, FLAKY };
 
 static const tb_option options[] = {
 	{ .name = "behaviour", .def = "pass",
 	  .allowed = "pass|fail|crash|hang|error|unsupported|slow|validate_error|validate_fail|validate_warning|animate|"
-		     "animate_stale|images|images_fail|drift",
+		     "animate_stale|images|images_fail|drift|flaky",
 	  .map = TB_MAP(PASS, FAIL, CRASH, HANG, ERROR, UNSUPPORTED, SLOW, VALIDATE_ERROR, VALIDATE_FAIL,
-			VALIDATE_WARNING, ANIMATE, ANIMATE_STALE, IMAGES, IMAGES_FAIL, DRIFT),
+			VALIDATE_WARNING, ANIMATE, ANIMATE_STALE, IMAGES, IMAGES_FAIL, DRIFT, FLAKY),
 	  .help = "the fault to plant" },
 	{ .name = "ms", .def = "1", .case_prefix = "ms", .omit_default = true, .min = 0, .max = 10000,
 	  .help = "frame time in milliseconds for behaviour=slow" },
@@ -50,6 +55,7 @@ typedef struct state {
 	int behaviour;
 	double ms;
 	tb_target second; /* images, images_fail */
+	bool fail_now;    /* flaky: this is the first attempt */
 } state;
 
 enum { SECOND_SIZE = 16 };
@@ -79,6 +85,18 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 	if (s->behaviour == UNSUPPORTED) {
 		snprintf(env->reason, sizeof env->reason, "selftest: planted missing feature");
 		return TB_NOT_SUPPORTED;
+	}
+	if (s->behaviour == FLAKY) { /* each attempt is a new process: the file remembers the first */
+		const char *marker = getenv("TB_TEST_FLAKY_MARKER");
+		if (!marker || !marker[0]) {
+			snprintf(env->reason, sizeof env->reason, "selftest: behaviour=flaky needs TB_TEST_FLAKY_MARKER "
+				 "(a file path)");
+			return TB_ERROR;
+		}
+		FILE *f = access(marker, F_OK) == 0 ? NULL : fopen(marker, "w");
+		s->fail_now = f != NULL;
+		if (f)
+			fclose(f);
 	}
 	if (env->image_count) {
 		s->second = tb_make_target(dev, &(tb_target_desc){ .width = SECOND_SIZE, .height = SECOND_SIZE });
@@ -116,7 +134,7 @@ static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *e
 	}
 	float anim[4];
 	animated(env->time_s, anim);
-	const float *c = s->behaviour == FAIL					   ? fail_colour
+	const float *c = s->behaviour == FAIL || s->fail_now			   ? fail_colour
 			 : s->behaviour == ANIMATE || s->behaviour == ANIMATE_STALE ? anim
 										    : pass_colour;
 	if (!tb_pass_begin(dev, target, c) || !tb_pass_end(dev))

@@ -1020,7 +1020,7 @@ typedef struct run_state {
 	int done, total;
 	double start;
 	bool tty;
-	int counts[TB_STATUS_COUNT];
+	int attempt;            /* > 1: a flaky case run again ("attempt" in its results.jsonl line) */
 } run_state;
 
 static void progress(run_state *rs, const char *backend, const char *name)
@@ -1033,6 +1033,8 @@ static void progress(run_state *rs, const char *backend, const char *name)
 
 static void record(run_state *rs, cJSON *result)
 {
+	if (rs->attempt > 1)
+		cJSON_AddNumberToObject(result, "attempt", rs->attempt);
 	char *line = cJSON_PrintUnformatted(result);
 	if (line && rs->jsonl && !rs->jsonl_failed) {
 		long before = ftell(rs->jsonl);
@@ -1048,10 +1050,6 @@ static void record(run_state *rs, cJSON *result)
 		}
 	}
 	free(line);
-	const cJSON *st = cJSON_GetObjectItemCaseSensitive(result, "status");
-	tb_status s = cJSON_IsString(st) ? tb_status_from_name(st->valuestring) : TB_STATUS_COUNT;
-	if (s < TB_STATUS_COUNT)
-		rs->counts[s]++;
 	cJSON_AddItemToArray(rs->cases, result);
 	rs->done++;
 }
@@ -1347,6 +1345,42 @@ static void run_backend_inline(run_state *rs, const char *backend)
 	tb_device_close(dev);
 }
 
+/* --flakes: each of this backend's results from index `from` on that
+ * fails and that the flake list names is run again, alone in a new child
+ * (or in-process with --no-fork), until it no longer fails or has had
+ * --retries more attempts; the attempts are joined into one result
+ * (tb_ci_join_attempts) in its place, and each is a line of results.jsonl. */
+static void retry_flaky(run_state *rs, const char *backend, int from)
+{
+	const tb_ci_options *ci = &rs->cfg->ci;
+	int retries = ci->retries > 0 ? ci->retries : TB_DEFAULT_RETRIES;
+	for (int i = from; i < cJSON_GetArraySize(rs->cases) && !interrupted_by; i++) {
+		const cJSON *named = cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(rs->cases, i), "case");
+		const char *name = cJSON_IsString(named) ? named->valuestring : "";
+		tb_case *c = NULL;
+		for (int k = 0; k < rs->list->count && !c; k++)
+			c = strcmp(rs->list->items[k].name, name) == 0 ? &rs->list->items[k] : NULL;
+		for (int attempt = 2; c && attempt <= retries + 1 && !interrupted_by &&
+				      tb_ci_should_retry(ci, cJSON_GetArrayItem(rs->cases, i));
+		     attempt++) {
+			tb_case_list one = { .count = 1, .capacity = 1, .items = c };
+			run_state again = *rs;
+			again.list = &one;
+			again.cases = cJSON_CreateArray();
+			again.backends = cJSON_CreateArray();
+			again.attempt = attempt;
+			(rs->cfg->no_fork ? run_backend_inline : run_backend)(&again, backend);
+			rs->jsonl_failed = again.jsonl_failed;
+			cJSON *result = cJSON_DetachItemFromArray(again.cases, 0);
+			if (result) /* the earlier attempts' entry replaced (and freed) */
+				cJSON_ReplaceItemInArray(rs->cases, i,
+							 tb_ci_join_attempts(cJSON_GetArrayItem(rs->cases, i), result));
+			cJSON_Delete(again.cases);
+			cJSON_Delete(again.backends);
+		}
+	}
+}
+
 /* Removes the run's ideal cache: its files, then the folder. */
 static void remove_cache(const char *dir)
 {
@@ -1394,8 +1428,12 @@ int tb_run(const tb_run_config *user_cfg, const tb_case_list *list)
 	/* a file over the size limit (ulimit -f) fails its write (EFBIG), said with the file's name,
 	 * instead of killing the run */
 	void (*old_xfsz)(int) = signal(SIGXFSZ, SIG_IGN);
-	for (int b = 0; b < cfg->backend_count && !interrupted_by; b++)
+	for (int b = 0; b < cfg->backend_count && !interrupted_by; b++) {
+		int from = cJSON_GetArraySize(rs.cases);
 		(cfg->no_fork ? run_backend_inline : run_backend)(&rs, cfg->backends[b]);
+		if (cfg->ci.flakes)
+			retry_flaky(&rs, cfg->backends[b], from);
+	}
 	sigaction(SIGINT, &old_int, NULL);
 	sigaction(SIGTERM, &old_term, NULL);
 	int sig = interrupted_by;
@@ -1408,13 +1446,26 @@ int tb_run(const tb_run_config *user_cfg, const tb_case_list *list)
 	cJSON_AddNumberToObject(size, "width", cfg->width);
 	cJSON_AddNumberToObject(size, "height", cfg->height);
 	snprintf(path, sizeof path, "%s/results.json", cfg->out_dir);
-	bool written = tb_json_write_results(path, envj, rs.backends, rs.cases, sig != 0, err, sizeof err);
+	cJSON *ci = tb_ci_finish(&cfg->ci, rs.cases); /* expectations marked, suite and shard recorded */
+	bool written = tb_json_write_results(path, envj, rs.backends, rs.cases, sig != 0, ci, err, sizeof err);
 	if (!cfg->quiet)
 		tb_summary_print(stdout, rs.cases);
+	tb_ci_print(stdout, ci);
 	if (written)
 		printf("results: %s\n", path);
 	else
 		fprintf(stderr, "texbench: %s\n", err);
+	bool baseline_ok = true;
+	if (cfg->ci.write_expectations && sig) /* a baseline without the cases not run would expect too little */
+		fprintf(stderr, "texbench: --write-expectations: '%s' not written: the run was interrupted\n",
+			cfg->ci.write_expectations);
+	else if (cfg->ci.write_expectations && (baseline_ok = tb_expect_write(cfg->ci.write_expectations, rs.cases,
+									  err, sizeof err)))
+		printf("expectations: %s\n", cfg->ci.write_expectations);
+	else if (cfg->ci.write_expectations)
+		fprintf(stderr, "texbench: --write-expectations: %s\n", err);
+	bool bad = tb_ci_unexpected_failures(rs.cases) > 0;
+	cJSON_Delete(ci);
 	if (sig)
 		fprintf(stderr, "texbench: interrupted by %s: %d of %d cases finished, the rest not run\n",
 			sig == SIGINT ? "SIGINT" : "SIGTERM", cJSON_GetArraySize(rs.cases), rs.total);
@@ -1423,13 +1474,10 @@ int tb_run(const tb_run_config *user_cfg, const tb_case_list *list)
 	cJSON_Delete(rs.backends);
 	if (run_cfg.ideal_cache)
 		remove_cache(run_cfg.ideal_cache);
-	bool bad = false;
-	for (int i = 0; i < TB_STATUS_COUNT; i++)
-		bad |= rs.counts[i] > 0 && tb_status_fails_run((tb_status)i);
 	signal(SIGXFSZ, old_xfsz); /* after results.json: its write too fails rather than kills */
 	if (sig) /* the shell's convention: 128 + the signal */
 		return 128 + sig;
-	return bad || !written || rs.jsonl_failed ? 1 : 0;
+	return bad || !written || !baseline_ok || rs.jsonl_failed ? 1 : 0;
 }
 
 /* --- goldens ------------------------------------------------------------------- */

@@ -26,6 +26,7 @@
 #define TB_HARNESS_H
 
 #include "bench/run/result.h"
+#include "bench/run/expect.h"
 
 #define TB_MAX_BACKENDS 8
 
@@ -64,6 +65,7 @@ typedef struct tb_run_config {
 	bool debug;             /* --debug: validation layers / KHR_debug; an API error fails the case */
 	bool keep_rendered;     /* keep every case's rendered image, not only those that did not pass
 				 * (--keep-rendered; --report: the report compares the APIs' images) */
+	tb_ci_options ci;       /* --expect, --flakes/--retries, --write-expectations, --shard (expect.h) */
 	int argc;               /* the command line, recorded in results.json */
 	char **argv;
 } tb_run_config;
@@ -72,10 +74,11 @@ typedef struct tb_run_config {
 tb_run_config tb_run_config_defaults(void);
 
 /* The commands beside run (argv[1] is the command's name): `texbench caps`
- * (bench/run/caps.c) and `texbench recommend` (reports/recommend.c);
- * return the exit status. */
+ * (bench/run/caps.c), `texbench recommend` (reports/recommend.c) and
+ * `texbench merge` (reports/merge.c); return the exit status. */
 int tb_caps_main(int argc, char **argv);
 int tb_recommend_main(int argc, char **argv);
+int tb_merge_main(int argc, char **argv);
 
 /* Suites: default (each technique's `cases`: `make run`) and full (those
  * plus each technique's `full_cases` matrix: conformance depth). */
@@ -97,10 +100,12 @@ bool tb_cases_build(tb_case_list *list, char **specs, int nspecs, char **globs, 
 void tb_cases_free(tb_case_list *list);
 
 /* Runs every case on every backend; returns the exit status: 0 when nothing
- * failed, 1 when a case ranks FAIL or worse (tb_status_fails_run), 130 or
- * 143 when SIGINT or SIGTERM stopped it (the case under way killed and not
- * recorded, results.json written with the finished cases and
- * "interrupted": true). */
+ * failed, 1 when a case ranks FAIL or worse (tb_status_fails_run) and
+ * cfg->ci.expect does not expect it, 130 or 143 when SIGINT or SIGTERM
+ * stopped it (the case under way killed and not recorded, results.json
+ * written with the finished cases and "interrupted": true). A failing case
+ * cfg->ci.flakes names is run again, each time in a new child, up to
+ * cfg->ci.retries times, after the backend's other cases. */
 int tb_run(const tb_run_config *cfg, const tb_case_list *list);
 
 /* Creates path and its missing parents; false with errno set. */

@@ -18,6 +18,7 @@ static const char usage[] =
 	"       texbench recommend RESULTS.json [--budget-ms X] [--resolution WxH] [--min-quality FLIP]\n"
 	"                [--backend NAME] [--json]\n"
 	"       texbench report RESULTS.json... [--html F] [--junit F] [--csv F] [--markdown F]\n"
+	"       texbench merge RESULTS.json... --out DIR\n"
 	"       texbench --help | --version\n"
 	"\n"
 	"run options:\n"
@@ -58,12 +59,20 @@ static const char usage[] =
 	"                    error they report makes the case INTERNAL_ERROR, warnings are recorded\n"
 	"  --no-quality      skip the quality figures against the ideal, except where a verdict\n"
 	"                    needs them (anisotropy): for conformance-only runs\n"
+	"  --expect FILE     a baseline of expected results, lines backend,case-glob,STATUS[,reason]:\n"
+	"                    the exit status counts only unexpected failures\n"
+	"  --flakes FILE     case globs ([backend,]case-glob a line) run again when they fail\n"
+	"  --retries N       more attempts of a failing flaky case, 1..10 (default 2)\n"
+	"  --write-expectations FILE  write the run's failures as a baseline for --expect\n"
+	"  --shard K/N       run the K-th of N shards of the cases (round-robin over the sorted\n"
+	"                    names); `texbench merge` joins the shards' results\n"
 	"  --no-fork         run in-process (no crash isolation; for debuggers)\n"
 	"  --quiet           no summary table\n"
 	"\n"
 	"A TECHNIQUE alone runs its cases in the suite; with options it runs that one case,\n"
 	"e.g. filters:min=linear_mipmap_linear:wrap=repeat. `texbench list` shows them.\n"
-	"Exit status: 0 nothing failed, 1 a case FAILed, crashed or timed out, 2 usage error.\n";
+	"Exit status: 0 nothing failed, 1 a case FAILed, crashed or timed out (with --expect: one the\n"
+	"baseline does not expect), 2 usage error.\n";
 
 static int usage_error(const char *fmt, const char *a, const char *b)
 {
@@ -171,6 +180,8 @@ typedef struct cli {
 	bool update;
 	const char *golden_dir;
 	const char *report_dir; /* --report DIR */
+	const char *expect_path, *flakes_path; /* --expect, --flakes: loaded into expect, flakes */
+	tb_case_rules expect, flakes;
 	char backend_list[256];
 	char defines[1024];
 } cli;
@@ -191,6 +202,26 @@ static int parse_backends(cli *c, const char *arg)
 	return 0;
 }
 
+/* --expect and --flakes read and checked before any case runs: a bad line
+ * is a usage error naming the file and line. */
+static int load_ci_files(cli *c)
+{
+	char err[TB_ERR_LEN];
+	if (c->cfg.ci.retries && !c->flakes_path)
+		return usage_error("--retries: needs --flakes FILE (only the cases it names are run again)%s%s", "", "");
+	if (c->expect_path) {
+		if (!tb_case_rules_load(c->expect_path, TB_RULES_EXPECT, &c->expect, err, sizeof err))
+			return usage_error("--expect: %s%s", err, "");
+		c->cfg.ci.expect = &c->expect;
+	}
+	if (c->flakes_path) {
+		if (!tb_case_rules_load(c->flakes_path, TB_RULES_FLAKES, &c->flakes, err, sizeof err))
+			return usage_error("--flakes: %s%s", err, "");
+		c->cfg.ci.flakes = &c->flakes;
+	}
+	return 0;
+}
+
 static int parse_cli(cli *c, int argc, char **argv, bool golden)
 {
 	c->cfg = tb_run_config_defaults();
@@ -208,7 +239,9 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 		static const char *const with_value[] = { "--case", "--size", "--backend", "--frames", "--warmup", "--batch", "--trials", "--pipelined",
 							  "--time-cap", "--timeout", "--out", "--device", "--define",
 							  "--shader-dir", "--dir", "--texture", "--mip-base", "--cube-faces",
-							  "--normal-map", "--height-map", "--base-map", "--report" };
+							  "--normal-map", "--height-map", "--base-map", "--report",
+							  "--expect", "--flakes", "--retries", "--write-expectations",
+							  "--shard" };
 		bool takes = false;
 		for (size_t k = 0; k < sizeof with_value / sizeof with_value[0]; k++)
 			takes |= strcmp(a, with_value[k]) == 0;
@@ -296,6 +329,20 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 		} else if (strcmp(a, "--report") == 0) {
 			c->report_dir = argv[++i];
 			c->cfg.keep_rendered = true;
+		} else if (strcmp(a, "--expect") == 0) {
+			c->expect_path = argv[++i];
+		} else if (strcmp(a, "--flakes") == 0) {
+			c->flakes_path = argv[++i];
+		} else if (strcmp(a, "--retries") == 0) {
+			if (!parse_int(v, 1, TB_MAX_RETRIES, &c->cfg.ci.retries))
+				return usage_error("--retries: bad value '%s' (expected an integer 1..10)%s", v, "");
+			i++;
+		} else if (strcmp(a, "--write-expectations") == 0) {
+			c->cfg.ci.write_expectations = argv[++i];
+		} else if (strcmp(a, "--shard") == 0) {
+			if (!tb_shard_parse(v, &c->cfg.ci.shard.index, &c->cfg.ci.shard.count))
+				return usage_error("--shard: bad value '%s' (expected K/N with 1 <= K <= N, e.g. 2/4)%s", v, "");
+			i++;
 		} else if (strcmp(a, "--keep-rendered") == 0) {
 			c->cfg.keep_rendered = true;
 		} else if (strcmp(a, "--debug") == 0) {
@@ -316,7 +363,7 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 	}
 	if (c->cfg.timeout == 0)
 		c->cfg.timeout = 60 + c->cfg.time_cap;
-	return 0;
+	return golden ? 0 : load_ci_files(c);
 }
 
 int main(int argc, char **argv)
@@ -338,9 +385,11 @@ int main(int argc, char **argv)
 		return tb_caps_main(argc, argv);
 	if (strcmp(argv[1], "recommend") == 0)
 		return tb_recommend_main(argc, argv);
+	if (strcmp(argv[1], "merge") == 0)
+		return tb_merge_main(argc, argv);
 	bool golden = strcmp(argv[1], "golden") == 0;
 	if (!golden && strcmp(argv[1], "run") != 0)
-		return usage_error("unknown command '%s' (allowed: list, run, golden, caps, recommend, report, "
+		return usage_error("unknown command '%s' (allowed: list, run, golden, caps, recommend, report, merge, "
 				   "--help, --version)%s", argv[1], "");
 	static cli c;
 	int rc = parse_cli(&c, argc, argv, golden);
@@ -348,12 +397,15 @@ int main(int argc, char **argv)
 		return rc;
 	tb_case_list list;
 	char err[TB_ERR_LEN];
+	c.cfg.ci.shard.suite = c.suite == TB_SUITE_FULL ? "full" : "default";
 	if (!tb_cases_build_suite(&list, c.suite, c.specs, c.nspecs, c.globs, c.nglobs, err, sizeof err))
 		rc = usage_error("%s%s", err, "");
 	else if (golden)
 		rc = tb_golden(&list, c.golden_dir ? c.golden_dir : TB_GOLDEN_DIR, c.update, c.cfg.width, c.cfg.height);
-	else
+	else {
+		tb_cases_shard(&list, &c.cfg.ci.shard); /* all of it without --shard; the count and hash recorded */
 		rc = tb_run(&c.cfg, &list);
+	}
 	if (!golden && c.report_dir && rc != 2) { /* the report of what ran, failures included */
 		char results[TB_PATH_LEN];
 		snprintf(results, sizeof results, "%s/results.json", c.cfg.out_dir);
@@ -361,6 +413,8 @@ int main(int argc, char **argv)
 		rc = rc ? rc : report_rc;
 	}
 	tb_cases_free(&list);
+	tb_case_rules_free(&c.expect);
+	tb_case_rules_free(&c.flakes);
 	free(c.globs);
 	free(c.specs);
 	return rc;
