@@ -88,6 +88,9 @@ add_library(tb_core STATIC
   reports/images.c
   reports/command.c
   reports/recommend.c
+  reports/compare.c
+  reports/ab.c
+  bench/run/significance.c
   reports/merge.c
   bench/ref/mipgen.c
   bench/judge/mipcheck.c

@@ -295,5 +295,13 @@ cJSON *tb_json_load_results(const char *path, char *err, size_t errlen)
 		cJSON_Delete(doc);
 		return NULL;
 	}
+	/* a later version may mean other fields or units: refused, not misread */
+	if (strcmp(schema->valuestring, "texbench-results/1") != 0) {
+		snprintf(err, errlen,
+			 "'%.300s' has schema \"%.40s\"; this texbench (%s) reads \"texbench-results/1\" (read it with "
+			 "the texbench that wrote it)", path, schema->valuestring, TB_VERSION);
+		cJSON_Delete(doc);
+		return NULL;
+	}
 	return doc;
 }

@@ -37,8 +37,8 @@ char *tb_file_read(const char *path, size_t *len, char *err, size_t errlen);
 /* A JSON file parsed; NULL with the reason naming the file in err (cannot
  * be read, not JSON and where). */
 cJSON *tb_json_load(const char *path, char *err, size_t errlen);
-/* The same for a results file (schema texbench-results/N, with backends
- * and cases), else NULL with what was expected. */
+/* The same for a results file (schema texbench-results/1, with backends
+ * and cases; another version is refused), else NULL with what was expected. */
 cJSON *tb_json_load_results(const char *path, char *err, size_t errlen);
 
 /* reports/recommend.c: a case's family and scene ("filtering: wrap=repeat

@@ -222,3 +222,13 @@ set_tests_properties(isolation PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 # message on gl and vk; a planted API misuse reaches the case's status.
 add_test(NAME debug COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/debug.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/debug)
 set_tests_properties(debug PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# texbench compare and ab (issue 12, sections 1 and 2): the statistics
+# against known values (Mann-Whitney, Holm, the bootstrap's coverage);
+# compare on planted changes and bad files; ab's rounds on one case.
+tb_test(test_significance)
+add_test(NAME compare_stats COMMAND test_significance)
+add_test(NAME compare COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/compare.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/compare)
+set_tests_properties(compare PROPERTIES TIMEOUT 120)
+add_test(NAME ab COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/ab.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/ab)
+set_tests_properties(ab PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

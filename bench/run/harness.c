@@ -851,6 +851,7 @@ static bool time_ops(const tb_run_config *cfg, tb_device *dev, const tb_case *c,
 
 void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_case_result *r)
 {
+	double case_start = now_s();
 	memset(r, 0, sizeof *r);
 	r->c = c;
 	r->backend = tb_device_backend_name(dev);
@@ -1006,6 +1007,7 @@ out:
 		snprintf(r->reason, sizeof r->reason, "%s", reason);
 		r->status = tb_status_worse(r->status, TB_STATUS_INTERNAL_ERROR);
 	}
+	r->case_ms = (now_s() - case_start) * 1e3;
 }
 
 /* --- the runner --------------------------------------------------------------- */
@@ -1397,6 +1399,48 @@ static void remove_cache(const char *dir)
 	rmdir(dir);
 }
 
+/* Whether a case name matches one of "GLOB|GLOB...". */
+static bool matches_any(const char *globs, const char *name)
+{
+	char buf[512];
+	snprintf(buf, sizeof buf, "%s", globs);
+	for (char *save = NULL, *g = strtok_r(buf, "|", &save); g; g = strtok_r(NULL, "|", &save))
+		if (fnmatch(g, name, 0) == 0)
+			return true;
+	return false;
+}
+
+/* A backend given as NAME=GLOBS (--backend gl:compat=*.fixed) runs the
+ * cases of the list that match: they are copied into own (which
+ * backend_lists sized for the largest such list) for that backend's turn. */
+static const tb_case_list *backend_cases(const tb_case_list *list, const char *globs, tb_case_list *own)
+{
+	own->count = 0;
+	for (int i = 0; i < list->count; i++)
+		if (matches_any(globs, list->items[i].name)) {
+			if (own->items)
+				own->items[own->count] = list->items[i];
+			own->count++;
+		}
+	return own;
+}
+
+/* Room for a backend's own list, and the run's total of case runs. */
+static bool backend_lists(const tb_run_config *cfg, const tb_case_list *list, tb_case_list *own, int *total)
+{
+	*total = 0;
+	for (int b = 0; b < cfg->backend_count; b++) {
+		tb_case_list count = { 0 }; /* no items: counts only */
+		*total += cfg->backend_cases[b] ? backend_cases(list, cfg->backend_cases[b], &count)->count : list->count;
+		if (cfg->backend_cases[b] && count.count == 0)
+			fprintf(stderr, "texbench: --backend %s=%s: no case of the run matches; %s runs none\n",
+				cfg->backends[b], cfg->backend_cases[b], cfg->backends[b]);
+	}
+	own->capacity = list->count > 0 ? list->count : 1;
+	own->items = malloc((size_t)own->capacity * sizeof *own->items);
+	return own->items != NULL;
+}
+
 int tb_run(const tb_run_config *user_cfg, const tb_case_list *list)
 {
 	char path[TB_PATH_LEN], err[TB_ERR_LEN], cache[TB_PATH_LEN];
@@ -1428,12 +1472,21 @@ int tb_run(const tb_run_config *user_cfg, const tb_case_list *list)
 	/* a file over the size limit (ulimit -f) fails its write (EFBIG), said with the file's name,
 	 * instead of killing the run */
 	void (*old_xfsz)(int) = signal(SIGXFSZ, SIG_IGN);
+	tb_case_list own = { 0 };
+	if (!backend_lists(cfg, list, &own, &rs.total)) {
+		fprintf(stderr, "texbench: out of memory for the backends' case lists\n");
+		fclose(jsonl);
+		return 2;
+	}
 	for (int b = 0; b < cfg->backend_count && !interrupted_by; b++) {
 		int from = cJSON_GetArraySize(rs.cases);
+		rs.list = cfg->backend_cases[b] ? backend_cases(list, cfg->backend_cases[b], &own) : list;
 		(cfg->no_fork ? run_backend_inline : run_backend)(&rs, cfg->backends[b]);
 		if (cfg->ci.flakes)
 			retry_flaky(&rs, cfg->backends[b], from);
 	}
+	rs.list = list;
+	free(own.items);
 	sigaction(SIGINT, &old_int, NULL);
 	sigaction(SIGTERM, &old_term, NULL);
 	int sig = interrupted_by;

@@ -38,6 +38,7 @@ typedef struct tb_case_list {
 
 typedef struct tb_run_config {
 	const char *backends[TB_MAX_BACKENDS];
+	const char *backend_cases[TB_MAX_BACKENDS]; /* "GLOB|GLOB...": the cases that backend runs; NULL: all */
 	int backend_count;
 	int width, height;      /* default 256x256 */
 	int frames;             /* samples per trial; 0: adaptive (CI of the median within 1.5%, or the time cap) */

@@ -1,5 +1,6 @@
-/* main.c - the texbench command line: list, run, golden; caps and recommend
- * (bench/run/caps.c, reports/recommend.c). */
+/* main.c - the texbench command line: list, run, golden; caps, recommend,
+ * compare and ab (bench/run/caps.c, reports/recommend.c, reports/compare.c,
+ * reports/ab.c). */
 #include <errno.h>
 #include <limits.h>
 #include <stdio.h>
@@ -7,6 +8,7 @@
 #include <string.h>
 
 #include "bench/run/harness.h"
+#include "reports/compare.h"
 #include "reports/writers.h"
 
 static const char usage[] =
@@ -18,6 +20,9 @@ static const char usage[] =
 	"       texbench recommend RESULTS.json [--budget-ms X] [--resolution WxH] [--min-quality FLIP]\n"
 	"                [--backend NAME] [--json]\n"
 	"       texbench report RESULTS.json... [--html F] [--junit F] [--csv F] [--markdown F]\n"
+	"       texbench compare BASE NEW [--threshold 3%%] [--flip-threshold 0.01] [--json F] [--junit F]\n"
+	"       texbench ab [--a 'ENV=VALUE... [run options]'] [--b '...'] [--a-bin PATH] [--b-bin PATH]\n"
+	"                [--rounds N] [--prefix 'CMD'] [--out DIR] [compare options] [run options] CASES...\n"
 	"       texbench merge RESULTS.json... --out DIR\n"
 	"       texbench --help | --version\n"
 	"\n"
@@ -385,11 +390,16 @@ int main(int argc, char **argv)
 		return tb_caps_main(argc, argv);
 	if (strcmp(argv[1], "recommend") == 0)
 		return tb_recommend_main(argc, argv);
+	if (strcmp(argv[1], "compare") == 0)
+		return tb_compare_main(argc, argv);
+	if (strcmp(argv[1], "ab") == 0)
+		return tb_ab_main(argc, argv);
 	if (strcmp(argv[1], "merge") == 0)
 		return tb_merge_main(argc, argv);
 	bool golden = strcmp(argv[1], "golden") == 0;
 	if (!golden && strcmp(argv[1], "run") != 0)
 		return usage_error("unknown command '%s' (allowed: list, run, golden, caps, recommend, report, merge, "
+				   "compare, ab, "
 				   "--help, --version)%s", argv[1], "");
 	static cli c;
 	int rc = parse_cli(&c, argc, argv, golden);

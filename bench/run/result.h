@@ -102,6 +102,7 @@ typedef struct tb_case_result {
 	bool verified;
 	tb_verify_result verify;
 	double ref_ms, verify_ms;
+	double case_ms;         /* the whole case in the child, prepare to release (where the run's time goes) */
 	tb_quality quality;
 	int image_count;
 	char images[TB_CASE_IMAGE_KINDS][TB_PATH_LEN]; /* tb_case_image_kinds[i], kept for cases that did not pass */

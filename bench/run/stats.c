@@ -21,8 +21,12 @@ static int cmp_double(const void *pa, const void *pb)
 	return (a > b) - (a < b);
 }
 
-/* Linear interpolation between order statistics of sorted[0..n-1]. */
-static double quantile(const double *sorted, int n, double p)
+void tb_sort_doubles(double *v, int n)
+{
+	qsort(v, (size_t)n, sizeof *v, cmp_double);
+}
+
+double tb_quantile_sorted(const double *sorted, int n, double p)
 {
 	double pos = p * (double)(n - 1);
 	int i = (int)floor(pos);
@@ -47,13 +51,13 @@ bool tb_stats_compute(const double *samples, int n, tb_stats *out)
 	if (!v)
 		return false;
 	memcpy(v, samples, (size_t)n * sizeof *v);
-	qsort(v, (size_t)n, sizeof *v, cmp_double);
+	tb_sort_doubles(v, n);
 
 	out->n = n;
-	out->median = quantile(v, n, 0.5);
-	out->p5 = quantile(v, n, 0.05);
-	out->p95 = quantile(v, n, 0.95);
-	out->p99 = quantile(v, n, 0.99);
+	out->median = tb_quantile_sorted(v, n, 0.5);
+	out->p5 = tb_quantile_sorted(v, n, 0.05);
+	out->p95 = tb_quantile_sorted(v, n, 0.95);
+	out->p99 = tb_quantile_sorted(v, n, 0.99);
 
 	for (i = 0; i < n; i++)
 		sum += v[i];
@@ -75,8 +79,8 @@ bool tb_stats_compute(const double *samples, int n, tb_stats *out)
 	/* MAD last: v is reused for the absolute deviations. */
 	for (i = 0; i < n; i++)
 		v[i] = fabs(v[i] - out->median);
-	qsort(v, (size_t)n, sizeof *v, cmp_double);
-	out->mad = quantile(v, n, 0.5);
+	tb_sort_doubles(v, n);
+	out->mad = tb_quantile_sorted(v, n, 0.5);
 
 	free(v);
 	return true;

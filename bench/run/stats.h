@@ -25,6 +25,13 @@ typedef struct tb_stats {
  * sd / mean. With n too small for a CI, ci95 spans min..max. */
 bool tb_stats_compute(const double *samples, int n, tb_stats *out);
 
+/* Sorts v[0..n-1] ascending. */
+void tb_sort_doubles(double *v, int n);
+/* The p-quantile (0..1) of sorted[0..n-1], n >= 1, by linear interpolation
+ * between order statistics at position p * (n - 1) (R's and numpy's
+ * default, "type 7"). */
+double tb_quantile_sorted(const double *sorted, int n, double p);
+
 /* True when there are at least 10 samples and the CI half-width
  * (hi - lo) / 2 is within rel * median. */
 bool tb_stats_converged(const tb_stats *s, double rel);

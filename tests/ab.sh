@@ -1,0 +1,78 @@
+#!/bin/sh
+# ab.sh TEXBENCH OUTDIR - `texbench ab` on one short case, 2 rounds: each
+# round runs A then B in its own process into OUTDIR/ab/{a,b}/ROUND, each
+# side with its NAME=VALUE assignments in its environment and its own run
+# options; the comparison pools both rounds of each side and is written
+# to compare.json (and --junit). No verdict on time is asserted (that is
+# scripts/bench-ab.sh's job). Then ab's usage errors: exit 2, said.
+set -u
+tb=$1
+out=$2
+rm -rf "$out"
+mkdir -p "$out"
+. "$(dirname "$0")/lib.sh"
+"$tb" ab --rounds 2 --out "$out/ab" --a 'TB_AB_SIDE=a' --b 'TB_AB_SIDE=b --trials 2' --junit "$out/ab.xml" \
+	--backend gl --time-cap 0.2 --no-quality filters:min=linear:mag=linear >"$out/ab.log" 2>&1
+rc=$?
+cat "$out/ab.log"
+python3 - "$out" "$rc" <<'PY'
+import json, os, sys
+import xml.etree.ElementTree as ET
+out, rc = sys.argv[1], int(sys.argv[2])
+bad = []
+def check(ok, msg):
+    print(("ok   " if ok else "FAIL ") + msg)
+    if not ok:
+        bad.append(msg)
+def load(path):
+    return json.load(open(out + "/" + path))
+a1 = load("ab/a/1/results.json")
+if "gl" not in [b["name"] for b in a1["backends"] if b["started"]]:
+    print("skip: gl did not start")
+    sys.exit(77)
+check(rc <= 1, "ab completes: exit 0 or 1 (a verdict), not 2 (%d)" % rc)
+for side in "ab":
+    for r in (1, 2):
+        check(os.path.isfile("%s/ab/%s/%d/results.json" % (out, side, r)) and
+              os.path.isfile("%s/ab/%s/%d.log" % (out, side, r)), "round %d of %s: its results and its log" % (r, side))
+a2, b2 = load("ab/a/2/results.json"), load("ab/b/2/results.json")
+check(a2["environment"]["driver_variables"].get("TB_AB_SIDE") == "a" and len(a2["cases"][0]["timing"]["trials"]) == 3,
+      "A: A's assignment in its environment, the default 3 trials")
+check(b2["environment"]["driver_variables"].get("TB_AB_SIDE") == "b" and len(b2["cases"][0]["timing"]["trials"]) == 2,
+      "B: B's assignment and B's --trials 2")
+d = load("ab/compare.json")
+t = d["cases"][0]["time"] if d["cases"] else None
+check(d["schema"] == "texbench-compare/1" and len(d["base"]) == 2 and len(d["new"]) == 2
+      and d["summary"]["compared"] == 1 and t and t["base_rounds"] == 2 and t["new_rounds"] == 2
+      and t["base_samples"] == sum(len(load("ab/a/%d/results.json" % r)["cases"][0]["frame_ms"]["samples"]) for r in (1, 2))
+      and t["verdict"] in ("same", "slower", "faster", "unknown"),
+      "compare.json: both rounds of each side pooled, every sample counted (%s)" % t)
+check(any(e["field"] == "TB_AB_SIDE" and e["base"] == "a" and e["new"] == "b" for e in d["environment_differences"]),
+      "the comparison says the environments differ")
+check(d["regressed"] == (rc == 1), "the exit status is the comparison's")
+check("ratio of medians B/A" in open(out + "/ab.log").read(), "the table is printed, A against B")
+s = ET.parse(out + "/ab.xml").getroot().find("testsuite")
+check(s.get("tests") == "1", "--junit is written and parses")
+sys.exit(1 if bad else 0)
+PY
+prc=$?
+test "$prc" -eq 77 && exit 77
+test "$prc" -eq 0 || fails=$((fails + 1))
+
+# usage errors: said, exit 2, nothing run
+usage() { # usage NEEDLE ARGS...: exit 2 and NEEDLE on stderr
+	needle=$1
+	shift
+	"$tb" ab --out "$out/bad" "$@" >"$out/bad.log" 2>&1
+	r=$?
+	test "$r" -eq 2 && grep -q -- "$needle" "$out/bad.log" || { cat "$out/bad.log"; false; }
+}
+check "--rounds 0 is refused" usage "--rounds: bad value '0'" --rounds 0 filters
+check "an unclosed quote is refused" usage "unclosed" --a "--size '256x256" filters
+check "--out inside a side is refused" usage "is ab's to choose" --b '--out elsewhere' filters
+check "an assignment after an option is refused" usage "assignments first" --a '--size 256x256 LP_NUM_THREADS=1' filters
+check "a side's bad option: the round's error is said, exit 2" usage "unknown option '--bogus'" --a '--bogus' \
+	--backend null filters:min=linear
+check "a missing binary is said, exit 2" usage "cannot run '$out/no-texbench'" --a-bin "$out/no-texbench" \
+	--backend null filters:min=linear
+finish
