@@ -1,5 +1,6 @@
 # texbench: the README's two commands.
-#   make run   - set-up, build, run the default suite (gl, vk; fixed function on gl:compat),
+#   make run   - set-up, build, run the default suite on gl and vk, and its fixed-function cases on
+#                gl:compat (its other cases are gl's: the same driver and shaders, another profile),
 #                write the report (report.html, junit.xml, results.csv, summary.md) beside results.json
 #   make test  - set-up, build, run every test
 BUILD ?= build
@@ -21,7 +22,7 @@ build: setup $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
 run: build
-	./$(BUILD)/texbench run --backend gl,vk,gl:compat --out $(BUILD)/results --report $(BUILD)/results $(RUN_ARGS)
+	./$(BUILD)/texbench run --backend 'gl,vk,gl:compat=*.fixed' --out $(BUILD)/results --report $(BUILD)/results $(RUN_ARGS)
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
