@@ -40,10 +40,10 @@ static const char *suite_of(const cJSON *doc, char *buf, size_t len)
 {
 	const cJSON *s = tb__obj(doc, "suite");
 	if (!s)
-		snprintf(buf, len, "no suite recorded");
+		snprintf(buf, len, "none recorded");
 	else
-		snprintf(buf, len, "suite %.20s of %d cases, hash %.20s", tb__str(s, "name"),
-			 (int)tb__num(s, "case_count", -1), tb__str(s, "hash"));
+		snprintf(buf, len, "%.20s of %d cases (hash %.20s)", tb__str(s, "name"), (int)tb__num(s, "case_count", -1),
+			 tb__str(s, "hash"));
 	return buf;
 }
 

@@ -232,3 +232,11 @@ add_test(NAME compare COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/compare.sh ${TB_BIN
 set_tests_properties(compare PROPERTIES TIMEOUT 120)
 add_test(NAME ab COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/ab.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/ab)
 set_tests_properties(ab PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# Expectations, flakes and shards (issue 12): the file parser, the marks
+# and the shards in one process; then end to end on the null backend.
+tb_test(test_expect)
+add_test(NAME expect_units COMMAND test_expect)
+add_test(NAME expect COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/expect.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/expect)
+add_test(NAME shard COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/shard.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/shard)
+set_tests_properties(expect shard PROPERTIES TIMEOUT 120)
