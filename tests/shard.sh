@@ -70,6 +70,9 @@ check "one whole run: its suite, no shard, the files it came from, the summary r
 "$tb" report "$out/merged/results.json" --markdown "$out/merged.md" --html "$out/merged.html" >/dev/null 2>&1
 check "texbench report reads the merged file" sh -c 'test "$1" -eq 0 && grep -q "selftest.images_fail" "$2" && test -s "$3"' \
 	sh "$?" "$out/merged.md" "$out/merged.html"
+"$tb" compare "$out/all/results.json" "$out/merged/results.json" >"$out/compare.log" 2>&1
+check "texbench compare reads it: the same cases, nothing regressed" sh -c 'test "$1" -eq 0 && grep -q "^10 cases compared" "$2"' \
+	sh "$?" "$out/compare.log"
 "$tb" merge "$out/s1/results.json" "$out/s3/results.json" --out "$out/partial" >"$out/partial.log" 2>&1
 check "a missing shard: merged, said, exit 1" sh -c 'test "$1" -eq 1 && grep -qF "shard 2/3 is missing" "$2"' sh "$?" \
 	"$out/partial.log"

@@ -23,7 +23,7 @@ static const char usage[] =
 	"       texbench compare BASE NEW [--threshold 3%%] [--flip-threshold 0.01] [--json F] [--junit F]\n"
 	"       texbench ab [--a 'ENV=VALUE... [run options]'] [--b '...'] [--a-bin PATH] [--b-bin PATH]\n"
 	"                [--rounds N] [--prefix 'CMD'] [--out DIR] [compare options] [run options] CASES...\n"
-	"       texbench merge RESULTS.json... --out DIR\n"
+	"       texbench merge RESULTS.json... --out DIR [--quiet]\n"
 	"       texbench --help | --version\n"
 	"\n"
 	"run options:\n"
