@@ -65,6 +65,7 @@ add_library(tb_core STATIC
   bench/ref/ideal.c
   bench/ref/raster.c
   bench/ref/mathx.c
+  bench/ref/parallel.c
   bench/ref/mesh.c
   bench/scene/mesh_gpu.c
   bench/judge/verify.c

@@ -1,9 +1,9 @@
 /* verify.c - fast colour threshold, then the per-pixel lookup verifier
  * (see verify.h for the method). */
 #include "bench/judge/verify.h"
+#include "bench/ref/parallel.h"
 
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -572,9 +572,8 @@ typedef struct band {
 	tb_verify_result counts;
 } band;
 
-static void *verify_band(void *arg)
+static void verify_band(band *b)
 {
-	band *b = arg;
 	const tb_ref_target *ref = b->ref;
 	float fast = ldexpf(1.0f, -b->strict->color_bits);
 	for (int y = b->first; y < ref->height; y += b->step)
@@ -604,12 +603,21 @@ static void *verify_band(void *arg)
 			if (b->mask)
 				memcpy(&b->mask[i], colour, 4);
 		}
-	return NULL;
 }
 
 /* Pixels are independent: interleaved rows (the hard ones cluster near
  * horizons) run on every core. */
-#define MAX_BANDS 8
+typedef struct bands {
+	band b[TB_PARALLEL_MAX_BANDS];
+} bands;
+
+static void run_band(void *ctx, int k, int n)
+{
+	band *b = &((bands *)ctx)->b[k];
+	b->first = k;
+	b->step = n;
+	verify_band(b);
+}
 
 void tb_verify(const tb_ref_target *ref, const uint8_t *ref_rgba8, const uint8_t *rendered,
 	       const tb_verify_profile *strict, const tb_verify_profile *relaxed, uint8_t *mask,
@@ -617,37 +625,22 @@ void tb_verify(const tb_ref_target *ref, const uint8_t *ref_rgba8, const uint8_t
 {
 	memset(out, 0, sizeof *out);
 	out->total_pixels = ref->width * ref->height;
-	long cores = sysconf(_SC_NPROCESSORS_ONLN);
-	int n = cores < 1 ? 1 : cores > MAX_BANDS ? MAX_BANDS : (int)cores;
-	if (n > ref->height)
-		n = ref->height;
 	verify_ctx *ctx = ctx_create(ref);
 	if (!ctx) {
 		out->status = TB_STATUS_INTERNAL_ERROR; /* never a device failure */
 		out->profile = "out of memory";
 		return;
 	}
-	band bands[MAX_BANDS];
-	pthread_t threads[MAX_BANDS];
-	bool started[MAX_BANDS] = { false };
+	bands all;
+	for (int k = 0; k < TB_PARALLEL_MAX_BANDS; k++)
+		all.b[k] = (band){ .ref = ref, .ctx = ctx, .ref_rgba8 = ref_rgba8, .rendered = rendered,
+				   .strict = strict, .relaxed = relaxed, .mask = mask };
+	int n = tb_parallel_bands(ref->height, run_band, &all);
 	for (int k = 0; k < n; k++) {
-		bands[k] = (band){ .ref = ref, .ctx = ctx, .ref_rgba8 = ref_rgba8, .rendered = rendered, .strict = strict,
-				   .relaxed = relaxed, .mask = mask, .first = k, .step = n };
-		if (k > 0)
-			started[k] = pthread_create(&threads[k], NULL, verify_band, &bands[k]) == 0;
-	}
-	verify_band(&bands[0]);
-	for (int k = 1; k < n; k++) {
-		if (started[k])
-			pthread_join(threads[k], NULL);
-		else
-			verify_band(&bands[k]); /* no thread: do it here */
-	}
-	for (int k = 0; k < n; k++) {
-		out->fast_path_pixels += bands[k].counts.fast_path_pixels;
-		out->warned_pixels += bands[k].counts.warned_pixels;
-		out->failed_pixels += bands[k].counts.failed_pixels;
-		out->box_pixels += bands[k].counts.box_pixels;
+		out->fast_path_pixels += all.b[k].counts.fast_path_pixels;
+		out->warned_pixels += all.b[k].counts.warned_pixels;
+		out->failed_pixels += all.b[k].counts.failed_pixels;
+		out->box_pixels += all.b[k].counts.box_pixels;
 	}
 	ctx_destroy(ctx);
 	if (out->failed_pixels) {

@@ -3,6 +3,7 @@
 #include "bench/scene/relief_ideal.h"
 #include "bench/scene/relief.h"
 #include "bench/ref/mesh.h"
+#include "bench/ref/parallel.h"
 
 #include <stdlib.h>
 
@@ -145,6 +146,69 @@ static void unproject(const float m[16], double x, double y, double z, double ou
 		out[c] = v[c] / v[3];
 }
 
+/* What every band of rows of the ideal reads (tb_parallel_bands). */
+typedef struct ideal_job {
+	const tb_relief_surface *surf;
+	const float *inv_view_proj;
+	tb_relief_shade_fn shade;
+	const void *ctx;
+	const float *clear;
+	int width, height, ss;
+	uint8_t *out;
+} ideal_job;
+
+/* One ray through (nx, ny) in normalised device coordinates: its shaded
+ * colour, clamped, or the clear colour where it misses. */
+static void ray_colour(const ideal_job *j, double nx, double ny, double rgb[3])
+{
+	double o[3], f[3], d[3], len = 0, t, p[3], n[3], s, tt;
+	unproject(j->inv_view_proj, nx, ny, -1, o);
+	unproject(j->inv_view_proj, nx, ny, 1, f);
+	for (int c = 0; c < 3; c++) {
+		d[c] = f[c] - o[c];
+		len += d[c] * d[c];
+	}
+	len = sqrt(len);
+	for (int c = 0; c < 3; c++)
+		d[c] /= len;
+	bool hit = trace(j->surf, o, d, len, &t);
+	if (hit) {
+		at(o, d, t, p);
+		hit = j->surf->shape != TB_RELIEF_PLANE || (fabs(p[0]) <= 1 && fabs(p[2]) <= 1);
+	}
+	if (!hit) {
+		for (int c = 0; c < 3; c++)
+			rgb[c] = j->clear[c];
+		return;
+	}
+	normal_at(j->surf, p, n);
+	tb_relief_surface_st(j->surf, p, &s, &tt);
+	j->shade(j->ctx, p, n, s, tt, rgb);
+	for (int c = 0; c < 3; c++)
+		rgb[c] = fmin(1, fmax(0, rgb[c]));
+}
+
+static void ideal_rows(void *arg, int band, int bands)
+{
+	const ideal_job *j = arg;
+	int ss = j->ss;
+	for (int y = band; y < j->height; y += bands)
+		for (int x = 0; x < j->width; x++) {
+			double sum[3] = {0, 0, 0}, rgb[3];
+			for (int k = 0; k < ss; k++)
+				for (int i = 0; i < ss; i++) {
+					ray_colour(j, 2 * (x + (i + 0.5) / ss) / j->width - 1,
+						   2 * (y + (k + 0.5) / ss) / j->height - 1, rgb);
+					for (int c = 0; c < 3; c++)
+						sum[c] += rgb[c];
+				}
+			uint8_t *px = &j->out[((size_t)y * (size_t)j->width + (size_t)x) * 4];
+			for (int c = 0; c < 3; c++)
+				px[c] = (uint8_t)lrint(255 * sum[c] / (ss * ss));
+			px[3] = 255;
+		}
+}
+
 bool tb_relief_ideal(const tb_relief_surface *surf, const float inv_view_proj[16], tb_relief_shade_fn shade,
                      const void *ctx, const float clear[4], int width, int height, int ss, uint8_t *out, char *err,
                      size_t errlen)
@@ -153,45 +217,9 @@ bool tb_relief_ideal(const tb_relief_surface *surf, const float inv_view_proj[16
 		snprintf(err, errlen, "relief ideal: bad size %dx%d, %d rays a side", width, height, ss);
 		return false;
 	}
-	for (int y = 0; y < height; y++)
-		for (int x = 0; x < width; x++) {
-			double sum[3] = {0, 0, 0};
-			for (int j = 0; j < ss; j++)
-				for (int i = 0; i < ss; i++) {
-					double nx = 2 * (x + (i + 0.5) / ss) / width - 1,
-					       ny = 2 * (y + (j + 0.5) / ss) / height - 1;
-					double o[3], f[3], d[3], len = 0, t, p[3], n[3], s, tt, rgb[3];
-					unproject(inv_view_proj, nx, ny, -1, o);
-					unproject(inv_view_proj, nx, ny, 1, f);
-					for (int c = 0; c < 3; c++) {
-						d[c] = f[c] - o[c];
-						len += d[c] * d[c];
-					}
-					len = sqrt(len);
-					for (int c = 0; c < 3; c++)
-						d[c] /= len;
-					bool hit = trace(surf, o, d, len, &t);
-					if (hit) {
-						at(o, d, t, p);
-						hit = surf->shape != TB_RELIEF_PLANE ||
-						      (fabs(p[0]) <= 1 && fabs(p[2]) <= 1);
-					}
-					if (!hit) {
-						for (int c = 0; c < 3; c++)
-							sum[c] += clear[c];
-						continue;
-					}
-					normal_at(surf, p, n);
-					tb_relief_surface_st(surf, p, &s, &tt);
-					shade(ctx, p, n, s, tt, rgb);
-					for (int c = 0; c < 3; c++)
-						sum[c] += fmin(1, fmax(0, rgb[c]));
-				}
-			uint8_t *px = &out[((size_t)y * (size_t)width + (size_t)x) * 4];
-			for (int c = 0; c < 3; c++)
-				px[c] = (uint8_t)lrint(255 * sum[c] / (ss * ss));
-			px[3] = 255;
-		}
+	/* pixels are independent: rows on every core (shade reads its context only) */
+	ideal_job j = {surf, inv_view_proj, shade, ctx, clear, width, height, ss, out};
+	tb_parallel_bands(height, ideal_rows, &j);
 	return true;
 }
 
