@@ -68,9 +68,8 @@ static bool exists(const char *path)
 	return stat(path, &st) == 0 && S_ISREG(st.st_mode);
 }
 
-const char *tb__image_path(const tb__report *r, int col, const cJSON *c, const char *kind, char *buf, size_t len)
+const char *tb__image_found(const char *rec, const char *dir, char *buf, size_t len)
 {
-	const char *rec = tb__str(tb__obj(c, "images"), kind);
 	if (!rec[0])
 		return NULL;
 	if (exists(rec))
@@ -79,8 +78,13 @@ const char *tb__image_path(const tb__report *r, int col, const cJSON *c, const c
 	const char *tail = strstr(rec, "/images/");
 	if (!tail)
 		return NULL;
-	snprintf(buf, len, "%s%s", r->cols[col].file->dir, tail);
+	snprintf(buf, len, "%s%s", dir, tail);
 	return exists(buf) ? buf : NULL;
+}
+
+const char *tb__image_path(const tb__report *r, int col, const cJSON *c, const char *kind, char *buf, size_t len)
+{
+	return tb__image_found(tb__str(tb__obj(c, "images"), kind), r->cols[col].file->dir, buf, len);
 }
 
 /* Parses and checks one file (reports/json.c); false with the reason naming it. */

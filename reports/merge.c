@@ -10,7 +10,9 @@
  * Merged: the backends (each once, in the order first met), the cases
  * grouped by backend in the files' order, the first file's environment,
  * "merge" (the files, their shards, any shard missing), and the
- * expectation and flake summaries rebuilt from the cases' marks.
+ * expectation and flake summaries rebuilt from the cases' marks; kept
+ * images recorded at paths that do not exist here are looked up in their
+ * shard's folder (reports/load.c's rule) and recorded as found.
  * Exit status as a run's: 1 when a case fails the run unexpectedly, and
  * also when a shard of the run is missing (its cases did not run). */
 #include "writers.h"
@@ -146,6 +148,27 @@ static bool no_duplicates(const input *in, int n)
 	return ok;
 }
 
+/* A case's kept images as found from here: the recorded path, else its
+ * shard's folder/images/... (shards copied from their machines), so that
+ * the merged file's report shows them; a path found nowhere is kept. */
+static void find_images(cJSON *c, const char *results_path)
+{
+	char dir[TB_PATH_LEN], buf[TB_PATH_LEN];
+	snprintf(dir, sizeof dir, "%s", results_path);
+	char *slash = strrchr(dir, '/');
+	if (slash)
+		*slash = 0;
+	else
+		snprintf(dir, sizeof dir, ".");
+	cJSON *image;
+	cJSON_ArrayForEach(image, cJSON_GetObjectItemCaseSensitive(c, "images"))
+	{
+		const char *found = cJSON_IsString(image) ? tb__image_found(image->valuestring, dir, buf, sizeof buf) : NULL;
+		if (found && found == buf)
+			cJSON_SetValuestring(image, buf);
+	}
+}
+
 static bool listed(const cJSON *array, const char *key, const char *name)
 {
 	const cJSON *e;
@@ -204,14 +227,18 @@ static cJSON *merged(input *in, int n, int shard_count, cJSON *missing)
 			cJSON *list = cJSON_GetObjectItemCaseSensitive(in[i].doc, "cases");
 			for (cJSON *c = list ? list->child : NULL, *next; c; c = next) {
 				next = c->next;
-				if (strcmp(tb__str(c, "backend"), tb__str(b, "name")) == 0)
-					cJSON_AddItemToArray(cases, cJSON_DetachItemViaPointer(list, c));
+				if (strcmp(tb__str(c, "backend"), tb__str(b, "name")) != 0)
+					continue;
+				find_images(c, in[i].path);
+				cJSON_AddItemToArray(cases, cJSON_DetachItemViaPointer(list, c));
 			}
 		}
 	for (int i = 0; i < n; i++) { /* cases of a backend no file lists */
 		cJSON *list = cJSON_GetObjectItemCaseSensitive(in[i].doc, "cases");
-		while (list && list->child)
+		while (list && list->child) {
+			find_images(list->child, in[i].path);
 			cJSON_AddItemToArray(cases, cJSON_DetachItemViaPointer(list, list->child));
+		}
 	}
 	tb_ci_summarize(doc, cases, expect ? tb__str(expect, "file") : NULL, (int)tb__num(expect, "rules", 0),
 			flakes ? tb__str(flakes, "file") : NULL, (int)tb__num(flakes, "retries", 0));

@@ -96,6 +96,9 @@ void tb__count(const tb__report *r, int col, int counts[TB_STATUS_COUNT + 1]);
  * exists here: as recorded, else in the results file's own images/
  * folder (results copied from another machine); NULL when none. */
 const char *tb__image_path(const tb__report *r, int col, const cJSON *c, const char *kind, char *buf, size_t len);
+/* The same for a recorded path rec and a results file's folder dir (buf
+ * holds the path when it is not rec). */
+const char *tb__image_found(const char *rec, const char *dir, char *buf, size_t len);
 
 /* --- the HTML report's parts (reports/html.c, svg.c, images.c) --- */
 

@@ -115,6 +115,13 @@ refused unusable "$out/s1/results.json" "$out/none.json" "$out/bad/truncated.jso
 says unusable "a missing file" "cannot read '$out/none.json'"
 says unusable "a truncated file" "'$out/bad/truncated.json' is not JSON"
 says unusable "another schema version" "'$out/bad/schema.json' has schema \"texbench-results/999\""
-got=$("$tb" merge "$out/s1/results.json" 2>&1)
+# Shards copied from their machines: their kept images found in their folders.
+mkdir -p "$out/moved"
+mv "$out/s1" "$out/s2" "$out/s3" "$out/moved/"
+"$tb" merge "$out"/moved/s*/results.json --out "$out/merged_moved" >/dev/null 2>&1
+check "moved shards: the merged file records where their images are now" json "$out/merged_moved/results.json" \
+	"sum(len(x['images']) for x in c)==20 and all(p.startswith('$out/moved/s') and __import__('os').path.isfile(p) \
+	 for x in c for p in x['images'].values())"
+got=$("$tb" merge "$out/all/results.json" 2>&1)
 check "no --out: exit 2" sh -c 'test "$1" -eq 2 && printf "%s" "$2" | grep -qF -- "--out DIR is required"' sh "$?" "$got"
 finish
