@@ -4,7 +4,12 @@
  * environment, backends [{name, started, reason, caps}], cases [{case,
  * technique, backend, params, status, reason, frame_ms, gpu_ms, verify,
  * images, ref_ms, verify_ms}] }. frame_ms / gpu_ms: {median, p5, p95, p99,
- * mean, sd, mad, cv, n, ci95: [lo, hi]} or null.
+ * mean, sd, mad, cv, n, ci95: [lo, hi]} or null. Regression CI
+ * (bench/run/expect.h) adds suite {name, case_count, hash}, shard {index,
+ * count, method} or null, and with --expect / --flakes expectations and
+ * flakes (their summaries) and per case expected, expectation, outcome,
+ * attempts, flaky; `texbench merge` adds merge {files, shard_count,
+ * missing_shards}.
  *
  * Ownership: every tb_json_* returns a new cJSON tree the caller deletes.
  */
