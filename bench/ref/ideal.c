@@ -1,5 +1,6 @@
 /* ideal.c - the ideal image: each lookup integrated over its pixel's
  * footprint on level 0 (bench/ref/ideal.h). */
+#include "bench/ref/parallel.h"
 #include "bench/ref/ideal.h"
 
 #include <math.h>
@@ -229,6 +230,47 @@ static uint8_t to8(float v)
 	return (uint8_t)lrintf(v * 255.0f);
 }
 
+/* What the rows of the ideal read (tb_parallel_bands): pixels are
+ * independent, the tables read only. */
+typedef struct ideal_job {
+	const tb_ref_target *t;
+	uint8_t *out;
+	const tb_ideal_sat *sats;
+	int nsat;
+} ideal_job;
+
+static void ideal_rows(void *arg, int band, int bands)
+{
+	const ideal_job *jb = arg;
+	const tb_ref_target *t = jb->t;
+	uint8_t *out = jb->out;
+	const tb_ideal_sat *sats = jb->sats;
+	int nsat = jb->nsat;
+	for (int y = band; y < t->height; y += bands)
+		for (int x = 0; x < t->width; x++) {
+			size_t idx = (size_t)y * (size_t)t->width + (size_t)x;
+			const tb_ref_pixel *px = &t->pixels[idx];
+			if (!px->covered || !px->recorded || px->lookups == 0)
+				continue;
+			const tb_ref_draw_desc *draw = &t->draw[px->draw];
+			const tb_ref_lookup *l = tb_ref_pixel_lookups(t, px);
+			float ideal[TB_REF_MAX_LOOKUPS][4], c[4];
+			for (int k = 0; k < px->lookups; k++) {
+				const tb_ref_texture *tex = l[k].unit >= 0 && l[k].unit < TB_MAX_TEXTURES
+								    ? draw->textures[l[k].unit] : NULL;
+				const tb_ideal_sat *sat = NULL;
+				for (int m = 0; tex && m < nsat && !sat; m++)
+					sat = sats[m].img == &tex->image[0][0] ? &sats[m] : NULL;
+				tb_ref_ideal_lookup(draw, &l[k], sat, (uint32_t)idx * TB_REF_MAX_LOOKUPS + (uint32_t)k,
+						    ideal[k]);
+			}
+			tb_ref_shade_record(t, px, x, y, (const float(*)[4])ideal, c);
+			uint8_t *o = &out[idx * 4];
+			for (int k = 0; k < 4; k++)
+				o[k] = to8(c[k]);
+		}
+}
+
 bool tb_ref_ideal(const tb_ref_target *t, uint8_t *out, char *err, size_t errlen)
 {
 	for (int i = 0; i < t->draws; i++)
@@ -253,29 +295,8 @@ bool tb_ref_ideal(const tb_ref_target *t, uint8_t *out, char *err, size_t errlen
 				nsat++;
 		}
 	tb_ref_target_rgba8(t, out); /* uncovered pixels: what the reference has there */
-	for (int y = 0; y < t->height; y++)
-		for (int x = 0; x < t->width; x++) {
-			size_t idx = (size_t)y * (size_t)t->width + (size_t)x;
-			const tb_ref_pixel *px = &t->pixels[idx];
-			if (!px->covered || !px->recorded || px->lookups == 0)
-				continue;
-			const tb_ref_draw_desc *draw = &t->draw[px->draw];
-			const tb_ref_lookup *l = tb_ref_pixel_lookups(t, px);
-			float ideal[TB_REF_MAX_LOOKUPS][4], c[4];
-			for (int k = 0; k < px->lookups; k++) {
-				const tb_ref_texture *tex = l[k].unit >= 0 && l[k].unit < TB_MAX_TEXTURES
-								    ? draw->textures[l[k].unit] : NULL;
-				const tb_ideal_sat *sat = NULL;
-				for (int m = 0; tex && m < nsat && !sat; m++)
-					sat = sats[m].img == &tex->image[0][0] ? &sats[m] : NULL;
-				tb_ref_ideal_lookup(draw, &l[k], sat, (uint32_t)idx * TB_REF_MAX_LOOKUPS + (uint32_t)k,
-						    ideal[k]);
-			}
-			tb_ref_shade_record(t, px, x, y, (const float(*)[4])ideal, c);
-			uint8_t *o = &out[idx * 4];
-			for (int k = 0; k < 4; k++)
-				o[k] = to8(c[k]);
-		}
+	ideal_job jb = { t, out, sats, nsat };
+	tb_parallel_bands(t->height, ideal_rows, &jb);
 	for (int k = 0; k < nsat; k++)
 		free(sats[k].s);
 	return true;

@@ -7,6 +7,7 @@
  * reference's own (tb_ref_cube_face), so the environment's faces are the
  * faces the reference samples.
  */
+#include "bench/ref/parallel.h"
 #include "bench/scene/envscene.h"
 
 #include "bench/ref/sample.h" /* tb_ref_cube_face */
@@ -135,6 +136,39 @@ static void put_texel(uint8_t *p, const double c[3])
 	p[3] = 255;
 }
 
+typedef struct faces_job {
+	int n;
+	uint8_t **faces;
+} faces_job;
+
+/* Rows of every face, interleaved over the cores: row r is face r / n's
+ * row r % n. */
+static void face_rows(void *arg, int band, int bands)
+{
+	const faces_job *jb = arg;
+	const int S = TB_ENV_SUPERSAMPLE, n = jb->n;
+	for (int r = band; r < 6 * n; r += bands) {
+		int f = r / n, j = r % n;
+		for (int i = 0; i < n; i++) {
+			double sum[3] = { 0, 0, 0 };
+			for (int b = 0; b < S; b++)
+				for (int a = 0; a < S; a++) {
+					/* through the public float path, so that a test
+					 * that calls it gets the same directions */
+					float d[3], c[3];
+					tb_ref_cube_face_dir(f, (float)((i + (a + 0.5) / S) / n), (float)((j + (b + 0.5) / S) / n),
+							     d);
+					tb_env_color(d, c);
+					for (int k = 0; k < 3; k++)
+						sum[k] += c[k];
+				}
+			for (int k = 0; k < 3; k++)
+				sum[k] /= S * S;
+			put_texel(jb->faces[f] + ((size_t)j * n + i) * 4, sum);
+		}
+	}
+}
+
 bool tb_env_cube_faces(int n, uint8_t *faces[6])
 {
 	if (n < 1 || n > TB_ENV_MAX_SIZE || !faces)
@@ -142,26 +176,8 @@ bool tb_env_cube_faces(int n, uint8_t *faces[6])
 	for (int f = 0; f < 6; f++)
 		if (!faces[f])
 			return false;
-	const int S = TB_ENV_SUPERSAMPLE;
-	for (int f = 0; f < 6; f++)
-		for (int j = 0; j < n; j++)
-			for (int i = 0; i < n; i++) {
-				double sum[3] = { 0, 0, 0 };
-				for (int b = 0; b < S; b++)
-					for (int a = 0; a < S; a++) {
-						/* through the public float path, so that a test
-						 * that calls it gets the same directions */
-						float r[3], c[3];
-						tb_ref_cube_face_dir(f, (float)((i + (a + 0.5) / S) / n),
-								(float)((j + (b + 0.5) / S) / n), r);
-						tb_env_color(r, c);
-						for (int k = 0; k < 3; k++)
-							sum[k] += c[k];
-					}
-				for (int k = 0; k < 3; k++)
-					sum[k] /= S * S;
-				put_texel(faces[f] + ((size_t)j * n + i) * 4, sum);
-			}
+	faces_job jb = { n, faces };
+	tb_parallel_bands(6 * n, face_rows, &jb);
 	return true;
 }
 
