@@ -2,8 +2,12 @@
  * testcase per case. FAIL is a <failure> with the reason; CRASH, TIMEOUT and
  * INTERNAL_ERROR are <error>s (the harness or the process, not a verdict);
  * NOT_SUPPORTED is <skipped>; QUALITY_WARNING passes with the reason in
- * <system-out>. time: the case's measured parts (warm-up, trials,
- * reference, verification, ideal and metrics), in seconds. */
+ * <system-out>. A failure the run's baseline expected (--expect: "expected"
+ * true) passes too, with what was expected in <system-out>, so that the CI
+ * page is red only where the run's exit status is; a flaky case (passed on
+ * a retry) says its attempts there. time: the case's measured parts
+ * (warm-up, trials, reference, verification, ideal and metrics), in
+ * seconds. */
 #include "writers.h"
 
 #include <string.h>
@@ -17,6 +21,40 @@ static double case_seconds(const cJSON *c)
 	return ms / 1000;
 }
 
+static bool expected_failure(const cJSON *c)
+{
+	return tb_status_fails_run(tb__status(c)) && cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(c, "expected"));
+}
+
+/* <system-out> for a case that passes with something to say: a
+ * QUALITY_WARNING's reason, an expected failure, a flaky case's attempts. */
+static void system_out(FILE *f, const cJSON *c)
+{
+	tb_status s = tb__status(c);
+	bool flaky = cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(c, "flaky"));
+	if (s != TB_STATUS_QUALITY_WARNING && !expected_failure(c) && !flaky)
+		return;
+	fputs("\n      <system-out>", f);
+	if (expected_failure(c)) {
+		const cJSON *rule = tb__obj(c, "expectation");
+		fprintf(f, "expected %s (", tb__str(rule, "status"));
+		tb__markup_text(f, tb__str(rule, "rule"));
+		fputs("): ", f);
+	} else if (s == TB_STATUS_QUALITY_WARNING) {
+		fputs("QUALITY_WARNING: ", f);
+	}
+	if (flaky) {
+		fputs("flaky, attempts:", f);
+		const cJSON *a;
+		cJSON_ArrayForEach(a, cJSON_GetObjectItemCaseSensitive(c, "attempts"))
+			fprintf(f, " %s", tb__status_name(a));
+		fputs(s == TB_STATUS_PASS ? "" : "; ", f);
+	}
+	if (s != TB_STATUS_PASS)
+		tb__markup_text(f, tb__str(c, "reason"));
+	fputs("</system-out>\n    ", f);
+}
+
 bool tb__write_junit(FILE *f, const tb__report *r)
 {
 	fputs("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"texbench\">\n", f);
@@ -27,7 +65,7 @@ bool tb__write_junit(FILE *f, const tb__report *r)
 			const cJSON *c = tb__cell(r, row, col);
 			if (!c)
 				continue;
-			tb_status s = tb__status(c);
+			tb_status s = expected_failure(c) ? TB_STATUS_PASS : tb__status(c);
 			tests++;
 			failures += s == TB_STATUS_FAIL;
 			skipped += s == TB_STATUS_NOT_SUPPORTED;
@@ -43,7 +81,7 @@ bool tb__write_junit(FILE *f, const tb__report *r)
 			const cJSON *c = tb__cell(r, row, col);
 			if (!c)
 				continue;
-			tb_status s = tb__status(c);
+			tb_status s = expected_failure(c) ? TB_STATUS_PASS : tb__status(c);
 			const char *reason = tb__str(c, "reason"), *status = tb__str(c, "status");
 			fputs("    <testcase classname=\"", f);
 			tb__markup_text(f, r->row_tech[row]);
@@ -62,10 +100,8 @@ bool tb__write_junit(FILE *f, const tb__report *r)
 				fputs("\">", f);
 				tb__markup_text(f, reason);
 				fprintf(f, "</%s>\n    ", tag);
-			} else if (s == TB_STATUS_QUALITY_WARNING) {
-				fputs("\n      <system-out>QUALITY_WARNING: ", f);
-				tb__markup_text(f, reason);
-				fputs("</system-out>\n    ", f);
+			} else {
+				system_out(f, c);
 			}
 			fputs("</testcase>\n", f);
 		}

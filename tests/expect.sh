@@ -112,6 +112,20 @@ check "every attempt is a line of results.jsonl" jsonl "$out/flaky/results.jsonl
 rm -f "$marker"
 run flaky_only selftest:behaviour=flaky $pass --flakes "$out/flakes.txt" --retries 1
 check "a flaky case that passes on retry does not fail the run (exit 0)" test "$rc" -eq 0
+# JUnit for a CI page: red only where the exit status is.
+"$tb" report "$out/again/results.json" "$out/flaky/results.json" --junit "$out/junit.xml" >/dev/null 2>&1
+check "JUnit: expected failures pass with what was expected, a flaky case with its attempts" python3 -c "
+import sys, xml.etree.ElementTree as ET
+suites = ET.parse(sys.argv[1]).getroot().findall('testsuite')
+case = lambda s, n: [t for t in s.findall('testcase') if t.get('name') == n][0]
+out = lambda t: (t.findtext('system-out') or '')
+again, flaky = suites
+ok = again.get('failures') == '0' and again.get('errors') == '0' and not case(again, 'selftest.fail').findall('failure') \
+	and out(case(again, 'selftest.fail')).startswith('expected FAIL (') and 'base.txt:3): 65536' in out(case(again, 'selftest.fail')) \
+	and out(case(again, 'selftest.crash')).startswith('expected CRASH')
+ok = ok and out(case(flaky, 'selftest.flaky')) == 'flaky, attempts: FAIL PASS' and flaky.get('failures') == '1' \
+	and case(flaky, 'selftest.fail').findall('failure')
+sys.exit(0 if ok else 1)" "$out/junit.xml"
 run retries_one $fail --flakes "$out/flakes.txt" --retries 1
 check "--retries 1: two attempts" json "$out/retries_one/results.json" "len(c[0]['attempts'])==2"
 printf 'null,selftest.fail,FAIL\n' >"$out/fail_expected.txt"
