@@ -152,3 +152,4 @@ add_dependencies(texbench tb_assets)
 
 enable_testing()
 add_subdirectory(tests)
+add_subdirectory(fuzz)  # fuzz targets: libFuzzer binaries with TB_FUZZ=ON (make fuzz), else replay tests

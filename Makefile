@@ -8,7 +8,7 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?= -DTB_WERROR=ON
 RUN_ARGS ?=
 
-.PHONY: all setup build run test test-sanitize clean
+.PHONY: all setup build run test test-sanitize fuzz clean
 
 all: build
 
@@ -42,6 +42,25 @@ test-sanitize: setup
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 	cd $(SANITIZE_BUILD) && TB_SANITIZE=1 ASAN_OPTIONS=detect_leaks=0:halt_on_error=1:handle_segv=0 \
 		UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS)
+
+# libFuzzer targets over the parsers of untrusted input (fuzz/; README
+# "Fuzzing"): built with clang in their own folder, tb_core instrumented
+# (fuzzer-no-link, ASan, UBSan), then each run FUZZ_SECONDS under nice with
+# its figures printed (fuzz/run.sh). The seeds come from the normal build's
+# assets and a null run (fuzz/mkseeds.sh), so that build comes first.
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS ?= image params cli results rules cube_faces
+FUZZ_FLAGS = -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+fuzz: build
+	@sh scripts/setup.sh fuzz
+	cmake -S . -B $(FUZZ_BUILD) -DTB_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+		-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
+		-DCMAKE_C_FLAGS="$(FUZZ_FLAGS)" -DCMAKE_CXX_FLAGS="$(FUZZ_FLAGS)" \
+		-DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined"
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
+	sh fuzz/mkseeds.sh $(FUZZ_BUILD)/seeds $(BUILD)/assets $(BUILD)/texbench
+	sh fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 clean:
 	rm -rf $(BUILD)

@@ -8,6 +8,14 @@ PACKAGES="build-essential cmake pkg-config python3-glad libosmesa6-dev libegl-de
 mesa-vulkan-drivers libvulkan-dev glslang-dev glslang-tools libopenimageio-dev libcjson-dev python3-skimage \
 chromium vulkan-validationlayers"
 
+# `setup.sh fuzz` (make fuzz) instead: clang with its libFuzzer and sanitizer
+# runtimes (libclang-rt-14-dev; libfuzzer-14-dev is not needed for
+# -fsanitize=fuzzer) and oiiotool for the image seeds in more formats.
+# make run and make test never ask for these.
+if [ "${1:-}" = fuzz ]; then
+	PACKAGES="clang-14 libclang-rt-14-dev openimageio-tools"
+fi
+
 missing=""
 for p in $PACKAGES; do
 	if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
