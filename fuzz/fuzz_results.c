@@ -26,6 +26,15 @@ static void scratch_file(char *out, const char *name)
 	tb__fuzz_path(out, TB__FUZZ_PATH, name);
 }
 
+/* A command's exit status: 0, 1 or 2, and 2 (refused) when a file was
+ * not results; true when it went on to write its outputs. */
+static bool check_exit(int rc, bool both, const char *command)
+{
+	TB__FUZZ_CHECK(rc == 0 || rc == 1 || rc == 2, command);
+	TB__FUZZ_CHECK(both || rc == 2, command);
+	return rc != 2;
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
 	tb__fuzz_quiet_stdout();
@@ -59,10 +68,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	scratch_file(cx, "compare.xml");
 	remove(cj);
 	char *compare[] = { "texbench", "compare", da, bb, "--json", cj, "--junit", cx, NULL };
-	int rc = tb_compare_main(8, compare);
-	TB__FUZZ_CHECK(rc == 0 || rc == 1 || rc == 2, "compare exits 0, 1 or 2");
-	TB__FUZZ_CHECK(both || rc == 2, "compare refuses a file that is not results");
-	if (rc != 2) {
+	if (check_exit(tb_compare_main(8, compare), both, "compare: 0, 1 or 2, and 2 for a file not results")) {
 		cJSON *out = tb_json_load(cj, err, sizeof err);
 		TB__FUZZ_CHECK(out != NULL, "compare --json writes JSON");
 		cJSON_Delete(out);
@@ -75,7 +81,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	scratch_file(rc_, "results.csv");
 	scratch_file(rm, "summary.md");
 	char *report[] = { "texbench", "report", a, bb, "--html", rh, "--junit", rj, "--csv", rc_, "--markdown", rm, NULL };
-	rc = tb_report_command(12, report);
+	int rc = tb_report_command(12, report);
 	TB__FUZZ_CHECK(rc == 0 || rc == 1 || rc == 2, "report exits 0, 1 or 2");
 
 	/* texbench merge a b --out DIR: a merged file is a results file */
@@ -84,10 +90,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	scratch_file(mr, "merged/results.json");
 	remove(mr);
 	char *merge[] = { "texbench", "merge", a, bb, "--out", mo, "--quiet", NULL };
-	rc = tb_merge_main(7, merge);
-	TB__FUZZ_CHECK(rc == 0 || rc == 1 || rc == 2, "merge exits 0, 1 or 2");
-	TB__FUZZ_CHECK(both || rc == 2, "merge refuses a file that is not results");
-	if (rc != 2) {
+	if (check_exit(tb_merge_main(7, merge), both, "merge: 0, 1 or 2, and 2 for a file not results")) {
 		cJSON *m = tb_json_load_results(mr, err, sizeof err);
 		TB__FUZZ_CHECK(m != NULL, "merge writes a results file");
 		cJSON_Delete(m);

@@ -35,13 +35,9 @@ for t in "$@"; do
 	mkdir -p "$FB/corpus/$t" "$FB/crashes/$t" "$FB/seeds/$t"
 	log="$FB/logs/$t.log"
 	before=$(ls "$FB/crashes/$t" | wc -l)
-	# The targets that read images through OpenImageIO record full malloc
-	# stacks, so that fuzz/lsan.supp can name the library's own leaks.
-	unwind=""
-	case $t in image | cube_faces) unwind=":fast_unwind_on_malloc=0" ;; esac
 	# -close_fd_mask=3: texbench's own messages (thousands a second) are
 	# dropped; libFuzzer's and the sanitizers' reports still come through.
-	ASAN_OPTIONS="$ASAN_OPTIONS$unwind" LSAN_OPTIONS="suppressions=$HERE/lsan.supp:print_suppressions=0" \
+	LSAN_OPTIONS="suppressions=$HERE/lsan.supp:print_suppressions=0" \
 		nice -n "$FUZZ_NICE" "$FB/fuzz/fuzz_$t" -max_total_time="$SECONDS_EACH" -print_final_stats=1 \
 		-rss_limit_mb=3072 -malloc_limit_mb=2048 -timeout=60 -close_fd_mask=3 \
 		-artifact_prefix="$FB/crashes/$t/" "$FB/corpus/$t" "$FB/seeds/$t" "$HERE/regressions/$t" \
