@@ -255,6 +255,8 @@ void tb_case_name(const tb_technique *t, const tb_params *p, char *out, size_t o
 		if (o->omit_default && strcmp(p->value[i], o->def) == 0)
 			continue;
 		used += (size_t)snprintf(out + used, outlen - used, ".%s", o->case_prefix ? o->case_prefix : "");
+		if (used >= outlen) /* cut short (snprintf ended it): used counts what did not fit */
+			return;
 		for (const char *c = p->value[i]; *c && used + 1 < outlen; c++)
 			out[used++] = *c == '.' ? 'p' : *c == '-' ? 'm' : *c;
 		out[used] = 0;
