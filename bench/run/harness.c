@@ -30,7 +30,7 @@ tb_run_config tb_run_config_defaults(void)
 		.height = 256,
 		.warmup = -1, /* until steady */
 		.trials = 3,
-		.time_cap = 1,
+		.time_cap = 0.5,
 		.out_dir = "results",
 	};
 }
@@ -475,7 +475,7 @@ static bool repetition(tb_device *dev, const tb_case *c, void *state, tb_target 
  *   WARMUP_MIN_S and WARMUP_MIN_FRAMES (llvmpipe runs its first 50-100
  *   frames steadily slow; frames so long that these take WARMUP_FRAMES_S
  *   need no more), then until the medians of two consecutive
- *   windows of WARMUP_WINDOW agree within 1%; at most WARMUP_CAP_S (a timed
+ *   windows of WARMUP_WINDOW agree within 1%; at most WARMUP_CAP_S and the time cap (a timed
  *   operation: at most its own time cap);
  * - batches: a sample times `batch` repetitions together and is their mean,
  *   so that the clock and scheduler noise of one short frame do not make

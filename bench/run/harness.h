@@ -46,8 +46,8 @@ typedef struct tb_run_config {
 	int trials;             /* timed windows per case, default 3 (stability from their agreement) */
 	int pipelined;          /* 0: off; N: also throughput, N frames submitted before one finish */
 	int warmup;             /* untimed frames; default -1: until steady (at least 100 frames and
-				 * 0.1 s, then until two windows of 20 agree within 1%, at most 1 s) */
-	double time_cap;        /* seconds of timed trials per case, default 1; as much again for its operations */
+				 * 0.1 s, then until two windows of 20 agree within 1%, at most the time cap, 1 s at most) */
+	double time_cap;        /* seconds of timed trials per case, default 0.5; as much again for its operations */
 	double timeout;         /* seconds before a case is TIMEOUT, default 60 + time_cap */
 	const char *out_dir;    /* default "results" */
 	const char *ideal_cache; /* folder of the run's ideal images (tb_run makes one); NULL: none */

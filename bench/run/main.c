@@ -30,7 +30,8 @@ static const char usage[] =
 	"  --suite NAME      default (the short set `make run` uses) or full (every\n"
 	"                    combination of each technique's options it declares)\n"
 	"  --backend LIST    comma-separated backends: gl, gl:egl, gl:compat, vk, null\n"
-	"                    (default gl,vk,gl:compat)\n"
+	"                    (default gl,vk,gl:compat); NAME=GLOB[|GLOB...] runs only the\n"
+	"                    cases that match on that backend, e.g. gl:compat=*.fixed\n"
 	"  --case GLOB       run the cases whose dotted name matches (repeatable),\n"
 	"                    e.g. 'filters.min_linear_mipmap_linear.*'\n"
 	"  --size WxH        render target size (default 256x256)\n"
@@ -41,7 +42,7 @@ static const char usage[] =
 	"                    1 with --frames)\n"
 	"  --trials N        timed windows per case, 1..16 (default 3): a case whose\n"
 	"                    windows disagree is marked \"stable\": false\n"
-	"  --time-cap S      seconds of timed trials per case (default 1)\n"
+	"  --time-cap S      seconds of timed trials per case (default 0.5)\n"
 	"  --pipelined N     also measure throughput: N frames submitted before one\n"
 	"                    finish (2..64), beside the latency of frames waited for\n"
 	"  --timeout S       seconds before a case is a TIMEOUT (default 60 + time cap)\n"
@@ -196,10 +197,17 @@ static int parse_backends(cli *c, const char *arg)
 	snprintf(c->backend_list, sizeof c->backend_list, "%s", arg);
 	c->cfg.backend_count = 0;
 	for (char *save = NULL, *tok = strtok_r(c->backend_list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+		/* NAME=GLOB[|GLOB...]: that backend runs only the cases that match */
+		char *globs = strchr(tok, '=');
+		if (globs)
+			*globs++ = 0;
 		if (!tb_backend_find(tok))
 			return usage_error("--backend: unknown backend '%s' (allowed: %s)", tok, tb_backend_names());
+		if (globs && !globs[0])
+			return usage_error("--backend: '%s=' needs case globs after '=' (e.g. %s=*.fixed)", tok, tok);
 		if (c->cfg.backend_count == TB_MAX_BACKENDS)
 			return usage_error("--backend: more than 8 backends in '%s'%s", arg, "");
+		c->cfg.backend_cases[c->cfg.backend_count] = globs;
 		c->cfg.backends[c->cfg.backend_count++] = tok;
 	}
 	if (c->cfg.backend_count == 0)
