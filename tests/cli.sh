@@ -28,6 +28,20 @@ expect "list shows allowed values" 0 "repeat|clamp_to_edge|clamp_to_border|mirro
 check "list hides the self-test" sh -c '! "$1" list | grep -q selftest' sh "$tb"
 expect "list --all shows the self-test" 0 "selftest" "$tb" list --all
 expect "unknown backend" 2 "unknown backend 'dx12' (allowed: gl, gl:egl, gl:compat, vk, null)" "$tb" run --backend gl,dx12
+expect "backend with no case glob" 2 "'gl:compat=' needs case globs" "$tb" run --backend gl,gl:compat=
+expect "unknown backend with a case glob" 2 "unknown backend 'dx12'" "$tb" run --backend 'dx12=*.fixed'
+# NAME=GLOB|GLOB: that backend runs only the matching cases (make run: gl:compat=*.fixed)
+scoped=$(mktemp -d)
+"$tb" run --backend 'null=mipmap_manual.*|texenv.*.fixed' --no-quality --warmup 0 --frames 2 --trials 1 \
+	--out "$scoped" --quiet >/dev/null 2>&1
+check "a backend's case globs pick its cases" python3 -c '
+import json, sys
+names = sorted(c["case"] for c in json.load(open(sys.argv[1]))["cases"])
+assert len(names) == 9 and all(n.startswith("mipmap_manual.") or n.endswith(".fixed") for n in names), names
+' "$scoped/results.json"
+expect "a backend's glob that matches nothing is said" 0 "no case of the run matches; null runs none" \
+	"$tb" run --backend 'null=nothing.*' --out "$scoped/none" --quiet
+rm -rf "$scoped"
 expect "bad size" 2 "--size: bad value '256'" "$tb" run --size 256
 expect "size too large" 2 "--size: bad value '8192x8192' (expected WxH, each 8..4096" "$tb" run --size 8192x8192
 expect "bad frames" 2 "--frames: bad value 'many'" "$tb" run --frames many
