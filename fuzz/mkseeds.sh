@@ -38,7 +38,8 @@ index_of() {
 # seed FILE EXT NAME: OUT/image/NAME = selector byte for EXT + FILE
 seed() {
 	n=$(index_of "$2")
-	{ printf "\\$(printf '%03o' "$n")"; cat "$1"; } > "$OUT/image/$3"
+	# shellcheck disable=SC2059 # the format is the byte's octal escape
+	{ printf "$(printf '\\%03o' "$n")"; cat "$1"; } > "$OUT/image/$3"
 }
 
 rm -rf "$OUT"
@@ -69,19 +70,25 @@ fi
 
 for t in params cli rules results cube_faces; do
 	mkdir -p "$OUT/$t"
-	for f in "$HERE"/seeds/$t/*; do
+	for f in "$HERE/seeds/$t"/*; do
 		if [ -f "$f" ]; then cp "$f" "$OUT/$t/"; fi
 	done
 done
 
-# A null run: every technique's first default case, short timings.
+# A null run: the first default cases of filters, texenv and a failing
+# selftest case, short timings; texenv's two shards; texenv at another size.
 run=$(mktemp -d)
-args="--backend null --frames 2 --warmup 0 --trials 1 --quiet --no-quality"
-cases="--case filters.min_linear_mipmap_linear.* --case texenv.* --case selftest.*"
-"$TEXBENCH" run $args $cases --out "$run/all" filters texenv selftest:behaviour=fail > /dev/null 2>&1 || true
-"$TEXBENCH" run $args --shard 1/2 --out "$run/s1" texenv > /dev/null 2>&1 || true
-"$TEXBENCH" run $args --shard 2/2 --out "$run/s2" texenv > /dev/null 2>&1 || true
-"$TEXBENCH" run $args --size 64x64 --out "$run/small" texenv > /dev/null 2>&1 || true
+nullrun() {
+	out=$1
+	shift
+	"$TEXBENCH" run --backend null --frames 2 --warmup 0 --trials 1 --quiet --no-quality --out "$run/$out" "$@" \
+		> /dev/null 2>&1 || true
+}
+nullrun all --case 'filters.min_linear_mipmap_linear.*' --case 'texenv.*' --case 'selftest.*' filters texenv \
+	selftest:behaviour=fail
+nullrun s1 --shard 1/2 texenv
+nullrun s2 --shard 2/2 texenv
+nullrun small --size 64x64 texenv
 if [ -f "$run/all/results.json" ]; then
 	cp "$run/all/results.json" "$OUT/results/run_null.json"
 fi
