@@ -35,6 +35,36 @@ static void write_files(void)
 	tb__fuzz_write(path, flakes_text, sizeof flakes_text - 1);
 }
 
+/* The --backend value, its empty entries dropped as strtok drops them
+ * ("gl,,vk" is "gl,vk"), must be what was parsed: nothing of it cut off
+ * or lost. Checked where the option is given once, after a word that is
+ * not an option (so that it is not another option's value). */
+static void check_backends(const cli *c, char **argv, int argc)
+{
+	int at = -1, times = 0;
+	for (int i = 2; i + 1 < argc; i++)
+		if (strcmp(argv[i], "--backend") == 0) {
+			at = i + 1;
+			times++;
+		}
+	if (times != 1 || strncmp(argv[at - 2], "--", 2) == 0)
+		return;
+	char want[4096] = "", got[4096] = "";
+	size_t wn = 0, gn = 0;
+	for (const char *p = argv[at]; *p && wn < sizeof want;) {
+		size_t len = strcspn(p, ",");
+		if (len)
+			wn += (size_t)snprintf(want + wn, sizeof want - wn, "%s%.*s", wn ? "," : "", (int)len, p);
+		p += len + (p[len] != 0);
+	}
+	for (int b = 0; b < c->cfg.backend_count && gn < sizeof got; b++)
+		gn += (size_t)snprintf(got + gn, sizeof got - gn, "%s%s%s%s", b ? "," : "", c->cfg.backends[b],
+				       c->cfg.backend_cases[b] ? "=" : "",
+				       c->cfg.backend_cases[b] ? c->cfg.backend_cases[b] : "");
+	if (wn < sizeof want && gn < sizeof got)
+		TB__FUZZ_CHECK(strcmp(want, got) == 0, "--backend is parsed whole");
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
 	tb__fuzz_quiet_stdout();
@@ -89,6 +119,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 				       "one to eight backends");
 			for (int b = 0; b < c.cfg.backend_count; b++)
 				TB__FUZZ_CHECK(tb_backend_find(c.cfg.backends[b]) != NULL, "every backend is known");
+			check_backends(&c, argv, argc);
 			tb_case_list list;
 			char err[TB_ERR_LEN] = "";
 			c.cfg.ci.shard.suite = c.suite == TB_SUITE_FULL ? "full" : "default";

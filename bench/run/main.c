@@ -194,6 +194,8 @@ typedef struct cli {
 
 static int parse_backends(cli *c, const char *arg)
 {
+	if (strlen(arg) >= sizeof c->backend_list) /* refused rather than cut: a cut list runs other cases */
+		return usage_error("--backend: the list '%.60s...' is longer than %s characters", arg, "255");
 	snprintf(c->backend_list, sizeof c->backend_list, "%s", arg);
 	c->cfg.backend_count = 0;
 	for (char *save = NULL, *tok = strtok_r(c->backend_list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
