@@ -37,21 +37,43 @@ static void write_files(void)
 
 /* The --backend value, its empty entries dropped as strtok drops them
  * ("gl,,vk" is "gl,vk"), must be what was parsed: nothing of it cut off
- * or lost. Checked where the option is given once, after a word that is
- * not an option (so that it is not another option's value). */
-static void check_backends(const cli *c, char **argv, int argc)
+ * or lost. */
+/* The value of option `name` where it is given once, after a word that is
+ * not an option (so that it is not another option's value); else NULL. */
+static const char *value_once(char **argv, int argc, const char *name)
 {
 	int at = -1, times = 0;
 	for (int i = 2; i + 1 < argc; i++)
-		if (strcmp(argv[i], "--backend") == 0) {
+		if (strcmp(argv[i], name) == 0) {
 			at = i + 1;
 			times++;
 		}
-	if (times != 1 || strncmp(argv[at - 2], "--", 2) == 0)
+	return times == 1 && strncmp(argv[at - 2], "--", 2) != 0 ? argv[at] : NULL;
+}
+
+/* --size WxH: the size parsed is the one the value spells (strtol reads
+ * any number of leading zeros), not that of a part of it. */
+static void check_size(const cli *c, char **argv, int argc)
+{
+	const char *v = value_once(argv, argc, "--size");
+	if (!v)
+		return;
+	char *end;
+	long w = strtol(v, &end, 10);
+	if (*end != 'x')
+		return;
+	long h = strtol(end + 1, &end, 10);
+	TB__FUZZ_CHECK(!*end && w == c->cfg.width && h == c->cfg.height, "--size is parsed whole");
+}
+
+static void check_backends(const cli *c, char **argv, int argc)
+{
+	const char *arg = value_once(argv, argc, "--backend");
+	if (!arg)
 		return;
 	char want[4096] = "", got[4096] = "";
 	size_t wn = 0, gn = 0;
-	for (const char *p = argv[at]; *p && wn < sizeof want;) {
+	for (const char *p = arg; *p && wn < sizeof want;) {
 		size_t len = strcspn(p, ",");
 		if (len)
 			wn += (size_t)snprintf(want + wn, sizeof want - wn, "%s%.*s", wn ? "," : "", (int)len, p);
@@ -120,6 +142,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 			for (int b = 0; b < c.cfg.backend_count; b++)
 				TB__FUZZ_CHECK(tb_backend_find(c.cfg.backends[b]) != NULL, "every backend is known");
 			check_backends(&c, argv, argc);
+			check_size(&c, argv, argc);
 			tb_case_list list;
 			char err[TB_ERR_LEN] = "";
 			c.cfg.ci.shard.suite = c.suite == TB_SUITE_FULL ? "full" : "default";

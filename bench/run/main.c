@@ -112,6 +112,8 @@ static bool parse_seconds(const char *s, double *out)
 static bool parse_size(const char *s, int *w, int *h)
 {
 	char buf[64];
+	if (strlen(s) >= sizeof buf) /* refused rather than cut: a cut value is another size */
+		return false;
 	snprintf(buf, sizeof buf, "%s", s);
 	char *x = strchr(buf, 'x');
 	if (!x)
