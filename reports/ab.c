@@ -2,7 +2,7 @@
  * falls on both sides, then the comparison of `texbench compare`.
  *
  *   texbench ab [--a 'ENV=VALUE... [run options]'] [--b '...'] [--a-bin PATH] [--b-bin PATH]
- *               [--rounds N] [--prefix 'CMD...'] [--out DIR] [--threshold 3%]
+ *               [--rounds N] [--max-rounds M] [--prefix 'CMD...'] [--out DIR] [--threshold 3%]
  *               [--flip-threshold 0.01] [--json F] [--junit F] [run options and CASES...]
  *
  * Each round runs `BIN run COMMON SIDE --out DIR/a/ROUND --quiet` for A,
@@ -14,7 +14,10 @@
  * words come before it on both sides (e.g. 'taskset -c 1' to pin). The
  * rounds of a side are then pooled, one group per round (the bootstrap
  * resamples rounds, then samples: reports/compare.c), and compared, A as
- * the base; the comparison is written to DIR/compare.json unless --json
+ * the base. With --max-rounds M, while a case's time is unknown after
+ * round N (unstable, or an interval that straddles the threshold), another
+ * round follows, up to M (ezbench's "more runs when unsure"). Then
+ * the comparison is printed; the comparison is written to DIR/compare.json unless --json
  * names another file. Exit status as compare's; 2 also when a round's
  * texbench refused its arguments or did not write its results, 130/143
  * when a round was interrupted.
@@ -217,7 +220,7 @@ static double now_s(void)
 }
 
 static const char usage_line[] = "(usage: texbench ab [--a 'ENV=VALUE... [run options]'] [--b '...'] [--a-bin PATH] "
-				 "[--b-bin PATH] [--rounds N] [--prefix 'CMD'] [--out DIR] [--threshold 3%] "
+				 "[--b-bin PATH] [--rounds N] [--max-rounds M] [--prefix 'CMD'] [--out DIR] [--threshold 3%] "
 				 "[--flip-threshold 0.01] [--json F] [--junit F] [run options] CASES...)";
 
 /* Splits a side's spec; 0 or 2 with the reason said. */
@@ -254,7 +257,7 @@ int tb_ab_main(int argc, char **argv)
 	ab_side sides[2] = { { .label = "A", .folder = "a", .bin = n > 0 ? self : argv[0] },
 			     { .label = "B", .folder = "b", .bin = n > 0 ? self : argv[0] } };
 	const char *out = "ab", *prefix_spec = "";
-	int rounds = 5, ncommon = 0, rc = 0;
+	int rounds = 5, max_rounds = 0, ncommon = 0, rc = 0;
 	char **common = calloc((size_t)argc + 1, sizeof *common);
 	words prefix = { 0 };
 	if (!common) {
@@ -268,7 +271,8 @@ int tb_ab_main(int argc, char **argv)
 			rc = taken == 2 ? 2 : 0;
 			continue;
 		}
-		static const char *const own[] = { "--a", "--b", "--a-bin", "--b-bin", "--rounds", "--out", "--prefix" };
+		static const char *const own[] = { "--a",    "--b",	 "--a-bin",   "--b-bin",
+						   "--rounds", "--out", "--prefix", "--max-rounds" };
 		int which = -1;
 		for (int k = 0; k < (int)(sizeof own / sizeof own[0]); k++)
 			if (strcmp(a, own[k]) == 0)
@@ -293,21 +297,22 @@ int tb_ab_main(int argc, char **argv)
 		case 3:
 			sides[which - 2].bin = v;
 			break;
-		case 4: {
+		case 4:
+		case 7: {
 			errno = 0;
 			long r = strtol(v, &end, 10);
 			if (errno || end == v || *end || r < 1 || r > MAX_ROUNDS) {
-				fprintf(stderr, "texbench ab: --rounds: bad value '%s' (expected an integer 1..%d)\n", v,
+				fprintf(stderr, "texbench ab: %s: bad value '%s' (expected an integer 1..%d)\n", a, v,
 					MAX_ROUNDS);
 				rc = 2;
 			}
-			rounds = (int)r;
+			*(which == 4 ? &rounds : &max_rounds) = (int)r;
 			break;
 		}
 		case 5:
 			out = v;
 			break;
-		default:
+		case 6:
 			prefix_spec = v;
 			break;
 		}
@@ -338,21 +343,43 @@ int tb_ab_main(int argc, char **argv)
 	if (!rc && strcmp(sides[0].bin, sides[1].bin) == 0 &&
 	    strcmp(sides[0].spec ? sides[0].spec : "", sides[1].spec ? sides[1].spec : "") == 0)
 		fprintf(stderr, "texbench ab: A and B are the same set-up: this A/A run measures the noise\n");
-	for (int r = 1; r <= rounds && !rc; r++) {
+	if (!rc && max_rounds && max_rounds < rounds) {
+		fprintf(stderr, "texbench ab: --max-rounds %d is below --rounds %d\n", max_rounds, rounds);
+		rc = 2;
+	}
+	if (!max_rounds)
+		max_rounds = rounds;
+	int done = 0;
+	for (int r = 1; r <= max_rounds && !rc; r++) {
 		double t[2];
 		for (int s = 0; s < 2 && !rc; s++) {
 			double t0 = now_s();
 			rc = run_round(&sides[s], r, &prefix, common, ncommon, out);
 			t[s] = now_s() - t0;
 		}
-		if (!rc)
+		if (rc)
+			break;
+		done = r;
+		if (r <= rounds)
 			fprintf(stderr, "ab: round %d/%d: A %.1f s, B %.1f s\n", r, rounds, t[0], t[1]);
+		else
+			fprintf(stderr, "ab: round %d (of at most %d: a time was unknown): A %.1f s, B %.1f s\n", r,
+				max_rounds, t[0], t[1]);
+		if (r >= rounds && r < max_rounds) { /* unsure: another round, else stop */
+			tb__compare_options quiet = o;
+			quiet.quiet = true;
+			int unknown = 0;
+			rc = tb__compare_files(&quiet, sides[0].paths, r, sides[1].paths, r, &unknown);
+			rc = rc == 2 ? 2 : 0;
+			if (!unknown)
+				break;
+		}
 	}
 	if (!rc) {
-		fprintf(stdout, "texbench ab: %d rounds, A then B in each (A: %s%s%s; B: %s%s%s)\n\n", rounds,
+		fprintf(stdout, "texbench ab: %d rounds, A then B in each (A: %s%s%s; B: %s%s%s)\n\n", done,
 			sides[0].bin, sides[0].spec ? " " : "", sides[0].spec ? sides[0].spec : "", sides[1].bin,
 			sides[1].spec ? " " : "", sides[1].spec ? sides[1].spec : "");
-		rc = tb__compare_files(&o, sides[0].paths, rounds, sides[1].paths, rounds);
+		rc = tb__compare_files(&o, sides[0].paths, done, sides[1].paths, done, NULL);
 		if (rc != 2)
 			printf("comparison: %s\n", o.json_path);
 	}

@@ -641,8 +641,8 @@ static void print_table(FILE *f, const tb__compare_options *o, const side *sb, c
 		shown++;
 		if (r->status == CH_ONLY_BASE || r->status == CH_ONLY_NEW) {
 			const side_case *c = r->b ? r->b : r->n;
-			fprintf(f, "  %-10s %-9s %-*.*s %s\n", r->status == CH_ONLY_BASE ? "only base" : "only new",
-				c->backend, width, width, c->name, c->status_name);
+			fprintf(f, "  only %-5s %-9s %-*.*s %s\n", r->status == CH_ONLY_BASE ? lb : ln, c->backend, width,
+				width, c->name, c->status_name);
 			continue;
 		}
 		fprintf(f, "  %-10s %-9s %-*.*s %s -> %s%s%.200s\n", change_names[r->status], row_backend(r), width,
@@ -685,10 +685,10 @@ static void print_table(FILE *f, const tb__compare_options *o, const side *sb, c
 	}
 	if (!shown)
 		fputs("  none\n", f);
-	fprintf(f, "\n%d cases compared: %s; %d status regressions, %d slower, %d worse quality; %d fixes, %d other "
+	fprintf(f, "\n%d case%s compared: %s; %d status regressions, %d slower, %d worse quality; %d fixes, %d other "
 		   "status changes, %d faster, %d better quality, %d same time, %d unknown (run more); only in %s %d, only "
 		   "in %s %d\n",
-		k->compared, k->status_regressions + k->slower + k->worse_quality ? "REGRESSED" : "nothing regressed",
+		k->compared, k->compared == 1 ? "" : "s", k->status_regressions + k->slower + k->worse_quality ? "REGRESSED" : "nothing regressed",
 		k->status_regressions, k->slower, k->worse_quality, k->fixes, k->changed, k->faster, k->better_quality,
 		k->same, k->unknown, lb, k->only_base, ln, k->only_new);
 }
@@ -785,22 +785,11 @@ static bool write_json(const char *path, const tb__compare_options *o, const sid
 	cJSON_AddNumberToObject(sum, "only_base", k->only_base);
 	cJSON_AddNumberToObject(sum, "only_new", k->only_new);
 	cJSON_AddBoolToObject(doc, "regressed", k->status_regressions + k->slower + k->worse_quality > 0);
-	char *text = cJSON_Print(doc);
+	char err[600];
+	bool ok = tb_json_write_doc(path, doc, err, sizeof err);
 	cJSON_Delete(doc);
-	if (!text) {
-		fprintf(stderr, "texbench %s: cannot write '%s': out of memory\n", o->command, path);
-		return false;
-	}
-	FILE *f = fopen(path, "w");
-	bool ok = f && fputs(text, f) >= 0 && fputc('\n', f) != EOF;
-	int saved = errno;
-	if (f && fclose(f) != 0 && ok) {
-		saved = errno;
-		ok = false;
-	}
-	free(text);
 	if (!ok)
-		fprintf(stderr, "texbench %s: cannot write '%s': %s\n", o->command, path, strerror(saved));
+		fprintf(stderr, "texbench %s: %s\n", o->command, err);
 	return ok;
 }
 
@@ -843,7 +832,11 @@ static bool write_junit(const char *path, const tb__compare_options *o, row **ro
 			fputs("\n      <failure type=\"regression\" message=\"", f);
 			tb__markup_text(f, msg);
 			fputs("\">", f);
-			tb__markup_text(f, r->n->reason);
+			tb__markup_text(f, msg);
+			if (r->status == CH_REGRESSION && r->n->reason[0]) {
+				fputs(" Reason: ", f);
+				tb__markup_text(f, r->n->reason);
+			}
 			fputs("</failure>\n    ", f);
 		} else if (r->tested && r->verdict == TB_TIME_UNKNOWN) {
 			fputs("\n      <system-out>time unknown: ", f);
@@ -861,7 +854,7 @@ static bool write_junit(const char *path, const tb__compare_options *o, row **ro
 	return ok;
 }
 
-int tb__compare_files(const tb__compare_options *o, char **base, int nbase, char **new_, int nnew)
+int tb__compare_files(const tb__compare_options *o, char **base, int nbase, char **new_, int nnew, int *unknown)
 {
 	side sb = { 0 }, sn = { 0 };
 	int rc = 2;
@@ -931,8 +924,12 @@ int tb__compare_files(const tb__compare_options *o, char **base, int nbase, char
 		k.better_quality += r->quality < 0;
 	}
 	environment_diffs(&d, &sb, &sn);
-	print_table(stdout, o, &sb, &sn, &d, order, count, tested, &k);
+	if (unknown)
+		*unknown = k.unknown;
 	rc = k.status_regressions + k.slower + k.worse_quality ? 1 : 0;
+	if (o->quiet)
+		goto out_free;
+	print_table(stdout, o, &sb, &sn, &d, order, count, tested, &k);
 	/* the files in case order, as the runs listed them */
 	for (int i = 0; i < count; i++)
 		order[i] = &rows[i];
@@ -978,5 +975,5 @@ int tb_compare_main(int argc, char **argv)
 				"holding it), got %d\n", count);
 		return 2;
 	}
-	return tb__compare_files(&o, &paths[0], 1, &paths[1], 1);
+	return tb__compare_files(&o, &paths[0], 1, &paths[1], 1, NULL);
 }

@@ -32,6 +32,7 @@ typedef struct tb__compare_options {
 	const char *json_path, *junit_path; /* --json, --junit: NULL when not asked */
 	const char *command;   /* "compare" or "ab": the prefix of messages */
 	const char *base_label, *new_label; /* "BASE" and "NEW", or "A" and "B" */
+	bool quiet;            /* nothing printed or written: only the exit status and the unknown count */
 } tb__compare_options;
 
 tb__compare_options tb__compare_defaults(const char *command);
@@ -43,8 +44,9 @@ int tb__compare_option(tb__compare_options *o, int argc, char **argv, int *i);
 
 /* Compares side BASE (nbase results files, each a results.json or the
  * folder holding it: one process's run, or the rounds of `ab` pooled) with
- * side NEW: prints the table on stdout, writes --json and --junit. The
- * exit status (0, 1, 2 as above). */
-int tb__compare_files(const tb__compare_options *o, char **base, int nbase, char **new_, int nnew);
+ * side NEW: prints the table on stdout, writes --json and --junit (neither
+ * when o->quiet). The exit status (0, 1, 2 as above); *unknown (when not
+ * NULL) the count of cases whose time is unknown. */
+int tb__compare_files(const tb__compare_options *o, char **base, int nbase, char **new_, int nnew, int *unknown);
 
 #endif

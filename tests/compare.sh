@@ -168,7 +168,7 @@ envl = [i for i, l in enumerate(lines) if "LP_NUM_THREADS" in l]
 conf = [i for i, l in enumerate(lines) if l.startswith("conformance")]
 t.check(p.returncode == 0 and envl and conf and envl[0] < conf[0] and "case set" in p.stdout,
         "LP_NUM_THREADS and the case set differ: said before the conformance (exit %d)" % p.returncode)
-t.check(any(l.split()[:2] == ["only", "base"] and closeup in l for l in lines), "the missing case is listed")
+t.check(any(l.split()[:2] == ["only", "BASE"] and closeup in l for l in lines), "the missing case is listed")
 
 # results that cannot be read: exit 2 naming the file and what was expected
 text = open(base_path).read()
