@@ -101,6 +101,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	if (r == TB_OK) {
 		const cJSON *list = cJSON_GetObjectItemCaseSensitive(env.metrics, "faces");
 		TB__FUZZ_CHECK(cJSON_GetArraySize(list) == 6, "six faces recorded");
+		/* each file loaded is the pattern with its face's name, whole */
+		const char *at = strstr(pattern, "{face}");
+		for (int f = 0; f < 6; f++) {
+			const cJSON *path = cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(list, f), "path");
+			size_t pre = (size_t)(at - pattern);
+			TB__FUZZ_CHECK(cJSON_IsString(path) && strncmp(path->valuestring, pattern, pre) == 0 &&
+					       strncmp(path->valuestring + pre, faces[f], 4) == 0 &&
+					       strcmp(path->valuestring + pre + 4, at + 6) == 0,
+				       "each face loaded is the pattern's file");
+		}
 		int n = env.needs.cube_size;
 		TB__FUZZ_CHECK(n >= 1 && n <= 2048, "a face size within the limit");
 		TB__FUZZ_CHECK(!tb_param_is(&p, "pot", "require") || (n & (n - 1)) == 0, "pot=require holds");

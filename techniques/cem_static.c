@@ -150,7 +150,13 @@ static tb_result user_faces(state *s, const char *pattern, bool require_pot, tb_
 	char first[TB_PATH_LEN] = "";
 	for (int f = 0; f < 6; f++) {
 		char path[TB_PATH_LEN];
-		snprintf(path, sizeof path, "%.*s%s%s", (int)(at - pattern), pattern, face_names[f], at + 6);
+		int len = snprintf(path, sizeof path, "%.*s%s%s", (int)(at - pattern), pattern, face_names[f], at + 6);
+		if (len < 0 || (size_t)len >= sizeof path) { /* refused rather than cut: a cut path is another file */
+			snprintf(env->reason, sizeof env->reason,
+				 "cem_static: --cube-faces '%.200s...' makes a path longer than %d characters", pattern,
+				 TB_PATH_LEN - 1);
+			return TB_BAD_INPUT;
+		}
 		tb_input in;
 		tb_result r = tb_input_load_as(path, require_pot, &in, list, NULL, env->reason, sizeof env->reason);
 		if (r != TB_OK)
