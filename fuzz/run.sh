@@ -44,7 +44,7 @@ for t in "$@"; do
 		> "$log" 2>&1 || true
 	execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
 	rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
-	last=$(grep -E '^#[0-9]+.*cov: ' "$log" | tail -1 || true)
+	last=$(grep -aE '^#[0-9]+.*cov: ' "$log" | tail -1 || true)
 	cov=$(echo "$last" | sed -n 's/.* cov: \([0-9]*\).*/\1/p')
 	ft=$(echo "$last" | sed -n 's/.* ft: \([0-9]*\).*/\1/p')
 	corp=$(ls "$FB/corpus/$t" | wc -l)
