@@ -47,18 +47,21 @@ for t in "$@"; do
 	last=$(grep -aE '^#[0-9]+.*cov: ' "$log" | tail -1 || true)
 	cov=$(echo "$last" | sed -n 's/.* cov: \([0-9]*\).*/\1/p')
 	ft=$(echo "$last" | sed -n 's/.* ft: \([0-9]*\).*/\1/p')
-	corp=$(ls "$FB/corpus/$t" | wc -l)
+	corp=$(echo "$last" | sed -n 's/.* corp: \([0-9]*\)\/.*/\1/p')
+	files=$(ls "$FB/corpus/$t" | wc -l)
 	crashes=$(($(ls "$FB/crashes/$t" | wc -l) - before))
 	if [ "$crashes" -gt 0 ]; then
 		status=1
 	fi
-	row=$(printf '%-11s %12s %8s %6s %7s %7s %8s' "$t" "${execs:-?}" "${rate:-?}" "${cov:-?}" "${ft:-?}" \
-		"$corp" "$crashes")
+	row=$(printf '%-11s %12s %8s %6s %7s %7s %7s %8s' "$t" "${execs:-?}" "${rate:-?}" "${cov:-?}" "${ft:-?}" \
+		"${corp:-?}" "$files" "$crashes")
 	rows="$rows$row
 "
 	echo "$row   ($log)"
 done
-printf '\n%-11s %12s %8s %6s %7s %7s %8s\n' target executions exec/s cov ft corpus crashes
+# corpus: libFuzzer's own count at the end; files: the corpus folder's,
+# every input it ever kept (earlier runs' too)
+printf '\n%-11s %12s %8s %6s %7s %7s %7s %8s\n' target executions exec/s cov ft corpus files crashes
 printf '%s' "$rows"
 if [ "$status" -ne 0 ]; then
 	echo "crash inputs are in $FB/crashes/ (reproduce with $FB/fuzz/fuzz_TARGET FILE)"
