@@ -37,9 +37,10 @@ void tb__fuzz_write(const char *path, const void *data, size_t size);
  * would for a C string from a file or the command line). */
 char *tb__fuzz_text(const uint8_t *data, size_t size);
 /* Sends the library's stdout to /dev/null, once: the report and compare
- * tables would otherwise flood libFuzzer's log (stderr is kept for
- * sanitizer reports; libFuzzer's -close_fd_mask=2 hides texbench's own
- * messages there). */
+ * tables would otherwise flood the replay tests' output (fuzz/run.sh's
+ * -close_fd_mask=3 drops texbench's stdout and stderr in the fuzzer, and
+ * with them a broken invariant's message: run the target on the crash
+ * input alone to read it; sanitizer reports still come through). */
 void tb__fuzz_quiet_stdout(void);
 
 /* An invariant of the code under test: a broken one aborts with the
