@@ -488,10 +488,13 @@ static bool time_test(row *r, const tb__compare_options *o)
 	return true;
 }
 
-/* Unstable: half or more of a side's timed rounds (one round: that one). */
+/* Unstable: more than half of a side's timed rounds (one round: that
+ * one). With several rounds the bootstrap resamples them, so the spread
+ * an unstable round adds is in the interval already; only a side most of
+ * whose rounds disagreed within themselves has no number to give. */
 static bool unstable(const side_case *c)
 {
-	return c->timed > 0 && 2 * c->unstable >= c->timed;
+	return c->timed > 0 && 2 * c->unstable > c->timed;
 }
 
 static void unstable_why(const side_case *c, const char *label, char *out, size_t len)

@@ -8,7 +8,7 @@
 #   (5.6% more pixels; about 5% more time on the two cases below);
 # - A against A: both sides the same.
 # Each try is one `texbench ab` of ROUNDS rounds (default 3; up to
-# MAX_ROUNDS, default 6, while the time is unknown) of CASES (default the
+# MAX_ROUNDS, default 8, while the time is unknown) of CASES (default the
 # trilinear floor on gl), --time-cap 0.3, --no-quality, every run under
 # PREFIX (default 'taskset -c 1': pinned, see the README's "How timing
 # works"), with the default threshold (3%). Printed: per set-up and case
@@ -24,7 +24,7 @@ set -eu
 tb=${1:-build/texbench}
 tries=${TRIES:-20}
 rounds=${ROUNDS:-3}
-max_rounds=${MAX_ROUNDS:-6}
+max_rounds=${MAX_ROUNDS:-8}
 cases=${CASES:-filters.min_linear_mipmap_linear.mag_linear.repeat.pot} # --case globs, space-separated
 prefix=${PREFIX-taskset -c 1}
 slow=${SLOW:---size 263x263}
