@@ -361,14 +361,41 @@ static void join_words(const char **w, int count, int from, int to, char *out, s
 		snprintf(out + used, len - used, " ...");
 }
 
-/* The two runs' command lines where they differ: the words between their
- * common beginning and their common end. */
-static void command_diff(diffs *d, const cJSON *ea, const cJSON *eb)
+/* The suite a results file records ("default of 24 cases, hash ..."),
+ * else the one its command line named. */
+static void suite_text(const cJSON *doc, const char *named, char *out, size_t len)
 {
+	const cJSON *s = tb__obj(doc, "suite");
+	if (s)
+		snprintf(out, len, "%.20s of %d cases (hash %.20s)", tb__str(s, "name"), (int)tb__num(s, "case_count", -1),
+			 tb__str(s, "hash"));
+	else
+		snprintf(out, len, "%.60s", named);
+}
+
+static void shard_text(const cJSON *doc, char *out, size_t len)
+{
+	const cJSON *s = tb__obj(doc, "shard");
+	if (s)
+		snprintf(out, len, "%d/%d", (int)tb__num(s, "index", 0), (int)tb__num(s, "count", 0));
+	else
+		snprintf(out, len, "none (every case)");
+}
+
+/* The suites, the shards and the two runs' command lines where they
+ * differ: the words between their common beginning and their common end. */
+static void command_diff(diffs *d, const cJSON *da, const cJSON *db)
+{
+	const cJSON *ea = tb__obj(da, "environment"), *eb = tb__obj(db, "environment");
 	const char *wa[MAX_WORDS], *wb[MAX_WORDS];
 	char sa[64], sb[64], ta[160], tb[160];
 	int na = command_words(ea, wa, sa, sizeof sa), nb = command_words(eb, wb, sb, sizeof sb);
-	add_diff(d, "suite (runs of different suites)", sa, sb);
+	suite_text(da, sa, ta, sizeof ta);
+	suite_text(db, sb, tb, sizeof tb);
+	add_diff(d, "suite (runs of different suites)", ta, tb);
+	shard_text(da, ta, sizeof ta);
+	shard_text(db, tb, sizeof tb);
+	add_diff(d, "shard", ta, tb);
 	int head = 0, tail = 0;
 	while (head < na && head < nb && strcmp(wa[head], wb[head]) == 0)
 		head++;
@@ -394,7 +421,7 @@ static void environment_diffs(diffs *d, const side *base, const side *new_)
 	snprintf(vb, sizeof vb, "%gx%g", tb__num(tb__obj(eb, "size"), "width", 0),
 		 tb__num(tb__obj(eb, "size"), "height", 0));
 	add_diff(d, "size (runs of different sizes)", va, vb);
-	command_diff(d, ea, eb);
+	command_diff(d, da, db);
 	diff_member(d, "LP_NUM_THREADS", ea, eb, "LP_NUM_THREADS");
 	/* every driver variable either run set */
 	const cJSON *va_vars = tb__obj(ea, "driver_variables"), *vb_vars = tb__obj(eb, "driver_variables");

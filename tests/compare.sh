@@ -162,12 +162,15 @@ t.check(p.returncode == 1, "FLIP +0.005 with --flip-threshold 0.001: worse (exit
 def env(doc):
     doc["cases"].pop(1)
     doc["environment"]["LP_NUM_THREADS"] = "1"
+    doc["environment"]["size"]["width"] = 263
+    doc["suite"] = {"name": "full", "case_count": 816, "hash": "0123456789abcdef"}
 p = compare(base_path, variant("env", env))
 lines = p.stdout.splitlines()
-envl = [i for i, l in enumerate(lines) if "LP_NUM_THREADS" in l]
+envl = [i for i, l in enumerate(lines) if "LP_NUM_THREADS" in l or l.split()[:1] in (["suite"], ["size"])]
 conf = [i for i, l in enumerate(lines) if l.startswith("conformance")]
-t.check(p.returncode == 0 and envl and conf and envl[0] < conf[0] and "case set" in p.stdout,
-        "LP_NUM_THREADS and the case set differ: said before the conformance (exit %d)" % p.returncode)
+t.check(p.returncode == 0 and len(envl) == 3 and conf and envl[-1] < conf[0] and "case set" in p.stdout
+        and "full of 816 cases" in p.stdout and "263x256" in p.stdout,
+        "LP_NUM_THREADS, size, suite and the case set differ: said before the conformance (exit %d)" % p.returncode)
 t.check(any(l.split()[:2] == ["only", "BASE"] and closeup in l for l in lines), "the missing case is listed")
 
 # results that cannot be read: exit 2 naming the file and what was expected
