@@ -2,11 +2,13 @@
  * the Mann-Whitney U test on scipy's documented example and on a
  * hand-ranked sample with ties, Holm-Bonferroni on Wikipedia's example,
  * the median by selection against sorting, and the bootstrap interval's
- * exact cases, determinism, coverage on simulated data and its widening
- * by groups; the verdict's rules one by one.
+ * exact cases, determinism, coverage on simulated data, its widening by
+ * groups and its equality with a plain resample-and-take-the-median
+ * bootstrap; the verdict's rules one by one.
  */
 #include "check.h"
 #include "bench/run/significance.h"
+#include "bench/run/stats.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -213,6 +215,56 @@ static void test_groups(void)
 	CHECK(grouped.lo < 1 && grouped.hi > 1, "the grouped interval holds 1: [%.4f, %.4f]", grouped.lo, grouped.hi);
 }
 
+/* The bootstrap done plainly: each resample copied out and its median
+ * taken by tb_median_inplace, drawing from the same generator in the same
+ * order (per set: a group, then its samples). It must give the very same
+ * interval as the counting the module does. */
+static double plain_resample_median(const tb_sample_set *s, tb_rng *r, double *buf)
+{
+	int len = 0;
+	if (s->group_count <= 1) {
+		for (int i = 0; i < s->n; i++)
+			buf[len++] = s->x[tb_rng_below(r, s->n)];
+	} else {
+		for (int g = 0; g < s->group_count; g++) {
+			int pick = tb_rng_below(r, s->group_count), start = 0;
+			for (int i = 0; i < pick; i++)
+				start += s->group_sizes[i];
+			for (int i = 0; i < s->group_sizes[pick]; i++)
+				buf[len++] = s->x[start + tb_rng_below(r, s->group_sizes[pick])];
+		}
+	}
+	return tb_median_inplace(buf, len);
+}
+
+static void test_plain_bootstrap(void)
+{
+	check_section = "bootstrap against a plain one";
+	double a[90], b[70], buf[400], ratios[500];
+	int ga[] = { 30, 20, 40 }, gb[] = { 10, 25, 35 };
+	tb_rng r = { 77 };
+	for (int i = 0; i < 90; i++)
+		a[i] = (double)(1 + tb_rng_below(&r, 40)) / 64; /* ties, as batched frame times have */
+	for (int i = 0; i < 70; i++)
+		b[i] = (double)(3 + tb_rng_below(&r, 40)) / 64;
+	for (int grouped = 0; grouped < 2; grouped++) {
+		tb_sample_set sa = { a, 90, grouped ? ga : NULL, grouped ? 3 : 0 };
+		tb_sample_set sb = { b, 70, grouped ? gb : NULL, grouped ? 3 : 0 };
+		tb_ratio_ci ci;
+		if (!CHECK(tb_bootstrap_median_ratio(&sa, &sb, 500, 0.9, 31, &ci), "computes (grouped %d)", grouped))
+			continue;
+		tb_rng p = { 31 };
+		for (int i = 0; i < 500; i++) {
+			double ra = plain_resample_median(&sa, &p, buf);
+			ratios[i] = plain_resample_median(&sb, &p, buf) / ra;
+		}
+		qsort(ratios, 500, sizeof *ratios, cmp_double);
+		double lo = tb_quantile_sorted(ratios, 500, 0.05), hi = tb_quantile_sorted(ratios, 500, 0.95);
+		CHECK(ci.lo == lo && ci.hi == hi, "grouped %d: [%.17g, %.17g], the plain way [%.17g, %.17g]", grouped, ci.lo,
+		      ci.hi, lo, hi);
+	}
+}
+
 static void test_verdict(void)
 {
 	check_section = "verdict";
@@ -249,6 +301,7 @@ int main(void)
 	test_bootstrap();
 	test_coverage();
 	test_groups();
+	test_plain_bootstrap();
 	test_verdict();
 	return check_summary();
 }

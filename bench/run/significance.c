@@ -4,9 +4,9 @@
  *
  * The bootstrap is the percentile method (Efron and Tibshirani 1993, ch.
  * 13): cheap, and for a ratio of medians of a few hundred frame times as
- * good as the refinements. A resample's median is found by selection
- * (Hoare's quickselect), O(n), so 2000 resamples of a full suite's
- * hundreds of cases take seconds, not minutes.
+ * good as the refinements. A resample is kept as a count per rank of the
+ * sorted set and its median read off the counts, O(n) without comparisons,
+ * so 2000 resamples of a full suite's hundreds of cases take seconds.
  */
 #include "bench/run/significance.h"
 
@@ -26,13 +26,17 @@ uint64_t tb_rng_next(tb_rng *r)
 
 int tb_rng_below(tb_rng *r, int n)
 {
-	/* rejection of the top partial range: every value equally likely */
-	uint64_t limit = UINT64_MAX - UINT64_MAX % (uint64_t)n;
-	uint64_t v;
-	do
-		v = tb_rng_next(r);
-	while (v >= limit);
-	return (int)(v % (uint64_t)n);
+	/* Lemire's multiply-and-shift (2019) on 32 random bits, rejecting the
+	 * few products that would make some values likelier: unbiased, and no
+	 * division in the common case (the bootstrap draws millions). */
+	uint32_t range = (uint32_t)n;
+	uint64_t m = (tb_rng_next(r) >> 32) * (uint64_t)range;
+	if ((uint32_t)m < range) {
+		uint32_t floor = (uint32_t)-range % range;
+		while ((uint32_t)m < floor)
+			m = (tb_rng_next(r) >> 32) * (uint64_t)range;
+	}
+	return (int)(m >> 32);
 }
 
 /* Moves the k-th smallest of x[0..n-1] to x[k], smaller ones before it. */
@@ -77,37 +81,19 @@ double tb_median_inplace(double *x, int n)
 	return (lower + upper) / 2;
 }
 
-/* One resample of s into buf (room for resample_room(s)); its size. */
-static int resample(const tb_sample_set *s, tb_rng *r, double *buf)
-{
-	if (s->group_count <= 1) {
-		for (int i = 0; i < s->n; i++)
-			buf[i] = s->x[tb_rng_below(r, s->n)];
-		return s->n;
-	}
-	int len = 0;
-	for (int g = 0; g < s->group_count; g++) {
-		int pick = tb_rng_below(r, s->group_count), start = 0;
-		for (int i = 0; i < pick; i++)
-			start += s->group_sizes[i];
-		int size = s->group_sizes[pick];
-		for (int i = 0; i < size; i++)
-			buf[len++] = s->x[start + tb_rng_below(r, size)];
-	}
-	return len;
-}
+/* A value with an integer beside it (its set, its index), sorted by value,
+ * then by the integer. */
+typedef struct keyed {
+	double v;
+	int tag;
+} keyed;
 
-/* The most samples one resample of s can hold: every group drawn as the
- * largest. */
-static int resample_room(const tb_sample_set *s)
+static int cmp_keyed(const void *pa, const void *pb)
 {
-	if (s->group_count <= 1)
-		return s->n;
-	int largest = 0;
-	for (int g = 0; g < s->group_count; g++)
-		if (s->group_sizes[g] > largest)
-			largest = s->group_sizes[g];
-	return largest * s->group_count;
+	const keyed *a = pa, *b = pb;
+	if (a->v != b->v)
+		return a->v < b->v ? -1 : 1;
+	return (a->tag > b->tag) - (a->tag < b->tag);
 }
 
 static bool groups_valid(const tb_sample_set *s)
@@ -123,30 +109,110 @@ static bool groups_valid(const tb_sample_set *s)
 	return sum == s->n;
 }
 
+/* A set ready to resample: its values sorted, each sample's rank among
+ * them and where each group starts. A resample is a count per rank, so its
+ * median is read off the counts in one pass: no copy, no selection. */
+typedef struct prepared {
+	const tb_sample_set *s;
+	double *sorted;
+	int *rank;   /* rank[i]: sample i's place in sorted */
+	int *starts; /* group g's first sample */
+	int *counts; /* per rank: how often a resample drew it */
+} prepared;
+
+static void prepared_free(prepared *p)
+{
+	free(p->sorted);
+	free(p->rank);
+	free(p->starts);
+	free(p->counts);
+}
+
+static bool prepare(prepared *p, const tb_sample_set *s)
+{
+	int n = s->n, groups = s->group_count > 1 ? s->group_count : 1;
+	*p = (prepared){ .s = s,
+			 .sorted = malloc(sizeof *p->sorted * (size_t)n),
+			 .rank = malloc(sizeof *p->rank * (size_t)n),
+			 .starts = malloc(sizeof *p->starts * (size_t)groups),
+			 .counts = malloc(sizeof *p->counts * (size_t)n) };
+	keyed *order = malloc(sizeof *order * (size_t)n);
+	if (!p->sorted || !p->rank || !p->starts || !p->counts || !order) {
+		free(order);
+		prepared_free(p);
+		return false;
+	}
+	for (int i = 0; i < n; i++)
+		order[i] = (keyed){ s->x[i], i };
+	qsort(order, (size_t)n, sizeof *order, cmp_keyed);
+	for (int i = 0; i < n; i++) {
+		p->sorted[i] = order[i].v;
+		p->rank[order[i].tag] = i;
+	}
+	free(order);
+	p->starts[0] = 0;
+	for (int g = 1; g < groups; g++)
+		p->starts[g] = p->starts[g - 1] + s->group_sizes[g - 1];
+	return true;
+}
+
+/* The median of one resample of p: n draws with replacement, or as many
+ * groups drawn with replacement and each drawn group's size of its
+ * samples. */
+static double resample_median(prepared *p, tb_rng *r)
+{
+	const tb_sample_set *s = p->s;
+	memset(p->counts, 0, sizeof *p->counts * (size_t)s->n);
+	int len = 0;
+	if (s->group_count <= 1) {
+		for (int i = 0; i < s->n; i++)
+			p->counts[p->rank[tb_rng_below(r, s->n)]]++;
+		len = s->n;
+	} else {
+		for (int g = 0; g < s->group_count; g++) {
+			int pick = tb_rng_below(r, s->group_count), size = s->group_sizes[pick];
+			for (int i = 0; i < size; i++)
+				p->counts[p->rank[p->starts[pick] + tb_rng_below(r, size)]]++;
+			len += size;
+		}
+	}
+	/* the values at places (len - 1) / 2 and len / 2 of the sorted resample */
+	int lower = (len - 1) / 2, upper = len / 2, seen = 0;
+	double lo = 0;
+	for (int i = 0; i < s->n; i++) {
+		int before = seen;
+		seen += p->counts[i];
+		if (before <= lower && lower < seen)
+			lo = p->sorted[i];
+		if (upper < seen)
+			return (lo + p->sorted[i]) / 2;
+	}
+	return lo; /* not reached: upper < len */
+}
+
 bool tb_bootstrap_median_ratio(const tb_sample_set *a, const tb_sample_set *b, int resamples, double level,
 			       uint64_t seed, tb_ratio_ci *out)
 {
 	if (a->n < 1 || b->n < 1 || resamples < 1 || !groups_valid(a) || !groups_valid(b) || !(level > 0 && level < 1))
 		return false;
-	int room_a = resample_room(a), room_b = resample_room(b);
-	double *buf = malloc(sizeof *buf * (size_t)(room_a > room_b ? room_a : room_b));
+	prepared pa, pb;
+	if (!prepare(&pa, a))
+		return false;
+	if (!prepare(&pb, b)) {
+		prepared_free(&pa);
+		return false;
+	}
 	double *ratios = malloc(sizeof *ratios * (size_t)resamples);
-	bool ok = buf && ratios;
-	if (!ok)
-		goto out_free;
-	memcpy(buf, a->x, sizeof *buf * (size_t)a->n);
-	double ma = tb_median_inplace(buf, a->n);
-	memcpy(buf, b->x, sizeof *buf * (size_t)b->n);
-	double mb = tb_median_inplace(buf, b->n);
-	ok = ma > 0 && mb > 0;
+	/* the medians of the sets as given (the mean of the middle two when even) */
+	double ma = (pa.sorted[(a->n - 1) / 2] + pa.sorted[a->n / 2]) / 2;
+	double mb = (pb.sorted[(b->n - 1) / 2] + pb.sorted[b->n / 2]) / 2;
+	bool ok = ratios && ma > 0 && mb > 0;
 	if (!ok)
 		goto out_free;
 	tb_rng r = { seed };
 	for (int i = 0; i < resamples; i++) {
-		int n = resample(a, &r, buf);
-		double ra = tb_median_inplace(buf, n);
-		n = resample(b, &r, buf);
-		double rb = tb_median_inplace(buf, n);
+		double ra = resample_median(&pa, &r);
+		double rb = resample_median(&pb, &r);
 		ratios[i] = ra > 0 ? rb / ra : INFINITY;
 	}
 	tb_sort_doubles(ratios, resamples);
@@ -155,24 +221,10 @@ bool tb_bootstrap_median_ratio(const tb_sample_set *a, const tb_sample_set *b, i
 			      .hi = tb_quantile_sorted(ratios, resamples, 1 - (1 - level) / 2),
 			      .resamples = resamples };
 out_free:
-	free(buf);
 	free(ratios);
+	prepared_free(&pa);
+	prepared_free(&pb);
 	return ok;
-}
-
-/* A value with an integer beside it (its set, its index), sorted by value,
- * then by the integer. */
-typedef struct keyed {
-	double v;
-	int tag;
-} keyed;
-
-static int cmp_keyed(const void *pa, const void *pb)
-{
-	const keyed *a = pa, *b = pb;
-	if (a->v != b->v)
-		return a->v < b->v ? -1 : 1;
-	return (a->tag > b->tag) - (a->tag < b->tag);
 }
 
 bool tb_mann_whitney_u(const double *a, int na, const double *b, int nb, tb_mann_whitney *out)
