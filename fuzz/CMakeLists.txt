@@ -21,6 +21,9 @@ add_custom_command(
   DEPENDS ${TB_ASSET_DIR}/.stamp ${CMAKE_CURRENT_SOURCE_DIR}/mkseeds.sh
   COMMENT "Writing the fuzz seed corpora into ${TB_FUZZ_SEEDS}")
 add_custom_target(tb_fuzz_seeds DEPENDS ${TB_FUZZ_SEEDS}/.stamp)
+# the assets are another folder's custom output: a file dependency alone has
+# no rule here, so the assets' target must be built first (a fresh -j build)
+add_dependencies(tb_fuzz_seeds tb_assets)
 
 foreach(t ${TB_FUZZ_TARGETS})
   if(TB_FUZZ)
