@@ -159,6 +159,7 @@ cJSON *tb_json_case(const tb_case_result *r)
 	if (r->metrics && r->metrics->child)
 		cJSON_AddItemToObject(o, "metrics", cJSON_Duplicate(r->metrics, true));
 	cJSON_AddNumberToObject(o, "ref_ms", r->ref_ms);
+	cJSON_AddNumberToObject(o, "case_ms", r->case_ms);
 	cJSON_AddNumberToObject(o, "verify_ms", r->verify_ms);
 	return o;
 }
