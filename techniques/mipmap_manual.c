@@ -158,8 +158,16 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 		say(env->reason, sizeof env->reason, "mipmap_manual: out of memory");
 		return TB_ERROR;
 	}
-	say(s->base_path, sizeof s->base_path, "%s",
-		 env->mip_base_path && *env->mip_base_path ? env->mip_base_path : TB_ASSET_DIR "/mip/brick.tga");
+	const char *base = env->mip_base_path && *env->mip_base_path ? env->mip_base_path : TB_ASSET_DIR "/mip/brick.tga";
+	/* room for the level number too: a path cut short would name another file */
+	if (strlen(base) + 3 > sizeof s->base_path) {
+		say(env->reason, sizeof env->reason,
+		    "mipmap_manual: --mip-base '%.200s...' is %zu characters long (expected at most %zu)", base,
+		    strlen(base), sizeof s->base_path - 3);
+		release(s);
+		return TB_BAD_INPUT;
+	}
+	say(s->base_path, sizeof s->base_path, "%s", base);
 	s->replace = (int)tb_param_num(p, "replace_level");
 	tb_input in;
 	/* pot is allow|require: 1 refuses a base whose sides are not powers of two */

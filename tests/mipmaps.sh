@@ -6,7 +6,8 @@
 # (mipmap_manual replace_level=2, the null backend's picking generator
 # TB_NULL_MIPGEN=pick) while the null backend's box generator PASSes; the
 # missing-level and wrong-size sets fall back to automatic mipmaps with the
-# reason recorded; an unloadable base FAILs with a message naming the file.
+# reason recorded; an unloadable base FAILs with a message naming the file,
+# and so does a base path too long to name its levels.
 set -u
 tb=$1
 out=$2
@@ -92,5 +93,10 @@ check "an unloadable base FAILs, the message naming the file" json "$out/badbase
 run nobase --backend gl --mip-base "$out/no_such_base.tga" mipmap_manual:levels=0
 check "a missing base FAILs, the message naming the file" json "$out/nobase/results.json" \
 	"cs[0]['status']=='FAIL' and 'no_such_base.tga' in cs[0]['reason'] and 'not found' in cs[0]['reason']"
+# a base path too long for a level's path: refused, not cut to another file's name
+long=$(printf '%01100d' 0)
+run longbase --backend null --mip-base "$out/$long.tga" mipmap_manual:levels=0
+check "a base path too long FAILs, saying so" json "$out/longbase/results.json" \
+	"cs[0]['status']=='FAIL' and 'characters long (expected at most 1021)' in cs[0]['reason']"
 
 finish
