@@ -24,7 +24,6 @@
 
 #define REF_SIDE 16
 
-static const char *const faces[6] = { "posx", "negx", "posy", "negy", "posz", "negz" };
 
 static void write_face(const char *set, int f, int w, int h)
 {
@@ -37,7 +36,7 @@ static void write_face(const char *set, int f, int w, int h)
 		px[i * 4 + 3] = 255;
 	}
 	char name[64], path[TB__FUZZ_PATH], err[TB_ERR_LEN];
-	snprintf(name, sizeof name, "%s_%s.png", set, faces[f]);
+	snprintf(name, sizeof name, "%s_%s.png", set, tb_cube_face_names[f]);
 	tb__fuzz_path(path, sizeof path, name);
 	TB__FUZZ_CHECK(tb_image_write_png(path, w, h, px, false, err, sizeof err), err);
 	free(px);
@@ -107,7 +106,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 			const cJSON *path = cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(list, f), "path");
 			size_t pre = (size_t)(at - pattern);
 			TB__FUZZ_CHECK(cJSON_IsString(path) && strncmp(path->valuestring, pattern, pre) == 0 &&
-					       strncmp(path->valuestring + pre, faces[f], 4) == 0 &&
+					       strncmp(path->valuestring + pre, tb_cube_face_names[f], 4) == 0 &&
 					       strcmp(path->valuestring + pre + 4, at + 6) == 0,
 				       "each face loaded is the pattern's file");
 		}

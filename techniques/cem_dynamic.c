@@ -105,7 +105,6 @@ static const char *const full[] = {
 	NULL,
 };
 
-static const char *const face_names[6] = { "posx", "negx", "posy", "negy", "posz", "negz" };
 
 typedef struct state {
 	tb_reflector_scene sc;
@@ -434,12 +433,12 @@ static tb_result image(void *sp, tb_device *dev, int index, tb_case_image *out, 
 {
 	state *s = sp;
 	(void)dev;
-	snprintf(out->name, sizeof out->name, "face_%s", face_names[index]);
+	snprintf(out->name, sizeof out->name, "face_%s", tb_cube_face_names[index]);
 	out->width = out->height = s->n;
 	size_t bytes = (size_t)s->n * (size_t)s->n * 4;
 	if (!s->have_device || !(out->rendered = malloc(bytes)) ||
 	    !(out->ref = ref_face(s, index, s->shown[index]))) {
-		snprintf(env->reason, sizeof env->reason, "cem_dynamic: face %s: %s", face_names[index],
+		snprintf(env->reason, sizeof env->reason, "cem_dynamic: face %s: %s", tb_cube_face_names[index],
 			 s->have_device ? "out of memory, or the reference rejected it" : "not read back");
 		return TB_ERROR;
 	}
@@ -460,10 +459,10 @@ static tb_status validate(void *sp, tb_device *dev, tb_case_env *env)
 	for (int f = 0; f < 6; f++) {
 		char why[TB_ERR_LEN] = "";
 		tb_status st = tb_mip_check_generated(s->dev_faces[f], s->dev_faces[f][0], NULL, s->n, s->n, s->levels,
-						      cJSON_AddObjectToObject(chains, face_names[f]), why, sizeof why);
+						      cJSON_AddObjectToObject(chains, tb_cube_face_names[f]), why, sizeof why);
 		if (tb_status_rank(st) > tb_status_rank(worst)) {
 			worst = st;
-			snprintf(env->reason, sizeof env->reason, "face %s's mipmaps: %.400s", face_names[f], why);
+			snprintf(env->reason, sizeof env->reason, "face %s's mipmaps: %.400s", tb_cube_face_names[f], why);
 		}
 	}
 	return worst;

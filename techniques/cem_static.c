@@ -89,7 +89,6 @@ static const char *const full[] = {
 
 #define MAX_FACE 2048
 
-static const char *const face_names[6] = { "posx", "negx", "posy", "negy", "posz", "negz" };
 
 typedef struct state {
 	tb_reflector_scene sc;     /* the reflector, camera, base texture */
@@ -150,7 +149,7 @@ static tb_result user_faces(state *s, const char *pattern, bool require_pot, tb_
 	char first[TB_PATH_LEN] = "";
 	for (int f = 0; f < 6; f++) {
 		char path[TB_PATH_LEN];
-		int len = snprintf(path, sizeof path, "%.*s%s%s", (int)(at - pattern), pattern, face_names[f], at + 6);
+		int len = snprintf(path, sizeof path, "%.*s%s%s", (int)(at - pattern), pattern, tb_cube_face_names[f], at + 6);
 		if (len < 0 || (size_t)len >= sizeof path) { /* refused rather than cut: a cut path is another file */
 			snprintf(env->reason, sizeof env->reason,
 				 "cem_static: --cube-faces '%.200s...' makes a path longer than %d characters", pattern,
@@ -169,11 +168,11 @@ static tb_result user_faces(state *s, const char *pattern, bool require_pot, tb_
 			if (f > 0 && in.width == in.height && in.width != s->n)
 				snprintf(env->reason, sizeof env->reason,
 					 "cem_static: face %s '%.200s' is %dx%d, the first face '%.200s' is %dx%d (all six "
-					 "must be the same square size)", face_names[f], path, in.width, in.height, first, s->n,
+					 "must be the same square size)", tb_cube_face_names[f], path, in.width, in.height, first, s->n,
 					 s->n);
 			else
 				snprintf(env->reason, sizeof env->reason, "cem_static: face %s '%.300s' (%dx%d) %s",
-					 face_names[f], path, in.width, in.height, bad);
+					 tb_cube_face_names[f], path, in.width, in.height, bad);
 			tb_input_free(&in);
 			return TB_BAD_INPUT;
 		}

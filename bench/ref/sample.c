@@ -312,6 +312,8 @@ static void face_dir(int face, float sc, float tc, float r[3])
 	}
 }
 
+const char *const tb_cube_face_names[6] = { "posx", "negx", "posy", "negy", "posz", "negz" };
+
 void tb_ref_cube_face_dir(int face, float s, float t, float dir[3])
 {
 	if (face < 0 || face > 5) {

@@ -89,6 +89,10 @@ int tb_ref_cube_face(const float r[3], float *s, float *t);
  * of range gives (0, 0, 0). */
 void tb_ref_cube_face_dir(int face, float s, float t, float dir[3]);
 
+/* The faces' names in that order (+X, -X, +Y, -Y, +Z, -Z), as file names
+ * and results say them: posx, negx, posy, negy, posz, negz. */
+extern const char *const tb_cube_face_names[6];
+
 /* Cube texel fetch with seamless edges: i,j may be -1 or size (one texel
  * past the edge); they are taken from the neighbouring face. At a corner the
  * missing texel is the average of its three neighbours. */

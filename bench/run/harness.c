@@ -1410,18 +1410,24 @@ static bool matches_any(const char *globs, const char *name)
 	return false;
 }
 
+/* How many cases of the list match one of "GLOB|GLOB...". */
+static int count_matching(const tb_case_list *list, const char *globs)
+{
+	int n = 0;
+	for (int i = 0; i < list->count; i++)
+		n += matches_any(globs, list->items[i].name);
+	return n;
+}
+
 /* A backend given as NAME=GLOBS (--backend gl:compat=*.fixed) runs the
  * cases of the list that match: they are copied into own (which
- * backend_lists sized for the largest such list) for that backend's turn. */
+ * backend_lists sized for the whole list) for that backend's turn. */
 static const tb_case_list *backend_cases(const tb_case_list *list, const char *globs, tb_case_list *own)
 {
 	own->count = 0;
 	for (int i = 0; i < list->count; i++)
-		if (matches_any(globs, list->items[i].name)) {
-			if (own->items)
-				own->items[own->count] = list->items[i];
-			own->count++;
-		}
+		if (matches_any(globs, list->items[i].name))
+			own->items[own->count++] = list->items[i];
 	return own;
 }
 
@@ -1430,9 +1436,9 @@ static bool backend_lists(const tb_run_config *cfg, const tb_case_list *list, tb
 {
 	*total = 0;
 	for (int b = 0; b < cfg->backend_count; b++) {
-		tb_case_list count = { 0 }; /* no items: counts only */
-		*total += cfg->backend_cases[b] ? backend_cases(list, cfg->backend_cases[b], &count)->count : list->count;
-		if (cfg->backend_cases[b] && count.count == 0)
+		int n = cfg->backend_cases[b] ? count_matching(list, cfg->backend_cases[b]) : list->count;
+		*total += n;
+		if (cfg->backend_cases[b] && n == 0)
 			fprintf(stderr, "texbench: --backend %s=%s: no case of the run matches; %s runs none\n",
 				cfg->backends[b], cfg->backend_cases[b], cfg->backends[b]);
 	}
