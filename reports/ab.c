@@ -5,8 +5,10 @@
  *               [--rounds N] [--max-rounds M] [--prefix 'CMD...'] [--out DIR] [--threshold 3%]
  *               [--flip-threshold 0.01] [--json F] [--junit F] [run options and CASES...]
  *
- * Each round runs `BIN run COMMON SIDE --out DIR/a/ROUND --quiet` for A,
- * then the same for B, each in its own process (its output in
+ * Each round runs `BIN run COMMON SIDE --out DIR/a/ROUND --quiet` for A
+ * and the same for B, A first in odd rounds and B first in even ones (A B
+ * B A A B...: a drift that is linear in time falls equally on both sides,
+ * not always against the side that runs second), each in its own process (its output in
  * DIR/a/ROUND.log); COMMON is every argument ab does not take itself (the
  * cases, --backend, --time-cap...), SIDE the words of --a or --b after
  * their leading NAME=VALUE assignments, which are set in that side's
@@ -352,7 +354,8 @@ int tb_ab_main(int argc, char **argv)
 	int done = 0;
 	for (int r = 1; r <= max_rounds && !rc; r++) {
 		double t[2];
-		for (int s = 0; s < 2 && !rc; s++) {
+		for (int k = 0; k < 2 && !rc; k++) {
+			int s = r % 2 ? k : 1 - k; /* ABBA: B first in even rounds */
 			double t0 = now_s();
 			rc = run_round(&sides[s], r, &prefix, common, ncommon, out);
 			t[s] = now_s() - t0;
@@ -376,7 +379,7 @@ int tb_ab_main(int argc, char **argv)
 		}
 	}
 	if (!rc) {
-		fprintf(stdout, "texbench ab: %d rounds, A then B in each (A: %s%s%s; B: %s%s%s)\n\n", done,
+		fprintf(stdout, "texbench ab: %d rounds, A B B A... (A: %s%s%s; B: %s%s%s)\n\n", done,
 			sides[0].bin, sides[0].spec ? " " : "", sides[0].spec ? sides[0].spec : "", sides[1].bin,
 			sides[1].spec ? " " : "", sides[1].spec ? sides[1].spec : "");
 		rc = tb__compare_files(&o, sides[0].paths, done, sides[1].paths, done, NULL);

@@ -1,6 +1,7 @@
 #!/bin/sh
 # ab.sh TEXBENCH OUTDIR - `texbench ab` on one short case, 2 rounds: each
-# round runs A then B in its own process into OUTDIR/ab/{a,b}/ROUND, each
+# round runs A and B (A first in round 1, B first in round 2: ABBA) in its
+# own process into OUTDIR/ab/{a,b}/ROUND, each
 # side with its NAME=VALUE assignments in its environment and its own run
 # options; the comparison pools both rounds of each side and is written
 # to compare.json (and --junit). No verdict on time is asserted (that is
@@ -36,6 +37,8 @@ for side in "ab":
         check(os.path.isfile("%s/ab/%s/%d/results.json" % (out, side, r)) and
               os.path.isfile("%s/ab/%s/%d.log" % (out, side, r)), "round %d of %s: its results and its log" % (r, side))
 a2, b2 = load("ab/a/2/results.json"), load("ab/b/2/results.json")
+mt = lambda side, r: os.path.getmtime("%s/ab/%s/%d/results.json" % (out, side, r))
+check(mt("a", 1) < mt("b", 1) < mt("b", 2) < mt("a", 2), "the rounds run A B B A (results written in that order)")
 check(a2["environment"]["driver_variables"].get("TB_AB_SIDE") == "a" and len(a2["cases"][0]["timing"]["trials"]) == 3,
       "A: A's assignment in its environment, the default 3 trials")
 check(b2["environment"]["driver_variables"].get("TB_AB_SIDE") == "b" and len(b2["cases"][0]["timing"]["trials"]) == 2,
