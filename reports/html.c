@@ -33,7 +33,7 @@ static const char css[] =
 	"h1{margin:16px 0 4px}h2{border-bottom:2px solid #ccc;margin-top:32px}"
 	"table{border-collapse:collapse;margin:8px 0}td,th{border:1px solid #ddd;padding:2px 6px;text-align:left;"
 	"vertical-align:top}th{background:#f4f4f4}td.n{text-align:right}"
-	".muted{color:#777}.mono{font-family:ui-monospace,monospace;font-size:12px}"
+	".muted{color:#777}.ci{color:#555;font-style:italic}.mono{font-family:ui-monospace,monospace;font-size:12px}"
 	".s-PASS{background:#c8ebc8}.s-QUALITY_WARNING{background:#f7e69a}.s-FAIL{background:#f4a5a5}"
 	".s-NOT_SUPPORTED{background:#e2e2e2;color:#666}.s-INTERNAL_ERROR{background:#d7b8f0}"
 	".s-CRASH{background:#b22;color:#fff}.s-TIMEOUT{background:#f5b66b}"
@@ -77,6 +77,17 @@ static void tag(FILE *f, const char *t, const char *cls, const char *text)
 	fprintf(f, "</%s>", t);
 }
 
+/* One word for what the run's --expect and --flakes made of a case that
+ * has a tb__ci_note. */
+static const char *ci_word(const cJSON *c)
+{
+	if (tb__expected_failure(c))
+		return "expected";
+	if (cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(c, "flaky")))
+		return "flaky";
+	return strncmp(tb__str(c, "outcome"), "unexpected", 10) == 0 ? "unexpected" : "retried";
+}
+
 static void status_cell(FILE *f, const cJSON *c, bool figures)
 {
 	if (!c) {
@@ -84,14 +95,23 @@ static void status_cell(FILE *f, const cJSON *c, bool figures)
 		return;
 	}
 	const char *status = tb__status_name(c);
+	char note[512];
+	tb__ci_note(c, note, sizeof note);
 	fprintf(f, "<td class=\"st s-%s\" data-status=\"%s\" title=\"%s", status, status, status);
 	const char *reason = tb__str(c, "reason");
 	if (reason[0]) {
 		fputs(": ", f);
 		tb__markup_text(f, reason);
 	}
+	if (note[0]) {
+		fputs(" (", f);
+		tb__markup_text(f, note);
+		fputs(")", f);
+	}
 	fputs("\">", f);
 	tb__markup_text(f, status);
+	if (note[0]) /* the CI rules' word: the whole note is in the title */
+		fprintf(f, " <span class=\"ci\">%s</span>", ci_word(c));
 	double ms = tb__frame(c, "median"), flip = tb__quality(c, "flip_mean");
 	if (figures && ms >= 0)
 		fprintf(f, "<br>%.3f ms", ms);
@@ -174,7 +194,20 @@ static void summary(FILE *f, const tb__report *r)
 			fprintf(f, "<td class=\"n\">%d</td>", counts[s]);
 		fputs("</tr>\n", f);
 	}
-	fputs("</table>\n<div class=\"plots\">\n", f);
+	fputs("</table>\n", f);
+	for (int i = 0; i < r->file_count; i++) { /* the run's CI rules, when it had any */
+		char line[1024];
+		if (!tb__ci_summary(r->files[i].doc, line, sizeof line))
+			continue;
+		fputs("<p class=\"mono\">", f);
+		if (r->file_count > 1) {
+			tb__markup_text(f, r->files[i].label);
+			fputs(": ", f);
+		}
+		tb__markup_text(f, line);
+		fputs("</p>\n", f);
+	}
+	fputs("<div class=\"plots\">\n", f);
 	top_table(f, r, false, "Slowest cases");
 	top_table(f, r, true, "Lowest quality (highest mean FLIP against the ideal)");
 	fputs("</div></section>\n", f);
@@ -296,6 +329,9 @@ static void failures(FILE *f, const tb__report *r, tb__embedded *e)
 			fputs(" on ", f);
 			tb__markup_text(f, r->cols[col].label);
 			fputs("</h3>", f);
+			char note[512];
+			if (tb__ci_note(c, note, sizeof note)[0])
+				tag(f, "p", "ci", note);
 			tag(f, "p", NULL, tb__str(c, "reason"));
 			if (shown == MAX_IMAGE_CASES) {
 				fprintf(f, "<p class=\"muted\">images not embedded (the first %d cases have theirs)</p></div>\n",

@@ -21,21 +21,16 @@ static double case_seconds(const cJSON *c)
 	return ms / 1000;
 }
 
-static bool expected_failure(const cJSON *c)
-{
-	return tb_status_fails_run(tb__status(c)) && cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(c, "expected"));
-}
-
 /* <system-out> for a case that passes with something to say: a
  * QUALITY_WARNING's reason, an expected failure, a flaky case's attempts. */
 static void system_out(FILE *f, const cJSON *c)
 {
 	tb_status s = tb__status(c);
 	bool flaky = cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(c, "flaky"));
-	if (s != TB_STATUS_QUALITY_WARNING && !expected_failure(c) && !flaky)
+	if (s != TB_STATUS_QUALITY_WARNING && !tb__expected_failure(c) && !flaky)
 		return;
 	fputs("\n      <system-out>", f);
-	if (expected_failure(c)) {
+	if (tb__expected_failure(c)) {
 		const cJSON *rule = tb__obj(c, "expectation");
 		fprintf(f, "expected %s (", tb__str(rule, "status"));
 		tb__markup_text(f, tb__str(rule, "rule"));
@@ -65,7 +60,7 @@ bool tb__write_junit(FILE *f, const tb__report *r)
 			const cJSON *c = tb__cell(r, row, col);
 			if (!c)
 				continue;
-			tb_status s = expected_failure(c) ? TB_STATUS_PASS : tb__status(c);
+			tb_status s = tb__expected_failure(c) ? TB_STATUS_PASS : tb__status(c);
 			tests++;
 			failures += s == TB_STATUS_FAIL;
 			skipped += s == TB_STATUS_NOT_SUPPORTED;
@@ -81,7 +76,7 @@ bool tb__write_junit(FILE *f, const tb__report *r)
 			const cJSON *c = tb__cell(r, row, col);
 			if (!c)
 				continue;
-			tb_status s = expected_failure(c) ? TB_STATUS_PASS : tb__status(c);
+			tb_status s = tb__expected_failure(c) ? TB_STATUS_PASS : tb__status(c);
 			const char *reason = tb__str(c, "reason"), *status = tb__str(c, "status");
 			fputs("    <testcase classname=\"", f);
 			tb__markup_text(f, r->row_tech[row]);

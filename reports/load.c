@@ -54,6 +54,73 @@ double tb__quality(const cJSON *c, const char *figure)
 	return tb__num(q, figure, -1);
 }
 
+bool tb__expected_failure(const cJSON *c)
+{
+	return tb_status_fails_run(tb__status(c)) && cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(c, "expected"));
+}
+
+/* " A B C": the statuses of a case's attempts, appended at buf + *at. */
+static void attempts_text(const cJSON *c, char *buf, size_t len, size_t *at)
+{
+	const cJSON *a;
+	cJSON_ArrayForEach(a, cJSON_GetObjectItemCaseSensitive(c, "attempts"))
+	{
+		int n = *at < len ? snprintf(buf + *at, len - *at, " %s", tb__status_name(a)) : 0;
+		*at += n > 0 ? (size_t)n : 0;
+	}
+}
+
+const char *tb__ci_note(const cJSON *c, char *buf, size_t len)
+{
+	const cJSON *rule = tb__obj(c, "expectation");
+	const char *outcome = tb__str(c, "outcome"), *want = tb__str(rule, "status"), *where = tb__str(rule, "rule");
+	size_t at = 0;
+	int n = 0;
+	buf[0] = '\0';
+	if (tb__expected_failure(c))
+		n = snprintf(buf, len, "expected %s by %.200s", want, where);
+	else if (strcmp(outcome, "unexpected pass") == 0)
+		n = snprintf(buf, len, "unexpected pass: expected %s by %.200s", want, where);
+	else if (strncmp(outcome, "unexpected", 10) == 0 && rule)
+		n = snprintf(buf, len, "unexpected: expected %s by %.200s", want, where);
+	else if (strncmp(outcome, "unexpected", 10) == 0)
+		n = snprintf(buf, len, "unexpected: no rule expects it");
+	at = n > 0 ? (size_t)n : 0;
+	if (cJSON_IsArray(cJSON_GetObjectItemCaseSensitive(c, "attempts"))) {
+		bool flaky = cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(c, "flaky"));
+		n = at < len ? snprintf(buf + at, len - at, "%s%s:", at ? "; " : "",
+					flaky ? "flaky" : "failed every attempt")
+			     : 0;
+		at += n > 0 ? (size_t)n : 0;
+		attempts_text(c, buf, len, &at);
+	}
+	return buf;
+}
+
+const char *tb__ci_summary(const cJSON *doc, char *buf, size_t len)
+{
+	const cJSON *x = tb__obj(doc, "expectations"), *fl = tb__obj(doc, "flakes");
+	if (!x && !fl)
+		return NULL;
+	size_t at = 0;
+	int n = 0;
+	if (x) {
+		n = snprintf(buf, len, "expectations %.300s (%g rules): %g expected failures, %d unexpected failures, "
+				       "%d unexpected passes, %d other unexpected statuses",
+			     tb__str(x, "file"), tb__num(x, "rules", 0), tb__num(x, "expected_failures", 0),
+			     cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(x, "unexpected_failures")),
+			     cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(x, "unexpected_passes")),
+			     cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(x, "unexpected_statuses")));
+		at = n > 0 ? (size_t)n : 0;
+	}
+	if (fl && at < len)
+		snprintf(buf + at, len - at, "%sflakes %.300s (%g retries): %d flaky, %d failed every attempt",
+			 at ? "; " : "", tb__str(fl, "file"), tb__num(fl, "retries", 0),
+			 cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(fl, "flaky")),
+			 cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(fl, "failed_every_attempt")));
+	return buf;
+}
+
 void tb__count(const tb__report *r, int col, int counts[TB_STATUS_COUNT + 1])
 {
 	memset(counts, 0, sizeof(int) * (TB_STATUS_COUNT + 1));

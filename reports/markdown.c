@@ -1,6 +1,8 @@
 /* markdown.c - a short summary for a CI job page: a table with a row per
- * column (backend and device, the count per status), then the cases that
- * did not pass with their reasons (the first 30). */
+ * column (backend and device, the count per status), a line on the run's
+ * CI rules (--expect, --flakes) when it had any, then the cases that did
+ * not pass, or that the rules say something of (expected, flaky,
+ * unexpected), with their reasons (the first 30). */
 #include "writers.h"
 
 #include <string.h>
@@ -44,13 +46,25 @@ bool tb__write_markdown(FILE *f, const tb__report *r)
 			fprintf(f, " %d |", counts[s]);
 		fputc('\n', f);
 	}
+	for (int i = 0; i < r->file_count; i++) { /* the run's CI rules, when it had any */
+		char line[1024];
+		if (!tb__ci_summary(r->files[i].doc, line, sizeof line))
+			continue;
+		fputs("\n", f);
+		if (r->file_count > 1)
+			fprintf(f, "%s: ", r->files[i].label);
+		fprintf(f, "%s\n", line);
+	}
 	int listed = 0, more = 0;
 	for (int col = 0; col < r->col_count; col++)
 		for (int row = 0; row < r->row_count; row++) {
 			const cJSON *c = tb__cell(r, row, col);
 			tb_status s = c ? tb__status(c) : TB_STATUS_PASS;
-			if (s == TB_STATUS_PASS || s == TB_STATUS_NOT_SUPPORTED)
-				continue;
+			char note[512] = "";
+			if (c)
+				tb__ci_note(c, note, sizeof note);
+			if ((s == TB_STATUS_PASS || s == TB_STATUS_NOT_SUPPORTED) && !note[0])
+				continue; /* a flaky pass or an unexpected one is listed */
 			if (listed == MAX_LISTED) {
 				more++;
 				continue;
@@ -61,7 +75,13 @@ bool tb__write_markdown(FILE *f, const tb__report *r)
 			cell(f, r->rows[row]);
 			fputs(" | ", f);
 			cell(f, r->cols[col].label);
-			fprintf(f, " | %s | ", tb__status_name(c));
+			fprintf(f, " | %s", tb__status_name(c));
+			if (note[0]) {
+				fputs(" (", f);
+				cell(f, note);
+				fputc(')', f);
+			}
+			fputs(" | ", f);
 			cell(f, tb__str(c, "reason"));
 			fputs(" |\n", f);
 		}

@@ -89,6 +89,21 @@ tb_status tb__status(const cJSON *c);
 const char *tb__status_name(const cJSON *c);
 double tb__frame(const cJSON *c, const char *stat);
 double tb__quality(const cJSON *c, const char *figure);
+/* What the run's CI rules (--expect, --flakes) made of a case, for the
+ * writers: "expected FAIL by base.txt:3" for a failure its baseline named,
+ * "flaky: FAIL PASS" for a case that passed on a retry, "failed every
+ * attempt: FAIL FAIL" for one that did not, "unexpected pass: expected
+ * FAIL by base.txt:3", "unexpected: expected FAIL by base.txt:3" (another
+ * failure), "unexpected: no rule expects it"; "" when no rule applies.
+ * tb__expected_failure: a failing case its baseline expected (it does not
+ * fail the run). */
+const char *tb__ci_note(const cJSON *c, char *buf, size_t len);
+bool tb__expected_failure(const cJSON *c);
+/* One line on a results file's CI rules ("expectations base.txt (3 rules):
+ * 2 expected failures, 0 unexpected failures, 1 unexpected pass; flakes
+ * flakes.txt (2 retries): 1 flaky, 0 failed every attempt") in buf, or
+ * NULL when the run had neither. */
+const char *tb__ci_summary(const cJSON *doc, char *buf, size_t len);
 /* The cases of column col per status; counts[TB_STATUS_COUNT]: unknown
  * statuses. */
 void tb__count(const tb__report *r, int col, int counts[TB_STATUS_COUNT + 1]);

@@ -126,6 +126,25 @@ ok = again.get('failures') == '0' and again.get('errors') == '0' and not case(ag
 ok = ok and out(case(flaky, 'selftest.flaky')) == 'flaky, attempts: FAIL PASS' and flaky.get('failures') == '1' \
 	and case(flaky, 'selftest.fail').findall('failure')
 sys.exit(0 if ok else 1)" "$out/junit.xml"
+# The HTML report and summary.md say the same: expected, flaky, and the rules' counts.
+"$tb" report "$out/again/results.json" "$out/flaky/results.json" "$out/stale/results.json" --html "$out/report.html" \
+	--markdown "$out/summary.md" >/dev/null 2>&1
+check "summary.md: an expected failure with its rule" grep -qF "| selftest.fail | again null | FAIL (expected FAIL by $out/base.txt:3) |" \
+	"$out/summary.md"
+check "summary.md: a flaky case that passed is listed with its attempts" grep -qF \
+	"| selftest.flaky | flaky null | PASS (flaky: FAIL PASS) |" "$out/summary.md"
+check "summary.md: a case failing every attempt" grep -qF "| FAIL (failed every attempt: FAIL FAIL FAIL) |" "$out/summary.md"
+check "summary.md: an unexpected pass" grep -qF "| PASS (unexpected pass: expected FAIL by $out/stale.txt:2) |" "$out/summary.md"
+check "summary.md: the rules' counts per file" grep -qF \
+	"again: expectations $out/base.txt (2 rules): 2 expected failures, 0 unexpected failures, 0 unexpected passes" \
+	"$out/summary.md"
+check "summary.md: the flakes' counts" grep -qF "flakes $out/flakes.txt (2 retries): 1 flaky, 1 failed every attempt" \
+	"$out/summary.md"
+check "report.html: the matrix marks expected, flaky and unexpected cells" python3 -c "
+import sys
+h = open(sys.argv[1]).read()
+sys.exit(0 if all(w in h for w in ('FAIL <span class=\"ci\">expected</span>', 'PASS <span class=\"ci\">flaky</span>',
+	'PASS <span class=\"ci\">unexpected</span>', '(flaky: FAIL PASS)', 'expectations ')) else 1)" "$out/report.html"
 run retries_one $fail --flakes "$out/flakes.txt" --retries 1
 check "--retries 1: two attempts" json "$out/retries_one/results.json" "len(c[0]['attempts'])==2"
 printf 'null,selftest.fail,FAIL\n' >"$out/fail_expected.txt"
