@@ -73,6 +73,7 @@ add_library(tb_core STATIC
   bench/io/image.cpp
   bench/run/options.c
   bench/run/harness.c
+  bench/run/crashlog.c
   bench/run/caps.c
   bench/run/figures.c
   bench/run/environment.c
@@ -134,6 +135,8 @@ target_link_libraries(tb_core PUBLIC
 add_executable(texbench bench/run/main.c)
 target_compile_options(texbench PRIVATE ${TB_WARN})
 target_link_libraries(texbench PRIVATE tb_core)
+# Its functions named in a crashed case's backtrace (bench/run/crashlog.c).
+set_target_properties(texbench PROPERTIES ENABLE_EXPORTS ON)
 
 # The assets (TB_ASSET_DIR): written by bench/io/mkassets.c, a standalone
 # program, on every build where it changed; a stamp file marks them done.

@@ -5,7 +5,8 @@
  * It clears the target to a colour the reference also clears to, so it
  * passes on every backend; each other behaviour plants one fault:
  *   fail        - the render clears to another colour than the reference
- *   crash       - the draw dereferences a null pointer (SIGSEGV)
+ *   crash       - the draw raises SIGSEGV (as a null pointer's use would)
+ *   abort       - the draw calls abort() (SIGABRT, as glibc's heap checks do)
  *   hang        - the draw never returns (TIMEOUT)
  *   error       - create fails (INTERNAL_ERROR, never FAIL)
  *   unsupported - create reports NOT_SUPPORTED
@@ -36,14 +37,14 @@
 /* The planted validate statuses are the behaviours' values. */
 enum { PASS = TB_STATUS_PASS, VALIDATE_ERROR = TB_STATUS_INTERNAL_ERROR, VALIDATE_FAIL = TB_STATUS_FAIL,
        VALIDATE_WARNING = TB_STATUS_QUALITY_WARNING, FAIL = TB_STATUS_COUNT, CRASH, HANG, ERROR, UNSUPPORTED, SLOW,
-       ANIMATE, ANIMATE_STALE, IMAGES, IMAGES_FAIL, DRIFT, FLAKY };
+       ANIMATE, ANIMATE_STALE, IMAGES, IMAGES_FAIL, DRIFT, FLAKY, ABORT };
 
 static const tb_option options[] = {
 	{ .name = "behaviour", .def = "pass",
 	  .allowed = "pass|fail|crash|hang|error|unsupported|slow|validate_error|validate_fail|validate_warning|animate|"
-		     "animate_stale|images|images_fail|drift|flaky",
+		     "animate_stale|images|images_fail|drift|flaky|abort",
 	  .map = TB_MAP(PASS, FAIL, CRASH, HANG, ERROR, UNSUPPORTED, SLOW, VALIDATE_ERROR, VALIDATE_FAIL,
-			VALIDATE_WARNING, ANIMATE, ANIMATE_STALE, IMAGES, IMAGES_FAIL, DRIFT, FLAKY),
+			VALIDATE_WARNING, ANIMATE, ANIMATE_STALE, IMAGES, IMAGES_FAIL, DRIFT, FLAKY, ABORT),
 	  .help = "the fault to plant" },
 	{ .name = "ms", .def = "1", .case_prefix = "ms", .omit_default = true, .min = 0, .max = 10000,
 	  .help = "frame time in milliseconds for behaviour=slow" },
@@ -126,6 +127,8 @@ static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *e
 	state *s = sp;
 	if (s->behaviour == CRASH)
 		raise(SIGSEGV);
+	if (s->behaviour == ABORT)
+		abort();
 	while (s->behaviour == HANG)
 		nanosleep(&(struct timespec){ 1, 0 }, NULL);
 	if (s->behaviour == SLOW || s->behaviour == DRIFT) {

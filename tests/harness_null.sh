@@ -33,6 +33,22 @@ check "the images exist" test -s "$out/fail/images/null/selftest.fail.mask.png" 
 check "a crash exits 1" test $? -eq 1
 check "the crash is CRASH and the next case still runs" jsonl "$out/crash/results.jsonl" \
 	"[r['status'] for r in rows]==['CRASH','PASS'] and 'signal 11' in rows[0]['reason']"
+# Where it died: the signal and a backtrace in the results, the innermost
+# frames outside libc's raise/abort path in the reason; with binutils'
+# addr2line, texbench's own static functions by name and line.
+"$tb" run --backend null selftest:behaviour=abort selftest:behaviour=crash --out "$out/where" --quiet >/dev/null 2>&1
+check "a crash's backtrace is in its results" jsonl "$out/where/results.jsonl" \
+	"[r['crash']['signal'] for r in rows]==[6,11] and all(any('tb_run_case' in f for f in r['crash']['backtrace']) \
+	 for r in rows) and all('(crash.backtrace has every frame)' in r['reason'] for r in rows)"
+check "the reason names frames beyond raise and abort" jsonl "$out/where/results.jsonl" \
+	"all(' in ' in r['reason'] and not any(w in r['reason'].split(' in ', 1)[1].split(' < ')[0] for w in \
+	 ('raise', 'abort', 'gsignal', 'libc.so')) for r in rows) and 'signal 6 (Aborted)' in rows[0]['reason']"
+if command -v addr2line >/dev/null 2>&1; then
+	check "addr2line names the planted crash's function and line" jsonl "$out/where/results.jsonl" \
+		"all(' in draw < ' in r['reason'] and any(' draw at selftest.c:' in f for f in r['crash']['backtrace']) \
+		 for r in rows)"
+fi
+check "a case that does not crash has no crash report" jsonl "$out/crash/results.jsonl" "'crash' not in rows[1]"
 
 "$tb" run --backend null selftest:behaviour=hang selftest:behaviour=pass --timeout 1 --frames 2 --warmup 1 \
 	--out "$out/hang" --quiet >/dev/null 2>&1

@@ -4,6 +4,7 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <fnmatch.h>
 #include <math.h>
 #include <poll.h>
@@ -18,6 +19,7 @@
 #include <unistd.h>
 
 #include "bench/io/io.h"
+#include "bench/run/crashlog.h"
 #include "bench/run/figures.h"
 #include "reports/report.h"
 
@@ -1214,13 +1216,53 @@ static int read_line(int fd, char **buf, size_t *cap, size_t *have, double timeo
 	}
 }
 
-static void describe_exit(int wstatus, char *out, size_t outlen)
+/* brief: the innermost frames of the child's backtrace ("" when none). */
+static void describe_exit(int wstatus, const char *brief, char *out, size_t outlen)
 {
-	if (WIFSIGNALED(wstatus))
+	if (WIFSIGNALED(wstatus) && brief[0])
+		snprintf(out, outlen, "the process died from signal %d (%s) in %s (crash.backtrace has every frame)",
+			 WTERMSIG(wstatus), strsignal(WTERMSIG(wstatus)), brief);
+	else if (WIFSIGNALED(wstatus))
 		snprintf(out, outlen, "the process died from signal %d (%s)", WTERMSIG(wstatus),
 			 strsignal(WTERMSIG(wstatus)));
 	else
 		snprintf(out, outlen, "the process exited with status %d before reporting", WEXITSTATUS(wstatus));
+}
+
+/* What a dead child wrote to its crash pipe (closed here), parsed; NULL
+ * when nothing (it exited, or was killed). fd < 0: no pipe. */
+static cJSON *read_crash(int fd, char *brief, size_t len)
+{
+	brief[0] = '\0';
+	if (fd < 0)
+		return NULL;
+	char text[16384];
+	size_t have = 0;
+	for (;;) {
+		ssize_t k = read(fd, text + have, sizeof text - 1 - have);
+		if (k < 0 && errno == EINTR)
+			continue;
+		if (k <= 0)
+			break;
+		have += (size_t)k;
+		if (have == sizeof text - 1)
+			break;
+	}
+	close(fd);
+	text[have] = '\0';
+	return tb__crashlog_parse(text, brief, len);
+}
+
+/* record_status with the child's crash report (copied) as "crash". */
+static void record_crash(run_state *rs, const tb_case *c, const char *backend, tb_status s, const char *reason,
+			 const cJSON *crash)
+{
+	tb_case_result r = { .c = c, .backend = backend };
+	fail_case(&r, s, reason);
+	cJSON *res = tb_json_case(&r);
+	if (crash)
+		cJSON_AddItemToObject(res, "crash", cJSON_Duplicate(crash, true));
+	record(rs, res);
 }
 
 /* Runs all cases of one backend, restarting the child after a crash or a
@@ -1237,17 +1279,28 @@ static void run_backend(run_state *rs, const char *backend)
 				record_status(rs, &list->items[i], backend, TB_STATUS_INTERNAL_ERROR, "pipe() failed");
 			return;
 		}
+		int crash[2]; /* the child's signal and backtrace if it dies (crashlog.c) */
+		if (pipe(crash) != 0)
+			crash[0] = crash[1] = -1;
+		else /* read once the child is dead: what it wrote is there, and a process it left cannot hold us */
+			fcntl(crash[0], F_SETFL, O_NONBLOCK);
 		fflush(NULL);
 		pid_t pid = fork();
 		if (pid == 0) {
 			signal(SIGINT, SIG_DFL); /* the child dies of them; the parent records what finished */
 			signal(SIGTERM, SIG_DFL);
 			close(fds[0]);
+			if (crash[1] >= 0) {
+				close(crash[0]);
+				tb__crashlog_install(crash[1]);
+			}
 			child_main(rs->cfg, list, backend, first, fds[1]);
 			close(fds[1]);
 			_exit(0);
 		}
 		close(fds[1]);
+		if (crash[1] >= 0)
+			close(crash[1]);
 		char *buf = NULL;
 		size_t cap = 0, have = 0;
 		int current = -1;
@@ -1303,25 +1356,31 @@ static void run_backend(run_state *rs, const char *backend)
 		int wstatus = 0;
 		while (waitpid(pid, &wstatus, 0) < 0 && errno == EINTR)
 			;
-		if (interrupted_by) /* the case under way is not finished: not recorded */
+		char brief[640];
+		cJSON *crashed = read_crash(crash[0], brief, sizeof brief);
+		if (interrupted_by) { /* the case under way is not finished: not recorded */
+			cJSON_Delete(crashed);
 			return;
+		}
 		if (current >= 0) {
-			char why[256];
+			char why[1024];
 			if (timed_out)
 				snprintf(why, sizeof why, "no result within %.0f s: killed", rs->cfg->timeout);
 			else
-				describe_exit(wstatus, why, sizeof why);
-			record_status(rs, &list->items[current], backend,
-				      timed_out ? TB_STATUS_TIMEOUT : TB_STATUS_CRASH, why);
+				describe_exit(wstatus, brief, why, sizeof why);
+			record_crash(rs, &list->items[current], backend, timed_out ? TB_STATUS_TIMEOUT : TB_STATUS_CRASH,
+				     why, crashed);
 			first = current + 1;
 		} else if (first < list->count) {
 			/* Died between cases (or while opening the device). */
-			char why[256];
-			describe_exit(wstatus, why, sizeof why);
+			char why[1024];
+			describe_exit(wstatus, brief, why, sizeof why);
 			for (int i = first; i < list->count; i++)
-				record_status(rs, &list->items[i], backend, TB_STATUS_INTERNAL_ERROR, why);
+				record_crash(rs, &list->items[i], backend, TB_STATUS_INTERNAL_ERROR, why,
+					     i == first ? crashed : NULL);
 			first = list->count;
 		}
+		cJSON_Delete(crashed);
 	}
 }
 
