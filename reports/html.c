@@ -309,12 +309,51 @@ static void matrix(FILE *f, const tb__report *r)
 
 /* --- the images of cases that did not pass ---------------------------------------- */
 
+/* The cases that did not finish with a verdict (CRASH, TIMEOUT,
+ * INTERNAL_ERROR, a status texbench does not know): the reason, and a
+ * crash's backtrace (crashlog.c) folded. No images: there are none. */
+static void unfinished(FILE *f, const tb__report *r, int *listed)
+{
+	for (int col = 0; col < r->col_count; col++)
+		for (int row = 0; row < r->row_count; row++) {
+			const cJSON *c = tb__cell(r, row, col);
+			tb_status s = c ? tb__status(c) : TB_STATUS_PASS;
+			if (!c || s == TB_STATUS_PASS || s == TB_STATUS_QUALITY_WARNING || s == TB_STATUS_FAIL ||
+			    s == TB_STATUS_NOT_SUPPORTED)
+				continue;
+			++*listed;
+			const char *name = tb__status_name(c);
+			fprintf(f, "<div class=\"failcase\"><h3><span class=\"s-%s\">%s</span> ", name, name);
+			tb__markup_text(f, r->rows[row]);
+			fputs(" on ", f);
+			tb__markup_text(f, r->cols[col].label);
+			fputs("</h3>", f);
+			char note[512];
+			if (tb__ci_note(c, note, sizeof note)[0])
+				tag(f, "p", "ci", note);
+			tag(f, "p", NULL, tb__str(c, "reason"));
+			const cJSON *frames = cJSON_GetObjectItemCaseSensitive(tb__obj(c, "crash"), "backtrace"), *fr;
+			if (cJSON_GetArraySize(frames) > 0) {
+				fprintf(f, "<details><summary>backtrace (signal %g, %d frames, innermost first)</summary><pre "
+					   "class=\"mono\">",
+					tb__num(tb__obj(c, "crash"), "signal", 0), cJSON_GetArraySize(frames));
+				cJSON_ArrayForEach(fr, frames)
+				{
+					tb__markup_text(f, cJSON_IsString(fr) ? fr->valuestring : "?");
+					fputc('\n', f);
+				}
+				fputs("</pre></details>", f);
+			}
+			fputs("</div>\n", f);
+		}
+}
+
 static void failures(FILE *f, const tb__report *r, tb__embedded *e)
 {
 	static const char *const kinds[] = { "rendered", "reference", "mask", "flip" };
 	static const char *const captions[] = { "rendered", "reference", "error mask (red: fails, yellow: relaxed only)",
 						"FLIP heat map against the ideal" };
-	fputs("<section id=\"failures\"><h2>Cases that failed or warned</h2>\n", f);
+	fputs("<section id=\"failures\"><h2>Cases that failed, warned or did not finish</h2>\n", f);
 	int shown = 0, listed = 0;
 	for (int col = 0; col < r->col_count; col++)
 		for (int row = 0; row < r->row_count; row++) {
@@ -351,6 +390,7 @@ static void failures(FILE *f, const tb__report *r, tb__embedded *e)
 			}
 			fputs("</div></div>\n", f);
 		}
+	unfinished(f, r, &listed);
 	if (!listed)
 		fputs("<p>None: every case passed or was not supported.</p>\n", f);
 	fputs("</section>\n", f);

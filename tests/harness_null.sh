@@ -49,6 +49,12 @@ if command -v addr2line >/dev/null 2>&1; then
 		 for r in rows)"
 fi
 check "a case that does not crash has no crash report" jsonl "$out/crash/results.jsonl" "'crash' not in rows[1]"
+"$tb" report "$out/where/results.json" --html "$out/where/report.html" >/dev/null 2>&1
+check "the HTML report lists the crashes with their backtraces" python3 -c "
+import sys
+h = open(sys.argv[1]).read().split('id=\"failures\"')[1]
+sys.exit(0 if h.count('<details><summary>backtrace (signal ') == 2 and 'tb_run_case' in h and 'CRASH</span> selftest.abort' in h
+         else 1)" "$out/where/report.html"
 
 "$tb" run --backend null selftest:behaviour=hang selftest:behaviour=pass --timeout 1 --frames 2 --warmup 1 \
 	--out "$out/hang" --quiet >/dev/null 2>&1

@@ -91,8 +91,9 @@ for fam, techs in families.items():
 names = list(dict.fromkeys(c["case"] for c in cases))
 check(dom.n.get("mrow") == len(names) and all(n == len(started) for n in dom.cells),
       "status matrix: %s rows (cases: %d), cells per row %s" % (dom.n.get("mrow"), len(names), sorted(set(dom.cells))))
-failing = sum(c["status"] in ("FAIL", "QUALITY_WARNING") for c in cases)
-check(dom.n.get("failcase") == failing, "a block per FAIL and QUALITY_WARNING: %s (results: %d)" % (dom.n.get("failcase"), failing))
+failing = sum(c["status"] not in ("PASS", "NOT_SUPPORTED") for c in cases)
+check(dom.n.get("failcase") == failing, "a block per FAIL, QUALITY_WARNING, CRASH and INTERNAL_ERROR: %s (results: %d)"
+      % (dom.n.get("failcase"), failing))
 timed = sum(len((c.get("frame_ms") or {}).get("samples") or []) > 0 for c in cases)
 check(dom.n.get("box") == timed, "a box plot per timed case: %s (results: %d)" % (dom.n.get("box"), timed))
 rendered = {}
