@@ -75,8 +75,9 @@ for t in params cli rules results cube_faces; do
 	done
 done
 
-# A null run: the first default cases of filters, texenv and a failing
-# selftest case, short timings; texenv's two shards; texenv at another size.
+# A null run: the first default cases of filters, texenv, a failing and a
+# crashing selftest case (its crash report), short timings; texenv's two
+# shards; texenv at another size.
 run=$(mktemp -d)
 nullrun() {
 	out=$1
@@ -85,7 +86,7 @@ nullrun() {
 		> /dev/null 2>&1 || true
 }
 nullrun all --case 'filters.min_linear_mipmap_linear.*' --case 'texenv.*' --case 'selftest.*' filters texenv \
-	selftest:behaviour=fail
+	selftest:behaviour=fail selftest:behaviour=abort
 nullrun s1 --shard 1/2 texenv
 nullrun s2 --shard 2/2 texenv
 nullrun small --size 64x64 texenv
