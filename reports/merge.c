@@ -10,16 +10,19 @@
  * Merged: the backends (each once, in the order first met), the cases
  * grouped by backend in the files' order, the first file's environment,
  * "merge" (the files, their shards, any shard missing), and the
- * expectation and flake summaries rebuilt from the cases' marks; kept
- * images recorded at paths that do not exist here are looked up in their
- * shard's folder (reports/load.c's rule) and recorded as found.
+ * expectation and flake summaries rebuilt from the cases' marks; the kept
+ * images (found as the report finds them: at their recorded paths, else
+ * in their shard's folder) are copied into DIR/images/ and recorded there,
+ * so that DIR alone holds the merged run.
  * Exit status as a run's: 1 when a case fails the run unexpectedly, and
- * also when a shard of the run is missing (its cases did not run). */
+ * also when a shard of the run is missing (its cases did not run) or an
+ * image could not be copied (said, naming it). */
 #include "writers.h"
 
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "bench/run/harness.h"
 #include "report.h"
@@ -148,10 +151,47 @@ static bool no_duplicates(const input *in, int n)
 	return ok;
 }
 
-/* A case's kept images as found from here: the recorded path, else its
- * shard's folder/images/... (shards copied from their machines), so that
- * the merged file's report shows them; a path found nowhere is kept. */
-static void find_images(cJSON *c, const char *results_path)
+/* src copied to dst (dst's folder made); false with errno set. */
+static bool copy_file(const char *src, const char *dst)
+{
+	char dir[TB_PATH_LEN];
+	snprintf(dir, sizeof dir, "%s", dst);
+	char *slash = strrchr(dir, '/');
+	if (slash)
+		*slash = 0;
+	if (slash && !tb_make_dirs(dir))
+		return false;
+	FILE *in = fopen(src, "rb");
+	if (!in)
+		return false;
+	FILE *out = fopen(dst, "wb");
+	if (!out) {
+		int e = errno;
+		fclose(in);
+		errno = e;
+		return false;
+	}
+	char buf[65536];
+	size_t n;
+	bool ok = true;
+	while (ok && (n = fread(buf, 1, sizeof buf, in)) > 0)
+		ok = fwrite(buf, 1, n, out) == n;
+	ok = ok && !ferror(in);
+	int e = errno;
+	fclose(in);
+	ok = fclose(out) == 0 && ok;
+	errno = ok ? 0 : (e ? e : EIO);
+	return ok;
+}
+
+/* A case's kept images, copied into the merged folder: found as the
+ * report finds them (the recorded path, else the shard's folder/images/...
+ * for shards copied from their machines: reports/load.c), then copied to
+ * OUT/images/<backend>/<name> and recorded there, so that OUT alone (a CI
+ * job's artifact) holds every image its results name. An image found
+ * nowhere keeps its recorded path; one that cannot be copied is said
+ * (false) and keeps the path it was found at. */
+static bool take_images(cJSON *c, const char *results_path, const char *out_dir)
 {
 	char dir[TB_PATH_LEN], buf[TB_PATH_LEN];
 	snprintf(dir, sizeof dir, "%s", results_path);
@@ -160,13 +200,31 @@ static void find_images(cJSON *c, const char *results_path)
 		*slash = 0;
 	else
 		snprintf(dir, sizeof dir, ".");
+	bool ok = true;
 	cJSON *image;
 	cJSON_ArrayForEach(image, cJSON_GetObjectItemCaseSensitive(c, "images"))
 	{
 		const char *found = cJSON_IsString(image) ? tb__image_found(image->valuestring, dir, buf, sizeof buf) : NULL;
-		if (found && found == buf)
-			cJSON_SetValuestring(image, buf);
+		const char *tail = found ? strstr(found, "/images/") : NULL;
+		if (!found)
+			continue;
+		char to[TB_PATH_LEN * 2];
+		if (!tail || snprintf(to, sizeof to, "%s%s", out_dir, tail) >= (int)sizeof to) {
+			cJSON_SetValuestring(image, found); /* not where a run keeps images: left where it is */
+			continue;
+		}
+		struct stat a, b; /* merged into a shard's own folder: the file is already there */
+		bool same = stat(found, &a) == 0 && stat(to, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino;
+		if (!same && !copy_file(found, to)) {
+			fprintf(stderr, "texbench merge: cannot copy '%s' to '%s': %s (the merged results name it where it "
+					"is)\n", found, to, strerror(errno));
+			cJSON_SetValuestring(image, found);
+			ok = false;
+			continue;
+		}
+		cJSON_SetValuestring(image, to);
 	}
+	return ok;
 }
 
 static bool listed(const cJSON *array, const char *key, const char *name)
@@ -179,8 +237,9 @@ static bool listed(const cJSON *array, const char *key, const char *name)
 }
 
 /* The merged document; takes the files' cases and backends out of them. */
-static cJSON *merged(input *in, int n, int shard_count, cJSON *missing)
+static cJSON *merged(input *in, int n, int shard_count, cJSON *missing, const char *out_dir, bool *images_ok)
 {
+	*images_ok = true;
 	cJSON *doc = cJSON_CreateObject();
 	cJSON_AddStringToObject(doc, "schema", "texbench-results/1");
 	bool interrupted = false;
@@ -229,14 +288,14 @@ static cJSON *merged(input *in, int n, int shard_count, cJSON *missing)
 				next = c->next;
 				if (strcmp(tb__str(c, "backend"), tb__str(b, "name")) != 0)
 					continue;
-				find_images(c, in[i].path);
+				*images_ok &= take_images(c, in[i].path, out_dir);
 				cJSON_AddItemToArray(cases, cJSON_DetachItemViaPointer(list, c));
 			}
 		}
 	for (int i = 0; i < n; i++) { /* cases of a backend no file lists */
 		cJSON *list = cJSON_GetObjectItemCaseSensitive(in[i].doc, "cases");
 		while (list && list->child) {
-			find_images(list->child, in[i].path);
+			*images_ok &= take_images(list->child, in[i].path, out_dir);
 			cJSON_AddItemToArray(cases, cJSON_DetachItemViaPointer(list, list->child));
 		}
 	}
@@ -294,16 +353,17 @@ int tb_merge_main(int argc, char **argv)
 	int shard_count = 0;
 	if (!rc && !(same_run(in, n) && check_shards(in, n, &shard_count, missing) && no_duplicates(in, n)))
 		rc = 2;
+	if (!rc && !tb_make_dirs(out_dir)) {
+		fprintf(stderr, "texbench merge: cannot create the output folder '%s': %s\n", out_dir, strerror(errno));
+		rc = 2;
+	}
 	if (!rc) {
-		cJSON *doc = merged(in, n, shard_count, missing);
+		bool images_ok;
+		cJSON *doc = merged(in, n, shard_count, missing, out_dir, &images_ok);
 		char path[TB_PATH_LEN];
 		snprintf(path, sizeof path, "%s/results.json", out_dir);
 		const cJSON *cases = cJSON_GetObjectItemCaseSensitive(doc, "cases");
-		if (!tb_make_dirs(out_dir)) {
-			fprintf(stderr, "texbench merge: cannot create the output folder '%s': %s\n", out_dir,
-				strerror(errno));
-			rc = 2;
-		} else if (!tb_json_write_doc(path, doc, err, sizeof err)) {
+		if (!tb_json_write_doc(path, doc, err, sizeof err)) {
 			fprintf(stderr, "texbench merge: %s\n", err);
 			rc = 1;
 		} else {
@@ -315,7 +375,7 @@ int tb_merge_main(int argc, char **argv)
 				fprintf(stderr, "texbench merge: shard %d/%d is missing: its cases did not run\n",
 					(int)k->valuedouble, shard_count);
 			printf("merged %d files, %d cases: %s\n", n, cJSON_GetArraySize(cases), path);
-			rc = tb_ci_unexpected_failures(cases) > 0 || cJSON_GetArraySize(missing) > 0 ? 1 : 0;
+			rc = tb_ci_unexpected_failures(cases) > 0 || cJSON_GetArraySize(missing) > 0 || !images_ok ? 1 : 0;
 		}
 		cJSON_Delete(doc);
 	}

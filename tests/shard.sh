@@ -119,9 +119,30 @@ says unusable "another schema version" "'$out/bad/schema.json' has schema \"texb
 mkdir -p "$out/moved"
 mv "$out/s1" "$out/s2" "$out/s3" "$out/moved/"
 "$tb" merge "$out"/moved/s*/results.json --out "$out/merged_moved" >/dev/null 2>&1
-check "moved shards: the merged file records where their images are now" json "$out/merged_moved/results.json" \
-	"sum(len(x['images']) for x in c)==20 and all(p.startswith('$out/moved/s') and __import__('os').path.isfile(p) \
-	 for x in c for p in x['images'].values())"
+check "moved shards: their images found, copied into the merged folder and recorded there" json \
+	"$out/merged_moved/results.json" \
+	"sum(len(x['images']) for x in c)==20 and all(p.startswith('$out/merged_moved/images/null/') and \
+	 __import__('filecmp').cmp(p, p.replace('$out/merged_moved', '$out/moved/s%d' % (1 + sorted(y['case'] for y in c \
+	 ).index(x['case']) % 3)), shallow=False) for x in c for p in x['images'].values())"
+# The merged folder alone (a CI job's artifact) holds its images: moved, reported.
+mv "$out/merged_moved" "$out/artifact"
+"$tb" report "$out/artifact/results.json" --html "$out/artifact.html" >/dev/null 2>&1
+check "the merged folder moved alone: its report still embeds the images" sh -c \
+	'test "$(grep -c "data:image/png" "$1")" -gt 0 && ! grep -q "not kept" "$1"' sh "$out/artifact.html"
+# Merged into a shard's own folder: its images are already there, not truncated by a copy onto themselves.
+cp -r "$out/moved/s1" "$out/inplace"
+"$tb" merge "$out/inplace/results.json" "$out/moved/s2/results.json" "$out/moved/s3/results.json" --out "$out/inplace" \
+	>/dev/null 2>&1
+check "merged into a shard's folder: its images intact" json "$out/inplace/results.json" \
+	"all(__import__('os').path.getsize(p) > 0 for x in c for p in x['images'].values()) and len(c)==len(set(x['case'] for x in c))"
+# Images that cannot be copied: said with the file's name, exit 1, results.json written with where they are.
+mkdir -p "$out/nocopy"
+: >"$out/nocopy/images"
+"$tb" merge "$out"/moved/s*/results.json --out "$out/nocopy" >"$out/nocopy.log" 2>&1
+check "an image that cannot be copied: said, exit 1" sh -c 'test "$1" -eq 1 && grep -qF "cannot copy '"'$out/moved/s"'" "$2"' \
+	sh "$?" "$out/nocopy.log"
+check "... and the results name it where it is" json "$out/nocopy/results.json" \
+	"all(p.startswith('$out/moved/s') for x in c for p in x['images'].values())"
 got=$("$tb" merge "$out/all/results.json" 2>&1)
 check "no --out: exit 2" sh -c 'test "$1" -eq 2 && printf "%s" "$2" | grep -qF -- "--out DIR is required"' sh "$?" "$got"
 finish
