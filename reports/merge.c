@@ -184,13 +184,42 @@ static bool copy_file(const char *src, const char *dst)
 	return ok;
 }
 
+/* A kept image's place below images/ as a run writes it: components
+ * that are neither empty, "." nor ".." (a results file from elsewhere must
+ * not make merge write outside DIR). */
+static bool plain_tail(const char *tail)
+{
+	const char *p = tail + strlen("/images/");
+	for (;;) {
+		size_t n = strcspn(p, "/");
+		if (n == 0 || (n == 1 && p[0] == '.') || (n == 2 && p[0] == '.' && p[1] == '.'))
+			return false;
+		if (!p[n])
+			return true;
+		p += n + 1;
+	}
+}
+
+/* A PNG by its signature: merge copies images a run kept, nothing else a
+ * results file may name. */
+static bool is_png(const char *path)
+{
+	unsigned char sig[8];
+	FILE *f = fopen(path, "rb");
+	bool ok = f && fread(sig, 1, 8, f) == 8 && memcmp(sig, "\x89PNG\r\n\x1a\n", 8) == 0;
+	if (f)
+		fclose(f);
+	return ok;
+}
+
 /* A case's kept images, copied into the merged folder: found as the
  * report finds them (the recorded path, else the shard's folder/images/...
  * for shards copied from their machines: reports/load.c), then copied to
  * OUT/images/<backend>/<name> and recorded there, so that OUT alone (a CI
  * job's artifact) holds every image its results name. An image found
- * nowhere keeps its recorded path; one that cannot be copied is said
- * (false) and keeps the path it was found at. */
+ * nowhere keeps its recorded path, as does one that is not a PNG below
+ * images/ (plain_tail, is_png); one that cannot be copied is said (false)
+ * and keeps the path it was found at. */
 static bool take_images(cJSON *c, const char *results_path, const char *out_dir)
 {
 	char dir[TB_PATH_LEN], buf[TB_PATH_LEN];
@@ -209,8 +238,9 @@ static bool take_images(cJSON *c, const char *results_path, const char *out_dir)
 		if (!found)
 			continue;
 		char to[TB_PATH_LEN * 2];
-		if (!tail || snprintf(to, sizeof to, "%s%s", out_dir, tail) >= (int)sizeof to) {
-			cJSON_SetValuestring(image, found); /* not where a run keeps images: left where it is */
+		if (!tail || !plain_tail(tail) || !is_png(found) ||
+		    snprintf(to, sizeof to, "%s%s", out_dir, tail) >= (int)sizeof to) {
+			cJSON_SetValuestring(image, found); /* not an image as a run keeps them: left where it is */
 			continue;
 		}
 		struct stat a, b; /* merged into a shard's own folder: the file is already there */

@@ -135,6 +135,19 @@ cp -r "$out/moved/s1" "$out/inplace"
 	>/dev/null 2>&1
 check "merged into a shard's folder: its images intact" json "$out/inplace/results.json" \
 	"all(__import__('os').path.getsize(p) > 0 for x in c for p in x['images'].values()) and len(c)==len(set(x['case'] for x in c))"
+# A results file from elsewhere cannot make merge write outside DIR, nor copy what is not a kept PNG.
+mkdir -p "$out/hostile/images/null"
+edit "$out/moved/s1/results.json" "$out/hostile/results.json" "img=[x for x in d['cases'] if x['images']][0]['images']; \
+	k=sorted(img); img[k[0]]='$out/hostile/images/../../escape.png'; img[k[1]]='$out/hostile/images/null/notpng.png'"
+first=$(python3 -c "import json,sys; print(sorted([x for x in json.load(open(sys.argv[1]))['cases'] if x['images']][0]['images'].values())[0])" \
+	"$out/moved/s1/results.json")
+cp "$first" "$out/escape.png"
+echo "not an image" >"$out/hostile/images/null/notpng.png"
+"$tb" merge "$out/hostile/results.json" "$out/moved/s2/results.json" "$out/moved/s3/results.json" --out "$out/hostile_out/m" \
+	>/dev/null 2>&1
+check "merge copies nothing a results file names outside images/ or that is not a PNG" sh -c \
+	'test ! -e "$1/escape.png" && test ! -e "$1/m/images/null/notpng.png" && test -s "$2"' sh "$out/hostile_out" \
+	"$out/hostile_out/m/results.json"
 # Images that cannot be copied: said with the file's name, exit 1, results.json written with where they are.
 mkdir -p "$out/nocopy"
 : >"$out/nocopy/images"
