@@ -5,9 +5,11 @@
  * deqp-runner and piglit keep a crashed test's output for the same reason:
  * "CRASH" alone does not say whether texbench, the driver or a layer died.
  *
- * The handler runs on its own stack (a stack overflow still reports) and
- * uses only write() and glibc's backtrace(), whose first call (which may
- * load libgcc) is made at installation. Frames are "module(function+off)"
+ * The handler runs on its own stack in the main thread (a stack overflow
+ * there still reports; other threads' crashes use their own stacks) and
+ * calls only write(), backtrace() and backtrace_symbols_fd(), which do not
+ * allocate once backtrace()'s first call (which may load libgcc) is made,
+ * at installation. Frames are "module(function+off)"
  * as backtrace_symbols_fd() gives them; the parent names texbench's own
  * unexported functions with addr2line (binutils) where it is installed,
  * and elsewhere they stay "texbench(+OFFSET)", for `addr2line -f -e`. */
@@ -56,7 +58,7 @@ static void on_fatal(int sig)
 	put("\n");
 	void *frames[MAX_FRAMES];
 	int n = backtrace(frames, MAX_FRAMES);
-	/* frames[0] is this handler, frames[1] the kernel's return trampoline */
+	/* frames[0] is this handler, frames[1] libc's signal trampoline */
 	if (n > 2)
 		backtrace_symbols_fd(frames + 2, n - 2, crash_fd);
 	/* SA_RESETHAND made the disposition SIG_DFL: re-raised, the signal kills
