@@ -9,7 +9,8 @@
  * count, method} or null, and with --expect / --flakes expectations and
  * flakes (their summaries) and per case expected, expectation, outcome,
  * attempts, flaky; `texbench merge` adds merge {files, shard_count,
- * missing_shards}.
+ * missing_shards}. A case whose process died has crash {signal,
+ * backtrace: [frame...]} (bench/run/crashlog.h).
  *
  * Ownership: every tb_json_* returns a new cJSON tree the caller deletes.
  */
