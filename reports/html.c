@@ -311,7 +311,8 @@ static void matrix(FILE *f, const tb__report *r)
 
 /* The cases that did not finish with a verdict (CRASH, TIMEOUT,
  * INTERNAL_ERROR, a status texbench does not know): the reason, and a
- * crash's backtrace (crashlog.c) folded. No images: there are none. */
+ * crash's or a hang's backtrace (crashlog.c) folded. No images: there are
+ * none. */
 static void unfinished(FILE *f, const tb__report *r, int *listed)
 {
 	for (int col = 0; col < r->col_count; col++)
@@ -332,11 +333,13 @@ static void unfinished(FILE *f, const tb__report *r, int *listed)
 			if (tb__ci_note(c, note, sizeof note)[0])
 				tag(f, "p", "ci", note);
 			tag(f, "p", NULL, tb__str(c, "reason"));
-			const cJSON *frames = cJSON_GetObjectItemCaseSensitive(tb__obj(c, "crash"), "backtrace"), *fr;
+			const cJSON *report = tb__obj(c, "crash") ? tb__obj(c, "crash") : tb__obj(c, "hang");
+			const cJSON *frames = cJSON_GetObjectItemCaseSensitive(report, "backtrace"), *fr;
 			if (cJSON_GetArraySize(frames) > 0) {
-				fprintf(f, "<details><summary>backtrace (signal %g, %d frames, innermost first)</summary><pre "
+				fprintf(f, "<details><summary>backtrace %s (signal %g, %d frames, innermost first)</summary><pre "
 					   "class=\"mono\">",
-					tb__num(tb__obj(c, "crash"), "signal", 0), cJSON_GetArraySize(frames));
+					report == tb__obj(c, "hang") ? "when stopped" : "where it died",
+					tb__num(report, "signal", 0), cJSON_GetArraySize(frames));
 				cJSON_ArrayForEach(fr, frames)
 				{
 					tb__markup_text(f, cJSON_IsString(fr) ? fr->valuestring : "?");

@@ -10,7 +10,8 @@
  * flakes (their summaries) and per case expected, expectation, outcome,
  * attempts, flaky; `texbench merge` adds merge {files, shard_count,
  * missing_shards}. A case whose process died has crash {signal,
- * backtrace: [frame...]} (bench/run/crashlog.h).
+ * backtrace: [frame...]}, one that timed out hang {signal, backtrace}
+ * (bench/run/crashlog.h).
  *
  * Ownership: every tb_json_* returns a new cJSON tree the caller deletes.
  */

@@ -53,7 +53,7 @@ check "a case that does not crash has no crash report" jsonl "$out/crash/results
 check "the HTML report lists the crashes with their backtraces" python3 -c "
 import sys
 h = open(sys.argv[1]).read().split('id=\"failures\"')[1]
-sys.exit(0 if h.count('<details><summary>backtrace (signal ') == 2 and 'tb_run_case' in h and 'CRASH</span> selftest.abort' in h
+sys.exit(0 if h.count('<details><summary>backtrace where it died (signal ') == 2 and 'tb_run_case' in h and 'CRASH</span> selftest.abort' in h
          else 1)" "$out/where/report.html"
 
 "$tb" run --backend null selftest:behaviour=hang selftest:behaviour=pass --timeout 1 --frames 2 --warmup 1 \
@@ -61,6 +61,9 @@ sys.exit(0 if h.count('<details><summary>backtrace (signal ') == 2 and 'tb_run_c
 check "a hang exits 1" test $? -eq 1
 check "the hang is TIMEOUT and the next case still runs" jsonl "$out/hang/results.jsonl" \
 	"[r['status'] for r in rows]==['TIMEOUT','PASS']"
+check "the hang says where it was (the child's backtrace when stopped)" jsonl "$out/hang/results.jsonl" \
+	"'; it was in ' in rows[0]['reason'] and ' draw < ' in rows[0]['reason'] + ' < ' and rows[0]['hang']['signal']==3 \
+	 and any('tb_run_case' in f for f in rows[0]['hang']['backtrace']) and 'hang' not in rows[1]"
 
 "$tb" run --backend null selftest:behaviour=error selftest:behaviour=unsupported --out "$out/err" --quiet >/dev/null 2>&1
 check "an INTERNAL_ERROR fails the run (exit 1)" test $? -eq 1

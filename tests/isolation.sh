@@ -34,6 +34,11 @@ for be in ("gl", "vk"):
     hang = got.get("selftest.hang", {})
     t.check("within 3 s" in hang.get("reason", ""), "%s: the hang was stopped at the stated 3 s (%s)"
             % (be, hang.get("reason")))
+    t.check(any("tb_run_case" in f for f in (hang.get("hang") or {}).get("backtrace", [])),
+            "%s: the hang's backtrace says where it was (%s)" % (be, hang.get("reason")))
+    crash = got.get("selftest.crash", {})
+    t.check(any("tb_run_case" in f for f in (crash.get("crash") or {}).get("backtrace", [])),
+            "%s: the crash's backtrace (%s)" % (be, crash.get("reason")))
 # two hangs of 3 s and the rest: well under 3 s per case more
 t.check(secs < 2 * 3 + 30, "the whole run took %d s" % secs)
 t.finish("isolation")

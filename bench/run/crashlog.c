@@ -2,6 +2,8 @@
  * kill it (SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT) writes the signal and
  * a backtrace to a pipe the parent reads after the child is gone, then lets
  * the signal kill the process as before (its wait status is unchanged).
+ * SIGQUIT, which the parent sends a child that timed out, does the same:
+ * the backtrace says where the case hung.
  * deqp-runner and piglit keep a crashed test's output for the same reason:
  * "CRASH" alone does not say whether texbench, the driver or a layer died.
  *
@@ -19,17 +21,20 @@
 #include <errno.h>
 #include <execinfo.h>
 #include <fcntl.h>
+#include <poll.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 enum { MAX_FRAMES = 48 };
 
-static const int fatal_signals[] = { SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT };
+static const int fatal_signals[] = { SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT, SIGQUIT };
 static int crash_fd = -1;
 
 static void put(const char *s)
@@ -61,6 +66,8 @@ static void on_fatal(int sig)
 	/* frames[0] is this handler, frames[1] libc's signal trampoline */
 	if (n > 2)
 		backtrace_symbols_fd(frames + 2, n - 2, crash_fd);
+	if (sig == SIGQUIT) /* the parent's question (a timeout): answered, gone, no core file */
+		_exit(128 + SIGQUIT);
 	/* SA_RESETHAND made the disposition SIG_DFL: re-raised, the signal kills
 	 * the process once this handler returns (a faulting instruction faults
 	 * again; abort() raises again) */
@@ -79,6 +86,27 @@ void tb__crashlog_install(int fd)
 	sigemptyset(&sa.sa_mask);
 	for (size_t i = 0; i < sizeof fatal_signals / sizeof fatal_signals[0]; i++)
 		sigaction(fatal_signals[i], &sa, NULL);
+}
+
+void tb__crashlog_ask(pid_t pid, int fd, double seconds)
+{
+	/* the main thread, where the case runs (a process-directed signal may
+	 * go to any of the driver's threads) */
+	if (fd < 0 || syscall(SYS_tgkill, pid, pid, SIGQUIT) != 0)
+		return;
+	struct timespec t0, t;
+	clock_gettime(CLOCK_MONOTONIC, &t0);
+	for (;;) {
+		clock_gettime(CLOCK_MONOTONIC, &t);
+		double left = seconds - (double)(t.tv_sec - t0.tv_sec) - (double)(t.tv_nsec - t0.tv_nsec) * 1e-9;
+		struct pollfd p = { .fd = fd, .events = POLLIN };
+		if (left <= 0 || poll(&p, 1, (int)(left * 1000) + 1) < 0 || (p.revents & (POLLHUP | POLLERR)))
+			return; /* the child is gone (the pipe's end), or out of time */
+		if (p.revents & POLLIN) { /* the first bytes: wait for the end, not read them */
+			struct timespec ms = { 0, 10 * 1000000L };
+			nanosleep(&ms, NULL);
+		}
+	}
 }
 
 /* A frame as the reason shows it: the function when named, else the

@@ -1253,7 +1253,8 @@ static cJSON *read_crash(int fd, char *brief, size_t len)
 	return tb__crashlog_parse(text, brief, len);
 }
 
-/* record_status with the child's crash report (copied) as "crash". */
+/* record_status with the child's crash report (copied): "hang" for a
+ * TIMEOUT (where it was when stopped), "crash" otherwise. */
 static void record_crash(run_state *rs, const tb_case *c, const char *backend, tb_status s, const char *reason,
 			 const cJSON *crash)
 {
@@ -1261,9 +1262,10 @@ static void record_crash(run_state *rs, const tb_case *c, const char *backend, t
 	fail_case(&r, s, reason);
 	cJSON *res = tb_json_case(&r);
 	if (crash)
-		cJSON_AddItemToObject(res, "crash", cJSON_Duplicate(crash, true));
+		cJSON_AddItemToObject(res, s == TB_STATUS_TIMEOUT ? "hang" : "crash", cJSON_Duplicate(crash, true));
 	record(rs, res);
 }
+
 
 /* Runs all cases of one backend, restarting the child after a crash or a
  * timeout. */
@@ -1310,6 +1312,8 @@ static void run_backend(run_state *rs, const char *backend)
 			int got = read_line(fds[0], &buf, &cap, &have, limit);
 			if (got < 0) {
 				timed_out = got == -1;
+				if (timed_out) /* where it is, in at most 2 s: its backtrace */
+					tb__crashlog_ask(pid, crash[0], 2.0);
 				kill(pid, SIGKILL);
 				break;
 			}
@@ -1364,7 +1368,10 @@ static void run_backend(run_state *rs, const char *backend)
 		}
 		if (current >= 0) {
 			char why[1024];
-			if (timed_out)
+			if (timed_out && brief[0])
+				snprintf(why, sizeof why, "no result within %.0f s: killed; it was in %s (hang.backtrace has "
+							  "every frame)", rs->cfg->timeout, brief);
+			else if (timed_out)
 				snprintf(why, sizeof why, "no result within %.0f s: killed", rs->cfg->timeout);
 			else
 				describe_exit(wstatus, brief, why, sizeof why);
