@@ -1266,7 +1266,6 @@ static void record_crash(run_state *rs, const tb_case *c, const char *backend, t
 	record(rs, res);
 }
 
-
 /* Runs all cases of one backend, restarting the child after a crash or a
  * timeout. */
 static void run_backend(run_state *rs, const char *backend)
