@@ -86,7 +86,7 @@ bool tb__write_markdown(FILE *f, const tb__report *r)
 			fputs(" |\n", f);
 		}
 	if (more)
-		fprintf(f, "\n... and %d more cases that did not pass (see the CSV or the HTML report).\n", more);
+		fprintf(f, "\n... and %d more such cases (see the CSV or the HTML report).\n", more);
 	if (!listed)
 		fputs("\nEvery case passed or was not supported.\n", f);
 	return !ferror(f);
