@@ -437,6 +437,7 @@ static void environment_diffs(diffs *d, const side *base, const side *new_)
 		}
 	diff_member(d, "cpu", ea, eb, "cpu");
 	diff_member(d, "cores", ea, eb, "cores");
+	diff_member(d, "cpus_allowed", ea, eb, "cpus_allowed"); /* pinned (taskset) against free-running */
 	diff_member(d, "kernel", ea, eb, "kernel");
 	/* per backend either run lists: whether it started, its driver */
 	static const char *const caps[] = { "api_version", "renderer", "driver" };

@@ -172,6 +172,13 @@ t.check(p.returncode == 0 and len(envl) == 3 and conf and envl[-1] < conf[0] and
         and "full of 816 cases" in p.stdout and "263x256" in p.stdout,
         "LP_NUM_THREADS, size, suite and the case set differ: said before the conformance (exit %d)" % p.returncode)
 t.check(any(l.split()[:2] == ["only", "BASE"] and closeup in l for l in lines), "the missing case is listed")
+# a pinned run (taskset) against a free-running one: the CPUs each could use, said
+def pinned(doc):
+    doc["environment"]["cpus_allowed"] = "1"
+p = compare(base_path, variant("pinned", pinned))
+t.check(base["environment"].get("cpus_allowed") not in (None, "", "1") and
+        any(l.split()[:1] == ["cpus_allowed"] and l.rstrip().endswith("-> 1") for l in p.stdout.splitlines()),
+        "a run recorded its CPUs (%s); a pinned one's are said as a difference" % base["environment"].get("cpus_allowed"))
 
 # results that cannot be read: exit 2 naming the file and what was expected
 text = open(base_path).read()

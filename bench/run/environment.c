@@ -1,4 +1,5 @@
-/* environment.c - what the results were measured on: CPU, cores, kernel,
+/* environment.c - what the results were measured on: CPU, cores, the CPUs
+ * the process may use (taskset), kernel,
  * driver environment variables (llvmpipe's speed follows LP_NUM_THREADS),
  * texbench version and commit, time and command line. */
 #include "reports/report.h"
@@ -30,6 +31,27 @@ static void cpu_model(char *out, size_t outlen)
 	fclose(f);
 }
 
+/* The CPUs this process may run on, as the kernel lists them ("0-1"; a
+ * run under `taskset -c 1` has "1"): a pinned run's times are another
+ * machine's. "unknown" where /proc says nothing. */
+static void cpus_allowed(char *out, size_t outlen)
+{
+	snprintf(out, outlen, "unknown");
+	FILE *f = fopen("/proc/self/status", "r");
+	if (!f)
+		return;
+	char line[512];
+	while (fgets(line, sizeof line, f))
+		if (strncmp(line, "Cpus_allowed_list:", 18) == 0) {
+			const char *v = line + 18;
+			v += strspn(v, " \t");
+			snprintf(out, outlen, "%s", v);
+			out[strcspn(out, "\n")] = 0;
+			break;
+		}
+	fclose(f);
+}
+
 /* Variables that change what a driver does or how fast. */
 static bool driver_variable(const char *name)
 {
@@ -48,6 +70,8 @@ cJSON *tb_json_environment(int argc, char **argv)
 	cpu_model(buf, sizeof buf);
 	cJSON_AddStringToObject(o, "cpu", buf);
 	cJSON_AddNumberToObject(o, "cores", (double)sysconf(_SC_NPROCESSORS_ONLN));
+	cpus_allowed(buf, sizeof buf);
+	cJSON_AddStringToObject(o, "cpus_allowed", buf);
 	struct utsname u;
 	if (uname(&u) == 0) {
 		snprintf(buf, sizeof buf, "%s %s %s", u.sysname, u.release, u.machine);
