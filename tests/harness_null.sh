@@ -129,7 +129,9 @@ check "--trials N: N windows of --frames samples of --batch frames, each recorde
 check "by default: 3 trials, a batch making a sample of about 1 ms, a stability flag" json "$out/pass/results.json" \
 	"len(d['cases'][0]['timing']['trials'])==3 and d['cases'][0]['timing']['batch']>=1 \
 	 and isinstance(d['cases'][0]['stable'], bool)"
-"$tb" run --backend null selftest:behaviour=drift --frames 5 --warmup 5 --trials 3 --out "$out/unstable" \
+# 15 samples a trial: the interval of a median of 5 is about their min to max, so one
+# sample delayed by a busy machine (ctest -j2 beside llvmpipe) could bridge two trials
+"$tb" run --backend null selftest:behaviour=drift --frames 15 --warmup 5 --trials 3 --out "$out/unstable" \
 	--quiet >/dev/null 2>&1
 check "trials that disagree are \"stable\": false with the reason; the interval holds every trial" json \
 	"$out/unstable/results.json" "cs[0]['stable'] is False and 'disagree' in cs[0]['stable_reason'] \
