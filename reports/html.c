@@ -309,6 +309,22 @@ static void matrix(FILE *f, const tb__report *r)
 
 /* --- the images of cases that did not pass ---------------------------------------- */
 
+/* A failures-section block's start: the status, case and column, the CI
+ * rules' note, the reason (the caller closes the block's div). */
+static void case_head(FILE *f, const tb__report *r, int row, int col, const cJSON *c)
+{
+	const char *name = tb__status_name(c);
+	fprintf(f, "<div class=\"failcase\"><h3><span class=\"s-%s\">%s</span> ", name, name);
+	tb__markup_text(f, r->rows[row]);
+	fputs(" on ", f);
+	tb__markup_text(f, r->cols[col].label);
+	fputs("</h3>", f);
+	char note[512];
+	if (tb__ci_note(c, note, sizeof note)[0])
+		tag(f, "p", "ci", note);
+	tag(f, "p", NULL, tb__str(c, "reason"));
+}
+
 /* The cases that did not finish with a verdict (CRASH, TIMEOUT,
  * INTERNAL_ERROR, a status texbench does not know): the reason, and a
  * crash's or a hang's backtrace (crashlog.c) folded. No images: there are
@@ -323,16 +339,7 @@ static void unfinished(FILE *f, const tb__report *r, int *listed)
 			    s == TB_STATUS_NOT_SUPPORTED)
 				continue;
 			++*listed;
-			const char *name = tb__status_name(c);
-			fprintf(f, "<div class=\"failcase\"><h3><span class=\"s-%s\">%s</span> ", name, name);
-			tb__markup_text(f, r->rows[row]);
-			fputs(" on ", f);
-			tb__markup_text(f, r->cols[col].label);
-			fputs("</h3>", f);
-			char note[512];
-			if (tb__ci_note(c, note, sizeof note)[0])
-				tag(f, "p", "ci", note);
-			tag(f, "p", NULL, tb__str(c, "reason"));
+			case_head(f, r, row, col, c);
 			const cJSON *report = tb__obj(c, "crash") ? tb__obj(c, "crash") : tb__obj(c, "hang");
 			const cJSON *frames = cJSON_GetObjectItemCaseSensitive(report, "backtrace"), *fr;
 			if (cJSON_GetArraySize(frames) > 0) {
@@ -365,16 +372,7 @@ static void failures(FILE *f, const tb__report *r, tb__embedded *e)
 			if (s != TB_STATUS_FAIL && s != TB_STATUS_QUALITY_WARNING)
 				continue;
 			listed++;
-			fprintf(f, "<div class=\"failcase\"><h3><span class=\"s-%s\">%s</span> ", tb_status_name(s),
-				tb_status_name(s));
-			tb__markup_text(f, r->rows[row]);
-			fputs(" on ", f);
-			tb__markup_text(f, r->cols[col].label);
-			fputs("</h3>", f);
-			char note[512];
-			if (tb__ci_note(c, note, sizeof note)[0])
-				tag(f, "p", "ci", note);
-			tag(f, "p", NULL, tb__str(c, "reason"));
+			case_head(f, r, row, col, c);
 			if (shown == MAX_IMAGE_CASES) {
 				fprintf(f, "<p class=\"muted\">images not embedded (the first %d cases have theirs)</p></div>\n",
 					MAX_IMAGE_CASES);

@@ -12,41 +12,27 @@
 
 extern char **environ;
 
-static void cpu_model(char *out, size_t outlen)
+/* The value of the first line of a /proc file that starts with key (after
+ * its ':' and blanks), or "unknown": the CPU model from /proc/cpuinfo; the
+ * CPUs this process may run on from /proc/self/status ("0-1"; a run under
+ * `taskset -c 1` has "1": a pinned run's times are another machine's). */
+static void proc_field(const char *path, const char *key, char *out, size_t outlen)
 {
 	snprintf(out, outlen, "unknown");
-	FILE *f = fopen("/proc/cpuinfo", "r");
+	FILE *f = fopen(path, "r");
 	if (!f)
 		return;
 	char line[512];
+	size_t klen = strlen(key);
 	while (fgets(line, sizeof line, f))
-		if (strncmp(line, "model name", 10) == 0) {
-			const char *colon = strchr(line, ':');
+		if (strncmp(line, key, klen) == 0) {
+			const char *colon = strchr(line + klen, ':');
 			if (colon) {
-				snprintf(out, outlen, "%s", colon + 2);
+				colon++;
+				colon += strspn(colon, " \t");
+				snprintf(out, outlen, "%s", colon);
 				out[strcspn(out, "\n")] = 0;
 			}
-			break;
-		}
-	fclose(f);
-}
-
-/* The CPUs this process may run on, as the kernel lists them ("0-1"; a
- * run under `taskset -c 1` has "1"): a pinned run's times are another
- * machine's. "unknown" where /proc says nothing. */
-static void cpus_allowed(char *out, size_t outlen)
-{
-	snprintf(out, outlen, "unknown");
-	FILE *f = fopen("/proc/self/status", "r");
-	if (!f)
-		return;
-	char line[512];
-	while (fgets(line, sizeof line, f))
-		if (strncmp(line, "Cpus_allowed_list:", 18) == 0) {
-			const char *v = line + 18;
-			v += strspn(v, " \t");
-			snprintf(out, outlen, "%s", v);
-			out[strcspn(out, "\n")] = 0;
 			break;
 		}
 	fclose(f);
@@ -67,10 +53,10 @@ cJSON *tb_json_environment(int argc, char **argv)
 {
 	cJSON *o = cJSON_CreateObject();
 	char buf[512];
-	cpu_model(buf, sizeof buf);
+	proc_field("/proc/cpuinfo", "model name", buf, sizeof buf);
 	cJSON_AddStringToObject(o, "cpu", buf);
 	cJSON_AddNumberToObject(o, "cores", (double)sysconf(_SC_NPROCESSORS_ONLN));
-	cpus_allowed(buf, sizeof buf);
+	proc_field("/proc/self/status", "Cpus_allowed_list", buf, sizeof buf);
 	cJSON_AddStringToObject(o, "cpus_allowed", buf);
 	struct utsname u;
 	if (uname(&u) == 0) {
