@@ -178,6 +178,7 @@ cJSON *tb_json_caps(const tb_caps *c)
 	cJSON_AddNumberToObject(o, "max_cube_size", c->max_cube_size);
 	cJSON_AddNumberToObject(o, "max_anisotropy", c->max_anisotropy);
 	cJSON_AddNumberToObject(o, "max_lod_bias", c->max_lod_bias);
+	cJSON_AddNumberToObject(o, "subpixel_bits", c->subpixel_bits);
 	cJSON_AddNumberToObject(o, "subtexel_bits", c->subtexel_bits);
 	cJSON_AddNumberToObject(o, "mipmap_bits", c->mipmap_bits);
 	cJSON_AddBoolToObject(o, "npot", c->npot);

@@ -250,6 +250,10 @@ static void fill_caps(tb_device *dev, bool core)
 	GLfloat bias = 0;
 	glGetFloatv(GL_MAX_TEXTURE_LOD_BIAS, &bias);
 	c->max_lod_bias = bias;
+	/* GL 4.6 core, Table 23.55: SUBPIXEL_BITS, at least 4 */
+	v = 0;
+	glGetIntegerv(GL_SUBPIXEL_BITS, &v);
+	c->subpixel_bits = v >= 4 ? v : 4;
 	c->subtexel_bits = 8;
 	c->mipmap_bits = 6;
 	c->npot = s->major >= 3;

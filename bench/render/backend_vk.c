@@ -1388,6 +1388,7 @@ static bool open_device(tb_device *dev, const tb_device_opts *opts)
 	c->max_cube_size = (int)p->limits.maxImageDimensionCube;
 	c->max_anisotropy = v->anisotropy ? p->limits.maxSamplerAnisotropy : 1;
 	c->max_lod_bias = p->limits.maxSamplerLodBias;
+	c->subpixel_bits = (int)p->limits.subPixelPrecisionBits;
 	c->subtexel_bits = (int)p->limits.subTexelPrecisionBits;
 	c->mipmap_bits = (int)p->limits.mipmapPrecisionBits;
 	c->npot = c->seamless_cube = c->seamless_always = true;

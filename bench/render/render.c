@@ -361,6 +361,7 @@ tb_device *tb_device_open(const char *backend, const tb_device_opts *opts, char 
 	dev->defines = o.defines;
 	snprintf(dev->backend_name, sizeof dev->backend_name, "%s", backend);
 	/* Fixed precision profile unless the backend knows better (Vulkan). */
+	dev->caps.subpixel_bits = 8;
 	dev->caps.subtexel_bits = 8;
 	dev->caps.mipmap_bits = 6;
 	dev->caps.max_anisotropy = 1;

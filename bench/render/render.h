@@ -231,6 +231,8 @@ typedef struct tb_caps {
 	int max_cube_size;
 	float max_anisotropy;    /* 1 when anisotropic filtering is absent */
 	float max_lod_bias;
+	int subpixel_bits;       /* vertex positions' fractional bits in window coordinates: Vulkan
+				  * subPixelPrecisionBits, GL SUBPIXEL_BITS (both at least 4) */
 	int subtexel_bits;       /* Vulkan limits; GL: a fixed profile of 8 */
 	int mipmap_bits;         /* Vulkan limits; GL: a fixed profile of 6 */
 	bool npot;

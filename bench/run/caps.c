@@ -219,9 +219,10 @@ static void print_backend(const cJSON *b)
 	const cJSON *c = cJSON_GetObjectItemCaseSensitive(b, "caps");
 	printf("%s: %s %s, %s (%s), driver %s, device type %s\n", name, str_of(c, "api"), str_of(c, "api_version"),
 	       str_of(c, "renderer"), str_of(c, "vendor"), str_of(c, "driver"), str_of(c, "device_type"));
-	printf("  limits:   max texture %g, max cube %g, max anisotropy %g, max LOD bias %g, sub-texel bits %g, "
-	       "mipmap (LOD) bits %g, GLSL %g\n", num_of(c, "max_texture_size"), num_of(c, "max_cube_size"),
-	       num_of(c, "max_anisotropy"), num_of(c, "max_lod_bias"), num_of(c, "subtexel_bits"),
+	printf("  limits:   max texture %g, max cube %g, max anisotropy %g, max LOD bias %g, sub-pixel bits %g, "
+	       "sub-texel bits %g, mipmap (LOD) bits %g, GLSL %g\n", num_of(c, "max_texture_size"),
+	       num_of(c, "max_cube_size"), num_of(c, "max_anisotropy"), num_of(c, "max_lod_bias"),
+	       num_of(c, "subpixel_bits"), num_of(c, "subtexel_bits"),
 	       num_of(c, "mipmap_bits"), num_of(c, "glsl_version"));
 	char ts[200];
 	if (!cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(c, "timestamps")))
