@@ -242,7 +242,7 @@ static void test_silhouette(void)
 	for (int cx = 0; cx < W; cx++) {
 		size_t i = (size_t)row * W + (size_t)cx;
 		bool edge = s.ref->pixels[i].covered && !s.ref->pixels[i + W].covered;
-		if (edge && (s.ref->uncertain[i] & TB_REF_UNCERTAIN_RELAXED) && uncertain_x < 0)
+		if (edge && (s.ref->uncertain[i] & (1u << tb_ref_cover_level(TB_REF_SUBPIXEL_MIN))) && uncertain_x < 0)
 			uncertain_x = cx;
 		if (edge && !s.ref->uncertain[i] && certain_x < 0)
 			certain_x = cx;

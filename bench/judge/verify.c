@@ -58,6 +58,9 @@ tb_verify_profile tb_verify_strict(const tb_caps *caps)
 	bool vk = strcmp(caps->api, "Vulkan") == 0;
 	return (tb_verify_profile){
 		.name = "strict",
+		/* the device's own limit (Vulkan subPixelPrecisionBits, GL
+		 * SUBPIXEL_BITS); 8 when unknown */
+		.subpixel_bits = caps->subpixel_bits > 0 ? caps->subpixel_bits : 8,
 		.subtexel_bits = caps->subtexel_bits > 0 ? caps->subtexel_bits : 8,
 		.coord_bits = 20, /* VK-GL-CTS's texture filtering tests: 20 of float's 24 */
 		.lod_bits = caps->mipmap_bits > 0 ? caps->mipmap_bits : 6,
@@ -77,7 +80,7 @@ tb_verify_profile tb_verify_relaxed(const tb_caps *caps)
 	p.lod_bits = 4;
 	p.color_bits = 6;
 	p.vulkan_rho = true;
-	p.loose_coverage = true;
+	p.subpixel_bits = TB_REF_SUBPIXEL_MIN; /* the least both specifications allow */
 	p.aniso_extra_texels = 1;
 	p.aniso_footprint = 1.0f;
 	p.aniso_minor_lod = true;
@@ -225,6 +228,37 @@ static float float_error(float v, int bits)
 	return v == 0.0f ? 0.0f : ldexpf(1.0f, e - bits);
 }
 
+/* Vertex snapping (raster.h): every vertex moves by up to e = 2^-subpixel
+ * bits along x and y, and the barycentrics of a pixel centre inside the
+ * snapped triangle are those of a point within e of it (along each axis) in
+ * the exact one, so each interpolated attribute, and a coordinate computed
+ * from them, may take its value anywhere in that square: off by at most
+ * e (|d/dx| + |d/dy|). The gradient is bounded by the largest quad
+ * derivatives of the pixel and its recorded neighbours of the same draw
+ * (the derivatives change across a pixel, fast near a horizon). An
+ * alternative fragment has only its own. */
+static void snap_gradient(const tb_ref_target *ref, const tb_ref_pixel *px, int x, int y, int k, float g[3])
+{
+	bool own = px == &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x];
+	const tb_ref_lookup *l = &tb_ref_pixel_lookups(ref, px)[k];
+	for (int c = 0; c < 3; c++)
+		g[c] = fabsf(l->ddx[c]) + fabsf(l->ddy[c]);
+	if (!own)
+		return;
+	for (int dy = -1; dy <= 1; dy++)
+		for (int dx = -1; dx <= 1; dx++) {
+			int nx = x + dx, ny = y + dy;
+			if ((!dx && !dy) || nx < 0 || ny < 0 || nx >= ref->width || ny >= ref->height)
+				continue;
+			const tb_ref_pixel *q = &ref->pixels[(size_t)ny * (size_t)ref->width + (size_t)nx];
+			const tb_ref_lookup *ql = tb_ref_pixel_lookups(ref, q);
+			if (!q->recorded || q->draw != px->draw || q->lookups <= k || ql[k].unit != l->unit)
+				continue;
+			for (int c = 0; c < 3; c++)
+				g[c] = fmaxf(g[c], fabsf(ql[k].ddx[c]) + fabsf(ql[k].ddy[c]));
+		}
+}
+
 /* Where lookup k of the record at (x, y) may have sampled: its LOD interval
  * and, per coordinate, the slack (normalised units) around the recorded
  * coordinate. widen: extra slack in pixel steps (1 when judging a
@@ -260,10 +294,13 @@ static bool lookup_box_of(const verify_ctx *v, const tb_ref_pixel *px, int x, in
 	float step = ldexpf(1.0f, -p->subtexel_bits);
 	float foot = widen + (b->s->max_anisotropy > 1 ? p->aniso_footprint : 0.0f);
 	float aniso_texels = b->s->max_anisotropy > 1 ? p->aniso_extra_texels : 0;
+	float grad[3];
+	snap_gradient(ref, px, x, y, k, grad);
+	float snap = ldexpf(1.0f, -p->subpixel_bits);
 	for (int c = 0; c < 3; c++) {
 		float size = c == 0 ? (float)w : (float)h;
 		b->tol[c] = (step + aniso_texels) / size + float_error(l->coord[c], p->coord_bits) +
-			    foot * (fabsf(l->ddx[c]) + fabsf(l->ddy[c]));
+			    foot * (fabsf(l->ddx[c]) + fabsf(l->ddy[c])) + snap * grad[c];
 	}
 	return true;
 }
@@ -497,29 +534,48 @@ static bool record_allows(const verify_ctx *v, const tb_ref_pixel *px, int x, in
 	return within(olo, ohi, rendered, thr);
 }
 
-static bool pixel_ok(const verify_ctx *v, int x, int y, const uint8_t rendered[4], const tb_verify_profile *p,
-		     bool *boxed)
+/* The rule that accepted a pixel (explain), or RULE_NONE. */
+typedef enum {
+	RULE_NONE = 0,
+	RULE_OWN,       /* the fragment the reference drew there */
+	RULE_ALT,       /* another fragment whose edge passes within the tolerance */
+	RULE_CLEAR,     /* uncovered in the reference, the clear colour */
+	RULE_EDGE_CLEAR, /* coverage uncertain: left uncovered */
+	RULE_EDGE_NEIGHBOUR, /* coverage uncertain: a neighbour's fragment */
+} rule;
+
+static const char *const rule_names[] = {
+	[RULE_NONE] = "no rule", [RULE_OWN] = "its own fragment's lookups",
+	[RULE_ALT] = "another fragment whose edge passes within the sub-pixel tolerance",
+	[RULE_CLEAR] = "the clear colour (uncovered)",
+	[RULE_EDGE_CLEAR] = "the clear colour (coverage uncertain at the sub-pixel tolerance)",
+	[RULE_EDGE_NEIGHBOUR] = "a neighbour's fragment (coverage uncertain at the sub-pixel tolerance)",
+};
+
+static rule pixel_rule(const verify_ctx *v, int x, int y, const uint8_t rendered[4], const tb_verify_profile *p,
+		       bool *boxed)
 {
 	const tb_ref_target *ref = v->ref;
 	size_t idx = (size_t)y * (size_t)ref->width + (size_t)x;
 	const tb_ref_pixel *px = &ref->pixels[idx];
+	int level = tb_ref_cover_level(p->subpixel_bits);
 	if (px->covered && record_allows(v, px, x, y, rendered, p, 0, boxed))
-		return true;
+		return RULE_OWN;
 	/* Inside a mesh or where surfaces overlap: every fragment whose
-	 * triangle's edge passes within the coverage tolerance of the centre
-	 * could have won the pixel (tb_ref_pixel_alt). */
+	 * triangle's edge passes within the device's coverage tolerance of the
+	 * centre could have won the pixel (tb_ref_pixel_alt). */
 	for (const tb_ref_alt *a = tb_ref_pixel_alt(ref, idx, NULL); a; a = tb_ref_pixel_alt(ref, idx, a))
-		if ((p->loose_coverage || a->strict) && record_allows(v, &a->rec, x, y, rendered, p, 0, boxed))
-			return true;
+		if (a->level <= level && record_allows(v, &a->rec, x, y, rendered, p, 0, boxed))
+			return RULE_ALT;
 	float thr = ldexpf(1.0f, -p->color_bits);
 	if (!px->covered && within(ref->clear, ref->clear, rendered, thr))
-		return true;
+		return RULE_CLEAR;
 	/* Only where an edge passes within the sub-pixel tolerance of the
 	 * centre may either rasterizer own the pixel. */
-	if (!(ref->uncertain[idx] & (p->loose_coverage ? TB_REF_UNCERTAIN_RELAXED : TB_REF_UNCERTAIN_STRICT)))
-		return false;
+	if (!(ref->uncertain[idx] & ((2u << level) - 1)))
+		return RULE_NONE;
 	if (within(ref->clear, ref->clear, rendered, thr))
-		return true;
+		return RULE_EDGE_CLEAR;
 	for (int dy = -1; dy <= 1; dy++)
 		for (int dx = -1; dx <= 1; dx++) {
 			int nx = x + dx, ny = y + dy;
@@ -527,39 +583,141 @@ static bool pixel_ok(const verify_ctx *v, int x, int y, const uint8_t rendered[4
 			    ref->pixels[(size_t)ny * (size_t)ref->width + (size_t)nx].covered &&
 			    record_allows(v, &ref->pixels[(size_t)ny * (size_t)ref->width + (size_t)nx], nx, ny, rendered, p,
 					  1, boxed))
-				return true;
+				return RULE_EDGE_NEIGHBOUR;
 		}
-	return false;
+	return RULE_NONE;
 }
 
-/* TB_VERIFY_DEBUG=N prints the first N rejected pixels with what the
- * verifier allowed: the tool for telling a driver's rule from ours. */
-static void debug_pixel(const verify_ctx *v, int x, int y, const uint8_t *r, const uint8_t *expect,
-			const tb_verify_profile *p, const char *what)
+static bool pixel_ok(const verify_ctx *v, int x, int y, const uint8_t rendered[4], const tb_verify_profile *p,
+		     bool *boxed)
+{
+	return pixel_rule(v, x, y, rendered, p, boxed) != RULE_NONE;
+}
+
+/* What the verifier knew about one record: each lookup's coordinate and
+ * slack (with its parts), its LOD interval, the colours the rules allow;
+ * then whether the shader, fed with them, gives the rendered colour. */
+static void explain_record(FILE *f, const verify_ctx *v, const tb_ref_pixel *px, int x, int y,
+			   const uint8_t rendered[4], const tb_verify_profile *p, float widen)
 {
 	const tb_ref_target *ref = v->ref;
-	static _Atomic int budget = -1;
-	if (budget < 0) {
-		const char *e = getenv("TB_VERIFY_DEBUG");
-		budget = e ? atoi(e) : 0;
-	}
-	if (budget-- <= 0)
-		return;
-	const tb_ref_pixel *px = &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x];
-	fprintf(stderr, "verify: %s pixel (%d,%d) covered %d uncertain %d rendered %d,%d,%d,%d reference %d,%d,%d,%d\n", what, x, y,
-		px->covered, ref->uncertain[(size_t)y * (size_t)ref->width + (size_t)x], r[0], r[1], r[2], r[3], expect[0], expect[1], expect[2], expect[3]);
+	const tb_ref_draw_desc *d = &ref->draw[px->draw];
 	float lo[TB_REF_MAX_LOOKUPS][4], hi[TB_REF_MAX_LOOKUPS][4];
+	fprintf(f, "      draw %d, %d lookup(s), shader %s\n", px->draw, px->lookups,
+		d->fs_interval ? "judged by its interval twin" : "judged at the corners of the lookups' colour boxes");
 	for (int k = 0; k < px->lookups; k++) {
 		const tb_ref_lookup *l = &tb_ref_pixel_lookups(ref, px)[k];
-		float l0, l1;
-		lod_interval(ref, px, x, y, k, p, &l0, &l1);
-		lookup_range(v, px, x, y, k, p, 0, lo, hi);
-		float *lk = lo[k], *hk = hi[k];
-		fprintf(stderr, "  lookup %d coord %.5f,%.5f ddx %.5f,%.5f ddy %.5f,%.5f lambda [%.3f, %.3f]\n"
-			"  allowed [%.1f..%.1f] [%.1f..%.1f] [%.1f..%.1f] [%.1f..%.1f]\n",
-			k, l->coord[0], l->coord[1], l->ddx[0], l->ddx[1], l->ddy[0], l->ddy[1], l0, l1, lk[0] * 255,
-			hk[0] * 255, lk[1] * 255, hk[1] * 255, lk[2] * 255, hk[2] * 255, lk[3] * 255, hk[3] * 255);
+		lookup_box b;
+		if (!lookup_box_of(v, px, x, y, k, p, widen, &b)) {
+			fprintf(f, "      lookup %d: unit %d has no texture\n", k, l->unit);
+			continue;
+		}
+		int w, h;
+		tb_ref_lookup_size(ref, px, k, &w, &h);
+		float grad[3];
+		snap_gradient(ref, px, x, y, k, grad);
+		fprintf(f, "      lookup %d: unit %d %s %dx%d, coord (%.6f, %.6f, %.6f)\n", k, l->unit,
+			l->cube ? "cube" : "2D", w, h, l->coord[0], l->coord[1], l->coord[2]);
+		fprintf(f, "        ddx (%.6f, %.6f, %.6f) ddy (%.6f, %.6f, %.6f), shader bias %.3f\n", l->ddx[0],
+			l->ddx[1], l->ddx[2], l->ddy[0], l->ddy[1], l->ddy[2], l->bias);
+		for (int c = 0; c < (l->cube ? 3 : 2); c++) {
+			float size = c == 0 ? (float)w : (float)h;
+			fprintf(f, "        slack %c +-%.6f: sub-texel %.6f, float %.6f, sub-pixel snap %.6f (gradient %.5f)",
+				"str"[c], b.tol[c], ldexpf(1.0f, -p->subtexel_bits) / size,
+				float_error(l->coord[c], p->coord_bits), ldexpf(1.0f, -p->subpixel_bits) * grad[c],
+				grad[c]);
+			if (widen > 0 || b.s->max_anisotropy > 1)
+				fprintf(f, ", footprint %.6f", b.tol[c] - ldexpf(1.0f, -p->subtexel_bits) / size -
+								   float_error(l->coord[c], p->coord_bits) -
+								   ldexpf(1.0f, -p->subpixel_bits) * grad[c]);
+			fprintf(f, "\n");
+		}
+		int top = b.s->mip_filter == TB_MIP_NONE ? 0 : b.tex->levels - 1;
+		int lv0 = b.l0 <= 0 ? 0 : (int)floorf(b.l0), lv1 = b.l1 <= 0 ? 0 : (int)ceilf(b.l1);
+		fprintf(f, "        lambda [%.4f, %.4f]: levels %d..%d of %d (min %s, mag %s, mip %s, aniso %g)\n", b.l0,
+			b.l1, lv0 < top ? lv0 : top, lv1 < top ? lv1 : top, b.tex->levels,
+			b.s->min_filter == TB_FILTER_LINEAR ? "linear" : "nearest",
+			b.s->mag_filter == TB_FILTER_LINEAR ? "linear" : "nearest",
+			b.s->mip_filter == TB_MIP_LINEAR ? "linear" : b.s->mip_filter == TB_MIP_NEAREST ? "nearest" : "none",
+			(double)b.s->max_anisotropy);
+		lookup_range(v, px, x, y, k, p, widen, lo, hi);
+		if (k > 0) {
+			float extra[3];
+			dependent_slack(v, px, x, y, k, lo, hi, extra);
+			fprintf(f, "        dependent slack (the earlier lookups' colour ranges) %.6f, %.6f, %.6f\n", extra[0],
+				extra[1], extra[2]);
+		}
+		fprintf(f, "        colours allowed: R %.1f..%.1f G %.1f..%.1f B %.1f..%.1f A %.1f..%.1f (of 255)\n",
+			lo[k][0] * 255, hi[k][0] * 255, lo[k][1] * 255, hi[k][1] * 255, lo[k][2] * 255, hi[k][2] * 255,
+			lo[k][3] * 255, hi[k][3] * 255);
 	}
+	bool boxed = false;
+	bool ok = record_allows(v, px, x, y, rendered, p, widen, &boxed);
+	fprintf(f, "      -> %s (%s)\n", ok ? "allowed" : "refused",
+		boxed ? "channel-by-channel box of the lookups' colours" : "one set of filter weights for all channels");
+}
+
+void tb_verify_explain(FILE *f, const tb_ref_target *ref, const uint8_t *ref_rgba8, const uint8_t *rendered,
+		       const tb_verify_profile *strict, const tb_verify_profile *relaxed, int x, int y)
+{
+	if (x < 0 || y < 0 || x >= ref->width || y >= ref->height) {
+		fprintf(f, "explain: pixel (%d,%d) is outside the %dx%d image\n", x, y, ref->width, ref->height);
+		return;
+	}
+	verify_ctx *v = ctx_create(ref);
+	if (!v) {
+		fprintf(f, "explain: out of memory\n");
+		return;
+	}
+	size_t idx = (size_t)y * (size_t)ref->width + (size_t)x;
+	const uint8_t *r = &rendered[idx * 4], *e = &ref_rgba8[idx * 4];
+	const tb_ref_pixel *px = &ref->pixels[idx];
+	fprintf(f, "pixel (%d,%d) (row 0 at the bottom, as read back): rendered %d,%d,%d,%d, reference %d,%d,%d,%d\n",
+		x, y, r[0], r[1], r[2], r[3], e[0], e[1], e[2], e[3]);
+	fprintf(f, "  covered %s by draw %d; coverage uncertain at sub-pixel bits:", px->covered ? "yes" : "no", px->draw);
+	bool any = false;
+	for (int k = 0; k < TB_REF_COVER_LEVELS; k++)
+		if (ref->uncertain[idx] & (1u << k)) {
+			fprintf(f, " %d (edge within %.4f px)", TB_REF_SUBPIXEL_MAX - k, tb_ref_cover_radius(k));
+			any = true;
+		}
+	fprintf(f, "%s\n", any ? "" : " none (every edge farther than the widest tolerance)");
+	int alts = 0;
+	for (const tb_ref_alt *a = tb_ref_pixel_alt(ref, idx, NULL); a; a = tb_ref_pixel_alt(ref, idx, a))
+		alts++;
+	fprintf(f, "  alternative fragments: %d\n", alts);
+	float fast = ldexpf(1.0f, -strict->color_bits);
+	bool fast_ok = true;
+	for (int c = 0; c < 4; c++)
+		fast_ok &= fabsf((float)r[c] - (float)e[c]) / 255.0f <= fast;
+	fprintf(f, "  fast path (every channel within %.2f of the reference): %s\n", fast * 255, fast_ok ? "yes" : "no");
+	const tb_verify_profile *profiles[2] = { strict, relaxed };
+	for (int i = 0; i < 2; i++) {
+		const tb_verify_profile *p = profiles[i];
+		fprintf(f, "  profile %s: sub-pixel %d bits, sub-texel %d, coordinate float %d, LOD %d, colour 2^-%d, "
+			"rho %s, aniso footprint %.2f px + %.1f texel%s%s\n", p->name, p->subpixel_bits, p->subtexel_bits,
+			p->coord_bits, p->lod_bits, p->color_bits, p->vulkan_rho ? "up to sqrt(2) x sum (Vulkan)" : "GL",
+			(double)p->aniso_footprint, (double)p->aniso_extra_texels,
+			p->aniso_minor_lod ? ", minor-axis anisotropic LOD" : "",
+			p->aniso_finer_levels ? ", one finer anisotropic level" : "");
+		if (px->covered) {
+			fprintf(f, "    own fragment:\n");
+			explain_record(f, v, px, x, y, r, p, 0);
+		}
+		int level = tb_ref_cover_level(p->subpixel_bits), n = 0;
+		for (const tb_ref_alt *a = tb_ref_pixel_alt(ref, idx, NULL); a; a = tb_ref_pixel_alt(ref, idx, a), n++) {
+			fprintf(f, "    alternative %d (an edge within the tolerance of %d sub-pixel bits%s):\n", n,
+				TB_REF_SUBPIXEL_MAX - a->level, a->level <= level ? "" : "; not this profile's");
+			if (a->level <= level)
+				explain_record(f, v, &a->rec, x, y, r, p, 0);
+		}
+		bool boxed = false;
+		rule ru = pixel_rule(v, x, y, r, p, &boxed);
+		fprintf(f, "    verdict under %s: %s%s%s\n", p->name, ru ? "accepted by " : "refused",
+			ru ? rule_names[ru] : "", ru || !(ref->uncertain[idx] & ((2u << level) - 1)) ? "" :
+			" (neither the clear colour nor a neighbour's fragment fits)");
+	}
+	ctx_destroy(v);
 }
 
 typedef struct band {
@@ -591,11 +749,9 @@ static void verify_band(band *b)
 			} else if (pixel_ok(b->ctx, x, y, r, b->strict, &boxed)) {
 				/* strict lookup pass */
 			} else if (pixel_ok(b->ctx, x, y, r, b->relaxed, &boxed)) {
-				debug_pixel(b->ctx, x, y, r, &b->ref_rgba8[i], b->strict, "warned");
 				b->counts.warned_pixels++;
 				colour[0] = colour[1] = 255;
 			} else {
-				debug_pixel(b->ctx, x, y, r, &b->ref_rgba8[i], b->relaxed, "failed");
 				b->counts.failed_pixels++;
 				colour[0] = 255;
 			}

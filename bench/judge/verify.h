@@ -35,6 +35,8 @@
 
 #include "bench/ref/ref.h"
 
+#include <stdio.h>
+
 typedef enum {
 	TB_STATUS_PASS = 0,
 	TB_STATUS_QUALITY_WARNING,
@@ -62,7 +64,9 @@ typedef struct tb_verify_profile {
 	int subtexel_bits;     /* coordinate precision: 2^-bits of a texel */
 	int coord_bits;        /* accurate bits of an interpolated coordinate's float
 				* (VK-GL-CTS coordBits): its error is 2^(exponent - bits) */
-	bool loose_coverage;   /* silhouettes at TB_REF_COVER_RELAXED, else _STRICT */
+	int subpixel_bits;     /* vertex snapping, 2^-bits pixel (raster.h): the coverage
+				* tolerance at silhouettes and the distance an interpolated
+				* attribute's sample point may move */
 	int lod_bits;          /* LOD precision */
 	int color_bits;        /* colour threshold = 2^-color_bits (one less for linear filtering) */
 	bool vulkan_rho;       /* allow rho up to sqrt(2) times the sum (Vulkan) */
@@ -96,5 +100,12 @@ typedef struct tb_verify_result {
 void tb_verify(const tb_ref_target *ref, const uint8_t *ref_rgba8, const uint8_t *rendered,
 	       const tb_verify_profile *strict, const tb_verify_profile *relaxed, uint8_t *mask,
 	       tb_verify_result *out);
+
+/* Prints what the verifier knew at pixel (x, y) (row 0 = NDC y = -1): its
+ * coverage and alternatives, under each profile every lookup's coordinate
+ * and slack, LOD interval and levels, the colours allowed, and the rule
+ * that accepted the rendered colour or that none did (texbench explain). */
+void tb_verify_explain(FILE *f, const tb_ref_target *ref, const uint8_t *ref_rgba8, const uint8_t *rendered,
+		       const tb_verify_profile *strict, const tb_verify_profile *relaxed, int x, int y);
 
 #endif

@@ -39,7 +39,7 @@ tb_ref_target *tb_ref_target_create(int width, int height)
 	t->depth = calloc(n, sizeof *t->depth);
 	t->pixels = calloc(n, sizeof *t->pixels);
 	t->uncertain = calloc(n, 1);
-	t->cover_tmp = calloc(n * 2, sizeof *t->cover_tmp);
+	t->cover_tmp = calloc(n * TB_REF_COVER_LEVELS, sizeof *t->cover_tmp);
 	/* room for one lookup per pixel and some overdraw: grown when needed */
 	t->pool_cap = n + n / 4 + TB_REF_MAX_LOOKUPS;
 	t->pool = malloc(t->pool_cap * sizeof *t->pool);
@@ -351,7 +351,7 @@ static double edge(const screen_vertex *a, const screen_vertex *b, double px, do
 /* Adds an alternative fragment to pixel idx (its lookups into the pool);
  * false when out of memory. */
 static bool alt_add(tb_ref_target *t, size_t idx, const tb_ref_pixel *rec, const tb_ref_lookup *l, float z,
-		    bool strict)
+		    int level)
 {
 	if (t->alt_len == t->alt_cap) {
 		size_t cap = t->alt_cap ? t->alt_cap * 2 : 1024;
@@ -369,7 +369,7 @@ static bool alt_add(tb_ref_target *t, size_t idx, const tb_ref_pixel *rec, const
 	if (!pool_add(t, &a->rec, copy))
 		return false;
 	a->z = z;
-	a->strict = strict;
+	a->level = (uint8_t)level;
 	a->next = t->alt_head[idx];
 	t->alt_head[idx] = (uint32_t)++t->alt_len;
 	return true;
@@ -401,35 +401,46 @@ static void blend_write(const tb_ref_draw_desc *d, float *dst, const float src[4
 	}
 }
 
-/* Marks, for both tolerances, which of 9 points (the centre and 8 around
- * it, at radius r / cos(22.5 deg) so that any edge within r of the centre
- * separates one of them from it) the triangle covers; ORed over the draw's
- * triangles in t->cover_tmp. inv_len: 1 / |edge| per edge. */
+int tb_ref_cover_level(int subpixel_bits)
+{
+	int b = subpixel_bits > TB_REF_SUBPIXEL_MAX ? TB_REF_SUBPIXEL_MAX
+		: subpixel_bits < TB_REF_SUBPIXEL_MIN ? TB_REF_SUBPIXEL_MIN : subpixel_bits;
+	return TB_REF_SUBPIXEL_MAX - b;
+}
+
+double tb_ref_cover_radius(int level)
+{
+	return ldexp(1.4142135623730951, -(TB_REF_SUBPIXEL_MAX - level));
+}
+
+/* Marks, for every coverage level, which of 9 points (the centre and 8
+ * around it, at radius r / cos(22.5 deg) so that any edge within r of the
+ * centre separates one of them from it) the triangle covers; ORed over the
+ * draw's triangles in t->cover_tmp. inv_len: 1 / |edge| per edge. */
 static void tri_masks(const screen_vertex *const vv[3], const double inv_len[3], double px, double py,
-		      uint16_t mask[2]);
+		      uint16_t mask[TB_REF_COVER_LEVELS]);
 
 static void cover_points(tb_ref_target *t, size_t idx, const screen_vertex *const vv[3], const double inv_len[3],
 			 double px, double py)
 {
-	uint16_t m[2];
+	uint16_t m[TB_REF_COVER_LEVELS];
 	tri_masks(vv, inv_len, px, py, m);
-	t->cover_tmp[idx * 2] |= m[0];
-	t->cover_tmp[idx * 2 + 1] |= m[1];
+	for (int k = 0; k < TB_REF_COVER_LEVELS; k++)
+		t->cover_tmp[idx * TB_REF_COVER_LEVELS + (size_t)k] |= m[k];
 }
 
-/* The triangle's 9-point masks of the disc around (px, py), strict and
- * relaxed (0x1FF: all inside). */
+/* The triangle's 9-point masks of the disc around (px, py), one per
+ * coverage level (0x1FF: all inside). */
 static void tri_masks(const screen_vertex *const vv[3], const double inv_len[3], double px, double py,
-		      uint16_t mask[2])
+		      uint16_t mask[TB_REF_COVER_LEVELS])
 {
-	static const double tol[2] = { TB_REF_COVER_STRICT, TB_REF_COVER_RELAXED };
 	static const double dir[8][2] = { { 1, 0 }, { 0.70710678, 0.70710678 }, { 0, 1 }, { -0.70710678, 0.70710678 },
 					  { -1, 0 }, { -0.70710678, -0.70710678 }, { 0, -1 }, { 0.70710678, -0.70710678 } };
 	double d[3];
 	for (int i = 0; i < 3; i++)
 		d[i] = edge(vv[(i + 1) % 3], vv[(i + 2) % 3], px, py) * inv_len[i]; /* signed distance, inside > 0 */
-	for (int k = 0; k < 2; k++) {
-		double r = tol[k] / 0.92387953;
+	for (int k = 0; k < TB_REF_COVER_LEVELS; k++) {
+		double r = tb_ref_cover_radius(k) / 0.92387953;
 		uint16_t m = 0;
 		if (d[0] > r && d[1] > r && d[2] > r) {
 			m = 0x1FF;
@@ -502,11 +513,11 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 			/* this triangle's coverage of each pixel's tolerance discs: a
 			 * quad it covers no centre of still gives alternatives where
 			 * its edge passes within a tolerance of one */
-			uint16_t masks[4][2];
+			uint16_t masks[4][TB_REF_COVER_LEVELS];
 			bool near_edge = false;
 			for (int k = 0; k < 4; k++) {
 				tri_masks(vv, inv_len, qx + (k & 1) + 0.5, qy + (k >> 1) + 0.5, masks[k]);
-				near_edge |= masks[k][1] != 0;
+				near_edge |= masks[k][TB_REF_COVER_LEVELS - 1] != 0;
 			}
 			if (!any && !near_edge)
 				continue;
@@ -553,15 +564,20 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 				rec[k].recorded = 1;
 				rec[k].draw = (uint8_t)draw_index;
 				memcpy(rec[k].var, var[k], sizeof rec[k].var);
+				/* partial: its edge passes within the widest tolerance;
+				 * level: the finest at which it does */
 				const uint16_t *m = masks[k];
-				bool partial = m[1] != 0 && m[1] != 0x1FF, partial_strict = m[0] != 0 && m[0] != 0x1FF;
+				int level = 0;
+				while (level < TB_REF_COVER_LEVELS - 1 && (m[level] == 0 || m[level] == 0x1FF))
+					level++;
+				bool partial = m[TB_REF_COVER_LEVELS - 1] != 0 && m[TB_REF_COVER_LEVELS - 1] != 0x1FF;
 				float zw = d->depth_test ? z[k] * 0.5f + 0.5f : -INFINITY;
 				bool ok = true;
 				if (!cov[k] || (d->depth_test && !(z[k] < t->depth[idx] * 2 - 1))) {
 					/* could it win where its edge passes? in front, or
 					 * behind a winner that may not cover */
 					if (partial && (!px->covered || zw < t->depth[idx] || !t->certain[idx]))
-						ok = alt_add(t, idx, &rec[k], recl[k], zw, partial_strict);
+						ok = alt_add(t, idx, &rec[k], recl[k], zw, level);
 					/* keep helpers for the verifier's edge pixels */
 					if (!px->recorded && pool_add(t, &rec[k], recl[k]))
 						*px = rec[k];
@@ -572,7 +588,7 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 				/* the winner so far shows where this one's edge misses */
 				if (px->covered && partial)
 					ok = alt_add(t, idx, px, tb_ref_pixel_lookups(t, px),
-						     d->depth_test ? t->depth[idx] : -INFINITY, partial_strict);
+						     d->depth_test ? t->depth[idx] : -INFINITY, level);
 				if (!partial)
 					alt_drop_behind(t, idx, zw);
 				t->certain[idx] = !partial;
@@ -634,12 +650,12 @@ bool tb_ref_draw(tb_ref_target *t, const tb_ref_draw_desc *desc)
 	 * pixel's tolerance disc. */
 	size_t npx = (size_t)t->width * (size_t)t->height;
 	for (size_t i = 0; i < npx; i++) {
-		for (int k = 0; k < 2; k++) {
-			uint16_t m = t->cover_tmp[i * 2 + (size_t)k];
-			if (m != 0 && m != 0x1FF)
-				t->uncertain[i] |= (uint8_t)(k ? TB_REF_UNCERTAIN_RELAXED : TB_REF_UNCERTAIN_STRICT);
+		for (int k = 0; k < TB_REF_COVER_LEVELS; k++) {
+			uint16_t *m = &t->cover_tmp[i * TB_REF_COVER_LEVELS + (size_t)k];
+			if (*m != 0 && *m != 0x1FF)
+				t->uncertain[i] |= (uint8_t)(1u << k);
+			*m = 0;
 		}
-		t->cover_tmp[i * 2] = t->cover_tmp[i * 2 + 1] = 0;
 	}
 	return !t->error[0];
 }

@@ -88,13 +88,26 @@ typedef struct tb_ref_pixel {
 	uint32_t lookup_at; /* its lookups: tb_ref_pixel_lookups(target, pixel)[0 .. lookups-1] */
 } tb_ref_pixel;
 
-/* Coverage tolerances, in pixels: how far an edge may move (vertex snapping
- * to the sub-pixel grid, 8 bits strict as Vulkan's subPixelPrecisionBits
- * and GL's SUBPIXEL_BITS commonly give; 4 bits relaxed) before a pixel's
- * coverage may differ between two conformant rasterizers. */
-#define TB_REF_COVER_STRICT (1.0 / 256)
-#define TB_REF_COVER_RELAXED (1.0 / 16)
-enum { TB_REF_UNCERTAIN_STRICT = 1, TB_REF_UNCERTAIN_RELAXED = 2 };
+/* Coverage tolerances: how far an edge may move before a pixel's coverage
+ * may differ between two conformant rasterizers. A rasterizer snaps each
+ * vertex's framebuffer x and y to its sub-pixel grid of 2^-bits pixels
+ * (Vulkan 1.3, "Rasterization", subPixelPrecisionBits; GL 4.6 core 14.6 and
+ * Table 23.55, SUBPIXEL_BITS; at least 4 in both, Vulkan Table "Required
+ * Limits"). Each vertex moves by at most e = 2^-bits along each axis, so
+ * every point of an edge does too, and the edge's distance to a pixel
+ * centre changes by at most e (|nx| + |ny|) <= e sqrt(2). The reference
+ * marks uncertainty at one tolerance per precision from
+ * TB_REF_SUBPIXEL_MAX down to TB_REF_SUBPIXEL_MIN bits (level k: bits
+ * TB_REF_SUBPIXEL_MAX - k), so that the judge can take the device's own
+ * precision after the reference was drawn. A device with more bits than
+ * the maximum is judged at the maximum (slightly more lenient). */
+#define TB_REF_SUBPIXEL_MAX 8
+#define TB_REF_SUBPIXEL_MIN 4
+#define TB_REF_COVER_LEVELS (TB_REF_SUBPIXEL_MAX - TB_REF_SUBPIXEL_MIN + 1)
+/* The level for a device's sub-pixel bits (clamped to the range above). */
+int tb_ref_cover_level(int subpixel_bits);
+/* The tolerance radius of level k, in pixels: sqrt(2) 2^-(bits). */
+double tb_ref_cover_radius(int level);
 
 /* Another fragment that could have won a pixel: its triangle's edge passes
  * within the coverage tolerance of the centre (a torus occluding itself, a
@@ -104,7 +117,8 @@ enum { TB_REF_UNCERTAIN_STRICT = 1, TB_REF_UNCERTAIN_RELAXED = 2 };
 typedef struct tb_ref_alt {
 	tb_ref_pixel rec;
 	float z;       /* its window depth (0..1), or -inf without a depth test */
-	bool strict;   /* uncertain at the strict tolerance too, not only the relaxed */
+	uint8_t level; /* the finest coverage level (tb_ref_cover_level) at which it is an
+			* alternative: a device whose level is at least this may draw it */
 	uint32_t next; /* the pixel's next alternative, index + 1; 0 ends */
 } tb_ref_alt;
 
@@ -113,12 +127,12 @@ typedef struct tb_ref_target {
 	float *color;        /* RGBA float, width * height * 4 */
 	float *depth;
 	tb_ref_pixel *pixels;
-	/* Per pixel, TB_REF_UNCERTAIN_* bits: some draw's triangles cover only
-	 * part of the disc of that tolerance around the pixel centre, so its
-	 * coverage by that draw is uncertain (the silhouette rule applies only
-	 * there). Shared edges inside a draw do not count. */
+	/* Per pixel, bit k set when at coverage level k some draw's triangles
+	 * cover only part of the disc of that tolerance around the pixel centre,
+	 * so its coverage by that draw is uncertain (the silhouette rule applies
+	 * only there). Shared edges inside a draw do not count. */
 	uint8_t *uncertain;
-	uint16_t *cover_tmp; /* private: the draw's masks of 9 points per tolerance */
+	uint16_t *cover_tmp; /* private: the draw's masks of 9 points per level */
 	tb_ref_lookup *pool; /* every recorded pixel's lookups, appended (private) */
 	size_t pool_len, pool_cap;
 	tb_ref_alt *alts;    /* alternatives, linked per pixel from alt_head (private) */

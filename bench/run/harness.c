@@ -309,6 +309,17 @@ static void save_images(const tb_run_config *cfg, tb_case_result *r, const char 
 		r->image_count = n;
 }
 
+/* --explain: the verifier's view of one pixel, on stdout (the case's child
+ * shares it with the parent). */
+static void explain(const tb_run_config *cfg, const tb_case *c, const tb_ref_target *ref, const uint8_t *refpx,
+		    const uint8_t *rendered, const tb_verify_profile *strict, const tb_verify_profile *relaxed,
+		    const char *image)
+{
+	printf("explain %s, %s:\n", c->name, image);
+	tb_verify_explain(stdout, ref, refpx, rendered, strict, relaxed, cfg->explain_x, cfg->explain_y);
+	fflush(stdout);
+}
+
 /* The case's other images (technique.image), each verified like the frame:
  * its pixels add to the case's, its verdict ranks into the case's, and
  * "metrics.images" lists each with its verdict (and files when kept).
@@ -335,6 +346,8 @@ static bool verify_images(const tb_run_config *cfg, const tb_case *c, void *stat
 			tb_verify_result v;
 			tb_ref_target_rgba8(im.ref, refpx);
 			tb_verify(im.ref, refpx, im.rendered, strict, relaxed, mask, &v);
+			if (cfg->explain && cfg->explain_image && strcmp(cfg->explain_image, im.name) == 0)
+				explain(cfg, c, im.ref, refpx, im.rendered, strict, relaxed, im.name);
 			r->verify.total_pixels += v.total_pixels;
 			r->verify.failed_pixels += v.failed_pixels;
 			r->verify.warned_pixels += v.warned_pixels;
@@ -944,6 +957,8 @@ void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_
 	double t1 = now_s();
 	tb_verify_profile strict = tb_verify_strict(env.caps), relaxed = tb_verify_relaxed(env.caps);
 	tb_verify(ref, refpx, rendered, &strict, &relaxed, mask, &r->verify);
+	if (cfg->explain && !cfg->explain_image)
+		explain(cfg, c, ref, refpx, rendered, &strict, &relaxed, "the frame");
 	double t2 = now_s();
 	r->ref_ms = (t1 - t0) * 1e3;
 	r->verify_ms = (t2 - t1) * 1e3;

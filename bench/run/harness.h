@@ -66,6 +66,12 @@ typedef struct tb_run_config {
 	bool debug;             /* --debug: validation layers / KHR_debug; an API error fails the case */
 	bool keep_rendered;     /* keep every case's rendered image, not only those that did not pass
 				 * (--keep-rendered; --report: the report compares the APIs' images) */
+	/* --explain X,Y[:IMAGE]: after each case's verification, print what the
+	 * verifier knew at that pixel of the frame (or of the named image,
+	 * e.g. a cube face) to stdout (tb_verify_explain) */
+	bool explain;
+	int explain_x, explain_y;
+	const char *explain_image;
 	tb_ci_options ci;       /* --expect, --flakes/--retries, --write-expectations, --shard (expect.h) */
 	int argc;               /* the command line, recorded in results.json */
 	char **argv;

@@ -65,6 +65,8 @@ static const char usage[] =
 	"                    error they report makes the case INTERNAL_ERROR, warnings are recorded\n"
 	"  --no-quality      skip the quality figures against the ideal, except where a verdict\n"
 	"                    needs them (anisotropy): for conformance-only runs\n"
+	"  --explain X,Y[:IMAGE]  print what the verifier knew at pixel X,Y (row 0 at the bottom)\n"
+	"                    of each case's frame, or of its image IMAGE (e.g. face_posx)\n"
 	"  --expect FILE     a baseline of expected results, lines backend,case-glob,STATUS[,reason]:\n"
 	"                    the exit status counts only unexpected failures\n"
 	"  --flakes FILE     case globs ([backend,]case-glob a line) run again when they fail\n"
@@ -258,7 +260,7 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 							  "--shader-dir", "--dir", "--texture", "--mip-base", "--cube-faces",
 							  "--normal-map", "--height-map", "--base-map", "--report",
 							  "--expect", "--flakes", "--retries", "--write-expectations",
-							  "--shard" };
+							  "--shard", "--explain" };
 		bool takes = false;
 		for (size_t k = 0; k < sizeof with_value / sizeof with_value[0]; k++)
 			takes |= strcmp(a, with_value[k]) == 0;
@@ -359,6 +361,23 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 		} else if (strcmp(a, "--shard") == 0) {
 			if (!tb_shard_parse(v, &c->cfg.ci.shard.index, &c->cfg.ci.shard.count))
 				return usage_error("--shard: bad value '%s' (expected K/N with 1 <= K <= N, e.g. 2/4)%s", v, "");
+			i++;
+		} else if (strcmp(a, "--explain") == 0) {
+			char *end = NULL;
+			long px = strtol(v, &end, 10), py = -1;
+			if (end != v && *end == ',') {
+				const char *ys = end + 1;
+				py = strtol(ys, &end, 10);
+				if (end == ys)
+					py = -1;
+			}
+			if (px < 0 || py < 0 || px > 65535 || py > 65535 || (*end && *end != ':') || (*end == ':' && !end[1]))
+				return usage_error("--explain: bad value '%s' (expected X,Y or X,Y:IMAGE, e.g. 120,37 or "
+						   "10,4:face_posy)%s", v, "");
+			c->cfg.explain = true;
+			c->cfg.explain_x = (int)px;
+			c->cfg.explain_y = (int)py;
+			c->cfg.explain_image = *end == ':' ? end + 1 : NULL;
 			i++;
 		} else if (strcmp(a, "--keep-rendered") == 0) {
 			c->cfg.keep_rendered = true;
