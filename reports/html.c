@@ -33,7 +33,7 @@ static const char css[] =
 	"h1{margin:16px 0 4px}h2{border-bottom:2px solid #ccc;margin-top:32px}"
 	"table{border-collapse:collapse;margin:8px 0}td,th{border:1px solid #ddd;padding:2px 6px;text-align:left;"
 	"vertical-align:top}th{background:#f4f4f4}td.n{text-align:right}"
-	".muted{color:#777}.ci{color:#555;font-style:italic}.mono{font-family:ui-monospace,monospace;font-size:12px}"
+	".muted{color:#777}.ci{color:#555;font-style:italic}.skip{color:#a40;font-weight:600}.mono{font-family:ui-monospace,monospace;font-size:12px}"
 	".s-PASS{background:#c8ebc8}.s-QUALITY_WARNING{background:#f7e69a}.s-FAIL{background:#f4a5a5}"
 	".s-NOT_SUPPORTED{background:#e2e2e2;color:#666}.s-INTERNAL_ERROR{background:#d7b8f0}"
 	".s-CRASH{background:#b22;color:#fff}.s-TIMEOUT{background:#f5b66b}"
@@ -88,6 +88,13 @@ static const char *ci_word(const cJSON *c)
 	return strncmp(tb__str(c, "outcome"), "unexpected", 10) == 0 ? "unexpected" : "retried";
 }
 
+/* Why the case's anisotropy verdict was not reached ("" when it was, or
+ * the case has none): bench/run/figures.h. */
+static const char *aniso_skipped(const cJSON *c)
+{
+	return tb__str(tb__obj(tb__obj(c, "metrics"), "anisotropy_quality"), "skipped");
+}
+
 static void status_cell(FILE *f, const cJSON *c, bool figures)
 {
 	if (!c) {
@@ -112,6 +119,8 @@ static void status_cell(FILE *f, const cJSON *c, bool figures)
 	tb__markup_text(f, status);
 	if (note[0]) /* the CI rules' word: the whole note is in the title */
 		fprintf(f, " <span class=\"ci\">%s</span>", ci_word(c));
+	if (aniso_skipped(c)[0]) /* a check that did not run, in the cell itself; why in the title */
+		fputs("<br><span class=\"skip\">anisotropy verdict not reached</span>", f);
 	double ms = tb__frame(c, "median"), flip = tb__quality(c, "flip_mean");
 	if (figures && ms >= 0)
 		fprintf(f, "<br>%.3f ms", ms);
@@ -207,6 +216,24 @@ static void summary(FILE *f, const tb__report *r)
 		tb__markup_text(f, line);
 		fputs("</p>\n", f);
 	}
+	int skipped = 0; /* checks that did not run: said here, not only on hover */
+	for (int row = 0; row < r->row_count; row++)
+		for (int col = 0; col < r->col_count; col++) {
+			const cJSON *c = tb__cell(r, row, col);
+			if (!c || !aniso_skipped(c)[0])
+				continue;
+			if (skipped++ == 0)
+				fputs("<p class=\"skip\">The anisotropy verdict was not reached in:</p>\n<ul>\n", f);
+			fputs("<li>", f);
+			tb__markup_text(f, r->rows[row]);
+			fputs(" on ", f);
+			tb__markup_text(f, r->cols[col].label);
+			fputs(": ", f);
+			tb__markup_text(f, aniso_skipped(c));
+			fputs("</li>\n", f);
+		}
+	if (skipped)
+		fputs("</ul>\n", f);
 	fputs("<div class=\"plots\">\n", f);
 	top_table(f, r, false, "Slowest cases");
 	top_table(f, r, true, "Lowest quality (highest mean FLIP against the ideal)");

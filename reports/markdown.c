@@ -2,7 +2,8 @@
  * column (backend and device, the count per status), a line on the run's
  * CI rules (--expect, --flakes) when it had any, then the cases that did
  * not pass, or that the rules say something of (expected, flaky,
- * unexpected), with their reasons (the first 30). */
+ * unexpected), or whose anisotropy verdict was not reached, with their
+ * reasons (the first 30). */
 #include "writers.h"
 
 #include <string.h>
@@ -18,6 +19,13 @@ static void cell(FILE *f, const char *s)
 		else
 			fputc(*s == '\n' || *s == '\r' ? ' ' : *s, f);
 	}
+}
+
+/* Why the case's anisotropy verdict was not reached ("" when it was, or
+ * the case has none): bench/run/figures.h. */
+static const char *aniso_skipped(const cJSON *c)
+{
+	return tb__str(tb__obj(tb__obj(c, "metrics"), "anisotropy_quality"), "skipped");
 }
 
 bool tb__write_markdown(FILE *f, const tb__report *r)
@@ -63,8 +71,9 @@ bool tb__write_markdown(FILE *f, const tb__report *r)
 			char note[512] = "";
 			if (c)
 				tb__ci_note(c, note, sizeof note);
-			if ((s == TB_STATUS_PASS || s == TB_STATUS_NOT_SUPPORTED) && !note[0])
-				continue; /* a flaky pass or an unexpected one is listed */
+			bool skipped = c && aniso_skipped(c)[0];
+			if ((s == TB_STATUS_PASS || s == TB_STATUS_NOT_SUPPORTED) && !note[0] && !skipped)
+				continue; /* a flaky pass, an unexpected one, one whose verdict was skipped is listed */
 			if (listed == MAX_LISTED) {
 				more++;
 				continue;
@@ -81,6 +90,8 @@ bool tb__write_markdown(FILE *f, const tb__report *r)
 				cell(f, note);
 				fputc(')', f);
 			}
+			if (skipped)
+				fputs(" (anisotropy verdict not reached)", f);
 			fputs(" | ", f);
 			cell(f, tb__str(c, "reason"));
 			fputs(" |\n", f);

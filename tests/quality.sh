@@ -11,7 +11,11 @@
 # - the anisotropy verdict passes the driver's own anisotropic filter and
 #   FAILs a planted one that ignores mipmaps (TB_DEFECT_ANISO_LEVEL0_TAPS:
 #   level 0 with N taps one texel apart), which the lookup rules alone let
-#   through: its only reason is "anisotropic filtering aliases".
+#   through: its only reason is "anisotropic filtering aliases";
+# - where the ideal cannot be made (withheld by TB_TEST_NO_IDEAL) the
+#   verdict is not reached and says so: metrics.anisotropy_quality with
+#   "pass" null and "skipped" the reason, the case's reason, summary.md
+#   and report.html; never a silent PASS.
 # Exit 77 (skip) when neither backend starts.
 set -u
 tb=$1
@@ -25,10 +29,15 @@ echo "texbench (clean) exit status $?"
 	--shader-dir "$defects" --define TB_DEFECT_ANISO_LEVEL0_TAPS \
 	filters:min=linear_mipmap_linear:aniso=16:levels=box
 echo "texbench (planted) exit status $?"
-python3 - "$out/clean/results.json" "$out/planted/results.json" <<'PY'
+TB_TEST_NO_IDEAL=1 "$tb" run --backend gl,vk --frames 2 --warmup 1 --trials 1 --out "$out/no_ideal" --quiet \
+	filters:min=linear_mipmap_linear:aniso=16:levels=box
+echo "texbench (no ideal) exit status $?"
+"$tb" report "$out/no_ideal/results.json" --html "$out/no_ideal/report.html" --markdown "$out/no_ideal/summary.md"
+python3 - "$out/clean/results.json" "$out/planted/results.json" "$out/no_ideal" <<'PY'
 import json, sys
 clean = json.load(open(sys.argv[1]))
 planted = json.load(open(sys.argv[2]))
+no_ideal_dir = sys.argv[3]
 started = [b["name"] for b in clean["backends"] if b["started"]]
 if not started:
     print("skip: neither gl nor vk started")
@@ -93,6 +102,26 @@ for c in planted["cases"]:
              % (c["backend"], v.get("failed_pixels")))
 if len(planted["cases"]) != len(started):
     fail("planted: %d results for %d backends" % (len(planted["cases"]), len(started)))
+
+# the ideal withheld: the verdict cannot be reached, and every place says so
+no_ideal = json.load(open(no_ideal_dir + "/results.json"))
+md = open(no_ideal_dir + "/summary.md").read()
+html = open(no_ideal_dir + "/report.html").read()
+for c in no_ideal["cases"]:
+    aq = (c.get("metrics") or {}).get("anisotropy_quality")
+    print("no ideal %s: %s (%s); anisotropy_quality %s" % (c["backend"], c["status"], c["reason"], aq))
+    if not aq or aq.get("pass", False) is not None or "withheld" not in aq.get("skipped", ""):
+        fail("%s: no ideal, yet metrics.anisotropy_quality does not say the verdict was skipped: %s" % (c["backend"], aq))
+    if "the anisotropy verdict was not reached: the ideal: withheld" not in c["reason"]:
+        fail("%s: no ideal, yet the reason does not say the verdict was not reached: '%s'" % (c["backend"], c["reason"]))
+    if "| %s | %s | %s (anisotropy verdict not reached) |" % (c["case"], c["backend"], c["status"]) not in md:
+        fail("%s: summary.md does not list the case whose verdict was not reached" % c["backend"])
+    if "<li>%s on %s: the ideal: withheld" % (c["case"], c["backend"]) not in html:
+        fail("%s: report.html's summary does not list the case whose verdict was not reached" % c["backend"])
+if len(no_ideal["cases"]) != len(started):
+    fail("no ideal: %d results for %d backends" % (len(no_ideal["cases"]), len(started)))
+if '<span class="skip">anisotropy verdict not reached</span>' not in html:
+    fail("report.html's matrix does not mark the verdicts not reached")
 print("quality: %d problems" % len(bad))
 sys.exit(1 if bad else 0)
 PY

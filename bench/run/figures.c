@@ -18,13 +18,19 @@ static double now_s(void)
 	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
-/* The ideal from the run's cache, or made and put there. */
+/* The ideal from the run's cache, or made and put there. TB_TEST_NO_IDEAL
+ * set (to anything but "" or "0") withholds it, for the tests of what a
+ * case says when its ideal cannot be made (tests/quality.sh). */
 static bool ideal_image(const tb_run_config *cfg, const tb_ref_target *ref, const tb_case *c, void *state,
 			tb_case_env *env, uint8_t *out, tb_quality *q)
 {
-	const char *name = c->name;
+	const char *name = c->name, *withheld = getenv("TB_TEST_NO_IDEAL");
 	int w = ref->width, h = ref->height;
 	char path[TB_PATH_LEN] = "", err[TB_ERR_LEN];
+	if (withheld && withheld[0] && strcmp(withheld, "0") != 0) {
+		snprintf(q->why, sizeof q->why, "the ideal: withheld (TB_TEST_NO_IDEAL=%.40s: a test switch)", withheld);
+		return false;
+	}
 	if (cfg->ideal_cache) {
 		if (c->tech->animated)
 			snprintf(path, sizeof path, "%s/%s.%dx%d.frame%d.png", cfg->ideal_cache, name, w, h, env->frame);
@@ -132,6 +138,22 @@ int tb__aniso_bands(const float *frame_map, const float *twin_map, const double 
 	return first;
 }
 
+/* The verdict could not be reached (no ideal, no figures): said in the
+ * results (metrics.anisotropy_quality: "pass" null, "skipped" the reason)
+ * and in the case's reason, which the reports show, so that a case whose
+ * check did not run never reads as a plain PASS. The status stays what
+ * the lookup rules made it: they did judge the frame. */
+static void aniso_skipped(tb_case_result *r, const char *twin_name, const char *why)
+{
+	cJSON *o = cJSON_AddObjectToObject(r->metrics, "anisotropy_quality");
+	cJSON_AddStringToObject(o, "baseline", twin_name);
+	cJSON_AddNullToObject(o, "pass");
+	cJSON_AddStringToObject(o, "skipped", why);
+	size_t used = strlen(r->reason);
+	snprintf(r->reason + used, sizeof r->reason - used, "%sthe anisotropy verdict was not reached: %s",
+		 used ? "; " : "", why);
+}
+
 /* The verdict on the frame against its isotropic twin. */
 static void aniso_verdict(const tb_ref_target *ref, const float *frame_map, const uint8_t *ideal, const uint8_t *twin,
 			  const char *twin_name, int w, int h, tb_case_result *r)
@@ -140,9 +162,7 @@ static void aniso_verdict(const tb_ref_target *ref, const float *frame_map, cons
 	float *twin_map = malloc((size_t)w * (size_t)h * sizeof *twin_map);
 	double twin_mean, bf[TB_ANISO_BANDS], bt[TB_ANISO_BANDS];
 	if (!twin_map || !tb_quality_flip(ideal, twin, w, h, twin_map, &twin_mean, err, sizeof err)) {
-		size_t used = strlen(r->reason);
-		snprintf(r->reason + used, sizeof r->reason - used, "%sthe anisotropy verdict: %s", used ? "; " : "",
-			 twin_map ? err : "out of memory");
+		aniso_skipped(r, twin_name, twin_map ? err : "out of memory for the baseline's FLIP map");
 		r->status = tb_status_worse(r->status, TB_STATUS_INTERNAL_ERROR);
 		free(twin_map);
 		return;
@@ -219,6 +239,8 @@ void tb__case_figures(const tb_run_config *cfg, const tb_ref_target *ref, void *
 	*heat = hm;
 	img = hm = NULL;
 out:
+	if (twin && !q->has) /* the verdict needs the figures: say why it has none */
+		aniso_skipped(r, twin_name, q->why);
 	free(img);
 	free(hm);
 	free(map);

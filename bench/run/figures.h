@@ -14,7 +14,11 @@
  * must not exceed the twin's by more than TB_ANISO_MARGIN_ABS +
  * TB_ANISO_MARGIN_REL times it; otherwise the case FAILs with
  * "anisotropic filtering aliases: worse than <twin> in rows a..b" (rows
- * counted from the top of the picture, as in the PNGs).
+ * counted from the top of the picture, as in the PNGs). Where the ideal or
+ * the figures cannot be had, the verdict is not reached and says so:
+ * metrics.anisotropy_quality {"pass": null, "skipped": why} and "the
+ * anisotropy verdict was not reached: why" in the reason (never a silent
+ * PASS; the reports show it).
  * Where footprints are nearly round the rules let an anisotropic filter
  * differ from the isotropic one in either direction (llvmpipe's, whose
  * level follows the minor axis unclamped, is sharper there and further
