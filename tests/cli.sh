@@ -27,7 +27,7 @@ expect "list shows allowed values" 0 "repeat|clamp_to_edge|clamp_to_border|mirro
 # shellcheck disable=SC2016 # $1 is the inner shell's: texbench's path
 check "list hides the self-test" sh -c '! "$1" list | grep -q selftest' sh "$tb"
 expect "list --all shows the self-test" 0 "selftest" "$tb" list --all
-expect "unknown backend" 2 "unknown backend 'dx12' (allowed: gl, gl:egl, gl:compat, vk, null)" "$tb" run --backend gl,dx12
+expect "unknown backend" 2 "unknown backend 'dx12' (allowed: gl, gl:egl, gl:compat, vk, vk:DEVICE, null)" "$tb" run --backend gl,dx12
 expect "backend with no case glob" 2 "'gl:compat=' needs case globs" "$tb" run --backend gl,gl:compat=
 expect "unknown backend with a case glob" 2 "unknown backend 'dx12'" "$tb" run --backend 'dx12=*.fixed'
 # NAME=GLOB|GLOB: that backend runs only the matching cases (make run: gl:compat=*.fixed)

@@ -48,6 +48,11 @@ static void test_good_files(void)
 		CHECK(strcmp(r.name, "base.txt") == 0, "the file's name kept: '%s'", r.name);
 	}
 	tb_case_rules_free(&r);
+	/* vk:DEVICE is a backend of its own: its rule is not plain vk's */
+	if (CHECK(parse("vk:swiftshader,filters.*,FAIL\n", TB_RULES_EXPECT, &r, err, sizeof err), "vk:DEVICE: %s", err))
+		CHECK(tb_case_rules_match(&r, "vk:swiftshader", "filters.a") && !tb_case_rules_match(&r, "vk", "filters.a"),
+		      "a vk:swiftshader rule matches vk:swiftshader, not vk");
+	tb_case_rules_free(&r);
 	CHECK(parse("", TB_RULES_EXPECT, &r, err, sizeof err) && r.count == 0, "an empty file: no rules");
 	tb_case_rules_free(&r);
 	if (CHECK(parse("# flakes\nselftest.flaky\nnull, cem_* \n", TB_RULES_FLAKES, &r, err, sizeof err), "flakes: %s",
@@ -79,7 +84,8 @@ static void test_bad_lines(void)
 			     "QUALITY_WARNING, FAIL, NOT_SUPPORTED, INTERNAL_ERROR, CRASH, TIMEOUT, in backend,case-glob");
 	BAD(TB_RULES_EXPECT, "gl,a,FAIL # known\n", "base.txt:1: unknown status 'FAIL # known'");
 	BAD(TB_RULES_EXPECT, "dx12,a,FAIL\n", "base.txt:1: unknown backend 'dx12' (expected backend,case-glob,STATUS"
-					      "[,reason], the backend one of gl, gl:egl, gl:compat, vk, null, or a glob");
+					      "[,reason], the backend one of gl, gl:egl, gl:compat, vk, vk:DEVICE, null, or a glob");
+	BAD(TB_RULES_EXPECT, "vk:,a,FAIL\n", "base.txt:1: unknown backend 'vk:'");
 	BAD(TB_RULES_EXPECT, ",a,FAIL\n", "base.txt:1: the backend is empty");
 	BAD(TB_RULES_EXPECT, "gl,,FAIL\n", "base.txt:1: the case glob is empty");
 	BAD(TB_RULES_EXPECT, "gl,a b,FAIL\n", "base.txt:1: the case glob 'a b' has a blank");

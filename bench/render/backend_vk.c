@@ -31,10 +31,12 @@
 #include <vulkan/vulkan.h>
 
 #include <ctype.h>
+#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #define RING_BYTES (4u << 20)
 #define MAX_IN_FLIGHT 64 /* pipelined frames submitted before a wait */
@@ -46,6 +48,12 @@
 #define SHADER_READ VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL
 #define TRANSFER_SRC VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL
 #define TRANSFER_DST VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL
+#define MAX_DEVICES 16 /* physical devices looked at */
+/* SwiftShader, Google's CPU Vulkan, as Debian's chromium ships it: texbench
+ * lists it beside the system's drivers (tb_vk_icds_add). */
+#ifndef TB_SWIFTSHADER_ICD
+#define TB_SWIFTSHADER_ICD "/usr/lib/chromium/vk_swiftshader_icd.json"
+#endif
 
 typedef struct {
 	VkBuffer buf;
@@ -1125,11 +1133,9 @@ static void vk_close(tb_device *dev)
 	dev->impl = NULL;
 }
 
-/* NULL: the first; digits: an index; else a case-insensitive name substring. */
+/* Digits: an index; else a case-insensitive name substring. */
 static bool device_matches(const char *want, uint32_t index, const char *name)
 {
-	if (!want || !want[0])
-		return true;
 	if (strspn(want, "0123456789") == strlen(want))
 		return strtoul(want, NULL, 10) == index;
 	for (const char *s = name; *s; s++) {
@@ -1183,31 +1189,213 @@ static bool has_layer(const char *name)
 	return false;
 }
 
-static bool pick_device(tb_device *dev, const char *want)
+/* --- which ICDs, which device -------------------------------------------------- */
+
+/* Whether the ':'-separated list holds path as one entry. */
+static bool path_listed(const char *list, const char *path)
+{
+	size_t n = strlen(path);
+	for (const char *p = list; p && *p; p = strchr(p, ':') ? strchr(p, ':') + 1 : NULL)
+		if (strncmp(p, path, n) == 0 && (p[n] == ':' || p[n] == 0))
+			return true;
+	return false;
+}
+
+const tb_vk_icds *tb_vk_icds_add(void)
+{
+	static tb_vk_icds s;
+	static bool decided;
+	if (decided)
+		return &s;
+	decided = true;
+	const char *icd = getenv("VK_ICD_FILENAMES"), *drivers = getenv("VK_DRIVER_FILES");
+	const char *add = getenv("VK_ADD_DRIVER_FILES");
+	const char *restrict_var = icd && icd[0] ? "VK_ICD_FILENAMES" : drivers && drivers[0] ? "VK_DRIVER_FILES" : NULL;
+	if (access(TB_SWIFTSHADER_ICD, R_OK) != 0) {
+		snprintf(s.note, sizeof s.note, "none added: %s (SwiftShader, from Debian's chromium) is absent",
+			 TB_SWIFTSHADER_ICD);
+	} else if (restrict_var) {
+		snprintf(s.note, sizeof s.note, "none added: %s is set, which restricts the loader to the drivers it "
+			 "names", restrict_var);
+	} else if (add && path_listed(add, TB_SWIFTSHADER_ICD)) {
+		/* a texbench that started this one (texbench ab), or the user */
+		snprintf(s.added, sizeof s.added, "%s", TB_SWIFTSHADER_ICD);
+		snprintf(s.note, sizeof s.note, "%s (SwiftShader) was on VK_ADD_DRIVER_FILES already", TB_SWIFTSHADER_ICD);
+	} else {
+		char value[4096];
+		int len = snprintf(value, sizeof value, "%s%s%s", add && add[0] ? add : "", add && add[0] ? ":" : "",
+				   TB_SWIFTSHADER_ICD);
+		if (len >= (int)sizeof value)
+			snprintf(s.note, sizeof s.note, "none added: VK_ADD_DRIVER_FILES is longer than %zu characters "
+				 "with %s", sizeof value - 1, TB_SWIFTSHADER_ICD);
+		else if (setenv("VK_ADD_DRIVER_FILES", value, 1) != 0)
+			snprintf(s.note, sizeof s.note, "none added: setenv(VK_ADD_DRIVER_FILES) failed: %s",
+				 strerror(errno));
+		else {
+			snprintf(s.added, sizeof s.added, "%s", TB_SWIFTSHADER_ICD);
+			snprintf(s.note, sizeof s.note, "added %s (SwiftShader, from Debian's chromium) to "
+				 "VK_ADD_DRIVER_FILES", TB_SWIFTSHADER_ICD);
+		}
+	}
+	return &s;
+}
+
+static const char *const device_types[] = { "other", "integrated-gpu", "discrete-gpu", "virtual-gpu", "cpu" };
+
+/* The default pick's order of device types: GPUs first, the CPU last. */
+static int type_rank(VkPhysicalDeviceType t)
+{
+	switch (t) {
+	case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 0;
+	case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 1;
+	case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return 2;
+	case VK_PHYSICAL_DEVICE_TYPE_CPU: return 4;
+	default: return 3;
+	}
+}
+
+/* The backend name that picks device i of n: "vk:" and the first word of its
+ * name (letters and digits, three or more, not all digits) that no other
+ * device's name holds, lower-case; else "vk:<index>". */
+static void backend_for(tb_vk_device_info *info, uint32_t n, uint32_t i)
+{
+	snprintf(info[i].backend, sizeof info[i].backend, "vk:%u", i);
+	const char *s = info[i].name;
+	while (*s) {
+		size_t len = 0;
+		while (isalnum((unsigned char)s[len]))
+			len++;
+		char word[TB_BACKEND_NAME_MAX - 2];
+		if (len >= 3 && len < sizeof word && strspn(s, "0123456789") < len) {
+			for (size_t k = 0; k < len; k++)
+				word[k] = (char)tolower((unsigned char)s[k]);
+			word[len] = 0;
+			bool unique = true;
+			for (uint32_t j = 0; j < n && unique; j++)
+				unique = j == i || !device_matches(word, j, info[j].name);
+			if (unique) {
+				snprintf(info[i].backend, sizeof info[i].backend, "vk:%s", word);
+				return;
+			}
+		}
+		s += len ? len : 1;
+	}
+}
+
+/* The instance's physical devices in the loader's order, described, with the
+ * default pick marked (render.h, tb_vk_device_info). api: the instance's
+ * version (VkPhysicalDeviceDriverProperties needs 1.2 or the extension).
+ * Returns the count; *r the enumeration's result. */
+static uint32_t find_devices(VkInstance inst, uint32_t api, VkPhysicalDevice phys[MAX_DEVICES],
+			     tb_vk_device_info info[MAX_DEVICES], VkResult *r)
+{
+	uint32_t n = MAX_DEVICES;
+	*r = vkEnumeratePhysicalDevices(inst, &n, phys); /* VK_INCOMPLETE: the first MAX_DEVICES */
+	if (*r < 0)
+		return 0;
+	const tb_vk_icds *icds = tb_vk_icds_add();
+	int best = -1, best_key = 0;
+	for (uint32_t i = 0; i < n; i++) {
+		VkPhysicalDeviceProperties p;
+		vkGetPhysicalDeviceProperties(phys[i], &p);
+		tb_vk_device_info *d = &info[i];
+		*d = (tb_vk_device_info){ .index = (int)i };
+		snprintf(d->name, sizeof d->name, "%s", p.deviceName);
+		snprintf(d->type, sizeof d->type, "%s", (unsigned)p.deviceType < 5 ? device_types[p.deviceType] : "other");
+		VkDriverId id = 0;
+		if ((api >= VK_API_VERSION_1_2 && p.apiVersion >= VK_API_VERSION_1_2) ||
+		    has_extension(phys[i], VK_KHR_DRIVER_PROPERTIES_EXTENSION_NAME)) {
+			VkPhysicalDeviceDriverProperties dp = { .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES };
+			VkPhysicalDeviceProperties2 p2 = { .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, .pNext = &dp };
+			vkGetPhysicalDeviceProperties2(phys[i], &p2);
+			id = dp.driverID;
+			snprintf(d->driver, sizeof d->driver, "%.60s%s%.60s", dp.driverName, dp.driverInfo[0] ? " " : "",
+				 dp.driverInfo);
+		} else
+			snprintf(d->driver, sizeof d->driver, "driverVersion 0x%08x", p.driverVersion);
+		/* the ICD texbench added is SwiftShader's: its devices are vk's
+		 * default only where nothing else is */
+		d->added = icds->added[0] && id == VK_DRIVER_ID_GOOGLE_SWIFTSHADER;
+		int key = (d->added ? 8 : 0) + type_rank(p.deviceType);
+		if (best < 0 || key < best_key) {
+			best = (int)i;
+			best_key = key;
+		}
+	}
+	if (best >= 0)
+		info[best].is_default = true;
+	for (uint32_t i = 0; i < n; i++)
+		backend_for(info, n, i);
+	return n;
+}
+
+/* want: an index or part of a name (vk:DEVICE, --device); NULL or "": the
+ * default pick. */
+static bool pick_device(tb_device *dev, const char *want, uint32_t api)
 {
 	vk_state *v = dev->impl;
-	VkPhysicalDevice phys[16];
-	uint32_t n = 16;
-	char list[256] = "";
-	VkResult r = vkEnumeratePhysicalDevices(v->inst, &n, phys);
+	VkPhysicalDevice phys[MAX_DEVICES];
+	tb_vk_device_info info[MAX_DEVICES];
+	VkResult r;
+	uint32_t n = find_devices(v->inst, api, phys, info, &r);
 	if (r < 0)
 		return ok(dev, r, "vkEnumeratePhysicalDevices");
 	if (n == 0)
 		return tb__device_fail(dev, "no Vulkan physical device (is mesa-vulkan-drivers installed?)");
-	for (uint32_t i = 0; i < n; i++) {
-		VkPhysicalDeviceProperties p;
-		vkGetPhysicalDeviceProperties(phys[i], &p);
-		size_t len = strlen(list);
-		snprintf(list + len, sizeof list - len, "%s%u: %.60s", i ? ", " : "", i, p.deviceName);
-		if (!v->phys && device_matches(want, i, p.deviceName))
+	bool any = want && want[0];
+	for (uint32_t i = 0; i < n; i++)
+		if (any ? device_matches(want, i, info[i].name) : info[i].is_default) {
 			v->phys = phys[i];
+			return true;
+		}
+	char list[300] = "";
+	for (uint32_t i = 0; i < n; i++) {
+		size_t len = strlen(list);
+		snprintf(list + len, sizeof list - len, "%s%u: %.48s [%s]", i ? ", " : "", i, info[i].name, info[i].backend);
 	}
-	return v->phys || tb__device_fail(dev, "no Vulkan device matches '%s' (found %s)", want, list);
+	/* where SwiftShader was not added, why (a restricted loader, no chromium) */
+	const tb_vk_icds *icds = tb_vk_icds_add();
+	return tb__device_fail(dev, "no Vulkan device matches '%s' (found %s; texbench list shows them%s%.150s)", want,
+			       list, icds->added[0] ? "" : "; SwiftShader's ICD: ", icds->added[0] ? "" : icds->note);
+}
+
+int tb_vk_devices(tb_vk_device_info *out, int max, char *err, size_t errlen)
+{
+	tb_vk_icds_add();
+	uint32_t loader = VK_API_VERSION_1_0;
+	if (vkEnumerateInstanceVersion(&loader) != VK_SUCCESS || loader < VK_API_VERSION_1_1) {
+		snprintf(err, errlen, "the Vulkan loader offers version %u.%u; 1.1 is needed", VK_API_VERSION_MAJOR(loader),
+			 VK_API_VERSION_MINOR(loader));
+		return -1;
+	}
+	uint32_t api = loader < VK_API_VERSION_1_3 ? loader : VK_API_VERSION_1_3;
+	VkApplicationInfo app = { .sType = VK_STRUCTURE_TYPE_APPLICATION_INFO, .pApplicationName = "texbench",
+				  .apiVersion = api };
+	VkInstanceCreateInfo ici = { .sType = VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO, .pApplicationInfo = &app };
+	VkInstance inst;
+	VkResult r = vkCreateInstance(&ici, NULL, &inst);
+	if (r != VK_SUCCESS) {
+		snprintf(err, errlen, "no Vulkan driver: vkCreateInstance: %s (%d)%s", res_name(r), (int)r,
+			 r == VK_ERROR_INCOMPATIBLE_DRIVER ? " (is mesa-vulkan-drivers installed?)" : "");
+		return -1;
+	}
+	VkPhysicalDevice phys[MAX_DEVICES];
+	tb_vk_device_info info[MAX_DEVICES];
+	uint32_t n = find_devices(inst, api, phys, info, &r);
+	vkDestroyInstance(inst, NULL);
+	if (r < 0) {
+		snprintf(err, errlen, "vkEnumeratePhysicalDevices: %s (%d)", res_name(r), (int)r);
+		return -1;
+	}
+	for (uint32_t i = 0; i < n && (int)i < max; i++)
+		out[i] = info[i];
+	return (int)n;
 }
 
 static bool open_device(tb_device *dev, const tb_device_opts *opts)
 {
 	vk_state *v = dev->impl;
+	tb_vk_icds_add(); /* before the loader reads its list */
 	uint32_t loader = VK_API_VERSION_1_0;
 	if (vkEnumerateInstanceVersion(&loader) != VK_SUCCESS || loader < VK_API_VERSION_1_1)
 		return tb__device_fail(dev, "the Vulkan loader offers version %u.%u; 1.1 is needed",
@@ -1245,7 +1433,7 @@ static bool open_device(tb_device *dev, const tb_device_opts *opts)
 			return false;
 		dev->debugging = true;
 	}
-	if (!pick_device(dev, opts->device))
+	if (!pick_device(dev, opts->device, api))
 		return false;
 	vkGetPhysicalDeviceProperties(v->phys, &v->props);
 	vkGetPhysicalDeviceMemoryProperties(v->phys, &v->mem);

@@ -47,8 +47,23 @@ static const struct {
 	{ "null", &tb__null_ops },
 };
 
+/* "vk:DEVICE": the device part is a word of a device's name or an index:
+ * letters, digits and . _ - only, so that list syntax (',' '=' '|') and what
+ * a file name (images/<backend>/) or a report's link would have to escape
+ * never reach a backend's name; and not longer than the device keeps it. */
+_Static_assert(sizeof(((struct tb_device *)0)->backend_name) > TB_BACKEND_NAME_MAX,
+	       "tb_device.backend_name holds a TB_BACKEND_NAME_MAX name");
+static bool vk_device_name(const char *name)
+{
+	const char *dev = name + 3;
+	return strncmp(name, "vk:", 3) == 0 && dev[0] && strlen(name) <= TB_BACKEND_NAME_MAX &&
+	       strspn(dev, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._-") == strlen(dev);
+}
+
 const tb_backend_ops *tb_backend_find(const char *name)
 {
+	if (vk_device_name(name))
+		return &tb__vk_ops;
 	for (size_t i = 0; i < sizeof backends / sizeof backends[0]; i++)
 		if (strcmp(backends[i].name, name) == 0)
 			return backends[i].ops;
@@ -57,7 +72,7 @@ const tb_backend_ops *tb_backend_find(const char *name)
 
 const char *tb_backend_names(void)
 {
-	return "gl, gl:egl, gl:compat, vk, null";
+	return "gl, gl:egl, gl:compat, vk, vk:DEVICE, null";
 }
 
 /* --- pools ---------------------------------------------------------------- */
@@ -345,6 +360,8 @@ tb_device *tb_device_open(const char *backend, const tb_device_opts *opts, char 
 		return NULL;
 	}
 	tb_device_opts o = opts ? *opts : (tb_device_opts){ 0 };
+	if (vk_device_name(backend)) /* the device named in the backend's name wins over opts->device */
+		o.device = backend + 3;
 	if (!o.shader_dir)
 		o.shader_dir = TB_SHADER_DIR;
 	tb_device *dev = calloc(1, sizeof *dev);

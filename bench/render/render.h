@@ -1,6 +1,7 @@
 /* render.h - the render interface every technique draws through.
  *
- * One ops table per backend (gl, gl:egl, gl:compat, vk, null); techniques call the
+ * One ops table per backend (gl, gl:egl, gl:compat, vk, null; vk:DEVICE is vk on
+ * the device DEVICE names); techniques call the
  * tb_* wrappers below and never GL or Vulkan directly. Descriptions are
  * zero-initialised structs where 0 means "default"; the defaults are filled
  * in one place (tb_texture_desc_defaults, tb_sampler_desc_defaults, ... in
@@ -246,7 +247,8 @@ typedef struct tb_caps {
 
 typedef struct tb_device_opts {
 	const char *shader_dir; /* default: TB_SHADER_DIR compiled in */
-	const char *device;     /* vk: device NAME substring or INDEX; NULL: first */
+	const char *device;     /* vk: device NAME substring or INDEX; NULL: the default pick (tb_vk_devices);
+				 * a backend named vk:DEVICE uses DEVICE instead */
 	const char *defines;    /* "#define ..." lines added to every program (tests' planted defects) */
 	bool debug;             /* validation layers / debug output when available */
 } tb_device_opts;
@@ -256,10 +258,45 @@ typedef struct tb_device_opts {
 typedef struct tb_device tb_device;
 typedef struct tb_backend_ops tb_backend_ops;
 
-/* Registry of backends ("gl", "gl:egl", "gl:compat", "vk", "null");
+/* Registry of backends ("gl", "gl:egl", "gl:compat", "vk", "null"), and
+ * "vk:DEVICE": the Vulkan backend on the device DEVICE names (an index or a
+ * case-insensitive part of its name: letters, digits and . _ -; the whole
+ * name at most TB_BACKEND_NAME_MAX characters). The results keep the whole
+ * name, so each such device is a backend of its own in every report.
  * tb_backend_names lists them for messages. */
+#define TB_BACKEND_NAME_MAX 31
 const tb_backend_ops *tb_backend_find(const char *name);
-const char *tb_backend_names(void); /* "gl, gl:egl, gl:compat, vk, null" */
+const char *tb_backend_names(void); /* "gl, gl:egl, gl:compat, vk, vk:DEVICE, null" */
+
+/* The Vulkan ICDs texbench adds to the loader's list: SwiftShader's
+ * (TB_SWIFTSHADER_ICD, from Debian's chromium) when that file exists and
+ * neither VK_ICD_FILENAMES nor VK_DRIVER_FILES is set (they restrict the
+ * loader on purpose), appended to VK_ADD_DRIVER_FILES in this process. The
+ * first call decides and sets the variable; later calls return the same.
+ * texbench calls it before any Vulkan call (and before it forks); the vk
+ * backend's open calls it too. */
+typedef struct tb_vk_icds {
+	char added[256]; /* the ICD file on VK_ADD_DRIVER_FILES by texbench's doing, "" when none */
+	char note[384];  /* what was done and why, or why not */
+} tb_vk_icds;
+const tb_vk_icds *tb_vk_icds_add(void);
+
+/* The Vulkan devices in the loader's order (texbench list and caps). Plain
+ * "vk" (without tb_device_opts.device) picks is_default: a GPU where there
+ * is one (discrete, then integrated, virtual, other, then cpu), never a
+ * device from an ICD texbench added while another device exists. */
+typedef struct tb_vk_device_info {
+	int index;          /* what vk:INDEX and --device INDEX name */
+	char name[256];     /* VkPhysicalDeviceProperties.deviceName */
+	char type[32];      /* "discrete-gpu", "cpu", ... */
+	char driver[128];   /* driver name and info, or its version */
+	char backend[TB_BACKEND_NAME_MAX + 1]; /* the backend name that picks it: "vk:swiftshader", "vk:2" */
+	bool added;         /* from the ICD tb_vk_icds_add added */
+	bool is_default;    /* what plain "vk" picks */
+} tb_vk_device_info;
+/* Fills up to max devices; returns how many the loader lists, or -1 with
+ * the reason in err (no loader, no driver). */
+int tb_vk_devices(tb_vk_device_info *out, int max, char *err, size_t errlen);
 
 /* Opens a backend; on failure returns NULL and writes the reason to err. */
 tb_device *tb_device_open(const char *backend, const tb_device_opts *opts, char *err, size_t errlen);

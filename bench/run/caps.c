@@ -5,18 +5,26 @@
  *
  *   texbench caps [--backend LIST] [--json] [--results RESULTS.json]
  *   texbench caps --compare A.json B.json [--json]
+ *   texbench caps --compare [--backend LIST] [--json]
  *
  * The document (schema "texbench-caps/1") is built first and the text is
  * printed from it, so both say the same: { schema, backends: [{ name,
  * started, reason, caps (tb_json_caps), formats: { probe: { ok, error } } }],
  * techniques (with --results): { backend: { technique: { cases, PASS, ...,
- * not_conformant: [{ case, status, reason }] } } } }.
+ * not_conformant: [{ case, status, reason }] } } }, vulkan (when LIST has a
+ * Vulkan backend): { icds: { added: [file], note }, devices: [{ index,
+ * name, type, driver, backend, default, added }] or error }, comparison
+ * (--compare without files): { columns: [backend], rows: [{ field, values:
+ * [one per column], differs }], differences } }.
  * The formats are probed through the render interface, not taken from the
  * driver's word: each is a texture, target or operation a technique uses,
  * made (and where it matters drawn or read) once.
  * --compare takes two such documents or two results files (their
  * "backends" have the same shape) and lists every field that differs,
- * backend by backend.
+ * backend by backend. --compare without files puts the backends of LIST
+ * side by side instead (e.g. vk,vk:swiftshader: two Vulkan devices of this
+ * machine): a row per capability, a column per backend, the rows that
+ * differ marked.
  * Exit status: 0, or 2 for a usage error or a file that cannot be read.
  */
 #include "bench/run/harness.h"
@@ -153,6 +161,12 @@ static const char *str_of(const cJSON *o, const char *key)
 	return cJSON_IsString(v) ? v->valuestring : "";
 }
 
+static const char *str_or(const cJSON *o, const char *key, const char *none)
+{
+	const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
+	return cJSON_IsString(v) ? v->valuestring : none;
+}
+
 static bool conformant(const char *status)
 {
 	return strcmp(status, "PASS") == 0 || strcmp(status, "QUALITY_WARNING") == 0;
@@ -194,6 +208,78 @@ static cJSON *techniques_doc(const cJSON *results)
 		cJSON_AddItemToArray(cJSON_GetObjectItemCaseSensitive(t, "not_conformant"), e);
 	}
 	return out;
+}
+
+/* --- the Vulkan devices ------------------------------------------------------------ */
+
+/* What tb_vk_devices and tb_vk_icds_add say, for caps and list. */
+static cJSON *vulkan_doc(void)
+{
+	cJSON *o = cJSON_CreateObject(), *icds = cJSON_AddObjectToObject(o, "icds");
+	const tb_vk_icds *added = tb_vk_icds_add();
+	cJSON *files = cJSON_AddArrayToObject(icds, "added");
+	if (added->added[0])
+		cJSON_AddItemToArray(files, cJSON_CreateString(added->added));
+	cJSON_AddStringToObject(icds, "note", added->note);
+	tb_vk_device_info info[16];
+	char err[TB_ERR_LEN];
+	int n = tb_vk_devices(info, 16, err, sizeof err);
+	if (n < 0) {
+		cJSON_AddStringToObject(o, "error", err);
+		return o;
+	}
+	cJSON *list = cJSON_AddArrayToObject(o, "devices");
+	for (int i = 0; i < n && i < 16; i++) {
+		cJSON *d = cJSON_CreateObject();
+		cJSON_AddNumberToObject(d, "index", info[i].index);
+		cJSON_AddStringToObject(d, "name", info[i].name);
+		cJSON_AddStringToObject(d, "type", info[i].type);
+		cJSON_AddStringToObject(d, "driver", info[i].driver);
+		cJSON_AddStringToObject(d, "backend", info[i].backend);
+		cJSON_AddBoolToObject(d, "default", info[i].is_default);
+		cJSON_AddBoolToObject(d, "added", info[i].added);
+		cJSON_AddItemToArray(list, d);
+	}
+	return o;
+}
+
+static void print_vulkan(const cJSON *vk)
+{
+	const cJSON *err = cJSON_GetObjectItemCaseSensitive(vk, "error");
+	if (cJSON_IsString(err)) {
+		printf("Vulkan devices: none (%s)\n", err->valuestring);
+	} else {
+		printf("Vulkan devices (--backend vk: the one marked default; vk:INDEX or vk:PART-OF-ITS-NAME: any):\n");
+		printf("  %-5s %-34s %-14s %-38s %s\n", "index", "name", "type", "driver", "backend");
+		const cJSON *d;
+		cJSON_ArrayForEach(d, cJSON_GetObjectItemCaseSensitive(vk, "devices"))
+		{
+			const cJSON *idx = cJSON_GetObjectItemCaseSensitive(d, "index");
+			bool def = cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(d, "default"));
+			bool added = cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(d, "added"));
+			printf("  %-5d %-34s %-14s %-38s %s%s%s\n", cJSON_IsNumber(idx) ? idx->valueint : -1,
+			       str_or(d, "name", "?"), str_or(d, "type", "?"), str_or(d, "driver", "?"),
+			       str_or(d, "backend", "?"), def ? ", vk (the default)" : "",
+			       added ? "  (its ICD added by texbench)" : "");
+		}
+	}
+	printf("  ICDs: %s\n\n", str_or(cJSON_GetObjectItemCaseSensitive(vk, "icds"), "note", "?"));
+}
+
+void tb_caps_print_vk_devices(void)
+{
+	cJSON *vk = vulkan_doc();
+	print_vulkan(vk);
+	cJSON_Delete(vk);
+}
+
+/* Whether LIST (comma-separated backends) has vk or a vk:DEVICE. */
+static bool lists_vulkan(const char *list)
+{
+	for (const char *p = list; p; p = strchr(p, ',') ? strchr(p, ',') + 1 : NULL)
+		if (strncmp(p, "vk", 2) == 0 && (p[2] == 0 || p[2] == ',' || p[2] == ':'))
+			return true;
+	return false;
 }
 
 /* --- text ------------------------------------------------------------------------ */
@@ -383,12 +469,146 @@ static int compare(const char *pa, const char *pb, bool json)
 	return 0;
 }
 
+/* --- side by side: the backends of one machine --------------------------------- */
+
+/* A leaf as the table shows it: strings as they are, numbers, yes/no. */
+static void cell_text(const cJSON *v, char *out, size_t outlen)
+{
+	if (cJSON_IsString(v))
+		snprintf(out, outlen, "%s", v->valuestring);
+	else if (cJSON_IsNumber(v))
+		snprintf(out, outlen, "%g", v->valuedouble);
+	else if (cJSON_IsBool(v))
+		snprintf(out, outlen, "%s", cJSON_IsTrue(v) ? "yes" : "no");
+	else
+		snprintf(out, outlen, "(absent)");
+}
+
+/* Sets column k of the row named field (made, every cell "(absent)", when new). */
+static void set_cell(cJSON *rows, int ncols, const char *field, int k, const char *text)
+{
+	cJSON *row = cJSON_GetObjectItemCaseSensitive(rows, field);
+	if (!row) {
+		row = cJSON_AddArrayToObject(rows, field);
+		for (int i = 0; i < ncols; i++)
+			cJSON_AddItemToArray(row, cJSON_CreateString("(absent)"));
+	}
+	cJSON_ReplaceItemInArray(row, k, cJSON_CreateString(text));
+}
+
+/* The comparison of the backends in list (caps documents): a row per field
+ * (started, reason, every caps field, each probed format as yes or NO with
+ * its error), in the order they first appear. */
+static cJSON *side_by_side(const cJSON *list)
+{
+	int ncols = cJSON_GetArraySize(list);
+	cJSON *out = cJSON_CreateObject(), *cols = cJSON_AddArrayToObject(out, "columns");
+	cJSON *rows = cJSON_CreateObject();
+	const cJSON *b;
+	int k = 0;
+	char text[512], field[160];
+	cJSON_ArrayForEach(b, list)
+	{
+		cJSON_AddItemToArray(cols, cJSON_CreateString(str_of(b, "name")));
+		cell_text(cJSON_GetObjectItemCaseSensitive(b, "started"), text, sizeof text);
+		set_cell(rows, ncols, "started", k, text);
+		if (cJSON_GetObjectItemCaseSensitive(b, "reason"))
+			set_cell(rows, ncols, "reason", k, str_of(b, "reason"));
+		const cJSON *x;
+		cJSON_ArrayForEach(x, cJSON_GetObjectItemCaseSensitive(b, "caps"))
+		{
+			snprintf(field, sizeof field, "caps.%s", x->string);
+			cell_text(x, text, sizeof text);
+			set_cell(rows, ncols, field, k, text);
+		}
+		cJSON_ArrayForEach(x, cJSON_GetObjectItemCaseSensitive(b, "formats"))
+		{
+			snprintf(field, sizeof field, "formats.%s", x->string);
+			bool ok = cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(x, "ok"));
+			snprintf(text, sizeof text, ok ? "yes" : "NO (%s)", str_of(x, "error"));
+			set_cell(rows, ncols, field, k, text);
+		}
+		k++;
+	}
+	cJSON *arr = cJSON_AddArrayToObject(out, "rows");
+	int differ = 0;
+	const cJSON *row;
+	cJSON_ArrayForEach(row, rows)
+	{
+		bool d = false;
+		const cJSON *v;
+		cJSON_ArrayForEach(v, row)
+			d |= strcmp(v->valuestring, cJSON_GetArrayItem(row, 0)->valuestring) != 0;
+		differ += d;
+		cJSON *r = cJSON_CreateObject();
+		cJSON_AddStringToObject(r, "field", row->string);
+		cJSON_AddItemToObject(r, "values", cJSON_Duplicate(row, true));
+		cJSON_AddBoolToObject(r, "differs", d);
+		cJSON_AddItemToArray(arr, r);
+	}
+	cJSON_AddNumberToObject(out, "differences", differ);
+	cJSON_Delete(rows);
+	return out;
+}
+
+#define CELL_WIDTH 40 /* longer values (timestamps_note) are cut in the text; the JSON has them whole */
+
+static void print_side_by_side(const cJSON *cmp)
+{
+	const cJSON *rows = cJSON_GetObjectItemCaseSensitive(cmp, "rows"), *r, *v;
+	int fw = (int)strlen("capability"), ncols = cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(cmp, "columns"));
+	int w[TB_MAX_BACKENDS] = { 0 };
+	cJSON_ArrayForEach(r, rows)
+	{
+		int len = (int)strlen(str_of(r, "field")), k = 0;
+		fw = len > fw ? len : fw;
+		cJSON_ArrayForEach(v, cJSON_GetObjectItemCaseSensitive(r, "values"))
+		{
+			int vl = (int)strlen(v->valuestring);
+			if (k < TB_MAX_BACKENDS && vl > w[k])
+				w[k] = vl < CELL_WIDTH ? vl : CELL_WIDTH;
+			k++;
+		}
+	}
+	int k = 0;
+	printf("  %-*s", fw, "capability");
+	cJSON_ArrayForEach(v, cJSON_GetObjectItemCaseSensitive(cmp, "columns"))
+	{
+		if (k < TB_MAX_BACKENDS && (int)strlen(v->valuestring) > w[k])
+			w[k] = (int)strlen(v->valuestring);
+		printf("  %-*s", k < TB_MAX_BACKENDS && k + 1 < ncols ? w[k] : 0, v->valuestring);
+		k++;
+	}
+	printf("\n");
+	cJSON_ArrayForEach(r, rows)
+	{
+		printf("%c %-*s", cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(r, "differs")) ? '*' : ' ', fw,
+		       str_of(r, "field"));
+		k = 0;
+		cJSON_ArrayForEach(v, cJSON_GetObjectItemCaseSensitive(r, "values"))
+		{
+			/* the last column unpadded: no trailing blanks */
+			int width = k + 1 == ncols ? 0 : k < TB_MAX_BACKENDS ? w[k] : CELL_WIDTH;
+			if ((int)strlen(v->valuestring) > CELL_WIDTH)
+				printf("  %.*s...%*s", CELL_WIDTH - 3, v->valuestring, width > CELL_WIDTH ? width - CELL_WIDTH : 0,
+				       "");
+			else
+				printf("  %-*s", width, v->valuestring);
+			k++;
+		}
+		printf("\n");
+	}
+	printf("%g of %d capabilities differ (marked *) between %d backends\n\n",
+	       num_of(cmp, "differences"), cJSON_GetArraySize(rows), ncols);
+}
+
 /* --- the command ---------------------------------------------------------------- */
 
 static int caps_usage(const char *what, const char *value)
 {
 	fprintf(stderr, "texbench caps: %s%s%s\n(usage: texbench caps [--backend LIST] [--device N] [--json] "
-		"[--results RESULTS.json] | texbench caps --compare A.json B.json [--json])\n", what,
+		"[--results RESULTS.json] | texbench caps --compare A.json B.json [--json] | texbench caps --compare "
+		"--backend LIST [--json])\n", what,
 		value ? value : "", value ? "'" : "");
 	return 2;
 }
@@ -396,7 +616,7 @@ static int caps_usage(const char *what, const char *value)
 int tb_caps_main(int argc, char **argv)
 {
 	const char *backends = "gl,vk,gl:compat", *results = NULL, *device = NULL, *cmp[2] = { NULL, NULL };
-	bool json = false;
+	bool json = false, live = false; /* live: --compare without files, the backends side by side */
 	for (int i = 2; i < argc; i++) {
 		const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
 		bool valued = strcmp(a, "--backend") == 0 || strcmp(a, "--results") == 0 || strcmp(a, "--device") == 0;
@@ -411,14 +631,18 @@ int tb_caps_main(int argc, char **argv)
 		else if (strcmp(a, "--results") == 0)
 			results = argv[++i];
 		else if (strcmp(a, "--compare") == 0) {
-			if (i + 2 >= argc)
-				return caps_usage("--compare needs two files", NULL);
-			cmp[0] = argv[++i];
-			cmp[1] = argv[++i];
+			/* the files are the arguments that follow and are not options */
+			int files = 0;
+			while (files < 2 && i + 1 < argc && argv[i + 1][0] != '-')
+				cmp[files++] = argv[++i];
+			if (files == 1)
+				return caps_usage("--compare needs two files (A.json B.json), or none to put the backends of "
+						  "--backend side by side; got only '", cmp[0]);
+			live = files == 0;
 		} else
 			return caps_usage("unknown argument '", a);
 	}
-	if (cmp[0])
+	if (cmp[0] && cmp[1])
 		return compare(cmp[0], cmp[1], json);
 	cJSON *res = NULL;
 	char err[TB_ERR_LEN];
@@ -429,8 +653,14 @@ int tb_caps_main(int argc, char **argv)
 	cJSON *doc = cJSON_CreateObject(), *list = cJSON_AddArrayToObject(doc, "backends");
 	cJSON_AddStringToObject(doc, "schema", "texbench-caps/1");
 	char names[256];
+	if (strlen(backends) >= sizeof names) { /* refused rather than cut: a cut list names other backends */
+		cJSON_Delete(doc);
+		cJSON_Delete(res);
+		return caps_usage("--backend: the list is longer than 255 characters: '", backends);
+	}
 	snprintf(names, sizeof names, "%s", backends);
-	for (char *save = NULL, *tok = strtok_r(names, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+	int nbackends = 0;
+	for (char *save = NULL, *tok = strtok_r(names, ",", &save); tok; tok = strtok_r(NULL, ",", &save), nbackends++)
 		if (!tb_backend_find(tok)) {
 			cJSON_Delete(doc);
 			cJSON_Delete(res);
@@ -438,18 +668,34 @@ int tb_caps_main(int argc, char **argv)
 				tb_backend_names());
 			return 2;
 		}
-		cJSON_AddItemToArray(list, backend_doc(tok, device));
+	if (live && nbackends < 2) {
+		cJSON_Delete(doc);
+		cJSON_Delete(res);
+		return caps_usage("--compare without files puts two or more backends side by side (e.g. --backend "
+				  "vk,vk:swiftshader); --backend names one: '", backends);
 	}
+	if (lists_vulkan(backends))
+		cJSON_AddItemToObject(doc, "vulkan", vulkan_doc());
+	snprintf(names, sizeof names, "%s", backends);
+	for (char *save = NULL, *tok = strtok_r(names, ",", &save); tok; tok = strtok_r(NULL, ",", &save))
+		cJSON_AddItemToArray(list, backend_doc(tok, device));
 	if (res)
 		cJSON_AddItemToObject(doc, "techniques", techniques_doc(res));
+	if (live)
+		cJSON_AddItemToObject(doc, "comparison", side_by_side(list));
 	if (json) {
 		char *text = cJSON_Print(doc);
 		puts(text ? text : "{}");
 		free(text);
 	} else {
-		const cJSON *b;
-		cJSON_ArrayForEach(b, list)
-			print_backend(b);
+		const cJSON *vk = cJSON_GetObjectItemCaseSensitive(doc, "vulkan"), *b;
+		if (vk)
+			print_vulkan(vk);
+		if (live) /* the table holds what each backend's block would */
+			print_side_by_side(cJSON_GetObjectItemCaseSensitive(doc, "comparison"));
+		else
+			cJSON_ArrayForEach(b, list)
+				print_backend(b);
 		if (res)
 			print_techniques(cJSON_GetObjectItemCaseSensitive(doc, "techniques"));
 	}

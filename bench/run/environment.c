@@ -1,8 +1,11 @@
 /* environment.c - what the results were measured on: CPU, cores, the CPUs
  * the process may use (taskset), kernel,
  * driver environment variables (llvmpipe's speed follows LP_NUM_THREADS),
+ * the Vulkan ICDs texbench added to the loader's list (SwiftShader's),
  * texbench version and commit, time and command line. */
 #include "reports/report.h"
+
+#include "bench/render/render.h" /* tb_vk_icds_add */
 
 #include <stdlib.h>
 #include <string.h>
@@ -65,6 +68,12 @@ cJSON *tb_json_environment(int argc, char **argv)
 	}
 	const char *lp = getenv("LP_NUM_THREADS");
 	cJSON_AddStringToObject(o, "LP_NUM_THREADS", lp ? lp : "unset (llvmpipe uses one thread per core)");
+	/* first: the addition is in the driver variables below (VK_ADD_DRIVER_FILES) */
+	const tb_vk_icds *icds = tb_vk_icds_add();
+	cJSON *added = cJSON_AddArrayToObject(o, "vulkan_icds_added");
+	if (icds->added[0])
+		cJSON_AddItemToArray(added, cJSON_CreateString(icds->added));
+	cJSON_AddStringToObject(o, "vulkan_icds_note", icds->note);
 	cJSON *vars = cJSON_AddObjectToObject(o, "driver_variables");
 	for (char **e = environ; e && *e; e++) {
 		const char *eq = strchr(*e, '=');

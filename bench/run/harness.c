@@ -1153,7 +1153,8 @@ static void empty_frame_cost(const tb_run_config *cfg, tb_device *dev, cJSON *en
 	tb_destroy_target(dev, t);
 }
 
-/* --device picks a Vulkan device; the other backends take none. */
+/* --device picks plain vk's device (vk:DEVICE names its own, tb_device_open);
+ * the other backends take none. */
 static tb_device *open_device(const tb_run_config *cfg, const char *backend, char *err, size_t errlen)
 {
 	tb_device_opts o = { .shader_dir = cfg->shader_dir, .defines = cfg->defines, .debug = cfg->debug };

@@ -84,6 +84,8 @@ tb_run_config tb_run_config_defaults(void);
  * (bench/run/caps.c), `texbench recommend` (reports/recommend.c) and
  * `texbench merge` (reports/merge.c); return the exit status. */
 int tb_caps_main(int argc, char **argv);
+/* The Vulkan devices and the ICDs texbench added, as caps prints them (for list). */
+void tb_caps_print_vk_devices(void);
 int tb_recommend_main(int argc, char **argv);
 int tb_merge_main(int argc, char **argv);
 

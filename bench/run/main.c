@@ -29,9 +29,11 @@ static const char usage[] =
 	"run options:\n"
 	"  --suite NAME      default (the short set `make run` uses) or full (every\n"
 	"                    combination of each technique's options it declares)\n"
-	"  --backend LIST    comma-separated backends: gl, gl:egl, gl:compat, vk, null\n"
-	"                    (default gl,vk,gl:compat); NAME=GLOB[|GLOB...] runs only the\n"
-	"                    cases that match on that backend, e.g. gl:compat=*.fixed\n"
+	"  --backend LIST    comma-separated backends: gl, gl:egl, gl:compat, vk, vk:DEVICE, null\n"
+	"                    (default gl,vk,gl:compat); vk:DEVICE is Vulkan on the device an index\n"
+	"                    or part of its name picks, a backend of its own (vk:swiftshader;\n"
+	"                    `texbench list` shows the devices); NAME=GLOB[|GLOB...] runs only\n"
+	"                    the cases that match on that backend, e.g. gl:compat=*.fixed\n"
 	"  --case GLOB       run the cases whose dotted name matches (repeatable),\n"
 	"                    e.g. 'filters.min_linear_mipmap_linear.*'\n"
 	"  --size WxH        render target size (default 256x256)\n"
@@ -47,7 +49,8 @@ static const char usage[] =
 	"                    finish (2..64), beside the latency of frames waited for\n"
 	"  --timeout S       seconds before a case is a TIMEOUT (default 60 + time cap)\n"
 	"  --out DIR         results folder (default results)\n"
-	"  --device N        Vulkan device: index or part of its name\n"
+	"  --device N        plain vk's device: index or part of its name (default: a GPU,\n"
+	"                    else the system's own driver: `texbench list`)\n"
 	"  --shader-dir DIR  folder searched for shaders before the built-in ones\n"
 	"  --define NAME     #define NAME in every shader (repeatable; planted defects)\n"
 	"  --texture PATH    your own image for filters and texenv (BMP, TGA, PNG)\n"
@@ -175,6 +178,8 @@ static int cmd_list(int argc, char **argv)
 			printf("    %s\n", list.items[c].name);
 		tb_cases_free(&list);
 	}
+	printf("\nbackends: %s (texbench run --backend LIST)\n", tb_backend_names());
+	tb_caps_print_vk_devices();
 	return 0;
 }
 
@@ -413,6 +418,13 @@ int main(int argc, char **argv)
 		printf("texbench %s (commit %s)\n", TB_VERSION, TB_GIT_COMMIT);
 		return 0;
 	}
+	/* The commands that open devices add SwiftShader's ICD, if any, to the
+	 * Vulkan loader's list first: before any Vulkan call, thread or child
+	 * (render.h, tb_vk_icds_add). */
+	static const char *const opens[] = { "list", "run", "golden", "caps" };
+	for (size_t k = 0; k < sizeof opens / sizeof opens[0]; k++)
+		if (strcmp(argv[1], opens[k]) == 0)
+			tb_vk_icds_add();
 	if (strcmp(argv[1], "list") == 0)
 		return cmd_list(argc, argv);
 	if (strcmp(argv[1], "report") == 0)
