@@ -2,13 +2,14 @@
 #   make run   - set-up, build, run the default suite on gl and vk, and its fixed-function cases on
 #                gl:compat (its other cases are gl's: the same driver and shaders, another profile),
 #                write the report (report.html, junit.xml, results.csv, summary.md) beside results.json
-#   make test  - set-up, build, run every test
+#   make test  - set-up, build, run every test (under 5 minutes on 2 cores)
+#   make conformance - the full suite's conformance on gl, vk and vk:swiftshader (tests/conformance.sh)
 BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?= -DTB_WERROR=ON
 RUN_ARGS ?=
 
-.PHONY: all setup build run test test-sanitize fuzz clean
+.PHONY: all setup build run test test-sanitize conformance fuzz clean
 
 all: build
 
@@ -26,6 +27,14 @@ run: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The full suite (every option combination) on gl, vk and SwiftShader's
+# Vulkan (vk:swiftshader, left out where Debian's chromium is absent):
+# verdicts only (--no-quality, 3 timed frames), nothing may FAIL; a few
+# minutes, so outside make test. CONFORMANCE_BACKENDS picks others.
+CONFORMANCE_BACKENDS ?= gl,vk,vk:swiftshader
+conformance: build
+	sh tests/conformance.sh ./$(BUILD)/texbench $(BUILD)/conformance full $(CONFORMANCE_BACKENDS) --no-quality
 
 # The whole test suite on an AddressSanitizer + UndefinedBehaviorSanitizer
 # build (its own folder). Leak checking is off: the GL and Vulkan drivers

@@ -68,15 +68,18 @@ foreach(be null gl vk)
 endforeach()
 
 # Suites (issue 6): no reference image of the default or the full suite is
-# flat; the full suite runs on gl and vk with no FAIL.
+# flat. The full suite's conformance (gl, vk, vk:swiftshader) is `make
+# conformance`, outside make test (it takes minutes); make test runs the
+# default suite on SwiftShader (a second Vulkan device: vk:swiftshader),
+# conformance only (skipped without Debian's chromium).
 tb_test(test_flat)
 add_test(NAME flat_references COMMAND test_flat)
 set_tests_properties(flat_references PROPERTIES TIMEOUT 300)
-add_test(NAME conformance_full COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/conformance.sh ${TB_BIN}
-  ${CMAKE_CURRENT_BINARY_DIR}/conformance_full full)
+add_test(NAME conformance_swiftshader COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/conformance.sh ${TB_BIN}
+  ${CMAKE_CURRENT_BINARY_DIR}/conformance_swiftshader default vk:swiftshader --no-quality)
 # the longest tests first (ctest -j runs the highest COST first), so that
 # make test's wall time is not a long test started last
-set_tests_properties(conformance_full PROPERTIES TIMEOUT 600 COST 1000)
+set_tests_properties(conformance_swiftshader PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 COST 1000)
 set_tests_properties(flat_references PROPERTIES COST 900)
 
 # texenv's RGB cases fail on a device that samples an RGB texture's stored
@@ -187,6 +190,13 @@ add_test(NAME relief COMMAND test_relief)
 # the techniques that pass from results, --compare between two devices.
 add_test(NAME caps COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/caps.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/caps)
 set_tests_properties(caps PROPERTIES TIMEOUT 120)
+
+# Two Vulkan devices in one run (issue 20): vk:DEVICE, SwiftShader's ICD
+# added (or not, when the user restricts the loader), the default pick,
+# the columns in results, reports, expectations and shards.
+add_test(NAME vk_devices COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/vk_devices.sh ${TB_BIN}
+  ${CMAKE_CURRENT_BINARY_DIR}/vk_devices)
+set_tests_properties(vk_devices PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
 
 # texbench recommend (issue 11) on results with known costs and qualities.
 add_test(NAME recommend COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/recommend.sh ${TB_BIN}

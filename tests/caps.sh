@@ -5,7 +5,9 @@
 # techniques and variants that pass per backend, a planted FAIL listed with
 # its reason; --compare lists exactly the fields that differ between two
 # devices (one changed by hand here) and nothing for a device against
-# itself; bad input is a usage error naming the file or the value.
+# itself; --compare --backend puts backends side by side; with vk the
+# Vulkan devices are listed; bad input is a usage error naming the file or
+# the value.
 set -u
 tb=$1
 out=$2
@@ -73,6 +75,22 @@ t.check("0 differences" in p.stdout, "a device against itself: no difference")
 p = caps("--compare", out + "/caps.json", out + "/run/results.json", "--json")
 t.check(p.returncode == 0, "compare takes a results file for either side")
 caps("--compare", out + "/caps.json", out + "/missing.json", code=2)
+p = caps("--compare", out + "/caps.json", "--json", code=2)
+t.check("needs two files" in p.stderr and "caps.json" in p.stderr, "--compare with one file: what was expected")
+# side by side, this machine's backends (tests/vk_devices.sh: vk against vk:swiftshader)
+p = caps("--compare", "--backend", "null,null", "--json")
+doc = json.loads(p.stdout) if p.returncode == 0 else {}
+cmp = doc.get("comparison", {})
+t.check(cmp.get("columns") == ["null", "null"] and cmp.get("differences") == 0 and
+        {"started", "caps.renderer", "formats.rgba8_cube"} <= {r["field"] for r in cmp.get("rows", [])} and
+        "vulkan" not in doc, "--compare --backend null,null: a row per capability, none differs, no Vulkan devices")
+txt = caps("--compare", "--backend", "null,null").stdout
+t.check("0 of " in txt and "capabilities differ" in txt, "the side-by-side text counts the differences")
+p = caps("--compare", "--backend", "null", code=2)
+t.check("two or more backends" in p.stderr, "side by side needs two backends")
+p = caps("--backend", "null,vk", "--json")
+vk = json.loads(p.stdout).get("vulkan", {}) if p.returncode == 0 else {}
+t.check("icds" in vk and ("devices" in vk or "error" in vk), "with vk: the Vulkan devices (or why none) and the ICDs")
 p = caps("--backend", "nosuch", code=2)
 t.check("nosuch" in p.stderr, "an unknown backend is named")
 p = caps("--results", out + "/caps.json", code=2)
