@@ -20,7 +20,10 @@
  * round N (unstable, or an interval that straddles the threshold), another
  * round follows, up to M (ezbench's "more runs when unsure"). Then
  * the comparison is printed; the comparison is written to DIR/compare.json unless --json
- * names another file. Exit status as compare's; 2 also when a round's
+ * names another file. Its regressions are compare's: statuses, time,
+ * FLIP, and warned pixels (B's most over its rounds beyond max(10 x A's
+ * most, A's + 16): tb_warned_limit), which only a status such as
+ * QUALITY_WARNING that fails no run would otherwise hide. Exit status as compare's; 2 also when a round's
  * texbench refused its arguments or did not write its results, 130/143
  * when a round was interrupted.
  */

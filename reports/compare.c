@@ -15,7 +15,13 @@
  *   "unknown: run more", as it is when either run is unstable or has fewer
  *   than 10 samples;
  * - quality: the mean FLIP against the ideal, a change beyond
- *   --flip-threshold reported (worse counts as a regression).
+ *   --flip-threshold reported (worse counts as a regression);
+ * - warned pixels (verify.warned_pixels, those passing only the relaxed
+ *   profile: what a QUALITY_WARNING counts, which no status change shows):
+ *   NEW beyond max(10 x BASE, BASE + 16) is a regression (the rule and its
+ *   reasons: tb_warned_limit, bench/run/expect.h), so that 146 -> 1500 is
+ *   one and 0 -> 3 or 146 -> 160 is not; with several rounds a side's
+ *   count is its largest.
  * The differences of environment (version, driver, LP_NUM_THREADS, size,
  * suite, command line) come first. A side may be several files, the
  * rounds of `texbench ab`: their samples pooled, one group per round
@@ -26,6 +32,7 @@
 #include "report.h"
 #include "writers.h"
 
+#include "bench/run/expect.h" /* tb_warned_limit: the warned-pixels rule --expect shares */
 #include "bench/run/significance.h"
 
 #include <errno.h>
@@ -49,6 +56,7 @@ typedef struct side_case {
 	int n, cap;
 	int *groups;               /* samples per timed round */
 	double flip;               /* the first round's mean FLIP; < 0 none */
+	long warned;               /* the largest verify.warned_pixels over the rounds; < 0 none recorded */
 	bool matched;
 } side_case;
 
@@ -140,7 +148,7 @@ static side_case *add_case(side *s, const char *name, const char *backend)
 		s->cap = cap;
 	}
 	side_case *c = &s->cases[s->count++];
-	*c = (side_case){ .name = name, .backend = backend, .flip = -1 };
+	*c = (side_case){ .name = name, .backend = backend, .flip = -1, .warned = -1 };
 	return c;
 }
 
@@ -166,6 +174,9 @@ static bool add_record(side *s, const char *path, const cJSON *rec, char *err, s
 	c->rounds++;
 	if (c->flip < 0)
 		c->flip = tb__quality(rec, "flip_mean");
+	const cJSON *warned = cJSON_GetObjectItemCaseSensitive(tb__obj(rec, "verify"), "warned_pixels");
+	if (cJSON_IsNumber(warned) && warned->valuedouble >= 0 && (long)warned->valuedouble > c->warned)
+		c->warned = (long)warned->valuedouble;
 	const cJSON *frame = tb__obj(rec, "frame_ms");
 	if (!frame)
 		return true; /* not timed: NOT_SUPPORTED, a crash... */
@@ -489,6 +500,7 @@ typedef struct row {
 	bool has_flip;
 	double flip_delta;
 	int quality;             /* 1 worse, -1 better, 0 within the threshold or not measured */
+	bool warned_grew;        /* NEW's warned pixels beyond tb_warned_limit(BASE's) */
 } row;
 
 static change status_change(const side_case *b, const side_case *n)
@@ -564,7 +576,8 @@ static void time_verdict(row *r, const tb__compare_options *o, const char *lb, c
 
 static bool regressed(const row *r)
 {
-	return r->status == CH_REGRESSION || (r->tested && r->verdict == TB_TIME_SLOWER) || r->quality > 0;
+	return r->status == CH_REGRESSION || (r->tested && r->verdict == TB_TIME_SLOWER) || r->quality > 0 ||
+	       r->warned_grew;
 }
 
 /* Conformance order: regressions worst first (NEW's rank, then BASE's
@@ -634,8 +647,13 @@ static double side_median(const side_case *c)
 
 typedef struct counts {
 	int compared, status_regressions, slower, worse_quality, fixes, changed, faster, same, unknown, only_base,
-		only_new, better_quality;
+		only_new, better_quality, warned_regressions;
 } counts;
+
+static int regressions(const counts *k)
+{
+	return k->status_regressions + k->slower + k->worse_quality + k->warned_regressions;
+}
 
 static void print_table(FILE *f, const tb__compare_options *o, const side *sb, const side *sn, const diffs *d,
 			row **rows, int count, int tested, const counts *k)
@@ -716,12 +734,27 @@ static void print_table(FILE *f, const tb__compare_options *o, const side *sb, c
 	}
 	if (!shown)
 		fputs("  none\n", f);
-	fprintf(f, "\n%d case%s compared: %s; %d status regressions, %d slower, %d worse quality; %d fixes, %d other "
-		   "status changes, %d faster, %d better quality, %d same time, %d unknown (run more); only in %s %d, only "
-		   "in %s %d\n",
-		k->compared, k->compared == 1 ? "" : "s", k->status_regressions + k->slower + k->worse_quality ? "REGRESSED" : "nothing regressed",
-		k->status_regressions, k->slower, k->worse_quality, k->fixes, k->changed, k->faster, k->better_quality,
-		k->same, k->unknown, lb, k->only_base, ln, k->only_new);
+
+	fprintf(f, "\nwarned pixels (pass only the relaxed profile): %s beyond max(%d x %s, %s + %d):\n", ln,
+		TB_WARNED_GROWTH, lb, lb, TB_WARNED_FLOOR);
+	shown = 0;
+	for (int i = 0; i < count; i++) {
+		const row *r = rows[i];
+		if (!r->warned_grew)
+			continue;
+		shown++;
+		fprintf(f, "  %-10s %-9s %-*.*s %ld -> %ld (more than %ld) %s -> %s\n", "regression", row_backend(r),
+			width, width, row_name(r), r->b->warned, r->n->warned, tb_warned_limit(r->b->warned),
+			r->b->status_name, r->n->status_name);
+	}
+	if (!shown)
+		fputs("  none\n", f);
+	fprintf(f, "\n%d case%s compared: %s; %d status regressions, %d slower, %d worse quality, %d warned-pixel "
+		   "regressions; %d fixes, %d other status changes, %d faster, %d better quality, %d same time, %d unknown "
+		   "(run more); only in %s %d, only in %s %d\n",
+		k->compared, k->compared == 1 ? "" : "s", regressions(k) ? "REGRESSED" : "nothing regressed",
+		k->status_regressions, k->slower, k->worse_quality, k->warned_regressions, k->fixes, k->changed, k->faster,
+		k->better_quality, k->same, k->unknown, lb, k->only_base, ln, k->only_new);
 }
 
 static cJSON *case_json(const row *r)
@@ -772,6 +805,15 @@ static cJSON *case_json(const row *r)
 	} else {
 		cJSON_AddNullToObject(e, "quality");
 	}
+	if (r->b && r->n && r->b->warned >= 0 && r->n->warned >= 0) {
+		cJSON *w = cJSON_AddObjectToObject(e, "warned_pixels");
+		cJSON_AddNumberToObject(w, "base", (double)r->b->warned);
+		cJSON_AddNumberToObject(w, "new", (double)r->n->warned);
+		cJSON_AddNumberToObject(w, "limit", (double)tb_warned_limit(r->b->warned));
+		cJSON_AddStringToObject(w, "verdict", r->warned_grew ? "regression" : "within");
+	} else {
+		cJSON_AddNullToObject(e, "warned_pixels");
+	}
 	return e;
 }
 
@@ -807,6 +849,7 @@ static bool write_json(const char *path, const tb__compare_options *o, const sid
 	cJSON_AddNumberToObject(sum, "status_regressions", k->status_regressions);
 	cJSON_AddNumberToObject(sum, "slower", k->slower);
 	cJSON_AddNumberToObject(sum, "worse_quality", k->worse_quality);
+	cJSON_AddNumberToObject(sum, "warned_regressions", k->warned_regressions);
 	cJSON_AddNumberToObject(sum, "fixes", k->fixes);
 	cJSON_AddNumberToObject(sum, "other_status_changes", k->changed);
 	cJSON_AddNumberToObject(sum, "faster", k->faster);
@@ -815,7 +858,7 @@ static bool write_json(const char *path, const tb__compare_options *o, const sid
 	cJSON_AddNumberToObject(sum, "unknown", k->unknown);
 	cJSON_AddNumberToObject(sum, "only_base", k->only_base);
 	cJSON_AddNumberToObject(sum, "only_new", k->only_new);
-	cJSON_AddBoolToObject(doc, "regressed", k->status_regressions + k->slower + k->worse_quality > 0);
+	cJSON_AddBoolToObject(doc, "regressed", regressions(k) > 0);
 	char err[600];
 	bool ok = tb_json_write_doc(path, doc, err, sizeof err);
 	cJSON_Delete(doc);
@@ -858,7 +901,11 @@ static bool write_junit(const char *path, const tb__compare_options *o, row **ro
 			used += snprintf(msg + used, sizeof msg - (size_t)used, "slower: median ratio %.3f [%.3f, %.3f]. ",
 					 r->ci.ratio, r->ci.lo, r->ci.hi);
 		if (r->quality > 0 && used < (int)sizeof msg)
-			snprintf(msg + used, sizeof msg - (size_t)used, "FLIP %.4f -> %.4f. ", r->b->flip, r->n->flip);
+			used += snprintf(msg + used, sizeof msg - (size_t)used, "FLIP %.4f -> %.4f. ", r->b->flip,
+					 r->n->flip);
+		if (r->warned_grew && used < (int)sizeof msg)
+			snprintf(msg + used, sizeof msg - (size_t)used, "warned pixels %ld -> %ld (more than %ld). ",
+				 r->b->warned, r->n->warned, tb_warned_limit(r->b->warned));
 		if (regressed(r)) {
 			fputs("\n      <failure type=\"regression\" message=\"", f);
 			tb__markup_text(f, msg);
@@ -928,6 +975,7 @@ int tb__compare_files(const tb__compare_options *o, char **base, int nbase, char
 			r->flip_delta = r->n->flip - r->b->flip;
 			r->quality = r->flip_delta > o->flip_threshold ? 1 : r->flip_delta < -o->flip_threshold ? -1 : 0;
 		}
+		r->warned_grew = r->b->warned >= 0 && r->n->warned > tb_warned_limit(r->b->warned);
 	}
 	for (int i = 0; i < sn.count; i++)
 		if (!sn.cases[i].matched) {
@@ -952,12 +1000,13 @@ int tb__compare_files(const tb__compare_options *o, char **base, int nbase, char
 		k.fixes += r->status == CH_FIX;
 		k.changed += r->status == CH_CHANGED;
 		k.worse_quality += r->quality > 0;
+		k.warned_regressions += r->warned_grew;
 		k.better_quality += r->quality < 0;
 	}
 	environment_diffs(&d, &sb, &sn);
 	if (unknown)
 		*unknown = k.unknown;
-	rc = k.status_regressions + k.slower + k.worse_quality ? 1 : 0;
+	rc = regressions(&k) ? 1 : 0;
 	if (o->quiet)
 		goto out_free;
 	print_table(stdout, o, &sb, &sn, &d, order, count, tested, &k);

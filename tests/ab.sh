@@ -5,7 +5,8 @@
 # side with its NAME=VALUE assignments in its environment and its own run
 # options; the comparison pools both rounds of each side and is written
 # to compare.json (and --junit). No verdict on time is asserted (that is
-# scripts/bench-ab.sh's job). Then ab's usage errors: exit 2, said.
+# scripts/bench-ab.sh's job). Then ab's usage errors: exit 2, said; and
+# warned pixels grown tenfold on B (a regression, exit 1) or slightly (not).
 set -u
 tb=$1
 out=$2
@@ -78,4 +79,63 @@ check "a side's bad option: the round's error is said, exit 2" usage "unknown op
 	--backend null filters:min=linear
 check "a missing binary is said, exit 2" usage "cannot run '$out/no-texbench'" --a-bin "$out/no-texbench" \
 	--backend null filters:min=linear
+
+# Warned pixels: B's grown tenfold over A's is a regression (exit 1, said),
+# a slight growth not. Both sides draw the floor through a planted shader
+# that moves the first 20 pixels of the bottom row by 6/255 (beyond the
+# strict colour threshold, within the relaxed one: 20 warned pixels, real,
+# whatever the driver's precision); B runs through a wrapper around this
+# texbench that edits each of its results.json after the run, as a driver
+# losing precision would move the count.
+mkdir -p "$out/warn_shaders/floor"
+cat >"$out/warn_shaders/floor/floor.frag" <<'EOF'
+#version 450
+layout(std140, binding = 0) uniform Params {
+	mat4 mvp;
+	float shader_bias;
+	float anisotropy;
+};
+layout(binding = 1) uniform sampler2D tex;
+layout(location = 0) in vec2 v_uv;
+layout(location = 0) out vec4 frag;
+
+void main()
+{
+	frag = texture(tex, v_uv, shader_bias);
+	if (gl_FragCoord.y < 1.0 && gl_FragCoord.x < 20.0) /* away from 0 and 1: no clamp hides it */
+		frag.rgb += mix(vec3(6.0 / 255.0), vec3(-6.0 / 255.0), step(0.5, frag.rgb));
+}
+EOF
+wrap=$out/warned-b
+cat >"$wrap" <<EOF
+#!/usr/bin/env python3
+import json, os, subprocess, sys
+rc = subprocess.run(["$tb"] + sys.argv[1:]).returncode
+path = sys.argv[sys.argv.index("--out") + 1] + "/results.json"
+d = json.load(open(path))
+for c in d["cases"]:
+    w = c["verify"]["warned_pixels"]
+    c["verify"]["warned_pixels"] = 10 * w + 20 if os.environ["TB_AB_WARNED"] == "tenfold" else w + 3
+json.dump(d, open(path, "w"))
+sys.exit(rc)
+EOF
+chmod +x "$wrap"
+warned_ab() { # warned_ab NAME GROWTH: one round of the planted floor on gl, B through the wrapper; sets rc
+	"$tb" ab --rounds 1 --out "$out/$1" --b-bin "$wrap" --b "TB_AB_WARNED=$2" --backend gl --time-cap 0.2 \
+		--no-quality --shader-dir "$out/warn_shaders" filters:min=linear:mag=linear >"$out/$1.log" 2>&1
+	rc=$?
+}
+warned_ab warned_10x tenfold
+check "B's warned pixels tenfold A's: a regression, exit 1, said in the table" sh -c \
+	'test "$1" -eq 1 && grep -q "^  regression gl .* 20 -> 220 (more than 200) QUALITY_WARNING -> QUALITY_WARNING" "$2" &&
+	 grep -q " 1 warned-pixel regressions" "$2"' sh "$rc" "$out/warned_10x.log"
+check "compare.json: A's 20, B's 220, a regression" json "$out/warned_10x/compare.json" \
+	"d['summary']['warned_regressions']==1 and d['regressed'] and \
+	 c[0]['warned_pixels']=={'base':20,'new':220,'limit':200,'verdict':'regression'}"
+warned_ab warned_slight slight
+check "B's warned pixels 3 more than A's: not a regression" json "$out/warned_slight/compare.json" \
+	"d['summary']['warned_regressions']==0 and c[0]['warned_pixels']=={'base':20,'new':23,'limit':200,'verdict':'within'} \
+	 and d['regressed']==(d['summary']['slower']+d['summary']['status_regressions']+d['summary']['worse_quality']>0)"
+check "its exit status is the time's alone (0, or 1 when B was slower by chance), no warned regression listed" sh -c \
+	'test "$1" -le 1 && grep -A1 "^warned pixels" "$2" | grep -q "^  none$"' sh "$rc" "$out/warned_slight.log"
 finish

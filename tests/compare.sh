@@ -5,7 +5,9 @@
 # Python, so no verdict depends on this machine's timing): identical runs regress nothing (exit 0); PASS to FAIL and a
 # CRASH are regressions listed worst first (exit 1); samples scaled by 1.2
 # are slower, by 1.01 not; an unstable case is unknown; a FLIP rise beyond
-# the threshold is worse quality; a case in one run only and a different
+# the threshold is worse quality; warned pixels grown beyond max(10 x BASE,
+# BASE + 16) are a regression (146 -> 1470, 0 -> 17), a slight growth or
+# one under the floor not (146 -> 160, 146 -> 1460, 0 -> 3); a case in one run only and a different
 # LP_NUM_THREADS are said; --json and --junit parse; a missing file,
 # truncated JSON, another schema version and a case without samples are
 # exit 2 naming the file.
@@ -157,6 +159,44 @@ p = compare(base_path, variant("flip_small", flip(0.005)))
 t.check(p.returncode == 0, "FLIP +0.005: within the default 0.01 (exit %d)" % p.returncode)
 p = compare(base_path, variant("flip_small", flip(0.005)), "--flip-threshold", "0.001")
 t.check(p.returncode == 1, "FLIP +0.005 with --flip-threshold 0.001: worse (exit %d)" % p.returncode)
+
+# warned pixels (verify.warned_pixels): NEW beyond max(10 x BASE, BASE + 16)
+# is a regression whatever the statuses (QUALITY_WARNING fails no run)
+def warned(n, status="QUALITY_WARNING"):
+    def change(doc):
+        c = doc["cases"][0]
+        c["status"], c["verify"]["warned_pixels"] = status, n
+        c["reason"] = "0 of 65536 pixels fail the relaxed profile, %d pass only it" % n if n else ""
+    return change
+wbase = variant("warned_base", warned(146))
+p = compare(wbase, variant("warned_10x", warned(1470)), "--json", out + "/warned.compare.json", "--junit",
+            out + "/warned.compare.xml")
+d = json.load(open(out + "/warned.compare.json")) if p.returncode in (0, 1) else None
+w = d and {c["case"]: c for c in d["cases"]}[floor]["warned_pixels"]
+t.check(p.returncode == 1 and "REGRESSED" in p.stdout and any(
+        l.split()[:2] == ["regression", "gl"] and floor in l and "146 -> 1470 (more than 1460)" in l
+        for l in p.stdout.splitlines()), "warned pixels 146 -> 1470 (tenfold and more): a regression, exit 1 (%d)"
+        % p.returncode)
+t.check(d and d["regressed"] and d["summary"]["warned_regressions"] == 1 and d["summary"]["status_regressions"] == 0
+        and w == {"base": 146, "new": 1470, "limit": 1460, "verdict": "regression"},
+        "--json: the warned-pixel regression with both counts and the limit (%s)" % w)
+j = ET.parse(out + "/warned.compare.xml").getroot().find("testsuite")
+t.check(j.get("failures") == "1" and any("warned pixels 146 -> 1470" in (f.get("message") or "")
+                                         for f in j.iter("failure")), "--junit: a failure naming the warned pixels")
+p = compare(wbase, variant("warned_limit", warned(1460)))
+t.check(p.returncode == 0 and "nothing regressed" in p.stdout, "146 -> 1460 (the limit itself): not a regression "
+        "(exit %d)" % p.returncode)
+p = compare(wbase, variant("warned_slight", warned(160)), "--json", out + "/warned_slight.compare.json")
+d = json.load(open(out + "/warned_slight.compare.json")) if p.returncode in (0, 1) else None
+t.check(p.returncode == 0 and d and {c["case"]: c for c in d["cases"]}[floor]["warned_pixels"]["verdict"] == "within",
+        "146 -> 160 (a slight growth): within, exit 0 (%d)" % p.returncode)
+pass0 = variant("warned_pass", warned(0, "PASS"))
+p = compare(pass0, variant("warned_3", warned(3)))
+t.check(p.returncode == 0 and "changed" in p.stdout, "PASS 0 -> QUALITY_WARNING 3 (under the floor of 16): a "
+        "change only, exit 0 (%d)" % p.returncode)
+p = compare(pass0, variant("warned_17", warned(17)))
+t.check(p.returncode == 1 and "0 -> 17 (more than 16)" in p.stdout, "PASS 0 -> QUALITY_WARNING 17: beyond the "
+        "floor, a regression (exit %d)" % p.returncode)
 
 # a case in one run only and a different environment: said first
 def env(doc):

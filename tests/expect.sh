@@ -5,8 +5,9 @@
 # FAIL), an unexpected pass reported and not failing the run, the baseline
 # --write-expectations writes accepted by --expect, bad lines refused with
 # FILE:LINE; a case failing its first attempt only (behaviour=flaky) is
-# flaky after a retry, a case failing every retry still fails. The parser's
-# every rule and message: test_expect.c.
+# flaky after a retry, a case failing every retry still fails; a rule's
+# warned pixels (on gl): a tenfold growth an unexpected failure, a slight
+# one not. The parser's every rule and message: test_expect.c.
 set -u
 tb=$1
 out=$2
@@ -145,6 +146,82 @@ import sys
 h = open(sys.argv[1]).read()
 sys.exit(0 if all(w in h for w in ('FAIL <span class=\"ci\">expected</span>', 'PASS <span class=\"ci\">flaky</span>',
 	'PASS <span class=\"ci\">unexpected</span>', '(flaky: FAIL PASS)', 'expectations ')) else 1)" "$out/report.html"
+# Warned pixels: a rule may hold the case's count ("QUALITY_WARNING
+# warned_pixels=N", as --write-expectations writes every QUALITY_WARNING);
+# more than max(10 x N, N + 16) is an unexpected failure, a slight growth
+# not. On gl, the floor through a planted shader that moves the first 20
+# (TB_WARN_SLIGHT: 23, TB_WARN_MANY: 250) pixels of the bottom row by
+# 6/255: beyond the strict colour threshold (2^-6 with a linear lookup),
+# within the relaxed one (twice it), so that exactly those pixels warn
+# whatever the driver's own precision.
+mkdir -p "$out/warn_shaders/floor"
+cat >"$out/warn_shaders/floor/floor.frag" <<'EOF'
+#version 450
+layout(std140, binding = 0) uniform Params {
+	mat4 mvp;
+	float shader_bias;
+	float anisotropy;
+};
+layout(binding = 1) uniform sampler2D tex;
+layout(location = 0) in vec2 v_uv;
+layout(location = 0) out vec4 frag;
+
+void main()
+{
+	frag = texture(tex, v_uv, shader_bias);
+#if defined(TB_WARN_MANY)
+	float cols = 250.0;
+#elif defined(TB_WARN_SLIGHT)
+	float cols = 23.0;
+#else
+	float cols = 20.0;
+#endif
+	if (gl_FragCoord.y < 1.0 && gl_FragCoord.x < cols) /* away from 0 and 1: no clamp hides it */
+		frag.rgb += mix(vec3(6.0 / 255.0), vec3(-6.0 / 255.0), step(0.5, frag.rgb));
+}
+EOF
+floor=filters:min=linear:mag=linear
+floor_case=filters.min_linear.mag_linear.repeat.pot
+glrun() { # glrun NAME ARGS...: the planted floor on gl into $out/NAME; sets rc
+	name=$1
+	shift
+	"$tb" run --backend gl --frames 2 --warmup 0 --trials 1 --no-quality --quiet --out "$out/$name" \
+		--shader-dir "$out/warn_shaders" $floor "$@" >"$out/$name.log" 2>&1
+	rc=$?
+}
+glrun warned_write --write-expectations "$out/warned.txt"
+if json "$out/warned_write/results.json" "d['backends'][0]['started']" 2>/dev/null; then
+	check "--write-expectations: a QUALITY_WARNING's line with its 20 warned pixels" grep -q \
+		"^gl,$floor_case,QUALITY_WARNING warned_pixels=20,0 of 65536 pixels fail" "$out/warned.txt"
+	check "that run exits 0 (QUALITY_WARNING fails no run)" test "$rc" -eq 0
+	glrun warned_same --expect "$out/warned.txt"
+	check "the same count with that baseline: expected, exit 0" test "$rc" -eq 0
+	check "the rule's count and limit in the results" json "$out/warned_same/results.json" \
+		"c[0]['outcome']=='expected' and c[0]['expectation']['warned_pixels']==20 and \
+		 c[0]['expectation']['warned_limit']==200"
+	glrun warned_10x --expect "$out/warned.txt" --define TB_WARN_MANY
+	check "250 warned pixels against the baseline's 20 (more than max(10 x 20, 20 + 16)): an unexpected failure, exit 1" \
+		test "$rc" -eq 1
+	check "marked and listed with both counts" json "$out/warned_10x/results.json" \
+		"c[0]['status']=='QUALITY_WARNING' and c[0]['verify']['warned_pixels']==250 and \
+		 c[0]['outcome']=='unexpected failure' and not c[0]['expected'] and \
+		 [(x['case'],x['warned_pixels'],x['expected_warned_pixels'],x['warned_limit']) for x in \
+		 d['expectations']['unexpected_failures']]==[('$floor_case',250,20,200)]"
+	check "the output says so" said warned_10x "unexpected failure: gl $floor_case: QUALITY_WARNING with 250 warned \
+pixels, more than max(10 x 20, 20 + 16) = 200 (the baseline's 20, $out/warned.txt:3)"
+	glrun warned_slight --expect "$out/warned.txt" --define TB_WARN_SLIGHT
+	check "23 warned pixels against the baseline's 20: exit 0" test "$rc" -eq 0
+	check "and expected" json "$out/warned_slight/results.json" \
+		"c[0]['verify']['warned_pixels']==23 and c[0]['outcome']=='expected' and c[0]['expected']"
+	printf 'gl,%s,QUALITY_WARNING\n' "$floor_case" >"$out/warned_none.txt"
+	glrun warned_none --expect "$out/warned_none.txt" --define TB_WARN_MANY
+	check "a rule without a count: the status alone decides (expected, exit 0)" test "$rc" -eq 0
+else
+	echo "skip: gl did not start: the warned-pixel checks did not run"
+fi
+bad bad_warned --expect 'null,selftest.pass,QUALITY_WARNING warned_pixels=12x\n' \
+	"--expect: $out/bad_warned.txt:1: bad 'warned_pixels=12x' after the status QUALITY_WARNING (expected warned_pixels=N"
+
 run retries_one $fail --flakes "$out/flakes.txt" --retries 1
 check "--retries 1: two attempts" json "$out/retries_one/results.json" "len(c[0]['attempts'])==2"
 printf 'null,selftest.fail,FAIL\n' >"$out/fail_expected.txt"

@@ -9,10 +9,16 @@
  * names is expected not to fail the run. Only unexpected failures make the
  * exit status 1; an unexpected pass (better than the baseline says) is
  * reported so that the baseline is mended, and does not fail the run:
- * nothing got worse. */
+ * nothing got worse. A rule may record the case's warned pixels after
+ * its status ("QUALITY_WARNING warned_pixels=146", as --write-expectations
+ * writes every QUALITY_WARNING): a run that warns more than
+ * tb_warned_limit of them (max(10 x 146, 146 + 16) = 1460, expect.h) is
+ * an unexpected failure whatever its status, since QUALITY_WARNING alone
+ * never fails a run. */
 #include "bench/run/expect.h"
 
 #include <fnmatch.h>
+#include <limits.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -65,6 +71,23 @@ static char *cut(char *s)
 	return comma + 1;
 }
 
+/* "warned_pixels=N" after a rule's status: N digits only, at most
+ * INT_MAX (verify's counts are ints). */
+static bool warned_count(const char *s, long *out)
+{
+	static const char key[] = "warned_pixels=";
+	if (strncmp(s, key, sizeof key - 1) != 0)
+		return false;
+	s += sizeof key - 1;
+	if (!*s || strspn(s, "0123456789") != strlen(s) || strlen(s) > 10)
+		return false;
+	long v = strtol(s, NULL, 10);
+	if (v > INT_MAX)
+		return false;
+	*out = v;
+	return true;
+}
+
 /* One line of a file (NUL-terminated, in the rules' own copy). */
 static bool parse_line(tb_case_rules *out, tb_rules_kind kind, char *s, int line, int *cap, char *err, size_t errlen)
 {
@@ -75,7 +98,8 @@ static bool parse_line(tb_case_rules *out, tb_rules_kind kind, char *s, int line
 		return true;
 	char whole[80];
 	snprintf(whole, sizeof whole, "%.60s%s", s, strlen(s) > 60 ? "..." : "");
-	tb_case_rule r = { .backend = "*", .glob = s, .status = TB_STATUS_COUNT, .reason = "", .line = line };
+	tb_case_rule r = { .backend = "*", .glob = s, .status = TB_STATUS_COUNT, .reason = "", .warned_pixels = -1,
+			   .line = line };
 	char *rest = cut(s);
 	if (kind == TB_RULES_EXPECT) {
 		char *status = rest ? cut(rest) : NULL;
@@ -84,8 +108,20 @@ static bool parse_line(tb_case_rules *out, tb_rules_kind kind, char *s, int line
 		char *reason = cut(status);
 		r.backend = trim(s);
 		r.glob = trim(rest);
-		r.status = tb_status_from_name(trim(status));
+		status = trim(status);
+		char *count = status + strcspn(status, " \t"); /* "STATUS warned_pixels=N"; else all a status */
+		if (strncmp(trim(count), "warned_pixels", 13) == 0) {
+			*count++ = 0;
+			count = trim(count);
+		} else {
+			count = "";
+		}
+		r.status = tb_status_from_name(status);
 		r.reason = reason ? trim(reason) : "";
+		if (r.status != TB_STATUS_COUNT && *count && !warned_count(count, &r.warned_pixels))
+			return bad_line(err, errlen, name, line, "bad '%.40s' after the status %s (expected "
+					"warned_pixels=N, N a count of pixels 0..%d, as in 'QUALITY_WARNING warned_pixels=146')",
+					count, status, INT_MAX);
 		if (r.status == TB_STATUS_COUNT) {
 			char names[160];
 			status_names(names, sizeof names);
@@ -231,7 +267,11 @@ static void mark(const tb_case_rules *expect, cJSON *c)
 {
 	tb_status s = tb__status(c);
 	const tb_case_rule *r = rule_for(expect, c);
-	const char *outcome = r && s == r->status	      ? "expected"
+	/* warned pixels beyond what the rule's count allows (expect.h): worse, whatever the status */
+	long warned = (long)tb__num(tb__obj(c, "verify"), "warned_pixels", -1);
+	bool grew = r && r->warned_pixels >= 0 && warned > tb_warned_limit(r->warned_pixels);
+	const char *outcome = grew				      ? "unexpected failure"
+			      : r && s == r->status	      ? "expected"
 			      : tb_status_fails_run(s)	      ? "unexpected failure"
 			      : !r			      ? "expected"
 			      : tb_status_rank(s) < tb_status_rank(r->status) ? "unexpected pass"
@@ -247,6 +287,10 @@ static void mark(const tb_case_rules *expect, cJSON *c)
 		cJSON_AddStringToObject(e, "status", tb_status_name(r->status));
 		cJSON_AddStringToObject(e, "rule", where);
 		cJSON_AddStringToObject(e, "reason", r->reason);
+		if (r->warned_pixels >= 0) {
+			cJSON_AddNumberToObject(e, "warned_pixels", (double)r->warned_pixels);
+			cJSON_AddNumberToObject(e, "warned_limit", (double)tb_warned_limit(r->warned_pixels));
+		}
 	} else {
 		cJSON_AddNullToObject(c, "expectation");
 	}
@@ -286,6 +330,14 @@ void tb_ci_summarize(cJSON *top, const cJSON *cases, const char *expect_file, in
 					if (want) {
 						cJSON_AddStringToObject(e, "expected", tb__str(want, "status"));
 						cJSON_AddStringToObject(e, "rule", tb__str(want, "rule"));
+						double limit = tb__num(want, "warned_limit", -1),
+						       warned = tb__num(tb__obj(c, "verify"), "warned_pixels", -1);
+						if (limit >= 0 && warned > limit) { /* what made it unexpected */
+							cJSON_AddNumberToObject(e, "warned_pixels", warned);
+							cJSON_AddNumberToObject(e, "expected_warned_pixels",
+										tb__num(want, "warned_pixels", 0));
+							cJSON_AddNumberToObject(e, "warned_limit", limit);
+						}
 					} else {
 						cJSON_AddNullToObject(e, "expected");
 					}
@@ -349,8 +401,9 @@ int tb_ci_unexpected_failures(const cJSON *cases)
 {
 	int n = 0;
 	const cJSON *c;
-	cJSON_ArrayForEach(c, cases)
-		n += tb_status_fails_run(tb__status(c)) && !cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(c, "expected"));
+	cJSON_ArrayForEach(c, cases) /* a failing status, or warned pixels beyond the rule's (mark) */
+		n += (tb_status_fails_run(tb__status(c)) || strcmp(tb__str(c, "outcome"), "unexpected failure") == 0) &&
+		     !cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(c, "expected"));
 	return n;
 }
 
@@ -370,7 +423,13 @@ void tb_ci_print(FILE *out, const cJSON *top)
 			const char *want = tb__str(e, "expected");
 			fprintf(out, "  unexpected failure: %s %s: %s", tb__str(e, "backend"), tb__str(e, "case"),
 				tb__str(e, "status"));
-			if (want[0])
+			if (tb__num(e, "warned_limit", -1) >= 0)
+				fprintf(out, " with %.0f warned pixels, more than max(%d x %.0f, %.0f + %d) = %.0f (the "
+					"baseline's %.0f, %s)\n", tb__num(e, "warned_pixels", 0), TB_WARNED_GROWTH,
+					tb__num(e, "expected_warned_pixels", 0), tb__num(e, "expected_warned_pixels", 0),
+					TB_WARNED_FLOOR, tb__num(e, "warned_limit", 0), tb__num(e, "expected_warned_pixels", 0),
+					tb__str(e, "rule"));
+			else if (want[0])
 				fprintf(out, ", expected %s (%s)\n", want, tb__str(e, "rule"));
 			else
 				fprintf(out, " (no rule expects it)\n");
@@ -423,25 +482,35 @@ bool tb_expect_write(const char *path, const cJSON *cases, char *err, size_t err
 		snprintf(err, errlen, "cannot write '%.300s': %s", path, strerror(errno));
 		return false;
 	}
-	int n = 0;
+	int n = 0, warned = 0;
 	const cJSON *c;
 	cJSON_ArrayForEach(c, cases)
+	{
 		n += tb_status_fails_run(tb__status(c));
-	fprintf(f, "# texbench expectations: backend,case-glob,STATUS[,reason] (texbench run --expect FILE)\n"
-		   "# written by texbench %s (commit %s) --write-expectations: the %d results that failed the run\n",
-		TB_VERSION, TB_GIT_COMMIT, n);
+		warned += tb__status(c) == TB_STATUS_QUALITY_WARNING;
+	}
+	fprintf(f, "# texbench expectations: backend,case-glob,STATUS[ warned_pixels=N][,reason] (texbench run --expect "
+		   "FILE)\n# written by texbench %s (commit %s) --write-expectations: the %d results that failed the run, "
+		   "and the %d QUALITY_WARNINGs with their warned pixels (more than max(%d x N, N + %d) fails a run)\n",
+		TB_VERSION, TB_GIT_COMMIT, n, warned, TB_WARNED_GROWTH, TB_WARNED_FLOOR);
 	cJSON_ArrayForEach(c, cases)
 	{
-		if (!tb_status_fails_run(tb__status(c)))
+		/* QUALITY_WARNING fails no run: its line is there for its count of warned pixels */
+		bool qw = tb__status(c) == TB_STATUS_QUALITY_WARNING;
+		if (!tb_status_fails_run(tb__status(c)) && !qw)
 			continue;
+		char count[40] = "";
+		if (qw)
+			snprintf(count, sizeof count, " warned_pixels=%.0f",
+				 tb__num(tb__obj(c, "verify"), "warned_pixels", 0));
 		char glob[2 * TB_CASE_NAME_LEN + 1], reason[TB_ERR_LEN];
 		escape_glob(tb__str(c, "case"), glob, sizeof glob);
 		snprintf(reason, sizeof reason, "%s", tb__str(c, "reason"));
 		for (char *p = reason; *p; p++) /* one line per rule */
 			if (*p == '\n' || *p == '\r')
 				*p = ' ';
-		fprintf(f, "%s,%s,%s%s%s\n", tb__str(c, "backend"), glob, tb__str(c, "status"), reason[0] ? "," : "",
-			reason);
+		fprintf(f, "%s,%s,%s%s%s%s\n", tb__str(c, "backend"), glob, tb__str(c, "status"), count,
+			reason[0] ? "," : "", reason);
 	}
 	bool ok = !ferror(f);
 	if (fclose(f) != 0)

@@ -10,7 +10,7 @@
  *   tb_case_rules_free(&expect);
  *
  * An expectation file (deqp-runner's baseline style) has a line per rule,
- * `backend,case-glob,STATUS[,reason]`; a flake file a line per rule,
+ * `backend,case-glob,STATUS[ warned_pixels=N][,reason]`; a flake file a line per rule,
  * `[backend,]case-glob`. In both, blank lines and lines whose first
  * non-blank character is '#' are ignored, fields are trimmed, the backend
  * is a backend's name or a glob over the names ("*"), the case glob is
@@ -41,8 +41,29 @@ typedef struct tb_case_rule {
 	const char *glob;     /* over the case's dotted name */
 	tb_status status;     /* expectations: the status expected; flakes: TB_STATUS_COUNT */
 	const char *reason;   /* expectations: the rest of the line ("" when none) */
+	long warned_pixels;   /* expectations: "STATUS warned_pixels=N" (expect.c); -1 when not given */
 	int line;             /* 1-based, in the file */
 } tb_case_rule;
+
+/* Warned pixels (verify.warned_pixels: those that pass only the relaxed
+ * profile) are a regression when they grow beyond max(TB_WARNED_GROWTH x
+ * the earlier count, the earlier count + TB_WARNED_FLOOR): in `texbench
+ * compare` and `ab` (BASE against NEW) and with --expect (the rule's
+ * warned_pixels=N against the run). QUALITY_WARNING never fails a run by
+ * itself, so this is what sees a driver whose precision loss spreads from
+ * a few pixels to a region. Tenfold: one build on one driver warns the
+ * same pixels every run (llvmpipe is deterministic: 86 to 146 on gl's
+ * trilinear floor here, by texbench version), and a change of the
+ * verifier or the driver moves them by tens of percent; an order of
+ * magnitude is a different behaviour. The floor, so that a count from 0
+ * or 1 to 3 (pixels at an edge) is not one. */
+#define TB_WARNED_GROWTH 10
+#define TB_WARNED_FLOOR 16
+static inline long tb_warned_limit(long before)
+{
+	long grown = before * TB_WARNED_GROWTH, floor = before + TB_WARNED_FLOOR;
+	return grown > floor ? grown : floor;
+}
 
 typedef struct tb_case_rules {
 	char name[256];       /* the file's name, for messages and the results */
@@ -126,8 +147,10 @@ int tb_ci_unexpected_failures(const cJSON *cases);
 void tb_ci_print(FILE *out, const cJSON *top);
 
 /* Writes the cases whose status fails the run as an expectation file that
- * a later --expect accepts (QUALITY_WARNING and NOT_SUPPORTED do not fail a
- * run and need no line). False with the reason in err. */
+ * a later --expect accepts, and each QUALITY_WARNING with its warned
+ * pixels ("QUALITY_WARNING warned_pixels=N": more than tb_warned_limit(N)
+ * later is an unexpected failure); NOT_SUPPORTED needs no line. False with
+ * the reason in err. */
 bool tb_expect_write(const char *path, const cJSON *cases, char *err, size_t errlen);
 
 #endif
