@@ -69,6 +69,7 @@ enum {
 	DEFECT_REFLECT_SIGN,
 	DEFECT_NO_RENORMALIZE,
 	DEFECT_DERIV_SCALE,
+	DEFECT_PARALLAX_SIGN,
 };
 
 static const tb_option options[] = {
@@ -181,14 +182,15 @@ static const tb_option options[] = {
      .help = "the camera's elevation: 65, 35 or 12 degrees (grazing: where parallax matters)"},
     {.name = "defect",
      .def = "none",
-     .allowed = "none|green_flip|handedness|world_light|reflect_sign|no_renormalize|deriv_scale",
+     .allowed = "none|green_flip|handedness|world_light|reflect_sign|no_renormalize|deriv_scale|parallax_sign",
      .map = TB_MAP(DEFECT_NONE, DEFECT_GREEN_FLIP, DEFECT_HANDEDNESS, DEFECT_WORLD_LIGHT, DEFECT_REFLECT_SIGN,
-                   DEFECT_NO_RENORMALIZE, DEFECT_DERIV_SCALE),
+                   DEFECT_NO_RENORMALIZE, DEFECT_DERIV_SCALE, DEFECT_PARALLAX_SIGN),
      .omit_default = true,
      .case_prefix = "defect_",
      .help = "a fault planted in the GLSL only (negative controls): the green channel flipped, the tangent's "
              "handedness ignored, the light vector left in world space, reflect(L, N), the normal not "
-             "renormalised, the height difference not scaled by the map's size"},
+             "renormalised, the height difference not scaled by the map's size, the parallax offset (or the "
+             "occlusion march) taken toward the eye instead of away"},
     {.name = "filter",
      .def = "linear",
      .allowed = "linear|trilinear",
@@ -350,6 +352,8 @@ static bool check(const tb_params *p, char *err, size_t errlen)
 		need = "space=tangent and a per-pixel relief";
 	else if (defect == DEFECT_DERIV_SCALE && relief != TB__BUMP_HEIGHT_MAP)
 		need = "relief=height_map";
+	else if (defect == DEFECT_PARALLAX_SIGN && relief != TB__BUMP_PARALLAX && relief != TB__BUMP_POM)
+		need = "relief=parallax or parallax_occlusion";
 	if (!need && relief == TB__BUMP_POM && tb_param_enum(p, "filter") == FILTER_TRILINEAR) {
 		snprintf(err, errlen,
 		         "bump: filter=trilinear does not go with relief=parallax_occlusion (its LOD is "
@@ -466,7 +470,8 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	                                             "#define DEFECT_WORLD_LIGHT 1\n",
 	                                             "#define DEFECT_REFLECT_SIGN 1\n",
 	                                             "#define DEFECT_NO_RENORMALIZE 1\n",
-	                                             "#define DEFECT_DERIV_SCALE 1\n"};
+	                                             "#define DEFECT_DERIV_SCALE 1\n",
+	                                             "#define DEFECT_PARALLAX_SIGN 1\n"};
 	snprintf(s->defines, sizeof s->defines, "#define RELIEF %d\n#define TAPS %d\n#define STEPS %d\n%s%s", w->relief,
 	         w->taps, w->steps, w->space == TB__BUMP_WORLD ? "#define SPACE_WORLD 1\n" : "",
 	         defect_defines[s->defect]);

@@ -36,7 +36,11 @@ run world --size 128x128 --define SPACE_WORLD bump:mesh=torus:relief=normal_map 
 run planted --size 128x128 bump:mesh=torus:relief=normal_map:defect=green_flip \
 	bump:mesh=plane:relief=normal_map:defect=handedness bump:mesh=torus:relief=normal_map:defect=world_light \
 	bump:mesh=torus:relief=normal_map:defect=reflect_sign bump:mesh=plane:relief=normal_map:defect=no_renormalize \
-	bump:mesh=torus:relief=height_map:defect=deriv_scale
+	bump:mesh=torus:relief=height_map:defect=deriv_scale \
+	bump:mesh=plane:relief=parallax:camera=grazing:defect=green_flip \
+	bump:mesh=plane:relief=parallax:camera=grazing:defect=parallax_sign \
+	bump:mesh=plane:relief=parallax_occlusion:camera=grazing:defect=green_flip \
+	bump:mesh=plane:relief=parallax_occlusion:camera=grazing:defect=parallax_sign
 run shipped_builtin --size 128x128 bump:mesh=torus:relief=normal_map bump:mesh=torus:relief=height_map \
 	bump:mesh=plane:relief=parallax:camera=grazing
 run shipped_user --size 128x128 --normal-map "$assets/bump/normal.png" --base-map "$assets/bump/base.png" \
@@ -81,7 +85,7 @@ for c in load("world")["cases"]:
           "%s %s drawn in world space against the tangent-space reference: %s %s%s" %
           (c["backend"], c["case"], c["status"], c["reason"], " (the define took effect)" if control else ""))
 p = load("planted")["cases"]
-check(len(p) == 12, "planted: 6 defects on 2 backends (%d results)" % len(p))
+check(len(p) == 20, "planted: 10 defects on 2 backends (%d results)" % len(p))
 for c in p:
     check(c["status"] == "FAIL" and c["verify"]["failed_pixels"] > 0,
           "planted %s %s: %s, %d pixels fail" % (c["backend"], c["case"], c["status"], c["verify"]["failed_pixels"]))

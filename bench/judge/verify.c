@@ -61,6 +61,10 @@ tb_verify_profile tb_verify_strict(const tb_caps *caps)
 		/* the device's own limit (Vulkan subPixelPrecisionBits, GL
 		 * SUBPIXEL_BITS); 8 when unknown */
 		.subpixel_bits = caps->subpixel_bits > 0 ? caps->subpixel_bits : 8,
+		/* Vulkan 1.3, 3.? "Floating-Point Computation" (GL 4.6 core
+		 * 2.3.4.1 the same words): "individual results of floating-point
+		 * operations are accurate to about 1 part in 10^5" */
+		.interp_accuracy = 1e-5f,
 		.subtexel_bits = caps->subtexel_bits > 0 ? caps->subtexel_bits : 8,
 		.coord_bits = 20, /* VK-GL-CTS's texture filtering tests: 20 of float's 24 */
 		.lod_bits = caps->mipmap_bits > 0 ? caps->mipmap_bits : 6,
@@ -146,6 +150,16 @@ static bool sampler_is_linear(const tb_sampler_desc *s)
 	return s->mag_filter == TB_FILTER_LINEAR || s->min_filter == TB_FILTER_LINEAR || s->mip_filter == TB_MIP_LINEAR;
 }
 
+static bool within_each(const float lo[4], const float hi[4], const uint8_t px[4], const float thr[4])
+{
+	for (int c = 0; c < 4; c++) {
+		float v = px[c] / 255.0f;
+		if (v < lo[c] - thr[c] || v > hi[c] + thr[c])
+			return false;
+	}
+	return true;
+}
+
 static bool within(const float lo[4], const float hi[4], const uint8_t px[4], float thr)
 {
 	for (int c = 0; c < 4; c++) {
@@ -170,7 +184,7 @@ static void lod_interval(const tb_ref_target *ref, const tb_ref_pixel *px, int x
 	const tb_sampler_desc *s = &ref->draw[px->draw].samplers[l->unit];
 	int w, h;
 	tb_ref_lookup_size(ref, px, k, &w, &h);
-	float rlo = INFINITY, rhi = 0;
+	float rlo = INFINITY, rhi = 0, snap = ldexpf(1.0f, -p->subpixel_bits);
 	for (int dy = -1; dy <= 1; dy++)
 		for (int dx = -1; dx <= 1; dx++) {
 			int nx = x + dx, ny = y + dy;
@@ -182,7 +196,25 @@ static void lod_interval(const tb_ref_target *ref, const tb_ref_pixel *px, int x
 				continue;
 			float d[4], lo, hi;
 			tb_ref_lookup_texel_derivs(&ql[k], w, h, d);
-			tb_ref_rho_bounds(d[0], d[1], d[2], d[3], p->vulkan_rho, &lo, &hi);
+			/* Snapping moves the point each pixel is shaded at by a
+			 * barycentric mix of the vertices' errors (up to e each along
+			 * x and y): the two pixels of a derivative move apart by up
+			 * to e times the change of the barycentrics between them
+			 * (bary_dx, bary_dy: small on a large triangle, large on a
+			 * sliver), so the derivative changes by that times the
+			 * coordinate's gradient (bounded by |ddx| + |ddy|). */
+			float g = fabsf(d[0]) + fabsf(d[1]) + fabsf(d[2]) + fabsf(d[3]);
+			float ex = snap * q->bary_dx * g, ey = snap * q->bary_dy * g;
+			float dh[4], dl[4];
+			for (int i = 0; i < 4; i++) {
+				float e = i < 2 ? ex : ey;
+				dh[i] = fabsf(d[i]) + e;
+				dl[i] = fmaxf(0.0f, fabsf(d[i]) - e);
+			}
+			float lo2, hi2;
+			tb_ref_rho_bounds(dl[0], dl[1], dl[2], dl[3], p->vulkan_rho, &lo, &hi2);
+			tb_ref_rho_bounds(dh[0], dh[1], dh[2], dh[3], p->vulkan_rho, &lo2, &hi);
+			d[0] = dl[0], d[1] = dl[1], d[2] = dl[2], d[3] = dl[3];
 			/* Anisotropy: lambda = log2(Pmax / N), N = min(ceil(Pmax /
 			 * Pmin), max anisotropy) (Vulkan's eta): never below the
 			 * isotropic LOD by more than N's rounding up (a factor of
@@ -259,6 +291,45 @@ static void snap_gradient(const tb_ref_target *ref, const tb_ref_pixel *px, int 
 		}
 }
 
+/* The interpolation's own arithmetic (outside the shaders: the
+ * specifications' general rule of results accurate to about 1 part in
+ * 10^5, tb_verify_profile.interp_accuracy). The perspective-correct
+ * weights are sums of terms as large as the triangle's largest 1/w, divided
+ * by the pixel's own 1/w: a varying may be off by accuracy x w_ratio x
+ * var_range (raster.h), which is nothing on a triangle facing the eye and a
+ * good part of a texel at the horizon of a floor clipped at the near plane
+ * (w from 0.1 to 80). Each varying moved by its bound, one at a time (the
+ * errors add: a first-order sum), gives how far each lookup's coordinate
+ * and the shader's output move. `in`: the lookups' colours meanwhile. */
+static void interp_slack(const verify_ctx *v, const tb_ref_pixel *px, int x, int y, const tb_verify_profile *p,
+			 const float (*in)[4], float dcoord[TB_REF_MAX_LOOKUPS][3], float dout[4])
+{
+	const tb_ref_target *ref = v->ref;
+	const tb_ref_draw_desc *d = &ref->draw[px->draw];
+	memset(dcoord, 0, TB_REF_MAX_LOOKUPS * sizeof dcoord[0]);
+	memset(dout, 0, 4 * sizeof *dout);
+	float base[TB_REF_MAX_LOOKUPS][3], out0[4];
+	bool probed = false;
+	for (int i = 0; i < d->varyings; i++) {
+		float delta = p->interp_accuracy * px->w_ratio * px->var_range[i];
+		if (!(delta > 1e-9f))
+			continue;
+		if (!probed) {
+			tb_ref_probe(ref, px, x, y, in, base, out0);
+			probed = true;
+		}
+		tb_ref_pixel moved = *px;
+		moved.var[i] += delta;
+		float coords[TB_REF_MAX_LOOKUPS][3], out[4];
+		tb_ref_probe(ref, &moved, x, y, in, coords, out);
+		for (int k = 0; k < px->lookups; k++)
+			for (int c = 0; c < 3; c++)
+				dcoord[k][c] += fabsf(coords[k][c] - base[k][c]);
+		for (int c = 0; c < 4; c++)
+			dout[c] += fabsf(fmaxf(0, fminf(1, out[c])) - fmaxf(0, fminf(1, out0[c])));
+	}
+}
+
 /* Where lookup k of the record at (x, y) may have sampled: its LOD interval
  * and, per coordinate, the slack (normalised units) around the recorded
  * coordinate. widen: extra slack in pixel steps (1 when judging a
@@ -268,6 +339,7 @@ typedef struct lookup_box {
 	const tb_ref_texture *tex;
 	const tb_sampler_desc *s;
 	float l0, l1, tol[3];
+	float interp[3]; /* of which the interpolation's arithmetic (interp_slack) */
 } lookup_box;
 
 static bool lookup_box_of(const verify_ctx *v, const tb_ref_pixel *px, int x, int y, int k,
@@ -294,13 +366,16 @@ static bool lookup_box_of(const verify_ctx *v, const tb_ref_pixel *px, int x, in
 	float step = ldexpf(1.0f, -p->subtexel_bits);
 	float foot = widen + (b->s->max_anisotropy > 1 ? p->aniso_footprint : 0.0f);
 	float aniso_texels = b->s->max_anisotropy > 1 ? p->aniso_extra_texels : 0;
-	float grad[3];
+	float grad[3], dcoord[TB_REF_MAX_LOOKUPS][3], dout[4];
 	snap_gradient(ref, px, x, y, k, grad);
+	static const float zeros[TB_REF_MAX_LOOKUPS][4];
+	interp_slack(v, px, x, y, p, zeros, dcoord, dout);
 	float snap = ldexpf(1.0f, -p->subpixel_bits);
 	for (int c = 0; c < 3; c++) {
 		float size = c == 0 ? (float)w : (float)h;
+		b->interp[c] = dcoord[k][c];
 		b->tol[c] = (step + aniso_texels) / size + float_error(l->coord[c], p->coord_bits) +
-			    foot * (fabsf(l->ddx[c]) + fabsf(l->ddy[c])) + snap * grad[c];
+			    foot * (fabsf(l->ddx[c]) + fabsf(l->ddy[c])) + snap * grad[c] + b->interp[c];
 	}
 	return true;
 }
@@ -308,29 +383,53 @@ static bool lookup_box_of(const verify_ctx *v, const tb_ref_pixel *px, int x, in
 /* Colour range of lookup k of the record at (x, y), channel by channel. */
 /* Dependent lookups: lookup k's coordinate may follow the colours of the
  * lookups before it. Its slack grows by how far the coordinate moves when
- * those take the corners of their ranges (every corner up to
- * MAX_PROBE_CHANNELS free channels; a coordinate monotonic in each colour
- * channel takes its extremes there, as parallax offsets and perturbed
- * reflections over a small range do). */
+ * those take the corners of their ranges (a coordinate monotonic in each
+ * colour channel takes its extremes there, as parallax offsets and
+ * perturbed reflections over a small range do). Only the channels the
+ * coordinate depends on count (each free channel moved alone to the top of
+ * its range: the coordinate moves or it does not); every corner of those
+ * up to MAX_PROBE_CHANNELS, beyond that the sum of each channel's own
+ * move (first order: exact for a coordinate affine in them, as a parallax
+ * offset is in the height). */
 #define MAX_PROBE_CHANNELS 8
 
 static void dependent_slack(const verify_ctx *v, const tb_ref_pixel *px, int x, int y, int k, float lo[][4],
 			    float hi[][4], float extra[3])
 {
 	extra[0] = extra[1] = extra[2] = 0;
-	int free_j[MAX_PROBE_CHANNELS], free_c[MAX_PROBE_CHANNELS], nfree = 0;
+	int free_j[TB_REF_MAX_LOOKUPS * 4], free_c[TB_REF_MAX_LOOKUPS * 4], nfree = 0;
+	const float *rec = tb_ref_pixel_lookups(v->ref, px)[k].coord;
+	float sum[3] = { 0, 0, 0 };
 	for (int j = 0; j < k; j++)
-		for (int c = 0; c < 4; c++)
-			if (lo[j][c] != hi[j][c]) {
-				if (nfree == MAX_PROBE_CHANNELS) {
-					/* too many to probe: any coordinate (the range of the whole level) */
-					extra[0] = extra[1] = extra[2] = INFINITY;
-					return;
-				}
+		for (int c = 0; c < 4; c++) {
+			if (lo[j][c] == hi[j][c])
+				continue;
+			float in[TB_REF_MAX_LOOKUPS][4] = { { 0 } }, coords[TB_REF_MAX_LOOKUPS][3], base[TB_REF_MAX_LOOKUPS][3];
+			for (int i = 0; i < k; i++)
+				memcpy(in[i], lo[i], sizeof in[i]);
+			tb_ref_probe_coords(v->ref, px, x, y, (const float(*)[4])in, base);
+			in[j][c] = hi[j][c];
+			tb_ref_probe_coords(v->ref, px, x, y, (const float(*)[4])in, coords);
+			bool moves = false;
+			for (int e = 0; e < 3; e++) {
+				float d = fabsf(coords[k][e] - base[k][e]);
+				moves |= d > 0;
+				sum[e] += d;
+			}
+			if (moves) {
 				free_j[nfree] = j;
 				free_c[nfree++] = c;
 			}
-	const float *rec = tb_ref_pixel_lookups(v->ref, px)[k].coord;
+		}
+	if (nfree > MAX_PROBE_CHANNELS) {
+		float in[TB_REF_MAX_LOOKUPS][4] = { { 0 } }, base[TB_REF_MAX_LOOKUPS][3];
+		for (int i = 0; i < k; i++)
+			memcpy(in[i], lo[i], sizeof in[i]);
+		tb_ref_probe_coords(v->ref, px, x, y, (const float(*)[4])in, base);
+		for (int e = 0; e < 3; e++)
+			extra[e] = fabsf(base[k][e] - rec[e]) + sum[e];
+		return;
+	}
 	for (int corner = 0; corner < (1 << nfree); corner++) {
 		float in[TB_REF_MAX_LOOKUPS][4] = { { 0 } }, coords[TB_REF_MAX_LOOKUPS][3];
 		for (int j = 0; j < k; j++)
@@ -398,10 +497,66 @@ static bool shader_affine(const tb_ref_target *ref, const tb_ref_pixel *px, int 
 	return true;
 }
 
+/* Vertex snapping moves the point whose varyings a pixel is shaded with by
+ * up to e = 2^-subpixel bits along x and y (snap_gradient): what the shader
+ * makes of its varyings directly (Gouraud colours, lighting vectors) may
+ * differ by as much as the shading at the corners of that square differs
+ * from the centre's, the lookups' colours held at `in`. The varyings there
+ * are extrapolated from the recorded neighbours of the same draw (each
+ * side's own difference; the other side's where one is missing). */
+static void varying_slack(const verify_ctx *v, const tb_ref_pixel *px, int x, int y, const tb_verify_profile *p,
+			  const float (*in)[4], float slack[4])
+{
+	const tb_ref_target *ref = v->ref;
+	const tb_ref_draw_desc *d = &ref->draw[px->draw];
+	memset(slack, 0, 4 * sizeof *slack);
+	if (d->varyings == 0)
+		return;
+	/* forward and backward differences along x and y */
+	float diff[2][2][TB_REF_MAX_VARYINGS];
+	bool have[2][2] = { { false } };
+	for (int axis = 0; axis < 2; axis++)
+		for (int side = 0; side < 2; side++) {
+			int nx = x + (axis == 0 ? (side ? 1 : -1) : 0), ny = y + (axis == 1 ? (side ? 1 : -1) : 0);
+			if (nx < 0 || ny < 0 || nx >= ref->width || ny >= ref->height)
+				continue;
+			const tb_ref_pixel *q = &ref->pixels[(size_t)ny * (size_t)ref->width + (size_t)nx];
+			if (!q->recorded || q->draw != px->draw)
+				continue;
+			have[axis][side] = true;
+			for (int i = 0; i < d->varyings; i++)
+				diff[axis][side][i] = side ? q->var[i] - px->var[i] : px->var[i] - q->var[i];
+		}
+	for (int axis = 0; axis < 2; axis++)
+		for (int side = 0; side < 2; side++)
+			if (!have[axis][side]) {
+				if (have[axis][!side])
+					memcpy(diff[axis][side], diff[axis][!side], sizeof diff[axis][side]);
+				else
+					memset(diff[axis][side], 0, sizeof diff[axis][side]);
+			}
+	float dcoord[TB_REF_MAX_LOOKUPS][3], dout[4];
+	interp_slack(v, px, x, y, p, in, dcoord, dout);
+	float e = ldexpf(1.0f, -p->subpixel_bits), centre[4];
+	tb_ref_shade_record(ref, px, x, y, in, centre);
+	for (int sy = 0; sy < 2; sy++)
+		for (int sx = 0; sx < 2; sx++) {
+			tb_ref_pixel moved = *px;
+			for (int i = 0; i < d->varyings; i++)
+				moved.var[i] += e * ((sx ? 1 : -1) * diff[0][sx][i] + (sy ? 1 : -1) * diff[1][sy][i]);
+			float out[4];
+			tb_ref_shade_record(ref, &moved, x, y, in, out);
+			for (int c = 0; c < 4; c++)
+				slack[c] = fmaxf(slack[c], fabsf(fmaxf(0, fminf(1, out[c])) - fmaxf(0, fminf(1, centre[c]))));
+		}
+	for (int c = 0; c < 4; c++)
+		slack[c] += dout[c];
+}
+
 /* One set of filter weights for all channels: 1 allowed, 0 not, -1 this
  * method cannot decide (the caller uses the box). */
 static int record_allows_exact(const verify_ctx *v, const tb_ref_pixel *px, int x, int y, const uint8_t rendered[4],
-			       const tb_verify_profile *p, float thr)
+			       const tb_verify_profile *p, float thr, const float vslack[4])
 {
 	const tb_ref_target *ref = v->ref;
 	lookup_box b;
@@ -415,8 +570,9 @@ static int record_allows_exact(const verify_ctx *v, const tb_ref_pixel *px, int 
 	/* the shader's output is clamped to [0, 1] before it is stored */
 	for (int c = 0; c < 4; c++) {
 		float r = rendered[c] / 255.0f;
-		acc.lo[c] = r - thr <= 0.0f ? -INFINITY : r - thr;
-		acc.hi[c] = r + thr >= 1.0f ? INFINITY : r + thr;
+		float t = thr + vslack[c];
+		acc.lo[c] = r - t <= 0.0f ? -INFINITY : r - t;
+		acc.hi[c] = r + t >= 1.0f ? INFINITY : r + t;
 	}
 	acc.tol = thr * 0.25f;
 	const float *c = b.l->coord;
@@ -443,7 +599,7 @@ static int record_allows_exact(const verify_ctx *v, const tb_ref_pixel *px, int 
  * enclosure of some piece: sound (a piece holds every legal input), and
  * sharper the smaller the pieces (less of interval arithmetic's excess). */
 static bool interval_allows(const tb_ref_draw_desc *d, const tb_ref_pixel *px, float lo[][4], float hi[][4],
-			    const uint8_t rendered[4], float thr, int *budget)
+			    const uint8_t rendered[4], const float thr[4], int *budget)
 {
 	tb_ival in[TB_REF_MAX_LOOKUPS][4], out[4];
 	for (int k = 0; k < px->lookups; k++)
@@ -452,7 +608,7 @@ static bool interval_allows(const tb_ref_draw_desc *d, const tb_ref_pixel *px, f
 	d->fs_interval(d->uniforms, px->var, (const tb_ival(*)[4])in, out);
 	(*budget)--;
 	for (int c = 0; c < 4; c++)
-		if (!tb_iv_contains(tb_iv_clamp01(out[c]), rendered[c] / 255.0f, thr))
+		if (!tb_iv_contains(tb_iv_clamp01(out[c]), rendered[c] / 255.0f, thr[c]))
 			return false;
 	int wk = -1, wc = 0;
 	float widest = 1.0f / 512; /* narrower than this: the enclosure is as good as it gets */
@@ -489,19 +645,28 @@ static bool record_allows(const verify_ctx *v, const tb_ref_pixel *px, int x, in
 	for (int k = 0; k < px->lookups; k++)
 		linear |= sampler_is_linear(&d->samplers[tb_ref_pixel_lookups(ref, px)[k].unit]);
 	float thr = ldexpf(1.0f, -(p->color_bits - (linear ? 1 : 0)));
+	float vslack[4], thrc[4];
 	if (px->lookups == 1 && widen == 0) {
-		int r = record_allows_exact(v, px, x, y, rendered, p, thr);
+		static const float grey[TB_REF_MAX_LOOKUPS][4] = { { 0.5f, 0.5f, 0.5f, 0.5f } };
+		varying_slack(v, px, x, y, p, grey, vslack);
+		int r = record_allows_exact(v, px, x, y, rendered, p, thr, vslack);
 		if (r >= 0)
 			return r == 1;
 	}
 	*boxed = true;
-	float lo[TB_REF_MAX_LOOKUPS][4], hi[TB_REF_MAX_LOOKUPS][4];
+	float lo[TB_REF_MAX_LOOKUPS][4], hi[TB_REF_MAX_LOOKUPS][4], mid[TB_REF_MAX_LOOKUPS][4] = { { 0 } };
 	for (int k = 0; k < px->lookups; k++)
 		if (!lookup_range(v, px, x, y, k, p, widen, lo, hi))
 			return false;
+	for (int k = 0; k < px->lookups; k++)
+		for (int c = 0; c < 4; c++)
+			mid[k][c] = 0.5f * (lo[k][c] + hi[k][c]);
+	varying_slack(v, px, x, y, p, (const float(*)[4])mid, vslack);
+	for (int c = 0; c < 4; c++)
+		thrc[c] = thr + vslack[c];
 	if (d->fs_interval) {
 		int budget = INTERVAL_BUDGET;
-		return interval_allows(d, px, lo, hi, rendered, thr, &budget);
+		return interval_allows(d, px, lo, hi, rendered, thrc, &budget);
 	}
 	/* Every corner of the box of lookup colours, channel by channel: the
 	 * shader may mix channels (DECAL blends by the texture's alpha), and a
@@ -531,7 +696,7 @@ static bool record_allows(const verify_ctx *v, const tb_ref_pixel *px, int x, in
 			ohi[c] = fmaxf(ohi[c], val);
 		}
 	}
-	return within(olo, ohi, rendered, thr);
+	return within_each(olo, ohi, rendered, thrc);
 }
 
 /* The rule that accepted a pixel (explain), or RULE_NONE. */
@@ -622,14 +787,14 @@ static void explain_record(FILE *f, const verify_ctx *v, const tb_ref_pixel *px,
 			l->ddx[1], l->ddx[2], l->ddy[0], l->ddy[1], l->ddy[2], l->bias);
 		for (int c = 0; c < (l->cube ? 3 : 2); c++) {
 			float size = c == 0 ? (float)w : (float)h;
-			fprintf(f, "        slack %c +-%.6f: sub-texel %.6f, float %.6f, sub-pixel snap %.6f (gradient %.5f)",
-				"str"[c], b.tol[c], ldexpf(1.0f, -p->subtexel_bits) / size,
+			fprintf(f, "        slack %c +-%.6f: sub-texel %.6f, float %.6f, sub-pixel snap %.6f (gradient %.5f), "
+				"interpolation %.6f (w ratio %.1f)", "str"[c], b.tol[c], ldexpf(1.0f, -p->subtexel_bits) / size,
 				float_error(l->coord[c], p->coord_bits), ldexpf(1.0f, -p->subpixel_bits) * grad[c],
-				grad[c]);
+				grad[c], b.interp[c], px->w_ratio);
 			if (widen > 0 || b.s->max_anisotropy > 1)
 				fprintf(f, ", footprint %.6f", b.tol[c] - ldexpf(1.0f, -p->subtexel_bits) / size -
 								   float_error(l->coord[c], p->coord_bits) -
-								   ldexpf(1.0f, -p->subpixel_bits) * grad[c]);
+								   ldexpf(1.0f, -p->subpixel_bits) * grad[c] - b.interp[c]);
 			fprintf(f, "\n");
 		}
 		int top = b.s->mip_filter == TB_MIP_NONE ? 0 : b.tex->levels - 1;

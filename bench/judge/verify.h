@@ -61,6 +61,8 @@ bool tb_status_fails_run(tb_status s);
 
 typedef struct tb_verify_profile {
 	const char *name;      /* "strict" or "relaxed" */
+	float interp_accuracy; /* relative accuracy of the fixed-function interpolation's
+				* arithmetic (verify.c interp_slack) */
 	int subtexel_bits;     /* coordinate precision: 2^-bits of a texel */
 	int coord_bits;        /* accurate bits of an interpolated coordinate's float
 				* (VK-GL-CTS coordBits): its error is 2^(exponent - bits) */

@@ -7,6 +7,7 @@
  */
 #include "bench/ref/raster.h"
 
+#include <float.h>
 #include <malloc.h>
 #include <math.h>
 #include <stdio.h>
@@ -45,8 +46,9 @@ tb_ref_target *tb_ref_target_create(int width, int height)
 	t->pool = malloc(t->pool_cap * sizeof *t->pool);
 	t->alt_head = calloc(n, sizeof *t->alt_head);
 	t->certain = calloc(n, 1);
+	t->zslope = calloc(n, sizeof *t->zslope);
 	if (!t->color || !t->depth || !t->pixels || !t->uncertain || !t->cover_tmp || !t->pool || !t->alt_head ||
-	    !t->certain) {
+	    !t->certain || !t->zslope) {
 		tb_ref_target_destroy(t);
 		return NULL;
 	}
@@ -67,6 +69,7 @@ void tb_ref_target_destroy(tb_ref_target *t)
 	free(t->alts);
 	free(t->alt_head);
 	free(t->certain);
+	free(t->zslope);
 	free(t);
 }
 
@@ -84,6 +87,7 @@ void tb_ref_clear(tb_ref_target *t, const float rgba[4])
 	t->alt_len = 0;
 	memset(t->alt_head, 0, n * sizeof *t->alt_head);
 	memset(t->certain, 0, n);
+	memset(t->zslope, 0, n * sizeof *t->zslope);
 	t->error[0] = 0;
 	t->draws = 0;
 }
@@ -264,8 +268,8 @@ void tb_ref_shade_record(const tb_ref_target *t, const tb_ref_pixel *rec, int x,
 	f.draw->fs(f.draw->uniforms, &f, out);
 }
 
-void tb_ref_probe_coords(const tb_ref_target *t, const tb_ref_pixel *rec, int x, int y,
-			 const float (*lookup_colors)[4], float (*coords)[3])
+void tb_ref_probe(const tb_ref_target *t, const tb_ref_pixel *rec, int x, int y, const float (*lookup_colors)[4],
+		  float (*coords)[3], float out[4])
 {
 	tb_ref_pixel px = *rec;
 	tb_ref_lookup scratch[TB_REF_MAX_LOOKUPS];
@@ -273,10 +277,16 @@ void tb_ref_probe_coords(const tb_ref_target *t, const tb_ref_pixel *rec, int x,
 	tb_ref_frag f = { .x = x, .y = y, .mode = MODE_OVERRIDE, .lookups = scratch, .draw = &t->draw[px.draw],
 			  .override = lookup_colors };
 	memcpy(f.var, px.var, sizeof f.var);
-	float out[4];
 	f.draw->fs(f.draw->uniforms, &f, out);
 	for (int k = 0; k < px.lookups; k++)
 		memcpy(coords[k], scratch[k].coord, sizeof coords[k]);
+}
+
+void tb_ref_probe_coords(const tb_ref_target *t, const tb_ref_pixel *rec, int x, int y,
+			 const float (*lookup_colors)[4], float (*coords)[3])
+{
+	float out[4];
+	tb_ref_probe(t, rec, x, y, lookup_colors, coords, out);
 }
 
 void tb_ref_shade_override(const tb_ref_target *t, int x, int y, const float (*lookup_colors)[4], float out[4])
@@ -375,14 +385,26 @@ static bool alt_add(tb_ref_target *t, size_t idx, const tb_ref_pixel *rec, const
 	return true;
 }
 
+/* The finest coverage level at which two fragments' depths, dz apart, may
+ * swap: snapping moves each by up to 2^-bits pixel along x and y, so its
+ * depth by 2^-bits times its slope (the sum of both slopes, plus a few
+ * float ulps of D32F); -1 when not even at the coarsest. */
+static int depth_level(float dz, float slopes, float z)
+{
+	for (int k = 0; k < TB_REF_COVER_LEVELS; k++)
+		if (fabsf(dz) <= (float)(tb_ref_cover_radius(k) / 1.4142135623730951) * slopes + 4 * FLT_EPSILON * fabsf(z))
+			return k;
+	return -1;
+}
+
 /* A winner that covers the whole tolerance disc at depth z hides the
- * alternatives behind it. */
-static void alt_drop_behind(tb_ref_target *t, size_t idx, float z)
+ * alternatives more than `margin` behind it. */
+static void alt_drop_behind(tb_ref_target *t, size_t idx, float z, float margin)
 {
 	uint32_t *link = &t->alt_head[idx];
 	while (*link) {
 		tb_ref_alt *a = &t->alts[*link - 1];
-		if (a->z > z)
+		if (a->z > z + margin)
 			*link = a->next;
 		else
 			link = &a->next;
@@ -417,21 +439,23 @@ double tb_ref_cover_radius(int level)
  * around it, at radius r / cos(22.5 deg) so that any edge within r of the
  * centre separates one of them from it) the triangle covers; ORed over the
  * draw's triangles in t->cover_tmp. inv_len: 1 / |edge| per edge. */
-static void tri_masks(const screen_vertex *const vv[3], const double inv_len[3], double px, double py,
+static void tri_masks(const screen_vertex *const vv[3], const double inv_len[3], int fragile, double px, double py,
 		      uint16_t mask[TB_REF_COVER_LEVELS]);
 
 static void cover_points(tb_ref_target *t, size_t idx, const screen_vertex *const vv[3], const double inv_len[3],
-			 double px, double py)
+			 int fragile, double px, double py)
 {
 	uint16_t m[TB_REF_COVER_LEVELS];
-	tri_masks(vv, inv_len, px, py, m);
+	tri_masks(vv, inv_len, fragile, px, py, m);
 	for (int k = 0; k < TB_REF_COVER_LEVELS; k++)
 		t->cover_tmp[idx * TB_REF_COVER_LEVELS + (size_t)k] |= m[k];
 }
 
 /* The triangle's 9-point masks of the disc around (px, py), one per
- * coverage level (0x1FF: all inside). */
-static void tri_masks(const screen_vertex *const vv[3], const double inv_len[3], double px, double py,
+ * coverage level (0x1FF: all inside). From level `fragile` on, the
+ * triangle may vanish or turn its back when its vertices snap
+ * (fragile_level): what it covers there is partial at best. */
+static void tri_masks(const screen_vertex *const vv[3], const double inv_len[3], int fragile, double px, double py,
 		      uint16_t mask[TB_REF_COVER_LEVELS])
 {
 	static const double dir[8][2] = { { 1, 0 }, { 0.70710678, 0.70710678 }, { 0, 1 }, { -0.70710678, 0.70710678 },
@@ -453,8 +477,24 @@ static void tri_masks(const screen_vertex *const vv[3], const double inv_len[3],
 				m |= (uint16_t)(in << p);
 			}
 		}
-		mask[k] = m;
+		mask[k] = k >= fragile && m == 0x1FF ? 0x1FE : m;
 	}
+}
+
+/* Snapping moves each vertex by up to e along x and y, and twice the
+ * area by up to e times the sum of the edges' |dx| + |dy| (first order):
+ * a triangle no larger than that may collapse, or flip and be culled, on
+ * a device of that precision. The finest level at which it may;
+ * TB_REF_COVER_LEVELS when at none. */
+static int fragile_level(const screen_vertex *const vv[3], double area2)
+{
+	double l1 = 0;
+	for (int i = 0; i < 3; i++)
+		l1 += fabs(vv[(i + 1) % 3]->x - vv[i]->x) + fabs(vv[(i + 1) % 3]->y - vv[i]->y);
+	for (int k = 0; k < TB_REF_COVER_LEVELS; k++)
+		if (fabs(area2) <= tb_ref_cover_radius(k) / 1.4142135623730951 * l1)
+			return k;
+	return TB_REF_COVER_LEVELS;
 }
 
 static void raster_triangle(tb_ref_target *t, int draw_index, const screen_vertex *v0, const screen_vertex *v1,
@@ -474,6 +514,12 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 		area = -area;
 	}
 	const screen_vertex *vv[3] = { v0, v1, v2 };
+	int fragile = fragile_level(vv, area);
+	double bary_dx = 0, bary_dy = 0;
+	for (int i = 0; i < 3; i++) {
+		bary_dx += fabs(vv[(i + 2) % 3]->y - vv[(i + 1) % 3]->y) / area;
+		bary_dy += fabs(vv[(i + 2) % 3]->x - vv[(i + 1) % 3]->x) / area;
+	}
 	bool owns[3] = { owns_edge(v1, v2), owns_edge(v2, v0), owns_edge(v0, v1) };
 	double minx = fmin(v0->x, fmin(v1->x, v2->x)), maxx = fmax(v0->x, fmax(v1->x, v2->x));
 	double miny = fmin(v0->y, fmin(v1->y, v2->y)), maxy = fmax(v0->y, fmax(v1->y, v2->y));
@@ -486,7 +532,7 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 	}
 	for (int y = y0; y <= y1; y++)
 		for (int x = x0; x <= x1; x++)
-			cover_points(t, (size_t)y * (size_t)t->width + (size_t)x, vv, inv_len, x + 0.5, y + 0.5);
+			cover_points(t, (size_t)y * (size_t)t->width + (size_t)x, vv, inv_len, fragile, x + 0.5, y + 0.5);
 	for (int qy = y0; qy <= y1; qy += 2)
 		for (int qx = x0; qx <= x1; qx += 2) {
 			bool cov[4], any = false;
@@ -505,9 +551,17 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 				double pw = l[0] * vv[0]->iw + l[1] * vv[1]->iw + l[2] * vv[2]->iw;
 				if (pw == 0)
 					pw = 1e-30;
-				for (int i = 0; i < d->varyings; i++)
+				for (int i = 0; i < d->varyings; i++) {
 					var[k][i] = (float)((l[0] * vv[0]->var[i] + l[1] * vv[1]->var[i] +
 							     l[2] * vv[2]->var[i]) / pw);
+					double range = 0;
+					for (int j = 0; j < 3; j++)
+						range = fmax(range, fabs(vv[j]->var[i] / vv[j]->iw - var[k][i]));
+					rec[k].var_range[i] = (float)range;
+				}
+				rec[k].w_ratio = (float)(fmax(vv[0]->iw, fmax(vv[1]->iw, vv[2]->iw)) / pw);
+				rec[k].bary_dx = (float)bary_dx;
+				rec[k].bary_dy = (float)bary_dy;
 				z[k] = (float)(l[0] * vv[0]->z + l[1] * vv[1]->z + l[2] * vv[2]->z);
 			}
 			/* this triangle's coverage of each pixel's tolerance discs: a
@@ -516,7 +570,7 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 			uint16_t masks[4][TB_REF_COVER_LEVELS];
 			bool near_edge = false;
 			for (int k = 0; k < 4; k++) {
-				tri_masks(vv, inv_len, qx + (k & 1) + 0.5, qy + (k >> 1) + 0.5, masks[k]);
+				tri_masks(vv, inv_len, fragile, qx + (k & 1) + 0.5, qy + (k >> 1) + 0.5, masks[k]);
 				near_edge |= masks[k][TB_REF_COVER_LEVELS - 1] != 0;
 			}
 			if (!any && !near_edge)
@@ -572,12 +626,23 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 					level++;
 				bool partial = m[TB_REF_COVER_LEVELS - 1] != 0 && m[TB_REF_COVER_LEVELS - 1] != 0x1FF;
 				float zw = d->depth_test ? z[k] * 0.5f + 0.5f : -INFINITY;
+				/* window depth slope within the quad */
+				float zs = 0.5f * (fabsf(z[k ^ 1] - z[k]) + fabsf(z[k ^ 2] - z[k]));
+				int tie = d->depth_test && px->covered ? depth_level(zw - t->depth[idx], zs + t->zslope[idx], zw)
+								       : -1;
 				bool ok = true;
 				if (!cov[k] || (d->depth_test && !(z[k] < t->depth[idx] * 2 - 1))) {
 					/* could it win where its edge passes? in front, or
-					 * behind a winner that may not cover */
+					 * behind a winner that may not cover; or covering, by
+					 * a depth test that snapping may reverse */
 					if (partial && (!px->covered || zw < t->depth[idx] || !t->certain[idx]))
 						ok = alt_add(t, idx, &rec[k], recl[k], zw, level);
+					else if (cov[k] && tie >= 0)
+						ok = alt_add(t, idx, &rec[k], recl[k], zw, tie);
+					/* behind a winner that may not be drawn (a fragile
+					 * triangle's): at the widest tolerance */
+					else if (cov[k] && !t->certain[idx])
+						ok = alt_add(t, idx, &rec[k], recl[k], zw, TB_REF_COVER_LEVELS - 1);
 					/* keep helpers for the verifier's edge pixels */
 					if (!px->recorded && pool_add(t, &rec[k], recl[k]))
 						*px = rec[k];
@@ -589,8 +654,12 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 				if (px->covered && partial)
 					ok = alt_add(t, idx, px, tb_ref_pixel_lookups(t, px),
 						     d->depth_test ? t->depth[idx] : -INFINITY, level);
+				else if (tie >= 0)
+					ok = alt_add(t, idx, px, tb_ref_pixel_lookups(t, px), t->depth[idx], tie);
 				if (!partial)
-					alt_drop_behind(t, idx, zw);
+					alt_drop_behind(t, idx, zw,
+							(float)(tb_ref_cover_radius(TB_REF_COVER_LEVELS - 1) / 1.4142135623730951) *
+								(zs + zs) + 4 * FLT_EPSILON * fabsf(zw));
 				t->certain[idx] = !partial;
 				if (!ok)
 					snprintf(t->error, sizeof t->error, "out of memory for the pixels' alternatives");
@@ -599,8 +668,10 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 				float c[4];
 				d->fs(d->uniforms, &f, c);
 				blend_write(d, &t->color[idx * 4], c);
-				if (d->depth_test)
+				if (d->depth_test) {
 					t->depth[idx] = z[k] * 0.5f + 0.5f;
+					t->zslope[idx] = zs;
+				}
 				rec[k].covered = 1;
 				if (!pool_add(t, &rec[k], recl[k])) {
 					snprintf(t->error, sizeof t->error, "out of memory for the pixels' lookups");

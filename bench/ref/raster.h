@@ -85,6 +85,19 @@ typedef struct tb_ref_pixel {
 	uint8_t lookups;
 	uint8_t draw;      /* index of the draw that wrote (or touched) it */
 	float var[TB_REF_MAX_VARYINGS]; /* the varyings it was shaded with */
+	/* How ill-conditioned their interpolation is (the judge's precision
+	 * model, verify.c interp_slack): w_ratio = w at the pixel times the
+	 * largest 1/w of its triangle's vertices (1 when every vertex has the
+	 * pixel's w; large for a floor clipped at the near plane, seen at its
+	 * horizon), var_range[i] = how far varying i at a vertex lies from its
+	 * value here. */
+	float w_ratio;
+	float var_range[TB_REF_MAX_VARYINGS];
+	/* sum over its triangle's vertices of |d(screen barycentric)/dx| and
+	 * /dy: how much the sample point's snapping error (a barycentric mix of
+	 * the vertices' errors) may differ between neighbouring pixels; 2/size
+	 * for a triangle `size` pixels across, large for a sliver */
+	float bary_dx, bary_dy;
 	uint32_t lookup_at; /* its lookups: tb_ref_pixel_lookups(target, pixel)[0 .. lookups-1] */
 } tb_ref_pixel;
 
@@ -112,7 +125,9 @@ double tb_ref_cover_radius(int level);
 /* Another fragment that could have won a pixel: its triangle's edge passes
  * within the coverage tolerance of the centre (a torus occluding itself, a
  * sphere's rim over a floor), in front of the winner or behind one whose
- * own coverage is uncertain. The record holds its values at the pixel
+ * own coverage is uncertain; or it covers the pixel too and its depth is
+ * so close to the winner's that vertex snapping (which moves each depth by
+ * up to 2^-bits times its slope) can reverse the depth test. The record holds its values at the pixel
  * centre (extrapolated like a helper's). */
 typedef struct tb_ref_alt {
 	tb_ref_pixel rec;
@@ -139,6 +154,7 @@ typedef struct tb_ref_target {
 	size_t alt_len, alt_cap;
 	uint32_t *alt_head;  /* per pixel: index + 1 of its first alternative, 0 none */
 	uint8_t *certain;    /* per pixel: its winner's triangle covers the whole tolerance disc */
+	float *zslope;       /* per pixel: its winner's |dz/dx| + |dz/dy| (window depth per pixel) */
 	char error[160];     /* why the last tb_ref_draw failed ("" when it did not) */
 	float clear[4];
 	int draws;
@@ -202,6 +218,9 @@ void tb_ref_shade_record(const tb_ref_target *t, const tb_ref_pixel *px, int x, 
  * returning lookup_colors[k] and write the coordinate each lookup asks for
  * into coords[k]: where a dependent lookup goes when the colours it
  * depends on change. */
+/* Both at once: the coordinates (as tb_ref_probe_coords) and the output. */
+void tb_ref_probe(const tb_ref_target *t, const tb_ref_pixel *px, int x, int y, const float (*lookup_colors)[4],
+		  float (*coords)[3], float out[4]);
 void tb_ref_probe_coords(const tb_ref_target *t, const tb_ref_pixel *px, int x, int y,
 			 const float (*lookup_colors)[4], float (*coords)[3]);
 /* For the verifier: rerun a pixel's fragment shader with each lookup k

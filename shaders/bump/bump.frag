@@ -10,7 +10,8 @@
 // it (parallax occlusion; every lookup outside branches, so derivatives
 // are defined). Tangent space unless SPACE_WORLD. Planted defects:
 // DEFECT_GREEN_FLIP, DEFECT_NO_RENORMALIZE, DEFECT_REFLECT_SIGN,
-// DEFECT_DERIV_SCALE (the difference per texel, not per texture unit).
+// DEFECT_DERIV_SCALE (the difference per texel, not per texture unit), DEFECT_PARALLAX_SIGN
+// (the parallax offset or the occlusion march toward the eye).
 // C twin: techniques/bump.c, fs().
 layout(std140, binding = 0) uniform Params {
 	mat4 mvp;
@@ -109,11 +110,19 @@ void main()
 	n = normalize(vec3(-relief.x * g, 1.0));
 	base = texture(base_tex, st).rgb;
 #elif RELIEF == 4
+#ifdef DEFECT_PARALLAX_SIGN
+	st += et.xy * (relief.x * (1.0 - height(st)));
+#else
 	st -= et.xy * (relief.x * (1.0 - height(st))); // offset limiting: no division by E.z
+#endif
 	base = texture(base_tex, st).rgb;
 	n = map_normal(st);
 #else
+#ifdef DEFECT_PARALLAX_SIGN
+	vec2 dir = et.xy / max(et.z, 0.1) * relief.x;
+#else
 	vec2 dir = -et.xy / max(et.z, 0.1) * relief.x; // texture units per unit of depth / scale
+#endif
 	float prev = height(st) - 1.0;                 // ray depth minus the surface's, layer 0
 	bool found = prev >= 0.0;
 	vec2 hit = found ? st : st + dir;
