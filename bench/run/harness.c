@@ -309,6 +309,25 @@ static void save_images(const tb_run_config *cfg, tb_case_result *r, const char 
 		r->image_count = n;
 }
 
+/* metrics.precision: the values each profile judged the case with (from the
+ * device's limits or the specifications' minimums, verify.c). */
+static void record_precision(cJSON *metrics, const tb_verify_profile *strict, const tb_verify_profile *relaxed)
+{
+	cJSON *o = cJSON_AddObjectToObject(metrics, "precision");
+	const tb_verify_profile *ps[2] = { strict, relaxed };
+	for (int i = 0; o && i < 2; i++) {
+		cJSON *p = cJSON_AddObjectToObject(o, ps[i]->name);
+		cJSON_AddNumberToObject(p, "subpixel_bits", ps[i]->subpixel_bits);
+		cJSON_AddNumberToObject(p, "subtexel_bits", ps[i]->subtexel_bits);
+		cJSON_AddNumberToObject(p, "mipmap_bits", ps[i]->lod_bits);
+		cJSON_AddNumberToObject(p, "coord_bits", ps[i]->coord_bits);
+		cJSON_AddNumberToObject(p, "color_bits", ps[i]->color_bits);
+		cJSON_AddNumberToObject(p, "interp_accuracy", ps[i]->interp_accuracy);
+		cJSON_AddBoolToObject(p, "vulkan_rho", ps[i]->vulkan_rho);
+		cJSON_AddBoolToObject(p, "aniso_minor_lod", ps[i]->aniso_minor_lod);
+	}
+}
+
 /* --explain: the verifier's view of one pixel, on stdout (the case's child
  * shares it with the parent). */
 static void explain(const tb_run_config *cfg, const tb_case *c, const tb_ref_target *ref, const uint8_t *refpx,
@@ -959,6 +978,7 @@ void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_
 	tb_verify(ref, refpx, rendered, &strict, &relaxed, mask, &r->verify);
 	if (cfg->explain && !cfg->explain_image)
 		explain(cfg, c, ref, refpx, rendered, &strict, &relaxed, "the frame");
+	record_precision(r->metrics, &strict, &relaxed);
 	double t2 = now_s();
 	r->ref_ms = (t1 - t0) * 1e3;
 	r->verify_ms = (t2 - t1) * 1e3;
