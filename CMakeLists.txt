@@ -75,6 +75,7 @@ add_library(tb_core STATIC
   bench/run/harness.c
   bench/run/crashlog.c
   bench/run/caps.c
+  bench/run/explain.c
   bench/run/figures.c
   bench/run/environment.c
   bench/run/expect.c

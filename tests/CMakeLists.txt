@@ -37,6 +37,8 @@ endforeach()
 set(TB_BIN $<TARGET_FILE:texbench>)
 add_test(NAME harness_null COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/harness_null.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/harness_null)
 add_test(NAME cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh ${TB_BIN})
+add_test(NAME explain COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/explain.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/explain
+  ${CMAKE_CURRENT_SOURCE_DIR}/defects)
 add_test(NAME golden COMMAND ${TB_BIN} golden)
 add_test(NAME negative_controls COMMAND test_negative gl vk gl:compat)
 set_tests_properties(negative_controls PROPERTIES SKIP_RETURN_CODE 77)

@@ -88,6 +88,9 @@ int tb_caps_main(int argc, char **argv);
 void tb_caps_print_vk_devices(void);
 int tb_recommend_main(int argc, char **argv);
 int tb_merge_main(int argc, char **argv);
+/* `texbench explain` (bench/run/explain.c): a case of a results file run
+ * again with --explain at one pixel. */
+int tb_explain_main(int argc, char **argv);
 
 /* Suites: default (each technique's `cases`: `make run`) and full (those
  * plus each technique's `full_cases` matrix: conformance depth). */

@@ -24,6 +24,7 @@ static const char usage[] =
 	"       texbench ab [--a 'ENV=VALUE... [run options]'] [--b '...'] [--a-bin PATH] [--b-bin PATH]\n"
 	"                [--rounds N] [--prefix 'CMD'] [--out DIR] [compare options] [run options] CASES...\n"
 	"       texbench merge RESULTS.json... --out DIR [--quiet]\n"
+	"       texbench explain RESULTS.json CASE --pixel X,Y [--backend B] [--image NAME]\n"
 	"       texbench --help | --version\n"
 	"\n"
 	"run options:\n"
@@ -439,10 +440,12 @@ int main(int argc, char **argv)
 		return tb_ab_main(argc, argv);
 	if (strcmp(argv[1], "merge") == 0)
 		return tb_merge_main(argc, argv);
+	if (strcmp(argv[1], "explain") == 0)
+		return tb_explain_main(argc, argv);
 	bool golden = strcmp(argv[1], "golden") == 0;
 	if (!golden && strcmp(argv[1], "run") != 0)
 		return usage_error("unknown command '%s' (allowed: list, run, golden, caps, recommend, report, merge, "
-				   "compare, ab, "
+				   "explain, compare, ab, "
 				   "--help, --version)%s", argv[1], "");
 	static cli c;
 	int rc = parse_cli(&c, argc, argv, golden);
