@@ -188,6 +188,14 @@ set_tests_properties(bump PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 tb_test(test_relief)
 add_test(NAME relief COMMAND test_relief)
 
+# The interval twins of the lit shaders (issue 20, section 4): bump's and
+# lit_torus's fs_interval against their point shaders on seeded random
+# inputs (containment at points and over boxes, width against the sampled
+# range), each property failing on a planted defect.
+tb_test(test_twins)
+add_test(NAME twins COMMAND test_twins)
+set_tests_properties(twins PROPERTIES TIMEOUT 120)
+
 # texbench caps (issue 11): limits, features and probed formats per backend,
 # the techniques that pass from results, --compare between two devices.
 add_test(NAME caps COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/caps.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/caps)
