@@ -170,6 +170,78 @@ static bool within(const float lo[4], const float hi[4], const uint8_t px[4], fl
 	return true;
 }
 
+/* A helper pixel outside a thin triangle extrapolates it: snapping moves
+ * its sample point by up to e times its sum of |barycentrics| (raster.h
+ * extrap) along x and y, and where the coordinate is far from linear (a
+ * sphere map's reflection at the rim, where m nears 0) the derivative it
+ * gives can change by much more than its first-order bound. For each quad
+ * partner of the pixel that lies well outside (extrap > 1.5), the shader
+ * is probed at the corners of that square (the varyings extrapolated along
+ * the quad's differences) and rho taken over the derivatives they give.
+ * Where one of them is more than twice or less than half the recorded one,
+ * the derivative is ill-conditioned (the corners cannot bound what lies
+ * between them: near the sphere map's pole the coordinate goes through
+ * infinity) and any LOD is allowed. */
+static void helper_rho(const tb_ref_target *ref, const tb_ref_pixel *px, int x, int y, int k,
+		       const tb_verify_profile *p, float *rlo, float *rhi)
+{
+	const tb_ref_lookup *l = &tb_ref_pixel_lookups(ref, px)[k];
+	const tb_ref_draw_desc *d = &ref->draw[px->draw];
+	if (l->cube)
+		return;
+	int w, h;
+	tb_ref_lookup_size(ref, px, k, &w, &h);
+	const tb_ref_pixel *part[2] = { NULL, NULL };
+	int sign[2];
+	for (int axis = 0; axis < 2; axis++) {
+		int nx = axis == 0 ? x ^ 1 : x, ny = axis == 0 ? y : y ^ 1;
+		sign[axis] = axis == 0 ? (nx > x ? 1 : -1) : (ny > y ? 1 : -1);
+		if (nx >= ref->width || ny >= ref->height)
+			continue;
+		const tb_ref_pixel *q = &ref->pixels[(size_t)ny * (size_t)ref->width + (size_t)nx];
+		if (q->recorded && q->draw == px->draw && q->lookups > k)
+			part[axis] = q;
+	}
+	for (int axis = 0; axis < 2; axis++) {
+		const tb_ref_pixel *q = part[axis];
+		if (!q || !(q->extrap > 1.5f))
+			continue;
+		float e = ldexpf(1.0f, -p->subpixel_bits) * q->extrap;
+		/* the varyings' change per pixel along x and y, from the quad */
+		float jac[2][TB_REF_MAX_VARYINGS] = { { 0 } };
+		for (int a = 0; a < 2; a++)
+			if (part[a])
+				for (int i = 0; i < d->varyings; i++)
+					jac[a][i] = (part[a]->var[i] - px->var[i]) * (float)sign[a];
+		for (int corner = 0; corner < 4; corner++) {
+			tb_ref_pixel moved = *q;
+			float ox = corner & 1 ? e : -e, oy = corner & 2 ? e : -e;
+			for (int i = 0; i < d->varyings; i++)
+				moved.var[i] += ox * jac[0][i] + oy * jac[1][i];
+			static const float zeros[TB_REF_MAX_LOOKUPS][4];
+			float coords[TB_REF_MAX_LOOKUPS][3];
+			tb_ref_probe_coords(ref, &moved, x, y, zeros, coords);
+			tb_ref_lookup lk = *l;
+			float *dv = axis == 0 ? lk.ddx : lk.ddy;
+			for (int c = 0; c < 3; c++)
+				dv[c] = (coords[k][c] - l->coord[c]) * (float)sign[axis];
+			float dd[4], d0[4], lo, hi;
+			tb_ref_lookup_texel_derivs(&lk, w, h, dd);
+			tb_ref_lookup_texel_derivs(l, w, h, d0);
+			tb_ref_rho_bounds(dd[0], dd[1], dd[2], dd[3], p->vulkan_rho, &lo, &hi);
+			int a0 = axis * 2;
+			float was = hypotf(d0[a0], d0[a0 + 1]), now = hypotf(dd[a0], dd[a0 + 1]);
+			if (now > 2 * was || now < 0.5f * was) {
+				*rlo = 0;
+				*rhi = INFINITY;
+				return;
+			}
+			*rlo = fminf(*rlo, lo);
+			*rhi = fmaxf(*rhi, hi);
+		}
+	}
+}
+
 /* The LOD interval of lookup k of the pixel at (x, y): rho bounds over the
  * pixel and its recorded neighbours (GPUs may take derivatives from either
  * row or column of the quad, coarse or fine), anisotropy's lower end, the
@@ -177,9 +249,9 @@ static bool within(const float lo[4], const float hi[4], const uint8_t px[4], fl
 static void lod_interval(const tb_ref_target *ref, const tb_ref_pixel *px, int x, int y, int k,
 			 const tb_verify_profile *p, float *l0, float *l1)
 {
-	/* an alternative fragment (not the pixel's own record) has only its own
-	 * derivatives: its neighbours' records belong to other fragments */
-	bool own = px == &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x];
+	/* An alternative fragment (not the pixel's own record, extrapolated to
+	 * the centre) has its own derivatives, and its quad's other pixels are
+	 * among the neighbours of the same draw: their records count too. */
 	const tb_ref_lookup *l = &tb_ref_pixel_lookups(ref, px)[k];
 	const tb_sampler_desc *s = &ref->draw[px->draw].samplers[l->unit];
 	int w, h;
@@ -188,7 +260,7 @@ static void lod_interval(const tb_ref_target *ref, const tb_ref_pixel *px, int x
 	for (int dy = -1; dy <= 1; dy++)
 		for (int dx = -1; dx <= 1; dx++) {
 			int nx = x + dx, ny = y + dy;
-			if (nx < 0 || ny < 0 || nx >= ref->width || ny >= ref->height || (!own && (dx || dy)))
+			if (nx < 0 || ny < 0 || nx >= ref->width || ny >= ref->height)
 				continue;
 			const tb_ref_pixel *q = dx || dy ? &ref->pixels[(size_t)ny * (size_t)ref->width + (size_t)nx] : px;
 			const tb_ref_lookup *ql = tb_ref_pixel_lookups(ref, q);
@@ -205,11 +277,19 @@ static void lod_interval(const tb_ref_target *ref, const tb_ref_pixel *px, int x
 			 * coordinate's gradient (bounded by |ddx| + |ddy|). */
 			float g = fabsf(d[0]) + fabsf(d[1]) + fabsf(d[2]) + fabsf(d[3]);
 			float ex = snap * q->bary_dx * g, ey = snap * q->bary_dy * g;
+			/* a sliver so thin that snapping may move its barycentrics
+			 * by half their range between two pixels: the first-order
+			 * bound means nothing there, and any LOD may come out */
+			if (snap * fmaxf(q->bary_dx, q->bary_dy) >= 0.5f) {
+				rlo = 0;
+				rhi = INFINITY;
+				continue;
+			}
 			float dh[4], dl[4];
 			for (int i = 0; i < 4; i++) {
 				float e = i < 2 ? ex : ey;
 				dh[i] = fabsf(d[i]) + e;
-				dl[i] = fmaxf(0.0f, fabsf(d[i]) - e);
+				dl[i] = copysignf(fmaxf(0.0f, fabsf(d[i]) - e), d[i]);
 			}
 			float lo2, hi2;
 			tb_ref_rho_bounds(dl[0], dl[1], dl[2], dl[3], p->vulkan_rho, &lo, &hi2);
@@ -243,6 +323,17 @@ static void lod_interval(const tb_ref_target *ref, const tb_ref_pixel *px, int x
 			}
 			rlo = fminf(rlo, lo);
 			rhi = fmaxf(rhi, hi);
+		}
+	/* the pixel's and its neighbours' quads (their derivatives counted above) */
+	for (int dy = -1; dy <= 1; dy++)
+		for (int dx = -1; dx <= 1; dx++) {
+			int nx = x + dx, ny = y + dy;
+			if (nx < 0 || ny < 0 || nx >= ref->width || ny >= ref->height)
+				continue;
+			const tb_ref_pixel *q = &ref->pixels[(size_t)ny * (size_t)ref->width + (size_t)nx];
+			if (q->recorded && q->draw == px->draw && q->lookups > k &&
+			    tb_ref_pixel_lookups(ref, q)[k].unit == l->unit)
+				helper_rho(ref, q, nx, ny, k, p, &rlo, &rhi);
 		}
 	float bias = s->lod_bias + l->bias;
 	bias = fmaxf(-p->max_lod_bias, fminf(p->max_lod_bias, bias));
@@ -289,6 +380,71 @@ static void snap_gradient(const tb_ref_target *ref, const tb_ref_pixel *px, int 
 			for (int c = 0; c < 3; c++)
 				g[c] = fmaxf(g[c], fabsf(ql[k].ddx[c]) + fabsf(ql[k].ddy[c]));
 		}
+}
+
+/* The varyings' change per pixel at (x, y) along x and y, forward and
+ * backward, from the recorded neighbours of the same draw (the other
+ * side's where one is missing, zero where both are). */
+static void varying_diffs(const tb_ref_target *ref, const tb_ref_pixel *px, int x, int y,
+			  float diff[2][2][TB_REF_MAX_VARYINGS])
+{
+	const tb_ref_draw_desc *d = &ref->draw[px->draw];
+	bool have[2][2] = { { false } };
+	for (int axis = 0; axis < 2; axis++)
+		for (int side = 0; side < 2; side++) {
+			int nx = x + (axis == 0 ? (side ? 1 : -1) : 0), ny = y + (axis == 1 ? (side ? 1 : -1) : 0);
+			if (nx < 0 || ny < 0 || nx >= ref->width || ny >= ref->height)
+				continue;
+			const tb_ref_pixel *q = &ref->pixels[(size_t)ny * (size_t)ref->width + (size_t)nx];
+			if (!q->recorded || q->draw != px->draw)
+				continue;
+			have[axis][side] = true;
+			for (int i = 0; i < d->varyings; i++)
+				diff[axis][side][i] = side ? q->var[i] - px->var[i] : px->var[i] - q->var[i];
+		}
+	for (int axis = 0; axis < 2; axis++)
+		for (int side = 0; side < 2; side++)
+			if (!have[axis][side]) {
+				if (have[axis][!side])
+					memcpy(diff[axis][side], diff[axis][!side], sizeof diff[axis][side]);
+				else
+					memset(diff[axis][side], 0, sizeof diff[axis][side]);
+			}
+}
+
+/* The record with its varyings moved to the corner (sx, sy) of the square
+ * of half-width e around its sample point (sx, sy = 0 or 1: -e or +e). */
+static tb_ref_pixel moved_record(const tb_ref_target *ref, const tb_ref_pixel *px,
+				 const float diff[2][2][TB_REF_MAX_VARYINGS], float e, int sx, int sy)
+{
+	tb_ref_pixel moved = *px;
+	for (int i = 0; i < ref->draw[px->draw].varyings; i++)
+		moved.var[i] += e * ((sx ? 1 : -1) * diff[0][sx][i] + (sy ? 1 : -1) * diff[1][sy][i]);
+	return moved;
+}
+
+/* How far lookup k's coordinate moves when the sample point moves to the
+ * corners of the snapping square (snap_gradient's bound, taken by running
+ * the shader: the coordinate need not be linear there, as a sphere map's
+ * is not near its rim). An alternative fragment has no neighbours: 0. */
+static void snap_probe(const tb_ref_target *ref, const tb_ref_pixel *px, int x, int y, int k,
+		       const tb_verify_profile *p, float out[3])
+{
+	out[0] = out[1] = out[2] = 0;
+	if (px != &ref->pixels[(size_t)y * (size_t)ref->width + (size_t)x] || !ref->draw[px->draw].varyings)
+		return;
+	float diff[2][2][TB_REF_MAX_VARYINGS], e = ldexpf(1.0f, -p->subpixel_bits);
+	varying_diffs(ref, px, x, y, diff);
+	static const float zeros[TB_REF_MAX_LOOKUPS][4];
+	float base[TB_REF_MAX_LOOKUPS][3];
+	tb_ref_probe_coords(ref, px, x, y, zeros, base);
+	for (int corner = 0; corner < 4; corner++) {
+		tb_ref_pixel moved = moved_record(ref, px, diff, e, corner & 1, corner >> 1);
+		float coords[TB_REF_MAX_LOOKUPS][3];
+		tb_ref_probe_coords(ref, &moved, x, y, zeros, coords);
+		for (int c = 0; c < 3; c++)
+			out[c] = fmaxf(out[c], fabsf(coords[k][c] - base[k][c]));
+	}
 }
 
 /* The interpolation's own arithmetic (outside the shaders: the
@@ -366,8 +522,9 @@ static bool lookup_box_of(const verify_ctx *v, const tb_ref_pixel *px, int x, in
 	float step = ldexpf(1.0f, -p->subtexel_bits);
 	float foot = widen + (b->s->max_anisotropy > 1 ? p->aniso_footprint : 0.0f);
 	float aniso_texels = b->s->max_anisotropy > 1 ? p->aniso_extra_texels : 0;
-	float grad[3], dcoord[TB_REF_MAX_LOOKUPS][3], dout[4];
+	float grad[3], dcoord[TB_REF_MAX_LOOKUPS][3], dout[4], probed[3];
 	snap_gradient(ref, px, x, y, k, grad);
+	snap_probe(ref, px, x, y, k, p, probed);
 	static const float zeros[TB_REF_MAX_LOOKUPS][4];
 	interp_slack(v, px, x, y, p, zeros, dcoord, dout);
 	float snap = ldexpf(1.0f, -p->subpixel_bits);
@@ -375,7 +532,8 @@ static bool lookup_box_of(const verify_ctx *v, const tb_ref_pixel *px, int x, in
 		float size = c == 0 ? (float)w : (float)h;
 		b->interp[c] = dcoord[k][c];
 		b->tol[c] = (step + aniso_texels) / size + float_error(l->coord[c], p->coord_bits) +
-			    foot * (fabsf(l->ddx[c]) + fabsf(l->ddy[c])) + snap * grad[c] + b->interp[c];
+			    foot * (fabsf(l->ddx[c]) + fabsf(l->ddy[c])) + fmaxf(snap * grad[c], probed[c]) +
+			    b->interp[c];
 	}
 	return true;
 }
@@ -512,38 +670,15 @@ static void varying_slack(const verify_ctx *v, const tb_ref_pixel *px, int x, in
 	memset(slack, 0, 4 * sizeof *slack);
 	if (d->varyings == 0)
 		return;
-	/* forward and backward differences along x and y */
 	float diff[2][2][TB_REF_MAX_VARYINGS];
-	bool have[2][2] = { { false } };
-	for (int axis = 0; axis < 2; axis++)
-		for (int side = 0; side < 2; side++) {
-			int nx = x + (axis == 0 ? (side ? 1 : -1) : 0), ny = y + (axis == 1 ? (side ? 1 : -1) : 0);
-			if (nx < 0 || ny < 0 || nx >= ref->width || ny >= ref->height)
-				continue;
-			const tb_ref_pixel *q = &ref->pixels[(size_t)ny * (size_t)ref->width + (size_t)nx];
-			if (!q->recorded || q->draw != px->draw)
-				continue;
-			have[axis][side] = true;
-			for (int i = 0; i < d->varyings; i++)
-				diff[axis][side][i] = side ? q->var[i] - px->var[i] : px->var[i] - q->var[i];
-		}
-	for (int axis = 0; axis < 2; axis++)
-		for (int side = 0; side < 2; side++)
-			if (!have[axis][side]) {
-				if (have[axis][!side])
-					memcpy(diff[axis][side], diff[axis][!side], sizeof diff[axis][side]);
-				else
-					memset(diff[axis][side], 0, sizeof diff[axis][side]);
-			}
+	varying_diffs(ref, px, x, y, diff);
 	float dcoord[TB_REF_MAX_LOOKUPS][3], dout[4];
 	interp_slack(v, px, x, y, p, in, dcoord, dout);
 	float e = ldexpf(1.0f, -p->subpixel_bits), centre[4];
 	tb_ref_shade_record(ref, px, x, y, in, centre);
 	for (int sy = 0; sy < 2; sy++)
 		for (int sx = 0; sx < 2; sx++) {
-			tb_ref_pixel moved = *px;
-			for (int i = 0; i < d->varyings; i++)
-				moved.var[i] += e * ((sx ? 1 : -1) * diff[0][sx][i] + (sy ? 1 : -1) * diff[1][sy][i]);
+			tb_ref_pixel moved = moved_record(ref, px, diff, e, sx, sy);
 			float out[4];
 			tb_ref_shade_record(ref, &moved, x, y, in, out);
 			for (int c = 0; c < 4; c++)

@@ -561,6 +561,7 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 				}
 				rec[k].w_ratio = (float)(fmax(vv[0]->iw, fmax(vv[1]->iw, vv[2]->iw)) / pw);
 				rec[k].bary_dx = (float)bary_dx;
+				rec[k].extrap = (float)(fabs(l[0]) + fabs(l[1]) + fabs(l[2]));
 				rec[k].bary_dy = (float)bary_dy;
 				z[k] = (float)(l[0] * vv[0]->z + l[1] * vv[1]->z + l[2] * vv[2]->z);
 			}

@@ -98,6 +98,7 @@ typedef struct tb_ref_pixel {
 	 * the vertices' errors) may differ between neighbouring pixels; 2/size
 	 * for a triangle `size` pixels across, large for a sliver */
 	float bary_dx, bary_dy;
+	float extrap; /* sum of |screen barycentrics|: 1 inside its triangle, more outside */
 	uint32_t lookup_at; /* its lookups: tb_ref_pixel_lookups(target, pixel)[0 .. lookups-1] */
 } tb_ref_pixel;
 
