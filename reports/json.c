@@ -148,6 +148,11 @@ cJSON *tb_json_case(const tb_case_result *r)
 		cJSON_AddNumberToObject(v, "fast_path_pixels", r->verify.fast_path_pixels);
 		cJSON_AddNumberToObject(v, "box_pixels", r->verify.box_pixels);
 		cJSON_AddNumberToObject(v, "total_pixels", r->verify.total_pixels);
+		/* warned pixels by the allowance of the relaxed profile they needed */
+		cJSON *al = cJSON_AddObjectToObject(v, "allowances");
+		for (int a = 0; a <= TB_VERIFY_ALLOWANCES; a++)
+			if (r->verify.allowance_pixels[a])
+				cJSON_AddNumberToObject(al, tb_verify_allowance_name(a), r->verify.allowance_pixels[a]);
 	} else {
 		cJSON_AddNullToObject(o, "verify");
 	}

@@ -75,20 +75,51 @@ tb_verify_profile tb_verify_strict(const tb_caps *caps)
 	};
 }
 
+/* The allowances, each what it changes in a profile. The precision
+ * minimums: Vulkan 1.3, Table "Required Limits" (subPixelPrecisionBits,
+ * subTexelPrecisionBits, mipmapPrecisionBits at least 4) and GL 4.6 core
+ * Table 23.55 (SUBPIXEL_BITS at least 4); 16 coordinate bits and a 2^-6
+ * colour threshold: dEQP's low-quality fallback in its texture filtering
+ * tests, which turns their verdict into a quality warning as ours does. */
+static void allow_subpixel(tb_verify_profile *p) { p->subpixel_bits = TB_REF_SUBPIXEL_MIN; }
+static void allow_subtexel(tb_verify_profile *p) { p->subtexel_bits = p->subtexel_bits < 4 ? p->subtexel_bits : 4; }
+static void allow_mipmap(tb_verify_profile *p) { p->lod_bits = p->lod_bits < 4 ? p->lod_bits : 4; }
+static void allow_coord(tb_verify_profile *p) { p->coord_bits = 16; }
+static void allow_color(tb_verify_profile *p) { p->color_bits = 6; }
+static void allow_rho(tb_verify_profile *p) { p->vulkan_rho = true; }
+/* llvmpipe's anisotropic filter (lod_interval's comment has the source) */
+static void allow_aniso(tb_verify_profile *p)
+{
+	p->aniso_extra_texels = 1;
+	p->aniso_footprint = 1.0f;
+	p->aniso_minor_lod = true;
+	p->aniso_finer_levels = 1;
+}
+
+static const struct {
+	const char *name;
+	void (*apply)(tb_verify_profile *p);
+} allowances[TB_VERIFY_ALLOWANCES] = {
+	[TB_ALLOW_SUBPIXEL_MIN] = { "subpixel_min", allow_subpixel },
+	[TB_ALLOW_SUBTEXEL_MIN] = { "subtexel_min", allow_subtexel },
+	[TB_ALLOW_MIPMAP_MIN] = { "mipmap_min", allow_mipmap },
+	[TB_ALLOW_COORD_16] = { "coord_16", allow_coord },
+	[TB_ALLOW_COLOR_6] = { "color_6", allow_color },
+	[TB_ALLOW_RHO_VULKAN] = { "rho_vulkan", allow_rho },
+	[TB_ALLOW_ANISO_LLVMPIPE] = { "aniso_llvmpipe", allow_aniso },
+};
+
+const char *tb_verify_allowance_name(int a)
+{
+	return a >= 0 && a < TB_VERIFY_ALLOWANCES ? allowances[a].name : "several";
+}
+
 tb_verify_profile tb_verify_relaxed(const tb_caps *caps)
 {
 	tb_verify_profile p = tb_verify_strict(caps);
 	p.name = "relaxed";
-	p.subtexel_bits = 4;
-	p.coord_bits = 16;
-	p.lod_bits = 4;
-	p.color_bits = 6;
-	p.vulkan_rho = true;
-	p.subpixel_bits = TB_REF_SUBPIXEL_MIN; /* the least both specifications allow */
-	p.aniso_extra_texels = 1;
-	p.aniso_footprint = 1.0f;
-	p.aniso_minor_lod = true;
-	p.aniso_finer_levels = 1;
+	for (int a = 0; a < TB_VERIFY_ALLOWANCES; a++)
+		allowances[a].apply(&p);
 	return p;
 }
 
@@ -894,6 +925,9 @@ static bool pixel_ok(const verify_ctx *v, int x, int y, const uint8_t rendered[4
 	return pixel_rule(v, x, y, rendered, p, boxed) != RULE_NONE;
 }
 
+static int needed_allowance(const verify_ctx *v, int x, int y, const uint8_t rendered[4],
+			    const tb_verify_profile *strict);
+
 /* What the verifier knew about one record: each lookup's coordinate and
  * slack (with its parts), its LOD interval, the colours the rules allow;
  * then whether the shader, fed with them, gives the rendered colour. */
@@ -1013,11 +1047,32 @@ void tb_verify_explain(FILE *f, const tb_ref_target *ref, const uint8_t *ref_rgb
 		}
 		bool boxed = false;
 		rule ru = pixel_rule(v, x, y, r, p, &boxed);
+		if (i == 1 && ru) {
+			bool strict_ok = pixel_rule(v, x, y, r, strict, &boxed) != RULE_NONE;
+			if (!strict_ok)
+				fprintf(f, "    needs the allowance: %s\n",
+					tb_verify_allowance_name(needed_allowance(v, x, y, r, strict)));
+		}
 		fprintf(f, "    verdict under %s: %s%s%s\n", p->name, ru ? "accepted by " : "refused",
 			ru ? rule_names[ru] : "", ru || !(ref->uncertain[idx] & ((2u << level) - 1)) ? "" :
 			" (neither the clear colour nor a neighbour's fragment fits)");
 	}
 	ctx_destroy(v);
+}
+
+/* The first allowance that alone lets a warned pixel pass, or
+ * TB_VERIFY_ALLOWANCES when it needs several. */
+static int needed_allowance(const verify_ctx *v, int x, int y, const uint8_t rendered[4],
+			    const tb_verify_profile *strict)
+{
+	for (int a = 0; a < TB_VERIFY_ALLOWANCES; a++) {
+		tb_verify_profile p = *strict;
+		allowances[a].apply(&p);
+		bool boxed = false;
+		if (memcmp(&p, strict, sizeof p) && pixel_ok(v, x, y, rendered, &p, &boxed))
+			return a;
+	}
+	return TB_VERIFY_ALLOWANCES;
 }
 
 typedef struct band {
@@ -1050,6 +1105,7 @@ static void verify_band(band *b)
 				/* strict lookup pass */
 			} else if (pixel_ok(b->ctx, x, y, r, b->relaxed, &boxed)) {
 				b->counts.warned_pixels++;
+				b->counts.allowance_pixels[needed_allowance(b->ctx, x, y, r, b->strict)]++;
 				colour[0] = colour[1] = 255;
 			} else {
 				b->counts.failed_pixels++;
@@ -1097,6 +1153,8 @@ void tb_verify(const tb_ref_target *ref, const uint8_t *ref_rgba8, const uint8_t
 		out->warned_pixels += all.b[k].counts.warned_pixels;
 		out->failed_pixels += all.b[k].counts.failed_pixels;
 		out->box_pixels += all.b[k].counts.box_pixels;
+		for (int a = 0; a <= TB_VERIFY_ALLOWANCES; a++)
+			out->allowance_pixels[a] += all.b[k].counts.allowance_pixels[a];
 	}
 	ctx_destroy(ctx);
 	if (out->failed_pixels) {

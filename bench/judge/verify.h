@@ -80,9 +80,28 @@ typedef struct tb_verify_profile {
 				   * (relaxed: 1, llvmpipe truncates the anisotropic LOD) */
 } tb_verify_profile;
 
-/* Profiles for a device: strict from its precision bits, relaxed 4/4. */
+/* Profiles for a device: strict from its limits (the specifications'
+ * minimums where the API reports none), relaxed the strict one with every
+ * named allowance below granted. */
 tb_verify_profile tb_verify_strict(const tb_caps *caps);
 tb_verify_profile tb_verify_relaxed(const tb_caps *caps);
+
+/* What the relaxed profile grants beyond the strict one, each by name: a
+ * pixel that passes only the relaxed profile is counted under the first
+ * allowance that alone lets it pass (tb_verify_result.allowance_pixels),
+ * or under TB_VERIFY_ALLOWANCES ("several") when none alone does. */
+enum {
+	TB_ALLOW_SUBPIXEL_MIN,  /* sub-pixel precision at the 4 bits both APIs require at least */
+	TB_ALLOW_SUBTEXEL_MIN,  /* sub-texel precision at Vulkan's required 4 bits */
+	TB_ALLOW_MIPMAP_MIN,    /* LOD precision at Vulkan's required 4 bits */
+	TB_ALLOW_COORD_16,      /* interpolated coordinates with 16 accurate bits, not 20 */
+	TB_ALLOW_COLOR_6,       /* the colour threshold one bit wider (2^-6) */
+	TB_ALLOW_RHO_VULKAN,    /* on GL, rho up to sqrt(2) times the sum of derivatives */
+	TB_ALLOW_ANISO_LLVMPIPE, /* llvmpipe's anisotropic LOD (minor axis, truncated) and EWA footprint */
+	TB_VERIFY_ALLOWANCES
+};
+/* "subpixel_min", ... ; "several" for TB_VERIFY_ALLOWANCES. */
+const char *tb_verify_allowance_name(int allowance);
 
 typedef struct tb_verify_result {
 	tb_status status;         /* PASS, QUALITY_WARNING or FAIL */
@@ -94,6 +113,7 @@ typedef struct tb_verify_result {
 				   * every lookup colour instead of one set of weights: two
 				   * lookups, or shaders not affine in their lookup */
 	const char *profile;      /* the profile that decided */
+	int allowance_pixels[TB_VERIFY_ALLOWANCES + 1]; /* warned pixels by the allowance they needed */
 } tb_verify_result;
 
 /* Judges `rendered` (RGBA8, row 0 = NDC y = -1) against the reference.

@@ -372,6 +372,8 @@ static bool verify_images(const tb_run_config *cfg, const tb_case *c, void *stat
 			r->verify.warned_pixels += v.warned_pixels;
 			r->verify.fast_path_pixels += v.fast_path_pixels;
 			r->verify.box_pixels += v.box_pixels;
+			for (int a = 0; a <= TB_VERIFY_ALLOWANCES; a++)
+				r->verify.allowance_pixels[a] += v.allowance_pixels[a];
 			r->status = tb_status_worse(r->status, v.status);
 			cJSON *o = cJSON_CreateObject();
 			cJSON_AddStringToObject(o, "name", im.name);
