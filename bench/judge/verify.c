@@ -731,6 +731,17 @@ static int record_allows_exact(const verify_ctx *v, const tb_ref_pixel *px, int 
 	if (ref->draw[px->draw].fs_interval || !lookup_box_of(v, px, x, y, 0, p, 0, &b) ||
 	    !shader_affine(ref, px, x, y, acc.a, acc.m))
 		return -1;
+	/* Vulkan 1.3, "Texel Anisotropic Filtering": "The particular scheme for
+	 * anisotropic texture filtering is implementation-dependent.
+	 * Implementations should consider the magFilter, minFilter and
+	 * mipmapMode": should, not must, so under anisotropy a NEAREST filter
+	 * may average its taps too (SwiftShader does, measured: a level-5
+	 * checker blended 0.18 under min=nearest, aniso=2). One set of weights
+	 * over texel values cannot say that; the box of the footprint's range
+	 * can (record_allows). */
+	if (b.s->max_anisotropy > 1 && (b.s->min_filter == TB_FILTER_NEAREST || b.s->mag_filter == TB_FILTER_NEAREST ||
+					 b.s->mip_filter == TB_MIP_NEAREST))
+		return -1;
 	/* anisotropic taps are the implementation's: level ranges, one blend */
 	acc.boxes = b.s->max_anisotropy > 1;
 	/* the shader's output is clamped to [0, 1] before it is stored */
@@ -939,6 +950,8 @@ static void explain_record(FILE *f, const verify_ctx *v, const tb_ref_pixel *px,
 	float lo[TB_REF_MAX_LOOKUPS][4], hi[TB_REF_MAX_LOOKUPS][4];
 	fprintf(f, "      draw %d, %d lookup(s), shader %s\n", px->draw, px->lookups,
 		d->fs_interval ? "judged by its interval twin" : "judged at the corners of the lookups' colour boxes");
+	fprintf(f, "      its triangle: barycentrics change %.3f per pixel along x, %.3f along y; sum of |barycentrics| "
+		"%.3f here; w ratio %.1f\n", px->bary_dx, px->bary_dy, px->extrap, px->w_ratio);
 	for (int k = 0; k < px->lookups; k++) {
 		const tb_ref_lookup *l = &tb_ref_pixel_lookups(ref, px)[k];
 		lookup_box b;

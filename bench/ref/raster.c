@@ -439,14 +439,14 @@ double tb_ref_cover_radius(int level)
  * around it, at radius r / cos(22.5 deg) so that any edge within r of the
  * centre separates one of them from it) the triangle covers; ORed over the
  * draw's triangles in t->cover_tmp. inv_len: 1 / |edge| per edge. */
-static void tri_masks(const screen_vertex *const vv[3], const double inv_len[3], int fragile, double px, double py,
-		      uint16_t mask[TB_REF_COVER_LEVELS]);
+static void tri_masks(const screen_vertex *const vv[3], const double inv_len[3], int fragile, int from, double px,
+		      double py, uint16_t mask[TB_REF_COVER_LEVELS]);
 
 static void cover_points(tb_ref_target *t, size_t idx, const screen_vertex *const vv[3], const double inv_len[3],
-			 int fragile, double px, double py)
+			 int fragile, int from, double px, double py)
 {
 	uint16_t m[TB_REF_COVER_LEVELS];
-	tri_masks(vv, inv_len, fragile, px, py, m);
+	tri_masks(vv, inv_len, fragile, from, px, py, m);
 	for (int k = 0; k < TB_REF_COVER_LEVELS; k++)
 		t->cover_tmp[idx * TB_REF_COVER_LEVELS + (size_t)k] |= m[k];
 }
@@ -454,9 +454,11 @@ static void cover_points(tb_ref_target *t, size_t idx, const screen_vertex *cons
 /* The triangle's 9-point masks of the disc around (px, py), one per
  * coverage level (0x1FF: all inside). From level `fragile` on, the
  * triangle may vanish or turn its back when its vertices snap
- * (fragile_level): what it covers there is partial at best. */
-static void tri_masks(const screen_vertex *const vv[3], const double inv_len[3], int fragile, double px, double py,
-		      uint16_t mask[TB_REF_COVER_LEVELS])
+ * (fragile_level): what it covers there is partial at best. Below level
+ * `from` it covers nothing (a culled triangle that snapping may turn to
+ * face the eye exists only from its fragile level on). */
+static void tri_masks(const screen_vertex *const vv[3], const double inv_len[3], int fragile, int from, double px,
+		      double py, uint16_t mask[TB_REF_COVER_LEVELS])
 {
 	static const double dir[8][2] = { { 1, 0 }, { 0.70710678, 0.70710678 }, { 0, 1 }, { -0.70710678, 0.70710678 },
 					  { -1, 0 }, { -0.70710678, -0.70710678 }, { 0, -1 }, { 0.70710678, -0.70710678 } };
@@ -477,7 +479,7 @@ static void tri_masks(const screen_vertex *const vv[3], const double inv_len[3],
 				m |= (uint16_t)(in << p);
 			}
 		}
-		mask[k] = k >= fragile && m == 0x1FF ? 0x1FE : m;
+		mask[k] = k < from ? 0 : k >= fragile && m == 0x1FF ? 0x1FE : m;
 	}
 }
 
@@ -505,8 +507,7 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 	if (fabs(area) < 1e-12)
 		return;
 	/* window y is NDC y: a positive area is counter-clockwise, front */
-	if ((d->cull == TB_CULL_BACK && area < 0) || (d->cull == TB_CULL_FRONT && area > 0))
-		return;
+	bool culled = (d->cull == TB_CULL_BACK && area < 0) || (d->cull == TB_CULL_FRONT && area > 0);
 	if (area < 0) { /* make it counter-clockwise */
 		const screen_vertex *tmp = v1;
 		v1 = v2;
@@ -515,6 +516,11 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 	}
 	const screen_vertex *vv[3] = { v0, v1, v2 };
 	int fragile = fragile_level(vv, area);
+	/* A culled triangle that snapping may flip to face the eye: its
+	 * fragments are alternatives from its fragile level on, never drawn. */
+	if (culled && fragile == TB_REF_COVER_LEVELS)
+		return;
+	int from = culled ? fragile : 0;
 	double bary_dx = 0, bary_dy = 0;
 	for (int i = 0; i < 3; i++) {
 		bary_dx += fabs(vv[(i + 2) % 3]->y - vv[(i + 1) % 3]->y) / area;
@@ -532,7 +538,7 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 	}
 	for (int y = y0; y <= y1; y++)
 		for (int x = x0; x <= x1; x++)
-			cover_points(t, (size_t)y * (size_t)t->width + (size_t)x, vv, inv_len, fragile, x + 0.5, y + 0.5);
+			cover_points(t, (size_t)y * (size_t)t->width + (size_t)x, vv, inv_len, fragile, from, x + 0.5, y + 0.5);
 	for (int qy = y0; qy <= y1; qy += 2)
 		for (int qx = x0; qx <= x1; qx += 2) {
 			bool cov[4], any = false;
@@ -571,7 +577,7 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 			uint16_t masks[4][TB_REF_COVER_LEVELS];
 			bool near_edge = false;
 			for (int k = 0; k < 4; k++) {
-				tri_masks(vv, inv_len, fragile, qx + (k & 1) + 0.5, qy + (k >> 1) + 0.5, masks[k]);
+				tri_masks(vv, inv_len, fragile, from, qx + (k & 1) + 0.5, qy + (k >> 1) + 0.5, masks[k]);
 				near_edge |= masks[k][TB_REF_COVER_LEVELS - 1] != 0;
 			}
 			if (!any && !near_edge)
@@ -632,6 +638,11 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 				int tie = d->depth_test && px->covered ? depth_level(zw - t->depth[idx], zs + t->zslope[idx], zw)
 								       : -1;
 				bool ok = true;
+				if (culled) {
+					if (partial && !alt_add(t, idx, &rec[k], recl[k], zw, level))
+						snprintf(t->error, sizeof t->error, "out of memory for the pixels' alternatives");
+					continue;
+				}
 				if (!cov[k] || (d->depth_test && !(z[k] < t->depth[idx] * 2 - 1))) {
 					/* could it win where its edge passes? in front, or
 					 * behind a winner that may not cover; or covering, by
