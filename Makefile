@@ -3,7 +3,8 @@
 #                gl:compat (its other cases are gl's: the same driver and shaders, another profile),
 #                write the report (report.html, junit.xml, results.csv, summary.md) beside results.json
 #   make test  - set-up, build, run every test (under 5 minutes on 2 cores)
-#   make conformance - the full suite's conformance on gl, vk and vk:swiftshader (tests/conformance.sh)
+#   make conformance - the full suite's conformance on gl, vk and vk:swiftshader (tests/conformance.sh),
+#                      and the planted-defect table on vk:swiftshader
 BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?= -DTB_WERROR=ON
@@ -35,6 +36,9 @@ test: build
 CONFORMANCE_BACKENDS ?= gl,vk,vk:swiftshader
 conformance: build
 	sh tests/conformance.sh ./$(BUILD)/texbench $(BUILD)/conformance full $(CONFORMANCE_BACKENDS) --no-quality
+	@# the planted defects at the precision edge on the second Vulkan device
+	@# (make test runs them on gl, vk and gl:compat); 77: no SwiftShader here
+	rc=0; ./$(BUILD)/tests/test_negative vk:swiftshader || rc=$$?; test $$rc -eq 0 -o $$rc -eq 77
 
 # The whole test suite on an AddressSanitizer + UndefinedBehaviorSanitizer
 # build (its own folder). Leak checking is off: the GL and Vulkan drivers

@@ -14,7 +14,7 @@ defects=$3
 rm -rf "$out"
 mkdir -p "$out"
 case=filters.min_linear_mipmap_linear.mag_linear.repeat.pot
-"$tb" run --backend gl --frames 1 --warmup 0 --trials 1 --no-quality --quiet --define TB_DEFECT_WRONG_LEVEL \
+"$tb" run --backend gl --size 96x96 --frames 1 --warmup 0 --trials 1 --no-quality --quiet --define TB_DEFECT_WRONG_LEVEL \
 	--shader-dir "$defects" --out "$out/planted" --case "$case" >/dev/null 2>&1
 check "the planted defect FAILs" json "$out/planted/results.json" "c[0]['status']=='FAIL'"
 # the first red pixel of the mask, row 0 at the bottom as the verifier counts
@@ -62,9 +62,9 @@ check "it gives the lookup's LOD interval" grep -q "lambda \[" "$out/failed.txt"
 check "it gives the allowed colours" grep -q "colours allowed: R" "$out/failed.txt"
 check "refused under strict" grep -q "verdict under strict: refused" "$out/failed.txt"
 check "refused under relaxed" grep -q "verdict under relaxed: refused" "$out/failed.txt"
-"$tb" explain "$out/planted/results.json" "$case" --pixel 3,250 >"$out/sky.txt" 2>&1
+"$tb" explain "$out/planted/results.json" "$case" --pixel 3,92 >"$out/sky.txt" 2>&1
 check "a sky pixel: the clear colour" grep -q "verdict under strict: accepted by the clear colour" "$out/sky.txt"
-"$tb" run --backend gl --frames 1 --warmup 0 --trials 1 --no-quality --quiet --out "$out/clean" --case "$case" \
+"$tb" run --backend gl --size 96x96 --frames 1 --warmup 0 --trials 1 --no-quality --quiet --out "$out/clean" --case "$case" \
 	--explain "$px" >"$out/clean.txt" 2>&1
 check "run --explain on a clean run: its own fragment" \
 	sh -c "grep -q 'verdict under strict: accepted by its own fragment' '$out/clean.txt' || \
