@@ -880,8 +880,82 @@ static void test_unjudgeable_refused(void)
 	check_section = NULL;
 }
 
+/* Three lookups whose colours are uncertain in 9 channels between them,
+ * then a fourth at s = the first one's red alone. Counting every free
+ * channel, the fourth's slack became infinite (any texel of B) past 8;
+ * counting only what its coordinate depends on (one channel), B's texel
+ * far from the one the red points at is refused. */
+static void dep9_fs(const void *u, tb_ref_frag *f, float out[4])
+{
+	(void)u;
+	float c0[4], c1[4], c2[4];
+	tb_ref_texture_2d(f, 0, f->var, 0, c0);
+	tb_ref_texture_2d(f, 0, (const float[2]){ f->var[0] + 0.01f, f->var[1] }, 0, c1);
+	tb_ref_texture_2d(f, 2, f->var, 0, c2);
+	(void)c1, (void)c2;
+	tb_ref_texture_2d(f, 1, (const float[2]){ c0[0], 0.5f }, 0, out);
+}
+
+static void test_dependent_channels_counted(void)
+{
+	check_section = "dependent slack counts what the coordinate depends on";
+	/* A: every channel differs between texels, red near 0.5 (B's texel 4) */
+	static const uint8_t a_px[4 * 4] = { 120, 10, 200, 250, 140, 90, 20, 200, 130, 250, 120, 230, 136, 160, 60, 210 };
+	/* A2: only red differs */
+	static const uint8_t a2_px[4 * 4] = { 10, 50, 50, 255, 200, 50, 50, 255, 90, 50, 50, 255, 160, 50, 50, 255 };
+	static uint8_t b_px[8 * 4];
+	for (int i = 0; i < 8; i++) {
+		b_px[i * 4] = (uint8_t)(20 + i * 30);
+		b_px[i * 4 + 1] = (uint8_t)(240 - i * 30);
+		b_px[i * 4 + 2] = 90;
+		b_px[i * 4 + 3] = 255;
+	}
+	tb_ref_texture ta = { .type = TB_TEXTURE_2D, .levels = 1 }, ta2 = ta, tbx = ta;
+	ta.image[0][0] = (tb_ref_image){ 2, 2, a_px };
+	ta2.image[0][0] = (tb_ref_image){ 2, 2, a2_px };
+	tbx.image[0][0] = (tb_ref_image){ 8, 1, b_px };
+	tb_sampler_desc lin = tb_sampler_desc_defaults(&(tb_sampler_desc){ .min_filter = TB_FILTER_LINEAR,
+		.mag_filter = TB_FILTER_LINEAR, .wrap_s = TB_WRAP_CLAMP_TO_EDGE, .wrap_t = TB_WRAP_CLAMP_TO_EDGE });
+	tb_sampler_desc near = tb_sampler_desc_defaults(&(tb_sampler_desc){ .min_filter = TB_FILTER_NEAREST,
+		.mag_filter = TB_FILTER_NEAREST });
+	/* A's centre, barely moving across the screen: all of A's bilinear
+	 * weights uncertain */
+	float d = 0.0002f, c = 0.5f;
+	const float v[] = { -1, -1, 0, 1, c - d, c - d, 1, -1, 0, 1, c + d, c - d,
+			    1, 1, 0, 1, c + d, c + d, -1, 1, 0, 1, c - d, c + d };
+	static const uint32_t idx[] = { 0, 1, 2, 0, 2, 3 };
+	tb_ref_target *ref = tb_ref_target_create(W, H);
+	tb_ref_clear(ref, (float[4]){ 0, 0, 0, 1 });
+	bool ok = tb_ref_draw(ref, &(tb_ref_draw_desc){ .vs = quad_vs, .fs = dep9_fs, .vertices = v,
+							.floats_per_vertex = 6, .indices = idx, .count = 6, .varyings = 2,
+							.textures = { &ta, &tbx, &ta2 }, .samplers = { lin, near, lin } });
+	CHECK(ok, "the draw: %s", ref->error);
+	uint8_t *refpx = malloc(W * H * 4), *img = malloc(W * H * 4);
+	tb_ref_target_rgba8(ref, refpx);
+	size_t mid = ((size_t)(H / 2) * W + W / 2) * 4;
+	CHECK(refpx[mid] == b_px[4 * 4], "the reference reads B's texel 4 (red %d)", refpx[mid]);
+	tb_verify_profile strict = tb_verify_strict(&gl_caps), relaxed = tb_verify_relaxed(&gl_caps);
+	memcpy(img, refpx, W * H * 4);
+	memcpy(&img[mid], &b_px[0], 4); /* B's texel 0: red 0.08, far from A's red */
+	tb_verify_result r;
+	tb_verify(ref, refpx, img, &strict, &relaxed, NULL, &r);
+	CHECK(r.status == TB_STATUS_FAIL && r.failed_pixels == 1,
+	      "a pixel showing B's texel 0 where A's red points at texel 4: %s (%d failed), expected FAIL",
+	      tb_status_name(r.status), r.failed_pixels);
+	memcpy(&img[mid], &b_px[4 * 4], 4);
+	img[mid + 1] = (uint8_t)(img[mid + 1] + 3); /* off the fast path, inside the threshold */
+	tb_verify(ref, refpx, img, &strict, &relaxed, NULL, &r);
+	CHECK(r.status == TB_STATUS_PASS, "the texel it points at, 3/255 off: %s (%d failed)", tb_status_name(r.status),
+	      r.failed_pixels);
+	free(refpx);
+	free(img);
+	tb_ref_target_destroy(ref);
+	check_section = NULL;
+}
+
 int main(void)
 {
+	test_dependent_channels_counted();
 	test_unjudgeable_refused();
 	test_dependent_judged();
 	test_occlusion_edges();
