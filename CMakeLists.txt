@@ -69,6 +69,7 @@ add_library(tb_core STATIC
   bench/ref/mesh.c
   bench/scene/mesh_gpu.c
   bench/judge/verify.c
+  bench/judge/lookup_range.c
   bench/run/stats.c
   bench/io/image.cpp
   bench/run/options.c

@@ -1,6 +1,6 @@
 #!/bin/sh
 # bench_sample_diff.sh - the differential test of the two sampling
-# implementations (bench/ref/sample.c against tests/ref_plain.c) at length.
+# implementations (bench/ref/sample.c and bench/judge/lookup_range.c against tests/ref_plain.c) at length.
 #
 #   scripts/bench_sample_diff.sh [N] [SEED]
 #

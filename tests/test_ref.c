@@ -1,4 +1,5 @@
-/* test_ref.c - unit tests of the CPU reference sampler (bench/ref/sample.c).
+/* test_ref.c - unit tests of the CPU reference sampler (bench/ref/sample.c)
+ * and of the verifier's ranges over it (bench/judge/lookup_range.c).
  *
  * Every rule of ../shared/SPEC.md against the specification's own examples
  * and hand-computed cases: wrap modes, texel fetch, NEAREST/LINEAR filtering
@@ -9,6 +10,7 @@
  */
 #include "check.h"
 #include "bench/ref/ref.h"
+#include "bench/judge/lookup_range.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -4,8 +4,9 @@
  *   test_sample_diff [N] [SEED]    N 2D lookups (default 800000, 2-4 s here; cube lookups N/4),
  *                                  SEED (default 1); scripts/bench_sample_diff.sh runs it at length
  *
- * The reference renderer and the lookup verifier share sample.c, so a rule it
- * gets wrong is wrong in both; here an implementation written separately from
+ * The reference renderer and the lookup verifier's ranges
+ * (bench/judge/lookup_range.c) share sample.c's rules, so a rule it gets
+ * wrong is wrong in both; here an implementation written separately from
  * SPEC.md must agree with it. Random inputs: 2D textures of 1..300 texels a
  * side (1, 2, 3, powers of two and others), full or cut mip chains of random
  * texels, every wrap mode, mag, min and mip filter, a random border colour,
@@ -39,6 +40,7 @@
  */
 #include "check.h"
 #include "bench/ref/ref.h"
+#include "bench/judge/lookup_range.h"
 #include "ref_plain.h"
 
 #include <math.h>

@@ -34,6 +34,7 @@
 #define TB_VERIFY_H
 
 #include "bench/ref/ref.h"
+#include "bench/judge/lookup_range.h" /* the ranges and membership tests verify.c uses */
 
 #include <stdio.h>
 

@@ -1,9 +1,9 @@
 /* sample.h - spec-exact texture sampling on the CPU (../shared/SPEC.md).
  *
  * Small pure functions, one rule each, unit-tested against the specification's
- * own examples (tests/test_ref.c). The same functions serve the reference
- * renderer (one exact answer) and the lookup verifier (the range of answers
- * the rules allow, tb_ref_lookup_range).
+ * own examples (tests/test_ref.c). They give the reference renderer its one
+ * exact answer; the lookup verifier builds the range of answers the rules
+ * allow from them (bench/judge/lookup_range.h, tb_ref_lookup_range).
  *
  *   tb_ref_texture t = { .type = TB_TEXTURE_2D, .levels = n };
  *   t.image[0][k] = (tb_ref_image){ w >> k, h >> k, pixels_k };   // borrowed
@@ -24,9 +24,10 @@ typedef struct tb_ref_image {
 	const uint8_t *rgba;
 } tb_ref_image;
 
-/* Min/max pyramid of one image (opaque): exact colour ranges over large
- * footprints in logarithmic time. Optional: without one, ranges visit
- * every texel of the footprint (exact too, only slower). */
+/* Min/max pyramid of one image (opaque, the judge's: built and read by
+ * bench/judge/lookup_range.c): exact colour ranges over large footprints in
+ * logarithmic time. Optional: without one, ranges visit every texel of the
+ * footprint (exact too, only slower). */
 typedef struct tb_ref_minmax tb_ref_minmax;
 
 typedef struct tb_ref_texture {
@@ -48,6 +49,10 @@ extern int tb__ref_defect_wrap;
 
 /* --- single rules ------------------------------------------------------ */
 
+/* RGBA8 channel to float, c / 255 correctly rounded: the table every texel
+ * read uses, the reference's and the verifier's ranges alike. */
+extern const float tb_ref_unorm8[256];
+
 /* Wrapped texel index for a level of `size` texels; -1 means "border". */
 int tb_ref_wrap(tb_wrap mode, int i, int size);
 
@@ -61,9 +66,6 @@ void tb_ref_filter_level(const tb_ref_image *img, const tb_sampler_desc *s, tb_f
 
 /* rho, the scale factor, from derivatives in texels (exact sqrt form). */
 float tb_ref_rho(float dudx, float dvdx, float dudy, float dvdy);
-/* The bounds an implementation may use instead (SPEC.md, 8.14.1).
- * vulkan_upper: allow sqrt(2) times the sum. */
-void tb_ref_rho_bounds(float dudx, float dvdx, float dudy, float dvdy, bool vulkan_upper, float *lo, float *hi);
 
 /* lambda from log2(rho): bias clamped to +-max_lod_bias, then min/max LOD. */
 float tb_ref_lambda(float log2_rho, float bias_texobj, float bias_shader, float max_lod_bias, float min_lod,
@@ -83,6 +85,10 @@ void tb_ref_sample_2d(const tb_ref_texture *tex, const tb_sampler_desc *s, const
  * direction, from Table 8.19; ties go z over y over x. */
 int tb_ref_cube_face(const float r[3], float *s, float *t);
 
+/* Table 8.19 for a given face (0..5): sc, tc and the major axis ma of r as
+ * that face sees them (s = (sc / ma + 1) / 2; ma <= 0: r is not on it). */
+void tb_ref_cube_face_coords(int face, const float r[3], float *sc, float *tc, float *ma);
+
 /* The inverse of Table 8.19: the direction whose face coordinates on face
  * (0..5) are (s, t), with |major axis| = 1 (not unit length):
  * tb_ref_cube_face gives back face, s and t for s, t in (0, 1). A face out
@@ -101,64 +107,5 @@ void tb_ref_cube_texel_seamless(const tb_ref_texture *tex, int face, int level, 
 /* Cube sampling; seamless when s->seamless_cube. */
 void tb_ref_sample_cube(const tb_ref_texture *tex, const tb_sampler_desc *s, const float r[3], float lambda,
 			tb_ref_rounding rounding, float out[4]);
-
-/* --- ranges for the verifier --------------------------------------------- */
-
-/* Per-channel [lo, hi] of every result a level's filter can give for
- * texel-space coordinates u in [u0,u1], v in [v0,v1]. NEAREST: the texels
- * the interval touches; LINEAR: the bilinear results over the 2x2 quads and
- * weights the interval allows (extremes lie at the weight corners). */
-void tb_ref_level_range(const tb_ref_image *img, const tb_sampler_desc *s, tb_filter filter, float u0, float u1,
-			float v0, float v1, float lo[4], float hi[4]);
-
-/* Per-channel [lo, hi] over all results allowed for a lookup at normalised
- * coordinates [s0,s1] x [t0,t1] and lambda in [lambda0, lambda1]: magnifying
- * and minifying branches, every candidate level and both legal
- * NEAREST_MIPMAP roundings, LINEAR_MIPMAP blends over the allowed fractions. */
-void tb_ref_lookup_range(const tb_ref_texture *tex, const tb_sampler_desc *s, float s0, float s1, float t0,
-			 float t1, float lambda0, float lambda1, float lo[4], float hi[4]);
-
-/* The same for a cube lookup in direction r, allowing every direction of the
- * box r +- dir_tol (per axis): every face the box reaches, each over a
- * superset of the (s,t) it reaches there; seamless when s->seamless_cube. */
-void tb_ref_lookup_range_cube(const tb_ref_texture *tex, const tb_sampler_desc *s, const float r[3], float dir_tol,
-			      float lambda0, float lambda1, float lo[4], float hi[4]);
-
-/* Builds the pyramid of an image (NULL when out of memory or empty). */
-tb_ref_minmax *tb_ref_minmax_build(const tb_ref_image *img);
-void tb_ref_minmax_free(tb_ref_minmax *m);
-
-/* --- weight-consistent membership for the verifier ------------------------ */
-
-/* What a lookup's result c must satisfy: its image out = a + m c under the
- * (affine) rest of the fragment shader lies in [lo, hi] on every output
- * channel (bounds may be infinite). One filter result is one set of weights
- * for all four channels, as VK-GL-CTS's lookup verifier holds it
- * (isLinearRangeValid, tcuTexLookupVerifier.cpp): unions of per-channel
- * ranges would accept colours no single set of weights produces. */
-typedef struct tb_ref_accept {
-	float a[4];
-	float m[4][4];    /* out_i = a_i + sum_j m[i][j] c_j */
-	float lo[4], hi[4];
-	float tol;        /* search slack in texture colour units (> 0): the weights
-			   * are searched on a grid fine enough that a legal result
-			   * is within tol of a grid point in every channel */
-	bool boxes;       /* each level's result anywhere in its footprint's
-			   * per-channel range, one mip blend weight for all
-			   * channels: for anisotropic filters, whose taps are
-			   * implementation-defined (any convex combination of the
-			   * footprint's texels lies in that range) */
-} tb_ref_accept;
-
-/* Is some result the rules allow for a lookup in [s0,s1] x [t0,t1] with
- * lambda in [lambda0, lambda1] (the same candidates as tb_ref_lookup_range)
- * accepted by acc? 1 yes, 0 no, -1 too many candidates to search (the
- * caller decides another way: with acc->boxes, which always decides). */
-int tb_ref_lookup_allows(const tb_ref_texture *tex, const tb_sampler_desc *s, float s0, float s1, float t0,
-			 float t1, float lambda0, float lambda1, const tb_ref_accept *acc);
-
-/* The same for a cube lookup in the box of directions r +- dir_tol. */
-int tb_ref_lookup_allows_cube(const tb_ref_texture *tex, const tb_sampler_desc *s, const float r[3], float dir_tol,
-			      float lambda0, float lambda1, const tb_ref_accept *acc);
 
 #endif
