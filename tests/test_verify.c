@@ -53,8 +53,9 @@ static void scene_free(scene *s)
 		s->t->release(s->state);
 }
 
-static const tb_caps gl_caps = { .api = "OpenGL", .subtexel_bits = 8, .mipmap_bits = 6, .max_lod_bias = 16,
-				 .max_anisotropy = 16 };
+/* the device these tests judge for: llvmpipe's limits (and its allowance) */
+static const tb_caps gl_caps = { .api = "OpenGL", .renderer = "llvmpipe (LLVM 15.0.6, 256 bits)", .subtexel_bits = 8,
+				 .mipmap_bits = 6, .max_lod_bias = 16, .max_anisotropy = 16 };
 
 static tb_verify_result judge(const scene *ref, const uint8_t *rendered, uint8_t *mask)
 {
@@ -399,6 +400,14 @@ static void test_aniso_lod_floor(void)
 		CHECK(level == 1 ? r.status == TB_STATUS_FAIL : r.status != TB_STATUS_FAIL,
 		      "16x anisotropic at lambda 3.5 drawn from level %d alone: %s (%d failed of %d)", level,
 		      tb_status_name(r.status), r.failed_pixels, r.total_pixels);
+		/* level 2 alone needs llvmpipe's truncated LOD: another device
+		 * is not granted it (tb_verify_relaxed) */
+		tb_caps other = gl_caps;
+		snprintf(other.renderer, sizeof other.renderer, "SwiftShader Device (Subzero)");
+		tb_verify_profile strict = tb_verify_strict(&other), relaxed = tb_verify_relaxed(&other);
+		tb_verify(q.ref, q.px, img, &strict, &relaxed, NULL, &r);
+		CHECK(r.status == TB_STATUS_FAIL, "the same on a device that is not llvmpipe, level %d alone: %s", level,
+		      tb_status_name(r.status));
 	}
 	free(img);
 	quad_free(&q);

@@ -11,14 +11,12 @@
  * is bit-identical to the corner of its own degenerate range.
  */
 #include "bench/judge/lookup_range.h"
+#include "bench/ref/scalar.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-/* Texel indices saturate here so index arithmetic cannot overflow (as in
- * sample.c). */
-#define IDX_LIMIT (1 << 29)
 /* Footprints of more quads (or texels) than this are split into their
  * boundary, visited quad by quad, and their interior, whose range is the
  * min/max of a rectangle of texels (exact either way). */
@@ -35,54 +33,6 @@ static float maxf(float a, float b)
 	return b > a ? b : a;
 }
 
-static int clampi(int x, int lo, int hi)
-{
-	return x < lo ? lo : x > hi ? hi : x;
-}
-
-/* floor(x) as an index, saturated; NaN gives 0. */
-static int ifloor(float x)
-{
-	if (isnan(x))
-		return 0;
-	if (x <= -(float)IDX_LIMIT)
-		return -IDX_LIMIT;
-	if (x >= (float)IDX_LIMIT)
-		return IDX_LIMIT;
-	return (int)floorf(x);
-}
-
-/* frac(x) in [0,1]; non-finite x gives 0. */
-static float fracf(float x)
-{
-	float f = x - floorf(x);
-	return f >= 0.0f && f <= 1.0f ? f : 0.0f;
-}
-
-static float lerpf(float a, float b, float f)
-{
-	return a + f * (b - a);
-}
-
-static void copy4(float out[4], const float in[4])
-{
-	for (int k = 0; k < 4; k++)
-		out[k] = in[k];
-}
-
-static void bilerp(const float t00[4], const float t10[4], const float t01[4], const float t11[4], float a, float b,
-		   float out[4])
-{
-	for (int k = 0; k < 4; k++)
-		out[k] = lerpf(lerpf(t00[k], t10[k], a), lerpf(t01[k], t11[k], a), b);
-}
-
-static int top_level(const tb_ref_texture *tex)
-{
-	int n = tex->levels < TB_MAX_LEVELS ? tex->levels : TB_MAX_LEVELS;
-	return n > 1 ? n - 1 : 0;
-}
-
 /* Where texels come from: a plain image with the sampler's wraps, or a cube
  * face with seamless edges. Cube faces without seamless filtering come here
  * as plain images with a CLAMP_TO_EDGE sampler (as in sample.c). */
@@ -92,15 +42,6 @@ typedef struct source {
 	int face;
 	bool seamless;
 } source;
-
-/* Faces without seamless filtering clamp to their own edges
- * (tb_ref_sample_cube's rule). */
-static tb_sampler_desc clamped(const tb_sampler_desc *s)
-{
-	tb_sampler_desc c = *s;
-	c.wrap_s = c.wrap_t = c.wrap_r = TB_WRAP_CLAMP_TO_EDGE;
-	return c;
-}
 
 /* --- rho ------------------------------------------------------------------ */
 
@@ -170,10 +111,10 @@ static axis axis_range(tb_wrap mode, int n, bool linear, float c0, float c1)
 		c0 -= 0.5f;
 		c1 -= 0.5f;
 	}
-	x.a = ifloor(c0);
-	x.b = ifloor(c1);
-	x.w_lo = linear ? fracf(c0) : 0.0f;
-	x.w_hi = linear ? fracf(c1) : 1.0f;
+	x.a = tb__ifloor(c0);
+	x.b = tb__ifloor(c1);
+	x.w_lo = linear ? tb__fracf(c0) : 0.0f;
+	x.w_hi = linear ? tb__fracf(c1) : 1.0f;
 	int lo, hi;
 	switch (mode) {
 	case TB_WRAP_CLAMP_TO_EDGE: /* quads -1 and n-1 are constant */
@@ -202,11 +143,11 @@ static axis axis_range(tb_wrap mode, int n, bool linear, float c0, float c1)
 		return x;
 	}
 	if (x.a < lo || x.a > hi) {
-		x.a = clampi(x.a, lo, hi);
+		x.a = tb__clampi(x.a, lo, hi);
 		x.w_lo = 0.0f;
 	}
 	if (x.b < lo || x.b > hi) {
-		x.b = clampi(x.b, lo, hi);
+		x.b = tb__clampi(x.b, lo, hi);
 		x.w_hi = 1.0f;
 	}
 	return x;
@@ -343,8 +284,8 @@ static pieces wrap_pieces(tb_wrap mode, int size, int i0, int i1)
 	pieces p = { 0 };
 	switch (mode) {
 	case TB_WRAP_CLAMP_TO_EDGE:
-		p.lo[0] = clampi(i0, 0, size - 1);
-		p.hi[0] = clampi(i1, 0, size - 1);
+		p.lo[0] = tb__clampi(i0, 0, size - 1);
+		p.hi[0] = tb__clampi(i1, 0, size - 1);
 		p.n = 1;
 		return p;
 	case TB_WRAP_CLAMP_TO_BORDER:
@@ -388,8 +329,8 @@ static void texel_rect_range(const source *c, const tb_ref_image *img, int level
 	const tb_ref_minmax *m = c->tex ? c->tex->minmax[c->face][level] : NULL;
 	if (c->seamless) { /* the face's own texels, then the ring taken from its neighbours */
 		float t[4];
-		rect_range(img, m, clampi(i0, 0, img->width - 1), clampi(i1, 0, img->width - 1),
-			   clampi(j0, 0, img->height - 1), clampi(j1, 0, img->height - 1), lo, hi);
+		rect_range(img, m, tb__clampi(i0, 0, img->width - 1), tb__clampi(i1, 0, img->width - 1),
+			   tb__clampi(j0, 0, img->height - 1), tb__clampi(j1, 0, img->height - 1), lo, hi);
 		for (int j = j0; j <= j1; j++) {
 			bool row_inside = j >= 0 && j < img->height;
 			for (int i = i0; i <= i1; i++) {
@@ -452,7 +393,7 @@ static void load_row(const source *c, const tb_ref_image *img, int level, const 
 	const uint8_t *base = wj >= 0 && img->rgba ? img->rgba + (size_t)wj * (size_t)img->width * 4 : NULL;
 	for (int k = 0; k < n; k++) {
 		if (!base || wi[k] < 0) {
-			copy4(row[k], c->s->border_color);
+			tb__copy4(row[k], c->s->border_color);
 			continue;
 		}
 		const uint8_t *p = base + (size_t)wi[k] * 4;
@@ -501,17 +442,17 @@ static void quads_range(const source *c, int level, const tb_ref_image *img, boo
 					continue;
 				}
 				/* bilinear in (alpha, beta): extremes at the weight corners */
-				bilerp(t00, t10, t01, t11, a0, b0, r);
+				tb__bilerp(t00, t10, t01, t11, a0, b0, r);
 				range_add(lo, hi, r);
 				if (a1 != a0) {
-					bilerp(t00, t10, t01, t11, a1, b0, r);
+					tb__bilerp(t00, t10, t01, t11, a1, b0, r);
 					range_add(lo, hi, r);
 				}
 				if (b1 != b0) {
-					bilerp(t00, t10, t01, t11, a0, b1, r);
+					tb__bilerp(t00, t10, t01, t11, a0, b1, r);
 					range_add(lo, hi, r);
 					if (a1 != a0) {
-						bilerp(t00, t10, t01, t11, a1, b1, r);
+						tb__bilerp(t00, t10, t01, t11, a1, b1, r);
 						range_add(lo, hi, r);
 					}
 				}
@@ -562,8 +503,8 @@ static void memo_level_range(const source *c, int level, tb_filter filter, const
 			     float lo[4], float hi[4])
 {
 	if (m->valid && level == 0 && filter == m->filter) {
-		copy4(lo, m->lo);
-		copy4(hi, m->hi);
+		tb__copy4(lo, m->lo);
+		tb__copy4(hi, m->hi);
 	} else {
 		lookup_level_range(c, level, filter, st, lo, hi);
 	}
@@ -573,7 +514,7 @@ static void memo_level_range(const source *c, int level, tb_filter filter, const
 static void lookup_range(const source *c, const float st[4], float l0, float l1, float lo[4], float hi[4])
 {
 	const tb_sampler_desc *s = c->s;
-	int q = top_level(c->tex);
+	int q = tb__top_level(c->tex);
 	float rlo[4], rhi[4];
 	memo m = { .valid = false };
 	if (!(l0 <= l1)) {
@@ -620,11 +561,11 @@ static void lookup_range(const source *c, const float st[4], float l0, float l1,
 			float f0 = fmaxf(a, (float)k) - (float)k, f1 = fminf(l1, (float)(k + 1)) - (float)k;
 			memo_level_range(c, k + 1, s->min_filter, st, &m, rlo, rhi);
 			for (int ch = 0; ch < 4; ch++) {
-				lo[ch] = minf(lo[ch], minf(lerpf(plo[ch], rlo[ch], f0), lerpf(plo[ch], rlo[ch], f1)));
-				hi[ch] = maxf(hi[ch], maxf(lerpf(phi[ch], rhi[ch], f0), lerpf(phi[ch], rhi[ch], f1)));
+				lo[ch] = minf(lo[ch], minf(tb__lerpf(plo[ch], rlo[ch], f0), tb__lerpf(plo[ch], rlo[ch], f1)));
+				hi[ch] = maxf(hi[ch], maxf(tb__lerpf(phi[ch], rhi[ch], f0), tb__lerpf(phi[ch], rhi[ch], f1)));
 			}
-			copy4(plo, rlo);
-			copy4(phi, rhi);
+			tb__copy4(plo, rlo);
+			tb__copy4(phi, rhi);
 			if (l1 <= (float)(k + 1))
 				break;
 		}
@@ -695,7 +636,7 @@ void tb_ref_lookup_range_cube(const tb_ref_texture *tex, const tb_sampler_desc *
 {
 	float boxes[6][4];
 	int reach = cube_face_boxes(r, dir_tol, boxes);
-	tb_sampler_desc cs = clamped(s);
+	tb_sampler_desc cs = tb__cube_clamped(s);
 	range_empty(lo, hi);
 	for (int face = 0; face < 6; face++)
 		if (reach & (1 << face)) {
@@ -800,9 +741,9 @@ static int level_patches(const source *c, int level, tb_filter filter, const flo
 			patch *p = &out[n++];
 			src_texel(c, img, level, i, j, p->t[0]);
 			if (!linear) {
-				copy4(p->t[1], p->t[0]);
-				copy4(p->t[2], p->t[0]);
-				copy4(p->t[3], p->t[0]);
+				tb__copy4(p->t[1], p->t[0]);
+				tb__copy4(p->t[2], p->t[0]);
+				tb__copy4(p->t[3], p->t[0]);
 				p->a0 = p->a1 = p->b0 = p->b1 = 0;
 				continue;
 			}
@@ -828,7 +769,7 @@ static bool patch_points(const patch *p, float err, float (*pts)[4], int max, in
 		return false;
 	for (int ka = 0; ka < na; ka++)
 		for (int kb = 0; kb < nb; kb++)
-			bilerp(p->t[0], p->t[1], p->t[2], p->t[3], grid_at(p->a0, p->a1, na, ka),
+			tb__bilerp(p->t[0], p->t[1], p->t[2], p->t[3], grid_at(p->a0, p->a1, na, ka),
 			       grid_at(p->b0, p->b1, nb, kb), pts[(*count)++]);
 	return true;
 }
@@ -913,8 +854,8 @@ static int single_allows(search *q, const source *c, int level, tb_filter filter
 		for (int ka = 0; ka < na; ka++) {
 			float a = grid_at(p[k].a0, p[k].a1, na, ka), r0[4], r1[4];
 			for (int ch = 0; ch < 4; ch++) {
-				r0[ch] = lerpf(p[k].t[0][ch], p[k].t[1][ch], a);
-				r1[ch] = lerpf(p[k].t[2][ch], p[k].t[3][ch], a);
+				r0[ch] = tb__lerpf(p[k].t[0][ch], p[k].t[1][ch], a);
+				r1[ch] = tb__lerpf(p[k].t[2][ch], p[k].t[3][ch], a);
 			}
 			if (seg_ok(q, r0, r1, p[k].b0, p[k].b1, err))
 				return 1;
@@ -964,7 +905,7 @@ static int lookup_allows(search *q, const source *c, const float st[4], float l0
 {
 	const tb_sampler_desc *s = c->s;
 	q->have[0] = q->have[1] = 0;
-	int top = top_level(c->tex), r, unknown = 0;
+	int top = tb__top_level(c->tex), r, unknown = 0;
 	if (!(l0 <= l1)) {
 		if (l1 < l0) {
 			float t = l0;
@@ -1041,7 +982,7 @@ int tb_ref_lookup_allows_cube(const tb_ref_texture *tex, const tb_sampler_desc *
 {
 	float boxes[6][4];
 	int reach = cube_face_boxes(r, dir_tol, boxes), unknown = 0;
-	tb_sampler_desc cs = clamped(s);
+	tb_sampler_desc cs = tb__cube_clamped(s);
 	search q = search_init(acc);
 	for (int face = 0; face < 6; face++)
 		if (reach & (1 << face)) {

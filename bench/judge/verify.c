@@ -118,8 +118,15 @@ tb_verify_profile tb_verify_relaxed(const tb_caps *caps)
 {
 	tb_verify_profile p = tb_verify_strict(caps);
 	p.name = "relaxed";
+	/* An allowance for one driver's known scheme is that driver's alone: a
+	 * device that does not need it must not hide a defect behind it (on
+	 * SwiftShader a planted LOD -0.75 under anisotropy hid there). */
+	bool llvmpipe = strstr(caps->renderer, "llvmpipe") != NULL;
 	for (int a = 0; a < TB_VERIFY_ALLOWANCES; a++)
-		allowances[a].apply(&p);
+		if (a != TB_ALLOW_ANISO_LLVMPIPE || llvmpipe) {
+			allowances[a].apply(&p);
+			p.allowances |= 1u << a;
+		}
 	return p;
 }
 
@@ -937,7 +944,7 @@ static bool pixel_ok(const verify_ctx *v, int x, int y, const uint8_t rendered[4
 }
 
 static int needed_allowance(const verify_ctx *v, int x, int y, const uint8_t rendered[4],
-			    const tb_verify_profile *strict);
+			    const tb_verify_profile *strict, const tb_verify_profile *relaxed);
 
 /* What the verifier knew about one record: each lookup's coordinate and
  * slack (with its parts), its LOD interval, the colours the rules allow;
@@ -1064,7 +1071,7 @@ void tb_verify_explain(FILE *f, const tb_ref_target *ref, const uint8_t *ref_rgb
 			bool strict_ok = pixel_rule(v, x, y, r, strict, &boxed) != RULE_NONE;
 			if (!strict_ok)
 				fprintf(f, "    needs the allowance: %s\n",
-					tb_verify_allowance_name(needed_allowance(v, x, y, r, strict)));
+					tb_verify_allowance_name(needed_allowance(v, x, y, r, strict, relaxed)));
 		}
 		fprintf(f, "    verdict under %s: %s%s%s\n", p->name, ru ? "accepted by " : "refused",
 			ru ? rule_names[ru] : "", ru || !(ref->uncertain[idx] & ((2u << level) - 1)) ? "" :
@@ -1076,9 +1083,11 @@ void tb_verify_explain(FILE *f, const tb_ref_target *ref, const uint8_t *ref_rgb
 /* The first allowance that alone lets a warned pixel pass, or
  * TB_VERIFY_ALLOWANCES when it needs several. */
 static int needed_allowance(const verify_ctx *v, int x, int y, const uint8_t rendered[4],
-			    const tb_verify_profile *strict)
+			    const tb_verify_profile *strict, const tb_verify_profile *relaxed)
 {
 	for (int a = 0; a < TB_VERIFY_ALLOWANCES; a++) {
+		if (!(relaxed->allowances & (1u << a)))
+			continue;
 		tb_verify_profile p = *strict;
 		allowances[a].apply(&p);
 		bool boxed = false;
@@ -1118,7 +1127,7 @@ static void verify_band(band *b)
 				/* strict lookup pass */
 			} else if (pixel_ok(b->ctx, x, y, r, b->relaxed, &boxed)) {
 				b->counts.warned_pixels++;
-				b->counts.allowance_pixels[needed_allowance(b->ctx, x, y, r, b->strict)]++;
+				b->counts.allowance_pixels[needed_allowance(b->ctx, x, y, r, b->strict, b->relaxed)]++;
 				colour[0] = colour[1] = 255;
 			} else {
 				b->counts.failed_pixels++;

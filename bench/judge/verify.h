@@ -79,6 +79,7 @@ typedef struct tb_verify_profile {
 	bool aniso_minor_lod;     /* the LOD may follow the shorter derivative alone (llvmpipe) */
 	int aniso_finer_levels;   /* levels finer than log2(Pmax / max anisotropy) accepted
 				   * (relaxed: 1, llvmpipe truncates the anisotropic LOD) */
+	unsigned allowances;      /* the allowances granted (bit TB_ALLOW_*): none strict */
 } tb_verify_profile;
 
 /* Profiles for a device: strict from its limits (the specifications'
@@ -98,7 +99,8 @@ enum {
 	TB_ALLOW_COORD_16,      /* interpolated coordinates with 16 accurate bits, not 20 */
 	TB_ALLOW_COLOR_6,       /* the colour threshold one bit wider (2^-6) */
 	TB_ALLOW_RHO_VULKAN,    /* on GL, rho up to sqrt(2) times the sum of derivatives */
-	TB_ALLOW_ANISO_LLVMPIPE, /* llvmpipe's anisotropic LOD (minor axis, truncated) and EWA footprint */
+	TB_ALLOW_ANISO_LLVMPIPE, /* llvmpipe's anisotropic LOD (minor axis, truncated) and EWA footprint:
+				  * granted to llvmpipe and lavapipe only (caps.renderer) */
 	TB_VERIFY_ALLOWANCES
 };
 /* "subpixel_min", ... ; "several" for TB_VERIFY_ALLOWANCES. */

@@ -11,13 +11,11 @@
  * bit-identical to the corner of its own degenerate range.
  */
 #include "bench/ref/sample.h"
+#include "bench/ref/scalar.h"
 
 #include <math.h>
 
 int tb__ref_defect_wrap;
-
-/* Texel indices saturate here so index arithmetic cannot overflow. */
-#define IDX_LIMIT (1 << 29)
 
 /* RGBA8 to float, c / 255 (folded at compile time, correctly rounded). */
 #define U1(i) (float)(i) / 255.0f
@@ -26,58 +24,10 @@ int tb__ref_defect_wrap;
 #define U64(i) U16(i), U16(i + 16), U16(i + 32), U16(i + 48)
 const float tb_ref_unorm8[256] = { U64(0), U64(64), U64(128), U64(192) };
 
-static int clampi(int x, int lo, int hi)
-{
-	return x < lo ? lo : x > hi ? hi : x;
-}
-
-/* floor(x) as an index, saturated; NaN gives 0. */
-static int ifloor(float x)
-{
-	if (isnan(x))
-		return 0;
-	if (x <= -(float)IDX_LIMIT)
-		return -IDX_LIMIT;
-	if (x >= (float)IDX_LIMIT)
-		return IDX_LIMIT;
-	return (int)floorf(x);
-}
-
-/* frac(x) in [0,1]; non-finite x gives 0. */
-static float fracf(float x)
-{
-	float f = x - floorf(x);
-	return f >= 0.0f && f <= 1.0f ? f : 0.0f;
-}
-
 static int modi(int a, int n)
 {
 	int m = a % n;
 	return m < 0 ? m + n : m;
-}
-
-static float lerpf(float a, float b, float f)
-{
-	return a + f * (b - a);
-}
-
-static void copy4(float out[4], const float in[4])
-{
-	for (int k = 0; k < 4; k++)
-		out[k] = in[k];
-}
-
-static void bilerp(const float t00[4], const float t10[4], const float t01[4], const float t11[4], float a, float b,
-		   float out[4])
-{
-	for (int k = 0; k < 4; k++)
-		out[k] = lerpf(lerpf(t00[k], t10[k], a), lerpf(t01[k], t11[k], a), b);
-}
-
-static int top_level(const tb_ref_texture *tex)
-{
-	int n = tex->levels < TB_MAX_LEVELS ? tex->levels : TB_MAX_LEVELS;
-	return n > 1 ? n - 1 : 0;
 }
 
 /* --- single rules ------------------------------------------------------ */
@@ -88,7 +38,7 @@ int tb_ref_wrap(tb_wrap mode, int i, int size)
 		return -1;
 	switch (mode) {
 	case TB_WRAP_CLAMP_TO_EDGE:
-		return clampi(i, 0, size - 1);
+		return tb__clampi(i, 0, size - 1);
 	case TB_WRAP_CLAMP_TO_BORDER: /* clamp(i, -1, N); -1 and N are the border */
 		return i < 0 || i >= size ? -1 : i;
 	case TB_WRAP_MIRRORED_REPEAT: {
@@ -114,7 +64,7 @@ void tb_ref_texel(const tb_ref_image *img, const tb_sampler_desc *s, int i, int 
 	int wi = tb_ref_wrap(s->wrap_s, i, img->width);
 	int wj = tb_ref_wrap(s->wrap_t, j, img->height);
 	if (wi < 0 || wj < 0 || !img->rgba)
-		copy4(out, s->border_color);
+		tb__copy4(out, s->border_color);
 	else
 		read_texel(img, wi, wj, out);
 }
@@ -123,17 +73,17 @@ void tb_ref_filter_level(const tb_ref_image *img, const tb_sampler_desc *s, tb_f
 			 float out[4])
 {
 	if (filter == TB_FILTER_NEAREST) {
-		tb_ref_texel(img, s, ifloor(u), ifloor(v), out);
+		tb_ref_texel(img, s, tb__ifloor(u), tb__ifloor(v), out);
 		return;
 	}
 	float x = u - 0.5f, y = v - 0.5f;
-	int i0 = ifloor(x), j0 = ifloor(y);
+	int i0 = tb__ifloor(x), j0 = tb__ifloor(y);
 	float t00[4], t10[4], t01[4], t11[4];
 	tb_ref_texel(img, s, i0, j0, t00);
 	tb_ref_texel(img, s, i0 + 1, j0, t10);
 	tb_ref_texel(img, s, i0, j0 + 1, t01);
 	tb_ref_texel(img, s, i0 + 1, j0 + 1, t11);
-	bilerp(t00, t10, t01, t11, fracf(x), fracf(y), out);
+	tb__bilerp(t00, t10, t01, t11, tb__fracf(x), tb__fracf(y), out);
 }
 
 float tb_ref_rho(float dudx, float dvdx, float dudy, float dvdy)
@@ -185,18 +135,18 @@ static void seamless_filter(const tb_ref_texture *tex, int face, int level, tb_f
 	const tb_ref_image *img = &tex->image[face][level];
 	int w = img->width, h = img->height;
 	if (filter == TB_FILTER_NEAREST) {
-		tb_ref_cube_texel_seamless(tex, face, level, clampi(ifloor(u), 0, w - 1), clampi(ifloor(v), 0, h - 1),
+		tb_ref_cube_texel_seamless(tex, face, level, tb__clampi(tb__ifloor(u), 0, w - 1), tb__clampi(tb__ifloor(v), 0, h - 1),
 					   out);
 		return;
 	}
 	float x = u - 0.5f, y = v - 0.5f;
-	int i0 = clampi(ifloor(x), -1, w - 1), j0 = clampi(ifloor(y), -1, h - 1);
+	int i0 = tb__clampi(tb__ifloor(x), -1, w - 1), j0 = tb__clampi(tb__ifloor(y), -1, h - 1);
 	float t00[4], t10[4], t01[4], t11[4];
 	tb_ref_cube_texel_seamless(tex, face, level, i0, j0, t00);
 	tb_ref_cube_texel_seamless(tex, face, level, i0 + 1, j0, t10);
 	tb_ref_cube_texel_seamless(tex, face, level, i0, j0 + 1, t01);
 	tb_ref_cube_texel_seamless(tex, face, level, i0 + 1, j0 + 1, t11);
-	bilerp(t00, t10, t01, t11, fracf(x), fracf(y), out);
+	tb__bilerp(t00, t10, t01, t11, tb__fracf(x), tb__fracf(y), out);
 }
 
 static void level_sample(const source *c, int level, tb_filter filter, const float st[2], float out[4])
@@ -213,7 +163,7 @@ static void level_sample(const source *c, int level, tb_filter filter, const flo
 static void mip_sample(const source *c, const float st[2], float lambda, tb_ref_rounding rounding, float out[4])
 {
 	const tb_sampler_desc *s = c->s;
-	int q = top_level(c->tex);
+	int q = tb__top_level(c->tex);
 	if (!(lambda > 0.0f)) {
 		level_sample(c, 0, s->mag_filter, st, out);
 		return;
@@ -233,7 +183,7 @@ static void mip_sample(const source *c, const float st[2], float lambda, tb_ref_
 		if (f > 0.0f) {
 			level_sample(c, d1 + 1, s->min_filter, st, t2);
 			for (int k = 0; k < 4; k++)
-				out[k] = lerpf(out[k], t2[k], f);
+				out[k] = tb__lerpf(out[k], t2[k], f);
 		}
 		return;
 	}
@@ -321,23 +271,23 @@ static void cube_edge_texel(const tb_ref_texture *tex, int face, int level, int 
 		 r);
 	int f2 = tb_ref_cube_face(r, &s, &t);
 	const tb_ref_image *n = &tex->image[f2][level];
-	read_texel(n, clampi(ifloor(s * (float)n->width), 0, n->width - 1),
-		   clampi(ifloor(t * (float)n->height), 0, n->height - 1), out);
+	read_texel(n, tb__clampi(tb__ifloor(s * (float)n->width), 0, n->width - 1),
+		   tb__clampi(tb__ifloor(t * (float)n->height), 0, n->height - 1), out);
 }
 
 void tb_ref_cube_texel_seamless(const tb_ref_texture *tex, int face, int level, int i, int j, float out[4])
 {
 	const tb_ref_image *img = &tex->image[face][level];
 	int w = img->width, h = img->height;
-	i = clampi(i, -1, w);
-	j = clampi(j, -1, h);
+	i = tb__clampi(i, -1, w);
+	j = tb__clampi(j, -1, h);
 	bool iout = i < 0 || i >= w, jout = j < 0 || j >= h;
 	if (!iout && !jout) {
 		read_texel(img, i, j, out);
 	} else if (!iout || !jout) {
 		cube_edge_texel(tex, face, level, i, j, out);
 	} else { /* corner: the average of the three texels sharing it */
-		int ci = clampi(i, 0, w - 1), cj = clampi(j, 0, h - 1);
+		int ci = tb__clampi(i, 0, w - 1), cj = tb__clampi(j, 0, h - 1);
 		float a[4], b[4], c[4];
 		read_texel(img, ci, cj, a);
 		cube_edge_texel(tex, face, level, i, cj, b);
@@ -347,19 +297,11 @@ void tb_ref_cube_texel_seamless(const tb_ref_texture *tex, int face, int level, 
 	}
 }
 
-/* Faces without seamless filtering clamp to their own edges. */
-static tb_sampler_desc clamped(const tb_sampler_desc *s)
-{
-	tb_sampler_desc c = *s;
-	c.wrap_s = c.wrap_t = c.wrap_r = TB_WRAP_CLAMP_TO_EDGE;
-	return c;
-}
-
 void tb_ref_sample_cube(const tb_ref_texture *tex, const tb_sampler_desc *s, const float r[3], float lambda,
 			tb_ref_rounding rounding, float out[4])
 {
 	float st[2];
-	tb_sampler_desc cs = clamped(s);
+	tb_sampler_desc cs = tb__cube_clamped(s);
 	source c = { tex, &cs, tb_ref_cube_face(r, &st[0], &st[1]), s->seamless_cube };
 	mip_sample(&c, st, lambda, rounding, out);
 }

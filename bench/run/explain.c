@@ -9,6 +9,7 @@
  * the same frame (the explanation prints the rendered colour, to hold
  * against the run's kept image). */
 #include "bench/run/harness.h"
+#include "reports/report.h" /* tb_file_read */
 
 #include <cJSON.h>
 #include <errno.h>
@@ -16,34 +17,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
-
-static char *read_file(const char *path, char *err, size_t errlen)
-{
-	FILE *f = fopen(path, "rb");
-	if (!f) {
-		snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
-		return NULL;
-	}
-	size_t cap = 1 << 16, len = 0;
-	char *buf = malloc(cap);
-	for (size_t n; buf && (n = fread(buf + len, 1, cap - len - 1, f)) > 0;) {
-		len += n;
-		if (len + 1 == cap) {
-			char *b = realloc(buf, cap *= 2);
-			if (!b) {
-				free(buf);
-				buf = NULL;
-			}
-			buf = b;
-		}
-	}
-	fclose(f);
-	if (!buf)
-		snprintf(err, errlen, "%s: out of memory", path);
-	else
-		buf[len] = 0;
-	return buf;
-}
 
 static int explain_usage(const char *fmt, const char *v)
 {
@@ -86,7 +59,8 @@ int tb_explain_main(int argc, char **argv)
 	if (sscanf(pixel, "%d,%d%c", &x, &y, &tail) != 2 || x < 0 || y < 0)
 		return explain_usage("--pixel: bad value '%s' (expected X,Y, row 0 at the bottom as in the masks)", pixel);
 	char err[512];
-	char *text = read_file(results, err, sizeof err);
+	size_t len;
+	char *text = tb_file_read(results, &len, err, sizeof err);
 	if (!text) {
 		fprintf(stderr, "texbench explain: %s\n", err);
 		return 2;
