@@ -534,6 +534,7 @@ typedef struct lookup_box {
 	const tb_sampler_desc *s;
 	float l0, l1, tol[3];
 	float interp[3]; /* of which the interpolation's arithmetic (interp_slack) */
+	bool any_filter;  /* anisotropic with a NEAREST filter: LINEAR's colours are legal too */
 } lookup_box;
 
 static bool lookup_box_of(const verify_ctx *v, const tb_ref_pixel *px, int x, int y, int k,
@@ -546,6 +547,12 @@ static bool lookup_box_of(const verify_ctx *v, const tb_ref_pixel *px, int x, in
 	b->l = l;
 	b->tex = &v->tex[px->draw][l->unit];
 	b->s = &ref->draw[px->draw].samplers[l->unit];
+	/* Under anisotropy the filters are only to be "considered" (Vulkan 1.3,
+	 * "Texel Anisotropic Filtering"): the taps may be bilinear whatever the
+	 * sampler's NEAREST says (SwiftShader's anisotropic path always takes
+	 * bilinear quads), so LINEAR's colours are legal beside NEAREST's. */
+	b->any_filter = b->s->max_anisotropy > 1 &&
+			(b->s->min_filter == TB_FILTER_NEAREST || b->s->mag_filter == TB_FILTER_NEAREST);
 	int w, h;
 	tb_ref_lookup_size(ref, px, k, &w, &h);
 	lod_interval(ref, px, x, y, k, p, &b->l0, &b->l1);
@@ -653,13 +660,23 @@ static bool lookup_range(const verify_ctx *v, const tb_ref_pixel *px, int x, int
 	}
 	lo += k;
 	hi += k;
-	const float *c = b.l->coord;
-	if (b.l->cube)
-		tb_ref_lookup_range_cube(b.tex, b.s, c, fmaxf(b.tol[0], fmaxf(b.tol[1], b.tol[2])), b.l0, b.l1, lo[0],
-					 hi[0]);
-	else
-		tb_ref_lookup_range(b.tex, b.s, c[0] - b.tol[0], c[0] + b.tol[0], c[1] - b.tol[1], c[1] + b.tol[1], b.l0,
-				    b.l1, lo[0], hi[0]);
+	tb_sampler_desc linear = *b.s;
+	linear.min_filter = linear.mag_filter = TB_FILTER_LINEAR;
+	for (int pass = 0; pass < (b.any_filter ? 2 : 1); pass++) {
+		const tb_sampler_desc *s = pass ? &linear : b.s;
+		float plo[4], phi[4];
+		const float *c = b.l->coord;
+		if (b.l->cube)
+			tb_ref_lookup_range_cube(b.tex, s, c, fmaxf(b.tol[0], fmaxf(b.tol[1], b.tol[2])), b.l0, b.l1, plo,
+						 phi);
+		else
+			tb_ref_lookup_range(b.tex, s, c[0] - b.tol[0], c[0] + b.tol[0], c[1] - b.tol[1], c[1] + b.tol[1],
+					    b.l0, b.l1, plo, phi);
+		for (int ch = 0; ch < 4; ch++) {
+			lo[0][ch] = pass ? fminf(lo[0][ch], plo[ch]) : plo[ch];
+			hi[0][ch] = pass ? fmaxf(hi[0][ch], phi[ch]) : phi[ch];
+		}
+	}
 	return true;
 }
 
@@ -746,8 +763,9 @@ static int record_allows_exact(const verify_ctx *v, const tb_ref_pixel *px, int 
 	 * checker blended 0.18 under min=nearest, aniso=2). One set of weights
 	 * over texel values cannot say that; the box of the footprint's range
 	 * can (record_allows). */
-	if (b.s->max_anisotropy > 1 && (b.s->min_filter == TB_FILTER_NEAREST || b.s->mag_filter == TB_FILTER_NEAREST ||
-					 b.s->mip_filter == TB_MIP_NEAREST))
+	const tb_sampler_desc *asked = &ref->draw[px->draw].samplers[b.l->unit];
+	if (asked->max_anisotropy > 1 && (asked->min_filter == TB_FILTER_NEAREST ||
+					  asked->mag_filter == TB_FILTER_NEAREST || asked->mip_filter == TB_MIP_NEAREST))
 		return -1;
 	/* anisotropic taps are the implementation's: level ranges, one blend */
 	acc.boxes = b.s->max_anisotropy > 1;
