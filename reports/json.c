@@ -148,11 +148,16 @@ cJSON *tb_json_case(const tb_case_result *r)
 		cJSON_AddNumberToObject(v, "fast_path_pixels", r->verify.fast_path_pixels);
 		cJSON_AddNumberToObject(v, "box_pixels", r->verify.box_pixels);
 		cJSON_AddNumberToObject(v, "total_pixels", r->verify.total_pixels);
-		/* warned pixels by the allowance of the relaxed profile they needed */
+		/* warned pixels by the allowance of the relaxed profile they needed
+		 * (the first TB_VERIFY_ATTRIBUTED of each image: attributed_pixels) */
 		cJSON *al = cJSON_AddObjectToObject(v, "allowances");
+		int attributed = 0;
 		for (int a = 0; a <= TB_VERIFY_ALLOWANCES; a++)
-			if (r->verify.allowance_pixels[a])
+			if (r->verify.allowance_pixels[a]) {
 				cJSON_AddNumberToObject(al, tb_verify_allowance_name(a), r->verify.allowance_pixels[a]);
+				attributed += r->verify.allowance_pixels[a];
+			}
+		cJSON_AddNumberToObject(v, "attributed_pixels", attributed);
 	} else {
 		cJSON_AddNullToObject(o, "verify");
 	}

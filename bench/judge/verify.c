@@ -1122,6 +1122,7 @@ typedef struct band {
 	const tb_verify_profile *strict, *relaxed;
 	uint8_t *mask;
 	int first, step; /* rows first, first + step, ... */
+	int attribute;   /* warned pixels of this band to attribute to an allowance */
 	tb_verify_result counts;
 } band;
 
@@ -1145,7 +1146,8 @@ static void verify_band(band *b)
 				/* strict lookup pass */
 			} else if (pixel_ok(b->ctx, x, y, r, b->relaxed, &boxed)) {
 				b->counts.warned_pixels++;
-				b->counts.allowance_pixels[needed_allowance(b->ctx, x, y, r, b->strict, b->relaxed)]++;
+				if (b->counts.warned_pixels <= b->attribute)
+					b->counts.allowance_pixels[needed_allowance(b->ctx, x, y, r, b->strict, b->relaxed)]++;
 				colour[0] = colour[1] = 255;
 			} else {
 				b->counts.failed_pixels++;
@@ -1168,6 +1170,7 @@ static void run_band(void *ctx, int k, int n)
 	band *b = &((bands *)ctx)->b[k];
 	b->first = k;
 	b->step = n;
+	b->attribute = (TB_VERIFY_ATTRIBUTED + n - 1 - k) / n; /* the bands' shares add up to the cap */
 	verify_band(b);
 }
 

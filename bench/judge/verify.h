@@ -103,6 +103,10 @@ enum {
 				  * granted to llvmpipe and lavapipe only (caps.renderer) */
 	TB_VERIFY_ALLOWANCES
 };
+/* Warned pixels whose allowance is found, per image (each costs up to
+ * TB_VERIFY_ALLOWANCES more judgments): the rest are counted, not
+ * attributed, and the allowance counts then add up to this many. */
+#define TB_VERIFY_ATTRIBUTED 256
 /* "subpixel_min", ... ; "several" for TB_VERIFY_ALLOWANCES. */
 const char *tb_verify_allowance_name(int allowance);
 
@@ -116,7 +120,8 @@ typedef struct tb_verify_result {
 				   * every lookup colour instead of one set of weights: two
 				   * lookups, or shaders not affine in their lookup */
 	const char *profile;      /* the profile that decided */
-	int allowance_pixels[TB_VERIFY_ALLOWANCES + 1]; /* warned pixels by the allowance they needed */
+	int allowance_pixels[TB_VERIFY_ALLOWANCES + 1]; /* warned pixels by the allowance they needed,
+							 * of the first TB_VERIFY_ATTRIBUTED per image */
 } tb_verify_result;
 
 /* Judges `rendered` (RGBA8, row 0 = NDC y = -1) against the reference.
