@@ -33,15 +33,7 @@ static float maxf(float a, float b)
 	return b > a ? b : a;
 }
 
-/* Where texels come from: a plain image with the sampler's wraps, or a cube
- * face with seamless edges. Cube faces without seamless filtering come here
- * as plain images with a CLAMP_TO_EDGE sampler (as in sample.c). */
-typedef struct source {
-	const tb_ref_texture *tex;
-	const tb_sampler_desc *s;
-	int face;
-	bool seamless;
-} source;
+typedef tb__texel_source source; /* bench/ref/scalar.h */
 
 /* --- rho ------------------------------------------------------------------ */
 

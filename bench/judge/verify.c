@@ -603,14 +603,17 @@ static void dependent_slack(const verify_ctx *v, const tb_ref_pixel *px, int x, 
 	int free_j[TB_REF_MAX_LOOKUPS * 4], free_c[TB_REF_MAX_LOOKUPS * 4], nfree = 0;
 	const float *rec = tb_ref_pixel_lookups(v->ref, px)[k].coord;
 	float sum[3] = { 0, 0, 0 };
+	/* the coordinates with every earlier lookup at the bottom of its range */
+	float at_lo[TB_REF_MAX_LOOKUPS][4] = { { 0 } }, base[TB_REF_MAX_LOOKUPS][3];
+	for (int i = 0; i < k; i++)
+		memcpy(at_lo[i], lo[i], sizeof at_lo[i]);
+	tb_ref_probe_coords(v->ref, px, x, y, (const float(*)[4])at_lo, base);
 	for (int j = 0; j < k; j++)
 		for (int c = 0; c < 4; c++) {
 			if (lo[j][c] == hi[j][c])
 				continue;
-			float in[TB_REF_MAX_LOOKUPS][4] = { { 0 } }, coords[TB_REF_MAX_LOOKUPS][3], base[TB_REF_MAX_LOOKUPS][3];
-			for (int i = 0; i < k; i++)
-				memcpy(in[i], lo[i], sizeof in[i]);
-			tb_ref_probe_coords(v->ref, px, x, y, (const float(*)[4])in, base);
+			float in[TB_REF_MAX_LOOKUPS][4], coords[TB_REF_MAX_LOOKUPS][3];
+			memcpy(in, at_lo, sizeof in);
 			in[j][c] = hi[j][c];
 			tb_ref_probe_coords(v->ref, px, x, y, (const float(*)[4])in, coords);
 			bool moves = false;
@@ -625,18 +628,13 @@ static void dependent_slack(const verify_ctx *v, const tb_ref_pixel *px, int x, 
 			}
 		}
 	if (nfree > MAX_PROBE_CHANNELS) {
-		float in[TB_REF_MAX_LOOKUPS][4] = { { 0 } }, base[TB_REF_MAX_LOOKUPS][3];
-		for (int i = 0; i < k; i++)
-			memcpy(in[i], lo[i], sizeof in[i]);
-		tb_ref_probe_coords(v->ref, px, x, y, (const float(*)[4])in, base);
 		for (int e = 0; e < 3; e++)
 			extra[e] = fabsf(base[k][e] - rec[e]) + sum[e];
 		return;
 	}
 	for (int corner = 0; corner < (1 << nfree); corner++) {
-		float in[TB_REF_MAX_LOOKUPS][4] = { { 0 } }, coords[TB_REF_MAX_LOOKUPS][3];
-		for (int j = 0; j < k; j++)
-			memcpy(in[j], lo[j], sizeof in[j]);
+		float in[TB_REF_MAX_LOOKUPS][4], coords[TB_REF_MAX_LOOKUPS][3];
+		memcpy(in, at_lo, sizeof in);
 		for (int f = 0; f < nfree; f++)
 			if ((corner >> f) & 1)
 				in[free_j[f]][free_c[f]] = hi[free_j[f]][free_c[f]];

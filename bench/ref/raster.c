@@ -385,6 +385,12 @@ static bool alt_add(tb_ref_target *t, size_t idx, const tb_ref_pixel *rec, const
 	return true;
 }
 
+/* How far a vertex may move along x or y at coverage level k: 2^-bits. */
+static double snap_step(int level)
+{
+	return ldexp(1.0, -(TB_REF_SUBPIXEL_MAX - level));
+}
+
 /* The finest coverage level at which two fragments' depths, dz apart, may
  * swap: snapping moves each by up to 2^-bits pixel along x and y, so its
  * depth by 2^-bits times its slope (the sum of both slopes, plus a few
@@ -392,7 +398,7 @@ static bool alt_add(tb_ref_target *t, size_t idx, const tb_ref_pixel *rec, const
 static int depth_level(float dz, float slopes, float z)
 {
 	for (int k = 0; k < TB_REF_COVER_LEVELS; k++)
-		if (fabsf(dz) <= (float)(tb_ref_cover_radius(k) / 1.4142135623730951) * slopes + 4 * FLT_EPSILON * fabsf(z))
+		if (fabsf(dz) <= (float)snap_step(k) * slopes + 4 * FLT_EPSILON * fabsf(z))
 			return k;
 	return -1;
 }
@@ -432,7 +438,7 @@ int tb_ref_cover_level(int subpixel_bits)
 
 double tb_ref_cover_radius(int level)
 {
-	return ldexp(1.4142135623730951, -(TB_REF_SUBPIXEL_MAX - level));
+	return 1.4142135623730951 * snap_step(level);
 }
 
 /* Marks, for every coverage level, which of 9 points (the centre and 8
@@ -494,7 +500,7 @@ static int fragile_level(const screen_vertex *const vv[3], double area2)
 	for (int i = 0; i < 3; i++)
 		l1 += fabs(vv[(i + 1) % 3]->x - vv[i]->x) + fabs(vv[(i + 1) % 3]->y - vv[i]->y);
 	for (int k = 0; k < TB_REF_COVER_LEVELS; k++)
-		if (fabs(area2) <= tb_ref_cover_radius(k) / 1.4142135623730951 * l1)
+		if (fabs(area2) <= snap_step(k) * l1)
 			return k;
 	return TB_REF_COVER_LEVELS;
 }
@@ -670,7 +676,7 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 					ok = alt_add(t, idx, px, tb_ref_pixel_lookups(t, px), t->depth[idx], tie);
 				if (!partial)
 					alt_drop_behind(t, idx, zw,
-							(float)(tb_ref_cover_radius(TB_REF_COVER_LEVELS - 1) / 1.4142135623730951) *
+							(float)snap_step(TB_REF_COVER_LEVELS - 1) *
 								(zs + zs) + 4 * FLT_EPSILON * fabsf(zw));
 				t->certain[idx] = !partial;
 				if (!ok)

@@ -117,15 +117,7 @@ int tb_ref_nearest_level(float lambda, int levels, tb_ref_rounding rounding)
 
 /* --- lookups through one source: a 2D level or a cube face's level ------- */
 
-/* Where texels come from: a plain image with the sampler's wraps, or a cube
- * face with seamless edges. Cube faces without seamless filtering come here
- * as plain images with a CLAMP_TO_EDGE sampler. */
-typedef struct source {
-	const tb_ref_texture *tex;
-	const tb_sampler_desc *s;
-	int face;
-	bool seamless;
-} source;
+typedef tb__texel_source source; /* bench/ref/scalar.h */
 
 /* Seamless filtering of a cube face: NEAREST clamps to the edge, LINEAR
  * takes the texels one past the edge from the neighbouring faces. */

@@ -60,6 +60,16 @@ static inline int tb__top_level(const tb_ref_texture *tex)
 	return n > 1 ? n - 1 : 0;
 }
 
+/* Where texels come from: a plain image with the sampler's wraps, or a cube
+ * face with seamless edges. Cube faces without seamless filtering come
+ * as plain images with a CLAMP_TO_EDGE sampler (tb__cube_clamped). */
+typedef struct tb__texel_source {
+	const tb_ref_texture *tex;
+	const tb_sampler_desc *s;
+	int face;
+	bool seamless;
+} tb__texel_source;
+
 /* Faces without seamless filtering clamp to their own edges. */
 static inline tb_sampler_desc tb__cube_clamped(const tb_sampler_desc *s)
 {
