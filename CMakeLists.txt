@@ -73,7 +73,13 @@ add_library(tb_core STATIC
   bench/run/stats.c
   bench/io/image.cpp
   bench/run/options.c
-  bench/run/harness.c
+  bench/run/cases.c
+  bench/run/case.c
+  bench/run/timing.c
+  bench/run/runner.c
+  bench/run/retry.c
+  bench/run/run.c
+  bench/run/golden.c
   bench/run/crashlog.c
   bench/run/caps.c
   bench/run/explain.c

@@ -1,6 +1,6 @@
 /* fuzz_params.c - option strings and case globs: tb_params_parse and
  * tb_case_name (bench/run/options.c) for every registered technique, its
- * check, and tb_cases_build_suite (bench/run/harness.c) with globs.
+ * check, and tb_cases_build_suite (bench/run/cases.c) with globs.
  *
  * Input: text lines: the suite ("full", else the default suite), the spec
  * as the command line takes it ("filters:min=linear:wrap=repeat" for one

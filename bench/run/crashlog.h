@@ -1,5 +1,5 @@
 /* crashlog.h - a crashed case's signal and backtrace, from the child that
- * died to its results (bench/run/harness.c).
+ * died to its results (bench/run/runner.c).
  *
  *   child:  tb__crashlog_install(pipe_write_end);      // before the cases
  *   parent: on a timeout, tb__crashlog_ask(pid, pipe_read_end, 2.0), kill;

@@ -4,7 +4,7 @@
  * A case: prepare; NOT_SUPPORTED when the device does not meet env.needs
  * (tb_requirements_check); create; a warm-up until steady (or --warmup
  * N), then --trials windows of samples of a batch of frames each (see
- * "Timing" in harness.c: --frames, --batch, --time-cap, the stability
+ * "Timing" in timing.c: --frames, --batch, --time-cap, the stability
  * flag), and with --pipelined N the throughput; the image read back; each
  * timed operation the same way, one frame around each run, the operations
  * sharing one --time-cap; the reference and the verification, the other

@@ -20,7 +20,7 @@ typedef struct tb_case {
 	char name[TB_CASE_NAME_LEN];
 } tb_case;
 
-/* One timed window of a case (bench/run/harness.c, "Timing"). */
+/* One timed window of a case (bench/run/timing.c). */
 #define TB_MAX_TRIALS 16
 typedef struct tb_trial {
 	int n;              /* samples */

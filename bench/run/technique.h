@@ -236,7 +236,7 @@ void tb_case_name(const tb_technique *t, const tb_params *p, char *out, size_t o
  * false with env->reason set when there are already TB_MAX_OPS. */
 bool tb_case_add_op(tb_case_env *env, const char *name, double bytes);
 
-/* bench/run/harness.c: whether caps meet needs; false with one "needs ..., the
+/* bench/run/case.c: whether caps meet needs; false with one "needs ..., the
  * device ..." clause per unmet need ("; " between them) in why. */
 bool tb_requirements_check(const tb_requirements *needs, const tb_caps *caps, char *why, size_t whylen);
 

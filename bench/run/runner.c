@@ -1,0 +1,405 @@
+/* runner.c - the crash-isolating process runner: a backend's cases in a
+ * child process that reports a line per case through a pipe; a crash or a
+ * hang costs only its case, the child started again after it (harness.h). */
+#include "bench/run/harness_impl.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "bench/run/crashlog.h"
+#include "reports/report.h"
+
+/* --- the runner --------------------------------------------------------------- */
+
+static void progress(tb__run_state *rs, const char *backend, const char *name)
+{
+	if (!rs->tty)
+		return;
+	fprintf(stderr, "\r\033[K[%d/%d] %s %s  %.1fs", rs->done + 1, rs->total, backend, name, tb__now_s() - rs->start);
+	fflush(stderr);
+}
+
+static void record(tb__run_state *rs, cJSON *result)
+{
+	if (rs->attempt > 1)
+		cJSON_AddNumberToObject(result, "attempt", rs->attempt);
+	char *line = cJSON_PrintUnformatted(result);
+	if (line && rs->jsonl && !rs->jsonl_failed) {
+		long before = ftell(rs->jsonl);
+		if (fprintf(rs->jsonl, "%s\n", line) < 0 || fflush(rs->jsonl) != 0) {
+			int e = errno;
+			/* no half line: the file ends with the last case written whole */
+			clearerr(rs->jsonl);
+			if (before >= 0 && ftruncate(fileno(rs->jsonl), before) == 0)
+				fseek(rs->jsonl, before, SEEK_SET);
+			fprintf(stderr, "texbench: cannot write '%s': %s (it keeps the %d cases finished before; the run "
+				"goes on)\n", rs->jsonl_path, strerror(e), rs->done);
+			rs->jsonl_failed = true;
+		}
+	}
+	free(line);
+	cJSON_AddItemToArray(rs->cases, result);
+	rs->done++;
+}
+
+/* A result for a case that could not report itself (crash, timeout, no
+ * backend). */
+static void record_status(tb__run_state *rs, const tb_case *c, const char *backend, tb_status s, const char *reason)
+{
+	tb_case_result r = { .c = c, .backend = backend };
+	tb__fail_case(&r, s, reason);
+	record(rs, tb_json_case(&r));
+}
+
+static bool write_line(int fd, const char *tag, const char *text)
+{
+	size_t n = strlen(text);
+	char *buf = malloc(n + 4);
+	if (!buf)
+		return false;
+	int len = snprintf(buf, n + 4, "%s %s\n", tag, text);
+	ssize_t off = 0;
+	while (off < len) {
+		ssize_t k = write(fd, buf + off, (size_t)(len - off));
+		if (k <= 0 && errno != EINTR)
+			break;
+		if (k > 0)
+			off += k;
+	}
+	free(buf);
+	return off == len;
+}
+
+static void send_json(int fd, const char *tag, cJSON *obj)
+{
+	char *text = cJSON_PrintUnformatted(obj);
+	if (text)
+		write_line(fd, tag, text);
+	free(text);
+	cJSON_Delete(obj);
+}
+
+static cJSON *backend_entry(const char *name, const tb_caps *caps, const char *reason)
+{
+	cJSON *b = cJSON_CreateObject();
+	cJSON_AddStringToObject(b, "name", name);
+	cJSON_AddBoolToObject(b, "started", caps != NULL);
+	if (reason)
+		cJSON_AddStringToObject(b, "reason", reason);
+	cJSON_AddItemToObject(b, "caps", caps ? tb_json_caps(caps) : cJSON_CreateNull());
+	return b;
+}
+
+/* The harness's own cost on this backend: frames of one pass that only
+ * clears a target of the run's size, after a warm-up, timed as cases' frames
+ * are ("empty_frame_ms" in the backend's entry). Techniques' times are not
+ * corrected by it; it says how much of a short frame is the harness's. */
+#define EMPTY_WARMUP 20
+#define EMPTY_FRAMES 100
+
+static void empty_frame_cost(const tb_run_config *cfg, tb_device *dev, cJSON *entry)
+{
+	static const float clear[4] = { 0, 0, 0, 1 };
+	tb_target t = tb_make_target(dev, &(tb_target_desc){ .width = cfg->width, .height = cfg->height });
+	double ms[EMPTY_FRAMES], gpu;
+	bool ok = t.id;
+	for (int i = 0; ok && i < EMPTY_WARMUP + EMPTY_FRAMES; i++) {
+		double t0 = tb__now_s();
+		ok = tb_frame_begin(dev) && tb_pass_begin(dev, t, clear) && tb_pass_end(dev) && tb_frame_end(dev, &gpu);
+		if (i >= EMPTY_WARMUP)
+			ms[i - EMPTY_WARMUP] = (tb__now_s() - t0) * 1e3;
+	}
+	tb_stats st;
+	if (ok && tb_stats_compute(ms, EMPTY_FRAMES, &st)) {
+		cJSON *o = cJSON_AddObjectToObject(entry, "empty_frame_ms");
+		cJSON_AddNumberToObject(o, "median", st.median);
+		cJSON_AddNumberToObject(o, "p5", st.p5);
+		cJSON_AddNumberToObject(o, "p95", st.p95);
+		cJSON_AddNumberToObject(o, "n", st.n);
+	} else {
+		cJSON_AddNullToObject(entry, "empty_frame_ms");
+	}
+	tb_destroy_target(dev, t);
+}
+
+/* --device picks plain vk's device (vk:DEVICE names its own, tb_device_open);
+ * the other backends take none. */
+static tb_device *open_device(const tb_run_config *cfg, const char *backend, char *err, size_t errlen)
+{
+	tb_device_opts o = { .shader_dir = cfg->shader_dir, .defines = cfg->defines, .debug = cfg->debug };
+	if (strcmp(backend, "vk") == 0)
+		o.device = cfg->device;
+	return tb_device_open(backend, &o, err, errlen);
+}
+
+/* The child: open the backend, run cases from `first`, report on fd. */
+static void child_main(const tb_run_config *cfg, const tb_case_list *list, const char *backend, int first, int fd)
+{
+	char err[TB_ERR_LEN];
+	tb_device *dev = open_device(cfg, backend, err, sizeof err);
+	if (!dev) {
+		send_json(fd, "B", backend_entry(backend, NULL, err));
+		return;
+	}
+	cJSON *b = backend_entry(backend, tb_device_caps(dev), NULL);
+	empty_frame_cost(cfg, dev, b);
+	send_json(fd, "B", b);
+	for (int i = first; i < list->count; i++) {
+		char idx[16];
+		snprintf(idx, sizeof idx, "%d", i);
+		write_line(fd, "S", idx);
+		tb_case_result r;
+		tb_run_case(cfg, dev, &list->items[i], &r);
+		send_json(fd, "R", tb_json_case(&r));
+		tb_case_result_free(&r);
+	}
+	tb_device_close(dev);
+}
+
+/* Reads one line from fd into *buf (grown as needed); waits at most
+ * timeout_s. Returns 1 on a line, 0 at end of file, -1 on timeout. */
+/* SIGINT or SIGTERM during a run (tb_run installs tb__on_signal): the signal's
+ * number. The current case is abandoned (its child killed), no further
+ * case starts, and results.json is written with the finished ones. */
+volatile sig_atomic_t tb__interrupted_by;
+
+void tb__on_signal(int sig)
+{
+	tb__interrupted_by = sig;
+}
+
+/* A line from the child: 1, 0 at its end, -1 after timeout_s without one,
+ * -2 when the run is interrupted. */
+static int read_line(int fd, char **buf, size_t *cap, size_t *have, double timeout_s)
+{
+	for (;;) {
+		char *nl = *have ? memchr(*buf, '\n', *have) : NULL;
+		if (nl)
+			return 1;
+		struct pollfd p = { .fd = fd, .events = POLLIN };
+		int pr = poll(&p, 1, (int)(timeout_s * 1000));
+		if (tb__interrupted_by)
+			return -2;
+		if (pr == 0)
+			return -1;
+		if (pr < 0 && errno == EINTR)
+			continue;
+		if (*have + 65536 > *cap) {
+			size_t ncap = (*cap + 65536) * 2;
+			char *nb = realloc(*buf, ncap);
+			if (!nb)
+				return 0;
+			*buf = nb;
+			*cap = ncap;
+		}
+		ssize_t k = read(fd, *buf + *have, *cap - *have);
+		if (k < 0 && errno == EINTR)
+			continue;
+		if (k <= 0)
+			return 0;
+		*have += (size_t)k;
+	}
+}
+
+/* brief: the innermost frames of the child's backtrace ("" when none). */
+static void describe_exit(int wstatus, const char *brief, char *out, size_t outlen)
+{
+	if (WIFSIGNALED(wstatus) && brief[0])
+		snprintf(out, outlen, "the process died from signal %d (%s) in %s (crash.backtrace has every frame)",
+			 WTERMSIG(wstatus), strsignal(WTERMSIG(wstatus)), brief);
+	else if (WIFSIGNALED(wstatus))
+		snprintf(out, outlen, "the process died from signal %d (%s)", WTERMSIG(wstatus),
+			 strsignal(WTERMSIG(wstatus)));
+	else
+		snprintf(out, outlen, "the process exited with status %d before reporting", WEXITSTATUS(wstatus));
+}
+
+/* What a dead child wrote to its crash pipe (closed here), parsed; NULL
+ * when nothing (it exited, or was killed). fd < 0: no pipe. */
+static cJSON *read_crash(int fd, char *brief, size_t len)
+{
+	brief[0] = '\0';
+	if (fd < 0)
+		return NULL;
+	char text[16384];
+	size_t have = 0;
+	for (;;) {
+		ssize_t k = read(fd, text + have, sizeof text - 1 - have);
+		if (k < 0 && errno == EINTR)
+			continue;
+		if (k <= 0)
+			break;
+		have += (size_t)k;
+		if (have == sizeof text - 1)
+			break;
+	}
+	close(fd);
+	text[have] = '\0';
+	return tb__crashlog_parse(text, brief, len);
+}
+
+/* record_status with the child's crash report (copied): "hang" for a
+ * TIMEOUT (where it was when stopped), "crash" otherwise. */
+static void record_crash(tb__run_state *rs, const tb_case *c, const char *backend, tb_status s, const char *reason,
+			 const cJSON *crash)
+{
+	tb_case_result r = { .c = c, .backend = backend };
+	tb__fail_case(&r, s, reason);
+	cJSON *res = tb_json_case(&r);
+	if (crash)
+		cJSON_AddItemToObject(res, s == TB_STATUS_TIMEOUT ? "hang" : "crash", cJSON_Duplicate(crash, true));
+	record(rs, res);
+}
+
+/* Runs all cases of one backend, restarting the child after a crash or a
+ * timeout. */
+void tb__run_backend(tb__run_state *rs, const char *backend)
+{
+	const tb_case_list *list = rs->list;
+	bool have_backend = false;
+	int first = 0;
+	while (first < list->count && !tb__interrupted_by) {
+		int fds[2];
+		if (pipe(fds) != 0) {
+			for (int i = first; i < list->count; i++)
+				record_status(rs, &list->items[i], backend, TB_STATUS_INTERNAL_ERROR, "pipe() failed");
+			return;
+		}
+		int crash[2]; /* the child's signal and backtrace if it dies (crashlog.c) */
+		if (pipe(crash) != 0)
+			crash[0] = crash[1] = -1;
+		else /* read once the child is dead: what it wrote is there, and a process it left cannot hold us */
+			fcntl(crash[0], F_SETFL, O_NONBLOCK);
+		fflush(NULL);
+		pid_t pid = fork();
+		if (pid == 0) {
+			signal(SIGINT, SIG_DFL); /* the child dies of them; the parent records what finished */
+			signal(SIGTERM, SIG_DFL);
+			close(fds[0]);
+			if (crash[1] >= 0) {
+				close(crash[0]);
+				tb__crashlog_install(crash[1]);
+			}
+			child_main(rs->cfg, list, backend, first, fds[1]);
+			close(fds[1]);
+			_exit(0);
+		}
+		close(fds[1]);
+		if (crash[1] >= 0)
+			close(crash[1]);
+		char *buf = NULL;
+		size_t cap = 0, have = 0;
+		int current = -1;
+		bool timed_out = false;
+		for (;;) {
+			double limit = current >= 0 ? rs->cfg->timeout : rs->cfg->timeout + 60;
+			int got = read_line(fds[0], &buf, &cap, &have, limit);
+			if (got < 0) {
+				timed_out = got == -1;
+				if (timed_out) /* where it is, in at most 2 s: its backtrace */
+					tb__crashlog_ask(pid, crash[0], 2.0);
+				kill(pid, SIGKILL);
+				break;
+			}
+			if (got == 0)
+				break;
+			char *nl = memchr(buf, '\n', have);
+			*nl = 0;
+			if (buf[0] == 'S') {
+				current = atoi(buf + 2);
+				progress(rs, backend, list->items[current].name);
+			} else if (buf[0] == 'R' && current >= 0) {
+				cJSON *res = cJSON_Parse(buf + 2);
+				if (res)
+					record(rs, res);
+				else
+					record_status(rs, &list->items[current], backend, TB_STATUS_INTERNAL_ERROR,
+						      "the child's result line is not valid JSON");
+				first = current + 1;
+				current = -1;
+			} else if (buf[0] == 'B') {
+				cJSON *b = cJSON_Parse(buf + 2);
+				const cJSON *started = cJSON_GetObjectItemCaseSensitive(b, "started");
+				if (b && !cJSON_IsTrue(started)) {
+					/* The backend cannot start: every case is NOT_SUPPORTED, with its reason. */
+					const cJSON *why = cJSON_GetObjectItemCaseSensitive(b, "reason");
+					for (int i = first; i < list->count; i++)
+						record_status(rs, &list->items[i], backend, TB_STATUS_NOT_SUPPORTED,
+							      cJSON_IsString(why) ? why->valuestring : "backend cannot start");
+					first = list->count;
+				}
+				if (b && !have_backend) {
+					cJSON_AddItemToArray(rs->backends, b);
+					have_backend = true;
+				} else {
+					cJSON_Delete(b);
+				}
+			}
+			size_t used = (size_t)(nl - buf) + 1;
+			memmove(buf, buf + used, have - used);
+			have -= used;
+		}
+		free(buf);
+		close(fds[0]);
+		int wstatus = 0;
+		while (waitpid(pid, &wstatus, 0) < 0 && errno == EINTR)
+			;
+		char brief[640];
+		cJSON *crashed = read_crash(crash[0], brief, sizeof brief);
+		if (tb__interrupted_by) { /* the case under way is not finished: not recorded */
+			cJSON_Delete(crashed);
+			return;
+		}
+		if (current >= 0) {
+			char why[1024];
+			if (timed_out && brief[0])
+				snprintf(why, sizeof why, "no result within %.0f s: killed; it was in %s (hang.backtrace has "
+							  "every frame)", rs->cfg->timeout, brief);
+			else if (timed_out)
+				snprintf(why, sizeof why, "no result within %.0f s: killed", rs->cfg->timeout);
+			else
+				describe_exit(wstatus, brief, why, sizeof why);
+			record_crash(rs, &list->items[current], backend, timed_out ? TB_STATUS_TIMEOUT : TB_STATUS_CRASH,
+				     why, crashed);
+			first = current + 1;
+		} else if (first < list->count) {
+			/* Died between cases (or while opening the device). */
+			char why[1024];
+			describe_exit(wstatus, brief, why, sizeof why);
+			for (int i = first; i < list->count; i++)
+				record_crash(rs, &list->items[i], backend, TB_STATUS_INTERNAL_ERROR, why,
+					     i == first ? crashed : NULL);
+			first = list->count;
+		}
+		cJSON_Delete(crashed);
+	}
+}
+
+/* In-process run, for debugging with gdb (no crash isolation). */
+void tb__run_backend_inline(tb__run_state *rs, const char *backend)
+{
+	char err[TB_ERR_LEN];
+	const tb_run_config *cfg = rs->cfg;
+	tb_device *dev = open_device(cfg, backend, err, sizeof err);
+	cJSON_AddItemToArray(rs->backends, backend_entry(backend, dev ? tb_device_caps(dev) : NULL, dev ? NULL : err));
+	for (int i = 0; i < rs->list->count && !tb__interrupted_by; i++) { /* in-process: the case under way finishes */
+		const tb_case *c = &rs->list->items[i];
+		progress(rs, backend, c->name);
+		if (!dev) {
+			record_status(rs, c, backend, TB_STATUS_NOT_SUPPORTED, err);
+			continue;
+		}
+		tb_case_result r;
+		tb_run_case(cfg, dev, c, &r);
+		record(rs, tb_json_case(&r));
+		tb_case_result_free(&r);
+	}
+	tb_device_close(dev);
+}
