@@ -360,10 +360,29 @@ static bool check(const tb_params *p, char *err, size_t errlen)
 		         "undefined where the march changes layer within a quad; see `texbench list`)");
 		return false;
 	}
-	if (need)
+	if (need) {
 		snprintf(err, errlen, "bump: defect=%s needs %s (relief=%s, space=%s)", tb_param_text(p, "defect"),
 		         need, tb_param_text(p, "relief"), tb_param_text(p, "space"));
-	return need == NULL;
+		return false;
+	}
+	/* an option given for a relief that does not read it: the case would
+	 * be another's under a name that says otherwise */
+	const char *unused = NULL, *why = NULL;
+	if (tb_param_given(p, "taps") && relief != TB__BUMP_HEIGHT_MAP)
+		unused = "taps", why = "is for relief=height_map (its finite differences)";
+	else if (tb_param_given(p, "steps") && relief != TB__BUMP_POM)
+		unused = "steps", why = "is for relief=parallax_occlusion (its march)";
+	else if (tb_param_given(p, "normal_y") && !mapped)
+		unused = "normal_y", why = "is the normal map's convention (relief=normal_map, parallax or "
+		                           "parallax_occlusion read one)";
+	else if (tb_param_given(p, "scale") && (relief == TB__BUMP_NONE_VERTEX || relief == TB__BUMP_NONE_PIXEL))
+		unused = "scale", why = "is the relief's depth (a relief other than none_per_vertex or none_per_pixel)";
+	if (unused) {
+		snprintf(err, errlen, "bump: %s=%s %s, and relief=%s does not use it (leave %s out, or pick such a relief)",
+		         unused, tb_param_text(p, unused), why, tb_param_text(p, "relief"), unused);
+		return false;
+	}
+	return true;
 }
 
 static void release(void *sp)
@@ -662,6 +681,7 @@ const tb_technique tb_technique_bump = {
     .full_cases = full,
     .animated = true, /* the light moves with the frame: the ideal is the verified frame's */
     .check = check,
+    .inputs = TB_INPUT_NORMAL_MAP | TB_INPUT_HEIGHT_MAP | TB_INPUT_BASE_MAP,
     .prepare = prepare,
     .create = create,
     .draw = draw,

@@ -156,6 +156,19 @@ static void release(void *sp)
 	free(s);
 }
 
+/* n counts frames for update=every_n alone: given with another schedule
+ * it would be ignored under a case name that carries it. */
+static bool check(const tb_params *p, char *err, size_t errlen)
+{
+	if (tb_param_given(p, "n") && tb_param_enum(p, "update") != U_EVERY_N) {
+		snprintf(err, errlen, "cem_dynamic: n=%s is for update=every_n, and update=%s renders on its own "
+			 "schedule (expected update=every_n:n=%s, or no n)", tb_param_text(p, "n"),
+			 tb_param_text(p, "update"), tb_param_text(p, "n"));
+		return false;
+	}
+	return true;
+}
+
 static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 {
 	state *s = calloc(1, sizeof *s);
@@ -507,6 +520,7 @@ const tb_technique tb_technique_cem_dynamic = {
 	.cases = cases,
 	.full_cases = full,
 	.animated = true,
+	.check = check,
 	.prepare = prepare,
 	.create = create,
 	.draw = draw,

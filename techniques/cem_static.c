@@ -134,55 +134,24 @@ static void release(void *sp)
 	free(s);
 }
 
-/* The user's six faces: `{face}` in the pattern becomes each face's name.
- * TB_BAD_INPUT with a reason naming the file and what was expected. */
+/* The user's six faces (bench/io/inputs.h: square, one size, at most
+ * MAX_FACE). TB_BAD_INPUT with a reason naming the file and what was
+ * expected. */
 static tb_result user_faces(state *s, const char *pattern, bool require_pot, tb_case_env *env)
 {
-	const char *at = strstr(pattern, "{face}");
-	if (!at) {
-		snprintf(env->reason, sizeof env->reason,
-			 "cem_static: --cube-faces '%.300s' has no {face} (expected e.g. sky_{face}.png, {face} "
-			 "becoming posx, negx, posy, negy, posz, negz)", pattern);
-		return TB_BAD_INPUT;
-	}
+	tb_input faces[6];
 	cJSON *list = cJSON_AddArrayToObject(env->metrics, "faces");
-	char first[TB_PATH_LEN] = "";
+	char why[TB_ERR_LEN];
+	tb_result r = tb_input_load_cube(pattern, require_pot, MAX_FACE, faces, list, why, sizeof why);
+	if (r != TB_OK) {
+		snprintf(env->reason, sizeof env->reason, "cem_static: %.480s", why);
+		return r;
+	}
+	s->n = faces[0].width;
 	for (int f = 0; f < 6; f++) {
-		char path[TB_PATH_LEN];
-		int len = snprintf(path, sizeof path, "%.*s%s%s", (int)(at - pattern), pattern, tb_cube_face_names[f], at + 6);
-		if (len < 0 || (size_t)len >= sizeof path) { /* refused rather than cut: a cut path is another file */
-			snprintf(env->reason, sizeof env->reason,
-				 "cem_static: --cube-faces '%.200s...' makes a path longer than %d characters", pattern,
-				 TB_PATH_LEN - 1);
-			return TB_BAD_INPUT;
-		}
-		tb_input in;
-		tb_result r = tb_input_load_as(path, require_pot, &in, list, NULL, env->reason, sizeof env->reason);
-		if (r != TB_OK)
-			return r;
-		const char *bad = in.width != in.height ? "is not square"
-				  : f > 0 && in.width != s->n ? "differs in size from the first face"
-				  : in.width > MAX_FACE	      ? "is larger than 2048x2048"
-							      : NULL;
-		if (bad) {
-			if (f > 0 && in.width == in.height && in.width != s->n)
-				snprintf(env->reason, sizeof env->reason,
-					 "cem_static: face %s '%.200s' is %dx%d, the first face '%.200s' is %dx%d (all six "
-					 "must be the same square size)", tb_cube_face_names[f], path, in.width, in.height, first, s->n,
-					 s->n);
-			else
-				snprintf(env->reason, sizeof env->reason, "cem_static: face %s '%.300s' (%dx%d) %s",
-					 tb_cube_face_names[f], path, in.width, in.height, bad);
-			tb_input_free(&in);
-			return TB_BAD_INPUT;
-		}
-		if (f == 0) {
-			s->n = in.width;
-			snprintf(first, sizeof first, "%s", path);
-		}
-		s->faces[f] = in.rgba; /* texture rows: row 0 = t = 0 */
-		in.rgba = NULL;
-		tb_input_free(&in);
+		s->faces[f] = faces[f].rgba; /* texture rows: row 0 = t = 0; ownership moves to the state */
+		faces[f].rgba = NULL;
+		tb_input_free(&faces[f]);
 	}
 	return TB_OK;
 }
@@ -401,6 +370,7 @@ const tb_technique tb_technique_cem_static = {
 	.cases = cases,
 	.full_cases = full,
 	.check = check,
+	.inputs = TB_INPUT_CUBE_FACES,
 	.prepare = prepare,
 	.create = create,
 	.draw = draw,

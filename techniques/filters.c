@@ -272,6 +272,12 @@ static bool check(const tb_params *p, char *err, size_t errlen)
 			 max_lod);
 		return false;
 	}
+	if (tb_param_given(p, "bias_stage") && tb_param_num(p, "bias") == 0) {
+		snprintf(err, errlen, "filters: bias_stage=%s says where the LOD bias goes, and bias is 0 (expected "
+			 "a bias as well, e.g. bias=1.5:bias_stage=%s, or no bias_stage)", tb_param_text(p, "bias_stage"),
+			 tb_param_text(p, "bias_stage"));
+		return false;
+	}
 	return true;
 }
 
@@ -443,6 +449,7 @@ const tb_technique tb_technique_filters = {
 	.cases = cases,
 	.full_cases = full,
 	.check = check,
+	.inputs = TB_INPUT_TEXTURE,
 	.prepare = prepare,
 	.create = create,
 	.draw = tb_floor_state_draw,

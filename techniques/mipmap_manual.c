@@ -151,6 +151,21 @@ static void record_fallback(const state *s, cJSON *metrics)
 		cJSON_AddStringToObject(metrics, "fallback_reason", s->fallback_reason);
 }
 
+/* Options that must fit together whatever the base: a replaced level
+ * inside a partial chain (the base's own level count is known in prepare,
+ * which the run asks before its first case: tb_technique.inputs). */
+static bool check(const tb_params *p, char *err, size_t errlen)
+{
+	int levels = (int)tb_param_num(p, "levels"), replace = (int)tb_param_num(p, "replace_level");
+	if (levels > 0 && replace >= levels) {
+		snprintf(err, errlen, "mipmap_manual: replace_level=%d is not a level of levels=%d (expected "
+			 "replace_level below levels, 1..%d, or levels=0 for the full chain)", replace, levels,
+			 levels - 1);
+		return false;
+	}
+	return true;
+}
+
 static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 {
 	state *s = calloc(1, sizeof *s);
@@ -331,6 +346,8 @@ const tb_technique tb_technique_mipmap_manual = {
 	.options = options,
 	.option_count = sizeof options / sizeof options[0],
 	.cases = cases,
+	.check = check,
+	.inputs = TB_INPUT_MIP_BASE | TB_INPUT_SHIPPED, /* brick.tga without --mip-base */
 	.prepare = prepare,
 	.create = create,
 	.draw = tb_floor_state_draw,

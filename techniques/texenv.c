@@ -354,6 +354,7 @@ const tb_technique tb_technique_texenv = {
 	.options = options,
 	.option_count = sizeof options / sizeof options[0],
 	.cases = cases,
+	.inputs = TB_INPUT_TEXTURE,
 	.prepare = prepare,
 	.create = create,
 	.draw = draw,

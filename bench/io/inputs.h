@@ -1,5 +1,6 @@
 /* inputs.h - user images as textures, shared by the techniques that take
- * one (--texture, --mip-base).
+ * one (--texture, --mip-base, --cube-faces, bump's maps), and the run's
+ * check of them before its first case (tb_inputs_check).
  *
  *   tb_input in;
  *   tb_result r = tb_input_load(path, require_pot, &in, env->metrics, env->reason, sizeof env->reason);
@@ -35,6 +36,26 @@ tb_result tb_input_load(const char *path, bool require_pot, tb_input *in, cJSON 
 tb_result tb_input_load_as(const char *path, bool require_pot, tb_input *in, cJSON *into, const char *key,
 			   char *reason, size_t reasonlen);
 void tb_input_free(tb_input *in);
+/* The six faces of a cube (--cube-faces PATTERN: "{face}" in it becomes
+ * posx, negx, posy, negy, posz, negz), each loaded as tb_input_load_as
+ * (recorded in `into`, an array, when not NULL); all six must be square
+ * and of one size, at most max_side (0: the loader's limit). On failure
+ * TB_BAD_INPUT with a reason naming the pattern, the face's file and what
+ * was expected, and nothing kept; on success faces[f] owns its pixels. */
+tb_result tb_input_load_cube(const char *pattern, bool require_pot, int max_side, tb_input faces[6], cJSON *into,
+			     char *reason, size_t reasonlen);
+
+/* Before the first case (texbench run): every file the command line names
+ * (cfg's --texture, --mip-base, --cube-faces, --normal-map, --height-map,
+ * --base-map) is opened and decoded, a cube's set checked (six faces,
+ * square, one size); then every case in `list` of a technique that reads
+ * one of them (tb_technique.inputs) is prepared without a device, which
+ * finds a file that does not fit the case's options (pot=require and a
+ * 100x60 image). This runs in a child process unless cfg->no_fork (a
+ * decoder's crash or threads stay out of the runner). False with one line
+ * per problem in err, each naming the option, the file and what was
+ * expected: the run is a usage error (exit 2) and no case starts. */
+bool tb_inputs_check(const tb_run_config *cfg, const tb_case_list *list, char *err, size_t errlen);
 /* Swaps rows i and h-1-i of a w x h RGBA8 image in place: file order (top
  * first) to texture order. For images loaded without tb_input_load (the
  * levels of a manual mip chain). */

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bench/io/inputs.h" /* tb_inputs_check */
 #include "bench/run/harness.h"
 #include "reports/compare.h"
 #include "reports/writers.h"
@@ -460,7 +461,8 @@ int main(int argc, char **argv)
 		rc = tb_golden(&list, c.golden_dir ? c.golden_dir : TB_GOLDEN_DIR, c.update, c.cfg.width, c.cfg.height);
 	else {
 		tb_cases_shard(&list, &c.cfg.ci.shard); /* all of it without --shard; the count and hash recorded */
-		rc = tb_run(&c.cfg, &list);
+		static char why[8 * TB_ERR_LEN]; /* the user's files checked first: a line per problem */
+		rc = tb_inputs_check(&c.cfg, &list, why, sizeof why) ? tb_run(&c.cfg, &list) : usage_error("%s%s", why, "");
 	}
 	if (!golden && c.report_dir && rc != 2) { /* the report of what ran, failures included */
 		char results[TB_PATH_LEN];

@@ -164,6 +164,7 @@ bool tb_params_parse(const tb_technique *t, const char *spec, tb_params *p, char
 		v[vlen] = 0;
 		if (!set_value(t, p, idx, v, err, errlen))
 			return false;
+		p->given[idx] = true;
 		s = end ? end + 1 : s + len;
 	}
 	return true;
@@ -234,6 +235,11 @@ const char *tb_param_text(const tb_params *p, const char *name)
 bool tb_param_has(const tb_params *p, const char *name)
 {
 	return find(p, name) >= 0;
+}
+
+bool tb_param_given(const tb_params *p, const char *name)
+{
+	return p->given[find_declared(p, name, "tb_param_given")];
 }
 
 bool tb_param_is(const tb_params *p, const char *name, const char *value)

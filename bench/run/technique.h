@@ -73,6 +73,7 @@ typedef struct tb_params {
 	char value[TB_MAX_OPTIONS][TB_VALUE_LEN];
 	int index[TB_MAX_OPTIONS];
 	double number[TB_MAX_OPTIONS];
+	bool given[TB_MAX_OPTIONS]; /* named in the option string (not only the default) */
 } tb_params;
 
 /* What a case needs from the device, declared by prepare in env->needs;
@@ -143,8 +144,23 @@ typedef struct tb_case_image {
 } tb_case_image;
 
 /* TB_BAD_INPUT: a user-supplied input (image file) is unusable: the case
- * is FAIL with the reason, never an internal error. */
+ * is FAIL with the reason, never an internal error. Before any case runs
+ * the harness looks for it (tb_technique.inputs), so that a run with such
+ * a file is a usage error rather than a FAIL that reads as the device's. */
 typedef enum { TB_OK = 0, TB_NOT_SUPPORTED, TB_ERROR, TB_BAD_INPUT } tb_result;
+
+/* The files a technique reads (tb_technique.inputs): the run's options
+ * that name them, and TB_INPUT_SHIPPED for a technique whose default
+ * without the option is a file too (mipmap_manual's brick.tga). */
+enum {
+	TB_INPUT_TEXTURE = 1 << 0,    /* --texture */
+	TB_INPUT_MIP_BASE = 1 << 1,   /* --mip-base */
+	TB_INPUT_CUBE_FACES = 1 << 2, /* --cube-faces */
+	TB_INPUT_NORMAL_MAP = 1 << 3, /* --normal-map */
+	TB_INPUT_HEIGHT_MAP = 1 << 4, /* --height-map */
+	TB_INPUT_BASE_MAP = 1 << 5,   /* --base-map */
+	TB_INPUT_SHIPPED = 1 << 6,
+};
 
 typedef struct tb_technique {
 	const char *name;
@@ -165,9 +181,18 @@ typedef struct tb_technique {
 	 * must start it afresh when the frame index goes back). */
 	bool animated;
 	/* Optional: whether the options of a case fit together (e.g. a base
-	 * level the texture has), asked when the case list is built; false with
-	 * a message naming the values, which makes the command a usage error. */
+	 * level the texture has, a value given for an option that another
+	 * option's value leaves unused: tb_param_given), asked when the case
+	 * list is built; false with a message naming both options and their
+	 * values, which makes the command a usage error. */
 	bool (*check)(const tb_params *p, char *err, size_t errlen);
+	/* TB_INPUT_* bits: the files prepare reads. Before the first case, the
+	 * run prepares (and releases, with no device) every case of a
+	 * technique that reads a file the user named, or TB_INPUT_SHIPPED; a
+	 * TB_BAD_INPUT there (a file that does not fit the case's options:
+	 * pot=require and a 100x60 image, more levels than the image has)
+	 * is a usage error naming the case and the file (tb_inputs_check). */
+	unsigned inputs;
 	tb_result (*prepare)(void **state, const tb_params *p, tb_case_env *env);
 	tb_result (*create)(void *state, tb_device *dev, tb_case_env *env);
 	tb_result (*draw)(void *state, tb_device *dev, tb_target target, tb_case_env *env);
@@ -225,6 +250,10 @@ const char *tb_param_text(const tb_params *p, const char *name); /* the value as
 /* Whether the technique has the option: for code that handles every
  * technique (tests, tools), which asks before it reads. */
 bool tb_param_has(const tb_params *p, const char *name);
+/* Whether the option string named the option (its value may equal the
+ * default): for a check that refuses a value no other option lets count
+ * ("n=3 without update=every_n"). A misuse when there is no such option. */
+bool tb_param_given(const tb_params *p, const char *name);
 /* The value equals `value`; a misuse (no such option, or a value it does
  * not allow) aborts as above. */
 bool tb_param_is(const tb_params *p, const char *name, const char *value);
