@@ -49,6 +49,9 @@ add_test(NAME texenv_match COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/texenv_match.s
 set_tests_properties(texenv_match PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME inputs COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/inputs.sh ${TB_BIN} ${TB_ASSET_DIR} ${CMAKE_CURRENT_BINARY_DIR}/inputs)
 set_tests_properties(inputs PROPERTIES TIMEOUT 300)
+# Bad user files and option combinations refused before the first case (issue 21 section 3).
+add_test(NAME bad_inputs COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.sh ${TB_BIN} ${TB_ASSET_DIR} ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs)
+set_tests_properties(bad_inputs PROPERTIES TIMEOUT 120)
 add_test(NAME mipmaps COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mipmaps.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/mipmaps ${TB_ASSET_DIR})
 set_tests_properties(mipmaps PROPERTIES TIMEOUT 300)
 

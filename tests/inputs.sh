@@ -5,9 +5,10 @@
 # user image; pot=require refuses a 100x60 image with a message naming it
 # and its size, and takes a 64x64 one; every bad file (truncated, header
 # only, wrong magic, zero or absurd size, unsupported bit depth, empty, a
-# folder, missing) FAILs both cases of a run with a reason naming the file,
-# exit 1, no CRASH and a results.json; the 65535x65535 one quickly and
-# under a 2 GiB address-space cap.
+# folder, missing) is refused before any case runs (bench/io/inputs.c
+# tb_inputs_check) with a message naming the file and why, exit 2, no
+# results; the 65535x65535 one quickly and under a 2 GiB address-space cap.
+# (tests/bad_inputs.sh covers every option's files and the cube sets.)
 set -u
 tb=$1
 assets=$2
@@ -44,17 +45,17 @@ check "without --texture no input is recorded and the name is unchanged" json "$
 
 # --- pot=require -------------------------------------------------------------------
 "$tb" run --backend gl "$closeup:pot=require" --texture "$assets/images/npot_100x60.tga" \
-	--out "$out/pot_npot" --quiet >/dev/null 2>&1
+	--out "$out/pot_npot" --quiet >"$out/pot_npot.log" 2>&1
 rc=$?
-check "pot=require refuses 100x60 (exit $rc)" json "$out/pot_npot/results.json" \
-	"$rc==1 and c[0]['status']=='FAIL' and \"texture '$assets/images/npot_100x60.tga' is 100x60: pot=require\" in c[0]['reason'] \
-	 and c[0]['case'].endswith('.pot_require')"
+check "pot=require refuses 100x60 before the case runs, naming it and its size (exit $rc)" \
+	sh -c 'test "$1" -eq 2 && ! test -e "$2" && grep -qF "pot_require: --texture: texture '"'"'$3'"'"' is 100x60: pot=require" "$2.log"' \
+	sh "$rc" "$out/pot_npot" "$assets/images/npot_100x60.tga"
 "$tb" run --backend gl "$closeup:pot=require" --texture "$assets/images/photo64.png" \
 	--out "$out/pot_pot" --quiet >/dev/null 2>&1
 rc=$?
 check "pot=require takes 64x64 (exit $rc)" json "$out/pot_pot/results.json" "$rc==0 and c[0]['status']=='PASS'"
 
-# --- bad files: two cases, both FAIL with the file named ---------------------------
+# --- bad files: refused before the two cases, the file named ---------------------
 mkdir -p "$out/bad"
 for spec in truncated.tga:"cannot read" header_only.tga:"cannot read" wrong_magic.png:"cannot read" \
 	wrong_magic.bmp:"cannot read" zero.tga:"zero dimensions" huge.tga:"declared size 65535x65535 exceeds" \
@@ -65,11 +66,9 @@ for spec in truncated.tga:"cannot read" header_only.tga:"cannot read" wrong_magi
 	"$tb" run --backend gl "$closeup" "$closeup:mag=nearest" --texture "$p" --out "$out/bad/$f" --quiet \
 		>"$out/bad/$f.log" 2>&1
 	rc=$?
-	check "$f: exit 1, both cases FAIL naming the file ($why), results.json written (exit $rc)" \
-		json "$out/bad/$f/results.json" \
-		"$rc==1 and [x['status'] for x in c]==['FAIL','FAIL'] \
-		 and all(\"'$p'\" in x['reason'] and '$why' in x['reason'] for x in c) \
-		 and all(x['metrics']['input']['path']=='$p' and x['metrics']['input']['user'] for x in c)"
+	check "$f: exit 2 before any case, naming the file ($why) (exit $rc)" \
+		sh -c 'test "$1" -eq 2 && ! test -e "$2" && grep -qF -- "--texture: image '"'"'$3'"'"'" "$2.log" &&
+			grep -qF -- "$4" "$2.log"' sh "$rc" "$out/bad/$f" "$p" "$why"
 done
 
 # --- the absurd size: fast and under a memory cap ------------------------------------
@@ -81,8 +80,8 @@ if [ -z "${TB_SANITIZE:-}" ]; then
 		--texture "$assets/bad/huge.tga" --out "$out/huge_capped" --quiet) >"$out/huge_capped.log" 2>&1
 	rc=$?
 	secs=$(($(date +%s) - start))
-	check "65535x65535 under a 2 GiB cap: FAIL, FAIL, exit 1 in ${secs}s" json "$out/huge_capped/results.json" \
-		"$rc==1 and $secs<=10 and [x['status'] for x in c]==['FAIL','FAIL'] and 'exceeds' in c[0]['reason']"
+	check "65535x65535 under a 2 GiB cap: refused, exit 2 in ${secs}s (exit $rc)" \
+		sh -c 'test "$1" -eq 2 && test "$2" -le 10 && grep -q exceeds "$3"' sh "$rc" "$secs" "$out/huge_capped.log"
 else
 	echo "note: the 2 GiB address-space cap is not tried under AddressSanitizer"
 fi

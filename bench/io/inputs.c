@@ -281,6 +281,7 @@ static unsigned check_files(const tb_run_config *cfg, problems *p)
 typedef struct case_reason {
 	char reason[TB_ERR_LEN];
 	const char *first; /* the first case that gave it */
+	unsigned inputs;   /* its technique's */
 	int cases;
 } case_reason;
 
@@ -316,6 +317,7 @@ static void check_cases(const tb_run_config *cfg, const tb_case_list *list, unsi
 		} else if (nseen < MAX_REASONS) {
 			snprintf(seen[k].reason, sizeof seen[k].reason, "%s", env.reason);
 			seen[k].first = c->name;
+			seen[k].inputs = c->tech->inputs;
 			seen[k].cases = 1;
 			nseen++;
 		} else {
@@ -323,10 +325,19 @@ static void check_cases(const tb_run_config *cfg, const tb_case_list *list, unsi
 		}
 	}
 	for (int k = 0; k < nseen; k++) {
+		/* the option whose file the reason names, unless it says so itself */
+		const char *option = "";
+		for (size_t n = 0; n < sizeof named_files / sizeof named_files[0] && !option[0]; n++) {
+			const struct named_file *nf = &named_files[n];
+			const char *path = named_path(cfg, nf);
+			if ((seen[k].inputs & nf->bit) && path && path[0] && strstr(seen[k].reason, path) &&
+			    !strstr(seen[k].reason, nf->option))
+				option = nf->option;
+		}
+		char more[48] = "";
 		if (seen[k].cases > 1)
-			say(p, "case %s (and %d more): %s", seen[k].first, seen[k].cases - 1, seen[k].reason);
-		else
-			say(p, "case %s: %s", seen[k].first, seen[k].reason);
+			snprintf(more, sizeof more, " (and %d more)", seen[k].cases - 1);
+		say(p, "case %s%s: %s%s%s", seen[k].first, more, option, option[0] ? ": " : "", seen[k].reason);
 	}
 	if (other)
 		say(p, "%d more cases with other reasons", other);
