@@ -15,8 +15,9 @@
 #   its ideal the map's own surface (bilinear), near the field's; the maps
 #   recorded as the user's; the green-down map with normal_y=down passes;
 # - coloured ambient, diffuse and specular terms (the *_tint options) pass;
-# - a bad, a missing and (pot=require) a non-power-of-two map FAIL their
-#   cases with a reason naming the file, and the run goes on.
+# - a bad, a missing and (pot=require) a non-power-of-two map are refused
+#   before any case runs (exit 2, the message naming the option and the
+#   file; tests/bad_inputs.sh has every kind).
 # Exit 77 (skip) when neither backend starts.
 set -u
 tb=$1
@@ -28,6 +29,12 @@ run() { # OUT ARGS...: a short run; prints its exit status
 	shift
 	"$tb" run --backend gl,vk --frames 2 --warmup 1 --trials 1 --quiet --out "$out/$o" "$@"
 	echo "texbench $o: exit status $?"
+}
+refused() { # OUT ARGS...: a run that must stop before its first case: its message and exit status kept
+	o=$1
+	shift
+	"$tb" run --backend gl,vk --frames 2 --warmup 1 --trials 1 --quiet --out "$out/$o" "$@" >"$out/$o.log" 2>&1
+	echo $? >"$out/$o.rc"
 }
 run defaults bump
 run world --size 128x128 --define SPACE_WORLD bump:mesh=torus:relief=normal_map bump:mesh=plane:relief=normal_map \
@@ -50,9 +57,10 @@ run shipped_height --size 128x128 --height-map "$assets/bump/height.png" bump:me
 run tinted --size 128x128 bump:mesh=torus:relief=normal_map:ambient_tint=cool:diffuse_tint=warm:specular_tint=blue \
 	bump:mesh=torus:relief=none_per_vertex:diffuse_tint=red
 run green_down --size 128x128 --normal-map "$assets/bump/normal_down.png" bump:mesh=torus:relief=normal_map:normal_y=down
-run bad_normal --size 64x64 --normal-map "$assets/bad/truncated.tga" bump:relief=normal_map bump:relief=height_map
-run missing_height --size 64x64 --height-map "$assets/bump/no_such_map.png" bump:relief=height_map
-run npot_base --size 64x64 --base-map "$assets/images/npot_100x60.tga" bump:relief=normal_map:pot=require
+mkdir -p "$out"
+refused bad_normal --size 64x64 --normal-map "$assets/bad/truncated.tga" bump:relief=normal_map bump:relief=height_map
+refused missing_height --size 64x64 --height-map "$assets/bump/no_such_map.png" bump:relief=height_map
+refused npot_base --size 64x64 --base-map "$assets/images/npot_100x60.tga" bump:relief=normal_map:pot=require
 python3 - "$out" "$(dirname "$0")" <<'PY'
 import sys
 out = sys.argv[1]
@@ -113,12 +121,14 @@ for c in tinted:  # the three terms' colours reach the shaders, twins and ideal 
 for c in load("green_down")["cases"]:
     check(c["status"] in ok_status, "%s %s with the green-down map: %s %s" % (c["backend"], c["case"], c["status"],
                                                                              c["reason"]))
-for run, path, n in (("bad_normal", "bad/truncated.tga", 4), ("missing_height", "bump/no_such_map.png", 2),
-                     ("npot_base", "images/npot_100x60.tga", 2)):
-    cs = load(run)["cases"]
-    check(len(cs) == n, "%s: every case ran (%d of %d)" % (run, len(cs), n))
-    for c in cs:
-        check(c["status"] == "FAIL" and path in c["reason"],
-              "%s %s %s: %s (%s)" % (run, c["backend"], c["case"], c["status"], c["reason"]))
+import os
+for run, option, path in (("bad_normal", "--normal-map", "bad/truncated.tga"),
+                          ("missing_height", "--height-map", "bump/no_such_map.png"),
+                          ("npot_base", "--base-map", "images/npot_100x60.tga")):
+    rc = int(open("%s/%s.rc" % (out, run)).read())
+    said = open("%s/%s.log" % (out, run)).read()
+    check(rc == 2 and not os.path.exists("%s/%s" % (out, run))
+          and any(option in l and path in l for l in said.splitlines()),
+          "%s: exit %d (want 2) before any case, naming %s and %s: %s" % (run, rc, option, path, said[:300]))
 t.finish("bump")
 PY

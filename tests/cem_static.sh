@@ -8,10 +8,10 @@
 #   down, R left in eye space, seamless filtering off while it was asked
 #   for (gl; vk cannot switch it off: NOT_SUPPORTED);
 # - a user's set of six faces (--cube-faces PATTERN) runs; every bad set
-#   FAILs its case with a message naming the file and what was expected
 #   (a missing face, a face not square, faces of different sizes, a size
-#   not a power of two under pot=require, a pattern without {face}), and
-#   the run goes on;
+#   not a power of two under pot=require, a pattern without {face}) is
+#   refused before any case runs: exit 2, the message naming the file and
+#   what was expected (tests/bad_inputs.sh has every kind);
 # - variant=fixed on gl:compat (GL_REFLECTION_MAP, the texture matrix taking
 #   R to world space) passes, and FAILs with the texture matrix left out.
 # Exit 77 (skip) when neither backend starts.
@@ -26,16 +26,22 @@ run() { # run NAME ARGS...: one run into $out/NAME
 	"$tb" run --backend gl,vk --frames 2 --warmup 1 --trials 1 --quiet --out "$out/$name" "$@" >"$out.$name.log" 2>&1
 	echo "texbench $name: exit status $?"
 }
+refused() { # refused NAME ARGS...: a run that must stop before its first case: its message and status kept
+	name=$1
+	shift
+	"$tb" run --backend gl,vk --frames 2 --warmup 1 --trials 1 --quiet --out "$out/$name" "$@" >"$out.$name.log" 2>&1
+	echo $? >"$out.$name.rc"
+}
 mkdir -p "$out"
 run defaults cem_static
 run planted cem_static:defect=swap_faces cem_static:defect=flip_face cem_static:defect=eye_space_r \
 	cem_static:defect=no_seamless:size=16:filter=linear
 run user --cube-faces "$assets/cube/good_{face}.png" cem_static:object=sphere cem_static:object=torus:filter=trilinear
-run missing --cube-faces "$assets/cube/missing_{face}.png" cem_static:object=sphere
-run nonsquare --cube-faces "$assets/cube/nonsquare_{face}.png" cem_static:object=sphere
-run mixed --cube-faces "$assets/cube/mixed_{face}.png" cem_static:object=sphere
-run npot --cube-faces "$assets/cube/npot_{face}.png" cem_static:object=sphere:pot=require
-run nopattern --cube-faces "$assets/cube/good.png" cem_static:object=sphere
+refused missing --cube-faces "$assets/cube/missing_{face}.png" cem_static:object=sphere
+refused nonsquare --cube-faces "$assets/cube/nonsquare_{face}.png" cem_static:object=sphere
+refused mixed --cube-faces "$assets/cube/mixed_{face}.png" cem_static:object=sphere
+refused npot --cube-faces "$assets/cube/npot_{face}.png" cem_static:object=sphere:pot=require
+refused nopattern --cube-faces "$assets/cube/good.png" cem_static:object=sphere
 "$tb" run --backend gl:compat --frames 2 --warmup 1 --trials 1 --quiet --out "$out/fixed" \
 	cem_static:object=sphere:mix=1:variant=fixed cem_static:object=torus:view=side:filter=trilinear:mix=1:variant=fixed \
 	cem_static:object=torus:view=side:mix=1:variant=fixed:defect=eye_space_r >"$out.fixed.log" 2>&1
@@ -82,12 +88,15 @@ want = {
     "npot": "npot_posx.png",
     "nopattern": "has no {face}",
 }
-what = {"nonsquare": "is not square", "mixed": "same square size", "npot": "power", "missing": "", "nopattern": ""}
+what = {"nonsquare": "expected square", "mixed": "faces differ in size", "npot": "pot=require",
+        "missing": "not found", "nopattern": "--cube-faces"}
+import os
 for name, needle in want.items():
-    cs = load(name)["cases"]
-    check(len(cs) == 2 and all(c["status"] == "FAIL" and needle in c["reason"] and what[name] in c["reason"]
-                               for c in cs),
-          "bad set %s: FAIL naming %s (%s)" % (name, needle, [c["reason"] for c in cs][:1]))
+    rc = int(open("%s.%s.rc" % (out, name)).read())
+    said = open("%s.%s.log" % (out, name)).read()
+    check(rc == 2 and not os.path.exists("%s/%s" % (out, name))
+          and any(needle in l and what[name] in l for l in said.splitlines()),
+          "bad set %s: exit %d (want 2) before any case, naming %s (%s)" % (name, rc, needle, said[:300]))
 fx = load("fixed")
 if [b for b in fx["backends"] if b["started"]]:
     for c in fx["cases"]:

@@ -6,8 +6,9 @@
 # (mipmap_manual replace_level=2, the null backend's picking generator
 # TB_NULL_MIPGEN=pick) while the null backend's box generator PASSes; the
 # missing-level and wrong-size sets fall back to automatic mipmaps with the
-# reason recorded; an unloadable base FAILs with a message naming the file,
-# and so does a base path too long to name its levels.
+# reason recorded; an unloadable or missing base, and a base path too long
+# to name its levels, are refused before any case runs (exit 2, the
+# message naming the file).
 set -u
 tb=$1
 out=$2
@@ -86,17 +87,24 @@ run partial --backend gl --mip-base "$assets/mip_missing/brick.tga" mipmap_manua
 check "levels=2 needs no brick2.tga: PASS without a fallback" json "$out/partial/results.json" \
 	"cs[0]['status']=='PASS' and cs[0]['metrics']['fallback'] is False and len(cs[0]['metrics']['levels']) == 2"
 
-run badbase --backend gl --mip-base "$assets/bad/truncated.tga" mipmap_manual:levels=0
-check "an unloadable base: exit 1" test $? -eq 1
-check "an unloadable base FAILs, the message naming the file" json "$out/badbase/results.json" \
-	"len(cs) == 1 and cs[0]['status']=='FAIL' and '$assets/bad/truncated.tga' in cs[0]['reason']"
-run nobase --backend gl --mip-base "$out/no_such_base.tga" mipmap_manual:levels=0
-check "a missing base FAILs, the message naming the file" json "$out/nobase/results.json" \
-	"cs[0]['status']=='FAIL' and 'no_such_base.tga' in cs[0]['reason'] and 'not found' in cs[0]['reason']"
-# a base path too long for a level's path: refused, not cut to another file's name
-long=$(printf '%01100d' 0)
-run longbase --backend null --mip-base "$out/$long.tga" mipmap_manual:levels=0
-check "a base path too long FAILs, saying so" json "$out/longbase/results.json" \
-	"cs[0]['status']=='FAIL' and 'characters long (expected at most 1021)' in cs[0]['reason']"
+refused() { # refused NAME NEEDLE ARGS...: exit 2 before any case (no results), the log holding NEEDLE
+	name=$1 needle=$2
+	shift 2
+	run "$name" "$@"
+	rc=$?
+	check "$name: exit 2 before any case, saying '$needle' (exit $rc)" \
+		sh -c 'test "$1" -eq 2 && ! test -e "$2" && grep -qF -- "$3" "$2.log"' sh "$rc" "$out/$name" "$needle"
+}
+refused badbase "--mip-base: image '$assets/bad/truncated.tga': cannot read" --backend gl \
+	--mip-base "$assets/bad/truncated.tga" mipmap_manual:levels=0
+refused nobase "--mip-base: image '$out/no_such_base.tga': not found" --backend gl \
+	--mip-base "$out/no_such_base.tga" mipmap_manual:levels=0
+# a base path too long for a level's path: refused, not cut to another file's name (a real
+# base, the shipped one linked 520 folders down, so that only the length is wrong)
+deep=$out/$(printf 'd/%.0s' $(seq 1 520))
+mkdir -p "$deep"
+ln -sf "$assets/mip/brick.tga" "$deep/brick.tga"
+refused longbase "characters long (expected at most 1021)" --backend null --mip-base "$deep/brick.tga" \
+	mipmap_manual:levels=0
 
 finish
