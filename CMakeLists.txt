@@ -76,6 +76,7 @@ add_library(tb_core STATIC
   bench/run/cases.c
   bench/run/case.c
   bench/run/timing.c
+  bench/run/busy.c
   bench/run/runner.c
   bench/run/retry.c
   bench/run/run.c

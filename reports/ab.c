@@ -17,7 +17,8 @@
  * rounds of a side are then pooled, one group per round (the bootstrap
  * resamples rounds, then samples: reports/compare.c), and compared, A as
  * the base. With --max-rounds M, while a case's time is unknown after
- * round N (unstable, or an interval that straddles the threshold), another
+ * round N (unstable, timed on a busy machine in every round so far, or an
+ * interval that straddles the threshold), another
  * round follows, up to M (ezbench's "more runs when unsure"). Then
  * the comparison is printed; the comparison is written to DIR/compare.json unless --json
  * names another file. Its regressions are compare's: statuses, time,
@@ -28,7 +29,9 @@
  * when a round was interrupted.
  */
 #include "compare.h"
+#include "report.h"
 
+#include "bench/run/busy.h"
 #include "bench/run/harness.h"
 
 #include <errno.h>
@@ -217,6 +220,31 @@ static int run_round(ab_side *s, int round, const words *prefix, char **common, 
 	return 0;
 }
 
+/* Says when a round of a side timed cases on a busy machine (busy.h):
+ * compare leaves such a round out of the side's pool while the side has
+ * other rounds of the case. */
+static void say_busy(const ab_side *s, int round)
+{
+	char err[600];
+	cJSON *doc = tb_json_load_results(s->paths[round - 1], err, sizeof err);
+	int busy = 0, timed = 0;
+	double most = 0, share;
+	const cJSON *c;
+	cJSON_ArrayForEach(c, cJSON_GetObjectItemCaseSensitive(doc, "cases"))
+	{
+		timed += cJSON_IsObject(cJSON_GetObjectItemCaseSensitive(c, "frame_ms"));
+		if (tb_busy_case(c, &share)) {
+			busy++;
+			most = share > most ? share : most;
+		}
+	}
+	if (busy)
+		fprintf(stderr, "ab: round %d: %s timed %d of %d cases on a busy machine (others used up to %.0f%% of the "
+				"cores): left out of %s's pool where its other rounds have the case\n",
+			round, s->label, busy, timed, 100 * most, s->label);
+	cJSON_Delete(doc);
+}
+
 static double now_s(void)
 {
 	struct timespec ts;
@@ -371,6 +399,8 @@ int tb_ab_main(int argc, char **argv)
 		else
 			fprintf(stderr, "ab: round %d (of at most %d: a time was unknown): A %.1f s, B %.1f s\n", r,
 				max_rounds, t[0], t[1]);
+		say_busy(&sides[0], r);
+		say_busy(&sides[1], r);
 		if (r >= rounds && r < max_rounds) { /* unsure: another round, else stop */
 			tb__compare_options quiet = o;
 			quiet.quiet = true;

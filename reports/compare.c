@@ -13,7 +13,11 @@
  *   corrected test rejects at 5% and the whole interval lies beyond the
  *   threshold, same when the interval lies within it, and otherwise
  *   "unknown: run more", as it is when either run is unstable or has fewer
- *   than 10 samples;
+ *   than 10 samples, or was timed on a busy machine (bench/run/busy.h: a
+ *   round whose frames are "stable": false with timing.machine.busy;
+ *   such rounds are left out of a side's pool while it has others, so that
+ *   `ab --max-rounds` can replace them, and make the verdict unknown when
+ *   a side has no other);
  * - quality: the mean FLIP against the ideal, a change beyond
  *   --flip-threshold reported (worse counts as a regression);
  * - warned pixels (verify.warned_pixels, those passing only the relaxed
@@ -32,6 +36,7 @@
 #include "report.h"
 #include "writers.h"
 
+#include "bench/run/busy.h"   /* tb_busy_case: a round timed on a busy machine */
 #include "bench/run/expect.h" /* tb_warned_limit: the warned-pixels rule --expect shares */
 #include "bench/run/significance.h"
 
@@ -52,9 +57,14 @@ typedef struct side_case {
 	const char *reason;
 	int rounds, unstable, timed; /* rounds with this case, unstable ones, timed ones */
 	const char *unstable_why;  /* the first unstable round's stable_reason */
-	double *x;                 /* every round's samples, in order */
+	double *x;                 /* every pooled round's samples, in order */
 	int n, cap;
-	int *groups;               /* samples per timed round */
+	int *groups;               /* samples per pooled round */
+	int busy;                  /* rounds timed on a busy machine: not pooled, unless every round was */
+	const char *busy_why;      /* the first busy round's stable_reason */
+	double *bx;                /* the busy rounds' samples, groups, rounds (pooled when there is no other) */
+	int bn, bcap, *bgroups, btimed;
+	bool all_busy;             /* the pool is the busy rounds': no verdict */
 	double flip;               /* the first round's mean FLIP; < 0 none */
 	long warned;               /* the largest verify.warned_pixels over the rounds; < 0 none recorded */
 	bool matched;
@@ -187,20 +197,24 @@ static bool add_record(side *s, const char *path, const cJSON *rec, char *err, s
 				      "the timed samples, as texbench run writes them, to compare times)", path, name, backend);
 		return false;
 	}
-	if (c->n + n > c->cap) {
-		int cap = c->cap ? c->cap : 256;
-		while (cap < c->n + n)
-			cap *= 2;
-		double *more = realloc(c->x, sizeof *more * (size_t)cap);
+	bool busy = tb_busy_case(rec, NULL);
+	double **x = busy ? &c->bx : &c->x;
+	int *have = busy ? &c->bn : &c->n, *cap = busy ? &c->bcap : &c->cap, **groups = busy ? &c->bgroups : &c->groups;
+	int *timed = busy ? &c->btimed : &c->timed;
+	if (*have + n > *cap) {
+		int more_cap = *cap ? *cap : 256;
+		while (more_cap < *have + n)
+			more_cap *= 2;
+		double *more = realloc(*x, sizeof *more * (size_t)more_cap);
 		if (!more)
 			goto out_of_memory;
-		c->x = more;
-		c->cap = cap;
+		*x = more;
+		*cap = more_cap;
 	}
-	int *groups = realloc(c->groups, sizeof *groups * (size_t)(c->timed + 1));
-	if (!groups)
+	int *more_groups = realloc(*groups, sizeof *more_groups * (size_t)(*timed + 1));
+	if (!more_groups)
 		goto out_of_memory;
-	c->groups = groups;
+	*groups = more_groups;
 	const cJSON *v;
 	int k = 0;
 	cJSON_ArrayForEach(v, samples)
@@ -210,16 +224,39 @@ static bool add_record(side *s, const char *path, const cJSON *rec, char *err, s
 					      "number of milliseconds", path, name, backend, k);
 			return false;
 		}
-		c->x[c->n + k++] = v->valuedouble;
+		(*x)[*have + k++] = v->valuedouble;
 	}
-	c->n += n;
-	c->groups[c->timed++] = n;
-	if (cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(rec, "stable")) && c->unstable++ == 0)
+	*have += n;
+	(*groups)[(*timed)++] = n;
+	if (busy && c->busy++ == 0)
+		c->busy_why = tb__str(rec, "stable_reason");
+	else if (!busy && cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(rec, "stable")) && c->unstable++ == 0)
 		c->unstable_why = tb__str(rec, "stable_reason");
 	return true;
 out_of_memory:
 	snprintf(err, errlen, "'%.300s': out of memory", path);
 	return false;
+}
+
+/* A case every round of which was timed on a busy machine: its busy
+ * rounds become its pool (their times are shown, no verdict is given). */
+static void pool_busy_rounds(side_case *c)
+{
+	if (c->timed > 0 || c->btimed == 0)
+		return;
+	double *x = c->x;
+	int *groups = c->groups, cap = c->cap;
+	c->x = c->bx;
+	c->n = c->bn;
+	c->cap = c->bcap;
+	c->groups = c->bgroups;
+	c->timed = c->btimed;
+	c->bx = x;
+	c->bn = 0;
+	c->bcap = cap;
+	c->bgroups = groups;
+	c->btimed = 0;
+	c->all_busy = true;
 }
 
 /* A results.json, or the folder holding one. */
@@ -237,6 +274,8 @@ static void side_free(side *s)
 	for (int i = 0; i < s->count; i++) {
 		free(s->cases[i].x);
 		free(s->cases[i].groups);
+		free(s->cases[i].bx);
+		free(s->cases[i].bgroups);
 	}
 	for (int i = 0; i < s->file_count; i++) {
 		free(s->paths[i]);
@@ -280,6 +319,8 @@ static bool side_load(side *s, const tb__compare_options *o, const char *label, 
 			}
 		}
 	}
+	for (int i = 0; i < s->count; i++)
+		pool_busy_rounds(&s->cases[i]);
 	return true;
 }
 
@@ -546,12 +587,32 @@ static void unstable_why(const side_case *c, const char *label, char *out, size_
 			 c->unstable_why);
 }
 
+/* Rounds timed, pooled or not. */
+static int rounds_timed(const side_case *c)
+{
+	return c->timed + (c->all_busy ? 0 : c->busy);
+}
+
+static void busy_why(const side_case *c, const char *label, char *out, size_t len)
+{
+	if (c->busy == 1)
+		snprintf(out, len, "%.8s was timed on a busy machine (%.200s)", label, c->busy_why);
+	else
+		snprintf(out, len, "every round of %.8s (%d) was timed on a busy machine (first: %.180s)", label, c->busy,
+			 c->busy_why);
+}
+
 /* The verdict of a tested pair after Holm, with what to run more of. */
 static void time_verdict(row *r, const tb__compare_options *o, const char *lb, const char *ln)
 {
-	char w[256];
+	char w[260];
 	double t = o->threshold;
 	r->verdict = TB_TIME_UNKNOWN;
+	if (r->b->all_busy || r->n->all_busy) {
+		busy_why(r->b->all_busy ? r->b : r->n, r->b->all_busy ? lb : ln, w, sizeof w);
+		snprintf(r->why, sizeof r->why, "run more, on an idle machine: %s", w);
+		return;
+	}
 	if (unstable(r->b) || unstable(r->n)) {
 		unstable_why(unstable(r->b) ? r->b : r->n, unstable(r->b) ? lb : ln, w, sizeof w);
 		snprintf(r->why, sizeof r->why, "run more: %s", w);
@@ -789,8 +850,11 @@ static cJSON *case_json(const row *r)
 		cJSON_AddNumberToObject(t, "p_holm", r->p_holm);
 		cJSON_AddNumberToObject(t, "base_samples", r->b->n);
 		cJSON_AddNumberToObject(t, "new_samples", r->n->n);
-		cJSON_AddNumberToObject(t, "base_rounds", r->b->timed);
-		cJSON_AddNumberToObject(t, "new_rounds", r->n->timed);
+		cJSON_AddNumberToObject(t, "base_rounds", rounds_timed(r->b));
+		cJSON_AddNumberToObject(t, "new_rounds", rounds_timed(r->n));
+		/* timed on a busy machine: left out of base_samples unless every round was */
+		cJSON_AddNumberToObject(t, "base_busy_rounds", r->b->busy);
+		cJSON_AddNumberToObject(t, "new_busy_rounds", r->n->busy);
 		cJSON_AddBoolToObject(t, "base_stable", !unstable(r->b));
 		cJSON_AddBoolToObject(t, "new_stable", !unstable(r->n));
 	} else {

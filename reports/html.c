@@ -6,9 +6,13 @@
  * matrix (cases x columns, the reason on hover), the images of every FAIL
  * and QUALITY_WARNING, frame-time distributions with the stability flag,
  * the images across APIs (images.c), the environment and capabilities.
+ * Cases timed on a busy machine (bench/run/busy.h) are said in a banner
+ * at the top (p.busy) and each beside its frame times (span.busy).
  * Elements the browser test counts: g.pt in svg.q-flip, tr.mrow in
  * table.matrix, div.failcase, svg.box, tr.apirow. */
 #include "writers.h"
+
+#include "bench/run/busy.h" /* tb_busy_case: frames timed on a busy machine */
 
 #include <math.h>
 #include <stdlib.h>
@@ -50,7 +54,8 @@ static const char css[] =
 	"#m-flip:checked~main label[for=m-flip],#m-psnr:checked~main label[for=m-psnr]{background:#357;color:#fff}"
 	".im{display:block;background-size:100% 100%;image-rendering:pixelated;border:1px solid #ccc}"
 	".imgs{display:flex;gap:8px;flex-wrap:wrap}.imgs figure{margin:0}.imgs .im{width:192px}"
-	"figcaption{font-size:12px;color:#555}td .im{width:160px}.unstable{color:#b50}table.env td{word-break:break-all}";
+	"figcaption{font-size:12px;color:#555}td .im{width:160px}.unstable{color:#b50}table.env td{word-break:break-all}"
+	"span.busy{color:#a00;font-weight:600}p.busy{background:#fde2c8;border:1px solid #d80;padding:6px 10px}";
 
 void tb__markup_text(FILE *f, const char *s)
 {
@@ -426,11 +431,36 @@ static void failures(FILE *f, const tb__report *r, tb__embedded *e)
 
 /* --- frame-time distributions -------------------------------------------------------- */
 
+/* The banner: how many cases' frames were timed on a busy machine, the
+ * largest share others used; nothing when none was. */
+static void busy_banner(FILE *f, const tb__report *r)
+{
+	int busy = 0, timed = 0;
+	double most = 0, share;
+	for (int row = 0; row < r->row_count; row++)
+		for (int col = 0; col < r->col_count; col++) {
+			const cJSON *c = tb__cell(r, row, col);
+			timed += c && tb__obj(c, "frame_ms") != NULL;
+			if (c && tb_busy_case(c, &share)) {
+				busy++;
+				most = fmax(most, share);
+			}
+		}
+	if (busy)
+		fprintf(f, "<p class=\"busy\"><b>A busy machine:</b> %d of %d timed cases were timed while other "
+			   "processes used more than the threshold of the cores (up to %.0f%%; <a href=\"#timing\">Frame "
+			   "times</a> marks each). Their times are not comparable: compare and ab call them unknown. Run "
+			   "them again on an idle machine.</p>\n",
+			busy, timed, 100 * most);
+}
+
 static void timing(FILE *f, const tb__report *r)
 {
 	fputs("<section id=\"timing\"><h2>Frame times</h2>\n<p>Each case's samples (ms per frame) as a box plot on one "
 	      "scale per row: whiskers min to max, ticks p5 and p95, box the quartiles, red the median. "
-	      "\"unstable\": the timed trials disagree (the reason on hover).</p>\n<table class=\"timing\">\n",
+	      "\"unstable\": the timed trials disagree (the reason on hover); \"busy machine\": other processes "
+	      "used more than the threshold of the cores while it was timed (how much on hover), so its time is "
+	      "not comparable.</p>\n<table class=\"timing\">\n",
 	      f);
 	column_heads(f, r, "case");
 	for (int row = 0; row < r->row_count; row++) {
@@ -453,7 +483,12 @@ static void timing(FILE *f, const tb__report *r)
 			if (c && tb__svg_box(f, c, lo, hi)) {
 				const cJSON *stable = cJSON_GetObjectItemCaseSensitive(c, "stable");
 				fprintf(f, "<br>%.3f ms, n %d, ", tb__frame(c, "median"), (int)tb__frame(c, "n"));
-				if (cJSON_IsFalse(stable)) {
+				double share;
+				if (tb_busy_case(c, &share)) {
+					fputs("<span class=\"busy\" title=\"", f);
+					tb__markup_text(f, tb__str(c, "stable_reason"));
+					fprintf(f, "\">busy machine: others used %.0f%% of the cores</span>", 100 * share);
+				} else if (cJSON_IsFalse(stable)) {
 					fputs("<span class=\"unstable\" title=\"", f);
 					tb__markup_text(f, tb__str(c, "stable_reason"));
 					fputs("\">unstable</span>", f);
@@ -641,6 +676,7 @@ bool tb__write_html(FILE *f, const tb__report *r, const char *html_path)
 	      "<a href=\"#timing\">Frame times</a> &middot; <a href=\"#apis\">Across APIs</a> &middot; "
 	      "<a href=\"#environment\">Environment</a></p>\n",
 	      f);
+	busy_banner(f, r);
 	summary(f, r);
 	plots(f, r);
 	matrix(f, r);

@@ -54,8 +54,28 @@ static cJSON *quality_json(const tb_quality *q)
 	return o;
 }
 
+/* The machine's other load during the trials (bench/run/busy.h); null
+ * where it could not be measured. */
+static cJSON *machine_json(const tb_machine *m)
+{
+	if (!m->has)
+		return cJSON_CreateNull();
+	cJSON *o = cJSON_CreateObject();
+	cJSON_AddNumberToObject(o, "others_cpu_share", m->others_share);
+	cJSON_AddNumberToObject(o, "steal_share", m->steal_share);
+	cJSON_AddNumberToObject(o, "cores", m->cores);
+	if (m->loadavg >= 0)
+		cJSON_AddNumberToObject(o, "loadavg", m->loadavg);
+	else
+		cJSON_AddNullToObject(o, "loadavg");
+	cJSON_AddNumberToObject(o, "threshold", m->threshold);
+	cJSON_AddBoolToObject(o, "busy", m->busy);
+	cJSON_AddNumberToObject(o, "ms", m->wall_ms);
+	return o;
+}
+
 /* How the times were taken: batch, trials, their spread (frame_ms pools
- * the trials' samples). */
+ * the trials' samples), the machine's load. */
 static cJSON *timing_json(const tb_timing *t)
 {
 	cJSON *o = cJSON_CreateObject();
@@ -73,6 +93,7 @@ static cJSON *timing_json(const tb_timing *t)
 	}
 	cJSON_AddNumberToObject(o, "spread", t->spread);
 	cJSON_AddNumberToObject(o, "ms", t->ms);
+	cJSON_AddItemToObject(o, "machine", machine_json(&t->machine));
 	return o;
 }
 
@@ -129,6 +150,8 @@ cJSON *tb_json_case(const tb_case_result *r)
 		cJSON_AddItemToObject(e, "gpu_ms", stats_json(op->has_gpu, &op->gpu_ms));
 		if (op->has_ms) {
 			cJSON_AddBoolToObject(e, "stable", op->timing.stable);
+			if (!op->timing.stable)
+				cJSON_AddStringToObject(e, "stable_reason", op->timing.why);
 			cJSON_AddItemToObject(e, "timing", timing_json(&op->timing));
 		}
 		if (op->bytes <= 0)

@@ -255,6 +255,12 @@ add_test(NAME compare COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/compare.sh ${TB_BIN
 set_tests_properties(compare PROPERTIES TIMEOUT 120)
 add_test(NAME ab COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/ab.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/ab)
 set_tests_properties(ab PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+# A busy machine is said, not measured (issue 21, section 5): a case timed
+# while busy loops hold the cores is "stable": false with the reason, compare
+# and ab call it unknown; on the idle machine it is not busy. Alone: the idle
+# half needs the cores to itself (skipped when other work never leaves them).
+add_test(NAME busy COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/busy.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/busy)
+set_tests_properties(busy PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 120)
 
 # Expectations, flakes and shards (issue 12): the file parser, the marks
 # and the shards in one process; then end to end on the null backend.

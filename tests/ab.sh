@@ -13,7 +13,9 @@ out=$2
 rm -rf "$out"
 mkdir -p "$out"
 . "$(dirname "$0")/lib.sh"
-"$tb" ab --rounds 2 --out "$out/ab" --a 'TB_AB_SIDE=a' --b 'TB_AB_SIDE=b --trials 2' --junit "$out/ab.xml" \
+# TB_BUSY_SHARE=1.01: no round left out as busy while ctest runs other tests beside this one
+# (bench/run/busy.h), so that every sample is pooled
+TB_BUSY_SHARE=1.01 "$tb" ab --rounds 2 --out "$out/ab" --a 'TB_AB_SIDE=a' --b 'TB_AB_SIDE=b --trials 2' --junit "$out/ab.xml" \
 	--backend gl --time-cap 0.2 --no-quality filters:min=linear:mag=linear >"$out/ab.log" 2>&1
 rc=$?
 cat "$out/ab.log"

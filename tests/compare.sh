@@ -16,7 +16,9 @@ tb=$1
 out=$2
 rm -rf "$out"
 mkdir -p "$out"
-"$tb" run --backend gl --time-cap 0.2 --quiet --out "$out/run" \
+# TB_BUSY_SHARE=1.01: the planted "stable": false stays "unstable", not a busy machine's, while ctest
+# runs other tests beside this one (bench/run/busy.h)
+TB_BUSY_SHARE=1.01 "$tb" run --backend gl --time-cap 0.2 --quiet --out "$out/run" \
 	filters:min=linear:mag=linear filters:view=closeup:min=linear:mag=linear >"$out/run.log" 2>&1
 python3 - "$tb" "$out" "$(dirname "$0")" <<'PY'
 import copy, json, random, subprocess, sys

@@ -137,7 +137,8 @@ check "trials that disagree are \"stable\": false with the reason; the interval 
 	"$out/unstable/results.json" "cs[0]['stable'] is False and 'disagree' in cs[0]['stable_reason'] \
 	 and cs[0]['timing']['spread'] > 0.5 and cs[0]['frame_ms']['ci95'][0] <= min(t['median'] for t in cs[0]['timing']['trials']) \
 	 and cs[0]['frame_ms']['ci95'][1] >= max(t['median'] for t in cs[0]['timing']['trials'])"
-"$tb" run --backend null selftest:behaviour=slow:ms=2 --frames 5 --warmup 5 --trials 3 --out "$out/stable" \
+# TB_BUSY_SHARE=1.01: not judged busy while ctest runs other tests beside this one (bench/run/busy.h)
+TB_BUSY_SHARE=1.01 "$tb" run --backend null selftest:behaviour=slow:ms=2 --frames 5 --warmup 5 --trials 3 --out "$out/stable" \
 	--quiet >/dev/null 2>&1
 check "trials that agree are stable" json "$out/stable/results.json" "cs[0]['stable'] is True and cs[0]['stable_reason'] is None"
 check "--warmup N warms up exactly N frames" json "$out/frames/results.json" \

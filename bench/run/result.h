@@ -7,6 +7,7 @@
 #ifndef TB_RESULT_H
 #define TB_RESULT_H
 
+#include "bench/run/busy.h"
 #include "bench/run/stats.h"
 #include "bench/run/technique.h"
 #include "bench/judge/judge.h"
@@ -35,9 +36,10 @@ typedef struct tb_timing {
 	int trial_count;
 	tb_trial trials[TB_MAX_TRIALS];
 	double spread;      /* (max - min) / min of the trials' medians */
-	bool stable;        /* the warm-up settled and the trials' intervals overlap */
-	char why[200];      /* why not, when not */
+	bool stable;        /* the warm-up settled, the trials' intervals overlap, the machine was not busy */
+	char why[400];      /* why not, when not (the busy reason first) */
 	double ms;          /* wall time of the trials, re-warms included */
+	tb_machine machine; /* the other processes' load during the trials (busy.h) */
 } tb_timing;
 
 /* A timed operation's cost (tb_technique.timed_op), in ms per run. */

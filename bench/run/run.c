@@ -12,6 +12,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "bench/run/busy.h"
 #include "reports/report.h"
 
 tb_run_config tb_run_config_defaults(void)
@@ -168,6 +169,7 @@ int tb_run(const tb_run_config *user_cfg, const tb_case_list *list)
 	bool written = tb_json_write_results(path, envj, rs.backends, rs.cases, sig != 0, ci, err, sizeof err);
 	if (!cfg->quiet)
 		tb_summary_print(stdout, rs.cases);
+	tb_busy_print(stdout, rs.cases); /* times taken on a busy machine: said even with --quiet */
 	tb_ci_print(stdout, ci);
 	if (written)
 		printf("results: %s\n", path);

@@ -2,6 +2,8 @@
  * trials, stability, throughput (README "How timing works"). */
 #include "bench/run/harness_impl.h"
 
+#include "bench/run/busy.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -42,7 +44,11 @@ bool tb__repetition(tb_device *dev, const tb_case *c, void *state, tb_target tar
  *   median overlap, each widened to at least +-STABLE_SLACK of its median:
  *   windows a little over 1% apart are within what texbench claims to
  *   resolve (llvmpipe's windows drift by about 1.5% here even when the
- *   runs' medians agree within 2%), further apart they are a disagreement.
+ *   runs' medians agree within 2%), further apart they are a disagreement;
+ *   and the machine was not busy during the trials (busy.h: other
+ *   processes used at most TB_BUSY_SHARE_DEFAULT of the cores this process
+ *   may run on), which the trials' agreement cannot see: a load that lasts
+ *   the whole case slows every trial alike.
  * The statistics are over every sample of every trial, the median's
  * interval widened by the trials' disagreement (widen_by_trials: the
  * between-trial spread is part of the uncertainty); the GPU statistics
@@ -155,8 +161,10 @@ static bool sample(timer *t, int batch, double *ms, double *gpu, double *pass, i
 	return true;
 }
 
-/* Marks timing unstable when two trials' intervals do not overlap. */
-static void judge_trials(tb_timing *tm, const tb_warmup *w)
+/* Marks timing unstable when the warm-up did not settle or two trials'
+ * intervals do not overlap (the trials' reason); and when the machine was
+ * busy during the trials, that first: it is why the rest may disagree. */
+static void trials_agree(tb_timing *tm, const tb_warmup *w)
 {
 	tm->stable = true;
 	tm->why[0] = 0;
@@ -185,6 +193,19 @@ static void judge_trials(tb_timing *tm, const tb_warmup *w)
 				 b->ci95[1]);
 			return;
 		}
+}
+
+static void judge_trials(tb_timing *tm, const tb_warmup *w)
+{
+	trials_agree(tm, w);
+	if (!tm->machine.busy)
+		return;
+	char busy[sizeof tm->why], trials[sizeof tm->why];
+	tb_busy_reason(&tm->machine, busy, sizeof busy);
+	snprintf(trials, sizeof trials, "%s", tm->why);
+	/* both fit: the busy reason is under 200 bytes, the trials' under 160 */
+	snprintf(tm->why, sizeof tm->why, "%.200s%s%.190s", busy, trials[0] ? "; " : "", trials);
+	tm->stable = false;
 }
 
 /* The pooled median's interval, widened by the trials' disagreement: to
@@ -243,6 +264,8 @@ bool tb__time_repetitions(const tb_run_config *cfg, double cap_s, tb_device *dev
 	if (tm.batch > BATCH_MAX && cfg->batch <= 0)
 		tm.batch = BATCH_MAX;
 	int n = 0, ngpu = 0;
+	tb_busy_mark busy; /* the machine's other load, over the trials (busy.h) */
+	tb_busy_begin(&busy);
 	double start = tb__now_s(), trial_cap = fmax(cap_s - w.ms / 1e3, 0.3 * cap_s) / trials;
 	for (int k = 0; ok && k < trials; k++) {
 		double g, r0 = tb__now_s();
@@ -290,6 +313,7 @@ bool tb__time_repetitions(const tb_run_config *cfg, double cap_s, tb_device *dev
 		}
 	}
 	tm.ms = (tb__now_s() - start) * 1e3;
+	tb_busy_end(&busy, &tm.machine);
 	judge_trials(&tm, &w);
 	if (timing)
 		*timing = tm;
