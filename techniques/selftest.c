@@ -5,7 +5,10 @@
  * It clears the target to a colour the reference also clears to, so it
  * passes on every backend; each other behaviour plants one fault:
  *   fail        - the render clears to another colour than the reference
- *   crash       - the draw raises SIGSEGV (as a null pointer's use would)
+ *   crash       - the draw raises SIGSEGV (as a null pointer's use would);
+ *                 first it creates the file TB_TEST_CRASH_MARKER names, if
+ *                 set (with the null backend's TB_NULL_BROKEN_IF: a crash
+ *                 that leaves the device broken)
  *   abort       - the draw calls abort() (SIGABRT, as glibc's heap checks do)
  *   hang        - the draw never returns (TIMEOUT)
  *   error       - create fails (INTERNAL_ERROR, never FAIL)
@@ -125,8 +128,13 @@ static void animated(double time_s, float out[4])
 static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *env)
 {
 	state *s = sp;
-	if (s->behaviour == CRASH)
+	if (s->behaviour == CRASH) {
+		const char *marker = getenv("TB_TEST_CRASH_MARKER");
+		FILE *f = marker && marker[0] ? fopen(marker, "w") : NULL;
+		if (f)
+			fclose(f);
 		raise(SIGSEGV);
+	}
 	if (s->behaviour == ABORT)
 		abort();
 	while (s->behaviour == HANG)

@@ -18,11 +18,13 @@ tb_test(test_verify)
 tb_test(test_negative)
 tb_test(test_mipmap)
 tb_test(test_techniques)
+tb_test(test_reason)
 target_compile_definitions(test_techniques PRIVATE TB_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/techniques")
 target_compile_definitions(test_negative PRIVATE
   TB_TEST_DEFECTS="${CMAKE_CURRENT_SOURCE_DIR}/defects" TB_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/negative")
 
 add_test(NAME ref COMMAND test_ref)
+add_test(NAME reason COMMAND test_reason)
 add_test(NAME stats COMMAND test_stats)
 add_test(NAME image COMMAND test_image)
 add_test(NAME verify COMMAND test_verify)
@@ -223,6 +225,15 @@ add_test(NAME report COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report.sh ${TB_BIN} 
 add_test(NAME report_browser COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.sh ${CMAKE_CURRENT_BINARY_DIR}/report)
 set_tests_properties(report PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 FIXTURES_SETUP report_run)
 set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 FIXTURES_REQUIRED report_run)
+
+# The runner's failure paths, planted (a failing fork and realloc through an
+# LD_PRELOAD shim, a device broken by a crash, SIGTERM at random moments).
+add_library(tb_fault_shim SHARED fault_shim.c)
+target_compile_options(tb_fault_shim PRIVATE ${TB_TEST_FLAGS})
+target_link_libraries(tb_fault_shim PRIVATE ${CMAKE_DL_LIBS})
+add_test(NAME runner_faults COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/runner_faults.sh ${TB_BIN}
+  $<TARGET_FILE:tb_fault_shim> ${CMAKE_CURRENT_BINARY_DIR}/runner_faults)
+set_tests_properties(runner_faults PROPERTIES TIMEOUT 180)
 
 # A run stopped by SIGTERM or SIGINT (issue 13): the finished cases kept in
 # results.json with "interrupted": true, exit status 143 or 130.

@@ -4,12 +4,16 @@
  * Every rule of ../shared/SPEC.md against the specification's own examples
  * and hand-computed cases: wrap modes, texel fetch, NEAREST/LINEAR filtering
  * at edges, rho and its bounds, lambda, mip level selection, cube faces and
- * seamless edges, and the verifier's ranges (soundness and tightness).
+ * seamless edges, and the verifier's ranges (soundness and tightness); the
+ * reference's threads follow the process's CPU affinity (bench/ref/parallel.c).
  * Standalone: exits 0 when every check passes, 1 otherwise; a failed check
  * prints what was expected and what came out, and the run goes on.
  */
+#define _GNU_SOURCE /* sched_setaffinity */
 #include "check.h"
 #include "bench/ref/ref.h"
+#include "bench/ref/parallel.h"
+#include <sched.h>
 #include "bench/judge/lookup_range.h"
 
 #include <math.h>
@@ -1055,8 +1059,38 @@ static void time_ranges(void)
 	       (double)sink * 0);
 }
 
+static void count_band(void *ctx, int band, int bands)
+{
+	(void)band;
+	*(int *)ctx = bands;
+}
+
+/* `taskset -c 1` on a machine of more cores: one band, not one per core. */
+static void test_affinity(void)
+{
+	cpu_set_t all, one;
+	CHECK(sched_getaffinity(0, sizeof all, &all) == 0, "the process's affinity reads");
+	CHECK(tb_parallel_cores() == CPU_COUNT(&all), "cores: %d, the affinity holds %d", tb_parallel_cores(),
+	      CPU_COUNT(&all));
+	int first = 0;
+	while (first < CPU_SETSIZE && !CPU_ISSET(first, &all))
+		first++;
+	CPU_ZERO(&one);
+	CPU_SET(first, &one);
+	if (sched_setaffinity(0, sizeof one, &one) != 0) {
+		printf("skip: the affinity cannot be narrowed here\n");
+		return;
+	}
+	int bands = 0;
+	int n = tb_parallel_bands(8, count_band, &bands);
+	CHECK(tb_parallel_cores() == 1 && n == 1 && bands == 1,
+	      "pinned to one core: %d cores, %d bands (want 1 and 1)", tb_parallel_cores(), n);
+	sched_setaffinity(0, sizeof all, &all);
+}
+
 int main(void)
 {
+	test_affinity();
 	make_2x2();
 	test_wrap();
 	test_texel();

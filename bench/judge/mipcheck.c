@@ -74,7 +74,7 @@ tb_status tb_mip_check_generated(uint8_t *const read[TB_MAX_LEVELS], const uint8
 			cJSON_AddItemToObject(o, "psnr_box_vs_lanczos3", psnr_json(psnr_box));
 		cJSON_AddItemToArray(out, o);
 		tb_status st = status_of_verdict(j[k].verdict);
-		if (st != TB_STATUS_PASS && (worst_level < 0 || st > worst)) {
+		if (st != TB_STATUS_PASS && (worst_level < 0 || tb_status_rank(st) > tb_status_rank(worst))) {
 			worst = st;
 			worst_level = k;
 		}

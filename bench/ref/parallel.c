@@ -1,7 +1,9 @@
 /* parallel.c - interleaved bands on threads (bench/ref/parallel.h). */
+#define _GNU_SOURCE /* sched_getaffinity, CPU_COUNT */
 #include "bench/ref/parallel.h"
 
 #include <pthread.h>
+#include <sched.h>
 #include <stdbool.h>
 #include <unistd.h>
 
@@ -18,10 +20,19 @@ static void *run_job(void *arg)
 	return NULL;
 }
 
+int tb_parallel_cores(void)
+{
+	cpu_set_t set;
+	if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0)
+		return CPU_COUNT(&set);
+	long online = sysconf(_SC_NPROCESSORS_ONLN); /* no affinity to read: every core */
+	return online < 1 ? 1 : (int)online;
+}
+
 int tb_parallel_bands(int most, void (*fn)(void *ctx, int band, int bands), void *ctx)
 {
-	long cores = sysconf(_SC_NPROCESSORS_ONLN);
-	int n = cores < 1 ? 1 : cores > TB_PARALLEL_MAX_BANDS ? TB_PARALLEL_MAX_BANDS : (int)cores;
+	int cores = tb_parallel_cores();
+	int n = cores > TB_PARALLEL_MAX_BANDS ? TB_PARALLEL_MAX_BANDS : cores;
 	if (n > most)
 		n = most > 0 ? most : 1;
 	job jobs[TB_PARALLEL_MAX_BANDS];

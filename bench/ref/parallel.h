@@ -11,7 +11,11 @@
 
 #define TB_PARALLEL_MAX_BANDS 8
 
-/* Calls fn(ctx, k, n) for k = 0 .. n - 1, n = min(online cores,
+/* The cores this process may run on (its CPU affinity: `taskset -c 1`
+ * gives 1), at least 1. */
+int tb_parallel_cores(void);
+
+/* Calls fn(ctx, k, n) for k = 0 .. n - 1, n = min(tb_parallel_cores(),
  * TB_PARALLEL_MAX_BANDS, most), each on its own thread (band 0 on the
  * caller's; a band whose thread cannot start runs on the caller's too),
  * and returns n once all are done. */

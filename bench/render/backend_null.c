@@ -21,6 +21,7 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #define NULL_MAX_OBJECTS 256
 
@@ -52,6 +53,12 @@ static null_state *st(tb_device *dev)
 static bool null_open(tb_device *dev, const tb_device_opts *opts)
 {
 	(void)opts;
+	/* A planted broken device (the runner's tests): once the file that
+	 * TB_NULL_BROKEN_IF names exists, the device does not open. */
+	const char *broken = getenv("TB_NULL_BROKEN_IF");
+	if (broken && broken[0] && access(broken, F_OK) == 0)
+		return tb__device_fail(dev, "null backend: the device is broken (planted: '%s', named by "
+				       "TB_NULL_BROKEN_IF, exists)", broken);
 	dev->impl = calloc(1, sizeof(null_state));
 	if (!dev->impl)
 		return tb__device_fail(dev, "null backend: out of memory");

@@ -16,10 +16,52 @@
 
 /* --- one case ------------------------------------------------------------------ */
 
+void tb__reason_add(char *dst, size_t size, bool sep, const char *fmt, ...)
+{
+	size_t used = strnlen(dst, size - 1);
+	char mark[64];
+	va_list ap;
+	va_start(ap, fmt);
+	int n = vsnprintf(NULL, 0, fmt, ap);
+	va_end(ap);
+	size_t want = (size_t)(n > 0 ? n : 0) + (sep && used ? 2 : 0);
+	if (n < 0 || used + want < size) {
+		va_start(ap, fmt);
+		snprintf(dst + used, size - used, "%s", sep && used ? "; " : "");
+		used = strlen(dst);
+		vsnprintf(dst + used, size - used, fmt, ap);
+		va_end(ap);
+		return;
+	}
+	char *text = malloc((size_t)n + 3);
+	if (text) {
+		va_start(ap, fmt);
+		snprintf(text, 3, "%s", sep && used ? "; " : "");
+		vsnprintf(text + strlen(text), (size_t)n + 1, fmt, ap);
+		va_end(ap);
+	}
+	/* the mark, at the very end, says how many bytes were lost (its own
+	 * length counted: its digits settle in two rounds); what fits before
+	 * it is kept, the reason already there first */
+	size_t total = used + want, kept = size - 1;
+	int m = 0;
+	for (int round = 0; round < 3; round++) {
+		size_t lost = total - (kept > (size_t)m ? size - 1 - (size_t)m : 0);
+		m = snprintf(mark, sizeof mark, TB_REASON_CUT "%zu bytes]", lost);
+	}
+	kept = size - 1 > (size_t)m ? size - 1 - (size_t)m : 0;
+	if (used > kept)
+		used = kept;
+	dst[used] = 0;
+	snprintf(dst + used, size - used, "%.*s%s", (int)(kept - used), text ? text : "", mark);
+	free(text);
+}
+
 void tb__fail_case(tb_case_result *r, tb_status s, const char *reason)
 {
 	r->status = s;
-	snprintf(r->reason, sizeof r->reason, "%s", reason[0] ? reason : "no reason given");
+	r->reason[0] = 0;
+	tb__reason_add(r->reason, sizeof r->reason, false, "%s", reason[0] ? reason : "no reason given");
 }
 
 static tb_status status_of(tb_result res)
@@ -59,8 +101,8 @@ static void save_images(const tb_run_config *cfg, tb_case_result *r, const char 
 	path_safe(r->backend, be, sizeof be);
 	snprintf(dir, sizeof dir, "%s/images/%s", cfg->out_dir, be);
 	if (!tb_make_dirs(dir)) {
-		snprintf(r->reason + strlen(r->reason), sizeof r->reason - strlen(r->reason),
-			 "; images not kept: cannot create '%s': %s", dir, strerror(errno));
+		tb__reason_add(r->reason, sizeof r->reason, true, "images not kept: cannot create '%s': %s", dir,
+			       strerror(errno));
 		return;
 	}
 	for (int i = 0; i < n; i++) {
@@ -70,7 +112,7 @@ static void save_images(const tb_run_config *cfg, tb_case_result *r, const char 
 		snprintf(path, TB_PATH_LEN, "%s/%s%s%s.%s.png", dir, r->c->name, image ? "." : "", image ? image : "",
 			 tb_case_image_kinds[i]);
 		if (!tb_image_write_png(path, w, h, px[i], true, err, sizeof err)) {
-			snprintf(r->reason + strlen(r->reason), sizeof r->reason - strlen(r->reason), "; %s", err);
+			tb__reason_add(r->reason, sizeof r->reason, true, "%s", err);
 			path[0] = 0;
 		} else if (image) {
 			cJSON_AddStringToObject(paths, tb_case_image_kinds[i], path);
@@ -153,9 +195,8 @@ static bool verify_images(const tb_run_config *cfg, const tb_case *c, void *stat
 			cJSON_AddNumberToObject(o, "warned_pixels", v.warned_pixels);
 			cJSON_AddNumberToObject(o, "total_pixels", v.total_pixels);
 			if (v.status != TB_STATUS_PASS) {
-				size_t used = strlen(r->reason);
-				snprintf(r->reason + used, sizeof r->reason - used, "%simage %s: %d of %d pixels fail, %d warn",
-					 used ? "; " : "", im.name, v.failed_pixels, v.total_pixels, v.warned_pixels);
+				tb__reason_add(r->reason, sizeof r->reason, true, "image %s: %d of %d pixels fail, %d warn",
+					       im.name, v.failed_pixels, v.total_pixels, v.warned_pixels);
 				save_images(cfg, r, im.name, cJSON_AddObjectToObject(o, "files"), im.width, im.height,
 					    (const uint8_t *[]){ im.rendered, refpx, mask }, 3);
 			}
@@ -376,9 +417,8 @@ void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_
 		env.reason[0] = 0;
 		tb_status own = c->tech->validate(state, dev, &env);
 		if (own != TB_STATUS_PASS) {
-			size_t used = strlen(r->reason);
-			snprintf(r->reason + used, sizeof r->reason - used, "%s%s", used ? "; " : "",
-				 env.reason[0] ? env.reason : tb_status_name(own));
+			tb__reason_add(r->reason, sizeof r->reason, true, "%s",
+				       env.reason[0] ? env.reason : tb_status_name(own));
 		}
 		r->status = tb_status_worse(r->status, own);
 	}
@@ -416,12 +456,13 @@ out:
 		cJSON_AddStringToObject(o, "messages", debug.text);
 	}
 	if (debug.errors > 0) {
-		char first[300];
-		snprintf(first, sizeof first, "%.*s", (int)strcspn(debug.text, "\n"), debug.text);
-		char reason[TB_ERR_LEN];
-		snprintf(reason, sizeof reason, "the API reported %d error%s (--debug): %.250s%s%.180s", debug.errors,
-			 debug.errors == 1 ? "" : "s", first, r->reason[0] ? "; " : "", r->reason);
-		snprintf(r->reason, sizeof r->reason, "%s", reason);
+		/* the first message's first line (debug.messages has them all), then the reason before */
+		char reason[TB_REASON_LEN] = "";
+		tb__reason_add(reason, sizeof reason, false, "the API reported %d error%s (--debug): %.*s", debug.errors,
+			       debug.errors == 1 ? "" : "s", (int)strcspn(debug.text, "\n"), debug.text);
+		if (r->reason[0])
+			tb__reason_add(reason, sizeof reason, true, "%s", r->reason);
+		memcpy(r->reason, reason, sizeof reason);
 		r->status = tb_status_worse(r->status, TB_STATUS_INTERNAL_ERROR);
 	}
 	r->case_ms = (tb__now_s() - case_start) * 1e3;

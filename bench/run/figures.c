@@ -149,9 +149,7 @@ static void aniso_skipped(tb_case_result *r, const char *twin_name, const char *
 	cJSON_AddStringToObject(o, "baseline", twin_name);
 	cJSON_AddNullToObject(o, "pass");
 	cJSON_AddStringToObject(o, "skipped", why);
-	size_t used = strlen(r->reason);
-	snprintf(r->reason + used, sizeof r->reason - used, "%sthe anisotropy verdict was not reached: %s",
-		 used ? "; " : "", why);
+	tb__reason_add(r->reason, sizeof r->reason, true, "the anisotropy verdict was not reached: %s", why);
 }
 
 /* The verdict on the frame against its isotropic twin. */
@@ -189,10 +187,8 @@ static void aniso_verdict(const tb_ref_target *ref, const float *frame_map, cons
 		for (int b = first; b <= last; b++)
 			if (bf[b] - bt[b] > bf[wb] - bt[wb])
 				wb = b;
-		size_t used = strlen(r->reason);
-		snprintf(r->reason + used, sizeof r->reason - used,
-			 "%sanisotropic filtering aliases: worse than %s in rows %d..%d (FLIP %.3f against %.3f)",
-			 used ? "; " : "", twin_name, first * h / TB_ANISO_BANDS, (last + 1) * h / TB_ANISO_BANDS - 1,
+		tb__reason_add(r->reason, sizeof r->reason, true,
+			       "anisotropic filtering aliases: worse than %s in rows %d..%d (FLIP %.3f against %.3f)", twin_name, first * h / TB_ANISO_BANDS, (last + 1) * h / TB_ANISO_BANDS - 1,
 			 bf[wb], bt[wb]);
 		r->status = tb_status_worse(r->status, TB_STATUS_FAIL);
 	}

@@ -53,6 +53,16 @@ typedef struct tb__run_state {
  * further case starts, and results.json is written with the finished ones. */
 extern volatile sig_atomic_t tb__interrupted_by;
 void tb__on_signal(int sig);
+/* While the runner forks (tb_run without --no-fork), SIGINT and SIGTERM are
+ * blocked but inside its wait for the child's line (ppoll with this mask,
+ * the one from before the run): none can come between its look at
+ * tb__interrupted_by and the wait. A child starts with this mask. */
+extern sigset_t tb__wait_mask;
+extern bool tb__wait_mask_set;
+/* A line from a child into *buf (grown; *have bytes held): 1, 0 at the end
+ * of its output, below 0 on a timeout, an interruption or no memory. Not
+ * static: tests/fault_shim.c finds its calls by name. */
+int tb__child_line(int fd, char **buf, size_t *cap, size_t *have, double timeout_s);
 /* All cases of rs->list on one backend, each backend in a child restarted
  * after a crash or a timeout; _inline: in-process (--no-fork, debugging). */
 void tb__run_backend(tb__run_state *rs, const char *backend);

@@ -14,6 +14,9 @@
 
 #define TB_CASE_NAME_LEN 256
 #define TB_PATH_LEN 1024
+/* A case's reason: room for a crash's description (its backtrace's innermost
+ * frames) and a device error together; longer ones are marked where cut. */
+#define TB_REASON_LEN 2048
 
 typedef struct tb_case {
 	const tb_technique *tech;
@@ -89,7 +92,7 @@ typedef struct tb_case_result {
 	const tb_case *c;
 	const char *backend;
 	tb_status status;
-	char reason[TB_ERR_LEN];
+	char reason[TB_REASON_LEN];
 	bool has_frame, has_gpu;
 	tb_stats frame_ms, gpu_ms;
 	double *frame_samples;  /* every sample in order, ms per frame (owned; frame_ms.samples) */
@@ -112,5 +115,12 @@ typedef struct tb_case_result {
 } tb_case_result;
 
 void tb_case_result_free(tb_case_result *r);
+
+/* Appends to a reason (dst of size bytes): "; " first when dst holds one
+ * already (sep), then the formatted text. What does not fit is never cut
+ * silently: the reason then ends in TB_REASON_CUT and how many bytes were
+ * lost (bench/run/case.c). */
+#define TB_REASON_CUT " [... cut: "
+void tb__reason_add(char *dst, size_t size, bool sep, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
 
 #endif

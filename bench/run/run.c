@@ -135,6 +135,16 @@ int tb_run(const tb_run_config *user_cfg, const tb_case_list *list)
 	sigemptyset(&sa.sa_mask);
 	sigaction(SIGINT, &sa, &old_int);
 	sigaction(SIGTERM, &sa, &old_term);
+	sigset_t stop, before;
+	sigemptyset(&stop);
+	sigaddset(&stop, SIGINT);
+	sigaddset(&stop, SIGTERM);
+	tb__wait_mask_set = !cfg->no_fork && sigprocmask(SIG_BLOCK, &stop, &before) == 0;
+	if (tb__wait_mask_set) { /* the mask inside the wait: the one before, SIGINT and SIGTERM let through */
+		tb__wait_mask = before;
+		sigdelset(&tb__wait_mask, SIGINT);
+		sigdelset(&tb__wait_mask, SIGTERM);
+	}
 	/* a file over the size limit (ulimit -f) fails its write (EFBIG), said with the file's name,
 	 * instead of killing the run */
 	void (*old_xfsz)(int) = signal(SIGXFSZ, SIG_IGN);
@@ -153,6 +163,10 @@ int tb_run(const tb_run_config *user_cfg, const tb_case_list *list)
 	}
 	rs.list = list;
 	free(own.items);
+	if (tb__wait_mask_set) { /* unblocked while the handler is ours: one still pending is counted */
+		sigprocmask(SIG_SETMASK, &before, NULL);
+		tb__wait_mask_set = false;
+	}
 	sigaction(SIGINT, &old_int, NULL);
 	sigaction(SIGTERM, &old_term, NULL);
 	int sig = tb__interrupted_by;

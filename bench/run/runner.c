@@ -1,6 +1,7 @@
 /* runner.c - the crash-isolating process runner: a backend's cases in a
  * child process that reports a line per case through a pipe; a crash or a
  * hang costs only its case, the child started again after it (harness.h). */
+#define _GNU_SOURCE /* ppoll */
 #include "bench/run/harness_impl.h"
 
 #include <errno.h>
@@ -175,27 +176,43 @@ void tb__on_signal(int sig)
 	tb__interrupted_by = sig;
 }
 
-/* A line from the child: 1, 0 at its end, -1 after timeout_s without one,
- * -2 when the run is interrupted. */
-static int read_line(int fd, char **buf, size_t *cap, size_t *have, double timeout_s)
+sigset_t tb__wait_mask;
+bool tb__wait_mask_set;
+
+/* What tb__child_line returns besides a line (1) and the end of the child's
+ * output (0). */
+enum { LINE_TIMEOUT = -1, LINE_INTERRUPTED = -2, LINE_NO_MEMORY = -3 };
+
+/* A line from the child: 1, 0 at its end, LINE_TIMEOUT after timeout_s
+ * without one, LINE_INTERRUPTED when the run is interrupted, LINE_NO_MEMORY
+ * when the line does not fit in memory. The run's SIGINT and SIGTERM are
+ * blocked (tb_run) except inside ppoll, which takes them atomically with
+ * its wait: a signal that comes just before the wait ends it at once
+ * instead of waiting out the case's timeout. */
+int tb__child_line(int fd, char **buf, size_t *cap, size_t *have, double timeout_s)
 {
+	double end = tb__now_s() + timeout_s;
 	for (;;) {
 		char *nl = *have ? memchr(*buf, '\n', *have) : NULL;
 		if (nl)
 			return 1;
-		struct pollfd p = { .fd = fd, .events = POLLIN };
-		int pr = poll(&p, 1, (int)(timeout_s * 1000));
 		if (tb__interrupted_by)
-			return -2;
-		if (pr == 0)
-			return -1;
+			return LINE_INTERRUPTED;
+		double left = end - tb__now_s();
+		if (left <= 0)
+			return LINE_TIMEOUT;
+		struct pollfd p = { .fd = fd, .events = POLLIN };
+		struct timespec ts = { (time_t)left, (long)((left - (double)(time_t)left) * 1e9) };
+		int pr = ppoll(&p, 1, &ts, tb__wait_mask_set ? &tb__wait_mask : NULL);
 		if (pr < 0 && errno == EINTR)
-			continue;
+			continue; /* the flag is looked at first */
+		if (pr == 0)
+			continue; /* the deadline is looked at first */
 		if (*have + 65536 > *cap) {
 			size_t ncap = (*cap + 65536) * 2;
 			char *nb = realloc(*buf, ncap);
 			if (!nb)
-				return 0;
+				return LINE_NO_MEMORY;
 			*buf = nb;
 			*cap = ncap;
 		}
@@ -263,13 +280,16 @@ static void record_crash(tb__run_state *rs, const tb_case *c, const char *backen
 void tb__run_backend(tb__run_state *rs, const char *backend)
 {
 	const tb_case_list *list = rs->list;
-	bool have_backend = false;
+	bool have_backend = false, started = false;
 	int first = 0;
+	char lost[TB_REASON_LEN] = ""; /* how the last child that had started the device ended in a case */
 	while (first < list->count && !tb__interrupted_by) {
 		int fds[2];
+		char why[TB_REASON_LEN];
 		if (pipe(fds) != 0) {
+			snprintf(why, sizeof why, "cannot start the case's process: pipe() failed: %s", strerror(errno));
 			for (int i = first; i < list->count; i++)
-				record_status(rs, &list->items[i], backend, TB_STATUS_INTERNAL_ERROR, "pipe() failed");
+				record_status(rs, &list->items[i], backend, TB_STATUS_INTERNAL_ERROR, why);
 			return;
 		}
 		int crash[2]; /* the child's signal and backtrace if it dies (crashlog.c) */
@@ -279,9 +299,23 @@ void tb__run_backend(tb__run_state *rs, const char *backend)
 			fcntl(crash[0], F_SETFL, O_NONBLOCK);
 		fflush(NULL);
 		pid_t pid = fork();
+		if (pid < 0) { /* that case cannot run; the next tries again (EAGAIN may pass) */
+			snprintf(why, sizeof why, "cannot start the case's process: fork() failed: %s", strerror(errno));
+			close(fds[0]);
+			close(fds[1]);
+			if (crash[1] >= 0) {
+				close(crash[0]);
+				close(crash[1]);
+			}
+			record_status(rs, &list->items[first], backend, TB_STATUS_INTERNAL_ERROR, why);
+			first++;
+			continue;
+		}
 		if (pid == 0) {
 			signal(SIGINT, SIG_DFL); /* the child dies of them; the parent records what finished */
 			signal(SIGTERM, SIG_DFL);
+			if (tb__wait_mask_set)
+				sigprocmask(SIG_SETMASK, &tb__wait_mask, NULL);
 			close(fds[0]);
 			if (crash[1] >= 0) {
 				close(crash[0]);
@@ -297,12 +331,15 @@ void tb__run_backend(tb__run_state *rs, const char *backend)
 		char *buf = NULL;
 		size_t cap = 0, have = 0;
 		int current = -1;
-		bool timed_out = false;
+		bool timed_out = false, no_memory = false;
+		size_t had = 0;
 		for (;;) {
 			double limit = current >= 0 ? rs->cfg->timeout : rs->cfg->timeout + 60;
-			int got = read_line(fds[0], &buf, &cap, &have, limit);
+			int got = tb__child_line(fds[0], &buf, &cap, &have, limit);
 			if (got < 0) {
-				timed_out = got == -1;
+				timed_out = got == LINE_TIMEOUT;
+				no_memory = got == LINE_NO_MEMORY;
+				had = have;
 				if (timed_out) /* where it is, in at most 2 s: its backtrace */
 					tb__crashlog_ask(pid, crash[0], 2.0);
 				kill(pid, SIGKILL);
@@ -326,15 +363,24 @@ void tb__run_backend(tb__run_state *rs, const char *backend)
 				current = -1;
 			} else if (buf[0] == 'B') {
 				cJSON *b = cJSON_Parse(buf + 2);
-				const cJSON *started = cJSON_GetObjectItemCaseSensitive(b, "started");
-				if (b && !cJSON_IsTrue(started)) {
-					/* The backend cannot start: every case is NOT_SUPPORTED, with its reason. */
-					const cJSON *why = cJSON_GetObjectItemCaseSensitive(b, "reason");
+				const cJSON *opened = cJSON_GetObjectItemCaseSensitive(b, "started");
+				const cJSON *said = cJSON_GetObjectItemCaseSensitive(b, "reason");
+				const char *reason = cJSON_IsString(said) ? said->valuestring : "backend cannot start";
+				if (b && !cJSON_IsTrue(opened) && started) {
+					/* It started before and a case then killed its process: the device that
+					 * case left behind is broken, which must not read as unsupported. */
+					snprintf(why, sizeof why, "the device could not be opened again after %s: %s", lost,
+						 reason);
 					for (int i = first; i < list->count; i++)
-						record_status(rs, &list->items[i], backend, TB_STATUS_NOT_SUPPORTED,
-							      cJSON_IsString(why) ? why->valuestring : "backend cannot start");
+						record_status(rs, &list->items[i], backend, TB_STATUS_INTERNAL_ERROR, why);
+					first = list->count;
+				} else if (b && !cJSON_IsTrue(opened)) {
+					/* The backend cannot start: every case is NOT_SUPPORTED, with its reason. */
+					for (int i = first; i < list->count; i++)
+						record_status(rs, &list->items[i], backend, TB_STATUS_NOT_SUPPORTED, reason);
 					first = list->count;
 				}
+				started = started || cJSON_IsTrue(opened);
 				if (b && !have_backend) {
 					cJSON_AddItemToArray(rs->backends, b);
 					have_backend = true;
@@ -357,8 +403,13 @@ void tb__run_backend(tb__run_state *rs, const char *backend)
 			cJSON_Delete(crashed);
 			return;
 		}
-		if (current >= 0) {
-			char why[1024];
+		if (no_memory) { /* the parent's failure, not the case's: said as such, and the run goes on */
+			int at = current >= 0 ? current : first;
+			snprintf(why, sizeof why, "texbench ran out of memory reading the case's result line from its "
+						  "process (%zu bytes read so far): the case's result is lost, it did not crash", had);
+			record_status(rs, &list->items[at], backend, TB_STATUS_INTERNAL_ERROR, why);
+			first = at + 1;
+		} else if (current >= 0) {
 			if (timed_out && brief[0])
 				snprintf(why, sizeof why, "no result within %.0f s: killed; it was in %s (hang.backtrace has "
 							  "every frame)", rs->cfg->timeout, brief);
@@ -368,10 +419,11 @@ void tb__run_backend(tb__run_state *rs, const char *backend)
 				describe_exit(wstatus, brief, why, sizeof why);
 			record_crash(rs, &list->items[current], backend, timed_out ? TB_STATUS_TIMEOUT : TB_STATUS_CRASH,
 				     why, crashed);
+			snprintf(lost, sizeof lost, "%s %s", list->items[current].name,
+				 timed_out ? "timed out (its process killed)" : "crashed");
 			first = current + 1;
 		} else if (first < list->count) {
 			/* Died between cases (or while opening the device). */
-			char why[1024];
 			describe_exit(wstatus, brief, why, sizeof why);
 			for (int i = first; i < list->count; i++)
 				record_crash(rs, &list->items[i], backend, TB_STATUS_INTERNAL_ERROR, why,
