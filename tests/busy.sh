@@ -99,9 +99,10 @@ if os.environ["TB_BUSY_ROUNDS"] == "all" or folder.endswith("/1"):
 sys.exit(rc)
 EOF
 chmod +x "$wrap"
-for rounds in one all; do
-	TB_BUSY_SHARE=1.01 "$tb" ab --rounds 2 --out "$out/ab_$rounds" --b-bin "$wrap" --b "TB_BUSY_ROUNDS=$rounds" \
-		--backend null --no-quality --time-cap 0.2 "$case_" >"$out/ab_$rounds.log" 2>&1
+for rounds in one all; do # two rounds, B's first busy; one round, busy
+	TB_BUSY_SHARE=1.01 "$tb" ab --rounds "$([ $rounds = one ] && echo 2 || echo 1)" --out "$out/ab_$rounds" \
+		--b-bin "$wrap" --b "TB_BUSY_ROUNDS=$rounds" --backend null --no-quality --time-cap 0.2 "$case_" \
+		>"$out/ab_$rounds.log" 2>&1
 done
 check "ab, B's round 1 busy: left out of B's pool (said), the verdict from round 2" json "$out/ab_one/compare.json" \
 	"(t := c[0]['time'])['new_busy_rounds'] == 1 and t['new_rounds'] == 2 and t['base_busy_rounds'] == 0 \
@@ -109,9 +110,9 @@ check "ab, B's round 1 busy: left out of B's pool (said), the verdict from round
 	 and 'busy machine' not in t['why']"
 check "ab says which round of which side was busy" grep -q "^ab: round 1: B timed 1 of 1 cases on a busy machine" \
 	"$out/ab_one.log"
-check "ab, every round of B busy: unknown, its times still shown" json "$out/ab_all/compare.json" \
-	"(t := c[0]['time'])['verdict'] == 'unknown' and 'every round of B (2) was timed on a busy machine' in t['why'] \
-	 and t['new_samples'] > 0 and t['new_rounds'] == 2"
+check "ab, B's only round busy: unknown, run more on an idle machine, its times still shown" json \
+	"$out/ab_all/compare.json" "(t := c[0]['time'])['verdict'] == 'unknown' and t['why'] == 'run more, on an idle \
+machine: B was timed on a busy machine (the machine was busy: planted)' and t['new_samples'] > 0 and t['new_rounds'] == 1"
 
 # --- idle: the same case, no loops -------------------------------------------------------
 # others' share of the whole machine over one second, nothing of this test running
@@ -130,7 +131,7 @@ PY
 }
 idle=none
 for try in 1 2 3 4 5 6; do
-	quiet || { sleep 2; continue; }
+	quiet || { sleep 1; continue; }
 	run idle
 	if json "$out/idle/results.json" "cs[0]['timing']['machine']['busy'] is False" 2>/dev/null; then
 		idle=yes
