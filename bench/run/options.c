@@ -1,14 +1,18 @@
 /* options.c - technique option strings ("min=linear:wrap=repeat", as in
  * glmark2) parsed once into typed values, the accessors that read them,
- * dotted case names, and the helpers techniques share (a device failure's
- * reason, timed operations). */
+ * dotted case names, the helpers techniques share (a device failure's
+ * reason, timed operations), and "did you mean" for misspelt names
+ * (suggest.h: a misspelt option or value here, and the command line's). */
 #include "bench/run/technique.h"
+#include "bench/run/suggest.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h> /* strncasecmp */
 
 static int option_index(const tb_technique *t, const char *name, size_t len)
 {
@@ -86,14 +90,19 @@ static bool option_table_ok(const tb_technique *t, const tb_option *o, char *err
 }
 
 /* Sets option idx of p to v, or writes why v is not a value it takes. */
-static bool set_value(const tb_technique *t, tb_params *p, int idx, const char *v, char *err, size_t errlen)
+static bool set_value(const tb_technique *t, tb_params *p, int idx, const char *v, bool suggest, char *err,
+		      size_t errlen)
 {
 	const tb_option *o = &t->options[idx];
 	int k = o->allowed ? value_index(o->allowed, v) : -1;
 	double num = number_of(v);
 	if (o->allowed && k < 0) {
-		snprintf(err, errlen, "%s: option '%s' has no value '%s' (allowed: %s)", t->name, o->name, v,
-			 o->allowed);
+		tb_suggest s = tb_suggest_start(v);
+		if (suggest) /* a user's value, not a table's default */
+			tb_suggest_names(&s, o->allowed, "|");
+		char near[320];
+		snprintf(err, errlen, "%s: option '%s' has no value '%s' (allowed: %s)%s", t->name, o->name, v,
+			 o->allowed, tb_suggest_text(&s, near, sizeof near));
 		return false;
 	}
 	if (!o->allowed && !(num >= o->min && num <= o->max)) {
@@ -126,7 +135,7 @@ bool tb_params_parse(const tb_technique *t, const char *spec, tb_params *p, char
 		}
 		if (!option_table_ok(t, &t->options[i], err, errlen))
 			return false;
-		if (!set_value(t, p, i, t->options[i].def, why, sizeof why)) {
+		if (!set_value(t, p, i, t->options[i].def, false, why, sizeof why)) {
 			snprintf(err, errlen, "%s (the option's default)", why);
 			return false;
 		}
@@ -149,8 +158,14 @@ bool tb_params_parse(const tb_technique *t, const char *spec, tb_params *p, char
 		}
 		int idx = option_index(t, s, (size_t)(eq - s));
 		if (idx < 0) {
+			char word[TB_VALUE_LEN], near[320];
+			snprintf(word, sizeof word, "%.*s", (int)(eq - s), s);
+			tb_suggest sg = tb_suggest_start(word);
+			for (int i = 0; i < t->option_count; i++)
+				tb_suggest_try(&sg, t->options[i].name, strlen(t->options[i].name));
 			list_names(t, names, sizeof names);
-			snprintf(err, errlen, "%s: unknown option '%.*s' (options: %s)", t->name, (int)(eq - s), s, names);
+			snprintf(err, errlen, "%s: unknown option '%.*s' (options: %s)%s", t->name, (int)(eq - s), s, names,
+				 tb_suggest_text(&sg, near, sizeof near));
 			return false;
 		}
 		size_t vlen = len - (size_t)(eq - s) - 1;
@@ -162,7 +177,7 @@ bool tb_params_parse(const tb_technique *t, const char *spec, tb_params *p, char
 		char v[TB_VALUE_LEN];
 		memcpy(v, eq + 1, vlen);
 		v[vlen] = 0;
-		if (!set_value(t, p, idx, v, err, errlen))
+		if (!set_value(t, p, idx, v, true, err, errlen))
 			return false;
 		p->given[idx] = true;
 		s = end ? end + 1 : s + len;
@@ -267,6 +282,86 @@ void tb_case_name(const tb_technique *t, const tb_params *p, char *out, size_t o
 			out[used++] = *c == '.' ? 'p' : *c == '-' ? 'm' : *c;
 		out[used] = 0;
 	}
+}
+
+/* --- did you mean ------------------------------------------------------------------ */
+
+/* The optimal-string-alignment distance between a and b (lengths below
+ * 256), case ignored. */
+static int edit_distance(const char *a, size_t la, const char *b, size_t lb)
+{
+	int rows[3][257];
+	int *prev2 = rows[0], *prev = rows[1], *cur = rows[2];
+	for (size_t j = 0; j <= lb; j++)
+		prev[j] = (int)j;
+	for (size_t i = 1; i <= la; i++) {
+		cur[0] = (int)i;
+		for (size_t j = 1; j <= lb; j++) {
+			int ca = tolower((unsigned char)a[i - 1]), cb = tolower((unsigned char)b[j - 1]);
+			int best = prev[j - 1] + (ca != cb);
+			if (prev[j] + 1 < best)
+				best = prev[j] + 1;
+			if (cur[j - 1] + 1 < best)
+				best = cur[j - 1] + 1;
+			if (i > 1 && j > 1 && ca == tolower((unsigned char)b[j - 2]) &&
+			    tolower((unsigned char)a[i - 2]) == cb && prev2[j - 2] + 1 < best)
+				best = prev2[j - 2] + 1; /* two neighbours swapped */
+			cur[j] = best;
+		}
+		int *t = prev2;
+		prev2 = prev;
+		prev = cur;
+		cur = t;
+	}
+	return prev[lb];
+}
+
+tb_suggest tb_suggest_start(const char *word)
+{
+	return (tb_suggest){ .word = word ? word : "", .score = -1 };
+}
+
+void tb_suggest_try(tb_suggest *s, const char *name, size_t len)
+{
+	if (len == 0 || len >= sizeof s->best || strlen(s->word) >= sizeof s->best)
+		return;
+	/* an option's leading dashes are no part of its spelling: "--fast" is not near "--case" */
+	const char *w = s->word, *n = name;
+	size_t lw = strlen(w), ln = len;
+	while (lw > 0 && ln > 0 && *w == '-' && *n == '-')
+		w++, n++, lw--, ln--;
+	int d = edit_distance(w, lw, n, ln);
+	size_t longer = lw > ln ? lw : ln;
+	/* scores: a word that begins the name 2 (the name written in part), d edits 4d, 1 more when
+	 * the first letters differ (a slip seldom starts the word: "quite" is "quiet", not "suite") */
+	bool part = lw >= 3 && lw < ln && strncasecmp(w, n, lw) == 0;
+	int score = part ? 2 : 4 * d + (lw && ln && tolower((unsigned char)*w) != tolower((unsigned char)*n));
+	if (!part && (size_t)d * 3 > longer + 1)
+		return; /* too far to be a slip */
+	if (s->score < 0 || score < s->score) {
+		s->score = score;
+		memcpy(s->best, name, len);
+		s->best[len] = 0;
+	}
+}
+
+void tb_suggest_names(tb_suggest *s, const char *names, const char *separators)
+{
+	for (const char *n = names ? names : ""; *n;) {
+		n += strspn(n, separators);
+		size_t len = strcspn(n, separators);
+		tb_suggest_try(s, n, len);
+		n += len;
+	}
+}
+
+const char *tb_suggest_text(const tb_suggest *s, char *out, size_t outlen)
+{
+	if (s->score < 0)
+		snprintf(out, outlen, "%s", "");
+	else
+		snprintf(out, outlen, "; did you mean '%s'?", s->best);
+	return out;
 }
 
 tb_result tb_case_device_failure(tb_case_env *env, tb_device *dev, const char *what)
