@@ -254,14 +254,17 @@ static double now_s(void)
 
 static const char usage_line[] = "(usage: texbench ab [--a 'ENV=VALUE... [run options]'] [--b '...'] [--a-bin PATH] "
 				 "[--b-bin PATH] [--rounds N] [--max-rounds M] [--prefix 'CMD'] [--out DIR] [--threshold 3%] "
-				 "[--flip-threshold 0.01] [--json F] [--junit F] [run options] CASES...)";
+				 "[--flip-threshold 0.01] [--json F] [--junit F] [run options] CASES...)\n"
+				 "(see texbench ab --help)";
+
+static const char see_help[] = "(see texbench ab --help)";
 
 /* Splits a side's spec; 0 or 2 with the reason said. */
 static int side_parse(ab_side *s, const char *option)
 {
 	char err[400];
 	if (!split_words(s->spec ? s->spec : "", &s->words, err, sizeof err)) {
-		fprintf(stderr, "texbench ab: %s: %s\n", option, err);
+		fprintf(stderr, "texbench ab: %s: %s\n%s\n", option, err, see_help);
 		return 2;
 	}
 	while (s->assignments < s->words.count && is_assignment(s->words.w[s->assignments]))
@@ -269,11 +272,12 @@ static int side_parse(ab_side *s, const char *option)
 	for (int i = s->assignments; i < s->words.count; i++)
 		if (strcmp(s->words.w[i], "--out") == 0 || strcmp(s->words.w[i], "--report") == 0) {
 			fprintf(stderr, "texbench ab: %s: '%s' is ab's to choose (each round goes to OUT/%s/ROUND; "
-					"use --out for ab)\n", option, s->words.w[i], s->folder);
+					"use --out for ab)\n%s\n", option, s->words.w[i], s->folder, see_help);
 			return 2;
 		} else if (is_assignment(s->words.w[i])) {
 			fprintf(stderr, "texbench ab: %s: '%s' after a texbench option (expected the NAME=VALUE "
-					"assignments first, then the options, as in a shell command)\n", option, s->words.w[i]);
+					"assignments first, then the options, as in a shell command)\n%s\n", option, s->words.w[i],
+				see_help);
 			return 2;
 		}
 	return 0;
@@ -335,8 +339,8 @@ int tb_ab_main(int argc, char **argv)
 			errno = 0;
 			long r = strtol(v, &end, 10);
 			if (errno || end == v || *end || r < 1 || r > MAX_ROUNDS) {
-				fprintf(stderr, "texbench ab: %s: bad value '%s' (expected an integer 1..%d)\n", a, v,
-					MAX_ROUNDS);
+				fprintf(stderr, "texbench ab: %s: bad value '%s' (expected an integer 1..%d)\n%s\n", a, v,
+					MAX_ROUNDS, see_help);
 				rc = 2;
 			}
 			*(which == 4 ? &rounds : &max_rounds) = (int)r;
@@ -352,12 +356,13 @@ int tb_ab_main(int argc, char **argv)
 	}
 	for (int k = 0; k < ncommon && !rc; k++)
 		if (strcmp(common[k], "--out") == 0 || strcmp(common[k], "--report") == 0) {
-			fprintf(stderr, "texbench ab: '%s' is ab's to choose\n", common[k]);
+			fprintf(stderr, "texbench ab: '%s' is ab's to choose (each round goes to OUT/a/N and OUT/b/N; use "
+					"--out DIR for ab's OUT)\n%s\n", common[k], see_help);
 			rc = 2;
 		}
 	char err[400];
 	if (!rc && !split_words(prefix_spec, &prefix, err, sizeof err)) {
-		fprintf(stderr, "texbench ab: --prefix: %s\n", err);
+		fprintf(stderr, "texbench ab: --prefix: %s\n%s\n", err, see_help);
 		rc = 2;
 	}
 	if (!rc)
@@ -377,7 +382,8 @@ int tb_ab_main(int argc, char **argv)
 	    strcmp(sides[0].spec ? sides[0].spec : "", sides[1].spec ? sides[1].spec : "") == 0)
 		fprintf(stderr, "texbench ab: A and B are the same set-up: this A/A run measures the noise\n");
 	if (!rc && max_rounds && max_rounds < rounds) {
-		fprintf(stderr, "texbench ab: --max-rounds %d is below --rounds %d\n", max_rounds, rounds);
+		fprintf(stderr, "texbench ab: --max-rounds %d is below --rounds %d (expected M >= N: more rounds while "
+				"unsure)\n%s\n", max_rounds, rounds, see_help);
 		rc = 2;
 	}
 	if (!max_rounds)

@@ -1,5 +1,7 @@
 /* command.c - `texbench report` and `texbench run --report DIR`: results
- * files in, the four report files out (writers.h). */
+ * files in, the four report files out (writers.h). `texbench report
+ * RESULTS.json...` with no output named writes report.html beside the
+ * first results file and says where. */
 #include "writers.h"
 
 #include <errno.h>
@@ -7,9 +9,11 @@
 #include <string.h>
 
 #include "bench/run/harness.h"
+#include "bench/run/suggest.h"
 
 enum { OUT_HTML, OUT_JUNIT, OUT_CSV, OUT_MARKDOWN, OUT_COUNT };
 static const char *const out_options[OUT_COUNT] = { "--html", "--junit", "--csv", "--markdown" };
+static const char see_help[] = "(see texbench report --help)";
 
 /* Writes one output through its writer; false with the reason on stderr. */
 static bool write_one(int kind, const char *path, const tb__report *r)
@@ -32,8 +36,8 @@ static bool write_one(int kind, const char *path, const tb__report *r)
 }
 
 /* Loads the files and writes the outputs named (NULL: not asked); the
- * exit status of tb_report_command. */
-static int report(char **paths, int count, const char *const out[OUT_COUNT])
+ * exit status of tb_report_command; wrote[k]: output k was written. */
+static int report(char **paths, int count, const char *const out[OUT_COUNT], bool wrote[OUT_COUNT])
 {
 	tb__report r;
 	int bad = tb__report_load(&r, paths, count);
@@ -45,8 +49,10 @@ static int report(char **paths, int count, const char *const out[OUT_COUNT])
 	}
 	bool written = true;
 	for (int k = 0; k < OUT_COUNT; k++)
-		if (out[k])
-			written = write_one(k, out[k], &r) && written;
+		if (out[k]) {
+			wrote[k] = write_one(k, out[k], &r);
+			written = wrote[k] && written;
+		}
 	tb__report_free(&r);
 	return bad ? 2 : written ? 0 : 1;
 }
@@ -68,21 +74,43 @@ int tb_report_command(int argc, char **argv)
 		if (kind >= 0 && i + 1 < argc) {
 			out[kind] = argv[++i];
 		} else if (kind >= 0 || argv[i][0] == '-') {
-			fprintf(stderr, "texbench report: %s '%s' (allowed: --html F, --junit F, --csv F, --markdown F)\n",
-				kind >= 0 ? "option needs a file name:" : "unknown option", argv[i]);
+			tb_suggest s = tb_suggest_start(argv[i]);
+			for (int k = 0; k < OUT_COUNT && kind < 0; k++)
+				tb_suggest_try(&s, out_options[k], strlen(out_options[k]));
+			char near[320];
+			fprintf(stderr, "texbench report: %s '%s' (allowed: --html F, --junit F, --csv F, --markdown F)%s\n%s\n",
+				kind >= 0 ? "option needs a file name:" : "unknown option", argv[i],
+				tb_suggest_text(&s, near, sizeof near), see_help);
 			rc = 2;
 		} else {
 			paths[count++] = argv[i];
 		}
 	}
-	if (!rc && (!count || !(out[OUT_HTML] || out[OUT_JUNIT] || out[OUT_CSV] || out[OUT_MARKDOWN]))) {
-		fprintf(stderr, "texbench report: %s\n(usage: texbench report RESULTS.json... [--html F] [--junit F] "
-				"[--csv F] [--markdown F])\n",
-			count ? "nothing to write: name at least one output" : "no results files given");
+	if (!rc && !count) {
+		fprintf(stderr, "texbench report: no results files given (usage: texbench report RESULTS.json... "
+				"[--html F] [--junit F] [--csv F] [--markdown F])\n%s\n", see_help);
 		rc = 2;
 	}
+	/* no output named: report.html beside the first results file */
+	char beside[TB_PATH_LEN + 16];
+	bool chosen = !rc && !(out[OUT_HTML] || out[OUT_JUNIT] || out[OUT_CSV] || out[OUT_MARKDOWN]);
+	if (chosen) {
+		const char *slash = strrchr(paths[0], '/');
+		int dir = slash ? (int)(slash - paths[0]) + 1 : 0; /* with its '/' */
+		if (dir > TB_PATH_LEN) {
+			fprintf(stderr, "texbench report: the folder of '%.60s...' is too long to write report.html in; "
+					"name the output (--html F)\n", paths[0]);
+			rc = 2;
+		}
+		snprintf(beside, sizeof beside, "%.*sreport.html", dir < TB_PATH_LEN ? dir : 0, paths[0]);
+		out[OUT_HTML] = beside;
+	}
+	bool wrote[OUT_COUNT] = { false };
 	if (!rc)
-		rc = report(paths, count, out);
+		rc = report(paths, count, out, wrote);
+	if (chosen && wrote[OUT_HTML])
+		printf("report: %s (beside %s; --html F, --junit F, --csv F or --markdown F write elsewhere)\n", beside,
+		       paths[0]);
 	free(paths);
 	return rc;
 }
@@ -101,7 +129,8 @@ int tb_report_after_run(const char *dir, const char *results_json)
 		out[k] = paths[k];
 	}
 	char *files[1] = { (char *)results_json };
-	int rc = report(files, 1, out);
+	bool wrote[OUT_COUNT] = { false };
+	int rc = report(files, 1, out, wrote);
 	if (rc == 0)
 		printf("report: %s (with %s, %s, %s)\n", paths[OUT_HTML], names[OUT_JUNIT], names[OUT_CSV],
 		       names[OUT_MARKDOWN]);

@@ -27,7 +27,8 @@
 #include "bench/run/harness.h"
 #include "report.h"
 
-static const char merge_usage[] = "usage: texbench merge RESULTS.json... --out DIR [--quiet]";
+static const char merge_usage[] = "usage: texbench merge RESULTS.json... --out DIR [--quiet]\n"
+				   "(see texbench merge --help)";
 
 typedef struct input {
 	const char *path;
@@ -398,7 +399,7 @@ int tb_merge_main(int argc, char **argv)
 			rc = 1;
 		} else {
 			if (!quiet)
-				tb_summary_print(stdout, cases);
+				tb_summary_print(stdout, cJSON_GetObjectItemCaseSensitive(doc, "backends"), cases);
 			tb_ci_print(stdout, doc);
 			const cJSON *k;
 			cJSON_ArrayForEach(k, missing)

@@ -210,8 +210,8 @@ static cJSON *decide(candidate *cs, int n, const ask *q)
 static int rec_usage(const char *what, const char *value)
 {
 	fprintf(stderr, "texbench recommend: %s%s%s\n(usage: texbench recommend RESULTS.json [--budget-ms X] "
-		"[--resolution WxH] [--min-quality FLIP] [--backend NAME] [--json])\n", what, value ? value : "",
-		value ? "'" : "");
+		"[--resolution WxH] [--min-quality FLIP] [--backend NAME] [--json])\n(see texbench recommend --help)\n",
+		what, value ? value : "", value ? "'" : "");
 	return 2;
 }
 

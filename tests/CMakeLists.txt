@@ -39,6 +39,9 @@ endforeach()
 set(TB_BIN $<TARGET_FILE:texbench>)
 add_test(NAME harness_null COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/harness_null.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/harness_null)
 add_test(NAME cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh ${TB_BIN})
+# Every subcommand's --help, --version, usage errors and "did you mean" (issue 21).
+add_test(NAME help COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/help.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/help)
+set_tests_properties(help PROPERTIES TIMEOUT 120)
 add_test(NAME explain COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/explain.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/explain
   ${CMAKE_CURRENT_SOURCE_DIR}/defects)
 add_test(NAME golden COMMAND ${TB_BIN} golden)

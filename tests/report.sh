@@ -129,7 +129,9 @@ for bad, words in ((out + "/missing.json", "cannot read"), (out + "/notjson.json
           "bad %s: exit %d, '%s', the good file still reported" % (os.path.basename(bad), p.returncode, p.stderr.strip()))
 p = subprocess.run([tb, "report", out + "/missing.json", "--html", out + "/none.html"], capture_output=True, text=True)
 check(p.returncode == 2 and not os.path.exists(out + "/none.html"), "only bad files: exit %d, nothing written" % p.returncode)
+# no output named: report.html beside the results file, and where it went said (issue 21)
 p = subprocess.run([tb, "report", out + "/run/results.json"], capture_output=True, text=True)
-check(p.returncode == 2 and "nothing to write" in p.stderr, "no output named: exit %d" % p.returncode)
+check(p.returncode == 0 and os.path.exists(out + "/run/report.html") and out + "/run/report.html" in p.stdout,
+      "no output named: report.html beside results.json: exit %d, %s" % (p.returncode, p.stdout.strip()))
 t.finish("report")
 PY

@@ -608,7 +608,7 @@ static int caps_usage(const char *what, const char *value)
 {
 	fprintf(stderr, "texbench caps: %s%s%s\n(usage: texbench caps [--backend LIST] [--device N] [--json] "
 		"[--results RESULTS.json] | texbench caps --compare A.json B.json [--json] | texbench caps --compare "
-		"--backend LIST [--json])\n", what,
+		"--backend LIST [--json])\n(see texbench caps --help)\n", what,
 		value ? value : "", value ? "'" : "");
 	return 2;
 }
@@ -664,8 +664,8 @@ int tb_caps_main(int argc, char **argv)
 		if (!tb_backend_find(tok)) {
 			cJSON_Delete(doc);
 			cJSON_Delete(res);
-			fprintf(stderr, "texbench caps: --backend: unknown backend '%s' (allowed: %s)\n", tok,
-				tb_backend_names());
+			fprintf(stderr, "texbench caps: --backend: unknown backend '%s' (allowed: %s)\n(see texbench caps "
+					"--help)\n", tok, tb_backend_names());
 			return 2;
 		}
 	if (live && nbackends < 2) {

@@ -22,7 +22,8 @@ static int explain_usage(const char *fmt, const char *v)
 {
 	fprintf(stderr, "texbench explain: ");
 	fprintf(stderr, fmt, v);
-	fprintf(stderr, "\nusage: texbench explain RESULTS.json CASE --pixel X,Y [--backend B] [--image NAME]\n");
+	fprintf(stderr, "\nusage: texbench explain RESULTS.json CASE --pixel X,Y [--backend B] [--image NAME]\n"
+			"(see texbench explain --help)\n");
 	return 2;
 }
 

@@ -1,99 +1,312 @@
 /* main.c - the texbench command line: list, run, golden; caps, recommend,
- * compare and ab (bench/run/caps.c, reports/recommend.c, reports/compare.c,
- * reports/ab.c). */
+ * report, compare, ab, merge and explain (bench/run/caps.c,
+ * reports/recommend.c, reports/command.c, reports/compare.c, reports/ab.c,
+ * reports/merge.c, bench/run/explain.c).
+ *
+ * `texbench COMMAND --help` (or -h) prints that command's usage and exits
+ * 0 before anything else is looked at; `texbench --help` the commands,
+ * `texbench --version` the version and the commit it was built from. A
+ * usage error names the option and the value or form it expects, offers
+ * the nearest name to a misspelt one (bench/run/suggest.h), and says where
+ * the help is: exit status 2. */
 #include <errno.h>
+#include <fnmatch.h>
 #include <limits.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "bench/io/inputs.h" /* tb_inputs_check */
 #include "bench/run/harness.h"
+#include "bench/run/suggest.h"
 #include "reports/compare.h"
 #include "reports/writers.h"
 
-static const char usage[] =
-	"usage: texbench list [--all] [--suite default|full]\n"
-	"       texbench run [options] [TECHNIQUE[:OPTION=VALUE...]]...\n"
-	"       texbench golden [--update] [--dir DIR] [--case GLOB]... [--size WxH]\n"
-	"       texbench caps [--backend LIST] [--device N] [--json] [--results RESULTS.json]\n"
-	"       texbench caps --compare A.json B.json [--json]\n"
-	"       texbench recommend RESULTS.json [--budget-ms X] [--resolution WxH] [--min-quality FLIP]\n"
-	"                [--backend NAME] [--json]\n"
-	"       texbench report RESULTS.json... [--html F] [--junit F] [--csv F] [--markdown F]\n"
-	"       texbench compare BASE NEW [--threshold 3%] [--flip-threshold 0.01] [--json F] [--junit F]\n"
-	"       texbench ab [--a 'ENV=VALUE... [run options]'] [--b '...'] [--a-bin PATH] [--b-bin PATH]\n"
-	"                [--rounds N] [--prefix 'CMD'] [--out DIR] [compare options] [run options] CASES...\n"
-	"       texbench merge RESULTS.json... --out DIR [--quiet]\n"
-	"       texbench explain RESULTS.json CASE --pixel X,Y [--backend B] [--image NAME]\n"
-	"       texbench --help | --version\n"
-	"\n"
-	"run options:\n"
-	"  --suite NAME      default (the short set `make run` uses) or full (every\n"
-	"                    combination of each technique's options it declares)\n"
-	"  --backend LIST    comma-separated backends: gl, gl:egl, gl:compat, vk, vk:DEVICE, null\n"
-	"                    (default gl,vk,gl:compat); vk:DEVICE is Vulkan on the device an index\n"
-	"                    or part of its name picks, a backend of its own (vk:swiftshader;\n"
-	"                    `texbench list` shows the devices); NAME=GLOB[|GLOB...] runs only\n"
-	"                    the cases that match on that backend, e.g. gl:compat=*.fixed\n"
-	"  --case GLOB       run the cases whose dotted name matches (repeatable),\n"
-	"                    e.g. 'filters.min_linear_mipmap_linear.*'\n"
-	"  --size WxH        render target size (default 256x256)\n"
-	"  --frames N        exactly N samples per trial (default: until the 95% CI of\n"
-	"                    the median is within 1.5% of it, or the time cap)\n"
-	"  --warmup N|auto   untimed frames before timing (default auto: until steady)\n"
-	"  --batch N|auto    frames per sample (default auto: a sample of at least 1 ms;\n"
-	"                    1 with --frames)\n"
-	"  --trials N        timed windows per case, 1..16 (default 3): a case whose\n"
-	"                    windows disagree is marked \"stable\": false\n"
-	"  --time-cap S      seconds of timed trials per case (default 0.5)\n"
-	"  --pipelined N     also measure throughput: N frames submitted before one\n"
-	"                    finish (2..64), beside the latency of frames waited for\n"
-	"  --timeout S       seconds before a case is a TIMEOUT (default 60 + time cap)\n"
-	"  --out DIR         results folder (default results)\n"
-	"  --device N        plain vk's device: index or part of its name (default: a GPU,\n"
-	"                    else the system's own driver: `texbench list`)\n"
-	"  --shader-dir DIR  folder searched for shaders before the built-in ones\n"
-	"  --define NAME     #define NAME in every shader (repeatable; planted defects)\n"
-	"  --texture PATH    your own image for filters and texenv (BMP, TGA, PNG)\n"
-	"  --mip-base PATH   base image of a manual mip chain (PATH1.ext, PATH2.ext... are the levels)\n"
-	"  --cube-faces PAT  six cube faces for cem_static: {face} in PAT becomes posx, negx,\n"
-	"                    posy, negy, posz, negz (e.g. sky_{face}.png)\n"
-	"  --normal-map PATH your own tangent-space normal map for bump\n"
-	"  --height-map PATH your own height map for bump (height in the red channel)\n"
-	"  --base-map PATH   your own base (albedo) map for bump\n"
-	"  --report DIR      write DIR/report.html, junit.xml, results.csv and summary.md\n"
-	"                    at the end (implies --keep-rendered)\n"
-	"  --keep-rendered   keep every case's rendered image, not only those that did not\n"
-	"                    pass (the report compares them across APIs)\n"
-	"  --debug           the API's own checks: Vulkan's validation layer, GL's KHR_debug; an\n"
-	"                    error they report makes the case INTERNAL_ERROR, warnings are recorded\n"
-	"  --no-quality      skip the quality figures against the ideal, except where a verdict\n"
-	"                    needs them (anisotropy): for conformance-only runs\n"
-	"  --explain X,Y[:IMAGE]  print what the verifier knew at pixel X,Y (row 0 at the bottom)\n"
-	"                    of each case's frame, or of its image IMAGE (e.g. face_posx)\n"
-	"  --expect FILE     a baseline of expected results, lines backend,case-glob,STATUS[,reason]:\n"
-	"                    the exit status counts only unexpected failures\n"
-	"  --flakes FILE     case globs ([backend,]case-glob a line) run again when they fail\n"
-	"  --retries N       more attempts of a failing flaky case, 1..10 (default 2)\n"
-	"  --write-expectations FILE  write the run's failures as a baseline for --expect\n"
-	"  --shard K/N       run the K-th of N shards of the cases (round-robin over the sorted\n"
-	"                    names); `texbench merge` joins the shards' results\n"
-	"  --no-fork         run in-process (no crash isolation; for debuggers)\n"
-	"  --quiet           no summary table\n"
-	"\n"
-	"A TECHNIQUE alone runs its cases in the suite; with options it runs that one case,\n"
-	"e.g. filters:min=linear_mipmap_linear:wrap=repeat. `texbench list` shows them.\n"
-	"Exit status: 0 nothing failed, 1 a case FAILed, crashed or timed out (with --expect: one the\n"
-	"baseline does not expect), 2 usage error.\n";
+/* --- usage ---------------------------------------------------------------- */
 
-static int usage_error(const char *fmt, const char *a, const char *b)
+/* The options of run and golden: what parse_cli takes, what their --help
+ * lists and what a misspelt option is compared with. arg is the value's
+ * form (NULL: a flag); help is lines joined by '\n'. */
+enum { IN_RUN = 1, IN_GOLDEN = 2 };
+typedef struct cli_option {
+	const char *name, *arg;
+	unsigned in;
+	const char *help;
+} cli_option;
+
+static const cli_option cli_options[] = {
+	{ "--suite", "NAME", IN_RUN,
+	  "default (the short set `make run` uses) or full (every\ncombination of each technique's options it declares)" },
+	{ "--backend", "LIST", IN_RUN,
+	  "comma-separated backends, each once: gl, gl:egl, gl:compat, vk,\nvk:DEVICE, null (default gl,vk,gl:compat); "
+	  "vk:DEVICE is Vulkan on\nthe device an index or part of its name picks, a backend of its own\n(vk:swiftshader; "
+	  "`texbench list` shows the devices); NAME=GLOB[|GLOB...]\nruns only the cases that match on that backend, "
+	  "e.g. gl:compat=*.fixed" },
+	{ "--case", "GLOB", IN_RUN,
+	  "run the cases whose dotted name matches (repeatable),\ne.g. 'filters.min_linear_mipmap_linear.*'" },
+	{ "--case", "GLOB", IN_GOLDEN, "check the cases whose dotted name matches (repeatable)" },
+	{ "--size", "WxH", IN_RUN | IN_GOLDEN, "render target size, each 8..4096 (default 256x256)" },
+	{ "--update", NULL, IN_GOLDEN, "write the reference's images as the new goldens instead of checking" },
+	{ "--dir", "DIR", IN_GOLDEN, "the goldens' folder (default: golden/ of the source tree)" },
+	{ "--frames", "N", IN_RUN,
+	  "exactly N samples per trial (default: until the 95% CI of\nthe median is within 1.5% of it, or the time cap)" },
+	{ "--warmup", "N|auto", IN_RUN, "untimed frames before timing (default auto: until steady)" },
+	{ "--batch", "N|auto", IN_RUN, "frames per sample (default auto: a sample of at least 1 ms;\n1 with --frames)" },
+	{ "--trials", "N", IN_RUN,
+	  "timed windows per case, 1..16 (default 3): a case whose\nwindows disagree is marked \"stable\": false" },
+	{ "--time-cap", "S", IN_RUN, "seconds of timed trials per case (default 0.5)" },
+	{ "--pipelined", "N", IN_RUN,
+	  "also measure throughput: N frames submitted before one\nfinish (2..64), beside the latency of frames waited for" },
+	{ "--timeout", "S", IN_RUN, "seconds before a case is a TIMEOUT (default 60 + time cap)" },
+	{ "--out", "DIR", IN_RUN, "results folder (default results)" },
+	{ "--device", "N", IN_RUN,
+	  "plain vk's device: index or part of its name (default: a GPU,\nelse the system's own driver: `texbench list`)" },
+	{ "--shader-dir", "DIR", IN_RUN, "folder searched for shaders before the built-in ones" },
+	{ "--define", "NAME", IN_RUN, "#define NAME in every shader (repeatable; planted defects)" },
+	{ "--texture", "PATH", IN_RUN, "your own image for filters and texenv (BMP, TGA, PNG)" },
+	{ "--mip-base", "PATH", IN_RUN, "base image of a manual mip chain (PATH1.ext, PATH2.ext... are the levels)" },
+	{ "--cube-faces", "PAT", IN_RUN,
+	  "six cube faces for cem_static: {face} in PAT becomes posx, negx,\nposy, negy, posz, negz (e.g. sky_{face}.png)" },
+	{ "--normal-map", "PATH", IN_RUN, "your own tangent-space normal map for bump" },
+	{ "--height-map", "PATH", IN_RUN, "your own height map for bump (height in the red channel)" },
+	{ "--base-map", "PATH", IN_RUN, "your own base (albedo) map for bump" },
+	{ "--report", "DIR", IN_RUN,
+	  "write DIR/report.html, junit.xml, results.csv and summary.md\nat the end (implies --keep-rendered)" },
+	{ "--keep-rendered", NULL, IN_RUN,
+	  "keep every case's rendered image, not only those that did not\npass (the report compares them across APIs)" },
+	{ "--debug", NULL, IN_RUN,
+	  "the API's own checks: Vulkan's validation layer, GL's KHR_debug; an\nerror they report makes the case "
+	  "INTERNAL_ERROR, warnings are recorded" },
+	{ "--no-quality", NULL, IN_RUN,
+	  "skip the quality figures against the ideal, except where a verdict\nneeds them (anisotropy): for "
+	  "conformance-only runs" },
+	{ "--explain", "X,Y[:IMAGE]", IN_RUN,
+	  "print what the verifier knew at pixel X,Y (row 0 at the bottom)\nof each case's frame, or of its image "
+	  "IMAGE (e.g. face_posx)" },
+	{ "--expect", "FILE", IN_RUN,
+	  "a baseline of expected results, lines backend,case-glob,STATUS[,reason]:\nthe exit status counts only "
+	  "unexpected failures" },
+	{ "--flakes", "FILE", IN_RUN, "case globs ([backend,]case-glob a line) run again when they fail" },
+	{ "--retries", "N", IN_RUN, "more attempts of a failing flaky case, 1..10 (default 2)" },
+	{ "--write-expectations", "FILE", IN_RUN, "write the run's failures as a baseline for --expect" },
+	{ "--shard", "K/N", IN_RUN,
+	  "run the K-th of N shards of the cases (round-robin over the sorted\nnames); `texbench merge` joins the "
+	  "shards' results" },
+	{ "--no-fork", NULL, IN_RUN, "run in-process (no crash isolation; for debuggers)" },
+	{ "--quiet", NULL, IN_RUN, "no summary table" },
+};
+enum { CLI_OPTION_COUNT = sizeof cli_options / sizeof cli_options[0] };
+
+/* A subcommand's help: its usage lines, what it does, its options (for run
+ * and golden, cli_options of that `in`), and its exit status. */
+typedef struct command_help {
+	const char *name;
+	const char *usage;
+	const char *about;
+	unsigned in;
+	const char *end;
+} command_help;
+
+static const command_help commands[] = {
+	{ "list", "texbench list [--all] [--suite default|full]",
+	  "Every technique with its options (each one's default and allowed values) and\n"
+	  "the cases of the suite, then the backends and the Vulkan devices.\n"
+	  "\n"
+	  "  --all             also the hidden test techniques\n"
+	  "  --suite NAME      default (the short set `make run` uses; the default) or full\n",
+	  0, "Exit status: 0, 2 usage error.\n" },
+	{ "run", "texbench run [options] [TECHNIQUE[:OPTION=VALUE...] | CASE]...",
+	  "Runs cases on each backend, each backend's cases in a child process, times\n"
+	  "their frames, checks every image against the CPU reference, and writes\n"
+	  "OUT/results.json (and results.jsonl as each case finishes).\n"
+	  "\n"
+	  "A TECHNIQUE alone runs its cases in the suite; with options it runs that one case,\n"
+	  "e.g. filters:min=linear_mipmap_linear:wrap=repeat. A CASE is a dotted case name as\n"
+	  "`texbench list` prints it (e.g. filters.min_linear.mag_linear.repeat.pot): that case.\n"
+	  "With neither, the whole suite. `texbench list` shows the techniques, options, cases.\n",
+	  IN_RUN,
+	  "Exit status: 0 nothing failed, 1 a case FAILed, crashed or timed out (with --expect: one the\n"
+	  "baseline does not expect), 2 usage error.\n" },
+	{ "golden", "texbench golden [--update] [--dir DIR] [--case GLOB]... [--size WxH]",
+	  "Checks that the CPU reference still computes each case's image in the goldens\n"
+	  "(golden/TECHNIQUE/CASE.png); --update rewrites them after a deliberate change\n"
+	  "to the reference (review the new images before committing them).\n",
+	  IN_GOLDEN, "Exit status: 0 every image matches, 1 one differs or is missing, 2 usage error.\n" },
+	{ "caps",
+	  "texbench caps [--backend LIST] [--device N] [--json] [--results RESULTS.json]\n"
+	  "       texbench caps --compare A.json B.json [--json]\n"
+	  "       texbench caps --compare --backend LIST [--json]",
+	  "What each backend's device offers for texturing (limits, and the formats a\n"
+	  "technique uses, probed by making and drawing them), in text or JSON.\n"
+	  "\n"
+	  "  --backend LIST    the backends to ask (default gl,vk,gl:compat)\n"
+	  "  --device N        plain vk's device: index or part of its name\n"
+	  "  --json            the document (schema texbench-caps/1) instead of text\n"
+	  "  --results FILE    a run's results.json: which techniques and variants pass there\n"
+	  "  --compare A B     every field that differs between two caps --json documents\n"
+	  "                    or results files, backend by backend\n"
+	  "  --compare         without files: the backends of --backend (two or more) side\n"
+	  "                    by side, a row per capability, the rows that differ marked\n",
+	  0, "Exit status: 0, 2 usage error or a file that cannot be read.\n" },
+	{ "recommend",
+	  "texbench recommend RESULTS.json [--budget-ms X] [--resolution WxH] [--min-quality FLIP]\n"
+	  "                [--backend NAME] [--json]",
+	  "For each effect family and device of a run, the variant to use: the best quality\n"
+	  "(lowest FLIP against the ideal) among the conformant cases whose cost, scaled to\n"
+	  "--resolution by pixel count, fits the frame budget; the runner-up and why it lost.\n"
+	  "\n"
+	  "  --budget-ms X     the frame budget in milliseconds (default 16.7: one 60 Hz frame)\n"
+	  "  --resolution WxH  the resolution the costs are scaled to (default: the run's size)\n"
+	  "  --min-quality F   the largest FLIP accepted, 0..1 (default: any)\n"
+	  "  --backend NAME    only that backend's device\n"
+	  "  --json            the document (schema texbench-recommend/1) instead of text\n",
+	  0, "Exit status: 0, 2 usage error or results that cannot be read.\n" },
+	{ "report", "texbench report RESULTS.json... [--html F] [--junit F] [--csv F] [--markdown F]",
+	  "The report of one or more runs, a column per run and device.\n"
+	  "\n"
+	  "  --html F          the HTML report (the images of each case side by side)\n"
+	  "  --junit F         JUnit XML: a testsuite per backend, a testcase per case\n"
+	  "  --csv F           a row per case and backend with the results' figures\n"
+	  "  --markdown F      a Markdown summary\n"
+	  "With none of them, report.html beside the first RESULTS.json.\n",
+	  0,
+	  "Exit status: 0, 1 an output could not be written, 2 usage error or a results file\n"
+	  "that cannot be read (the others are still reported).\n" },
+	{ "compare", "texbench compare BASE NEW [--threshold 3%] [--flip-threshold 0.01] [--json F] [--junit F]",
+	  "What changed between two runs (each a results.json or the folder holding it), the\n"
+	  "cases matched by name and backend: the environment, the statuses, the time (the\n"
+	  "ratio of the medians, its 95% bootstrap interval and a corrected test), the\n"
+	  "quality (FLIP) and the warned pixels.\n"
+	  "\n"
+	  "  --threshold T     the smallest time change that counts: a fraction 0.001..1 or\n"
+	  "                    a percentage (default 3%)\n"
+	  "  --flip-threshold D  the smallest FLIP change that counts, 0..1 (default 0.01)\n"
+	  "  --json F          the comparison as JSON (schema texbench-compare/1)\n"
+	  "  --junit F         JUnit XML: a testcase per case, a failure per regression\n",
+	  0,
+	  "Exit status: 0 nothing regressed, 1 a regression, 2 usage error or results that\n"
+	  "cannot be read.\n" },
+	{ "ab",
+	  "texbench ab [--a 'ENV=VALUE... [run options]'] [--b '...'] [--a-bin PATH] [--b-bin PATH]\n"
+	  "                [--rounds N] [--max-rounds M] [--prefix 'CMD'] [--out DIR] [compare options]\n"
+	  "                [run options] CASES...",
+	  "Interleaved A/B runs: A B, B A, A B..., each round one `texbench run` per side in\n"
+	  "its own process, so that the machine's drift falls on both sides; then compare's\n"
+	  "table of the pooled rounds, A as BASE.\n"
+	  "\n"
+	  "  --a 'ENV=VALUE... [run options]'  side A: assignments for its environment, then\n"
+	  "                    its own run options (default: none)\n"
+	  "  --b '...'         side B, the same\n"
+	  "  --a-bin PATH      side A's texbench (default: this one); --b-bin PATH, B's\n"
+	  "  --rounds N        rounds, 1..100 (default 5)\n"
+	  "  --max-rounds M    more rounds, one pair at a time, while a case's time is\n"
+	  "                    unknown, up to M\n"
+	  "  --prefix 'CMD'    words before both sides' commands (e.g. 'taskset -c 1')\n"
+	  "  --out DIR         rounds in DIR/a/N and DIR/b/N (logs DIR/a/N.log), the\n"
+	  "                    comparison in DIR/compare.json (default ab)\n"
+	  "  --threshold, --flip-threshold, --json F, --junit F: as texbench compare's\n"
+	  "Every other argument (the cases, --backend, --time-cap...) goes to both sides'\n"
+	  "texbench run (see texbench run --help).\n",
+	  0,
+	  "Exit status: as compare's; 2 also when a round refused its arguments or wrote no\n"
+	  "results, 130 or 143 when a round was interrupted.\n" },
+	{ "merge", "texbench merge RESULTS.json... --out DIR [--quiet]",
+	  "Joins the results of a run's shards (texbench run --shard K/N) into one\n"
+	  "DIR/results.json, their kept images copied into DIR/images/.\n"
+	  "\n"
+	  "  --out DIR         the folder of the merged results.json (required)\n"
+	  "  --quiet           no summary table\n",
+	  0,
+	  "Exit status as a run's: 1 also when a shard is missing or an image could not be\n"
+	  "copied; 2 usage error or files that are not shards of one run.\n" },
+	{ "explain", "texbench explain RESULTS.json CASE --pixel X,Y [--backend B] [--image NAME]",
+	  "What the verifier knew at one pixel of a case of an earlier run: the case is run\n"
+	  "again alone, on the same backend at the same size with the same inputs.\n"
+	  "\n"
+	  "  --pixel X,Y       the pixel, row 0 at the bottom as in the masks (required)\n"
+	  "  --backend B       the case's backend in the results (default: the first)\n"
+	  "  --image NAME      one of the case's images instead of its frame (e.g. face_posx)\n",
+	  0, "Exit status: the rerun's; 2 usage error or results that cannot be read.\n" },
+};
+enum { COMMAND_COUNT = sizeof commands / sizeof commands[0] };
+
+static const command_help *command_find(const char *name)
 {
+	for (int i = 0; i < COMMAND_COUNT; i++)
+		if (strcmp(commands[i].name, name) == 0)
+			return &commands[i];
+	return NULL;
+}
+
+/* One option of the table, its help's lines under one another. */
+static void print_option(FILE *f, const cli_option *o)
+{
+	char head[64];
+	snprintf(head, sizeof head, "%s%s%s", o->name, o->arg ? " " : "", o->arg ? o->arg : "");
+	fprintf(f, "  %-17s%s", head, strlen(head) < 17 ? " " : "  ");
+	for (const char *l = o->help; *l;) {
+		size_t len = strcspn(l, "\n");
+		fprintf(f, "%.*s\n", (int)len, l);
+		l += len;
+		if (*l == '\n' && *++l)
+			fprintf(f, "%20s", "");
+	}
+}
+
+static void print_command_help(FILE *f, const command_help *c)
+{
+	fprintf(f, "usage: %s\n\n%s", c->usage, c->about);
+	if (c->in) {
+		fprintf(f, "\n%s options:\n", c->name);
+		for (int i = 0; i < CLI_OPTION_COUNT; i++)
+			if (cli_options[i].in & c->in)
+				print_option(f, &cli_options[i]);
+	}
+	fprintf(f, "\n%s", c->end);
+}
+
+static void print_usage(FILE *f)
+{
+	fprintf(f, "usage: ");
+	for (int i = 0; i < COMMAND_COUNT; i++)
+		fprintf(f, "%s%s\n", i ? "       " : "", commands[i].usage);
+	fprintf(f, "       texbench COMMAND --help | texbench --help | texbench --version\n"
+		   "\n"
+		   "texbench COMMAND --help (or -h) shows what a command does and all its options;\n"
+		   "`texbench run --help` the run options (--backend, --suite, --case, --frames...).\n"
+		   "`texbench list` shows the techniques, their options and cases.\n");
+}
+
+/* Whether the words after the command ask for its help: --help or -h, not
+ * as the value of ab's --a, --b or --prefix (a command line of their own). */
+static bool wants_help(int argc, char **argv)
+{
+	for (int i = 2; i < argc; i++)
+		if ((strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) &&
+		    !(strcmp(argv[1], "ab") == 0 && (strcmp(argv[i - 1], "--a") == 0 || strcmp(argv[i - 1], "--b") == 0 ||
+						    strcmp(argv[i - 1], "--prefix") == 0)))
+			return true;
+	return false;
+}
+
+/* The command whose --help a usage error points to ("" for texbench's). */
+static const char *help_command = "";
+
+static int usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
+static int usage_error(const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
 	fprintf(stderr, "texbench: ");
-	fprintf(stderr, fmt, a, b);
-	fprintf(stderr, "\n(see texbench --help)\n");
+	vfprintf(stderr, fmt, ap);
+	va_end(ap);
+	fprintf(stderr, "\n(see texbench %s%s--help)\n", help_command, help_command[0] ? " " : "");
 	return 2;
 }
+
+/* --- values ---------------------------------------------------------------- */
 
 static bool parse_int(const char *s, int lo, int hi, int *out)
 {
@@ -133,11 +346,18 @@ static bool parse_size(const char *s, int *w, int *h)
 static int parse_suite(const char *v, tb_suite *out)
 {
 	if (!v)
-		return usage_error("option '--suite' needs a value (allowed: %s)%s", TB_SUITE_NAMES, "");
-	if (!tb_suite_parse(v, out))
-		return usage_error("--suite: unknown suite '%s' (allowed: %s)", v, TB_SUITE_NAMES);
+		return usage_error("option '--suite' needs a value (allowed: %s)", TB_SUITE_NAMES);
+	if (!tb_suite_parse(v, out)) {
+		char near[320];
+		tb_suggest s = tb_suggest_start(v);
+		tb_suggest_names(&s, TB_SUITE_NAMES, ", ");
+		return usage_error("--suite: unknown suite '%s' (allowed: %s)%s", v, TB_SUITE_NAMES,
+				   tb_suggest_text(&s, near, sizeof near));
+	}
 	return 0;
 }
+
+/* --- list ----------------------------------------------------------------- */
 
 static int cmd_list(int argc, char **argv)
 {
@@ -149,8 +369,13 @@ static int cmd_list(int argc, char **argv)
 			all = true;
 		else if (strcmp(argv[i], "--suite") == 0)
 			rc = parse_suite(i + 1 < argc ? argv[++i] : NULL, &suite);
-		else
-			return usage_error("list: unknown argument '%s' (allowed: --all, --suite NAME)%s", argv[i], "");
+		else {
+			char near[320];
+			tb_suggest s = tb_suggest_start(argv[i]);
+			tb_suggest_names(&s, "--all --suite", " ");
+			return usage_error("list: unknown argument '%s' (allowed: --all, --suite NAME)%s", argv[i],
+					   tb_suggest_text(&s, near, sizeof near));
+		}
 		if (rc)
 			return rc;
 	}
@@ -185,6 +410,8 @@ static int cmd_list(int argc, char **argv)
 	return 0;
 }
 
+/* --- run and golden ----------------------------------------------------------- */
+
 /* Options shared by run and golden; returns 0 to continue, or an exit code.
  * globs and specs point into argv; they have room for every argument. */
 typedef struct cli {
@@ -201,12 +428,33 @@ typedef struct cli {
 	tb_case_rules expect, flakes;
 	char backend_list[256];
 	char defines[1024];
+	char **owned; /* specs made from case names (resolve_specs), freed by the caller; NULL: none */
+	int nowned;
 } cli;
+
+/* The option of the table called a for run or golden, or NULL. */
+static const cli_option *cli_option_find(const char *a, unsigned in)
+{
+	for (int i = 0; i < CLI_OPTION_COUNT; i++)
+		if ((cli_options[i].in & in) && strcmp(cli_options[i].name, a) == 0)
+			return &cli_options[i];
+	return NULL;
+}
+
+/* "; did you mean '--frames'?" for a misspelt option of run or golden. */
+static const char *option_suggestion(const char *a, unsigned in, char *out, size_t outlen)
+{
+	tb_suggest s = tb_suggest_start(a);
+	for (int i = 0; i < CLI_OPTION_COUNT; i++)
+		if (cli_options[i].in & in)
+			tb_suggest_try(&s, cli_options[i].name, strlen(cli_options[i].name));
+	return tb_suggest_text(&s, out, outlen);
+}
 
 static int parse_backends(cli *c, const char *arg)
 {
 	if (strlen(arg) >= sizeof c->backend_list) /* refused rather than cut: a cut list runs other cases */
-		return usage_error("--backend: the list '%.60s...' is longer than %s characters", arg, "255");
+		return usage_error("--backend: the list '%.60s...' is longer than 255 characters", arg);
 	snprintf(c->backend_list, sizeof c->backend_list, "%s", arg);
 	c->cfg.backend_count = 0;
 	for (char *save = NULL, *tok = strtok_r(c->backend_list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
@@ -214,12 +462,29 @@ static int parse_backends(cli *c, const char *arg)
 		char *globs = strchr(tok, '=');
 		if (globs)
 			*globs++ = 0;
-		if (!tb_backend_find(tok))
-			return usage_error("--backend: unknown backend '%s' (allowed: %s)", tok, tb_backend_names());
+		if (!tb_backend_find(tok)) {
+			/* the nearest of the fixed names (vk:DEVICE stands for many) */
+			tb_suggest s = tb_suggest_start(tok);
+			const char *names = tb_backend_names();
+			for (const char *n = names; *n;) {
+				n += strspn(n, ", ");
+				size_t len = strcspn(n, ", ");
+				if (!memchr(n, ':', len) || strncmp(n, "vk:", 3) != 0)
+					tb_suggest_try(&s, n, len);
+				n += len;
+			}
+			char near[320];
+			return usage_error("--backend: unknown backend '%s' (allowed: %s)%s", tok, names,
+					   tb_suggest_text(&s, near, sizeof near));
+		}
 		if (globs && !globs[0])
 			return usage_error("--backend: '%s=' needs case globs after '=' (e.g. %s=*.fixed)", tok, tok);
+		for (int k = 0; k < c->cfg.backend_count; k++)
+			if (strcmp(c->cfg.backends[k], tok) == 0) /* its results would be one column twice */
+				return usage_error("--backend: '%s' is named twice in '%s' (each backend once; "
+						   "NAME=GLOB|GLOB gives one several case globs)", tok, arg);
 		if (c->cfg.backend_count == TB_MAX_BACKENDS)
-			return usage_error("--backend: more than 8 backends in '%s'%s", arg, "");
+			return usage_error("--backend: more than %d backends in '%s'", TB_MAX_BACKENDS, arg);
 		c->cfg.backend_cases[c->cfg.backend_count] = globs;
 		c->cfg.backends[c->cfg.backend_count++] = tok;
 	}
@@ -234,15 +499,15 @@ static int load_ci_files(cli *c)
 {
 	char err[TB_ERR_LEN];
 	if (c->cfg.ci.retries && !c->flakes_path)
-		return usage_error("--retries: needs --flakes FILE (only the cases it names are run again)%s%s", "", "");
+		return usage_error("--retries: needs --flakes FILE (only the cases it names are run again)");
 	if (c->expect_path) {
 		if (!tb_case_rules_load(c->expect_path, TB_RULES_EXPECT, &c->expect, err, sizeof err))
-			return usage_error("--expect: %s%s", err, "");
+			return usage_error("--expect: %s", err);
 		c->cfg.ci.expect = &c->expect;
 	}
 	if (c->flakes_path) {
 		if (!tb_case_rules_load(c->flakes_path, TB_RULES_FLAKES, &c->flakes, err, sizeof err))
-			return usage_error("--flakes: %s%s", err, "");
+			return usage_error("--flakes: %s", err);
 		c->cfg.ci.flakes = &c->flakes;
 	}
 	return 0;
@@ -250,6 +515,8 @@ static int load_ci_files(cli *c)
 
 static int parse_cli(cli *c, int argc, char **argv, bool golden)
 {
+	unsigned in = golden ? IN_GOLDEN : IN_RUN;
+	const char *cmd = golden ? "golden" : "run";
 	c->cfg = tb_run_config_defaults();
 	c->cfg.argc = argc;
 	c->cfg.argv = argv;
@@ -262,68 +529,66 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 	for (int i = 2; i < argc; i++) {
 		const char *a = argv[i];
 		const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-		static const char *const with_value[] = { "--case", "--size", "--backend", "--frames", "--warmup", "--batch", "--trials", "--pipelined",
-							  "--time-cap", "--timeout", "--out", "--device", "--define",
-							  "--shader-dir", "--dir", "--texture", "--mip-base", "--cube-faces",
-							  "--normal-map", "--height-map", "--base-map", "--report",
-							  "--expect", "--flakes", "--retries", "--write-expectations",
-							  "--shard", "--explain" };
-		bool takes = false;
-		for (size_t k = 0; k < sizeof with_value / sizeof with_value[0]; k++)
-			takes |= strcmp(a, with_value[k]) == 0;
-		if (takes && !v)
-			return usage_error("option '%s' needs a value%s", a, "");
+		const cli_option *o = cli_option_find(a, in);
+		char near[320];
+		if (!o && golden)
+			return usage_error("golden: unknown argument '%s' (allowed: --update, --dir DIR, --case GLOB, "
+					   "--size WxH)%s", a, a[0] == '-' ? option_suggestion(a, in, near, sizeof near) : "");
+		if (!o && a[0] == '-')
+			return usage_error("%s: unknown option '%s'%s", cmd, a, option_suggestion(a, in, near, sizeof near));
+		if (o && o->arg && !v && strcmp(a, "--suite") == 0)
+			return parse_suite(NULL, &c->suite); /* with the suites' names */
+		if (o && o->arg && !v)
+			return usage_error("option '%s' needs a value (%s %s)", a, a, o->arg);
 		int rc = 0;
-		if (strcmp(a, "--case") == 0) {
+		if (!o) {
+			c->specs[c->nspecs++] = argv[i];
+		} else if (strcmp(a, "--case") == 0) {
 			c->globs[c->nglobs++] = argv[++i];
-		} else if (!golden && strcmp(a, "--suite") == 0) {
+		} else if (strcmp(a, "--suite") == 0) {
 			rc = parse_suite(v, &c->suite);
 			i++;
 		} else if (strcmp(a, "--size") == 0) {
 			if (!parse_size(v, &c->cfg.width, &c->cfg.height))
-				return usage_error("--size: bad value '%s' (expected WxH, each 8..4096, e.g. 256x256)%s",
-						   v, "");
+				return usage_error("--size: bad value '%s' (expected WxH, each 8..4096, e.g. 256x256)", v);
 			i++;
-		} else if (golden && strcmp(a, "--update") == 0) {
+		} else if (strcmp(a, "--update") == 0) {
 			c->update = true;
-		} else if (golden && strcmp(a, "--dir") == 0) {
+		} else if (strcmp(a, "--dir") == 0) {
 			c->golden_dir = argv[++i];
-		} else if (golden) {
-			return usage_error("golden: unknown argument '%s' (allowed: --update, --dir DIR, --case GLOB, "
-					   "--size WxH)%s", a, "");
 		} else if (strcmp(a, "--backend") == 0) {
 			rc = parse_backends(c, argv[++i]);
 		} else if (strcmp(a, "--frames") == 0) {
 			if (!parse_int(v, 1, 1000000, &c->cfg.frames))
-				return usage_error("--frames: bad value '%s' (expected an integer 1..1000000)%s", v, "");
+				return usage_error("--frames: bad value '%s' (expected an integer 1..1000000)", v);
 			i++;
 		} else if (strcmp(a, "--warmup") == 0) {
 			if (strcmp(v, "auto") == 0)
 				c->cfg.warmup = -1;
 			else if (!parse_int(v, 0, 100000, &c->cfg.warmup))
-				return usage_error("--warmup: bad value '%s' (expected auto or an integer 0..100000)%s", v, "");
+				return usage_error("--warmup: bad value '%s' (expected auto or an integer 0..100000)", v);
 			i++;
 		} else if (strcmp(a, "--batch") == 0) {
 			if (strcmp(v, "auto") == 0)
 				c->cfg.batch = 0;
 			else if (!parse_int(v, 1, 10000, &c->cfg.batch))
-				return usage_error("--batch: bad value '%s' (expected auto or an integer 1..10000)%s", v, "");
+				return usage_error("--batch: bad value '%s' (expected auto or an integer 1..10000)", v);
 			i++;
 		} else if (strcmp(a, "--trials") == 0) {
 			if (!parse_int(v, 1, TB_MAX_TRIALS, &c->cfg.trials))
-				return usage_error("--trials: bad value '%s' (expected an integer 1..16)%s", v, "");
+				return usage_error("--trials: bad value '%s' (expected an integer 1..%d)", v, TB_MAX_TRIALS);
 			i++;
 		} else if (strcmp(a, "--pipelined") == 0) {
 			if (!parse_int(v, 2, 64, &c->cfg.pipelined))
-				return usage_error("--pipelined: bad value '%s' (expected frames in flight, 2..64)%s", v, "");
+				return usage_error("--pipelined: bad value '%s' (expected frames in flight, 2..64)", v);
 			i++;
 		} else if (strcmp(a, "--time-cap") == 0) {
 			if (!parse_seconds(v, &c->cfg.time_cap))
-				return usage_error("--time-cap: bad value '%s' (expected seconds > 0)%s", v, "");
+				return usage_error("--time-cap: bad value '%s' (expected seconds > 0, e.g. 0.5)", v);
 			i++;
 		} else if (strcmp(a, "--timeout") == 0) {
 			if (!parse_seconds(v, &c->cfg.timeout))
-				return usage_error("--timeout: bad value '%s' (expected seconds > 0)%s", v, "");
+				return usage_error("--timeout: bad value '%s' (expected seconds > 0, e.g. 60)", v);
 			i++;
 		} else if (strcmp(a, "--out") == 0) {
 			c->cfg.out_dir = argv[++i];
@@ -332,9 +597,10 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 		} else if (strcmp(a, "--define") == 0) {
 			size_t used = strlen(c->defines);
 			if (strspn(v, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_") != strlen(v) || !v[0])
-				return usage_error("--define: bad name '%s' (expected letters, digits and _)%s", v, "");
+				return usage_error("--define: bad name '%s' (expected letters, digits and _)", v);
 			if (used + strlen(v) + 16 > sizeof c->defines)
-				return usage_error("--define: too many defines (at '%s')%s", v, "");
+				return usage_error("--define: too many defines (at '%s'; %zu characters of #define lines at most)",
+						   v, sizeof c->defines);
 			snprintf(c->defines + used, sizeof c->defines - used, "#define %s 1\n", v);
 			c->cfg.defines = c->defines;
 			i++;
@@ -361,13 +627,13 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 			c->flakes_path = argv[++i];
 		} else if (strcmp(a, "--retries") == 0) {
 			if (!parse_int(v, 1, TB_MAX_RETRIES, &c->cfg.ci.retries))
-				return usage_error("--retries: bad value '%s' (expected an integer 1..10)%s", v, "");
+				return usage_error("--retries: bad value '%s' (expected an integer 1..%d)", v, TB_MAX_RETRIES);
 			i++;
 		} else if (strcmp(a, "--write-expectations") == 0) {
 			c->cfg.ci.write_expectations = argv[++i];
 		} else if (strcmp(a, "--shard") == 0) {
 			if (!tb_shard_parse(v, &c->cfg.ci.shard.index, &c->cfg.ci.shard.count))
-				return usage_error("--shard: bad value '%s' (expected K/N with 1 <= K <= N, e.g. 2/4)%s", v, "");
+				return usage_error("--shard: bad value '%s' (expected K/N with 1 <= K <= N, e.g. 2/4)", v);
 			i++;
 		} else if (strcmp(a, "--explain") == 0) {
 			char *end = NULL;
@@ -380,7 +646,7 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 			}
 			if (px < 0 || py < 0 || px > 65535 || py > 65535 || (*end && *end != ':') || (*end == ':' && !end[1]))
 				return usage_error("--explain: bad value '%s' (expected X,Y or X,Y:IMAGE, e.g. 120,37 or "
-						   "10,4:face_posy)%s", v, "");
+						   "10,4:face_posy)", v);
 			c->cfg.explain = true;
 			c->cfg.explain_x = (int)px;
 			c->cfg.explain_y = (int)py;
@@ -396,10 +662,8 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 			c->cfg.no_fork = true;
 		} else if (strcmp(a, "--quiet") == 0) {
 			c->cfg.quiet = true;
-		} else if (a[0] == '-') {
-			return usage_error("run: unknown option '%s'%s", a, "");
 		} else {
-			c->specs[c->nspecs++] = argv[i];
+			return usage_error("%s: option '%s' is listed but not handled (a bug in main.c)", cmd, a);
 		}
 		if (rc)
 			return rc;
@@ -409,17 +673,188 @@ static int parse_cli(cli *c, int argc, char **argv, bool golden)
 	return golden ? 0 : load_ci_files(c);
 }
 
+/* The cases of technique t in either suite (the full one holds the
+ * default's); false with the reason in err. */
+static bool technique_cases(const tb_technique *t, tb_suite suite, tb_case_list *list, char *err, size_t errlen)
+{
+	char *spec = (char *)t->name;
+	return tb_cases_build_suite(list, suite, &spec, 1, NULL, 0, err, errlen);
+}
+
+/* "TECHNIQUE:OPTION=VALUE:..." naming the options of a case that are not
+ * at their defaults (the same case), malloc'd. */
+static char *case_spec(const tb_case *k)
+{
+	size_t len = strlen(k->tech->name) + 1;
+	for (int i = 0; i < k->params.count; i++)
+		len += strlen(k->tech->options[i].name) + strlen(k->params.value[i]) + 2;
+	char *spec = malloc(len);
+	if (!spec)
+		return NULL;
+	size_t used = (size_t)snprintf(spec, len, "%s", k->tech->name);
+	for (int i = 0; i < k->params.count && used < len; i++)
+		if (strcmp(k->params.value[i], k->tech->options[i].def) != 0)
+			used += (size_t)snprintf(spec + used, len - used, ":%s=%s", k->tech->options[i].name,
+						 k->params.value[i]);
+	return spec;
+}
+
+/* A word that names no technique: a dotted case name of `texbench list`
+ * becomes the spec of that one case (in either suite); anything else is a
+ * usage error with the nearest name. Returns 0 or an exit status. */
+static int resolve_case_name(cli *c, int at)
+{
+	const char *word = c->specs[at];
+	size_t tlen = strcspn(word, ".:");
+	char tname[64], near[320];
+	snprintf(tname, sizeof tname, "%.*s", (int)(tlen < 63 ? tlen : 63), word);
+	const tb_technique *t = tlen < 63 ? tb_technique_find(tname) : NULL;
+	if (!t || word[tlen] != '.') {
+		int n;
+		const tb_technique *const *all = tb_techniques(&n);
+		char names[256] = "";
+		size_t used = 0;
+		tb_suggest s = tb_suggest_start(tname);
+		for (int i = 0; i < n; i++)
+			if (!all[i]->hidden) { /* the test techniques are for those who know them */
+				tb_suggest_try(&s, all[i]->name, strlen(all[i]->name));
+				if (used < sizeof names)
+					used += (size_t)snprintf(names + used, sizeof names - used, "%s%s", used ? ", " : "",
+								 all[i]->name);
+			}
+		if (strlen(word) == tlen)
+			return usage_error("unknown technique '%s' (techniques: %s)%s", tname, names,
+					   tb_suggest_text(&s, near, sizeof near));
+		return usage_error("'%s': unknown technique '%s' (techniques: %s; or a case name as `texbench list` "
+				   "prints it)%s", word, tname, names, tb_suggest_text(&s, near, sizeof near));
+	}
+	if (strpbrk(word, "*?[")) /* a pattern: its meaning is --case's (a filter of the other words' cases) */
+		return usage_error("'%s' is a pattern: run the cases it matches with --case '%s'", word, word);
+	if (strchr(word, ':'))
+		return usage_error("'%s': a case name takes no options (write %s:OPTION=VALUE... or the case name "
+				   "alone)", word, t->name);
+	tb_suggest s = tb_suggest_start(word);
+	char err[TB_ERR_LEN];
+	for (int pass = 0; pass < 2; pass++) {
+		tb_suite suite = pass == 0 ? c->suite : c->suite == TB_SUITE_FULL ? TB_SUITE_DEFAULT : TB_SUITE_FULL;
+		tb_case_list list;
+		if (!technique_cases(t, suite, &list, err, sizeof err))
+			return usage_error("%s", err);
+		for (int i = 0; i < list.count; i++) {
+			if (strcmp(list.items[i].name, word) == 0) {
+				char *spec = case_spec(&list.items[i]);
+				tb_cases_free(&list);
+				if (!spec) {
+					fprintf(stderr, "texbench: out of memory\n");
+					return 1;
+				}
+				c->owned[c->nowned++] = c->specs[at] = spec;
+				return 0;
+			}
+			tb_suggest_try(&s, list.items[i].name, strlen(list.items[i].name));
+		}
+		tb_cases_free(&list);
+	}
+	return usage_error("'%s' is not a case of %s in either suite (`texbench list --suite full` shows them; "
+			   "--case GLOB picks cases by pattern)%s", word, t->name, tb_suggest_text(&s, near, sizeof near));
+}
+
+/* Every word of run that does not start with a technique's name. */
+static int resolve_specs(cli *c)
+{
+	c->owned = calloc((size_t)c->nspecs + 1, sizeof *c->owned);
+	if (!c->owned) {
+		fprintf(stderr, "texbench: out of memory\n");
+		return 1;
+	}
+	for (int i = 0; i < c->nspecs; i++) {
+		char name[64];
+		size_t len = strcspn(c->specs[i], ":");
+		snprintf(name, sizeof name, "%.*s", (int)(len < 63 ? len : 63), c->specs[i]);
+		if (len < 63 && tb_technique_find(name))
+			continue;
+		int rc = resolve_case_name(c, i);
+		if (rc)
+			return rc;
+	}
+	return 0;
+}
+
+static int cmd_run(int argc, char **argv, bool golden)
+{
+	static cli c;
+	int rc = parse_cli(&c, argc, argv, golden);
+	if (!rc && !golden)
+		rc = resolve_specs(&c);
+	tb_case_list list = { 0 };
+	char err[TB_ERR_LEN];
+	c.cfg.ci.shard.suite = c.suite == TB_SUITE_FULL ? "full" : "default";
+	if (rc)
+		; /* said */
+	else if (!tb_cases_build_suite(&list, c.suite, c.specs, c.nspecs, c.globs, c.nglobs, err, sizeof err))
+		rc = usage_error("%s", err);
+	else if (golden)
+		rc = tb_golden(&list, c.golden_dir ? c.golden_dir : TB_GOLDEN_DIR, c.update, c.cfg.width, c.cfg.height);
+	else {
+		tb_cases_shard(&list, &c.cfg.ci.shard); /* all of it without --shard; the count and hash recorded */
+		static char why[8 * TB_ERR_LEN]; /* the user's files checked first: a line per problem */
+		rc = tb_inputs_check(&c.cfg, &list, why, sizeof why) ? tb_run(&c.cfg, &list) : usage_error("%s", why);
+		if (c.report_dir && rc != 2) { /* the report of what ran, failures included */
+			char results[TB_PATH_LEN];
+			snprintf(results, sizeof results, "%s/results.json", c.cfg.out_dir);
+			int report_rc = tb_report_after_run(c.report_dir, results);
+			rc = rc ? rc : report_rc;
+		}
+	}
+	tb_cases_free(&list);
+	tb_case_rules_free(&c.expect);
+	tb_case_rules_free(&c.flakes);
+	for (int i = 0; i < c.nowned; i++)
+		free(c.owned[i]);
+	free(c.owned);
+	free(c.globs);
+	free(c.specs);
+	return rc;
+}
+
 int main(int argc, char **argv)
 {
 	tb_ref_memory_tune();
 	if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
-		fputs(usage, argc < 2 ? stderr : stdout);
+		print_usage(argc < 2 ? stderr : stdout);
 		return argc < 2 ? 2 : 0;
 	}
-	if (strcmp(argv[1], "--version") == 0) {
+	if (strcmp(argv[1], "--version") == 0 || strcmp(argv[1], "-V") == 0) {
 		printf("texbench %s (commit %s)\n", TB_VERSION, TB_GIT_COMMIT);
 		return 0;
 	}
+	if (strcmp(argv[1], "help") == 0) { /* texbench help [COMMAND] */
+		const command_help *h = argc > 2 ? command_find(argv[2]) : NULL;
+		if (argc > 2 && !h)
+			return usage_error("help: unknown command '%s'", argv[2]);
+		if (h)
+			print_command_help(stdout, h);
+		else
+			print_usage(stdout);
+		return 0;
+	}
+	const command_help *h = command_find(argv[1]);
+	if (!h) {
+		char names[256] = "", near[320];
+		size_t used = 0;
+		tb_suggest s = tb_suggest_start(argv[1]);
+		for (int i = 0; i < COMMAND_COUNT; i++) {
+			tb_suggest_try(&s, commands[i].name, strlen(commands[i].name));
+			used += (size_t)snprintf(names + used, sizeof names - used, "%s, ", commands[i].name);
+		}
+		return usage_error("unknown command '%s' (allowed: %s--help, --version)%s", argv[1], names,
+				   tb_suggest_text(&s, near, sizeof near));
+	}
+	if (wants_help(argc, argv)) { /* before anything is opened, run or written */
+		print_command_help(stdout, h);
+		return 0;
+	}
+	help_command = h->name;
 	/* The commands that open devices add SwiftShader's ICD, if any, to the
 	 * Vulkan loader's list first: before any Vulkan call, thread or child
 	 * (render.h, tb_vk_icds_add). */
@@ -443,37 +878,5 @@ int main(int argc, char **argv)
 		return tb_merge_main(argc, argv);
 	if (strcmp(argv[1], "explain") == 0)
 		return tb_explain_main(argc, argv);
-	bool golden = strcmp(argv[1], "golden") == 0;
-	if (!golden && strcmp(argv[1], "run") != 0)
-		return usage_error("unknown command '%s' (allowed: list, run, golden, caps, recommend, report, merge, "
-				   "explain, compare, ab, "
-				   "--help, --version)%s", argv[1], "");
-	static cli c;
-	int rc = parse_cli(&c, argc, argv, golden);
-	if (rc)
-		return rc;
-	tb_case_list list;
-	char err[TB_ERR_LEN];
-	c.cfg.ci.shard.suite = c.suite == TB_SUITE_FULL ? "full" : "default";
-	if (!tb_cases_build_suite(&list, c.suite, c.specs, c.nspecs, c.globs, c.nglobs, err, sizeof err))
-		rc = usage_error("%s%s", err, "");
-	else if (golden)
-		rc = tb_golden(&list, c.golden_dir ? c.golden_dir : TB_GOLDEN_DIR, c.update, c.cfg.width, c.cfg.height);
-	else {
-		tb_cases_shard(&list, &c.cfg.ci.shard); /* all of it without --shard; the count and hash recorded */
-		static char why[8 * TB_ERR_LEN]; /* the user's files checked first: a line per problem */
-		rc = tb_inputs_check(&c.cfg, &list, why, sizeof why) ? tb_run(&c.cfg, &list) : usage_error("%s%s", why, "");
-	}
-	if (!golden && c.report_dir && rc != 2) { /* the report of what ran, failures included */
-		char results[TB_PATH_LEN];
-		snprintf(results, sizeof results, "%s/results.json", c.cfg.out_dir);
-		int report_rc = tb_report_after_run(c.report_dir, results);
-		rc = rc ? rc : report_rc;
-	}
-	tb_cases_free(&list);
-	tb_case_rules_free(&c.expect);
-	tb_case_rules_free(&c.flakes);
-	free(c.globs);
-	free(c.specs);
-	return rc;
+	return cmd_run(argc, argv, strcmp(argv[1], "golden") == 0);
 }
