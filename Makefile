@@ -6,6 +6,9 @@
 #   make conformance - the full suite's conformance on gl, vk and vk:swiftshader (tests/conformance.sh),
 #                      and the planted-defect table on vk:swiftshader
 BUILD ?= build
+# No "make[1]: Entering directory" lines from the sub-makes (cmake --build runs
+# make in $(BUILD)): make run's output is the run's.
+MAKEFLAGS += --no-print-directory
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?= -DTB_WERROR=ON
 RUN_ARGS ?=
