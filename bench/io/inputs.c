@@ -19,6 +19,7 @@
 #include "bench/io/image.h"
 
 #include <errno.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -422,7 +423,10 @@ bool tb_inputs_check(const tb_run_config *cfg, const tb_case_list *list, char *e
 		return true;
 	if (WIFEXITED(st) && WEXITSTATUS(st) == 1 && got > 0)
 		return false;
-	if (WIFSIGNALED(st))
+	if (WIFSIGNALED(st) && (WTERMSIG(st) == SIGINT || WTERMSIG(st) == SIGTERM))
+		snprintf(err, errlen, "interrupted (signal %d) while checking the inputs, before any case ran",
+			 WTERMSIG(st));
+	else if (WIFSIGNALED(st))
 		snprintf(err, errlen, "checking the inputs crashed (signal %d) before any case ran; texbench run "
 			 "--no-fork runs the check in-process, for a debugger", WTERMSIG(st));
 	else
