@@ -399,7 +399,7 @@ int tb_merge_main(int argc, char **argv)
 			rc = 1;
 		} else {
 			if (!quiet)
-				tb_summary_print(stdout, cases);
+				tb_summary_print(stdout, cJSON_GetObjectItemCaseSensitive(doc, "backends"), cases);
 			tb_ci_print(stdout, doc);
 			const cJSON *k;
 			cJSON_ArrayForEach(k, missing)

@@ -54,8 +54,12 @@ cJSON *tb_json_load_results(const char *path, char *err, size_t errlen);
  * one not compared on quality (filters with marked levels). */
 bool tb_case_scene(const cJSON *c, char *out, size_t outlen);
 
-/* The short table at the end of a run: one row per case and backend, then
- * the status counts. */
-void tb_summary_print(FILE *out, const cJSON *cases);
+/* The end of a run (reports/summary.c): a verdict line per backend ("gl
+ * (llvmpipe): conformant: QUALITY_WARNING 14, PASS 46"), then one row per
+ * case and backend, the status counts and a footer explaining the columns.
+ * backends: results.json's "backends" (their devices' names). */
+void tb_summary_print(FILE *out, const cJSON *backends, const cJSON *cases);
+/* Only the verdict lines. */
+void tb_summary_verdicts(FILE *out, const cJSON *backends, const cJSON *cases);
 
 #endif

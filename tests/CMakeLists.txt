@@ -229,6 +229,9 @@ add_test(NAME report_browser COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report_brows
 set_tests_properties(report PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 FIXTURES_SETUP report_run)
 set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 FIXTURES_REQUIRED report_run)
 
+# What a run prints: a line per case for a CI log, the verdicts, the table (issue 21).
+add_test(NAME output COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/output.sh ${TB_BIN} ${CMAKE_CURRENT_BINARY_DIR}/output)
+set_tests_properties(output PROPERTIES TIMEOUT 120)
 # The runner's failure paths, planted (a failing fork and realloc through an
 # LD_PRELOAD shim, a device broken by a crash, SIGTERM at random moments).
 add_library(tb_fault_shim SHARED fault_shim.c)

@@ -44,7 +44,8 @@ typedef struct tb__run_state {
 	cJSON *cases, *backends;
 	int done, total;
 	double start;
-	bool tty;
+	bool tty;               /* stderr is a terminal: a progress line redrawn in place */
+	bool lines;             /* stdout is not a terminal (a CI log): a line as each case finishes */
 	int attempt;            /* > 1: a flaky case run again ("attempt" in its results.jsonl line) */
 } tb__run_state;
 

@@ -127,7 +127,8 @@ int tb_run(const tb_run_config *user_cfg, const tb_case_list *list)
 	snprintf(cache, sizeof cache, "%s/.ideal-%d", cfg->out_dir, (int)getpid());
 	run_cfg.ideal_cache = tb_make_dirs(cache) ? cache : NULL;
 	tb__run_state rs = { .cfg = cfg, .list = list, .cases = cJSON_CreateArray(), .backends = cJSON_CreateArray(),
-			 .total = list->count * cfg->backend_count, .start = tb__now_s(), .tty = isatty(2) };
+			 .total = list->count * cfg->backend_count, .start = tb__now_s(), .tty = isatty(2),
+			 .lines = !isatty(1) && !cfg->quiet };
 	rs.jsonl = jsonl;
 	snprintf(rs.jsonl_path, sizeof rs.jsonl_path, "%s", path);
 	tb__interrupted_by = 0;
@@ -182,7 +183,7 @@ int tb_run(const tb_run_config *user_cfg, const tb_case_list *list)
 	cJSON *ci = tb_ci_finish(&cfg->ci, rs.cases); /* expectations marked, suite and shard recorded */
 	bool written = tb_json_write_results(path, envj, rs.backends, rs.cases, sig != 0, ci, err, sizeof err);
 	if (!cfg->quiet)
-		tb_summary_print(stdout, rs.cases);
+		tb_summary_print(stdout, rs.backends, rs.cases);
 	tb_busy_print(stdout, rs.cases); /* times taken on a busy machine: said even with --quiet */
 	tb_ci_print(stdout, ci);
 	if (written)

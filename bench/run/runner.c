@@ -27,8 +27,36 @@ static void progress(tb__run_state *rs, const char *backend, const char *name)
 	fflush(stderr);
 }
 
+/* "[3/70] gl texenv.modulate.rgb.shader: PASS 0.501 ms", and a reason's
+ * start: a CI log shows each case as it ends, not only the end's table. */
+static void case_line(const tb__run_state *rs, const cJSON *result)
+{
+	const cJSON *status = cJSON_GetObjectItemCaseSensitive(result, "status");
+	const cJSON *name = cJSON_GetObjectItemCaseSensitive(result, "case");
+	const cJSON *backend = cJSON_GetObjectItemCaseSensitive(result, "backend");
+	const cJSON *median = cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(result, "frame_ms"),
+							       "median");
+	const cJSON *reason = cJSON_GetObjectItemCaseSensitive(result, "reason");
+	const char *why = cJSON_IsString(reason) ? reason->valuestring : "";
+	char ms[32] = "";
+	if (cJSON_IsNumber(median))
+		snprintf(ms, sizeof ms, " %.3f ms", median->valuedouble);
+	char at[32];
+	if (rs->attempt > 1) /* a flaky case again: not one more of the total */
+		snprintf(at, sizeof at, "attempt %d", rs->attempt);
+	else
+		snprintf(at, sizeof at, "%d/%d", rs->done + 1, rs->total);
+	printf("[%s] %s %s: %s%s%s%.*s%s\n", at,
+	       cJSON_IsString(backend) ? backend->valuestring : "?", cJSON_IsString(name) ? name->valuestring : "?",
+	       cJSON_IsString(status) ? status->valuestring : "?", ms, why[0] ? " - " : "", 160, why,
+	       strlen(why) > 160 ? "..." : "");
+	fflush(stdout);
+}
+
 static void record(tb__run_state *rs, cJSON *result)
 {
+	if (rs->lines)
+		case_line(rs, result);
 	if (rs->attempt > 1)
 		cJSON_AddNumberToObject(result, "attempt", rs->attempt);
 	char *line = cJSON_PrintUnformatted(result);
