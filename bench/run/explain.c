@@ -90,14 +90,22 @@ int tb_explain_main(int argc, char **argv)
 		cJSON_Delete(doc);
 		return 2;
 	}
-	/* TECHNIQUE:OPTION=VALUE:... reproduces the case's parameters */
+	/* TECHNIQUE:OPTION=VALUE:... reproduces the case's parameters: those
+	 * that differ from their defaults, as the case's own option string
+	 * would (an option written out is one given, which some technique
+	 * checks read: bias_stage without a bias) */
 	char spec[2048];
-	int used = snprintf(spec, sizeof spec, "%s",
-			    cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(found, "technique")));
+	const char *tname = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(found, "technique"));
+	const tb_technique *tech = tname ? tb_technique_find(tname) : NULL;
+	int used = snprintf(spec, sizeof spec, "%s", tname ? tname : "");
 	const cJSON *kv;
 	cJSON_ArrayForEach(kv, cJSON_GetObjectItemCaseSensitive(found, "params"))
 	{
-		if (cJSON_IsString(kv) && used < (int)sizeof spec)
+		bool is_default = false;
+		for (int i = 0; tech && cJSON_IsString(kv) && i < tech->option_count; i++)
+			is_default = is_default || (strcmp(tech->options[i].name, kv->string) == 0 &&
+						    strcmp(tech->options[i].def, kv->valuestring) == 0);
+		if (cJSON_IsString(kv) && !is_default && used < (int)sizeof spec)
 			used += snprintf(spec + used, sizeof spec - (size_t)used, ":%s=%s", kv->string, kv->valuestring);
 	}
 	if (used >= (int)sizeof spec) {
