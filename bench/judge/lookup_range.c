@@ -684,8 +684,8 @@ static bool seg_ok(search *q, const float c0[4], const float c1[4], float f0, fl
 			fa = fb;
 			fb = t;
 		}
-		f0 = fmaxf(f0, fa);
-		f1 = fminf(f1, fb);
+		f0 = tb__maxf(f0, fa);
+		f1 = tb__minf(f1, fb);
 		if (f0 > f1)
 			return false;
 	}
@@ -860,6 +860,53 @@ static int single_allows(search *q, const source *c, int level, tb_filter filter
 
 #define MAX_POINTS 1024
 
+/* The output channels of the acceptance, a + m c, of n colours. */
+static void accept_outputs(const tb_ref_accept *a, const float (*c)[4], int n, float (*out)[4])
+{
+	for (int k = 0; k < n; k++)
+		for (int i = 0; i < 4; i++) {
+			float o = a->a[i];
+			for (int j = 0; j < 4; j++)
+				o += a->m[i][j] * c[k][j];
+			out[k][i] = o;
+		}
+}
+
+/* Can (1 - f) x + f y, f in [f0, f1], with one end fixed (x, or y when
+ * fixed_end is 1) and the other anywhere in [olo, ohi], reach [lo, hi] in
+ * every channel? Bilinear in f and the free end, so its extremes are at the
+ * four corners. A necessary condition of seg_ok for every pair that
+ * shares the fixed end: false lets pair_allows skip them all. The margin
+ * (1e-4, a hundred times float rounding of these sums) keeps it from
+ * skipping a pair seg_ok's own arithmetic would accept. */
+static bool end_can_reach(const float fixed[4], int fixed_end, const float olo[4], const float ohi[4], float f0,
+			  float f1, const float lo[4], const float hi[4])
+{
+	for (int i = 0; i < 4; i++) {
+		float mn = INFINITY, mx = -INFINITY;
+		for (int k = 0; k < 4; k++) {
+			float f = k & 1 ? f1 : f0, other = k & 2 ? ohi[i] : olo[i];
+			float v = fixed_end ? (1 - f) * other + f * fixed[i] : (1 - f) * fixed[i] + f * other;
+			mn = tb__minf(mn, v);
+			mx = tb__maxf(mx, v);
+		}
+		float margin = 1e-4f * (1 + fabsf(mn) + fabsf(mx));
+		if (mx < lo[i] - margin || mn > hi[i] + margin)
+			return false;
+	}
+	return true;
+}
+
+static void outputs_box(const float (*o)[4], const int *which, int n, float lo[4], float hi[4])
+{
+	range_empty(lo, hi);
+	for (int k = 0; k < n; k++)
+		for (int i = 0; i < 4; i++) {
+			lo[i] = tb__minf(lo[i], o[which[k]][i]);
+			hi[i] = tb__maxf(hi[i], o[which[k]][i]);
+		}
+}
+
 /* Two levels blended by f in [f0, f1]: each level's results on a grid
  * within err, the blend exact (the segment between them). */
 static int pair_allows(search *q, const source *c, int k, tb_filter filter, const float st[4], float f0, float f1)
@@ -885,10 +932,43 @@ static int pair_allows(search *q, const source *c, int k, tb_filter filter, cons
 			return -1;
 	if ((long)ca * cb > q->budget)
 		return -1;
+	/* Every pair (i, j) is a segment between the levels' colours; a point
+	 * whose segments to all of the other level's (their box) cannot reach
+	 * the accepted box in some channel is left out, then the other level's
+	 * points against the kept ones' box. seg_ok judges the pairs left, in
+	 * the same order, and the budget is charged as if every pair before the
+	 * first accepted one (all, when none is) had been judged. */
+	static _Thread_local float OA[MAX_POINTS][4], OB[MAX_POINTS][4];
+	static _Thread_local int keepA[MAX_POINTS], keepB[MAX_POINTS];
+	const tb_ref_accept *acc = q->acc;
+	float lo[4], hi[4], blo[4], bhi[4];
+	for (int i = 0; i < 4; i++) {
+		lo[i] = acc->lo[i] - err * q->slack[i];
+		hi[i] = acc->hi[i] + err * q->slack[i];
+	}
+	accept_outputs(acc, (const float(*)[4])A, ca, OA);
+	accept_outputs(acc, (const float(*)[4])B, cb, OB);
+	int ka = 0, kb = 0;
+	for (int j = 0; j < cb; j++)
+		keepB[j] = j;
+	outputs_box((const float(*)[4])OB, keepB, cb, blo, bhi);
 	for (int i = 0; i < ca; i++)
+		if (end_can_reach(OA[i], 0, blo, bhi, f0, f1, lo, hi))
+			keepA[ka++] = i;
+	if (ka > 0) {
+		outputs_box((const float(*)[4])OA, keepA, ka, blo, bhi);
 		for (int j = 0; j < cb; j++)
-			if (seg_ok(q, A[i], B[j], f0, f1, err))
+			if (end_can_reach(OB[j], 1, blo, bhi, f0, f1, lo, hi))
+				keepB[kb++] = j;
+	}
+	long budget = q->budget;
+	for (int x = 0; x < ka; x++)
+		for (int y = 0; y < kb; y++)
+			if (seg_ok(q, A[keepA[x]], B[keepB[y]], f0, f1, err)) {
+				q->budget = budget - ((long)keepA[x] * cb + keepB[y] + 1);
 				return 1;
+			}
+	q->budget = budget - (long)ca * cb;
 	return 0;
 }
 

@@ -36,6 +36,19 @@ static inline float tb__fracf(float x)
 	return f >= 0.0f && f <= 1.0f ? f : 0.0f;
 }
 
+/* min and max of two finite floats as one instruction each: fminf and
+ * fmaxf are library calls at -O2 (their NaN rules), too slow for the
+ * verifier's inner loops. Not for values that may be NaN. */
+static inline float tb__minf(float a, float b)
+{
+	return b < a ? b : a;
+}
+
+static inline float tb__maxf(float a, float b)
+{
+	return b > a ? b : a;
+}
+
 static inline float tb__lerpf(float a, float b, float f)
 {
 	return a + f * (b - a);
