@@ -71,7 +71,7 @@ add_library(tb_core STATIC
   bench/judge/verify.c
   bench/judge/lookup_range.c
   bench/run/stats.c
-  bench/io/image.cpp
+  bench/io/image.c
   bench/run/options.c
   bench/run/cases.c
   bench/run/case.c
@@ -136,8 +136,16 @@ target_compile_definitions(tb_core PUBLIC
   TB_VERSION="${PROJECT_VERSION}"
   TB_GIT_COMMIT="${TB_GIT_COMMIT}"
   _POSIX_C_SOURCE=200809L)
+# OpenImageIO in a module of its own, loaded on first use (bench/io/image.c).
+add_library(tb_oiio MODULE bench/io/image.cpp)
+set_target_properties(tb_oiio PROPERTIES PREFIX "lib" OUTPUT_NAME tb_oiio)
+target_include_directories(tb_oiio PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_options(tb_oiio PRIVATE ${TB_WARN})
+target_link_libraries(tb_oiio PRIVATE PkgConfig::OIIO)
+target_compile_definitions(tb_core PRIVATE TB_OIIO_MODULE="$<TARGET_FILE:tb_oiio>")
+add_dependencies(tb_core tb_oiio)
 target_link_libraries(tb_core PUBLIC
-  tb_glad PkgConfig::OSMESA PkgConfig::EGL PkgConfig::CJSON PkgConfig::OIIO
+  tb_glad PkgConfig::OSMESA PkgConfig::EGL PkgConfig::CJSON
   Vulkan::Vulkan glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits
   Threads::Threads m ${CMAKE_DL_LIBS})
 

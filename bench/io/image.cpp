@@ -1,7 +1,10 @@
-/* image.cpp - images in and out through OpenImageIO 2.4 (bench/io/image.h).
+/* image.cpp - images in and out through OpenImageIO 2.4 (bench/io/image.h):
+ * the module libtb_oiio.so, which bench/io/image.c loads on first use (its
+ * 260 libraries cost a process 0.3 s to start; `texbench --help`, list,
+ * compare and the runner's usage errors need none of them).
  *
  * The only C++ in texbench: OpenImageIO has no C API, so this file wraps it
- * behind extern "C" functions that never throw. Loading checks the file with
+ * behind extern "C" functions (tb__oiio_*) that never throw. Loading checks the file with
  * stat() first (missing, directory, empty), then the declared spec (zero or
  * oversized dimensions, volumes, channel counts other than 1..4) before any
  * pixel memory is allocated, so a corrupt header cannot ask for gigabytes.
@@ -199,7 +202,7 @@ static bool load(const char *path, tb_image *img, char *err, size_t errlen)
 	return true;
 }
 
-extern "C" bool tb_image_load(const char *path, tb_image *img, char *err, size_t errlen)
+extern "C" bool tb__oiio_load(const char *path, tb_image *img, char *err, size_t errlen)
 {
 	set_err(err, errlen, "%s", "");
 	if (!img) {
@@ -231,15 +234,6 @@ extern "C" bool tb_image_load(const char *path, tb_image *img, char *err, size_t
 	return false;
 }
 
-extern "C" void tb_image_free(tb_image *img)
-{
-	if (!img)
-		return;
-	free(img->rgba);
-	img->rgba = nullptr;
-	img->width = img->height = img->channels = 0;
-}
-
 static bool write_png(const char *path, int width, int height, const uint8_t *rgba, bool flip_rows, char *err,
 		      size_t errlen)
 {
@@ -268,7 +262,7 @@ static bool write_png(const char *path, int width, int height, const uint8_t *rg
 	return true;
 }
 
-extern "C" bool tb_image_write_png(const char *path, int width, int height, const uint8_t *rgba, bool flip_rows,
+extern "C" bool tb__oiio_write_png(const char *path, int width, int height, const uint8_t *rgba, bool flip_rows,
 				  char *err, size_t errlen)
 {
 	set_err(err, errlen, "%s", "");
@@ -295,24 +289,6 @@ extern "C" bool tb_image_write_png(const char *path, int width, int height, cons
 	return false;
 }
 
-extern "C" double tb_image_psnr(const uint8_t *a, const uint8_t *b, int width, int height)
-{
-	if (!a || !b || width <= 0 || height <= 0)
-		return NAN;
-	size_t count = (size_t)width * (size_t)height;
-	double sum = 0.0;
-	for (size_t i = 0; i < count; i++) {
-		for (int c = 0; c < 3; c++) {
-			double d = (double)a[i * 4 + c] - (double)b[i * 4 + c];
-			sum += d * d;
-		}
-	}
-	if (sum == 0.0)
-		return INFINITY;
-	double mse = sum / (double)(count * 3);
-	return 10.0 * log10(255.0 * 255.0 / mse);
-}
-
 static bool resize(const uint8_t *src, int w, int h, uint8_t *dst, int dw, int dh, const char *filter, char *err,
 		   size_t errlen)
 {
@@ -337,7 +313,7 @@ static bool resize(const uint8_t *src, int w, int h, uint8_t *dst, int dw, int d
 	return true;
 }
 
-extern "C" bool tb_image_resize(const uint8_t *src, int w, int h, uint8_t *dst, int dw, int dh, const char *filter,
+extern "C" bool tb__oiio_resize(const uint8_t *src, int w, int h, uint8_t *dst, int dw, int dh, const char *filter,
 			       char *err, size_t errlen)
 {
 	set_err(err, errlen, "%s", "");

@@ -55,6 +55,11 @@ bool tb_image_write_png(const char *path, int width, int height, const uint8_t *
 bool tb_image_resize(const uint8_t *src, int w, int h, uint8_t *dst, int dw, int dh, const char *filter, char *err,
 		     size_t errlen);
 
+/* Loads the image module (OpenImageIO, bench/io/image.c) now, as the first
+ * image call would: the runner does it before it forks, so that its
+ * children share it instead of each loading it. False with why in err. */
+bool tb_image_preload(char *err, size_t errlen);
+
 /* PSNR in dB over RGB of two same-sized RGBA8 images (INFINITY when equal). */
 double tb_image_psnr(const uint8_t *a, const uint8_t *b, int width, int height);
 

@@ -17,6 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bench/io/image.h"  /* tb_image_preload */
 #include "bench/io/inputs.h" /* tb_inputs_check */
 #include "bench/run/harness.h"
 #include "bench/run/suggest.h"
@@ -798,6 +799,9 @@ static int cmd_run(int argc, char **argv, bool golden)
 	else {
 		tb_cases_shard(&list, &c.cfg.ci.shard); /* all of it without --shard; the count and hash recorded */
 		static char why[8 * TB_ERR_LEN]; /* the user's files checked first: a line per problem */
+		/* the image module before the checks' and the runner's children: loaded once, theirs too */
+		if (!tb_image_preload(err, sizeof err))
+			fprintf(stderr, "texbench: %s\n", err);
 		rc = tb_inputs_check(&c.cfg, &list, why, sizeof why) ? tb_run(&c.cfg, &list) : usage_error("%s", why);
 		if (c.report_dir && rc != 2) { /* the report of what ran, failures included */
 			char results[TB_PATH_LEN];

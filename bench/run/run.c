@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "bench/run/busy.h"
+#include "bench/io/io.h"
 #include "reports/report.h"
 
 tb_run_config tb_run_config_defaults(void)
@@ -111,6 +112,7 @@ int tb_run(const tb_run_config *user_cfg, const tb_case_list *list)
 {
 	char path[TB_PATH_LEN], err[TB_ERR_LEN], cache[TB_PATH_LEN];
 	tb_run_config run_cfg = *user_cfg;
+	tb_image_preload(err, sizeof err); /* before the children: theirs too (said by the first image call) */
 	const tb_run_config *cfg = &run_cfg;
 	/* an output folder that cannot take the results: said before any case runs */
 	if (!tb_make_dirs(cfg->out_dir)) {
