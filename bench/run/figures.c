@@ -18,6 +18,28 @@ static double now_s(void)
 	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
+/* The run's cache holds raw RGBA8 (row 0 at the bottom, as made): a
+ * private file of this run, so neither PNG's encoding nor the image
+ * module is needed to share an ideal between the backends' children. */
+static bool cache_read(const char *path, uint8_t *out, size_t bytes)
+{
+	FILE *f = fopen(path, "rb");
+	if (!f)
+		return false;
+	bool ok = fread(out, 1, bytes, f) == bytes && fgetc(f) == EOF;
+	fclose(f);
+	return ok;
+}
+
+static bool cache_write(const char *path, const uint8_t *px, size_t bytes)
+{
+	FILE *f = fopen(path, "wb");
+	if (!f)
+		return false;
+	bool ok = fwrite(px, 1, bytes, f) == bytes;
+	return fclose(f) == 0 && ok;
+}
+
 /* The ideal from the run's cache, or made and put there. TB_TEST_NO_IDEAL
  * set (to anything but "" or "0") withholds it, for the tests of what a
  * case says when its ideal cannot be made (tests/quality.sh). */
@@ -26,17 +48,16 @@ static bool ideal_image(const tb_run_config *cfg, const tb_ref_target *ref, cons
 {
 	const char *name = c->name, *withheld = getenv("TB_TEST_NO_IDEAL");
 	int w = ref->width, h = ref->height;
-	char path[TB_PATH_LEN] = "", err[TB_ERR_LEN];
+	char path[TB_PATH_LEN] = "";
 	if (withheld && withheld[0] && strcmp(withheld, "0") != 0) {
 		snprintf(q->why, sizeof q->why, "the ideal: withheld (TB_TEST_NO_IDEAL=%.40s: a test switch)", withheld);
 		return false;
 	}
 	if (cfg->ideal_cache) {
 		if (c->tech->animated)
-			snprintf(path, sizeof path, "%s/%s.%dx%d.frame%d.png", cfg->ideal_cache, name, w, h, env->frame);
+			snprintf(path, sizeof path, "%s/%s.%dx%d.frame%d.rgba", cfg->ideal_cache, name, w, h, env->frame);
 		else
-			snprintf(path, sizeof path, "%s/%s.%dx%d.png", cfg->ideal_cache, name, w, h);
-		tb_image img;
+			snprintf(path, sizeof path, "%s/%s.%dx%d.rgba", cfg->ideal_cache, name, w, h);
 		char mpath[TB_PATH_LEN + 8];
 		snprintf(mpath, sizeof mpath, "%s.txt", path);
 		FILE *mf = fopen(mpath, "r");
@@ -44,18 +65,10 @@ static bool ideal_image(const tb_run_config *cfg, const tb_ref_target *ref, cons
 		if (mf)
 			fclose(mf);
 		q->ideal_text[strcspn(q->ideal_text, "\n")] = 0;
-		if (method && access(path, R_OK) == 0 && tb_image_load(path, &img, err, sizeof err)) {
-			bool fits = img.width == w && img.height == h;
-			if (fits) {
-				memcpy(out, img.rgba, (size_t)w * (size_t)h * 4);
-				tb_input_flip_rows(out, w, h);
-			}
-			tb_image_free(&img);
-			if (fits) {
-				q->ideal_cached = true;
-				q->ideal = q->ideal_text;
-				return true;
-			}
+		if (method && cache_read(path, out, (size_t)w * (size_t)h * 4)) {
+			q->ideal_cached = true;
+			q->ideal = q->ideal_text;
+			return true;
 		}
 	}
 	if (c->tech->ideal) {
@@ -77,7 +90,7 @@ static bool ideal_image(const tb_run_config *cfg, const tb_ref_target *ref, cons
 			ok = false;
 		if (!ok || rename(tmp, mpath) != 0)
 			unlink(tmp);
-		else if (tb_image_write_png(tmp, w, h, out, true, err, sizeof err))
+		else if (cache_write(tmp, out, (size_t)w * (size_t)h * 4))
 			rename(tmp, path);
 		else
 			unlink(tmp);

@@ -800,7 +800,7 @@ static int cmd_run(int argc, char **argv, bool golden)
 		tb_cases_shard(&list, &c.cfg.ci.shard); /* all of it without --shard; the count and hash recorded */
 		static char why[8 * TB_ERR_LEN]; /* the user's files checked first: a line per problem */
 		/* the image module before the checks' and the runner's children: loaded once, theirs too */
-		if (!tb_image_preload(err, sizeof err))
+		if (tb_run_reads_images(&c.cfg, &list) && !tb_image_preload(err, sizeof err))
 			fprintf(stderr, "texbench: %s\n", err);
 		rc = tb_inputs_check(&c.cfg, &list, why, sizeof why) ? tb_run(&c.cfg, &list) : usage_error("%s", why);
 		if (c.report_dir && rc != 2) { /* the report of what ran, failures included */

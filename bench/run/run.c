@@ -108,11 +108,22 @@ static bool backend_lists(const tb_run_config *cfg, const tb_case_list *list, tb
 	return own->items != NULL;
 }
 
+bool tb_run_reads_images(const tb_run_config *cfg, const tb_case_list *list)
+{
+	if (cfg->keep_rendered)
+		return true;
+	for (int i = 0; i < list->count; i++)
+		if (list->items[i].tech->inputs)
+			return true;
+	return false;
+}
+
 int tb_run(const tb_run_config *user_cfg, const tb_case_list *list)
 {
 	char path[TB_PATH_LEN], err[TB_ERR_LEN], cache[TB_PATH_LEN];
 	tb_run_config run_cfg = *user_cfg;
-	tb_image_preload(err, sizeof err); /* before the children: theirs too (said by the first image call) */
+	if (tb_run_reads_images(user_cfg, list)) /* before the children: theirs too (said by the first image call) */
+		tb_image_preload(err, sizeof err);
 	const tb_run_config *cfg = &run_cfg;
 	/* an output folder that cannot take the results: said before any case runs */
 	if (!tb_make_dirs(cfg->out_dir)) {
