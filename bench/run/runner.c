@@ -207,6 +207,21 @@ void tb__on_signal(int sig)
 sigset_t tb__wait_mask;
 bool tb__wait_mask_set;
 
+/* A SIGINT or SIGTERM that came while blocked (outside the wait) is
+ * taken now: Ctrl-C reaches the child and texbench together, and a child
+ * dead of it must read as the run interrupted, not as a crash. */
+static void take_pending_signals(void)
+{
+	if (!tb__wait_mask_set)
+		return;
+	sigset_t stop, before;
+	sigemptyset(&stop);
+	sigaddset(&stop, SIGINT);
+	sigaddset(&stop, SIGTERM);
+	sigprocmask(SIG_UNBLOCK, &stop, &before); /* a pending one runs its handler here */
+	sigprocmask(SIG_SETMASK, &before, NULL);
+}
+
 /* What tb__child_line returns besides a line (1) and the end of the child's
  * output (0). */
 enum { LINE_TIMEOUT = -1, LINE_INTERRUPTED = -2, LINE_NO_MEMORY = -3 };
@@ -425,6 +440,7 @@ void tb__run_backend(tb__run_state *rs, const char *backend)
 		int wstatus = 0;
 		while (waitpid(pid, &wstatus, 0) < 0 && errno == EINTR)
 			;
+		take_pending_signals();
 		char brief[640];
 		cJSON *crashed = read_crash(crash[0], brief, sizeof brief);
 		if (tb__interrupted_by) { /* the case under way is not finished: not recorded */
