@@ -147,7 +147,9 @@ void tb_summary_print(FILE *out, const cJSON *backends, const cJSON *cases)
 	counts_of(cases, NULL, all, sizeof all);
 	fprintf(out, "\n%s\n", all);
 	fprintf(out, "median_ms: the median time of a frame, from its start until the device finished it (%s)\n",
-		unstable ? "~: its trials disagree, \"stable\": false, the reason in results.json" : "every one stable");
+		unstable ? "~: its trials disagree or the machine was busy, \"stable\": false, the reason in "
+			   "results.json"
+			 : "every one stable");
 	if (unstable)
 		fprintf(out, "  %d median%s marked ~\n", unstable, unstable > 1 ? "s" : "");
 	fprintf(out, "gpu_ms: the median GPU time of a frame from the device's timestamps (-: the device has none)\n");

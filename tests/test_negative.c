@@ -182,6 +182,18 @@ typedef enum variant { CLEAN, PLANTED, EXACT } variant;
 
 static const char *const variant_names[] = { "clean", "planted", "exact twin" };
 
+/* The clean runs, kept by backend and case: several defects share a clean
+ * twin, whose verdict is the same each time (the same case on the same
+ * device, nothing planted). */
+#define MAX_CLEAN 64
+static struct {
+	char backend[32];
+	char name[TB_CASE_NAME_LEN];
+	tb_status status;
+	tb_verify_result verify;
+} clean_kept[MAX_CLEAN];
+static int clean_count;
+
 /* Runs one case in one variant. The planted shader also gets the sampler
  * state GLSL cannot query (TB_MAG_NEAREST, TB_MAX_ANISO). False when the
  * backend does not open. */
@@ -189,6 +201,12 @@ static bool run(const char *backend, const defect *d, const tb_case *tc, variant
 {
 	char defines[256] = "", err[TB_ERR_LEN];
 	bool shader = var != CLEAN && d->define;
+	for (int i = 0; var == CLEAN && i < clean_count; i++)
+		if (strcmp(clean_kept[i].backend, backend) == 0 && strcmp(clean_kept[i].name, tc->name) == 0) {
+			*out = (tb_case_result){ .c = tc, .backend = backend, .status = clean_kept[i].status,
+						 .verify = clean_kept[i].verify };
+			return true;
+		}
 	if (shader) {
 		const char *aniso = tb_param_has(&tc->params, "aniso") ? tb_param_text(&tc->params, "aniso") : "1";
 		bool mag_nearest = tb_param_has(&tc->params, "mag") && tb_param_is(&tc->params, "mag", "nearest");
@@ -208,9 +226,16 @@ static bool run(const char *backend, const defect *d, const tb_case *tc, variant
 	cfg.frames = 1;
 	cfg.warmup = 0;
 	cfg.out_dir = TB_TEST_OUT;
+	cfg.no_quality = true; /* verdicts only: the anisotropy verdict still gets the figures it needs */
 	tb__ref_defect_wrap = var == PLANTED && d->wrap_defect;
 	tb_run_case(&cfg, dev, tc, out);
 	tb__ref_defect_wrap = 0;
+	if (var == CLEAN && clean_count < MAX_CLEAN) {
+		snprintf(clean_kept[clean_count].backend, sizeof clean_kept[0].backend, "%s", backend);
+		snprintf(clean_kept[clean_count].name, sizeof clean_kept[0].name, "%s", tc->name);
+		clean_kept[clean_count].status = out->status;
+		clean_kept[clean_count++].verify = out->verify;
+	}
 	if (out->status != TB_STATUS_PASS && out->status != TB_STATUS_QUALITY_WARNING)
 		printf("    %s %s %s: %s: %s\n", variant_names[var], backend, tc->name, tb_status_name(out->status),
 		       out->reason);
