@@ -37,10 +37,11 @@ refused() { # OUT ARGS...: a run that must stop before its first case: its messa
 	echo $? >"$out/$o.rc"
 }
 run defaults bump
-run world --size 128x128 --define SPACE_WORLD bump:mesh=torus:relief=normal_map bump:mesh=plane:relief=normal_map \
+# (--no-quality where only verdicts are read: the figures are for the defaults and the shipped maps)
+run world --no-quality --size 128x128 --define SPACE_WORLD bump:mesh=torus:relief=normal_map bump:mesh=plane:relief=normal_map \
 	bump:mesh=torus:relief=height_map bump:mesh=plane:relief=parallax_occlusion:camera=grazing \
 	bump:mesh=torus:relief=normal_map:defect=world_light
-run planted --size 128x128 bump:mesh=torus:relief=normal_map:defect=green_flip \
+run planted --no-quality --size 128x128 bump:mesh=torus:relief=normal_map:defect=green_flip \
 	bump:mesh=plane:relief=normal_map:defect=handedness bump:mesh=torus:relief=normal_map:defect=world_light \
 	bump:mesh=torus:relief=normal_map:defect=reflect_sign bump:mesh=plane:relief=normal_map:defect=no_renormalize \
 	bump:mesh=torus:relief=height_map:defect=deriv_scale \
@@ -54,9 +55,9 @@ run shipped_user --size 128x128 --normal-map "$assets/bump/normal.png" --base-ma
 	bump:mesh=torus:relief=normal_map bump:mesh=plane:relief=parallax:camera=grazing
 run shipped_height --size 128x128 --height-map "$assets/bump/height.png" bump:mesh=torus:relief=height_map \
 	bump:mesh=plane:relief=parallax:camera=grazing
-run tinted --size 128x128 bump:mesh=torus:relief=normal_map:ambient_tint=cool:diffuse_tint=warm:specular_tint=blue \
+run tinted --no-quality --size 128x128 bump:mesh=torus:relief=normal_map:ambient_tint=cool:diffuse_tint=warm:specular_tint=blue \
 	bump:mesh=torus:relief=none_per_vertex:diffuse_tint=red
-run green_down --size 128x128 --normal-map "$assets/bump/normal_down.png" bump:mesh=torus:relief=normal_map:normal_y=down
+run green_down --no-quality --size 128x128 --normal-map "$assets/bump/normal_down.png" bump:mesh=torus:relief=normal_map:normal_y=down
 mkdir -p "$out"
 refused bad_normal --size 64x64 --normal-map "$assets/bad/truncated.tga" bump:relief=normal_map bump:relief=height_map
 refused missing_height --size 64x64 --height-map "$assets/bump/no_such_map.png" bump:relief=height_map
