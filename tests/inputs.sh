@@ -17,6 +17,8 @@ rm -rf "$out"
 mkdir -p "$out"
 . "$(dirname "$0")/lib.sh"
 closeup="filters:view=closeup:min=linear"
+# verdicts and the inputs read, not times: a short run
+fast="--frames 2 --warmup 1 --trials 1 --no-quality"
 
 # --- good files: each format as --texture ------------------------------------------
 for spec in rgb24.bmp:50:32:False rgb24.tga:32:32:False rgba32.tga:32:32:True rgb24_rle.tga:32:32:False \
@@ -25,7 +27,7 @@ for spec in rgb24.bmp:50:32:False rgb24.tga:32:32:False rgba32.tga:32:32:True rg
 	w=${rest%%:*} rest=${rest#*:}
 	h=${rest%%:*} alpha=${rest#*:}
 	p=$assets/images/$f
-	"$tb" run --backend gl "$closeup" --texture "$p" --out "$out/good_$f" --quiet >/dev/null 2>&1
+	"$tb" run --backend gl $fast "$closeup" --texture "$p" --out "$out/good_$f" --quiet >/dev/null 2>&1
 	rc=$?
 	check "$f as --texture passes (exit $rc)" json "$out/good_$f/results.json" \
 		"$rc==0 and [x['status'] for x in c]==['PASS']"
@@ -33,24 +35,24 @@ for spec in rgb24.bmp:50:32:False rgb24.tga:32:32:False rgba32.tga:32:32:True rg
 		"c[0]['metrics']['input']=={'path':'$p','width':$w,'height':$h,'pot':$w&($w-1)==0 and $h&($h-1)==0,
 		 'alpha':$alpha,'user':True,'device_npot':True}"
 done
-"$tb" run --backend gl filters:min=linear_mipmap_linear --texture "$assets/images/photo64.png" \
+"$tb" run --backend gl $fast filters:min=linear_mipmap_linear --texture "$assets/images/photo64.png" \
 	--out "$out/floor" --quiet >/dev/null 2>&1
 rc=$?
 check "the floor with a user image and its box chain passes (exit $rc)" json "$out/floor/results.json" \
 	"$rc==0 and [x['status'] for x in c]==['PASS'] and c[0]['metrics']['input']['user']"
-"$tb" run --backend gl "$closeup" --out "$out/builtin" --quiet >/dev/null 2>&1
+"$tb" run --backend gl $fast "$closeup" --out "$out/builtin" --quiet >/dev/null 2>&1
 check "without --texture no input is recorded and the name is unchanged" json "$out/builtin/results.json" \
 	"c[0]['status']=='PASS' and 'input' not in c[0].get('metrics',{}) \
 	 and c[0]['case']=='filters.closeup.min_linear.mag_linear.repeat.pot'"
 
 # --- pot=require -------------------------------------------------------------------
-"$tb" run --backend gl "$closeup:pot=require" --texture "$assets/images/npot_100x60.tga" \
+"$tb" run --backend gl $fast "$closeup:pot=require" --texture "$assets/images/npot_100x60.tga" \
 	--out "$out/pot_npot" --quiet >"$out/pot_npot.log" 2>&1
 rc=$?
 check "pot=require refuses 100x60 before the case runs, naming it and its size (exit $rc)" \
 	sh -c 'test "$1" -eq 2 && ! test -e "$2" && grep -qF "pot_require: --texture: texture '"'"'$3'"'"' is 100x60: pot=require" "$2.log"' \
 	sh "$rc" "$out/pot_npot" "$assets/images/npot_100x60.tga"
-"$tb" run --backend gl "$closeup:pot=require" --texture "$assets/images/photo64.png" \
+"$tb" run --backend gl $fast "$closeup:pot=require" --texture "$assets/images/photo64.png" \
 	--out "$out/pot_pot" --quiet >/dev/null 2>&1
 rc=$?
 check "pot=require takes 64x64 (exit $rc)" json "$out/pot_pot/results.json" "$rc==0 and c[0]['status']=='PASS'"
