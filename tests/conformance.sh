@@ -1,7 +1,8 @@
 #!/bin/sh
 # conformance.sh TEXBENCH OUTDIR [SUITE [BACKENDS [--no-quality]]] - a short
-# conformance run (3 timed frames) of the default suite on gl, gl:egl,
-# gl:compat and vk, or of the full suite (SUITE=full) on gl and vk, or on
+# conformance run (3 timed frames, one trial: verdicts, not times) of the
+# default suite on gl, gl:egl, gl:compat and vk, or of the full suite
+# (SUITE=full) on gl and vk, or on
 # BACKENDS (a --backend list: `make conformance` gives gl,vk,vk:swiftshader):
 # nothing FAILs, every case of every technique ran on every backend
 # (fixed-function variants NOT_SUPPORTED outside gl:compat, seamless=off on
@@ -46,7 +47,7 @@ if [ -z "$kept" ]; then
 fi
 backends=$kept
 start=$(date +%s)
-"$tb" run --suite "$suite" --backend "$backends" --frames 3 --warmup 1 --out "$out" --quiet $quality
+"$tb" run --suite "$suite" --backend "$backends" --frames 3 --warmup 1 --trials 1 --out "$out" --quiet $quality
 rc=$?
 echo "texbench exit status $rc after $(($(date +%s) - start)) s ($suite suite on $backends)"
 python3 - "$out/results.json" "$backends" <<'PY'
