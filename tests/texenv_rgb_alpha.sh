@@ -30,7 +30,7 @@ for be in gl vk; do
 		def=
 		[ "$run" = planted ] && def="--define TB_DEFECT_RGB_STORED_ALPHA"
 		# shellcheck disable=SC2086 # $def is empty or two words
-		"$tb" run --backend "$be" --frames 1 --warmup 0 --quiet --shader-dir "$defects" $def \
+		"$tb" run --backend "$be" --frames 1 --warmup 0 --trials 1 --no-quality --quiet --shader-dir "$defects" $def \
 			--out "$out/$be.$run" --case 'texenv.*.shader' >"$out/$be.$run.log" 2>&1
 	done
 	if ! json "$out/$be.clean/results.json" "d['backends'][0]['started']" >/dev/null 2>&1; then
