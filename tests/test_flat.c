@@ -85,8 +85,18 @@ static bool is_flat(const flatness *f)
 	return f->colours < MIN_COLOURS || f->share > MAX_SHARE;
 }
 
-/* Every case of one suite; returns how many were measured. */
-static int walk(tb_suite suite, const char *what)
+/* Whether the list holds a case of that name. */
+static bool listed(const tb_case_list *list, const char *name)
+{
+	for (int i = 0; i < list->count; i++)
+		if (strcmp(list->items[i].name, name) == 0)
+			return true;
+	return false;
+}
+
+/* Every case of one suite but those of `skip` (measured already); returns
+ * how many the suite has. */
+static int walk(tb_suite suite, const char *what, const tb_case_list *skip)
 {
 	tb_case_list list;
 	char err[TB_ERR_LEN];
@@ -95,8 +105,13 @@ static int walk(tb_suite suite, const char *what)
 	tb_run_config cfg = tb_run_config_defaults();
 	double worst = 0;
 	const char *worst_name = "";
+	int skipped = 0;
 	for (int i = 0; i < list.count; i++) {
 		const tb_case *c = &list.items[i];
+		if (skip && listed(skip, c->name)) {
+			skipped++;
+			continue;
+		}
 		flatness f;
 		measure(c, cfg.width, cfg.height, &f);
 		if (!CHECK(!f.err[0], "%s suite: %s: %s", what, c->name, f.err))
@@ -109,9 +124,16 @@ static int walk(tb_suite suite, const char *what)
 			worst_name = c->name;
 		}
 	}
-	printf("%s suite: %d cases; the largest single-colour share is %.1f%% (%s)\n", what, list.count, 100 * worst,
-	       worst_name);
+	if (skip)
+		printf("%s suite: %d cases (%d of them measured with the default suite); the largest single-colour share of "
+		       "the others is %.1f%% (%s)\n", what, list.count, skipped, 100 * worst, worst_name);
+	else
+		printf("%s suite: %d cases; the largest single-colour share is %.1f%% (%s)\n", what, list.count,
+		       100 * worst, worst_name);
 	int n = list.count;
+	if (skip) /* the default suite is part of the full one: measured once */
+		CHECK(skipped == skip->count, "%s suite: holds %d of the default suite's %d cases", what, skipped,
+		      skip->count);
 	tb_cases_free(&list);
 	return n;
 }
@@ -140,8 +162,14 @@ static void controls(void)
 int main(void)
 {
 	controls();
-	int def = walk(TB_SUITE_DEFAULT, "default");
-	int full = walk(TB_SUITE_FULL, "full");
-	CHECK(full > def, "the full suite has %d cases, the default %d: expected more", full, def);
+	tb_case_list def;
+	char err[TB_ERR_LEN];
+	if (!CHECK(tb_cases_build_suite(&def, TB_SUITE_DEFAULT, NULL, 0, NULL, 0, err, sizeof err), "default suite: %s",
+		   err))
+		return check_summary();
+	int ndef = walk(TB_SUITE_DEFAULT, "default", NULL);
+	int full = walk(TB_SUITE_FULL, "full", &def);
+	CHECK(full > ndef, "the full suite has %d cases, the default %d: expected more", full, ndef);
+	tb_cases_free(&def);
 	return check_summary();
 }
