@@ -3,6 +3,9 @@
 #include "bench/scene/relief.h"
 
 #include <math.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
 
 #define ROWS 4       /* brick rows per tile (along v) */
 #define COLS 2       /* bricks per row (along u) */
@@ -98,10 +101,55 @@ static uint8_t unorm8(double x)
 	return (uint8_t)lrint(x * 255);
 }
 
+/* The maps depend on their kind, size and arguments alone, and every bump
+ * case bakes its own (the full suite's option checks prepare 300 of them
+ * in one process): the last BAKES_KEPT are kept, each made once. */
+#define BAKES_KEPT 8
+typedef void (*bake_fn)(double u, double v, const double *arg, double out[3]);
+static struct {
+	bake_fn fn;
+	int n;
+	double arg[2];
+	uint8_t *rgba; /* NULL: empty */
+} kept[BAKES_KEPT];
+static int kept_next;
+static pthread_mutex_t kept_lock = PTHREAD_MUTEX_INITIALIZER;
+
+static void bake_texels(int n, uint8_t *rgba, bake_fn fn, const double *arg);
+
 /* Calls fn at SUB x SUB points of texel (i, j) and writes the average of
- * its first three outputs as the texel. */
-static void bake(int n, uint8_t *rgba, void (*fn)(double u, double v, const double *arg, double out[3]),
-                 const double *arg)
+ * its first three outputs as the texel; a map made before is copied. */
+static void bake(int n, uint8_t *rgba, bake_fn fn, const double *arg)
+{
+	double a[2] = { arg ? arg[0] : 0, arg ? arg[1] : 0 };
+	size_t bytes = (size_t)n * (size_t)n * 4;
+	bool hit = false;
+	pthread_mutex_lock(&kept_lock);
+	for (int k = 0; k < BAKES_KEPT && !hit; k++)
+		if (kept[k].rgba && kept[k].fn == fn && kept[k].n == n && kept[k].arg[0] == a[0] &&
+		    kept[k].arg[1] == a[1]) {
+			memcpy(rgba, kept[k].rgba, bytes);
+			hit = true;
+		}
+	pthread_mutex_unlock(&kept_lock);
+	if (hit)
+		return;
+	bake_texels(n, rgba, fn, arg);
+	uint8_t *copy = malloc(bytes); /* none when out of memory: made again next time */
+	if (!copy)
+		return;
+	memcpy(copy, rgba, bytes);
+	pthread_mutex_lock(&kept_lock);
+	free(kept[kept_next].rgba);
+	kept[kept_next].fn = fn;
+	kept[kept_next].n = n;
+	memcpy(kept[kept_next].arg, a, sizeof a);
+	kept[kept_next].rgba = copy;
+	kept_next = (kept_next + 1) % BAKES_KEPT;
+	pthread_mutex_unlock(&kept_lock);
+}
+
+static void bake_texels(int n, uint8_t *rgba, bake_fn fn, const double *arg)
 {
 	for (int j = 0; j < n; j++)
 		for (int i = 0; i < n; i++) {
