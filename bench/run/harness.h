@@ -121,7 +121,7 @@ void tb_cases_free(tb_case_list *list);
 int tb_run(const tb_run_config *cfg, const tb_case_list *list);
 
 /* Whether the run will surely read or write images (a technique that loads
- * image files, --keep-rendered): then the image module is loaded before
+ * a file the user named or its shipped image, --keep-rendered): then the image module is loaded before
  * the children are forked (tb_image_preload), else on first use (a
  * failing case's images), where most runs never need it. */
 bool tb_run_reads_images(const tb_run_config *cfg, const tb_case_list *list);

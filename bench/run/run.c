@@ -112,8 +112,16 @@ bool tb_run_reads_images(const tb_run_config *cfg, const tb_case_list *list)
 {
 	if (cfg->keep_rendered)
 		return true;
+	/* the files the user named, and a technique's shipped image */
+	unsigned named = TB_INPUT_SHIPPED;
+	named |= cfg->texture_path ? TB_INPUT_TEXTURE : 0;
+	named |= cfg->mip_base_path ? TB_INPUT_MIP_BASE : 0;
+	named |= cfg->cube_faces_pattern ? TB_INPUT_CUBE_FACES : 0;
+	named |= cfg->normal_map_path ? TB_INPUT_NORMAL_MAP : 0;
+	named |= cfg->height_map_path ? TB_INPUT_HEIGHT_MAP : 0;
+	named |= cfg->base_map_path ? TB_INPUT_BASE_MAP : 0;
 	for (int i = 0; i < list->count; i++)
-		if (list->items[i].tech->inputs)
+		if (list->items[i].tech->inputs & named)
 			return true;
 	return false;
 }
