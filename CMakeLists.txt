@@ -100,6 +100,8 @@ add_library(tb_core STATIC
   reports/command.c
   reports/recommend.c
   reports/compare.c
+  reports/compare_load.c
+  reports/compare_write.c
   reports/ab.c
   bench/run/significance.c
   reports/merge.c
