@@ -24,11 +24,12 @@
  * backend by backend. --compare without files puts the backends of LIST
  * side by side instead (e.g. vk,vk:swiftshader: two Vulkan devices of this
  * machine): a row per capability, a column per backend, the rows that
- * differ marked.
+ * differ marked (caps_compare.c).
  * Exit status: 0, or 2 for a usage error or a file that cannot be read.
  */
 #include "bench/run/harness.h"
 #include "reports/report.h"
+#include "bench/run/caps_impl.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -155,7 +156,7 @@ static cJSON *backend_doc(const char *name, const char *device)
 
 /* --- the techniques that pass, from results ------------------------------------ */
 
-static const char *str_of(const cJSON *o, const char *key)
+const char *tb__caps_str_of(const cJSON *o, const char *key)
 {
 	const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
 	return cJSON_IsString(v) ? v->valuestring : "";
@@ -179,7 +180,7 @@ static cJSON *techniques_doc(const cJSON *results)
 	const cJSON *c;
 	cJSON_ArrayForEach(c, cJSON_GetObjectItemCaseSensitive(results, "cases"))
 	{
-		const char *be = str_of(c, "backend"), *tech = str_of(c, "technique"), *status = str_of(c, "status");
+		const char *be = tb__caps_str_of(c, "backend"), *tech = tb__caps_str_of(c, "technique"), *status = tb__caps_str_of(c, "status");
 		cJSON *b = cJSON_GetObjectItemCaseSensitive(out, be);
 		if (!b)
 			b = cJSON_AddObjectToObject(out, be);
@@ -202,9 +203,9 @@ static cJSON *techniques_doc(const cJSON *results)
 			continue;
 		}
 		cJSON *e = cJSON_CreateObject();
-		cJSON_AddStringToObject(e, "case", str_of(c, "case"));
+		cJSON_AddStringToObject(e, "case", tb__caps_str_of(c, "case"));
 		cJSON_AddStringToObject(e, "status", status);
-		cJSON_AddStringToObject(e, "reason", str_of(c, "reason"));
+		cJSON_AddStringToObject(e, "reason", tb__caps_str_of(c, "reason"));
 		cJSON_AddItemToArray(cJSON_GetObjectItemCaseSensitive(t, "not_conformant"), e);
 	}
 	return out;
@@ -284,7 +285,7 @@ static bool lists_vulkan(const char *list)
 
 /* --- text ------------------------------------------------------------------------ */
 
-static double num_of(const cJSON *o, const char *key)
+double tb__caps_num_of(const cJSON *o, const char *key)
 {
 	const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
 	return cJSON_IsNumber(v) ? v->valuedouble : NAN;
@@ -297,26 +298,26 @@ static const char *yes(const cJSON *o, const char *key)
 
 static void print_backend(const cJSON *b)
 {
-	const char *name = str_of(b, "name");
+	const char *name = tb__caps_str_of(b, "name");
 	if (!cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(b, "started"))) {
-		printf("%s: did not start: %s\n\n", name, str_of(b, "reason"));
+		printf("%s: did not start: %s\n\n", name, tb__caps_str_of(b, "reason"));
 		return;
 	}
 	const cJSON *c = cJSON_GetObjectItemCaseSensitive(b, "caps");
-	printf("%s: %s %s, %s (%s), driver %s, device type %s\n", name, str_of(c, "api"), str_of(c, "api_version"),
-	       str_of(c, "renderer"), str_of(c, "vendor"), str_of(c, "driver"), str_of(c, "device_type"));
+	printf("%s: %s %s, %s (%s), driver %s, device type %s\n", name, tb__caps_str_of(c, "api"), tb__caps_str_of(c, "api_version"),
+	       tb__caps_str_of(c, "renderer"), tb__caps_str_of(c, "vendor"), tb__caps_str_of(c, "driver"), tb__caps_str_of(c, "device_type"));
 	printf("  limits:   max texture %g, max cube %g, max anisotropy %g, max LOD bias %g, sub-pixel bits %g, "
-	       "sub-texel bits %g, mipmap (LOD) bits %g, GLSL %g\n", num_of(c, "max_texture_size"),
-	       num_of(c, "max_cube_size"), num_of(c, "max_anisotropy"), num_of(c, "max_lod_bias"),
-	       num_of(c, "subpixel_bits"), num_of(c, "subtexel_bits"),
-	       num_of(c, "mipmap_bits"), num_of(c, "glsl_version"));
+	       "sub-texel bits %g, mipmap (LOD) bits %g, GLSL %g\n", tb__caps_num_of(c, "max_texture_size"),
+	       tb__caps_num_of(c, "max_cube_size"), tb__caps_num_of(c, "max_anisotropy"), tb__caps_num_of(c, "max_lod_bias"),
+	       tb__caps_num_of(c, "subpixel_bits"), tb__caps_num_of(c, "subtexel_bits"),
+	       tb__caps_num_of(c, "mipmap_bits"), tb__caps_num_of(c, "glsl_version"));
 	char ts[200];
 	if (!cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(c, "timestamps")))
 		snprintf(ts, sizeof ts, "no");
 	else if (cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(c, "timestamps_trusted")))
 		snprintf(ts, sizeof ts, "yes (trusted)");
 	else
-		snprintf(ts, sizeof ts, "yes (not trusted: %.160s)", str_of(c, "timestamps_note"));
+		snprintf(ts, sizeof ts, "yes (not trusted: %.160s)", tb__caps_str_of(c, "timestamps_note"));
 	printf("  features: NPOT %s, seamless cube %s%s, fixed-function stage %s, timestamps %s\n", yes(c, "npot"),
 	       yes(c, "seamless_cube"),
 	       cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(c, "seamless_always")) ? " (always on)" : "",
@@ -327,9 +328,9 @@ static void print_backend(const cJSON *b)
 	cJSON_ArrayForEach(f, cJSON_GetObjectItemCaseSensitive(b, "formats"))
 	{
 		bool ok = cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(f, "ok"));
-		printf("%s%s %s", first ? "" : ", ", str_of(f, "what"), ok ? "yes" : "NO");
+		printf("%s%s %s", first ? "" : ", ", tb__caps_str_of(f, "what"), ok ? "yes" : "NO");
 		if (!ok)
-			printf(" (%s)", str_of(f, "error"));
+			printf(" (%s)", tb__caps_str_of(f, "error"));
 		first = false;
 	}
 	printf("\n\n");
@@ -344,262 +345,22 @@ static void print_techniques(const cJSON *techs)
 		const cJSON *t;
 		cJSON_ArrayForEach(t, b)
 		{
-			printf("  %-14s %g of %g cases", t->string, num_of(t, "conformant"), num_of(t, "cases"));
+			printf("  %-14s %g of %g cases", t->string, tb__caps_num_of(t, "conformant"), tb__caps_num_of(t, "cases"));
 			static const char *const statuses[] = { "PASS",	  "QUALITY_WARNING", "NOT_SUPPORTED", "FAIL",
 								"INTERNAL_ERROR", "TIMEOUT",	     "CRASH" };
 			const char *sep = " (";
 			for (size_t k = 0; k < sizeof statuses / sizeof statuses[0]; k++)
-				if (!isnan(num_of(t, statuses[k]))) {
-					printf("%s%s %g", sep, statuses[k], num_of(t, statuses[k]));
+				if (!isnan(tb__caps_num_of(t, statuses[k]))) {
+					printf("%s%s %g", sep, statuses[k], tb__caps_num_of(t, statuses[k]));
 					sep = ", ";
 				}
 			printf(")\n");
 			const cJSON *e;
 			cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(t, "not_conformant"))
-				printf("    %s %s: %s\n", str_of(e, "status"), str_of(e, "case"), str_of(e, "reason"));
+				printf("    %s %s: %s\n", tb__caps_str_of(e, "status"), tb__caps_str_of(e, "case"), tb__caps_str_of(e, "reason"));
 		}
 		printf("\n");
 	}
-}
-
-/* --- compare ---------------------------------------------------------------------- */
-
-static const cJSON *backend_named(const cJSON *doc, const char *name)
-{
-	const cJSON *b;
-	cJSON_ArrayForEach(b, cJSON_GetObjectItemCaseSensitive(doc, "backends"))
-		if (strcmp(str_of(b, "name"), name) == 0)
-			return b;
-	return NULL;
-}
-
-static char *value_text(const cJSON *v)
-{
-	return v ? cJSON_PrintUnformatted(v) : strdup("(absent)");
-}
-
-/* Every leaf of a and b (objects, by key) that differs, as "path: a -> b". */
-static void diff_leaves(const char *path, const cJSON *a, const cJSON *b, cJSON *out)
-{
-	if (cJSON_IsObject(a) && cJSON_IsObject(b)) {
-		const cJSON *x;
-		char sub[256];
-		cJSON_ArrayForEach(x, a)
-		{
-			snprintf(sub, sizeof sub, "%s.%s", path, x->string);
-			diff_leaves(sub, x, cJSON_GetObjectItemCaseSensitive(b, x->string), out);
-		}
-		cJSON_ArrayForEach(x, b)
-			if (!cJSON_GetObjectItemCaseSensitive(a, x->string)) {
-				snprintf(sub, sizeof sub, "%s.%s", path, x->string);
-				diff_leaves(sub, NULL, x, out);
-			}
-		return;
-	}
-	if (a && b && cJSON_Compare(a, b, true))
-		return;
-	char *ta = value_text(a), *tbv = value_text(b);
-	cJSON *d = cJSON_CreateObject();
-	cJSON_AddStringToObject(d, "field", path);
-	cJSON_AddStringToObject(d, "a", ta ? ta : "?");
-	cJSON_AddStringToObject(d, "b", tbv ? tbv : "?");
-	cJSON_AddItemToArray(out, d);
-	free(ta);
-	free(tbv);
-}
-
-static int compare(const char *pa, const char *pb, bool json)
-{
-	char err[TB_ERR_LEN];
-	cJSON *a = tb_json_load(pa, err, sizeof err), *b = a ? tb_json_load(pb, err, sizeof err) : NULL;
-	const char *bad = !a ? pa : !b ? pb : NULL;
-	for (int k = 0; !bad && k < 2; k++)
-		if (!cJSON_IsArray(cJSON_GetObjectItemCaseSensitive(k ? b : a, "backends"))) {
-			bad = k ? pb : pa;
-			snprintf(err, sizeof err, "'%.300s' has no \"backends\" array (expected the output of texbench caps "
-				 "--json, or a results.json)", bad);
-		}
-	if (bad) {
-		fprintf(stderr, "texbench caps: %s\n", err);
-		cJSON_Delete(a);
-		cJSON_Delete(b);
-		return 2;
-	}
-	cJSON *doc = cJSON_CreateObject(), *list = cJSON_AddArrayToObject(doc, "differences");
-	cJSON_AddStringToObject(doc, "a", pa);
-	cJSON_AddStringToObject(doc, "b", pb);
-	for (int side = 0; side < 2; side++) {
-		const cJSON *x;
-		cJSON_ArrayForEach(x, cJSON_GetObjectItemCaseSensitive(side ? b : a, "backends"))
-		{
-			const char *name = str_of(x, "name");
-			const cJSON *other = backend_named(side ? a : b, name);
-			if (side && other)
-				continue; /* compared from a's side */
-			/* only what describes the device: not timings (empty_frame_ms) */
-			cJSON *ca = cJSON_CreateObject(), *cb = cJSON_CreateObject();
-			static const char *const keys[] = { "started", "reason", "caps", "formats" };
-			for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
-				const cJSON *va = cJSON_GetObjectItemCaseSensitive(side ? other : x, keys[k]);
-				const cJSON *vb = cJSON_GetObjectItemCaseSensitive(side ? x : other, keys[k]);
-				if (va)
-					cJSON_AddItemToObject(ca, keys[k], cJSON_Duplicate(va, true));
-				if (vb)
-					cJSON_AddItemToObject(cb, keys[k], cJSON_Duplicate(vb, true));
-			}
-			diff_leaves(name, other || !side ? ca : NULL, other || side ? cb : NULL, list);
-			cJSON_Delete(ca);
-			cJSON_Delete(cb);
-		}
-	}
-	if (json) {
-		char *text = cJSON_Print(doc);
-		puts(text ? text : "{}");
-		free(text);
-	} else {
-		int n = cJSON_GetArraySize(list);
-		printf("%s -> %s: %d difference%s\n", pa, pb, n, n == 1 ? "" : "s");
-		const cJSON *d;
-		cJSON_ArrayForEach(d, list)
-			printf("  %s: %s -> %s\n", str_of(d, "field"), str_of(d, "a"), str_of(d, "b"));
-	}
-	cJSON_Delete(doc);
-	cJSON_Delete(a);
-	cJSON_Delete(b);
-	return 0;
-}
-
-/* --- side by side: the backends of one machine --------------------------------- */
-
-/* A leaf as the table shows it: strings as they are, numbers, yes/no. */
-static void cell_text(const cJSON *v, char *out, size_t outlen)
-{
-	if (cJSON_IsString(v))
-		snprintf(out, outlen, "%s", v->valuestring);
-	else if (cJSON_IsNumber(v))
-		snprintf(out, outlen, "%g", v->valuedouble);
-	else if (cJSON_IsBool(v))
-		snprintf(out, outlen, "%s", cJSON_IsTrue(v) ? "yes" : "no");
-	else
-		snprintf(out, outlen, "(absent)");
-}
-
-/* Sets column k of the row named field (made, every cell "(absent)", when new). */
-static void set_cell(cJSON *rows, int ncols, const char *field, int k, const char *text)
-{
-	cJSON *row = cJSON_GetObjectItemCaseSensitive(rows, field);
-	if (!row) {
-		row = cJSON_AddArrayToObject(rows, field);
-		for (int i = 0; i < ncols; i++)
-			cJSON_AddItemToArray(row, cJSON_CreateString("(absent)"));
-	}
-	cJSON_ReplaceItemInArray(row, k, cJSON_CreateString(text));
-}
-
-/* The comparison of the backends in list (caps documents): a row per field
- * (started, reason, every caps field, each probed format as yes or NO with
- * its error), in the order they first appear. */
-static cJSON *side_by_side(const cJSON *list)
-{
-	int ncols = cJSON_GetArraySize(list);
-	cJSON *out = cJSON_CreateObject(), *cols = cJSON_AddArrayToObject(out, "columns");
-	cJSON *rows = cJSON_CreateObject();
-	const cJSON *b;
-	int k = 0;
-	char text[512], field[160];
-	cJSON_ArrayForEach(b, list)
-	{
-		cJSON_AddItemToArray(cols, cJSON_CreateString(str_of(b, "name")));
-		cell_text(cJSON_GetObjectItemCaseSensitive(b, "started"), text, sizeof text);
-		set_cell(rows, ncols, "started", k, text);
-		if (cJSON_GetObjectItemCaseSensitive(b, "reason"))
-			set_cell(rows, ncols, "reason", k, str_of(b, "reason"));
-		const cJSON *x;
-		cJSON_ArrayForEach(x, cJSON_GetObjectItemCaseSensitive(b, "caps"))
-		{
-			snprintf(field, sizeof field, "caps.%s", x->string);
-			cell_text(x, text, sizeof text);
-			set_cell(rows, ncols, field, k, text);
-		}
-		cJSON_ArrayForEach(x, cJSON_GetObjectItemCaseSensitive(b, "formats"))
-		{
-			snprintf(field, sizeof field, "formats.%s", x->string);
-			bool ok = cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(x, "ok"));
-			snprintf(text, sizeof text, ok ? "yes" : "NO (%s)", str_of(x, "error"));
-			set_cell(rows, ncols, field, k, text);
-		}
-		k++;
-	}
-	cJSON *arr = cJSON_AddArrayToObject(out, "rows");
-	int differ = 0;
-	const cJSON *row;
-	cJSON_ArrayForEach(row, rows)
-	{
-		bool d = false;
-		const cJSON *v;
-		cJSON_ArrayForEach(v, row)
-			d |= strcmp(v->valuestring, cJSON_GetArrayItem(row, 0)->valuestring) != 0;
-		differ += d;
-		cJSON *r = cJSON_CreateObject();
-		cJSON_AddStringToObject(r, "field", row->string);
-		cJSON_AddItemToObject(r, "values", cJSON_Duplicate(row, true));
-		cJSON_AddBoolToObject(r, "differs", d);
-		cJSON_AddItemToArray(arr, r);
-	}
-	cJSON_AddNumberToObject(out, "differences", differ);
-	cJSON_Delete(rows);
-	return out;
-}
-
-#define CELL_WIDTH 40 /* longer values (timestamps_note) are cut in the text; the JSON has them whole */
-
-static void print_side_by_side(const cJSON *cmp)
-{
-	const cJSON *rows = cJSON_GetObjectItemCaseSensitive(cmp, "rows"), *r, *v;
-	int fw = (int)strlen("capability"), ncols = cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(cmp, "columns"));
-	int w[TB_MAX_BACKENDS] = { 0 };
-	cJSON_ArrayForEach(r, rows)
-	{
-		int len = (int)strlen(str_of(r, "field")), k = 0;
-		fw = len > fw ? len : fw;
-		cJSON_ArrayForEach(v, cJSON_GetObjectItemCaseSensitive(r, "values"))
-		{
-			int vl = (int)strlen(v->valuestring);
-			if (k < TB_MAX_BACKENDS && vl > w[k])
-				w[k] = vl < CELL_WIDTH ? vl : CELL_WIDTH;
-			k++;
-		}
-	}
-	int k = 0;
-	printf("  %-*s", fw, "capability");
-	cJSON_ArrayForEach(v, cJSON_GetObjectItemCaseSensitive(cmp, "columns"))
-	{
-		if (k < TB_MAX_BACKENDS && (int)strlen(v->valuestring) > w[k])
-			w[k] = (int)strlen(v->valuestring);
-		printf("  %-*s", k < TB_MAX_BACKENDS && k + 1 < ncols ? w[k] : 0, v->valuestring);
-		k++;
-	}
-	printf("\n");
-	cJSON_ArrayForEach(r, rows)
-	{
-		printf("%c %-*s", cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(r, "differs")) ? '*' : ' ', fw,
-		       str_of(r, "field"));
-		k = 0;
-		cJSON_ArrayForEach(v, cJSON_GetObjectItemCaseSensitive(r, "values"))
-		{
-			/* the last column unpadded: no trailing blanks */
-			int width = k + 1 == ncols ? 0 : k < TB_MAX_BACKENDS ? w[k] : CELL_WIDTH;
-			if ((int)strlen(v->valuestring) > CELL_WIDTH)
-				printf("  %.*s...%*s", CELL_WIDTH - 3, v->valuestring, width > CELL_WIDTH ? width - CELL_WIDTH : 0,
-				       "");
-			else
-				printf("  %-*s", width, v->valuestring);
-			k++;
-		}
-		printf("\n");
-	}
-	printf("%g of %d capabilities differ (marked *) between %d backends\n\n",
-	       num_of(cmp, "differences"), cJSON_GetArraySize(rows), ncols);
 }
 
 /* --- the command ---------------------------------------------------------------- */
@@ -643,7 +404,7 @@ int tb_caps_main(int argc, char **argv)
 			return caps_usage("unknown argument '", a);
 	}
 	if (cmp[0] && cmp[1])
-		return compare(cmp[0], cmp[1], json);
+		return tb__caps_compare(cmp[0], cmp[1], json);
 	cJSON *res = NULL;
 	char err[TB_ERR_LEN];
 	if (results && !(res = tb_json_load_results(results, err, sizeof err))) {
@@ -682,7 +443,7 @@ int tb_caps_main(int argc, char **argv)
 	if (res)
 		cJSON_AddItemToObject(doc, "techniques", techniques_doc(res));
 	if (live)
-		cJSON_AddItemToObject(doc, "comparison", side_by_side(list));
+		cJSON_AddItemToObject(doc, "comparison", tb__caps_side_by_side(list));
 	if (json) {
 		char *text = cJSON_Print(doc);
 		puts(text ? text : "{}");
@@ -692,7 +453,7 @@ int tb_caps_main(int argc, char **argv)
 		if (vk)
 			print_vulkan(vk);
 		if (live) /* the table holds what each backend's block would */
-			print_side_by_side(cJSON_GetObjectItemCaseSensitive(doc, "comparison"));
+			tb__caps_print_side_by_side(cJSON_GetObjectItemCaseSensitive(doc, "comparison"));
 		else
 			cJSON_ArrayForEach(b, list)
 				print_backend(b);
