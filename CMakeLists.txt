@@ -96,6 +96,7 @@ add_library(tb_core STATIC
   reports/csv.c
   reports/markdown.c
   reports/html.c
+  reports/html_detail.c
   reports/svg.c
   reports/images.c
   reports/command.c

@@ -10,6 +10,7 @@
  * at the top (p.busy) and each beside its frame times (span.busy).
  * Elements the browser test counts: g.pt in svg.q-flip, tr.mrow in
  * table.matrix, div.failcase, svg.box, tr.apirow. */
+#include "html_impl.h"
 #include "writers.h"
 
 #include "bench/run/busy.h" /* tb_busy_case: frames timed on a busy machine */
@@ -30,7 +31,7 @@ static const struct {
 	{ "reflections", "Reflections", { "sem", "cem_static", "cem_dynamic" } },
 	{ "relief", "Relief", { "bump" } },
 };
-enum { FAMILIES = sizeof families / sizeof families[0], MAX_IMAGE_CASES = 40, TOP_N = 5 };
+enum { FAMILIES = sizeof families / sizeof families[0], TOP_N = 5 };
 
 static const char css[] =
 	"body{font:14px/1.4 system-ui,sans-serif;margin:0 24px 40px;color:#222}"
@@ -75,7 +76,7 @@ void tb__markup_text(FILE *f, const char *s)
 }
 
 /* <tag class="cls">text</tag> with the text escaped. */
-static void tag(FILE *f, const char *t, const char *cls, const char *text)
+void tb__html_tag(FILE *f, const char *t, const char *cls, const char *text)
 {
 	fprintf(f, "<%s%s%s%s>", t, cls ? " class=\"" : "", cls ? cls : "", cls ? "\"" : "");
 	tb__markup_text(f, text);
@@ -167,8 +168,8 @@ static void top_table(FILE *f, const tb__report *r, bool quality, const char *ti
 	for (int i = 0; i < n && i < TOP_N; i++) {
 		const cJSON *c = tb__cell(r, v[i].row, v[i].col);
 		fputs("<tr>", f);
-		tag(f, "td", "mono", r->rows[v[i].row]);
-		tag(f, "td", NULL, r->cols[v[i].col].label);
+		tb__html_tag(f, "td", "mono", r->rows[v[i].row]);
+		tb__html_tag(f, "td", NULL, r->cols[v[i].col].label);
 		fprintf(f, "<td class=\"n\">%.*f</td>", quality ? 4 : 3, v[i].v);
 		status_cell(f, c, false);
 		fputs("</tr>\n", f);
@@ -200,10 +201,10 @@ static void summary(FILE *f, const tb__report *r)
 		fprintf(f, "<tr><td><span style=\"color:%s\">&#9679;</span> ", tb__col_colour(col));
 		tb__markup_text(f, c->label);
 		fputs("</td>", f);
-		tag(f, "td", NULL, tb__str(c->caps, "api_version")[0] ? tb__str(c->caps, "api_version") : "-");
-		tag(f, "td", NULL, tb__str(c->caps, "renderer"));
-		tag(f, "td", NULL, tb__str(c->caps, "driver"));
-		tag(f, "td", NULL, tb__str(c->caps, "device_type"));
+		tb__html_tag(f, "td", NULL, tb__str(c->caps, "api_version")[0] ? tb__str(c->caps, "api_version") : "-");
+		tb__html_tag(f, "td", NULL, tb__str(c->caps, "renderer"));
+		tb__html_tag(f, "td", NULL, tb__str(c->caps, "driver"));
+		tb__html_tag(f, "td", NULL, tb__str(c->caps, "device_type"));
 		for (int s = 0; s < TB_STATUS_COUNT + unknown; s++)
 			fprintf(f, "<td class=\"n\">%d</td>", counts[s]);
 		fputs("</tr>\n", f);
@@ -298,7 +299,7 @@ static void plots(FILE *f, const tb__report *r)
 		fputs("</tr>\n", f);
 		for (int i = 0; i < n; i++) {
 			fprintf(f, "<tr><td class=\"n\">%d</td>", keys[i]);
-			tag(f, "td", "mono", r->rows[rows[i]]);
+			tb__html_tag(f, "td", "mono", r->rows[rows[i]]);
 			for (int col = 0; col < r->col_count; col++)
 				status_cell(f, tb__cell(r, rows[i], col), true);
 			fputs("</tr>\n", f);
@@ -312,7 +313,7 @@ static void plots(FILE *f, const tb__report *r)
 
 /* --- the status matrix --------------------------------------------------------------- */
 
-static void column_heads(FILE *f, const tb__report *r, const char *first)
+void tb__html_column_heads(FILE *f, const tb__report *r, const char *first)
 {
 	fprintf(f, "<tr><th>%s</th>", first);
 	for (int col = 0; col < r->col_count; col++) {
@@ -328,327 +329,13 @@ static void matrix(FILE *f, const tb__report *r)
 	fputs("<section id=\"matrix\"><h2>Status matrix</h2>\n<p>Every case on every backend with its median frame "
 	      "time and mean FLIP; hover a cell for the reason.</p>\n<table class=\"matrix\">\n",
 	      f);
-	column_heads(f, r, "case");
+	tb__html_column_heads(f, r, "case");
 	for (int row = 0; row < r->row_count; row++) {
 		fputs("<tr class=\"mrow\">", f);
-		tag(f, "td", "case mono", r->rows[row]);
+		tb__html_tag(f, "td", "case mono", r->rows[row]);
 		for (int col = 0; col < r->col_count; col++)
 			status_cell(f, tb__cell(r, row, col), true);
 		fputs("</tr>\n", f);
-	}
-	fputs("</table></section>\n", f);
-}
-
-/* --- the images of cases that did not pass ---------------------------------------- */
-
-/* A failures-section block's start: the status, case and column, the CI
- * rules' note, the reason (the caller closes the block's div). */
-static void case_head(FILE *f, const tb__report *r, int row, int col, const cJSON *c)
-{
-	const char *name = tb__status_name(c);
-	fprintf(f, "<div class=\"failcase\"><h3><span class=\"s-%s\">%s</span> ", name, name);
-	tb__markup_text(f, r->rows[row]);
-	fputs(" on ", f);
-	tb__markup_text(f, r->cols[col].label);
-	fputs("</h3>", f);
-	char note[512];
-	if (tb__ci_note(c, note, sizeof note)[0])
-		tag(f, "p", "ci", note);
-	tag(f, "p", NULL, tb__str(c, "reason"));
-}
-
-/* The cases that did not finish with a verdict (CRASH, TIMEOUT,
- * INTERNAL_ERROR, a status texbench does not know): the reason, and a
- * crash's or a hang's backtrace (crashlog.c) folded. No images: there are
- * none. */
-static void unfinished(FILE *f, const tb__report *r, int *listed)
-{
-	for (int col = 0; col < r->col_count; col++)
-		for (int row = 0; row < r->row_count; row++) {
-			const cJSON *c = tb__cell(r, row, col);
-			tb_status s = c ? tb__status(c) : TB_STATUS_PASS;
-			if (!c || s == TB_STATUS_PASS || s == TB_STATUS_QUALITY_WARNING || s == TB_STATUS_FAIL ||
-			    s == TB_STATUS_NOT_SUPPORTED)
-				continue;
-			++*listed;
-			case_head(f, r, row, col, c);
-			const cJSON *report = tb__obj(c, "crash") ? tb__obj(c, "crash") : tb__obj(c, "hang");
-			const cJSON *frames = cJSON_GetObjectItemCaseSensitive(report, "backtrace"), *fr;
-			if (cJSON_GetArraySize(frames) > 0) {
-				fprintf(f, "<details><summary>backtrace %s (signal %g, %d frames, innermost first)</summary><pre "
-					   "class=\"mono\">",
-					report == tb__obj(c, "hang") ? "when stopped" : "where it died",
-					tb__num(report, "signal", 0), cJSON_GetArraySize(frames));
-				cJSON_ArrayForEach(fr, frames)
-				{
-					tb__markup_text(f, cJSON_IsString(fr) ? fr->valuestring : "?");
-					fputc('\n', f);
-				}
-				fputs("</pre></details>", f);
-			}
-			fputs("</div>\n", f);
-		}
-}
-
-static void failures(FILE *f, const tb__report *r, tb__embedded *e)
-{
-	static const char *const kinds[] = { "rendered", "reference", "mask", "flip" };
-	static const char *const captions[] = { "rendered", "reference", "error mask (red: fails, yellow: relaxed only)",
-						"FLIP heat map against the ideal" };
-	fputs("<section id=\"failures\"><h2>Cases that failed, warned or did not finish</h2>\n", f);
-	int shown = 0, listed = 0;
-	for (int col = 0; col < r->col_count; col++)
-		for (int row = 0; row < r->row_count; row++) {
-			const cJSON *c = tb__cell(r, row, col);
-			tb_status s = c ? tb__status(c) : TB_STATUS_PASS;
-			if (s != TB_STATUS_FAIL && s != TB_STATUS_QUALITY_WARNING)
-				continue;
-			listed++;
-			case_head(f, r, row, col, c);
-			if (shown == MAX_IMAGE_CASES) {
-				fprintf(f, "<p class=\"muted\">images not embedded (the first %d cases have theirs)</p></div>\n",
-					MAX_IMAGE_CASES);
-				continue;
-			}
-			shown++;
-			fputs("<div class=\"imgs\">", f);
-			for (int k = 0; k < 4; k++) {
-				char buf[1100];
-				const char *path = tb__image_path(r, col, c, kinds[k], buf, sizeof buf);
-				fputs("<figure>", f);
-				if (!path || !tb__embed_png(f, e, path, kinds[k]))
-					fputs("<p class=\"muted\">not kept</p>", f);
-				tag(f, "figcaption", NULL, captions[k]);
-				fputs("</figure>", f);
-			}
-			fputs("</div></div>\n", f);
-		}
-	unfinished(f, r, &listed);
-	if (!listed)
-		fputs("<p>None: every case passed or was not supported.</p>\n", f);
-	fputs("</section>\n", f);
-}
-
-/* --- frame-time distributions -------------------------------------------------------- */
-
-/* The banner: how many cases' frames were timed on a busy machine, the
- * largest share others used; nothing when none was. */
-static void busy_banner(FILE *f, const tb__report *r)
-{
-	int busy = 0, timed = 0;
-	double most = 0, share;
-	for (int row = 0; row < r->row_count; row++)
-		for (int col = 0; col < r->col_count; col++) {
-			const cJSON *c = tb__cell(r, row, col);
-			timed += c && tb__obj(c, "frame_ms") != NULL;
-			if (c && tb_busy_case(c, &share)) {
-				busy++;
-				most = fmax(most, share);
-			}
-		}
-	if (busy)
-		fprintf(f, "<p class=\"busy\"><b>A busy machine:</b> %d of %d timed cases were timed while other "
-			   "processes used more than the threshold of the cores (up to %.0f%%; <a href=\"#timing\">Frame "
-			   "times</a> marks each). Their times are not comparable: compare and ab call them unknown. Run "
-			   "them again on an idle machine.</p>\n",
-			busy, timed, 100 * most);
-}
-
-static void timing(FILE *f, const tb__report *r)
-{
-	fputs("<section id=\"timing\"><h2>Frame times</h2>\n<p>Each case's samples (ms per frame) as a box plot on one "
-	      "scale per row: whiskers min to max, ticks p5 and p95, box the quartiles, red the median. "
-	      "\"unstable\": the timed trials disagree (the reason on hover); \"busy machine\": other processes "
-	      "used more than the threshold of the cores while it was timed (how much on hover), so its time is "
-	      "not comparable.</p>\n<table class=\"timing\">\n",
-	      f);
-	column_heads(f, r, "case");
-	for (int row = 0; row < r->row_count; row++) {
-		double lo = INFINITY, hi = 0;
-		for (int col = 0; col < r->col_count; col++) {
-			const cJSON *c = tb__cell(r, row, col), *s;
-			cJSON_ArrayForEach(s, cJSON_GetObjectItemCaseSensitive(tb__obj(c, "frame_ms"), "samples"))
-				if (cJSON_IsNumber(s)) {
-					lo = fmin(lo, s->valuedouble);
-					hi = fmax(hi, s->valuedouble);
-				}
-		}
-		if (!(hi > 0))
-			continue;
-		fputs("<tr>", f);
-		tag(f, "td", "mono", r->rows[row]);
-		for (int col = 0; col < r->col_count; col++) {
-			const cJSON *c = tb__cell(r, row, col);
-			fputs("<td>", f);
-			if (c && tb__svg_box(f, c, lo, hi)) {
-				const cJSON *stable = cJSON_GetObjectItemCaseSensitive(c, "stable");
-				fprintf(f, "<br>%.3f ms, n %d, ", tb__frame(c, "median"), (int)tb__frame(c, "n"));
-				double share;
-				if (tb_busy_case(c, &share)) {
-					fputs("<span class=\"busy\" title=\"", f);
-					tb__markup_text(f, tb__str(c, "stable_reason"));
-					fprintf(f, "\">busy machine: others used %.0f%% of the cores</span>", 100 * share);
-				} else if (cJSON_IsFalse(stable)) {
-					fputs("<span class=\"unstable\" title=\"", f);
-					tb__markup_text(f, tb__str(c, "stable_reason"));
-					fputs("\">unstable</span>", f);
-				} else {
-					fputs(cJSON_IsTrue(stable) ? "stable" : "stability not recorded", f);
-				}
-			}
-			fputs("</td>", f);
-		}
-		fputs("</tr>\n", f);
-	}
-	fputs("</table></section>\n", f);
-}
-
-/* --- across APIs -------------------------------------------------------------------- */
-
-static void across_apis(FILE *f, const tb__report *r, const char *html_path, tb__embedded *e)
-{
-	char tmp[1100];
-	snprintf(tmp, sizeof tmp, "%.1000s.diff-%d.png", html_path, (int)getpid());
-	fputs("<section id=\"apis\"><h2>Across APIs</h2>\n<p>Where a case's rendered image was kept on several "
-	      "backends, each is compared with the first: the largest channel difference (of 255), the share of "
-	      "pixels that differ at all, PSNR between them, and the difference (black: equal; red from 1/255, "
-	      "yellow at 48/255 and more). A run keeps every rendered image with <code>--report</code> or "
-	      "<code>--keep-rendered</code>, otherwise only those of cases that did not pass.</p>\n"
-	      "<table class=\"apis\"><tr><th>case</th><th>backends</th><th>max diff</th><th>pixels differing</th>"
-	      "<th>PSNR dB</th><th>difference</th></tr>\n",
-	      f);
-	int compared = 0;
-	for (int row = 0; row < r->row_count; row++) {
-		char base_buf[1100], buf[1100];
-		const char *base = NULL;
-		int base_col = -1;
-		for (int col = 0; col < r->col_count; col++) {
-			const cJSON *c = tb__cell(r, row, col);
-			const char *path = c ? tb__image_path(r, col, c, "rendered", buf, sizeof buf) : NULL;
-			if (!path)
-				continue;
-			if (!base) {
-				snprintf(base_buf, sizeof base_buf, "%s", path);
-				base = base_buf;
-				base_col = col;
-				continue;
-			}
-			tb__image_diff d;
-			char err[512];
-			fputs("<tr class=\"apirow\">", f);
-			tag(f, "td", "mono", r->rows[row]);
-			fputs("<td>", f);
-			tb__markup_text(f, r->cols[col].label);
-			fputs(" against ", f);
-			tb__markup_text(f, r->cols[base_col].label);
-			fputs("</td>", f);
-			compared++;
-			if (!tb__compare_images(path, base, tmp, &d, err, sizeof err)) {
-				fputs("<td colspan=\"4\" class=\"muted\">cannot compare: ", f);
-				tb__markup_text(f, err);
-				fputs("</td></tr>\n", f);
-				continue;
-			}
-			fprintf(f, "<td class=\"n\">%d</td><td class=\"n\">%.2f%%</td><td class=\"n\">", d.max_diff,
-				d.share * 100);
-			if (isinf(d.psnr_db))
-				fputs("equal", f);
-			else
-				fprintf(f, "%.1f", d.psnr_db);
-			fputs("</td><td>", f);
-			if (d.image) {
-				tb__embed_png(f, e, tmp, "difference");
-				unlink(tmp);
-			} else {
-				fputs("identical", f);
-			}
-			fputs("</td></tr>\n", f);
-		}
-	}
-	if (!compared)
-		fputs("<tr><td colspan=\"6\" class=\"muted\">no case has rendered images kept on two backends</td></tr>\n",
-		      f);
-	fputs("</table></section>\n", f);
-}
-
-/* --- environment and capabilities ------------------------------------------------------ */
-
-/* A JSON value as text: strings as they are, the rest as compact JSON. */
-static void value(FILE *f, const cJSON *v)
-{
-	if (cJSON_IsString(v)) {
-		tb__markup_text(f, v->valuestring);
-		return;
-	}
-	char *text = v ? cJSON_PrintUnformatted(v) : NULL;
-	tb__markup_text(f, text ? text : "");
-	free(text);
-}
-
-static void environment(FILE *f, const tb__report *r)
-{
-	fputs("<section id=\"environment\"><h2>Environment and capabilities</h2>\n", f);
-	for (int i = 0; i < r->file_count; i++) {
-		const tb__results_file *file = &r->files[i];
-		const cJSON *tb = tb__obj(file->doc, "texbench"), *e;
-		fputs("<h3>", f);
-		tb__markup_text(f, file->label);
-		fputs(": ", f);
-		tb__markup_text(f, file->path);
-		fputs("</h3><p>texbench ", f);
-		tb__markup_text(f, tb__str(tb, "version"));
-		fputs(", commit ", f);
-		tb__markup_text(f, tb__str(tb, "commit"));
-		fputs("</p>\n<table class=\"env\">", f);
-		cJSON_ArrayForEach(e, tb__obj(file->doc, "environment"))
-		{
-			fputs("<tr>", f);
-			tag(f, "th", NULL, e->string);
-			fputs("<td class=\"mono\">", f);
-			value(f, e);
-			fputs("</td></tr>\n", f);
-		}
-		fputs("</table>\n", f);
-	}
-	/* capabilities: a row per key any column has, a column per backend */
-	fputs("<h3>Capabilities</h3><table class=\"caps\">\n", f);
-	column_heads(f, r, "");
-	fputs("<tr><th>started</th>", f);
-	for (int col = 0; col < r->col_count; col++) {
-		const cJSON *entry = r->cols[col].entry;
-		fputs("<td>", f);
-		fputs(!entry ? "not listed" : cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(entry, "started")) ? "yes" : "no: ", f);
-		if (entry && !cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(entry, "started")))
-			tb__markup_text(f, tb__str(entry, "reason"));
-		fputs("</td>", f);
-	}
-	fputs("</tr>\n<tr><th>empty frame, median ms</th>", f);
-	for (int col = 0; col < r->col_count; col++) {
-		double ms = tb__num(tb__obj(r->cols[col].entry, "empty_frame_ms"), "median", -1);
-		if (ms >= 0)
-			fprintf(f, "<td class=\"n\">%.4f</td>", ms);
-		else
-			fputs("<td></td>", f);
-	}
-	fputs("</tr>\n", f);
-	for (int col = 0; col < r->col_count; col++) {
-		const cJSON *k;
-		cJSON_ArrayForEach(k, r->cols[col].caps)
-		{
-			bool seen = false;
-			for (int prev = 0; prev < col && !seen; prev++)
-				seen = cJSON_GetObjectItemCaseSensitive(r->cols[prev].caps, k->string) != NULL;
-			if (seen)
-				continue;
-			fputs("<tr>", f);
-			tag(f, "th", NULL, k->string);
-			for (int other = 0; other < r->col_count; other++) {
-				fputs("<td>", f);
-				value(f, cJSON_GetObjectItemCaseSensitive(r->cols[other].caps, k->string));
-				fputs("</td>", f);
-			}
-			fputs("</tr>\n", f);
-		}
 	}
 	fputs("</table></section>\n", f);
 }
@@ -676,16 +363,16 @@ bool tb__write_html(FILE *f, const tb__report *r, const char *html_path)
 	      "<a href=\"#timing\">Frame times</a> &middot; <a href=\"#apis\">Across APIs</a> &middot; "
 	      "<a href=\"#environment\">Environment</a></p>\n",
 	      f);
-	busy_banner(f, r);
+	tb__html_busy_banner(f, r);
 	summary(f, r);
 	plots(f, r);
 	matrix(f, r);
 	tb__embedded embedded = { 0 };
-	failures(f, r, &embedded);
-	timing(f, r);
-	across_apis(f, r, html_path, &embedded);
+	tb__html_failures(f, r, &embedded);
+	tb__html_timing(f, r);
+	tb__html_across_apis(f, r, html_path, &embedded);
 	tb__embedded_free(&embedded);
-	environment(f, r);
+	tb__html_environment(f, r);
 	fputs("</main></body></html>\n", f);
 	return !ferror(f);
 }
