@@ -83,6 +83,7 @@ add_library(tb_core STATIC
   bench/run/golden.c
   bench/run/crashlog.c
   bench/run/caps.c
+  bench/run/usage.c
   bench/run/caps_compare.c
   bench/run/explain.c
   bench/run/figures.c
