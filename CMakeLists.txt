@@ -66,6 +66,7 @@ add_library(tb_core STATIC
   bench/ref/raster.c
   bench/ref/mathx.c
   bench/ref/parallel.c
+  bench/ref/kept.c
   bench/ref/mesh.c
   bench/scene/mesh_gpu.c
   bench/judge/verify.c
@@ -162,7 +163,7 @@ set_target_properties(texbench PROPERTIES ENABLE_EXPORTS ON)
 
 # The assets (TB_ASSET_DIR): written by bench/io/mkassets.c, a standalone
 # program, on every build where it changed; a stamp file marks them done.
-add_executable(mkassets bench/io/mkassets.c bench/scene/relief.c)
+add_executable(mkassets bench/io/mkassets.c bench/scene/relief.c bench/ref/kept.c)
 target_compile_options(mkassets PRIVATE ${TB_WARN})
 target_include_directories(mkassets PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(mkassets PRIVATE m)

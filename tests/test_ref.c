@@ -12,6 +12,7 @@
 #define _GNU_SOURCE /* sched_setaffinity */
 #include "check.h"
 #include "bench/ref/ref.h"
+#include "bench/ref/kept.h"
 #include "bench/ref/parallel.h"
 #include <sched.h>
 #include "bench/judge/lookup_range.h"
@@ -1088,9 +1089,33 @@ static void test_affinity(void)
 	sched_setaffinity(0, sizeof all, &all);
 }
 
+/* The store of results made once: a kept result comes back whole, another
+ * key misses, and the oldest of TB_KEPT + 1 is gone. */
+static void test_kept(void)
+{
+	static tb_kept k = TB_KEPT_INIT;
+	uint8_t a[2][16], b[2][16];
+	uint8_t *in[2] = { a[0], a[1] }, *out[2] = { b[0], b[1] };
+	for (int i = 0; i < 16; i++)
+		a[0][i] = (uint8_t)i, a[1][i] = (uint8_t)(100 + i);
+	int key = 7, other = 8;
+	CHECK(!tb_kept_get(&k, &key, sizeof key, out, 2, 16), "kept: nothing before the first put");
+	tb_kept_put(&k, &key, sizeof key, in, 2, 16);
+	memset(b, 0, sizeof b);
+	CHECK(tb_kept_get(&k, &key, sizeof key, out, 2, 16) && memcmp(a, b, sizeof a) == 0,
+	      "kept: both pieces come back as put");
+	CHECK(!tb_kept_get(&k, &other, sizeof other, out, 2, 16), "kept: another key misses");
+	for (int n = 100; n < 100 + TB_KEPT; n++)
+		tb_kept_put(&k, &n, sizeof n, in, 2, 16);
+	CHECK(!tb_kept_get(&k, &key, sizeof key, out, 2, 16), "kept: the oldest of %d is gone", TB_KEPT + 1);
+	int last = 100 + TB_KEPT - 1;
+	CHECK(tb_kept_get(&k, &last, sizeof last, out, 2, 16), "kept: the newest stays");
+}
+
 int main(void)
 {
 	test_affinity();
+	test_kept();
 	make_2x2();
 	test_wrap();
 	test_texel();

@@ -4,7 +4,6 @@
  * image never pays for OpenImageIO's 260 libraries (0.3 s of start-up
  * here). The module's path is the build's (TB_OIIO_MODULE), else the one
  * beside the running program. */
-#define _GNU_SOURCE /* dladdr-free: readlink of /proc/self/exe */
 #include "bench/io/image.h"
 
 #include <dlfcn.h>

@@ -60,6 +60,8 @@ void tb__on_signal(int sig);
  * tb__interrupted_by and the wait. A child starts with this mask. */
 extern sigset_t tb__wait_mask;
 extern bool tb__wait_mask_set;
+/* The signals that stop a run: SIGINT and SIGTERM. */
+void tb__stop_signals(sigset_t *set);
 /* A line from a child into *buf (grown; *have bytes held): 1, 0 at the end
  * of its output, below 0 on a timeout, an interruption or no memory. Not
  * static: tests/fault_shim.c finds its calls by name. */

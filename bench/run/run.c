@@ -158,9 +158,7 @@ int tb_run(const tb_run_config *user_cfg, const tb_case_list *list)
 	sigaction(SIGINT, &sa, &old_int);
 	sigaction(SIGTERM, &sa, &old_term);
 	sigset_t stop, before;
-	sigemptyset(&stop);
-	sigaddset(&stop, SIGINT);
-	sigaddset(&stop, SIGTERM);
+	tb__stop_signals(&stop);
 	tb__wait_mask_set = !cfg->no_fork && sigprocmask(SIG_BLOCK, &stop, &before) == 0;
 	if (tb__wait_mask_set) { /* the mask inside the wait: the one before, SIGINT and SIGTERM let through */
 		tb__wait_mask = before;

@@ -207,6 +207,13 @@ void tb__on_signal(int sig)
 sigset_t tb__wait_mask;
 bool tb__wait_mask_set;
 
+void tb__stop_signals(sigset_t *set)
+{
+	sigemptyset(set);
+	sigaddset(set, SIGINT);
+	sigaddset(set, SIGTERM);
+}
+
 /* A SIGINT or SIGTERM that came while blocked (outside the wait) is
  * taken now: Ctrl-C reaches the child and texbench together, and a child
  * dead of it must read as the run interrupted, not as a crash. */
@@ -215,9 +222,7 @@ static void take_pending_signals(void)
 	if (!tb__wait_mask_set)
 		return;
 	sigset_t stop, before;
-	sigemptyset(&stop);
-	sigaddset(&stop, SIGINT);
-	sigaddset(&stop, SIGTERM);
+	tb__stop_signals(&stop);
 	sigprocmask(SIG_UNBLOCK, &stop, &before); /* a pending one runs its handler here */
 	sigprocmask(SIG_SETMASK, &before, NULL);
 }

@@ -7,13 +7,13 @@
  * reference's own (tb_ref_cube_face), so the environment's faces are the
  * faces the reference samples.
  */
+#include "bench/ref/kept.h"
 #include "bench/ref/parallel.h"
 #include "bench/scene/envscene.h"
 
 #include "bench/ref/sample.h" /* tb_ref_cube_face */
 
 #include <math.h>
-#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -171,52 +171,11 @@ static void face_rows(void *arg, int band, int bands)
 	}
 }
 
-/* The environment's images depend on their size alone, and a run's cases
- * ask for the same few sizes again and again (each reflection case bakes
- * its map; the full suite's references, 585 cases, in one process): each
- * kind keeps its last ENV_KEPT sizes (cem_static's eight), made once per
- * process, those up to ENV_KEPT_SIDE (a 1024 cube is 24 MiB). */
-#define ENV_KEPT 8
-#define ENV_KEPT_SIDE 1024
-typedef struct env_kept {
-	int n;          /* 0: empty */
-	uint8_t *px;    /* the images, one after the other (six faces, or the sphere map) */
-} env_kept;
-static env_kept kept_cube[ENV_KEPT], kept_sphere[ENV_KEPT];
-static int kept_next[2];
-static pthread_mutex_t kept_lock = PTHREAD_MUTEX_INITIALIZER;
-
-/* Copies the images of size n into out (count of bytes each) when kept. */
-static bool kept_get(const env_kept *k, int n, uint8_t *const *out, int count, size_t bytes)
-{
-	bool hit = false;
-	pthread_mutex_lock(&kept_lock);
-	for (int i = 0; i < ENV_KEPT && !hit; i++)
-		if (k[i].n == n) {
-			for (int f = 0; f < count; f++)
-				memcpy(out[f], k[i].px + (size_t)f * bytes, bytes);
-			hit = true;
-		}
-	pthread_mutex_unlock(&kept_lock);
-	return hit;
-}
-
-/* Keeps a copy of the images just made, in place of the oldest (none when
- * out of memory: the next call makes them again). */
-static void kept_put(env_kept *k, int *next, int n, uint8_t *const *in, int count, size_t bytes)
-{
-	uint8_t *px = n <= ENV_KEPT_SIDE ? malloc(bytes * (size_t)count) : NULL;
-	if (!px)
-		return;
-	for (int f = 0; f < count; f++)
-		memcpy(px + (size_t)f * bytes, in[f], bytes);
-	pthread_mutex_lock(&kept_lock);
-	env_kept *slot = &k[*next];
-	*next = (*next + 1) % ENV_KEPT;
-	free(slot->px);
-	*slot = (env_kept){ n, px };
-	pthread_mutex_unlock(&kept_lock);
-}
+/* The environment's images depend on their size alone: each made once
+ * per process (bench/ref/kept.h), those up to KEPT_SIDE (a 1024 cube is
+ * 24 MiB). */
+#define KEPT_SIDE 1024
+static tb_kept kept_cube = TB_KEPT_INIT, kept_sphere = TB_KEPT_INIT;
 
 bool tb_env_cube_faces(int n, uint8_t *faces[6])
 {
@@ -226,11 +185,12 @@ bool tb_env_cube_faces(int n, uint8_t *faces[6])
 		if (!faces[f])
 			return false;
 	size_t bytes = (size_t)n * (size_t)n * 4;
-	if (kept_get(kept_cube, n, faces, 6, bytes))
+	if (tb_kept_get(&kept_cube, &n, sizeof n, faces, 6, bytes))
 		return true;
 	faces_job jb = { n, faces };
 	tb_parallel_bands(6 * n, face_rows, &jb);
-	kept_put(kept_cube, &kept_next[0], n, faces, 6, bytes);
+	if (n <= KEPT_SIDE)
+		tb_kept_put(&kept_cube, &n, sizeof n, faces, 6, bytes);
 	return true;
 }
 
@@ -262,7 +222,7 @@ bool tb_env_sphere_map(int n, uint8_t *out)
 	if (n < 1 || n > TB_ENV_MAX_SIZE || !out)
 		return false;
 	size_t bytes = (size_t)n * (size_t)n * 4;
-	if (kept_get(kept_sphere, n, &out, 1, bytes))
+	if (tb_kept_get(&kept_sphere, &n, sizeof n, &out, 1, bytes))
 		return true;
 	const int S = TB_ENV_SUPERSAMPLE;
 	for (int j = 0; j < n; j++)
@@ -283,7 +243,8 @@ bool tb_env_sphere_map(int n, uint8_t *out)
 				sum[k] /= S * S;
 			put_texel(out + ((size_t)j * n + i) * 4, sum);
 		}
-	kept_put(kept_sphere, &kept_next[1], n, &out, 1, bytes);
+	if (n <= KEPT_SIDE)
+		tb_kept_put(&kept_sphere, &n, sizeof n, &out, 1, bytes);
 	return true;
 }
 

@@ -1,11 +1,12 @@
 /* relief.c - the brick height field, its base colours and its maps
- * (bench/scene/relief.h). Pure functions of (u, v); libm only. */
+ * (bench/scene/relief.h). Pure functions of (u, v); the maps made once per process
+ * (bench/ref/kept.h). */
 #include "bench/scene/relief.h"
 
 #include <math.h>
-#include <pthread.h>
-#include <stdlib.h>
 #include <string.h>
+
+#include "bench/ref/kept.h"
 
 #define ROWS 4       /* brick rows per tile (along v) */
 #define COLS 2       /* bricks per row (along u) */
@@ -101,19 +102,11 @@ static uint8_t unorm8(double x)
 	return (uint8_t)lrint(x * 255);
 }
 
-/* The maps depend on their kind, size and arguments alone, and every bump
- * case bakes its own (the full suite's option checks prepare 300 of them
- * in one process): the last BAKES_KEPT are kept, each made once. */
-#define BAKES_KEPT 8
+/* The maps depend on their kind, size and arguments alone: each made once
+ * per process (bench/ref/kept.h; the full suite's option checks prepare
+ * 300 bump cases in one process). */
 typedef void (*bake_fn)(double u, double v, const double *arg, double out[3]);
-static struct {
-	bake_fn fn;
-	int n;
-	double arg[2];
-	uint8_t *rgba; /* NULL: empty */
-} kept[BAKES_KEPT];
-static int kept_next;
-static pthread_mutex_t kept_lock = PTHREAD_MUTEX_INITIALIZER;
+static tb_kept kept = TB_KEPT_INIT;
 
 static void bake_texels(int n, uint8_t *rgba, bake_fn fn, const double *arg);
 
@@ -121,32 +114,21 @@ static void bake_texels(int n, uint8_t *rgba, bake_fn fn, const double *arg);
  * its first three outputs as the texel; a map made before is copied. */
 static void bake(int n, uint8_t *rgba, bake_fn fn, const double *arg)
 {
-	double a[2] = { arg ? arg[0] : 0, arg ? arg[1] : 0 };
+	struct {
+		bake_fn fn;
+		int n;
+		double arg[2];
+	} key;
+	memset(&key, 0, sizeof key); /* the padding too: the key is compared as bytes */
+	key.fn = fn;
+	key.n = n;
+	key.arg[0] = arg ? arg[0] : 0;
+	key.arg[1] = arg ? arg[1] : 0;
 	size_t bytes = (size_t)n * (size_t)n * 4;
-	bool hit = false;
-	pthread_mutex_lock(&kept_lock);
-	for (int k = 0; k < BAKES_KEPT && !hit; k++)
-		if (kept[k].rgba && kept[k].fn == fn && kept[k].n == n && kept[k].arg[0] == a[0] &&
-		    kept[k].arg[1] == a[1]) {
-			memcpy(rgba, kept[k].rgba, bytes);
-			hit = true;
-		}
-	pthread_mutex_unlock(&kept_lock);
-	if (hit)
+	if (tb_kept_get(&kept, &key, sizeof key, &rgba, 1, bytes))
 		return;
 	bake_texels(n, rgba, fn, arg);
-	uint8_t *copy = malloc(bytes); /* none when out of memory: made again next time */
-	if (!copy)
-		return;
-	memcpy(copy, rgba, bytes);
-	pthread_mutex_lock(&kept_lock);
-	free(kept[kept_next].rgba);
-	kept[kept_next].fn = fn;
-	kept[kept_next].n = n;
-	memcpy(kept[kept_next].arg, a, sizeof a);
-	kept[kept_next].rgba = copy;
-	kept_next = (kept_next + 1) % BAKES_KEPT;
-	pthread_mutex_unlock(&kept_lock);
+	tb_kept_put(&kept, &key, sizeof key, &rgba, 1, bytes);
 }
 
 static void bake_texels(int n, uint8_t *rgba, bake_fn fn, const double *arg)
