@@ -36,74 +36,36 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Each technique's family, and the options that choose its variant; the
- * other options (besides defect, cost and pot, which choose nothing) make
- * the scene, and only variants of one scene are compared: their quality
- * figures come from one ideal. Families whose techniques draw different
- * scenes are apart (a dynamic cube map's scene has objects near the
- * reflector, the static techniques' has none). */
-static const struct {
-	const char *technique, *family, *choice;
-} families[] = {
-	{ "filters", "filtering", "min|mag|aniso|bias|bias_stage|min_lod|max_lod|base_level|max_level" },
-	{ "mipmap_auto", "automatic mipmaps", "" },
-	{ "mipmap_manual", "manual mipmaps", "" },
-	{ "texenv", "texture environment", "variant" },
-	{ "sem", "reflections of the environment", "coords|size|filter|seamless|bias|variant" },
-	{ "cem_static", "reflections of the environment", "coords|size|filter|seamless|bias|variant" },
-	{ "cem_dynamic", "reflections of moving objects", "face|update|n|filter|bias" },
-	{ "bump", "relief", "relief|space|normal_y|taps|steps" },
-};
-static const char *const family_order[] = { "filtering",
-					    "automatic mipmaps",
-					    "manual mipmaps",
-					    "texture environment",
-					    "reflections of the environment",
-					    "reflections of moving objects",
-					    "relief" };
-#define FAMILIES (sizeof family_order / sizeof family_order[0])
+/* Option i's value in a case's params (its text), for tb_case_scene. */
+typedef struct params_of {
+	const tb_technique *t;
+	const cJSON *params;
+} params_of;
 
-static int family_index(const char *technique)
+static const char *param_value(void *ctx, int i)
 {
-	for (size_t k = 0; k < sizeof families / sizeof families[0]; k++)
-		if (strcmp(families[k].technique, technique) == 0)
-			return (int)k;
-	return -1;
+	const params_of *po = ctx;
+	const cJSON *v = cJSON_GetObjectItemCaseSensitive(po->params, po->t->options[i].name);
+	return cJSON_IsString(v) ? v->valuestring : NULL;
 }
 
-/* Whether name is one of the '|'-separated words of list. */
-static bool listed(const char *list, const char *name)
+/* The case's family (its technique's, bench/run/technique.h) and scene
+ * (its scene options, tb_case_scene); false for a technique of no family
+ * or unknown to this binary, and for a case that cannot be compared on
+ * quality (marked is set: filters with marked levels, whose figures
+ * measure the markers, not the filter). */
+static bool family_scene(const cJSON *c, const char **family, char *scene, size_t len, bool *marked)
 {
-	size_t n = strlen(name);
-	for (const char *p = list; *p;) {
-		size_t len = strcspn(p, "|");
-		if (len == n && strncmp(p, name, n) == 0)
-			return true;
-		p += len + (p[len] == '|');
-	}
-	return false;
-}
-
-/* The case's scene: its options that choose no variant, "k=v k=v" in the
- * order given; false when the case cannot be compared on quality (filters
- * with marked levels, whose figures measure the markers, not the filter). */
-static bool scene_of(const cJSON *c, const char *choice, char *out, size_t outlen)
-{
-	const cJSON *p, *params = cJSON_GetObjectItemCaseSensitive(c, "params");
+	const cJSON *t = cJSON_GetObjectItemCaseSensitive(c, "technique");
+	const tb_technique *tech = cJSON_IsString(t) ? tb_technique_find(t->valuestring) : NULL;
+	const cJSON *params = cJSON_GetObjectItemCaseSensitive(c, "params");
 	const cJSON *levels = cJSON_GetObjectItemCaseSensitive(params, "levels");
-	if (cJSON_IsString(levels) && strcmp(levels->valuestring, "marked") == 0)
+	*marked = tech && tech->family && strcmp(tech->name, "filters") == 0 && cJSON_IsString(levels) &&
+		  strcmp(levels->valuestring, "marked") == 0;
+	if (!tech || !tech->family || *marked)
 		return false;
-	size_t used = 0;
-	out[0] = 0;
-	cJSON_ArrayForEach(p, params)
-	{
-		if (listed(choice, p->string) || listed("defect|cost|pot", p->string) || !cJSON_IsString(p))
-			continue;
-		int w = snprintf(out + used, outlen - used, "%s%s=%s", used ? " " : "", p->string, p->valuestring);
-		if (w < 0 || (size_t)w >= outlen - used)
-			break;
-		used += (size_t)w;
-	}
+	*family = tech->family;
+	tb_case_scene(tech, param_value, &(params_of){ tech, params }, scene, len);
 	return true;
 }
 
@@ -119,13 +81,14 @@ static double number_at(const cJSON *o, const char *a, const char *b)
 	return cJSON_IsNumber(v) ? v->valuedouble : NAN;
 }
 
-bool tb_case_scene(const cJSON *c, char *out, size_t outlen)
+bool tb_case_family_scene(const cJSON *c, char *out, size_t outlen)
 {
-	int fi = family_index(text_of(c, "technique"));
+	const char *family;
 	char scene[512];
-	if (fi < 0 || !scene_of(c, families[fi].choice, scene, sizeof scene))
+	bool marked;
+	if (!family_scene(c, &family, scene, sizeof scene, &marked))
 		return false;
-	snprintf(out, outlen, "%s: %s", families[fi].family, scene);
+	snprintf(out, outlen, "%s: %s", family, scene);
 	return true;
 }
 
@@ -318,85 +281,89 @@ cJSON *tb_recommend_doc(const cJSON *res, const char *path, const tb_recommend_a
 		cJSON_AddStringToObject(dev, "renderer", text_of(cJSON_GetObjectItemCaseSensitive(b, "caps"), "renderer"));
 		cJSON *fams = cJSON_AddArrayToObject(dev, "families");
 		int marked = 0; /* filters cases with marked levels: not compared */
-		for (size_t f = 0; cs && f < FAMILIES; f++) {
-			/* each scene of the family in the order first met */
-			cJSON *scenes = cJSON_CreateArray();
-			const cJSON *c;
-			char scene[512], other[512];
-			cJSON_ArrayForEach(c, cases)
-			{
-				int fi = family_index(text_of(c, "technique"));
-				if (strcmp(text_of(c, "backend"), be) != 0 || fi < 0 ||
-				    strcmp(families[fi].family, family_order[f]) != 0)
-					continue;
-				if (!scene_of(c, families[fi].choice, scene, sizeof scene)) {
-					marked++;
-					continue;
-				}
-				bool seen = false;
-				const cJSON *sc;
-				cJSON_ArrayForEach(sc, scenes)
-					seen |= strcmp(sc->valuestring, scene) == 0;
-				if (!seen)
-					cJSON_AddItemToArray(scenes, cJSON_CreateString(scene));
+		/* each family scene ("family\tscene") in the order first met */
+		cJSON *scenes = cJSON_CreateArray();
+		const cJSON *c;
+		cJSON_ArrayForEach(c, cases)
+		{
+			const char *family;
+			char scene[512], key[600];
+			bool m;
+			if (strcmp(text_of(c, "backend"), be) != 0)
+				continue;
+			if (!family_scene(c, &family, scene, sizeof scene, &m)) {
+				marked += m;
+				continue;
 			}
+			snprintf(key, sizeof key, "%s\t%s", family, scene);
+			bool seen = false;
 			const cJSON *sc;
 			cJSON_ArrayForEach(sc, scenes)
-			{
-				int n = 0;
-				cJSON *left = cJSON_CreateArray();
-				cJSON_ArrayForEach(c, cases)
-				{
-					int fi = family_index(text_of(c, "technique"));
-					const char *st = text_of(c, "status");
-					double ms = number_at(c, "frame_ms", "median");
-					double flip = number_at(c, "quality", "flip_mean");
-					if (strcmp(text_of(c, "backend"), be) != 0 || fi < 0 ||
-					    strcmp(families[fi].family, family_order[f]) != 0 ||
-					    !scene_of(c, families[fi].choice, other, sizeof other) ||
-					    strcmp(other, sc->valuestring) != 0)
-						continue;
-					if (strcmp(st, "PASS") != 0 && strcmp(st, "QUALITY_WARNING") != 0) {
-						/* not conformant on this device: never a candidate, said */
-						cJSON *l = cJSON_CreateObject();
-						cJSON_AddStringToObject(l, "case", text_of(c, "case"));
-						cJSON_AddStringToObject(l, "status", st);
-						cJSON_AddStringToObject(l, "reason", text_of(c, "reason"));
-						cJSON_AddItemToArray(left, l);
-						continue;
-					}
-					if (!isfinite(ms) || !isfinite(flip))
-						continue;
-					const cJSON *ci = cJSON_GetObjectItemCaseSensitive(
-						cJSON_GetObjectItemCaseSensitive(c, "frame_ms"), "ci95");
-					double lo = cJSON_IsNumber(cJSON_GetArrayItem(ci, 0)) ? cJSON_GetArrayItem(ci, 0)->valuedouble : ms;
-					double hi = cJSON_IsNumber(cJSON_GetArrayItem(ci, 1)) ? cJSON_GetArrayItem(ci, 1)->valuedouble : ms;
-					const cJSON *mem = cJSON_GetObjectItemCaseSensitive(c, "memory_bytes");
-					cs[n++] = (tb__candidate){ .name = text_of(c, "case"), .status = st, .measured_ms = ms,
-							       .cost_ms = ms * q.scale, .cost_lo = lo * q.scale,
-							       .cost_hi = hi * q.scale, .flip = flip,
-							       .psnr = number_at(c, "quality", "psnr_db"),
-							       .memory_bytes = cJSON_IsNumber(mem) ? mem->valuedouble : -1 };
-				}
-				cJSON *o = tb__pick_decide(cs, n, &q);
-				if (!o && cJSON_GetArraySize(left) > 0) {
-					o = cJSON_CreateObject();
-					cJSON_AddNumberToObject(o, "candidates", 0);
-					cJSON_AddNullToObject(o, "pick");
-					cJSON_AddStringToObject(o, "why", "no conformant variant on this device");
-				}
-				if (o && cJSON_GetArraySize(left) > 0)
-					cJSON_AddItemToObject(o, "left_out", left);
-				else
-					cJSON_Delete(left);
-				if (o) {
-					cJSON_AddItemToObjectCS(o, "family", cJSON_CreateString(family_order[f]));
-					cJSON_AddItemToObjectCS(o, "scene", cJSON_CreateString(sc->valuestring));
-					cJSON_AddItemToArray(fams, o);
-				}
-			}
-			cJSON_Delete(scenes);
+				seen |= strcmp(sc->valuestring, key) == 0;
+			if (!seen)
+				cJSON_AddItemToArray(scenes, cJSON_CreateString(key));
 		}
+		const cJSON *sc;
+		cJSON_ArrayForEach(sc, scenes)
+		{
+			int n = 0;
+			cJSON *left = cJSON_CreateArray();
+			cJSON_ArrayForEach(c, cases)
+			{
+				const char *family, *st = text_of(c, "status");
+				char scene[512], key[600];
+				bool m;
+				double ms = number_at(c, "frame_ms", "median");
+				double flip = number_at(c, "quality", "flip_mean");
+				if (strcmp(text_of(c, "backend"), be) != 0 || !cs ||
+				    !family_scene(c, &family, scene, sizeof scene, &m))
+					continue;
+				snprintf(key, sizeof key, "%s\t%s", family, scene);
+				if (strcmp(key, sc->valuestring) != 0)
+					continue;
+				if (strcmp(st, "PASS") != 0 && strcmp(st, "QUALITY_WARNING") != 0) {
+					/* not conformant on this device: never a candidate, said */
+					cJSON *l = cJSON_CreateObject();
+					cJSON_AddStringToObject(l, "case", text_of(c, "case"));
+					cJSON_AddStringToObject(l, "status", st);
+					cJSON_AddStringToObject(l, "reason", text_of(c, "reason"));
+					cJSON_AddItemToArray(left, l);
+					continue;
+				}
+				if (!isfinite(ms) || !isfinite(flip))
+					continue;
+				const cJSON *ci = cJSON_GetObjectItemCaseSensitive(
+					cJSON_GetObjectItemCaseSensitive(c, "frame_ms"), "ci95");
+				double lo = cJSON_IsNumber(cJSON_GetArrayItem(ci, 0)) ? cJSON_GetArrayItem(ci, 0)->valuedouble : ms;
+				double hi = cJSON_IsNumber(cJSON_GetArrayItem(ci, 1)) ? cJSON_GetArrayItem(ci, 1)->valuedouble : ms;
+				const cJSON *mem = cJSON_GetObjectItemCaseSensitive(c, "memory_bytes");
+				cs[n++] = (tb__candidate){ .name = text_of(c, "case"), .status = st, .measured_ms = ms,
+						       .cost_ms = ms * q.scale, .cost_lo = lo * q.scale,
+						       .cost_hi = hi * q.scale, .flip = flip,
+						       .psnr = number_at(c, "quality", "psnr_db"),
+						       .memory_bytes = cJSON_IsNumber(mem) ? mem->valuedouble : -1 };
+			}
+			cJSON *o = tb__pick_decide(cs, n, &q);
+			if (!o && cJSON_GetArraySize(left) > 0) {
+				o = cJSON_CreateObject();
+				cJSON_AddNumberToObject(o, "candidates", 0);
+				cJSON_AddNullToObject(o, "pick");
+				cJSON_AddStringToObject(o, "why", "no conformant variant on this device");
+			}
+			if (o && cJSON_GetArraySize(left) > 0)
+				cJSON_AddItemToObject(o, "left_out", left);
+			else
+				cJSON_Delete(left);
+			if (o) {
+				char family[128];
+				size_t flen = strcspn(sc->valuestring, "\t");
+				snprintf(family, sizeof family, "%.*s", (int)flen, sc->valuestring);
+				cJSON_AddItemToObjectCS(o, "family", cJSON_CreateString(family));
+				cJSON_AddItemToObjectCS(o, "scene", cJSON_CreateString(sc->valuestring + flen + (sc->valuestring[flen] != 0)));
+				cJSON_AddItemToArray(fams, o);
+			}
+		}
+		cJSON_Delete(scenes);
 		cJSON_AddNumberToObject(dev, "not_compared_marked_levels", marked);
 		cJSON_AddItemToArray(devices, dev);
 	}

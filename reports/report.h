@@ -11,7 +11,7 @@
  * ..."), the group within which its variants' quality figures compare (one
  * ideal: the HTML report's Pareto fronts); false for a case of no family or
  * one not compared on quality (filters with marked levels). */
-bool tb_case_scene(const cJSON *c, char *out, size_t outlen);
+bool tb_case_family_scene(const cJSON *c, char *out, size_t outlen);
 
 /* reports/recommend.c: the recommendation over a results document (schema
  * texbench-recommend/1, docs/choosing.md): per device, family and scene

@@ -6,7 +6,7 @@
  * the browser test counts: g.pt (a point), path.front (a front). */
 #include "writers.h"
 
-#include "report.h" /* tb_case_scene */
+#include "report.h" /* tb_case_family_scene */
 
 #include <math.h>
 #include <stdlib.h>
@@ -33,7 +33,7 @@ typedef struct point {
 	int row, key, col;
 	double x, p5, p95, y;
 	bool conformant, on_front;
-	bool compared;   /* it has a scene (tb_case_scene): it takes part in a front */
+	bool compared;   /* it has a scene (tb_case_family_scene): it takes part in a front */
 	char scene[256];
 	const cJSON *c;
 } point;
@@ -150,7 +150,7 @@ int tb__svg_plot(FILE *f, const tb__report *r, const int *rows, const int *keys,
 			p.p95 = tb__frame(c, "p95");
 			tb_status s = tb_json_status(c);
 			p.conformant = s == TB_STATUS_PASS || s == TB_STATUS_QUALITY_WARNING;
-			p.compared = tb_case_scene(c, p.scene, sizeof p.scene);
+			p.compared = tb_case_family_scene(c, p.scene, sizeof p.scene);
 			pts[n++] = p;
 		}
 	double lo = INFINITY, hi = 0;

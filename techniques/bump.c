@@ -47,26 +47,26 @@ enum { FILTER_LINEAR, FILTER_TRILINEAR };
 static const tb_option options[] = {
 	{ .name = "mesh", .def = "torus", .allowed = "torus|plane", .map = TB_MAP(TB_RELIEF_TORUS, TB_RELIEF_PLANE),
 	  .help = "a torus, or a plane mirrored at x = 0 (tangent handedness -1 on its right half)" },
-	{ .name = "relief", .def = "normal_map",
+	{ .name = "relief", .role = TB_ROLE_VARIANT, .def = "normal_map",
 	  .allowed = "none_per_vertex|none_per_pixel|normal_map|height_map|parallax|parallax_occlusion",
 	  .help = "Phong per vertex (Gouraud) or per pixel without relief; the normal from a normal map, from a height "
 		  "map by finite differences; the normal map at a parallax-offset coordinate, or where a ray march "
 		  "through the height field meets it" },
-	{ .name = "space", .def = "tangent", .allowed = "tangent|world", .map = TB_MAP(TB__BUMP_TANGENT, TB__BUMP_WORLD),
+	{ .name = "space", .role = TB_ROLE_VARIANT, .def = "tangent", .allowed = "tangent|world", .map = TB_MAP(TB__BUMP_TANGENT, TB__BUMP_WORLD),
 	  .omit_default = true, .case_prefix = "space_",
 	  .help = "light and eye moved into tangent space per vertex, or the normal into world space per pixel" },
-	{ .name = "normal_y", .def = "up", .allowed = "up|down", .omit_default = true, .case_prefix = "y_",
+	{ .name = "normal_y", .role = TB_ROLE_VARIANT, .def = "up", .allowed = "up|down", .omit_default = true, .case_prefix = "y_",
 	  .help = "the normal map's green: along +t (OpenGL's convention) or -t (the built-in map is made to match)" },
-	{ .name = "taps", .def = "4", .allowed = "3|4|sobel",
+	{ .name = "taps", .role = TB_ROLE_VARIANT, .def = "4", .allowed = "3|4|sobel",
 	  .map = TB_MAP(TB__BUMP_TAPS_3, TB__BUMP_TAPS_4, TB__BUMP_TAPS_SOBEL), .omit_default = true, .case_prefix = "taps",
 	  .help = "height_map: forward differences (3 taps), central (4), or Sobel (as 4 bilinear taps)" },
 	{ .name = "scale", .def = "0.03", .min = 0, .max = 0.2f, .omit_default = true, .case_prefix = "scale",
 	  .help = "the relief's depth in texture units, a number in [0, 0.2] (the built-in normal map is made for it)" },
-	{ .name = "steps", .def = "5", .allowed = "1|2|3|4|5", .omit_default = true, .case_prefix = "steps",
+	{ .name = "steps", .role = TB_ROLE_VARIANT, .def = "5", .allowed = "1|2|3|4|5", .omit_default = true, .case_prefix = "steps",
 	  .help = "parallax_occlusion: layers of the ray march (5 at most: 6 height lookups, the base and the normal "
 		  "fill the reference's 8 per fragment)" },
 	TB_OPTIONS_PHONG,
-	{ .name = "defect", .def = "none",
+	{ .name = "defect", .role = TB_ROLE_CONTROL, .def = "none",
 	  .allowed = "none|green_flip|handedness|world_light|reflect_sign|no_renormalize|deriv_scale|parallax_sign",
 	  .omit_default = true, .case_prefix = "defect_",
 	  .help = "a fault planted in the GLSL only (negative controls): the green channel flipped, the tangent's "
@@ -280,6 +280,7 @@ static void destroy(void *sp, tb_device *dev)
 
 const tb_technique tb_technique_bump = {
 	.name = "bump",
+	.family = "relief",
 	.summary = "bump mapping: normal maps, height maps, parallax and parallax occlusion under a moving Phong light",
 	.options = options,
 	.option_count = sizeof options / sizeof options[0],

@@ -50,19 +50,20 @@ enum { DEFECT_NONE, DEFECT_WRONG_UP, DEFECT_STALE_FACE };
 static const tb_option options[] = {
 	TB_OPTION_OBJECT,
 	TB_OPTION_VIEW,
-	{ .name = "face", .def = "256", .allowed = "16|32|64|128|256|512|1024", .case_prefix = "face",
+	TB_OPTION_BALLS("on"),
+	{ .name = "face", .role = TB_ROLE_VARIANT, .def = "256", .allowed = "16|32|64|128|256|512|1024", .case_prefix = "face",
 	  .help = "the dynamic cube's face size in texels (256 is the source document's cap): the cost/quality "
 		  "trade-off" },
 	TB_OPTION_DCUBE_UPDATE,
 	TB_OPTION_DCUBE_N,
-	{ .name = "filter", .def = "linear", .allowed = "nearest|linear|trilinear",
+	{ .name = "filter", .role = TB_ROLE_VARIANT, .def = "linear", .allowed = "nearest|linear|trilinear",
 	  .map = TB_MAP(TB_REFLECT_NEAREST, TB_REFLECT_LINEAR, TB_REFLECT_TRILINEAR),
 	  .help = "the cube's filters: NEAREST, LINEAR, or LINEAR_MIPMAP_LINEAR over mipmaps the API generates "
 		  "after the face passes" },
 	TB_OPTION_MIX,
 	TB_OPTION_BIAS,
 	TB_OPTION_DCUBE_COST,
-	{ .name = "defect", .def = "none", .allowed = "none|wrong_up|stale_face",
+	{ .name = "defect", .role = TB_ROLE_CONTROL, .def = "none", .allowed = "none|wrong_up|stale_face",
 	  .map = TB_MAP(DEFECT_NONE, DEFECT_WRONG_UP, DEFECT_STALE_FACE), .omit_default = true,
 	  .case_prefix = "defect_",
 	  .help = "a fault planted on the device side only (negative controls): face +Y rendered with the wrong "
@@ -85,22 +86,23 @@ static const char *const full[] = {
 	NULL,
 };
 
-/* The decision suite (docs/choosing.md): faces and update policies. */
+/* The decision suite (docs/choosing.md): faces and update policies in the
+ * reflections' moving scene, and a few in the still one (balls=off), where
+ * a static map does as well for less. */
 static const char *const choose[] = { "face=64|128|256|512", "face=256:update=one_face_per_frame|every_n",
-				      "face=256:filter=trilinear", NULL };
+				      "face=256:filter=trilinear", "balls=off:face=64|256",
+				      "balls=off:face=256:update=every_n", NULL };
 
 typedef struct state {
 	tb_dcube c;                   /* first: tb_dcube_state_readback, _image and _validate take the state */
-	tb_reflect r;                 /* r.env_tex stays empty: the environment is c.tex */
+	tb_reflect r;                 /* r.env_tex stays empty: the environment is c.tex; r.dyn the scene
+					 its faces see (made on first use, ensure_scene) */
 	tb_reflector_cube_uniforms u;
-	tb_dyn_scene dyn;             /* made on first use (ensure_scene) */
-	bool dyn_ready;
 	int defect;
 	/* what the reference's targets point to (they outlive reference and image) */
 	tb_mip_cube ref_cube;         /* the final image's cube */
-	tb_dyn_ref_uniforms keep[7];  /* faces 0..5 (images), 6 the final image's balls */
-	/* GPU side */
-	tb_dyn_gpu dg;
+	tb_dyn_ref_uniforms keep[6];  /* faces 0..5 (images); the final image's balls: r.keep */
+	/* GPU side (the scene's: r.dg) */
 	tb_target scratch;            /* the final pass alone, timed (operation "final") */
 } state;
 _Static_assert(offsetof(state, c) == 0, "the cube first");
@@ -111,7 +113,6 @@ static void release(void *sp)
 	if (!s)
 		return;
 	tb_reflect_free(&s->r);
-	tb_dyn_scene_free(&s->dyn);
 	tb_mip_free_cube(&s->ref_cube);
 	tb_dcube_free(&s->c);
 	free(s);
@@ -121,6 +122,11 @@ static void release(void *sp)
  * it would be ignored under a case name that carries it. */
 static bool check(const tb_params *p, char *err, size_t errlen)
 {
+	if (tb_param_enum(p, "defect") == DEFECT_STALE_FACE && !tb_param_enum(p, "balls")) {
+		snprintf(err, errlen, "cem_dynamic: defect=stale_face renders the balls of the frame before, and "
+			 "balls=off has none (expected balls=on)");
+		return false;
+	}
 	return tb_dcube_check(p, "cem_dynamic", err, errlen);
 }
 
@@ -159,9 +165,7 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
  * face=1024, and every case is prepared when case lists are checked. */
 static bool ensure_scene(state *s, tb_case_env *env)
 {
-	if (!s->dyn_ready)
-		s->dyn_ready = tb_dyn_scene_init(&s->dyn, s->c.n, env->reason, sizeof env->reason);
-	return s->dyn_ready;
+	return tb_reflect_dyn(&s->r, s->c.n, env);
 }
 
 static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
@@ -170,7 +174,7 @@ static tb_result create(void *sp, tb_device *dev, tb_case_env *env)
 	tb_program_desc pd = tb_reflector_cube_program(NULL);
 	if (!ensure_scene(s, env))
 		return TB_ERROR;
-	if (!tb_reflect_create(&s->r, dev, &pd, NULL) || !tb_dyn_gpu_create(&s->dg, &s->dyn, dev) ||
+	if (!tb_reflect_create(&s->r, dev, &pd, NULL) ||
 	    !(s->scratch = tb_make_target(dev, &(tb_target_desc){ .width = env->width, .height = env->height })).id)
 		return tb_case_device_failure(env, dev, "cem_dynamic");
 	return tb_dcube_create(&s->c, dev, env);
@@ -183,18 +187,17 @@ static bool render_face(void *sp, tb_device *dev, tb_target target, int f, int f
 	bool planted = f == DEFECT_FACE;
 	tb_camera cam = tb_dyn_face_camera(f, planted && s->defect == DEFECT_WRONG_UP ? tb_cube_face_up[3] : NULL);
 	tb_env_ball balls[TB_DYN_BALLS];
-	tb_dyn_balls(planted && s->defect == DEFECT_STALE_FACE ? frame - 1 : frame, balls);
-	return tb_dyn_gpu_face(&s->dg, dev, target, &cam, balls);
+	return tb_dyn_gpu_face(&s->r.dg, dev, target, &cam,
+			       tb_reflect_balls_of(&s->r, planted && s->defect == DEFECT_STALE_FACE ? frame - 1 : frame,
+						   balls));
 }
 
 static bool final_pass(state *s, tb_device *dev, tb_target target, int frame)
 {
-	tb_env_ball balls[TB_DYN_BALLS];
-	tb_dyn_balls(frame, balls);
 	tb_draw_desc d = { .uniforms = &s->u, .uniforms_size = sizeof s->u,
 			   .textures = { [1] = { s->c.tex, s->r.env_smp } } };
 	return tb_pass_begin(dev, target, s->r.sc.clear) && tb_reflector_gpu_submit(&s->r.gpu, dev, &d) &&
-	       tb_dyn_gpu_balls(&s->dg, dev, &s->r.sc.cam, balls) && tb_pass_end(dev);
+	       tb_reflect_gpu_balls(&s->r, dev, frame) && tb_pass_end(dev);
 }
 
 static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *env)
@@ -223,8 +226,7 @@ static tb_ref_target *ref_face(void *sp, int f, int frame)
 	tb_ref_target *t = tb_ref_target_create(s->c.n, s->c.n);
 	tb_camera cam = tb_dyn_face_camera(f, NULL);
 	tb_env_ball balls[TB_DYN_BALLS];
-	tb_dyn_balls(frame, balls);
-	if (t && !tb_dyn_ref_face(&s->dyn, t, &cam, balls, &s->keep[f])) {
+	if (t && !tb_dyn_ref_face(&s->r.dyn, t, &cam, tb_reflect_balls_of(&s->r, frame, balls), &s->keep[f])) {
 		tb_ref_target_destroy(t);
 		return NULL;
 	}
@@ -241,27 +243,18 @@ static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
 		snprintf(env->reason, sizeof env->reason, "cem_dynamic: the reference cube could not be made");
 		return TB_ERROR;
 	}
-	tb_env_ball balls[TB_DYN_BALLS];
-	tb_dyn_balls(env->frame, balls);
 	tb_ref_draw_desc d = tb_reflector_cube_ref_draw(&s->r.sc, &s->u, &s->ref_cube.tex, s->r.env_sampler);
 	if (tb_tech_reference(ref, s->r.sc.clear, &d, "cem_dynamic", env) != TB_OK ||
-	    !tb_dyn_ref_balls(&s->dyn, ref, &s->r.sc.cam, balls, &s->keep[6]))
+	    !tb_reflect_ref_balls(&s->r, ref, env->frame))
 		return tb_tech_reference_failure(ref, "cem_dynamic", env);
 	return TB_OK;
 }
 
-/* The ray-traced ideal of the frame: the balls where they are now. */
+/* The ray-traced ideal of the frame: the balls where they are now (balls=on). */
 static tb_result ideal(void *sp, uint8_t *out, const char **method, tb_case_env *env)
 {
 	state *s = sp;
-	tb_env_ball balls[TB_DYN_BALLS];
-	tb_dyn_balls(env->frame, balls);
-	*method = "ray-traced: the true reflector, 4x4 rays a pixel, each ray meeting the balls where they are in "
-		  "this frame or taking the environment function; a torus reflects itself once";
-	return tb_reflector_ideal_balls(&s->r.sc, balls, TB_DYN_BALLS, out, env->width, env->height, env->reason,
-					sizeof env->reason)
-		       ? TB_OK
-		       : TB_ERROR;
+	return tb_reflect_ideal(&s->r, NULL, out, method, env);
 }
 
 static void destroy(void *sp, tb_device *dev)
@@ -269,12 +262,12 @@ static void destroy(void *sp, tb_device *dev)
 	state *s = sp;
 	tb_dcube_destroy(&s->c, dev);
 	tb_destroy_target(dev, s->scratch);
-	tb_dyn_gpu_destroy(&s->dg, dev);
 	tb_reflect_destroy(&s->r, dev);
 }
 
 const tb_technique tb_technique_cem_dynamic = {
 	.name = "cem_dynamic",
+	.family = "reflections",
 	.summary = "dynamic cube environment mapping: six faces rendered every frame around a sphere or torus",
 	.options = options,
 	.option_count = sizeof options / sizeof options[0],

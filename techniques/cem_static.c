@@ -43,22 +43,23 @@ enum { SHADER, FIXED };
 static const tb_option options[] = {
 	TB_OPTION_OBJECT,
 	TB_OPTION_VIEW,
-	{ .name = "size", .def = "128", .allowed = "16|32|64|128|256|512|1024|2048", .case_prefix = "size",
+	TB_OPTION_BALLS("off"),
+	{ .name = "size", .role = TB_ROLE_VARIANT, .def = "128", .allowed = "16|32|64|128|256|512|1024|2048", .case_prefix = "size",
 	  .help = "the built-in faces' side in texels (the user's faces bring their own)" },
-	{ .name = "filter", .def = "linear", .allowed = "nearest|linear|trilinear",
+	{ .name = "filter", .role = TB_ROLE_VARIANT, .def = "linear", .allowed = "nearest|linear|trilinear",
 	  .map = TB_MAP(TB_REFLECT_NEAREST, TB_REFLECT_LINEAR, TB_REFLECT_TRILINEAR),
 	  .help = "the cube's filters: NEAREST, LINEAR, or LINEAR_MIPMAP_LINEAR over box-filtered mipmaps" },
-	{ .name = "seamless", .def = "on", .allowed = "off|on", .map = TB_MAP(SEAMLESS_OFF, SEAMLESS_ON),
+	{ .name = "seamless", .role = TB_ROLE_VARIANT, .def = "on", .allowed = "off|on", .map = TB_MAP(SEAMLESS_OFF, SEAMLESS_ON),
 	  .omit_default = true, .case_prefix = "seamless_",
 	  .help = "seamless cube filtering (GL's switch; Vulkan is always seamless)" },
 	TB_OPTION_MIX,
 	TB_OPTION_BIAS,
-	{ .name = "variant", .def = "shader", .allowed = "shader|fixed", .map = TB_MAP(SHADER, FIXED),
+	{ .name = "variant", .role = TB_ROLE_VARIANT, .def = "shader", .allowed = "shader|fixed", .map = TB_MAP(SHADER, FIXED),
 	  .omit_default = true, .case_prefix = "",
 	  .help = "GLSL, or fixed-function GL_REFLECTION_MAP texture generation with the inverse view rotation "
 		  "as texture matrix (gl:compat only): the cube alone (texture environment REPLACE), so it needs "
 		  "mix=1, bias=0 and defect=none (or eye_space_r: the texture matrix left out)" },
-	{ .name = "defect", .def = "none", .allowed = "none|swap_faces|flip_face|eye_space_r|no_seamless",
+	{ .name = "defect", .role = TB_ROLE_CONTROL, .def = "none", .allowed = "none|swap_faces|flip_face|eye_space_r|no_seamless",
 	  .map = TB_MAP(DEFECT_NONE, DEFECT_SWAP_FACES, DEFECT_FLIP_FACE, DEFECT_EYE_SPACE_R, DEFECT_NO_SEAMLESS),
 	  .omit_default = true, .case_prefix = "defect_",
 	  .help = "a fault planted on the device side only (negative controls): +X and -X swapped, +Y upside "
@@ -89,7 +90,8 @@ static const char *const full[] = {
 };
 
 /* The decision suite (docs/choosing.md): sem's scene, cubes 64 to 1024. */
-static const char *const choose[] = { "size=64|128|256|512:filter=linear|trilinear", "size=1024", NULL };
+static const char *const choose[] = { "size=64|128|256|512:filter=linear|trilinear", "size=1024",
+				      "balls=on:size=64|256|1024", NULL };
 
 #define MAX_FACE 2048
 
@@ -165,6 +167,14 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 	s->levels = filter == TB_REFLECT_TRILINEAR ? tb_mip_level_count(s->n, s->n) : 1;
 	float mix = (float)tb_param_num(p, "mix"), bias = (float)tb_param_num(p, "bias");
 	if (res == TB_OK && !tb_reflect_init(&s->r, "cem_static", p, mix, env))
+		res = TB_ERROR;
+	if (res == TB_OK && s->r.balls && s->user) { /* the ideal's rays meet the balls or the built-in environment */
+		snprintf(env->reason, sizeof env->reason,
+			 "cem_static: balls=on reflects the built-in environment, and --cube-faces %.300s gives another "
+			 "(expected one of the two)", env->cube_faces_pattern);
+		res = TB_BAD_INPUT;
+	}
+	if (res == TB_OK && s->r.balls && !tb_reflect_dyn(&s->r, 1, env))
 		res = TB_ERROR;
 	if (res != TB_OK) {
 		if (res == TB_ERROR && !env->reason[0])
@@ -264,7 +274,9 @@ static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
 	tb_ref_draw_desc d = tb_reflector_cube_ref_draw(&s->r.sc, &s->u, &s->cube.tex, s->r.env_sampler);
 	if (s->r.fixed) /* GL_REFLECTION_MAP's twins (techniques/common/reflect.c) */
 		tb_reflect_ref_reflection_map(&s->r, &d, &s->cube.tex);
-	return tb_tech_reference(ref, s->r.sc.clear, &d, "cem_static", env);
+	if (tb_tech_reference(ref, s->r.sc.clear, &d, "cem_static", env) != TB_OK)
+		return TB_ERROR;
+	return tb_reflect_ref_balls(&s->r, ref, env->frame) ? TB_OK : tb_tech_reference_failure(ref, "cem_static", env);
 }
 
 /* The ray-traced ideal (bench/scene/reflector.h); the user's faces are
@@ -280,6 +292,7 @@ static tb_result ideal(void *sp, uint8_t *out, const char **method, tb_case_env 
 
 const tb_technique tb_technique_cem_static = {
 	.name = "cem_static",
+	.family = "reflections",
 	.summary = "static cube environment mapping: a sphere or torus reflecting six images",
 	.options = options,
 	.option_count = sizeof options / sizeof options[0],

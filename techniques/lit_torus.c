@@ -32,7 +32,7 @@
 enum { DEFECT_NONE, DEFECT_REFLECT_SIGN, DEFECT_NO_NORMALIZE };
 
 static const tb_option options[] = {
-	{ .name = "defect", .def = "none", .allowed = "none|reflect_sign|no_normalize",
+	{ .name = "defect", .role = TB_ROLE_CONTROL, .def = "none", .allowed = "none|reflect_sign|no_normalize",
 	  .map = TB_MAP(DEFECT_NONE, DEFECT_REFLECT_SIGN, DEFECT_NO_NORMALIZE),
 	  .help = "a defect planted in the GLSL only (the case must FAIL)" },
 };

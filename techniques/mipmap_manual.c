@@ -49,7 +49,7 @@ static const tb_option options[] = {
 	{ .name = "levels", .def = "0", .case_prefix = "levels", .omit_default = true, .min = 0, .max = TB_MAX_LEVELS,
 	  .help = "levels uploaded: 0 = the full chain from max(width, height), else N (a partial chain, "
 		  "maximum level N-1)" },
-	{ .name = "replace_level", .def = "0", .case_prefix = "replace", .omit_default = true, .min = 0,
+	{ .name = "replace_level", .role = TB_ROLE_CONTROL, .def = "0", .case_prefix = "replace", .omit_default = true, .min = 0,
 	  .max = TB_MAX_LEVELS - 1,
 	  .help = "negative control: K > 0 uploads the box filter of level K-1 instead of the user's level K, so the "
 		  "exact readback check must FAIL (0: off)" },
@@ -344,6 +344,7 @@ static tb_status validate(void *sp, tb_device *dev, tb_case_env *env)
 
 const tb_technique tb_technique_mipmap_manual = {
 	.name = "mipmap_manual",
+	.family = "manual mipmaps",
 	.summary = "user images as mip levels (brick.tga, brick1.tga, ...), read back and compared exactly",
 	.options = options,
 	.option_count = sizeof options / sizeof options[0],

@@ -38,22 +38,23 @@ enum { SHADER, FIXED };
 static const tb_option options[] = {
 	TB_OPTION_OBJECT,
 	TB_OPTION_VIEW,
-	{ .name = "coords", .def = "per_pixel", .allowed = "per_vertex|per_pixel", .map = TB_MAP(PER_VERTEX, PER_PIXEL),
+	TB_OPTION_BALLS("off"),
+	{ .name = "coords", .role = TB_ROLE_VARIANT, .def = "per_pixel", .allowed = "per_vertex|per_pixel", .map = TB_MAP(PER_VERTEX, PER_PIXEL),
 	  .help = "where the sphere-map coordinates are computed: at the vertices (interpolated, as fixed "
 		  "function) or per pixel" },
-	{ .name = "size", .def = "256", .allowed = "64|128|256|512|1024", .case_prefix = "size",
+	{ .name = "size", .role = TB_ROLE_VARIANT, .def = "256", .allowed = "64|128|256|512|1024", .case_prefix = "size",
 	  .help = "the sphere map's side in texels" },
-	{ .name = "filter", .def = "linear", .allowed = "linear|trilinear",
+	{ .name = "filter", .role = TB_ROLE_VARIANT, .def = "linear", .allowed = "linear|trilinear",
 	  .map = TB_MAP(TB_REFLECT_LINEAR, TB_REFLECT_TRILINEAR),
 	  .help = "the sphere map's filters: LINEAR, or LINEAR_MIPMAP_LINEAR over box-filtered mipmaps" },
 	TB_OPTION_MIX,
-	{ .name = "bias", .def = "0", .min = -4, .max = 4, .omit_default = true, .case_prefix = "bias_",
+	{ .name = "bias", .role = TB_ROLE_VARIANT, .def = "0", .min = -4, .max = 4, .omit_default = true, .case_prefix = "bias_",
 	  .help = "LOD bias of the sphere-map lookup, a number in [-4, 4]" },
-	{ .name = "variant", .def = "shader", .allowed = "shader|fixed", .map = TB_MAP(SHADER, FIXED),
+	{ .name = "variant", .role = TB_ROLE_VARIANT, .def = "shader", .allowed = "shader|fixed", .map = TB_MAP(SHADER, FIXED),
 	  .omit_default = true, .case_prefix = "",
 	  .help = "GLSL, or fixed-function GL_SPHERE_MAP texture generation (gl:compat only): the sphere map "
 		  "alone (texture environment REPLACE), so it needs coords=per_vertex, mix=1 and bias=0" },
-	{ .name = "defect", .def = "none", .allowed = "none|no_factor_2", .map = TB_MAP(DEFECT_NONE, DEFECT_NO_FACTOR_2),
+	{ .name = "defect", .role = TB_ROLE_CONTROL, .def = "none", .allowed = "none|no_factor_2", .map = TB_MAP(DEFECT_NONE, DEFECT_NO_FACTOR_2),
 	  .omit_default = true, .case_prefix = "defect_",
 	  .help = "a fault planted in the GLSL only (negative control): m without its factor 2" },
 };
@@ -75,8 +76,10 @@ static const char *const full[] = {
 	NULL,
 };
 
-/* The decision suite (docs/choosing.md): cem_static's scene. */
-static const char *const choose[] = { "coords=per_vertex|per_pixel:filter=linear|trilinear", NULL };
+/* The decision suite (docs/choosing.md): the reflections' still scene, and
+ * the moving one (balls=on), which no still map shows. */
+static const char *const choose[] = { "coords=per_vertex|per_pixel:filter=linear|trilinear",
+				      "balls=on:coords=per_vertex|per_pixel", NULL };
 
 /* std140 twin of the Params block in shaders/sem/sem.*. */
 typedef struct uniforms {
@@ -132,7 +135,7 @@ static tb_result prepare(void **out, const tb_params *p, tb_case_env *env)
 		release(s);
 		return TB_ERROR;
 	}
-	if (!tb_reflect_init(&s->r, "sem", p, mix, env)) {
+	if (!tb_reflect_init(&s->r, "sem", p, mix, env) || (s->r.balls && !tb_reflect_dyn(&s->r, 1, env))) {
 		release(s);
 		return TB_ERROR;
 	}
@@ -259,11 +262,14 @@ static tb_result reference(void *sp, tb_ref_target *ref, tb_case_env *env)
 		tb_reflect_ref_fixed(&s->r, &d, &s->map.ref);
 	}
 	tb_mesh_ref_geometry(&s->r.sc.mesh, &d);
-	return tb_tech_reference(ref, s->r.sc.clear, &d, "sem", env);
+	if (tb_tech_reference(ref, s->r.sc.clear, &d, "sem", env) != TB_OK)
+		return TB_ERROR;
+	return tb_reflect_ref_balls(&s->r, ref, env->frame) ? TB_OK : tb_tech_reference_failure(ref, "sem", env);
 }
 
 const tb_technique tb_technique_sem = {
 	.name = "sem",
+	.family = "reflections",
 	.summary = "sphere environment mapping: a sphere or torus reflecting a sphere map, coordinates per vertex "
 		   "or per pixel",
 	.options = options,

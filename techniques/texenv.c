@@ -39,7 +39,7 @@ static const tb_option options[] = {
 	  .help = "texture environment mode (BLEND's constant colour is 0.2, 0.6, 0.9, 0.5)" },
 	{ .name = "format", .def = "rgba", .allowed = "rgb|rgba", .map = TB_MAP(TB_FORMAT_RGB8, TB_FORMAT_RGBA8),
 	  .help = "texture format: RGB8 or RGBA8" },
-	{ .name = "variant", .def = "shader", .allowed = "shader|fixed", .map = TB_MAP(SHADER, FIXED),
+	{ .name = "variant", .role = TB_ROLE_VARIANT, .def = "shader", .allowed = "shader|fixed", .map = TB_MAP(SHADER, FIXED),
 	  .help = "the mode computed in GLSL, or glTexEnv on a compatibility context (gl:compat)" },
 	{ .name = "filter", .def = "linear", .allowed = "nearest|linear", .omit_default = true,
 	  .map = TB_MAP(TB_FILTER_NEAREST, TB_FILTER_LINEAR), .help = "min and mag filter (level 0 only)" },
@@ -351,6 +351,7 @@ static void destroy(void *sp, tb_device *dev)
 
 const tb_technique tb_technique_texenv = {
 	.name = "texenv",
+	.family = "texture environment",
 	.summary = "texture environment REPLACE/MODULATE/DECAL/BLEND over RGB and RGBA, in GLSL and fixed function",
 	.options = options,
 	.option_count = sizeof options / sizeof options[0],

@@ -26,13 +26,13 @@ def case(tech, name, status, ms, flip, **params):
     return {"case": name, "technique": tech, "backend": "gl", "status": status, "reason": "",
             "params": params, "frame_ms": {"median": ms}, "quality": {"flip_mean": flip, "psnr_db": 30}}
 
-refl = dict(object="sphere", view="front", mix="0.8")
+refl = dict(object="sphere", view="front", mix="0.8", balls="off")
 cases = [
     case("sem", "sem.cheap", "PASS", 0.5, 0.30, coords="per_vertex", **refl),
     case("cem_static", "cem.mid", "PASS", 2.0, 0.10, size="128", **refl),
     case("cem_static", "cem.best", "QUALITY_WARNING", 8.0, 0.05, size="1024", **refl),
     case("cem_static", "cem.broken", "FAIL", 0.1, 0.01, size="64", **refl),
-    case("cem_static", "cem.torus", "PASS", 0.2, 0.01, size="128", object="torus", view="front", mix="0.8"),
+    case("cem_static", "cem.torus", "PASS", 0.2, 0.01, size="128", object="torus", view="front", mix="0.8", balls="off"),
     case("filters", "filters.marked", "PASS", 0.1, 0.01, min="linear", view="floor", levels="marked"),
 ]
 doc = {"schema": "texbench-results/1", "environment": {"size": {"width": 256, "height": 256}},
@@ -47,9 +47,9 @@ def rec(*args):
         return None
     return json.loads(p.stdout)
 
-def family(d, scene="object=sphere view=front mix=0.8"):
+def family(d, scene="object=sphere view=front balls=off mix=0.8"):
     fams = d["devices"][0]["families"]
-    f = [f for f in fams if f["family"] == "reflections of the environment" and f["scene"] == scene]
+    f = [f for f in fams if f["family"] == "reflections" and f["scene"] == scene]
     return f[0] if f else None
 
 d = rec("--budget-ms", "1")
@@ -66,7 +66,7 @@ if d:
     t.check(f and [x["case"] for x in f.get("left_out", [])] == ["cem.broken"]
             and f["left_out"][0]["status"] == "FAIL",
             "the FAILing variant is left out and said (%s)" % (f and f.get("left_out")))
-    torus = family(d, "object=torus view=front mix=0.8")
+    torus = family(d, "object=torus view=front balls=off mix=0.8")
     t.check(torus and torus["pick"]["case"] == "cem.torus" and torus["candidates"] == 1,
             "the torus is its own scene (%s)" % (torus and torus["pick"]))
     t.check(d["devices"][0]["not_compared_marked_levels"] == 1, "the marked-levels filters case is left out")

@@ -412,7 +412,7 @@ static void check_choose_suite(void)
 		tb_case_result r = { .c = &list.items[i], .backend = "gl", .status = TB_STATUS_PASS };
 		cJSON *j = tb_json_case(&r);
 		char scene[600];
-		if (CHECK(j && tb_case_scene(j, scene, sizeof scene), "choose: %s has a family and a scene whose "
+		if (CHECK(j && tb_case_family_scene(j, scene, sizeof scene), "choose: %s has a family and a scene whose "
 		      "quality figures compare", list.items[i].name)) {
 			int k = 0;
 			while (k < nscenes && strcmp(scenes[k], scene) != 0)

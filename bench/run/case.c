@@ -374,7 +374,7 @@ void tb_run_case(const tb_run_config *cfg, tb_device *dev, const tb_case *c, tb_
 	 * in every case, whatever the timing drew: the sequence 0 ..
 	 * TB_VERIFY_FRAMES - 1 drawn anew (the frame index going back starts
 	 * the technique's history afresh), its last frame read. */
-	for (int k = 0; c->tech->animated && k < TB_VERIFY_FRAMES; k++) {
+	for (int k = 0; (c->tech->animated || env.animated) && k < TB_VERIFY_FRAMES; k++) {
 		double gpu_ms;
 		env.frame = k;
 		if (!tb__repetition(dev, c, state, target, -1, &env, &gpu_ms)) {

@@ -142,6 +142,23 @@ const tb_technique *tb_technique_find(const char *name)
 	return NULL;
 }
 
+char *tb_case_scene(const tb_technique *t, const char *(*value)(void *ctx, int option), void *ctx, char *out,
+		    size_t outlen)
+{
+	size_t used = 0;
+	out[0] = 0;
+	for (int i = 0; i < t->option_count && used < outlen; i++) {
+		const char *v = t->options[i].role == TB_ROLE_SCENE ? value(ctx, i) : NULL;
+		if (!v)
+			continue;
+		int w = snprintf(out + used, outlen - used, "%s%s=%s", used ? " " : "", t->options[i].name, v);
+		if (w < 0)
+			break;
+		used += (size_t)w;
+	}
+	return out;
+}
+
 static void technique_names(char *out, size_t outlen)
 {
 	int n;

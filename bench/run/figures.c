@@ -40,13 +40,47 @@ static bool cache_write(const char *path, const uint8_t *px, size_t bytes)
 	return fclose(f) == 0 && ok;
 }
 
+static const char *option_value(void *ctx, int i)
+{
+	return ((const tb_params *)ctx)->value[i];
+}
+
+/* The name of a case's ideal in the run's cache: one per family and scene
+ * (tb_case_scene: every variant of a scene is judged against one ideal,
+ * made once), with the files the technique reads; a case of no family has
+ * its own. FNV-1a 64 of that text (names stay short and plain). */
+static void scene_key(const tb_run_config *cfg, const tb_case *c, char *out, size_t outlen)
+{
+	char text[2048];
+	if (!c->tech->family) {
+		snprintf(out, outlen, "%s", c->name);
+		return;
+	}
+	char scene[1200];
+	tb_case_scene(c->tech, option_value, (void *)&c->params, scene, sizeof scene);
+	const struct {
+		unsigned bit;
+		const char *path;
+	} files[] = { { TB_INPUT_TEXTURE, cfg->texture_path },	       { TB_INPUT_MIP_BASE, cfg->mip_base_path },
+		      { TB_INPUT_CUBE_FACES, cfg->cube_faces_pattern }, { TB_INPUT_NORMAL_MAP, cfg->normal_map_path },
+		      { TB_INPUT_HEIGHT_MAP, cfg->height_map_path },    { TB_INPUT_BASE_MAP, cfg->base_map_path } };
+	int n = snprintf(text, sizeof text, "%s\t%s", c->tech->family, scene);
+	for (size_t k = 0; k < sizeof files / sizeof files[0] && n >= 0 && (size_t)n < sizeof text; k++)
+		if (files[k].path && (c->tech->inputs & files[k].bit))
+			n += snprintf(text + n, sizeof text - (size_t)n, "\t%s", files[k].path);
+	uint64_t h = 1469598103934665603ull;
+	for (const char *p = text; *p; p++)
+		h = (h ^ (uint8_t)*p) * 1099511628211ull;
+	snprintf(out, outlen, "scene-%016llx", (unsigned long long)h);
+}
+
 /* The ideal from the run's cache, or made and put there. TB_TEST_NO_IDEAL
  * set (to anything but "" or "0") withholds it, for the tests of what a
  * case says when its ideal cannot be made (tests/quality.sh). */
 static bool ideal_image(const tb_run_config *cfg, const tb_ref_target *ref, const tb_case *c, void *state,
 			tb_case_env *env, uint8_t *out, tb_quality *q)
 {
-	const char *name = c->name, *withheld = getenv("TB_TEST_NO_IDEAL");
+	const char *withheld = getenv("TB_TEST_NO_IDEAL");
 	int w = ref->width, h = ref->height;
 	char path[TB_PATH_LEN] = "";
 	if (withheld && withheld[0] && strcmp(withheld, "0") != 0) {
@@ -54,10 +88,12 @@ static bool ideal_image(const tb_run_config *cfg, const tb_ref_target *ref, cons
 		return false;
 	}
 	if (cfg->ideal_cache) {
-		if (c->tech->animated)
-			snprintf(path, sizeof path, "%s/%s.%dx%d.frame%d.rgba", cfg->ideal_cache, name, w, h, env->frame);
+		char key[TB_CASE_NAME_LEN];
+		scene_key(cfg, c, key, sizeof key);
+		if (c->tech->animated || env->animated)
+			snprintf(path, sizeof path, "%s/%s.%dx%d.frame%d.rgba", cfg->ideal_cache, key, w, h, env->frame);
 		else
-			snprintf(path, sizeof path, "%s/%s.%dx%d.rgba", cfg->ideal_cache, name, w, h);
+			snprintf(path, sizeof path, "%s/%s.%dx%d.rgba", cfg->ideal_cache, key, w, h);
 		char mpath[TB_PATH_LEN + 8];
 		snprintf(mpath, sizeof mpath, "%s.txt", path);
 		FILE *mf = fopen(mpath, "r");

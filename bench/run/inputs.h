@@ -63,7 +63,7 @@ void tb_input_flip_rows(uint8_t *px, int w, int h);
 
 /* The option every image-taking technique declares. */
 #define TB_OPTION_POT                                                                                                  \
-	{ .name = "pot", .def = "allow", .allowed = "allow|require", .omit_default = true, .case_prefix = "pot_",        \
+	{ .name = "pot", .role = TB_ROLE_CONTROL, .def = "allow", .allowed = "allow|require", .omit_default = true, .case_prefix = "pot_",        \
 	  .help = "power-of-two sizes: allow any size (recorded), or require them as the source document does" }
 
 #endif

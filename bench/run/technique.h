@@ -60,7 +60,17 @@ typedef struct tb_option {
 	const char *case_prefix;  /* in case names: prefix + value ("min_" + "linear") */
 	bool omit_default;        /* leave the option out of case names when default */
 	float min, max;
+	int role;                 /* TB_ROLE_*: what the option is to the family's choice; zero: scene */
 } tb_option;
+
+/* What an option is to choosing a variant (docs/choosing.md). Zero, a
+ * part of the scene: what is drawn, which the case's ideal depends on. A
+ * variant option picks one of the ways to draw that scene, the choice a
+ * user makes (a filter, a map's size); the ideal does not depend on it,
+ * so that every variant of one scene is judged against one ideal, made
+ * once (tb_case_scene). A control neither draws nor chooses: a planted
+ * defect, a cost sweep, a size requirement. */
+enum { TB_ROLE_SCENE, TB_ROLE_VARIANT, TB_ROLE_CONTROL };
 
 /* Option values of one case, in the order of the technique's options:
  * the text as given (case names, results) and, parsed once, the allowed
@@ -120,6 +130,8 @@ typedef struct tb_case_env {
 	int frame;
 	double time_s;
 	int image_count;       /* prepare or create: images to verify besides the frame's (technique.image) */
+	bool animated;         /* prepare: this case's images depend on frame, as an animated technique's
+				  do (technique.animated), though its technique's other cases need not */
 	char reason[TB_ERR_LEN]; /* the technique explains NOT_SUPPORTED / errors here */
 } tb_case_env;
 
@@ -179,6 +191,11 @@ typedef struct tb_technique {
 	 * family's one scene so that their quality figures compare against
 	 * one ideal (docs/choosing.md). The choose suite is these alone. */
 	const char *const *choose_cases;
+	/* The effect family whose variants compete (docs/choosing.md):
+	 * techniques of one family that draw one scene are compared, and share
+	 * the scene's ideal, so their ideals must be one function of the scene
+	 * options (tests/test_ideal_scene). NULL: no family. */
+	const char *family;
 	bool hidden;              /* left out of the default suite and of `list` unless asked */
 	/* Its images depend on env->frame: after the timing the harness draws
 	 * frames 0 .. TB_VERIFY_FRAMES - 1 anew and verifies the last, so the
@@ -241,6 +258,13 @@ typedef struct tb_technique {
 void tb_techniques_use(const tb_technique *const *list, int count);
 const tb_technique *const *tb_techniques(int *count);
 const tb_technique *tb_technique_find(const char *name);
+
+/* A case's scene (docs/choosing.md): "name=value" of each option whose
+ * role is TB_ROLE_SCENE, in the technique's order, space-separated;
+ * value(ctx, i) gives option i's value (NULL: left out). Variants of one
+ * family and scene are compared against one ideal. Returns out. */
+char *tb_case_scene(const tb_technique *t, const char *(*value)(void *ctx, int option), void *ctx, char *out,
+		    size_t outlen);
 
 /* bench/run/options.c: option strings and case names. */
 

@@ -142,6 +142,8 @@ static void ball_fs(const void *up, tb_ref_frag *f, float out[4])
 bool tb_dyn_ref_balls(const tb_dyn_scene *s, tb_ref_target *ref, const tb_camera *cam,
 		      const tb_env_ball balls[TB_DYN_BALLS], tb_dyn_ref_uniforms *keep)
 {
+	if (!balls) /* none: the still environment alone */
+		return true;
 	for (int b = 0; b < TB_DYN_BALLS; b++) {
 		keep->balls[b] = ball_of(cam, &balls[b]);
 		tb_ref_draw_desc d = { .vs = ball_vs, .fs = ball_fs, .uniforms = &keep->balls[b], .varyings = 3,
@@ -192,6 +194,8 @@ bool tb_dyn_gpu_create(tb_dyn_gpu *g, const tb_dyn_scene *s, tb_device *dev)
 bool tb_dyn_gpu_balls(const tb_dyn_gpu *g, tb_device *dev, const tb_camera *cam,
 		      const tb_env_ball balls[TB_DYN_BALLS])
 {
+	if (!balls) /* none: the still environment alone */
+		return true;
 	for (int b = 0; b < TB_DYN_BALLS; b++) {
 		tb_dyn_ball_uniforms u = ball_of(cam, &balls[b]);
 		tb_draw_desc d = { .program = g->ball_prog, .uniforms = &u, .uniforms_size = sizeof u };

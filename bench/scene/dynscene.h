@@ -89,7 +89,8 @@ typedef struct tb_dyn_ref_uniforms {
 } tb_dyn_ref_uniforms;
 
 /* The reference: one face (ref is the face's size) seen by cam: the sky,
- * then the balls, depth-tested; false with ref->error set. */
+ * then the balls, depth-tested (balls NULL: none, here and below); false
+ * with ref->error set. */
 bool tb_dyn_ref_face(const tb_dyn_scene *s, tb_ref_target *ref, const tb_camera *cam,
 		     const tb_env_ball balls[TB_DYN_BALLS], tb_dyn_ref_uniforms *keep);
 /* The balls alone, with cam, into what ref already holds (the final image). */

@@ -46,7 +46,7 @@ enum { TB_VIEW_FRONT, TB_VIEW_SIDE, TB_VIEW_ABOVE };
 	{ .name = "mix", .def = "0.8", .min = 0, .max = 1, .omit_default = true, .case_prefix = "mix",               \
 	  .help = "the reflection factor: 0 the base texture only, 1 the reflection only" }
 #define TB_OPTION_BIAS                                                                                                 \
-	{ .name = "bias", .def = "0", .min = -4, .max = 4, .omit_default = true, .case_prefix = "bias_",             \
+	{ .name = "bias", .role = TB_ROLE_VARIANT, .def = "0", .min = -4, .max = 4, .omit_default = true, .case_prefix = "bias_",             \
 	  .help = "LOD bias of the environment lookup, a number in [-4, 4]" }
 
 #define TB_REFLECTOR_BASE 64 /* the base texture's side */

@@ -56,14 +56,14 @@ enum { TB_DCUBE_EVERY_FRAME, TB_DCUBE_ONE_FACE, TB_DCUBE_EVERY_N };
 
 /* The options tb_dcube_prepare reads: update, n, cost. */
 #define TB_OPTION_DCUBE_UPDATE                                                                                         \
-	{ .name = "update", .def = "every_frame", .allowed = "every_frame|one_face_per_frame|every_n",               \
+	{ .name = "update", .role = TB_ROLE_VARIANT, .def = "every_frame", .allowed = "every_frame|one_face_per_frame|every_n",               \
 	  .map = TB_MAP(TB_DCUBE_EVERY_FRAME, TB_DCUBE_ONE_FACE, TB_DCUBE_EVERY_N), .omit_default = true,            \
 	  .help = "which faces a frame renders: all six, face (frame mod 6), or all six every n-th frame" }
 #define TB_OPTION_DCUBE_N                                                                                              \
-	{ .name = "n", .def = "4", .min = 2, .max = 60, .omit_default = true, .case_prefix = "n",                    \
+	{ .name = "n", .role = TB_ROLE_VARIANT, .def = "4", .min = 2, .max = 60, .omit_default = true, .case_prefix = "n",                    \
 	  .help = "with update=every_n: the faces are rendered on frames that are multiples of n (2..60)" }
 #define TB_OPTION_DCUBE_COST                                                                                           \
-	{ .name = "cost", .def = "off", .allowed = "off|on", .map = TB_MAP(false, true), .omit_default = true,       \
+	{ .name = "cost", .role = TB_ROLE_CONTROL, .def = "off", .allowed = "off|on", .map = TB_MAP(false, true), .omit_default = true,       \
 	  .case_prefix = "cost_",                                                                                      \
 	  .help = "also time the six face passes at every face size 16 to 1024 (the face-size sweep)" }
 

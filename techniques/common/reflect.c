@@ -21,11 +21,40 @@ bool tb_reflect_check_fixed(const tb_params *p, bool fits, const char *what, con
 bool tb_reflect_init(tb_reflect *r, const char *name, const tb_params *p, float mix, tb_case_env *env)
 {
 	r->name = name;
+	r->balls = tb_param_enum(p, "balls");
+	env->animated |= r->balls; /* the balls move with the frame */
 	bool ok = tb_reflector_scene_init(&r->sc, tb_param_enum(p, "object"), tb_param_enum(p, "view"), env->width,
 				       env->height, mix, env->reason, sizeof env->reason);
 	memcpy(r->tex_matrix, r->sc.cam.inv_view.m, sizeof r->tex_matrix);
 	r->tex_matrix[12] = r->tex_matrix[13] = r->tex_matrix[14] = 0; /* the rotation alone */
 	return ok;
+}
+
+bool tb_reflect_dyn(tb_reflect *r, int env_size, tb_case_env *env)
+{
+	if (!r->dyn_ready)
+		r->dyn_ready = tb_dyn_scene_init(&r->dyn, env_size, env->reason, sizeof env->reason);
+	return r->dyn_ready;
+}
+
+const tb_env_ball *tb_reflect_balls_of(const tb_reflect *r, int frame, tb_env_ball out[TB_DYN_BALLS])
+{
+	if (!r->balls)
+		return NULL;
+	tb_dyn_balls(frame, out);
+	return out;
+}
+
+bool tb_reflect_gpu_balls(const tb_reflect *r, tb_device *dev, int frame)
+{
+	tb_env_ball balls[TB_DYN_BALLS];
+	return !r->balls || tb_dyn_gpu_balls(&r->dg, dev, &r->sc.cam, tb_reflect_balls_of(r, frame, balls));
+}
+
+bool tb_reflect_ref_balls(tb_reflect *r, tb_ref_target *ref, int frame)
+{
+	tb_env_ball balls[TB_DYN_BALLS];
+	return !r->balls || tb_dyn_ref_balls(&r->dyn, ref, &r->sc.cam, tb_reflect_balls_of(r, frame, balls), &r->keep);
 }
 
 tb_sampler_desc tb_reflect_sampler(int filter, bool cube, bool seamless)
@@ -42,7 +71,7 @@ tb_sampler_desc tb_reflect_sampler(int filter, bool cube, bool seamless)
 
 bool tb_reflect_create(tb_reflect *r, tb_device *dev, tb_program_desc *pd, const tb_sampler_desc *device_sampler)
 {
-	if (!tb_reflector_gpu_create(&r->gpu, &r->sc, dev, pd))
+	if (!tb_reflector_gpu_create(&r->gpu, &r->sc, dev, pd) || (r->dyn_ready && !tb_dyn_gpu_create(&r->dg, &r->dyn, dev)))
 		return false;
 	r->env_smp = tb_make_sampler(dev, device_sampler ? device_sampler : &r->env_sampler);
 	return r->env_smp.id != 0;
@@ -61,7 +90,8 @@ tb_result tb_reflect_draw(const tb_reflect *r, tb_device *dev, tb_target target,
 		if (tex_matrix)
 			memcpy(d.ff_texture, tex_matrix, sizeof d.ff_texture);
 	}
-	if (!tb_reflector_gpu_draw(&r->gpu, &r->sc, dev, target, &d))
+	if (!tb_pass_begin(dev, target, r->sc.clear) || !tb_reflector_gpu_submit(&r->gpu, dev, &d) ||
+	    !tb_reflect_gpu_balls(r, dev, env->frame) || !tb_pass_end(dev))
 		return tb_case_device_failure(env, dev, r->name);
 	return TB_OK;
 }
@@ -113,15 +143,24 @@ void tb_reflect_ref_reflection_map(const tb_reflect *r, tb_ref_draw_desc *d, con
 tb_result tb_reflect_ideal(const tb_reflect *r, const tb_ref_texture *env_cube, uint8_t *out, const char **method,
 			   tb_case_env *env)
 {
-	*method = tb_reflector_ideal_method(env_cube != NULL);
-	return tb_reflector_ideal(&r->sc, env_cube, out, env->width, env->height, env->reason, sizeof env->reason)
-		       ? TB_OK
-		       : TB_ERROR;
+	tb_env_ball balls[TB_DYN_BALLS];
+	bool ok;
+	if (r->balls) {
+		*method = "ray-traced: the true reflector, 4x4 rays a pixel, each ray meeting the balls where they are "
+			  "in this frame or taking the environment function; a torus reflects itself once";
+		ok = tb_reflector_ideal_balls(&r->sc, tb_reflect_balls_of(r, env->frame, balls), TB_DYN_BALLS, out,
+					      env->width, env->height, env->reason, sizeof env->reason);
+	} else {
+		*method = tb_reflector_ideal_method(env_cube != NULL);
+		ok = tb_reflector_ideal(&r->sc, env_cube, out, env->width, env->height, env->reason, sizeof env->reason);
+	}
+	return ok ? TB_OK : TB_ERROR;
 }
 
 void tb_reflect_destroy(tb_reflect *r, tb_device *dev)
 {
 	tb_reflector_gpu_destroy(&r->gpu, dev);
+	tb_dyn_gpu_destroy(&r->dg, dev);
 	tb_destroy_sampler(dev, r->env_smp);
 	tb_destroy_texture(dev, r->env_tex);
 	r->env_smp = (tb_sampler){ 0 };
@@ -131,6 +170,8 @@ void tb_reflect_destroy(tb_reflect *r, tb_device *dev)
 void tb_reflect_free(tb_reflect *r)
 {
 	tb_reflector_scene_free(&r->sc);
+	tb_dyn_scene_free(&r->dyn);
+	r->dyn_ready = false;
 }
 
 void tb_reflect_state_destroy(void *state, tb_device *dev)
