@@ -32,6 +32,8 @@ static cJSON *candidate_json(const tb__candidate *c)
 		cJSON_AddNumberToObject(o, "psnr_db", c->psnr);
 	if (c->memory_bytes >= 0)
 		cJSON_AddNumberToObject(o, "memory_bytes", c->memory_bytes);
+	if (isfinite(c->load_ms)) /* paid once when the texture is made, not in every frame */
+		cJSON_AddNumberToObject(o, "load_ms", c->load_ms);
 	return o;
 }
 
@@ -49,8 +51,16 @@ static bool cost_tie(const tb__candidate *a, const tb__candidate *b)
 	return a->cost_lo <= b->cost_hi && b->cost_lo <= a->cost_hi;
 }
 
+/* A load-time cost that is not recorded is none. */
+static double load_of(const tb__candidate *c)
+{
+	return isfinite(c->load_ms) ? c->load_ms : 0;
+}
+
 /* a before b as a pick among candidates of no visible quality difference:
- * the cheaper, or at a tie the one of less memory, then the better FLIP. */
+ * the cheaper, or at a tie the one of less memory, then of less load time
+ * (paid once, but paid: a FLIP difference within the margin is not worth
+ * it), then the better FLIP. */
 static bool cheaper(const tb__candidate *a, const tb__candidate *b)
 {
 	if (!cost_tie(a, b))
@@ -58,6 +68,8 @@ static bool cheaper(const tb__candidate *a, const tb__candidate *b)
 	double ma = a->memory_bytes < 0 ? INFINITY : a->memory_bytes, mb = b->memory_bytes < 0 ? INFINITY : b->memory_bytes;
 	if (ma != mb)
 		return ma < mb;
+	if (load_of(a) != load_of(b))
+		return load_of(a) < load_of(b);
 	return a->flip < b->flip || (a->flip == b->flip && a->cost_ms < b->cost_ms);
 }
 
@@ -91,7 +103,9 @@ static void why_lost(const tb__candidate *r, const tb__candidate *p, const tb__a
 		snprintf(out, len, "no visible quality difference (FLIP %.4f against %.4f, within %.4f) and a cost "
 			 "tie (%.3f ms against %.3f ms, intervals overlap): %s", r->flip, p->flip, q->same_flip,
 			 r->cost_ms, p->cost_ms,
-			 r->memory_bytes > p->memory_bytes ? "more memory" : "lower quality at the same memory");
+			 r->memory_bytes > p->memory_bytes ? "more memory"
+			 : load_of(r) > load_of(p)	    ? "a longer load at the same memory"
+							    : "lower quality at the same memory and load");
 }
 
 cJSON *tb__pick_decide(tb__candidate *cs, int n, const tb__ask *q)

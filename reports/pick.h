@@ -30,7 +30,8 @@
 	"candidates: the conformant variants (PASS, QUALITY_WARNING) of one scene; they fit when their cost is within "  \
 	"--budget-ms, their memory within --budget-mb and their FLIP at most --min-quality. Of those that fit, the "    \
 	"ones whose FLIP is within --same-flip of the best are not told apart from it; the pick is the cheapest of "   \
-	"them, two costs whose 95% intervals overlap being a tie, which goes to less memory, then to the lower FLIP. " \
+	"them, two costs whose 95% intervals overlap being a tie, which goes to less memory, then to less load-time " \
+	"cost (load_ms: a mip chain's making), then to the lower FLIP. "                                              \
 	"The runner-up is the pick of the rest; the next budget step is the cheapest variant that does not fit and "    \
 	"is visibly better (FLIP lower by more than the margin)."
 
@@ -39,6 +40,7 @@ typedef struct tb__candidate {
 	double measured_ms, cost_ms, flip, psnr;
 	double cost_lo, cost_hi; /* the scaled median's 95% interval (cost_ms both when not measured) */
 	double memory_bytes;     /* < 0: not recorded */
+	double load_ms;          /* the load-time cost, apart from the frame (a chain's making); NAN: none */
 } tb__candidate;
 
 typedef struct tb__ask {

@@ -81,6 +81,26 @@ static double number_at(const cJSON *o, const char *a, const char *b)
 	return cJSON_IsNumber(v) ? v->valuedouble : NAN;
 }
 
+/* A case's load-time cost, apart from its frames (mipmap_auto's chain):
+ * the median of the timed operation its metric "load_op" names plus its
+ * metrics "load_*_ms" (the CPU's filtering, the uploads); NAN when it
+ * records none of them. */
+static double load_ms(const cJSON *c)
+{
+	const cJSON *m = cJSON_GetObjectItemCaseSensitive(c, "metrics"), *e;
+	const cJSON *op = cJSON_GetObjectItemCaseSensitive(m, "load_op");
+	const cJSON *ops = cJSON_GetObjectItemCaseSensitive(c, "ops");
+	double ms = cJSON_IsString(op) ? number_at(cJSON_GetObjectItemCaseSensitive(ops, op->valuestring), "ms", "median")
+				      : NAN;
+	cJSON_ArrayForEach(e, m)
+	{
+		size_t n = strlen(e->string);
+		if (cJSON_IsNumber(e) && n > 8 && strncmp(e->string, "load_", 5) == 0 && strcmp(e->string + n - 3, "_ms") == 0)
+			ms = (isfinite(ms) ? ms : 0) + e->valuedouble;
+	}
+	return ms;
+}
+
 bool tb_case_family_scene(const cJSON *c, char *out, size_t outlen)
 {
 	const char *family;
@@ -119,6 +139,9 @@ static void print_candidate(const char *label, const cJSON *c)
 	const cJSON *mem = cJSON_GetObjectItemCaseSensitive(c, "memory_bytes");
 	if (cJSON_IsNumber(mem))
 		printf(", %.2f MiB", mem->valuedouble / (1024.0 * 1024.0));
+	const cJSON *load = cJSON_GetObjectItemCaseSensitive(c, "load_ms");
+	if (cJSON_IsNumber(load))
+		printf(", %.3f ms once at load", load->valuedouble);
 	if (strcmp(text_of(c, "status"), "PASS") != 0)
 		printf(" [%s]", text_of(c, "status"));
 	if (text_of(c, "lost")[0])
@@ -341,7 +364,8 @@ cJSON *tb_recommend_doc(const cJSON *res, const char *path, const tb_recommend_a
 						       .cost_ms = ms * q.scale, .cost_lo = lo * q.scale,
 						       .cost_hi = hi * q.scale, .flip = flip,
 						       .psnr = number_at(c, "quality", "psnr_db"),
-						       .memory_bytes = cJSON_IsNumber(mem) ? mem->valuedouble : -1 };
+						       .memory_bytes = cJSON_IsNumber(mem) ? mem->valuedouble : -1,
+						       .load_ms = load_ms(c) };
 			}
 			cJSON *o = tb__pick_decide(cs, n, &q);
 			if (!o && cJSON_GetArraySize(left) > 0) {

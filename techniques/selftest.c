@@ -12,6 +12,8 @@
  *   abort       - the draw calls abort() (SIGABRT, as glibc's heap checks do)
  *   hang        - the draw never returns (TIMEOUT)
  *   error       - create fails (INTERNAL_ERROR, never FAIL)
+ *   draw_error  - the draw fails inside its frame, a pass left open
+ *                 (INTERNAL_ERROR; the device must take the next case)
  *   unsupported - create reports NOT_SUPPORTED
  *   slow        - each frame sleeps `ms` milliseconds (timing tests)
  *   drift       - frame n sleeps `ms` (1 + n / 5) milliseconds: each timed
@@ -40,14 +42,14 @@
 /* The planted validate statuses are the behaviours' values. */
 enum { PASS = TB_STATUS_PASS, VALIDATE_ERROR = TB_STATUS_INTERNAL_ERROR, VALIDATE_FAIL = TB_STATUS_FAIL,
        VALIDATE_WARNING = TB_STATUS_QUALITY_WARNING, FAIL = TB_STATUS_COUNT, CRASH, HANG, ERROR, UNSUPPORTED, SLOW,
-       ANIMATE, ANIMATE_STALE, IMAGES, IMAGES_FAIL, DRIFT, FLAKY, ABORT };
+       ANIMATE, ANIMATE_STALE, IMAGES, IMAGES_FAIL, DRIFT, FLAKY, ABORT, DRAW_ERROR };
 
 static const tb_option options[] = {
 	{ .name = "behaviour", .def = "pass",
 	  .allowed = "pass|fail|crash|hang|error|unsupported|slow|validate_error|validate_fail|validate_warning|animate|"
-		     "animate_stale|images|images_fail|drift|flaky|abort",
+		     "animate_stale|images|images_fail|drift|flaky|abort|draw_error",
 	  .map = TB_MAP(PASS, FAIL, CRASH, HANG, ERROR, UNSUPPORTED, SLOW, VALIDATE_ERROR, VALIDATE_FAIL,
-			VALIDATE_WARNING, ANIMATE, ANIMATE_STALE, IMAGES, IMAGES_FAIL, DRIFT, FLAKY, ABORT),
+			VALIDATE_WARNING, ANIMATE, ANIMATE_STALE, IMAGES, IMAGES_FAIL, DRIFT, FLAKY, ABORT, DRAW_ERROR),
 	  .help = "the fault to plant" },
 	{ .name = "ms", .def = "1", .case_prefix = "ms", .omit_default = true, .min = 0, .max = 10000,
 	  .help = "frame time in milliseconds for behaviour=slow" },
@@ -137,6 +139,12 @@ static tb_result draw(void *sp, tb_device *dev, tb_target target, tb_case_env *e
 	}
 	if (s->behaviour == ABORT)
 		abort();
+	if (s->behaviour == DRAW_ERROR) {
+		if (!tb_pass_begin(dev, target, pass_colour))
+			return tb_case_device_failure(env, dev, NULL);
+		snprintf(env->reason, sizeof env->reason, "selftest: behaviour=draw_error fails inside its pass");
+		return TB_ERROR;
+	}
 	while (s->behaviour == HANG)
 		nanosleep(&(struct timespec){ 1, 0 }, NULL);
 	if (s->behaviour == SLOW || s->behaviour == DRIFT) {

@@ -74,6 +74,12 @@ check "the hang says where it was (the child's backtrace when stopped)" jsonl "$
 check "an INTERNAL_ERROR fails the run (exit 1)" test $? -eq 1
 check "a harness error is INTERNAL_ERROR, never FAIL" jsonl "$out/err/results.jsonl" \
 	"[r['status'] for r in rows]==['INTERNAL_ERROR','NOT_SUPPORTED'] and 'planted' in rows[0]['reason']"
+# A draw that fails inside its frame (a pass open) leaves the device able to
+# take the next case of that backend: the frame is abandoned, not kept open.
+"$tb" run --backend null selftest:behaviour=draw_error selftest:behaviour=pass --out "$out/drawerr" --quiet \
+	>/dev/null 2>&1
+check "a draw failing mid-frame is INTERNAL_ERROR and the next case passes" jsonl "$out/drawerr/results.jsonl" \
+	"[r['status'] for r in rows]==['INTERNAL_ERROR','PASS'] and 'inside its pass' in rows[0]['reason']"
 "$tb" run --backend null selftest:behaviour=unsupported --out "$out/unsup" --quiet >/dev/null 2>&1
 check "NOT_SUPPORTED alone is not a failure (exit 0)" test $? -eq 0
 

@@ -1133,6 +1133,19 @@ bool tb_pass_end(tb_device *dev)
 	return ok;
 }
 
+void tb_frame_abort(tb_device *dev)
+{
+	struct tb__validation *v = dev->val;
+	char error[sizeof dev->error];
+	double ignored;
+	memcpy(error, dev->error, sizeof error);
+	if (v->in_pass)
+		tb_pass_end(dev);
+	if (v->in_frame)
+		tb_frame_end(dev, &ignored);
+	memcpy(dev->error, error, sizeof error);
+}
+
 bool tb_frame_end(tb_device *dev, double *gpu_ms)
 {
 	struct tb__validation *v = dev->val;

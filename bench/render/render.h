@@ -352,6 +352,10 @@ bool tb_pass_begin(tb_device *dev, tb_target target, const float clear_rgba[4]);
 bool tb_draw(tb_device *dev, const tb_draw_desc *desc);
 bool tb_pass_end(tb_device *dev);
 bool tb_frame_end(tb_device *dev, double *gpu_ms);
+/* After a failure inside a frame: ends the pass and the frame left open
+ * (if any), so that the device takes the next frame; the error stays the
+ * failure's (tb_device_error). */
+void tb_frame_abort(tb_device *dev);
 /* The GPU time of each pass of the last frame, in order, where the timer is
  * trusted (caps.timestamps_trusted): copies up to max into ms and returns
  * how many passes were timed (0 when none: an untrusted timer, or more

@@ -120,12 +120,17 @@ int tb__cmd_list(int argc, char **argv)
 		const tb_technique *t = techs[i];
 		if (t->hidden && !all)
 			continue;
-		printf("%s%s - %s\n  options:\n", t->name, t->hidden ? " (hidden: not in the default suite)" : "",
-		       t->summary);
+		printf("%s%s - %s\n", t->name, t->hidden ? " (hidden: not in the default suite)" : "", t->summary);
+		if (t->family) /* docs/choosing.md: variants of one family and scene are compared */
+			printf("  family: %s (each option is part of the scene, chooses the variant, or a control)\n",
+			       t->family);
+		printf("  options:\n");
+		static const char *const roles[] = { "scene", "variant", "control" };
 		for (int k = 0; k < t->option_count; k++) {
 			const tb_option *o = &t->options[k];
 			printf("    %-11s default %-22s %s\n", o->name, o->def, o->help ? o->help : "");
-			printf("    %-11s values  %s\n", "", o->allowed ? o->allowed : "(any)");
+			printf("    %-11s values  %s%s%s%s\n", "", o->allowed ? o->allowed : "(any)", t->family ? "  [" : "",
+			       t->family ? roles[o->role] : "", t->family ? "]" : "");
 		}
 		tb_case_list list;
 		char err[TB_ERR_LEN];

@@ -20,7 +20,11 @@ bool tb__repetition(tb_device *dev, const tb_case *c, void *state, tb_target tar
 		return false;
 	env->time_s = env->frame / TB_FRAME_HZ;
 	tb_result res = op < 0 ? c->tech->draw(state, dev, target, env) : c->tech->timed_op(state, dev, op, env);
-	return res == TB_OK && tb_frame_end(dev, gpu_ms);
+	if (res != TB_OK) { /* the case fails; the device goes on to the next one */
+		tb_frame_abort(dev);
+		return false;
+	}
+	return tb_frame_end(dev, gpu_ms);
 }
 
 /* Timing (docs/timing.md):
