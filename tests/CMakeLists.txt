@@ -158,6 +158,9 @@ add_test(NAME ideal COMMAND test_ideal)
 # one ideal per family scene (the run's cache shares it between variants)
 tb_test(test_ideal_scene)
 add_test(NAME ideal_scene COMMAND test_ideal_scene)
+# the reference's rows cut into bands (threads) give the same target
+tb_test(test_bands)
+add_test(NAME ref_bands COMMAND test_bands)
 add_test(NAME quality_order COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/quality.sh ${TB_BIN}
   ${CMAKE_CURRENT_BINARY_DIR}/quality_order ${CMAKE_CURRENT_SOURCE_DIR}/defects)
 set_tests_properties(quality_order PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -4,8 +4,16 @@
  * pixel centres with a top-left rule, near/far clipping in clip space,
  * perspective-correct varyings, shading per 2x2 quad so derivatives are
  * taken as GPUs take them.
+ *
+ * A draw's rows are cut into bands, one thread each (bench/ref/parallel.h):
+ * every pixel is one band's, which meets the draw's triangles in their
+ * order, so each pixel's result is the one a single thread computes. A
+ * band appends its lookups and alternatives to arrays of its own, indexed
+ * from a range of indices no other band uses, and the draw ends by
+ * appending them to the target's in band order and renumbering (merge).
  */
 #include "bench/ref/raster.h"
+#include "bench/ref/parallel.h"
 
 #include <float.h>
 #include <malloc.h>
@@ -90,23 +98,6 @@ void tb_ref_clear(tb_ref_target *t, const float rgba[4])
 	memset(t->zslope, 0, n * sizeof *t->zslope);
 	t->error[0] = 0;
 	t->draws = 0;
-}
-
-/* Appends a pixel's lookups to the pool; false when out of memory. */
-static bool pool_add(tb_ref_target *t, tb_ref_pixel *px, const tb_ref_lookup *l)
-{
-	if (t->pool_len + px->lookups > t->pool_cap) {
-		size_t cap = t->pool_cap * 2;
-		tb_ref_lookup *p = realloc(t->pool, cap * sizeof *p);
-		if (!p)
-			return false;
-		t->pool = p;
-		t->pool_cap = cap;
-	}
-	px->lookup_at = (uint32_t)t->pool_len;
-	memcpy(t->pool + t->pool_len, l, px->lookups * sizeof *l);
-	t->pool_len += px->lookups;
-	return true;
 }
 
 void tb_ref_target_rgba8(const tb_ref_target *t, uint8_t *out)
@@ -358,30 +349,83 @@ static double edge(const screen_vertex *a, const screen_vertex *b, double px, do
 	return (b->x - a->x) * (py - a->y) - (b->y - a->y) * (px - a->x);
 }
 
+/* One thread's rows of a draw: [y_lo, y_hi), y_lo even (2x2 quads stay
+ * whole). Its lookups and alternatives go to pool and alts; their indices
+ * are virtual, pool_virt + i and alt_virt + i, above every index the
+ * target holds and apart from every other band's, so that a pixel's
+ * index says whose array it points into until merge renumbers them. */
+typedef struct band {
+	tb_ref_target *t;
+	int di, y_lo, y_hi;
+	const screen_vertex (*tris)[3]; /* the draw's triangles on screen, in order */
+	size_t ntris;
+	tb_ref_lookup *pool;
+	size_t len, cap;
+	uint32_t pool_virt, pool_span;
+	tb_ref_alt *alts;
+	size_t alt_len, alt_cap;
+	uint32_t alt_virt, alt_span;
+	char error[160];
+} band;
+
+/* A pixel's lookups, in the band's array or the target's. */
+static const tb_ref_lookup *band_lookups(const band *b, const tb_ref_pixel *px)
+{
+	if (px->lookup_at >= b->pool_virt)
+		return b->pool + (px->lookup_at - b->pool_virt);
+	return b->t->pool + px->lookup_at;
+}
+
+/* Alternative n (index + 1, as alt_head and next hold them). */
+static tb_ref_alt *band_alt(band *b, uint32_t n)
+{
+	if (n - 1 >= b->alt_virt)
+		return &b->alts[n - 1 - b->alt_virt];
+	return &b->t->alts[n - 1];
+}
+
+/* Appends a pixel's lookups to the band's pool; false when out of memory. */
+static bool pool_add(band *b, tb_ref_pixel *px, const tb_ref_lookup *l)
+{
+	if (b->len + px->lookups > b->cap) {
+		size_t cap = b->cap ? b->cap * 2 : 4096;
+		while (cap < b->len + px->lookups)
+			cap *= 2;
+		tb_ref_lookup *p = realloc(b->pool, cap * sizeof *p);
+		if (!p || cap > b->pool_span)
+			return (b->pool = p ? p : b->pool), false;
+		b->pool = p;
+		b->cap = cap;
+	}
+	px->lookup_at = b->pool_virt + (uint32_t)b->len;
+	memcpy(b->pool + b->len, l, px->lookups * sizeof *l);
+	b->len += px->lookups;
+	return true;
+}
+
 /* Adds an alternative fragment to pixel idx (its lookups into the pool);
  * false when out of memory. */
-static bool alt_add(tb_ref_target *t, size_t idx, const tb_ref_pixel *rec, const tb_ref_lookup *l, float z,
-		    int level)
+static bool alt_add(band *b, size_t idx, const tb_ref_pixel *rec, const tb_ref_lookup *l, float z, int level)
 {
-	if (t->alt_len == t->alt_cap) {
-		size_t cap = t->alt_cap ? t->alt_cap * 2 : 1024;
-		tb_ref_alt *a = realloc(t->alts, cap * sizeof *a);
-		if (!a)
-			return false;
-		t->alts = a;
-		t->alt_cap = cap;
+	if (b->alt_len == b->alt_cap) {
+		size_t cap = b->alt_cap ? b->alt_cap * 2 : 1024;
+		tb_ref_alt *a = realloc(b->alts, cap * sizeof *a);
+		if (!a || cap > b->alt_span)
+			return (b->alts = a ? a : b->alts), false;
+		b->alts = a;
+		b->alt_cap = cap;
 	}
-	tb_ref_alt *a = &t->alts[t->alt_len];
+	tb_ref_alt *a = &b->alts[b->alt_len];
 	tb_ref_lookup copy[TB_REF_MAX_LOOKUPS]; /* l may lie in the pool, which may move */
 	memcpy(copy, l, rec->lookups * sizeof *l);
 	a->rec = *rec;
 	a->rec.covered = 1;
-	if (!pool_add(t, &a->rec, copy))
+	if (!pool_add(b, &a->rec, copy))
 		return false;
 	a->z = z;
 	a->level = (uint8_t)level;
-	a->next = t->alt_head[idx];
-	t->alt_head[idx] = (uint32_t)++t->alt_len;
+	a->next = b->t->alt_head[idx];
+	b->t->alt_head[idx] = b->alt_virt + (uint32_t)++b->alt_len;
 	return true;
 }
 
@@ -405,11 +449,11 @@ static int depth_level(float dz, float slopes, float z)
 
 /* A winner that covers the whole tolerance disc at depth z hides the
  * alternatives more than `margin` behind it. */
-static void alt_drop_behind(tb_ref_target *t, size_t idx, float z, float margin)
+static void alt_drop_behind(band *b, size_t idx, float z, float margin)
 {
-	uint32_t *link = &t->alt_head[idx];
+	uint32_t *link = &b->t->alt_head[idx];
 	while (*link) {
-		tb_ref_alt *a = &t->alts[*link - 1];
+		tb_ref_alt *a = band_alt(b, *link);
 		if (a->z > z + margin)
 			*link = a->next;
 		else
@@ -505,9 +549,10 @@ static int fragile_level(const screen_vertex *const vv[3], double area2)
 	return TB_REF_COVER_LEVELS;
 }
 
-static void raster_triangle(tb_ref_target *t, int draw_index, const screen_vertex *v0, const screen_vertex *v1,
-			    const screen_vertex *v2)
+static void raster_triangle(band *b, const screen_vertex *v0, const screen_vertex *v1, const screen_vertex *v2)
 {
+	tb_ref_target *t = b->t;
+	int draw_index = b->di;
 	const tb_ref_draw_desc *d = &t->draw[draw_index];
 	double area = edge(v0, v1, v2->x, v2->y);
 	if (fabs(area) < 1e-12)
@@ -537,6 +582,10 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 	double miny = fmin(v0->y, fmin(v1->y, v2->y)), maxy = fmax(v0->y, fmax(v1->y, v2->y));
 	int x0 = (int)fmax(0, floor(minx)) & ~1, x1 = (int)fmin(t->width - 1, ceil(maxx));
 	int y0 = (int)fmax(0, floor(miny)) & ~1, y1 = (int)fmin(t->height - 1, ceil(maxy));
+	if (y0 < b->y_lo) /* the band's rows alone (y_lo even: quads stay whole) */
+		y0 = b->y_lo;
+	if (y1 > b->y_hi - 1)
+		y1 = b->y_hi - 1;
 	double inv_len[3];
 	for (int i = 0; i < 3; i++) {
 		const screen_vertex *a = vv[(i + 1) % 3], *b = vv[(i + 2) % 3];
@@ -548,7 +597,7 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 	for (int qy = y0; qy <= y1; qy += 2)
 		for (int qx = x0; qx <= x1; qx += 2) {
 			bool cov[4], any = false;
-			float var[4][TB_REF_MAX_VARYINGS], z[4];
+			float var[4][TB_REF_MAX_VARYINGS] = { { 0 } }, z[4]; /* unused varyings 0: records are whole */
 			tb_ref_pixel rec[4];
 			memset(rec, 0, sizeof rec);
 			for (int k = 0; k < 4; k++) {
@@ -605,8 +654,8 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 					memcpy(f.var, var[k], sizeof f.var);
 					float ignored[4];
 					d->fs(d->uniforms, &f, ignored);
-					if (f.overflow && !t->error[0])
-						snprintf(t->error, sizeof t->error,
+					if (f.overflow && !b->error[0])
+						snprintf(b->error, sizeof b->error,
 							 "draw %d: a fragment made more than %d texture lookups (the reference's "
 							 "limit, TB_REF_MAX_LOOKUPS)", draw_index, TB_REF_MAX_LOOKUPS);
 					rec[k].lookups = (uint8_t)(f.next < TB_REF_MAX_LOOKUPS ? f.next : TB_REF_MAX_LOOKUPS);
@@ -645,8 +694,8 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 								       : -1;
 				bool ok = true;
 				if (culled) {
-					if (partial && !alt_add(t, idx, &rec[k], recl[k], zw, level))
-						snprintf(t->error, sizeof t->error, "out of memory for the pixels' alternatives");
+					if (partial && !alt_add(b, idx, &rec[k], recl[k], zw, level))
+						snprintf(b->error, sizeof b->error, "out of memory for the pixels' alternatives");
 					continue;
 				}
 				if (!cov[k] || (d->depth_test && !(z[k] < t->depth[idx] * 2 - 1))) {
@@ -654,33 +703,33 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 					 * behind a winner that may not cover; or covering, by
 					 * a depth test that snapping may reverse */
 					if (partial && (!px->covered || zw < t->depth[idx] || !t->certain[idx]))
-						ok = alt_add(t, idx, &rec[k], recl[k], zw, level);
+						ok = alt_add(b, idx, &rec[k], recl[k], zw, level);
 					else if (cov[k] && tie >= 0)
-						ok = alt_add(t, idx, &rec[k], recl[k], zw, tie);
+						ok = alt_add(b, idx, &rec[k], recl[k], zw, tie);
 					/* behind a winner that may not be drawn (a fragile
 					 * triangle's): at the widest tolerance */
 					else if (cov[k] && !t->certain[idx])
-						ok = alt_add(t, idx, &rec[k], recl[k], zw, TB_REF_COVER_LEVELS - 1);
+						ok = alt_add(b, idx, &rec[k], recl[k], zw, TB_REF_COVER_LEVELS - 1);
 					/* keep helpers for the verifier's edge pixels */
-					if (!px->recorded && pool_add(t, &rec[k], recl[k]))
+					if (!px->recorded && pool_add(b, &rec[k], recl[k]))
 						*px = rec[k];
 					if (!ok)
-						snprintf(t->error, sizeof t->error, "out of memory for the pixels' alternatives");
+						snprintf(b->error, sizeof b->error, "out of memory for the pixels' alternatives");
 					continue;
 				}
 				/* the winner so far shows where this one's edge misses */
 				if (px->covered && partial)
-					ok = alt_add(t, idx, px, tb_ref_pixel_lookups(t, px),
+					ok = alt_add(b, idx, px, band_lookups(b, px),
 						     d->depth_test ? t->depth[idx] : -INFINITY, level);
 				else if (tie >= 0)
-					ok = alt_add(t, idx, px, tb_ref_pixel_lookups(t, px), t->depth[idx], tie);
+					ok = alt_add(b, idx, px, band_lookups(b, px), t->depth[idx], tie);
 				if (!partial)
-					alt_drop_behind(t, idx, zw,
+					alt_drop_behind(b, idx, zw,
 							(float)snap_step(TB_REF_COVER_LEVELS - 1) *
 								(zs + zs) + 4 * FLT_EPSILON * fabsf(zw));
 				t->certain[idx] = !partial;
 				if (!ok)
-					snprintf(t->error, sizeof t->error, "out of memory for the pixels' alternatives");
+					snprintf(b->error, sizeof b->error, "out of memory for the pixels' alternatives");
 				tb_ref_frag f = { .x = x, .y = y, .mode = MODE_SHADE, .lookups = recl[k], .draw = d };
 				memcpy(f.var, var[k], sizeof f.var);
 				float c[4];
@@ -691,13 +740,103 @@ static void raster_triangle(tb_ref_target *t, int draw_index, const screen_verte
 					t->zslope[idx] = zs;
 				}
 				rec[k].covered = 1;
-				if (!pool_add(t, &rec[k], recl[k])) {
-					snprintf(t->error, sizeof t->error, "out of memory for the pixels' lookups");
+				if (!pool_add(b, &rec[k], recl[k])) {
+					snprintf(b->error, sizeof b->error, "out of memory for the pixels' lookups");
 					continue;
 				}
 				*px = rec[k];
 			}
 		}
+}
+
+static int forced_bands; /* tb_ref_set_bands; 0: automatic */
+
+void tb_ref_set_bands(int bands)
+{
+	forced_bands = bands;
+}
+
+/* One band's part of a draw (tb_parallel_bands): every triangle in order
+ * on its rows, then its rows' coverage uncertainty. */
+static void raster_band(void *ctx, int k, int n)
+{
+	(void)n;
+	band *b = &((band *)ctx)[k];
+	tb_ref_target *t = b->t;
+	for (size_t i = 0; i < b->ntris; i++)
+		raster_triangle(b, &b->tris[i][0], &b->tris[i][1], &b->tris[i][2]);
+	/* The draw's coverage is uncertain where its triangles cover part of a
+	 * pixel's tolerance disc. */
+	for (size_t i = (size_t)b->y_lo * (size_t)t->width; i < (size_t)b->y_hi * (size_t)t->width; i++) {
+		for (int k = 0; k < TB_REF_COVER_LEVELS; k++) {
+			uint16_t *m = &t->cover_tmp[i * TB_REF_COVER_LEVELS + (size_t)k];
+			if (*m != 0 && *m != 0x1FF)
+				t->uncertain[i] |= (uint8_t)(1u << k);
+			*m = 0;
+		}
+	}
+}
+
+/* The bands' lookups and alternatives appended to the target's, in band
+ * order, and every virtual index of them (a pixel's lookup_at, an
+ * alternative's, alt_head, next) renumbered to where they now lie; the
+ * first band's error becomes the target's. */
+static void merge(tb_ref_target *t, band *bands, int nb)
+{
+	size_t pool_len = t->pool_len, alt_len = t->alt_len;
+	for (int k = 0; k < nb; k++) {
+		pool_len += bands[k].len;
+		alt_len += bands[k].alt_len;
+		if (bands[k].error[0] && !t->error[0])
+			memcpy(t->error, bands[k].error, sizeof t->error);
+	}
+	if (pool_len > t->pool_cap) {
+		tb_ref_lookup *p = realloc(t->pool, pool_len * sizeof *p);
+		if (p) {
+			t->pool = p;
+			t->pool_cap = pool_len;
+		}
+	}
+	if (alt_len > t->alt_cap) {
+		tb_ref_alt *a = realloc(t->alts, alt_len * sizeof *a);
+		if (a) {
+			t->alts = a;
+			t->alt_cap = alt_len;
+		}
+	}
+	bool room = pool_len <= t->pool_cap && alt_len <= t->alt_cap && pool_len < UINT32_MAX && alt_len < UINT32_MAX;
+	if (!room && !t->error[0])
+		snprintf(t->error, sizeof t->error, "out of memory for the pixels' lookups");
+	for (int k = 0; k < nb; k++) {
+		band *b = &bands[k];
+		/* band k's virtual [virt, virt + len) now lies at [at, at + len) */
+		uint32_t pool_at = (uint32_t)t->pool_len, alt_at = (uint32_t)t->alt_len;
+		if (room) {
+			memcpy(t->pool + pool_at, b->pool, b->len * sizeof *b->pool);
+			memcpy(t->alts + alt_at, b->alts, b->alt_len * sizeof *b->alts);
+			t->pool_len += b->len;
+			t->alt_len += b->alt_len;
+		}
+		/* without room, what the band made is dropped: its pixels keep no lookups */
+#define RENUMBER_LOOKUP(v) ((v) >= b->pool_virt ? (room ? (v) - b->pool_virt + pool_at : 0) : (v))
+#define RENUMBER_ALT(n) ((n) && (n) - 1 >= b->alt_virt ? (room ? (n) - b->alt_virt + alt_at : 0) : (n))
+		for (size_t i = (size_t)b->y_lo * (size_t)t->width; i < (size_t)b->y_hi * (size_t)t->width; i++) {
+			tb_ref_pixel *px = &t->pixels[i];
+			if (!room && px->lookup_at >= b->pool_virt)
+				px->lookups = 0;
+			px->lookup_at = RENUMBER_LOOKUP(px->lookup_at);
+			t->alt_head[i] = RENUMBER_ALT(t->alt_head[i]);
+		}
+		for (size_t i = 0; room && i < b->alt_len; i++) {
+			tb_ref_alt *a = &t->alts[alt_at + i];
+			a->rec.lookup_at = RENUMBER_LOOKUP(a->rec.lookup_at);
+			a->next = RENUMBER_ALT(a->next);
+		}
+#undef RENUMBER_LOOKUP
+#undef RENUMBER_ALT
+		free(b->pool);
+		free(b->alts);
+	}
 }
 
 bool tb_ref_draw(tb_ref_target *t, const tb_ref_draw_desc *desc)
@@ -718,33 +857,70 @@ bool tb_ref_draw(tb_ref_target *t, const tb_ref_draw_desc *desc)
 	*d = *desc;
 	for (int i = 0; i < TB_MAX_TEXTURES; i++)
 		d->samplers[i] = tb_sampler_desc_defaults(&desc->samplers[i]);
-	for (int tri = 0; tri < d->count; tri += 3) {
-		tb_ref_vertex_out in[3], a[8], b[8];
+	/* the triangles on screen, in order, once for every band */
+	size_t ntris = 0, cap = (size_t)d->count / 3 + 8;
+	screen_vertex (*tris)[3] = malloc(cap * sizeof *tris);
+	for (int tri = 0; tris && tri < d->count; tri += 3) {
+		tb_ref_vertex_out in[3], a[8], c[8];
 		for (int k = 0; k < 3; k++) {
 			uint32_t vi = d->indices ? d->indices[tri + k] : (uint32_t)(tri + k);
 			memset(&in[k], 0, sizeof in[k]);
 			d->vs(d->uniforms, d->vertices + (size_t)vi * (size_t)d->floats_per_vertex, &in[k]);
 		}
 		int n = clip_plane(in, 3, a, 1, 1, d->varyings);   /* near: z + w >= 0 */
-		n = clip_plane(a, n, b, -1, 1, d->varyings);       /* far: w - z >= 0 */
+		n = clip_plane(a, n, c, -1, 1, d->varyings);       /* far: w - z >= 0 */
 		if (n < 3)
 			continue;
 		screen_vertex sv[8];
 		for (int k = 0; k < n; k++)
-			sv[k] = to_screen(t, &b[k], d->varyings);
-		for (int k = 1; k + 1 < n; k++)
-			raster_triangle(t, di, &sv[0], &sv[k], &sv[k + 1]);
-	}
-	/* The draw's coverage is uncertain where its triangles cover part of a
-	 * pixel's tolerance disc. */
-	size_t npx = (size_t)t->width * (size_t)t->height;
-	for (size_t i = 0; i < npx; i++) {
-		for (int k = 0; k < TB_REF_COVER_LEVELS; k++) {
-			uint16_t *m = &t->cover_tmp[i * TB_REF_COVER_LEVELS + (size_t)k];
-			if (*m != 0 && *m != 0x1FF)
-				t->uncertain[i] |= (uint8_t)(1u << k);
-			*m = 0;
+			sv[k] = to_screen(t, &c[k], d->varyings);
+		for (int k = 1; k + 1 < n && tris; k++) {
+			if (ntris == cap) {
+				screen_vertex (*more)[3] = realloc(tris, 2 * cap * sizeof *tris);
+				if (!more) {
+					free(tris);
+					tris = NULL;
+					break;
+				}
+				tris = more;
+				cap *= 2;
+			}
+			tris[ntris][0] = sv[0];
+			tris[ntris][1] = sv[k];
+			tris[ntris][2] = sv[k + 1];
+			ntris++;
 		}
 	}
+	if (!tris) {
+		snprintf(t->error, sizeof t->error, "draw %d: out of memory for its triangles", di);
+		return false;
+	}
+	/* bands of whole quads; at least 64 rows each (fewer threads do the
+	 * small targets, where starting one costs more than it saves) */
+	int most = (t->height + 63) / 64;
+	int nb = most < TB_PARALLEL_MAX_BANDS ? most : TB_PARALLEL_MAX_BANDS;
+	int cores = tb_parallel_cores();
+	if (nb > cores)
+		nb = cores;
+	if (forced_bands > 0)
+		nb = forced_bands < TB_PARALLEL_MAX_BANDS ? forced_bands : TB_PARALLEL_MAX_BANDS;
+	if (nb < 1)
+		nb = 1;
+	band bands[TB_PARALLEL_MAX_BANDS];
+	uint32_t pool_span = (uint32_t)((UINT32_MAX - t->pool_len) / (uint32_t)nb);
+	uint32_t alt_span = (uint32_t)((UINT32_MAX - 1 - t->alt_len) / (uint32_t)nb);
+	int rows = ((t->height + nb - 1) / nb + 1) & ~1;
+	for (int k = 0; k < nb; k++) {
+		int lo = k * rows, hi = (k + 1) * rows;
+		bands[k] = (band){ .t = t, .di = di, .y_lo = lo < t->height ? lo : t->height,
+				   .y_hi = hi < t->height ? hi : t->height, .tris = (const screen_vertex(*)[3])tris,
+				   .ntris = ntris, .pool_virt = (uint32_t)t->pool_len + (uint32_t)k * pool_span,
+				   .pool_span = pool_span, .alt_virt = (uint32_t)t->alt_len + (uint32_t)k * alt_span,
+				   .alt_span = alt_span };
+	}
+	for (int k = tb_parallel_bands(nb, raster_band, bands); k < nb; k++) /* bands no thread took */
+		raster_band(bands, k, nb);
+	merge(t, bands, nb);
+	free(tris);
 	return !t->error[0];
 }

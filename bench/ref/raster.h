@@ -197,6 +197,11 @@ void tb_ref_target_rgba8(const tb_ref_target *t, uint8_t *out);
 void tb_ref_texture_2d(tb_ref_frag *f, int unit, const float st[2], float bias, float out[4]);
 void tb_ref_texture_cube(tb_ref_frag *f, int unit, const float r[3], float bias, float out[4]);
 
+/* For tests: the number of bands of rows a draw is cut into, one thread
+ * each (0: automatic, one per core with at least 64 rows each). More
+ * bands than cores run in turn; every count must give the same target. */
+void tb_ref_set_bands(int bands);
+
 /* A pixel's lookups (px->lookups of them). */
 static inline const tb_ref_lookup *tb_ref_pixel_lookups(const tb_ref_target *t, const tb_ref_pixel *px)
 {
