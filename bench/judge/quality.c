@@ -19,8 +19,18 @@
  * Every filter is separable (the blue-yellow one as a weighted sum of two
  * separable Gaussians), correlates, and replicates the border, as the
  * reference implementation's filters do. Work is in float, as there.
+ *
+ * SSIM and FLIP spread their rows over the machine's cores
+ * (bench/ref/parallel.h), one tb_parallel_bands call per stage: a stage
+ * that reads neighbouring rows (a vertical filter) starts only once the
+ * stage before has finished every row. Each value is computed by the same
+ * arithmetic, in the same order, as on one thread, and the sums over the
+ * image (FLIP's mean, SSIM's mean over the windows) are taken on one
+ * thread, pixel by pixel in row-major order: the results do not depend on
+ * the number of cores, bit for bit.
  */
 #include "bench/judge/quality.h"
+#include "bench/ref/parallel.h"
 #include "bench/ref/say.h"
 
 #include <math.h>
@@ -47,6 +57,15 @@ static bool check_pair(const char *what, const uint8_t *a, const uint8_t *b, int
 	if ((size_t)w > SIZE_MAX / MAX_BYTES_PER_PIXEL / (size_t)h)
 		return tb_say_false(err, errlen, "%s: image %dx%d is too large", what, w, h);
 	return true;
+}
+
+/* The rows [*y0, *y1) of band `band` of `bands` over h rows: contiguous
+ * runs, as even as can be, so that a vertical filter's neighbouring rows
+ * stay in the same thread's cache. */
+static void band_rows(int h, int band, int bands, int *y0, int *y1)
+{
+	*y0 = (int)((long long)h * band / bands);
+	*y1 = (int)((long long)h * (band + 1) / bands);
 }
 
 /* ---- PSNR ---- */
@@ -88,6 +107,83 @@ static double luminance(const uint8_t *px)
 	return 0.299 * px[0] + 0.587 * px[1] + 0.114 * px[2];
 }
 
+/* What SSIM's stages share (tb_parallel_bands): the images, the kernel
+ * and the planes. ya and yb are the luminances (w x h); hx .. hxy the
+ * horizontal passes (wi x h, the columns where the window fits); hi the
+ * rows where the window fits. */
+struct ssim_job {
+	const uint8_t *a, *b;
+	int w, h, wi, hi;
+	const double *k;
+	double *ya, *yb, *hx, *hy, *hxx, *hyy, *hxy;
+};
+
+/* Stage 1, a band's rows of the h: luminance, then the horizontal passes
+ * of x, y, x^2, y^2 and xy. A row reads only its own luminances, so the
+ * two need no barrier between them. */
+static void ssim_rows_horizontal(void *ctx, int band, int bands)
+{
+	const struct ssim_job *j = ctx;
+	int w = j->w, wi = j->wi, y0, y1;
+	band_rows(j->h, band, bands, &y0, &y1);
+	const double *k = j->k;
+	for (int y = y0; y < y1; y++) {
+		double *ra = j->ya + (size_t)y * w, *rb = j->yb + (size_t)y * w;
+		for (int x = 0; x < w; x++) {
+			size_t i = (size_t)y * w + x;
+			ra[x] = luminance(&j->a[i * 4]);
+			rb[x] = luminance(&j->b[i * 4]);
+		}
+		for (int x = 0; x < wi; x++) {
+			double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+			for (int i = 0; i < SSIM_TAPS; i++) {
+				double u = ra[x + i], v = rb[x + i];
+				sx += k[i] * u;
+				sy += k[i] * v;
+				sxx += k[i] * (u * u);
+				syy += k[i] * (v * v);
+				sxy += k[i] * (u * v);
+			}
+			size_t o = (size_t)y * wi + x;
+			j->hx[o] = sx;
+			j->hy[o] = sy;
+			j->hxx[o] = sxx;
+			j->hyy[o] = syy;
+			j->hxy[o] = sxy;
+		}
+	}
+}
+
+/* Stage 2, a band's rows of the hi = h - 2 * SSIM_RADIUS where the
+ * window fits: the vertical passes (reading SSIM_TAPS rows of stage 1's
+ * planes, all finished) and each window's SSIM, stored into ya (wi x hi;
+ * stage 1's luminances are no longer read) for the caller to sum in
+ * order. */
+static void ssim_rows_vertical(void *ctx, int band, int bands)
+{
+	const struct ssim_job *j = ctx;
+	int wi = j->wi, y0, y1;
+	band_rows(j->hi, band, bands, &y0, &y1);
+	const double *k = j->k;
+	const double c1 = (SSIM_K1 * SSIM_L) * (SSIM_K1 * SSIM_L), c2 = (SSIM_K2 * SSIM_L) * (SSIM_K2 * SSIM_L);
+	for (int y = y0; y < y1; y++) {
+		for (int x = 0; x < wi; x++) {
+			double ux = 0, uy = 0, uxx = 0, uyy = 0, uxy = 0;
+			for (int i = 0; i < SSIM_TAPS; i++) {
+				size_t o = (size_t)(y + i) * wi + x;
+				ux += k[i] * j->hx[o];
+				uy += k[i] * j->hy[o];
+				uxx += k[i] * j->hxx[o];
+				uyy += k[i] * j->hyy[o];
+				uxy += k[i] * j->hxy[o];
+			}
+			double vx = uxx - ux * ux, vy = uyy - uy * uy, vxy = uxy - ux * uy;
+			j->ya[(size_t)y * wi + x] =
+				((2 * ux * uy + c1) * (2 * vxy + c2)) / ((ux * ux + uy * uy + c1) * (vx + vy + c2));
+		}
+	}
+}
+
 /* The means, mean squares and mean product of x and y under the Gaussian
  * window are filtered horizontally for the columns where the window fits
  * (into h x wi planes), then vertically for the rows where it fits; only
@@ -112,47 +208,14 @@ bool tb_quality_ssim(const uint8_t *a, const uint8_t *b, int w, int h, double *s
 	if (!ya)
 		return tb_say_false(err, errlen, "ssim: out of memory for a %dx%d image", w, h);
 	double *yb = ya + n, *hx = yb + n, *hy = hx + ni, *hxx = hy + ni, *hyy = hxx + ni, *hxy = hyy + ni;
-	for (size_t i = 0; i < n; i++) {
-		ya[i] = luminance(&a[i * 4]);
-		yb[i] = luminance(&b[i * 4]);
-	}
-	for (int y = 0; y < h; y++) {
-		const double *ra = ya + (size_t)y * w, *rb = yb + (size_t)y * w;
-		for (int x = 0; x < wi; x++) {
-			double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
-			for (int i = 0; i < SSIM_TAPS; i++) {
-				double u = ra[x + i], v = rb[x + i];
-				sx += k[i] * u;
-				sy += k[i] * v;
-				sxx += k[i] * (u * u);
-				syy += k[i] * (v * v);
-				sxy += k[i] * (u * v);
-			}
-			size_t o = (size_t)y * wi + x;
-			hx[o] = sx;
-			hy[o] = sy;
-			hxx[o] = sxx;
-			hyy[o] = syy;
-			hxy[o] = sxy;
-		}
-	}
-	const double c1 = (SSIM_K1 * SSIM_L) * (SSIM_K1 * SSIM_L), c2 = (SSIM_K2 * SSIM_L) * (SSIM_K2 * SSIM_L);
+	struct ssim_job job = { a, b, w, h, wi, hi, k, ya, yb, hx, hy, hxx, hyy, hxy };
+	tb_parallel_bands(h, ssim_rows_horizontal, &job);
+	tb_parallel_bands(hi, ssim_rows_vertical, &job);
+	/* The windows' SSIM summed on one thread in row-major order, as
+	 * they were computed before the rows were threaded: the same double. */
 	double total = 0.0;
-	for (int y = 0; y < hi; y++) {
-		for (int x = 0; x < wi; x++) {
-			double ux = 0, uy = 0, uxx = 0, uyy = 0, uxy = 0;
-			for (int i = 0; i < SSIM_TAPS; i++) {
-				size_t o = (size_t)(y + i) * wi + x;
-				ux += k[i] * hx[o];
-				uy += k[i] * hy[o];
-				uxx += k[i] * hxx[o];
-				uyy += k[i] * hyy[o];
-				uxy += k[i] * hxy[o];
-			}
-			double vx = uxx - ux * ux, vy = uyy - uy * uy, vxy = uxy - ux * uy;
-			total += ((2 * ux * uy + c1) * (2 * vxy + c2)) / ((ux * ux + uy * uy + c1) * (vx + vy + c2));
-		}
-	}
+	for (size_t i = 0; i < (size_t)wi * (size_t)hi; i++)
+		total += ya[i];
 	free(ya);
 	*ssim = total / ((double)wi * (double)hi);
 	return true;
@@ -327,12 +390,6 @@ static void correlate_row(const float *in, float *out, int n, const float *kern,
 	}
 }
 
-static void correlate_rows(const float *in, float *out, int w, int h, const float *kern, int r, float *pad)
-{
-	for (int y = 0; y < h; y++)
-		correlate_row(in + (size_t)y * w, out + (size_t)y * w, w, kern, r, pad);
-}
-
 /* Row y of the vertical correlation of plane (w x h) with kern, the top
  * and bottom rows replicated. */
 static void correlate_column(const float *plane, int w, int h, int y, const float *kern, int r, float *out)
@@ -348,48 +405,88 @@ static void correlate_column(const float *plane, int w, int h, int y, const floa
 	}
 }
 
-/* The work space: planes of w * h floats and rows of w + 2 * radius. */
+/* One band's scratch rows (w + 2 * FLIP_MAX_RADIUS floats each): the
+ * vertical passes of one image row, and correlate_row's padded copy.
+ * Every band has its own, so bands never share a row buffer. */
+struct flip_rows {
+	float *row[4], *pad;
+};
+
+/* The work space: planes of w * h floats, shared by the bands (each band
+ * writes only its own rows of a plane), and per band scratch rows. */
 struct flip_work {
 	float *opp[3];  /* YCxCz of one image */
 	float *hor[4];  /* horizontal passes */
 	float *keep[3]; /* the reference's Hunt L*a*b*, later its edge and point magnitudes */
 	float *colour;  /* colour error, then the result */
-	float *row[4], *pad;
+	struct flip_rows band[TB_PARALLEL_MAX_BANDS];
 };
 
-/* The colour pipeline of img. With err NULL the Hunt L*a*b* of each
- * filtered pixel goes to w->keep; else err gets the remapped HyAB distance
- * from w->keep. */
-static void flip_colour(const struct flip_kernels *k, struct flip_work *wk, const uint8_t *img, int w, int h,
-			float *err)
+/* What a pipeline's stages read (tb_parallel_bands). err is flip_colour's
+ * (NULL for the reference), ref flip_features'. */
+struct flip_job {
+	const struct flip_kernels *k;
+	struct flip_work *wk;
+	const uint8_t *img;
+	int w, h;
+	float *err;
+	bool ref;
+};
+
+/* The colour pipeline, stage 1, a band's rows: YCxCz of each pixel, then
+ * the row's horizontal CSF passes (they read only that row, so no barrier
+ * is needed between the two). */
+static void colour_rows_horizontal(void *ctx, int band, int bands)
 {
-	size_t n = (size_t)w * (size_t)h;
-	for (size_t i = 0; i < n; i++) {
-		float rgb[3], xyz[3];
-		for (int c = 0; c < 3; c++)
-			rgb[c] = k->linear[img[i * 4 + c]];
-		for (int c = 0; c < 3; c++)
-			xyz[c] = ((float)rgb2xyz[c][0] * rgb[0] + (float)rgb2xyz[c][1] * rgb[1] +
-				  (float)rgb2xyz[c][2] * rgb[2]) / k->wp[c];
-		wk->opp[0][i] = 116.0f * xyz[1] - 16.0f;
-		wk->opp[1][i] = 500.0f * (xyz[0] - xyz[1]);
-		wk->opp[2][i] = 200.0f * (xyz[1] - xyz[2]);
+	const struct flip_job *j = ctx;
+	const struct flip_kernels *k = j->k;
+	struct flip_work *wk = j->wk;
+	float *pad = wk->band[band].pad;
+	int w = j->w, y0, y1;
+	band_rows(j->h, band, bands, &y0, &y1);
+	for (int y = y0; y < y1; y++) {
+		size_t o = (size_t)y * w;
+		for (size_t i = o; i < o + (size_t)w; i++) {
+			float rgb[3], xyz[3];
+			for (int c = 0; c < 3; c++)
+				rgb[c] = k->linear[j->img[i * 4 + c]];
+			for (int c = 0; c < 3; c++)
+				xyz[c] = ((float)rgb2xyz[c][0] * rgb[0] + (float)rgb2xyz[c][1] * rgb[1] +
+					  (float)rgb2xyz[c][2] * rgb[2]) / k->wp[c];
+			wk->opp[0][i] = 116.0f * xyz[1] - 16.0f;
+			wk->opp[1][i] = 500.0f * (xyz[0] - xyz[1]);
+			wk->opp[2][i] = 200.0f * (xyz[1] - xyz[2]);
+		}
+		correlate_row(wk->opp[0] + o, wk->hor[0] + o, w, k->csf[0][0], k->rs, pad);
+		correlate_row(wk->opp[1] + o, wk->hor[1] + o, w, k->csf[1][0], k->rs, pad);
+		correlate_row(wk->opp[2] + o, wk->hor[2] + o, w, k->csf[2][0], k->rs, pad);
+		correlate_row(wk->opp[2] + o, wk->hor[3] + o, w, k->csf[2][1], k->rs, pad);
 	}
-	correlate_rows(wk->opp[0], wk->hor[0], w, h, k->csf[0][0], k->rs, wk->pad);
-	correlate_rows(wk->opp[1], wk->hor[1], w, h, k->csf[1][0], k->rs, wk->pad);
-	correlate_rows(wk->opp[2], wk->hor[2], w, h, k->csf[2][0], k->rs, wk->pad);
-	correlate_rows(wk->opp[2], wk->hor[3], w, h, k->csf[2][1], k->rs, wk->pad);
-	for (int y = 0; y < h; y++) {
-		correlate_column(wk->hor[0], w, h, y, k->csf[0][0], k->rs, wk->row[0]);
-		correlate_column(wk->hor[1], w, h, y, k->csf[1][0], k->rs, wk->row[1]);
-		correlate_column(wk->hor[2], w, h, y, k->csf[2][0], k->rs, wk->row[2]);
-		correlate_column(wk->hor[3], w, h, y, k->csf[2][1], k->rs, wk->row[3]);
+}
+
+/* The colour pipeline, stage 2, a band's rows: the vertical CSF passes
+ * (reading stage 1's rows around y, all finished), back to linear RGB,
+ * Hunt L*a*b*, and with err the remapped HyAB distance. Pixel i reads and
+ * writes only pixel i of keep and err. */
+static void colour_rows_vertical(void *ctx, int band, int bands)
+{
+	const struct flip_job *j = ctx;
+	const struct flip_kernels *k = j->k;
+	struct flip_work *wk = j->wk;
+	float *const *row = wk->band[band].row;
+	int w = j->w, h = j->h, y0, y1;
+	band_rows(h, band, bands, &y0, &y1);
+	for (int y = y0; y < y1; y++) {
+		correlate_column(wk->hor[0], w, h, y, k->csf[0][0], k->rs, row[0]);
+		correlate_column(wk->hor[1], w, h, y, k->csf[1][0], k->rs, row[1]);
+		correlate_column(wk->hor[2], w, h, y, k->csf[2][0], k->rs, row[2]);
+		correlate_column(wk->hor[3], w, h, y, k->csf[2][1], k->rs, row[3]);
 		for (int x = 0; x < w; x++) {
 			size_t i = (size_t)y * w + x;
 			/* The A and RG filters are one Gaussian each (weight 1). */
-			float cz = k->weight[2][0] * wk->row[2][x] + k->weight[2][1] * wk->row[3][x];
-			float fy = (wk->row[0][x] + 16.0f) / 116.0f;
-			float xyz[3] = { (fy + wk->row[1][x] / 500.0f) * k->wp[0], fy, (fy - cz / 200.0f) * k->wp[2] };
+			float cz = k->weight[2][0] * row[2][x] + k->weight[2][1] * row[3][x];
+			float fy = (row[0][x] + 16.0f) / 116.0f;
+			float xyz[3] = { (fy + row[1][x] / 500.0f) * k->wp[0], fy, (fy - cz / 200.0f) * k->wp[2] };
 			float rgb[3], lab[3];
 			for (int c = 0; c < 3; c++) {
 				float v = (float)xyz2rgb[c][0] * xyz[0] + (float)xyz2rgb[c][1] * xyz[1] +
@@ -397,7 +494,7 @@ static void flip_colour(const struct flip_kernels *k, struct flip_work *wk, cons
 				rgb[c] = v < 0.0f ? 0.0f : v > 1.0f ? 1.0f : v;
 			}
 			hunt_lab(k, rgb, lab);
-			if (!err) {
+			if (!j->err) {
 				for (int c = 0; c < 3; c++)
 					wk->keep[c][i] = lab[c];
 				continue;
@@ -408,41 +505,72 @@ static void flip_colour(const struct flip_kernels *k, struct flip_work *wk, cons
 					  : FLIP_PT + (e - k->pccmax) / (k->cmax - k->pccmax) * (1.0f - FLIP_PT);
 			/* Green to blue is the largest distance; float rounding
 			 * could pass 1 by an ulp. */
-			err[i] = e < 1.0f ? e : 1.0f;
+			j->err[i] = e < 1.0f ? e : 1.0f;
 		}
 	}
 }
 
-/* The feature pipeline of img: edge and point magnitudes of its
- * luminance. With ref true they go to w->keep[0] and [1]; else the colour
- * error in w->colour becomes the final error. */
-static void flip_features(const struct flip_kernels *k, struct flip_work *wk, const uint8_t *img, int w, int h,
-			  bool ref)
+/* The colour pipeline of img. With err NULL the Hunt L*a*b* of each
+ * filtered pixel goes to w->keep; else err gets the remapped HyAB distance
+ * from w->keep. Each tb_parallel_bands call returns once every row of its
+ * stage is done: the barrier before the vertical passes. */
+static void flip_colour(const struct flip_kernels *k, struct flip_work *wk, const uint8_t *img, int w, int h,
+			float *err)
 {
-	size_t n = (size_t)w * (size_t)h;
-	float *grey = wk->opp[0];
-	for (size_t i = 0; i < n; i++) {
-		float rgb[3];
-		for (int c = 0; c < 3; c++)
-			rgb[c] = k->linear[img[i * 4 + c]];
-		/* (YCxCz's Y + 16) / 116: relative luminance, in [0, 1]. */
-		grey[i] = ((float)rgb2xyz[1][0] * rgb[0] + (float)rgb2xyz[1][1] * rgb[1] +
-			   (float)rgb2xyz[1][2] * rgb[2]) / k->wp[1];
+	struct flip_job job = { k, wk, img, w, h, err, false };
+	tb_parallel_bands(h, colour_rows_horizontal, &job);
+	tb_parallel_bands(h, colour_rows_vertical, &job);
+}
+
+/* The feature pipeline, stage 1, a band's rows: the luminance of each
+ * pixel, then the row's horizontal edge, point and Gaussian passes. */
+static void features_rows_horizontal(void *ctx, int band, int bands)
+{
+	const struct flip_job *j = ctx;
+	const struct flip_kernels *k = j->k;
+	struct flip_work *wk = j->wk;
+	float *pad = wk->band[band].pad, *grey = wk->opp[0];
+	int w = j->w, y0, y1;
+	band_rows(j->h, band, bands, &y0, &y1);
+	for (int y = y0; y < y1; y++) {
+		size_t o = (size_t)y * w;
+		for (size_t i = o; i < o + (size_t)w; i++) {
+			float rgb[3];
+			for (int c = 0; c < 3; c++)
+				rgb[c] = k->linear[j->img[i * 4 + c]];
+			/* (YCxCz's Y + 16) / 116: relative luminance, in [0, 1]. */
+			grey[i] = ((float)rgb2xyz[1][0] * rgb[0] + (float)rgb2xyz[1][1] * rgb[1] +
+				   (float)rgb2xyz[1][2] * rgb[2]) / k->wp[1];
+		}
+		correlate_row(grey + o, wk->hor[0] + o, w, k->edge, k->rf, pad);
+		correlate_row(grey + o, wk->hor[1] + o, w, k->point, k->rf, pad);
+		correlate_row(grey + o, wk->hor[2] + o, w, k->gauss, k->rf, pad);
 	}
-	correlate_rows(grey, wk->hor[0], w, h, k->edge, k->rf, wk->pad);
-	correlate_rows(grey, wk->hor[1], w, h, k->point, k->rf, wk->pad);
-	correlate_rows(grey, wk->hor[2], w, h, k->gauss, k->rf, wk->pad);
+}
+
+/* The feature pipeline, stage 2, a band's rows: the vertical passes
+ * (reading stage 1's rows around y), edge and point magnitudes, and for
+ * the test image the final error of each pixel (reading and writing only
+ * pixel i of keep and colour). */
+static void features_rows_vertical(void *ctx, int band, int bands)
+{
+	const struct flip_job *j = ctx;
+	const struct flip_kernels *k = j->k;
+	struct flip_work *wk = j->wk;
+	float *const *row = wk->band[band].row;
+	int w = j->w, h = j->h, y0, y1;
+	band_rows(h, band, bands, &y0, &y1);
 	const float inv_sqrt2 = (float)(1.0 / sqrt(2.0));
-	for (int y = 0; y < h; y++) {
-		correlate_column(wk->hor[0], w, h, y, k->gauss, k->rf, wk->row[0]); /* edges along x */
-		correlate_column(wk->hor[2], w, h, y, k->edge, k->rf, wk->row[1]);  /* along y */
-		correlate_column(wk->hor[1], w, h, y, k->gauss, k->rf, wk->row[2]); /* points along x */
-		correlate_column(wk->hor[2], w, h, y, k->point, k->rf, wk->row[3]); /* along y */
+	for (int y = y0; y < y1; y++) {
+		correlate_column(wk->hor[0], w, h, y, k->gauss, k->rf, row[0]); /* edges along x */
+		correlate_column(wk->hor[2], w, h, y, k->edge, k->rf, row[1]);  /* along y */
+		correlate_column(wk->hor[1], w, h, y, k->gauss, k->rf, row[2]); /* points along x */
+		correlate_column(wk->hor[2], w, h, y, k->point, k->rf, row[3]); /* along y */
 		for (int x = 0; x < w; x++) {
 			size_t i = (size_t)y * w + x;
-			float edge = sqrtf(wk->row[0][x] * wk->row[0][x] + wk->row[1][x] * wk->row[1][x]);
-			float point = sqrtf(wk->row[2][x] * wk->row[2][x] + wk->row[3][x] * wk->row[3][x]);
-			if (ref) {
+			float edge = sqrtf(row[0][x] * row[0][x] + row[1][x] * row[1][x]);
+			float point = sqrtf(row[2][x] * row[2][x] + row[3][x] * row[3][x]);
+			if (j->ref) {
 				wk->keep[0][i] = edge;
 				wk->keep[1][i] = point;
 				continue;
@@ -452,6 +580,18 @@ static void flip_features(const struct flip_kernels *k, struct flip_work *wk, co
 			wk->colour[i] = powf(wk->colour[i], 1.0f - f);
 		}
 	}
+}
+
+/* The feature pipeline of img: edge and point magnitudes of its
+ * luminance. With ref true they go to w->keep[0] and [1]; else the colour
+ * error in w->colour becomes the final error. One tb_parallel_bands call
+ * per stage, as in flip_colour. */
+static void flip_features(const struct flip_kernels *k, struct flip_work *wk, const uint8_t *img, int w, int h,
+			  bool ref)
+{
+	struct flip_job job = { k, wk, img, w, h, NULL, ref };
+	tb_parallel_bands(h, features_rows_horizontal, &job);
+	tb_parallel_bands(h, features_rows_vertical, &job);
 }
 
 bool tb_quality_flip(const uint8_t *ref, const uint8_t *test, int w, int h, float *map, double *mean, char *err,
@@ -465,7 +605,13 @@ bool tb_quality_flip(const uint8_t *ref, const uint8_t *test, int w, int h, floa
 			    FLIP_MAX_TAPS);
 	size_t n = (size_t)w * (size_t)h;
 	size_t rowlen = (size_t)w + 2 * FLIP_MAX_RADIUS;
-	float *block = malloc((11 * n + 5 * rowlen) * sizeof *block);
+	/* 11 planes, then 5 scratch rows for each band there can be. The
+	 * planes take at most 44 of check_pair's 64 bytes a pixel; the rows
+	 * are checked here. */
+	size_t rows = 5 * (size_t)TB_PARALLEL_MAX_BANDS;
+	if (rowlen > (SIZE_MAX / sizeof(float) - 11 * n) / rows)
+		return tb_say_false(err, errlen, "flip: image %dx%d is too large", w, h);
+	float *block = malloc((11 * n + rows * rowlen) * sizeof *block);
 	if (!block)
 		return tb_say_false(err, errlen, "flip: out of memory for a %dx%d image", w, h);
 	struct flip_work wk;
@@ -478,15 +624,19 @@ bool tb_quality_flip(const uint8_t *ref, const uint8_t *test, int w, int h, floa
 		wk.keep[i] = p;
 	wk.colour = p;
 	p += n;
-	for (int i = 0; i < 4; i++, p += rowlen)
-		wk.row[i] = p;
-	wk.pad = p;
+	for (int b = 0; b < TB_PARALLEL_MAX_BANDS; b++) {
+		for (int i = 0; i < 4; i++, p += rowlen)
+			wk.band[b].row[i] = p;
+		wk.band[b].pad = p;
+		p += rowlen;
+	}
 
 	flip_colour(&k, &wk, ref, w, h, NULL);
 	flip_colour(&k, &wk, test, w, h, wk.colour);
 	flip_features(&k, &wk, ref, w, h, true);
 	flip_features(&k, &wk, test, w, h, false);
 
+	/* On one thread, in pixel order: the same double as ever. */
 	double sum = 0.0;
 	for (size_t i = 0; i < n; i++)
 		sum += wk.colour[i];

@@ -1,6 +1,8 @@
 /* quality.h - image quality metrics for comparing a rendered image with a
  * reference: PSNR, SSIM (Wang et al. 2004) and LDR-FLIP (Andersson et al.
- * 2020), and FLIP's heat map colouring. Pure C11 and libm.
+ * 2020), and FLIP's heat map colouring. C11, libm, and for SSIM and FLIP
+ * the threads of bench/ref/parallel.h (rows spread over the cores; the
+ * results are the same, bit for bit, on any number of them).
  *
  *   char err[TB_QUALITY_ERR_LEN];
  *   double db, ssim, flip;
