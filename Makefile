@@ -4,7 +4,8 @@
 #                write the report (report.html, junit.xml, results.csv, summary.md) beside results.json
 #   make test  - set-up, build, run every test (under 5 minutes on 2 cores)
 #   make conformance - the full suite's conformance on gl, vk and vk:swiftshader (tests/conformance.sh),
-#                      and the planted-defect table on vk:swiftshader
+#                      the planted-defect table on vk:swiftshader, and the decision suite's picks
+#                      recomputed (tests/picks.py)
 BUILD ?= build
 # No "make[1]: Entering directory" lines from the sub-makes (cmake --build runs
 # make in $(BUILD)): make run's output is the run's.
@@ -43,6 +44,10 @@ conformance: build
 	@# Vulkan device (make test runs them on gl and vk); 77: no SwiftShader here
 	./$(BUILD)/tests/test_negative gl:compat
 	rc=0; ./$(BUILD)/tests/test_negative vk:swiftshader || rc=$$?; test $$rc -eq 0 -o $$rc -eq 77
+	@# the decision suite on the three devices, every pick of its recommendation
+	@# recomputed from the results by the stated rule (tests/picks.py)
+	./$(BUILD)/texbench choose --size 128x96 --backend gl,vk,vk:swiftshader --trials 1 --out $(BUILD)/choose-check >/dev/null
+	python3 tests/picks.py ./$(BUILD)/texbench $(BUILD)/choose-check/results.json
 
 # Every command of README.md and docs/*.md for real (tests/docs.sh full;
 # make test runs its quick mode). Several minutes, so outside make test.

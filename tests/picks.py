@@ -5,8 +5,9 @@ docs/choosing.md), independently of its code: the scenes from `texbench
 list`'s families and option roles, the candidates from the cases' statuses,
 the pick and runner-up from their costs, FLIPs and memory. For each device,
 family scene and budget (default: three per scene, from its own costs:
-under the cheapest, the median, above the dearest) recommend --json must
-name the same pick and runner-up, and the same candidates. Exit 1 on any
+under the cheapest, the median, above the dearest), without a memory
+budget and with one under the scene's median memory, recommend --json
+must name the same pick and runner-up, and the same candidates. Exit 1 on any
 disagreement, 0 with the count of picks checked.
 
 Used by tests/recommend.sh (make test) on a small real run, and by make
@@ -109,14 +110,18 @@ def main(argv):
     for (be, fam, scene), cands in sorted(groups.items()):
         costs = sorted(c["cost"] for c in cands)
         budgets = asked or [costs[0] * 0.5, costs[len(costs) // 2], costs[-1] * 2]
-        for budget in budgets:
-            b = float("%.9f" % budget)  # recommend gets the budget as printed
-            p = subprocess.run([tb, "recommend", path, "--json", "--backend", be, "--budget-ms", "%.9f" % budget],
-                               capture_output=True, text=True)
+        mems = sorted(c["mem"] for c in cands if c["mem"] != float("inf"))
+        mbs = [0] + (["%.6f" % (mems[len(mems) // 2] / 1048576.0 * 0.999)] if mems else [])
+        for budget, mb in [(b, m) for b in budgets for m in mbs]:
+            b = float("%.9f" % budget)  # recommend gets the budgets as printed
+            args = ["--budget-ms", "%.9f" % budget] + (["--budget-mb", mb] if mb else [])
+            p = subprocess.run([tb, "recommend", path, "--json", "--backend", be] + args, capture_output=True,
+                               text=True)
             fams = json.loads(p.stdout)["devices"][0]["families"] if p.returncode == 0 else []
             f = [x for x in fams if x["family"] == fam and x["scene"] == scene]
-            want = rule(cands, b, 0, SAME_FLIP)
-            want_r = rule(cands, b, 0, SAME_FLIP, want) if want else None
+            mbytes = float(mb) * 1048576.0 if mb else 0
+            want = rule(cands, b, mbytes, SAME_FLIP)
+            want_r = rule(cands, b, mbytes, SAME_FLIP, want) if want else None
             got = f[0]["pick"]["case"] if f and f[0].get("pick") else None
             got_r = f[0]["runner_up"]["case"] if f and f[0].get("runner_up") else None
             same_set = f and sorted(f[0].get("costs", {})) == sorted(c["case"] for c in cands)
@@ -124,8 +129,9 @@ def main(argv):
             checked += 1
             if not ok:
                 failed += 1
-                print("FAIL %s, %s: %s at %.3f ms: recommend picks %s (runner-up %s), the rule %s (%s)%s"
-                      % (be, fam, scene, budget, got, got_r, want and want["case"], want_r and want_r["case"],
+                print("FAIL %s, %s: %s at %.3f ms%s: recommend picks %s (runner-up %s), the rule %s (%s)%s"
+                      % (be, fam, scene, budget, " and %s MiB" % mb if mb else "", got, got_r,
+                         want and want["case"], want_r and want_r["case"],
                          "" if same_set else "; the candidates differ"))
     print("%d picks recomputed over %d family scenes, %d disagree" % (checked, len(groups), failed))
     return 1 if failed or not checked else 0

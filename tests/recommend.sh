@@ -8,8 +8,9 @@
 # memory; a FLIP difference within --same-flip is not worth a dearer variant;
 # overlapping costs are a tie that goes to less memory; bad input is a usage
 # error naming the file. Then on a real run (filtering on gl and vk): every
-# pick and runner-up recomputed here from the results by the stated rule, at
-# three budgets, agrees.
+# pick and runner-up recomputed from the results by the stated rule
+# (tests/picks.py, which make conformance runs on the whole decision suite)
+# agrees.
 set -u
 tb=$1
 out=$2
@@ -162,7 +163,7 @@ t.check(p.returncode == 2 and "not a texbench results file" in p.stderr and "oth
         "another JSON document: exit 2, what was expected (%s)" % p.stderr.strip()[:120])
 
 # A real run: five filtering variants of one scene on gl and vk, measured;
-# every pick and runner-up recomputed here by the rule, at three budgets.
+# every pick and runner-up recomputed from it by the rule (tests/picks.py).
 real = out + "/real"
 variants = ["min=linear", "min=linear_mipmap_nearest", "min=linear_mipmap_linear",
             "min=linear_mipmap_linear:aniso=4", "min=linear_mipmap_linear:aniso=16"]
@@ -171,48 +172,15 @@ p = subprocess.run([tb, "run", "--backend", "gl,vk", "--trials", "1", "--frames"
 t.check(p.returncode in (0, 1), "the real run (exit %d: %s)" % (p.returncode, p.stderr[-300:]))
 res = json.load(open(real + "/results.json"))
 
-def rule(cands, budget_ms, budget_bytes, same, skip=None):
-    """the pick by the rule texbench recommend states (TB_PICK_RULE)"""
-    fit = lambda c: c["cost"] <= budget_ms and not (budget_bytes and c["mem"] > budget_bytes)
-    tie = lambda a, b: a["lo"] <= b["hi"] and b["lo"] <= a["hi"]
-    def cheaper(a, b):
-        if not tie(a, b):
-            return a["cost"] < b["cost"]
-        if a["mem"] != b["mem"]:
-            return a["mem"] < b["mem"]
-        return a["flip"] < b["flip"] or (a["flip"] == b["flip"] and a["cost"] < b["cost"])
-    ok = [c for c in sorted(cands, key=lambda c: (c["flip"], c["cost"])) if c is not skip and fit(c)]
-    if not ok:
-        return None
-    best = min(c["flip"] for c in ok)
-    pick = None
-    for c in ok:
-        if c["flip"] <= best + same and (pick is None or cheaper(c, pick)):
-            pick = c
-    return pick
-
 for be in ("gl", "vk"):
-    cands = [{"case": c["case"], "cost": c["frame_ms"]["median"], "lo": c["frame_ms"]["ci95"][0],
-              "hi": c["frame_ms"]["ci95"][1], "flip": c["quality"]["flip_mean"], "mem": c["memory_bytes"]}
-             for c in res["cases"] if c["backend"] == be and c["status"] in ("PASS", "QUALITY_WARNING")]
-    t.check(len(cands) == 5, "%s: five conformant variants with costs, FLIP and memory (%d)" % (be, len(cands)))
-    costs = sorted(c["cost"] for c in cands)
-    for budget in (costs[0] * 1.01, costs[2], costs[-1] * 2):
-        for mb in (0, 0.05):  # 0.05 MiB: under every variant's 128x128 chain (87380 bytes)
-            args = ["--budget-ms", "%.9f" % budget, "--backend", be] + (["--budget-mb", str(mb)] if mb else [])
-            p = subprocess.run([tb, "recommend", real + "/results.json", "--json"] + args, capture_output=True,
-                               text=True)
-            fams = json.loads(p.stdout)["devices"][0]["families"] if p.returncode == 0 else []
-            f = [x for x in fams if x["family"] == "filtering"]
-            got = f[0]["pick"]["case"] if f and f[0]["pick"] else None
-            got_r = f[0]["runner_up"]["case"] if f and f[0].get("runner_up") else None
-            # recommend rounds nothing: the same numbers, at the budget as printed
-            want = rule(cands, float("%.9f" % budget), mb * 1024 * 1024, 0.01)
-            want_r = rule(cands, float("%.9f" % budget), mb * 1024 * 1024, 0.01, want) if want else None
-            t.check(got == (want and want["case"]) and got_r == (want_r and want_r["case"]),
-                    "%s at %.3f ms%s: pick %s, runner-up %s, as recomputed (%s, %s)"
-                    % (be, budget, " and %g MiB" % mb if mb else "", got, got_r, want and want["case"],
-                       want_r and want_r["case"]))
+    n = len([c for c in res["cases"] if c["backend"] == be and c["status"] in ("PASS", "QUALITY_WARNING")])
+    t.check(n == 5, "%s: five conformant variants with costs, FLIP and memory (%d)" % (be, n))
+# every pick and runner-up recomputed from the results by the stated rule
+# (tests/picks.py: its scenes from texbench list, three budgets per scene,
+# with and without a memory budget)
+p = subprocess.run([sys.executable, sys.argv[3] + "/picks.py", tb, real + "/results.json"], capture_output=True,
+                   text=True)
+t.check(p.returncode == 0 and " 0 disagree" in p.stdout, "picks.py: %s" % (p.stdout + p.stderr)[-600:])
 
 # texbench choose: the decision suite (here its filtering variants of linear
 # minification, --case) run on gl at a size, then the recommendation; with a
