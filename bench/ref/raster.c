@@ -17,6 +17,7 @@
 
 #include <float.h>
 #include <malloc.h>
+#include <pthread.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -34,37 +35,18 @@ void tb_ref_memory_tune(void)
 	mallopt(M_TRIM_THRESHOLD, 512 << 20);
 }
 
-tb_ref_target *tb_ref_target_create(int width, int height)
-{
-	if (width <= 0 || height <= 0)
-		return NULL;
-	tb_ref_target *t = calloc(1, sizeof *t);
-	if (!t)
-		return NULL;
-	size_t n = (size_t)width * (size_t)height;
-	t->width = width;
-	t->height = height;
-	t->color = calloc(n * 4, sizeof *t->color);
-	t->depth = calloc(n, sizeof *t->depth);
-	t->pixels = calloc(n, sizeof *t->pixels);
-	t->uncertain = calloc(n, 1);
-	t->cover_tmp = calloc(n * TB_REF_COVER_LEVELS, sizeof *t->cover_tmp);
-	/* room for one lookup per pixel and some overdraw: grown when needed */
-	t->pool_cap = n + n / 4 + TB_REF_MAX_LOOKUPS;
-	t->pool = malloc(t->pool_cap * sizeof *t->pool);
-	t->alt_head = calloc(n, sizeof *t->alt_head);
-	t->certain = calloc(n, 1);
-	t->zslope = calloc(n, sizeof *t->zslope);
-	if (!t->color || !t->depth || !t->pixels || !t->uncertain || !t->cover_tmp || !t->pool || !t->alt_head ||
-	    !t->certain || !t->zslope) {
-		tb_ref_target_destroy(t);
-		return NULL;
-	}
-	tb_ref_clear(t, (float[4]){ 0, 0, 0, 0 });
-	return t;
-}
+/* The last large target destroyed, kept for the next of its size: a
+ * 1920x1080 target's pixel records alone are 315 MB, above the 256 MB
+ * from which glibc maps a block from the kernel afresh for each case
+ * (tb_ref_memory_tune), and the first touch of such a mapping costs some
+ * 10 us a page (0.8 s a case here). Only targets of at least
+ * KEEP_MIN_PIXELS are kept (a dynamic cube's small faces do not push a
+ * frame's target out). */
+#define KEEP_MIN_PIXELS (512 * 512)
+static pthread_mutex_t kept_lock = PTHREAD_MUTEX_INITIALIZER;
+static tb_ref_target *kept;
 
-void tb_ref_target_destroy(tb_ref_target *t)
+static void free_target(tb_ref_target *t)
 {
 	if (!t)
 		return;
@@ -79,6 +61,62 @@ void tb_ref_target_destroy(tb_ref_target *t)
 	free(t->certain);
 	free(t->zslope);
 	free(t);
+}
+
+tb_ref_target *tb_ref_target_create(int width, int height)
+{
+	if (width <= 0 || height <= 0)
+		return NULL;
+	pthread_mutex_lock(&kept_lock);
+	tb_ref_target *t = kept && kept->width == width && kept->height == height ? kept : NULL;
+	if (t)
+		kept = NULL;
+	pthread_mutex_unlock(&kept_lock);
+	if (t) { /* as new: cleared, no draws, its masks zero (a failed draw may leave some) */
+		memset(t->cover_tmp, 0, (size_t)width * (size_t)height * TB_REF_COVER_LEVELS * sizeof *t->cover_tmp);
+		tb_ref_clear(t, (float[4]){ 0, 0, 0, 0 });
+		return t;
+	}
+	t = calloc(1, sizeof *t);
+	if (!t)
+		return NULL;
+	size_t n = (size_t)width * (size_t)height;
+	t->width = width;
+	t->height = height;
+	/* tb_ref_clear below writes these: no zeroing twice (hundreds of MB at 1080p) */
+	t->color = malloc(n * 4 * sizeof *t->color);
+	t->depth = malloc(n * sizeof *t->depth);
+	t->pixels = malloc(n * sizeof *t->pixels);
+	t->uncertain = malloc(n);
+	t->cover_tmp = calloc(n * TB_REF_COVER_LEVELS, sizeof *t->cover_tmp);
+	/* room for one lookup per pixel and some overdraw: grown when needed */
+	t->pool_cap = n + n / 4 + TB_REF_MAX_LOOKUPS;
+	t->pool = malloc(t->pool_cap * sizeof *t->pool);
+	t->alt_head = malloc(n * sizeof *t->alt_head);
+	t->certain = malloc(n);
+	t->zslope = malloc(n * sizeof *t->zslope);
+	if (!t->color || !t->depth || !t->pixels || !t->uncertain || !t->cover_tmp || !t->pool || !t->alt_head ||
+	    !t->certain || !t->zslope) {
+		tb_ref_target_destroy(t);
+		return NULL;
+	}
+	tb_ref_clear(t, (float[4]){ 0, 0, 0, 0 });
+	return t;
+}
+
+void tb_ref_target_destroy(tb_ref_target *t)
+{
+	if (!t)
+		return;
+	if ((size_t)t->width * (size_t)t->height < KEEP_MIN_PIXELS) {
+		free_target(t);
+		return;
+	}
+	pthread_mutex_lock(&kept_lock);
+	tb_ref_target *old = kept;
+	kept = t;
+	pthread_mutex_unlock(&kept_lock);
+	free_target(old);
 }
 
 void tb_ref_clear(tb_ref_target *t, const float rgba[4])
@@ -362,6 +400,7 @@ typedef struct band {
 	tb_ref_lookup *pool;
 	size_t len, cap;
 	uint32_t pool_virt, pool_span;
+	bool adopted;                   /* pool is the target's own (empty when the draw began) */
 	tb_ref_alt *alts;
 	size_t alt_len, alt_cap;
 	uint32_t alt_virt, alt_span;
@@ -783,6 +822,10 @@ static void raster_band(void *ctx, int k, int n)
  * first band's error becomes the target's. */
 static void merge(tb_ref_target *t, band *bands, int nb)
 {
+	if (bands[0].adopted) { /* band 0's lookups lie where they belong: virtual 0.. is real 0.. */
+		t->pool = bands[0].pool;
+		t->pool_cap = bands[0].cap;
+	}
 	size_t pool_len = t->pool_len, alt_len = t->alt_len;
 	for (int k = 0; k < nb; k++) {
 		pool_len += bands[k].len;
@@ -812,7 +855,8 @@ static void merge(tb_ref_target *t, band *bands, int nb)
 		/* band k's virtual [virt, virt + len) now lies at [at, at + len) */
 		uint32_t pool_at = (uint32_t)t->pool_len, alt_at = (uint32_t)t->alt_len;
 		if (room) {
-			memcpy(t->pool + pool_at, b->pool, b->len * sizeof *b->pool);
+			if (!b->adopted)
+				memcpy(t->pool + pool_at, b->pool, b->len * sizeof *b->pool);
 			memcpy(t->alts + alt_at, b->alts, b->alt_len * sizeof *b->alts);
 			t->pool_len += b->len;
 			t->alt_len += b->alt_len;
@@ -834,7 +878,8 @@ static void merge(tb_ref_target *t, band *bands, int nb)
 		}
 #undef RENUMBER_LOOKUP
 #undef RENUMBER_ALT
-		free(b->pool);
+		if (!b->adopted)
+			free(b->pool);
 		free(b->alts);
 	}
 }
@@ -917,6 +962,19 @@ bool tb_ref_draw(tb_ref_target *t, const tb_ref_draw_desc *desc)
 				   .ntris = ntris, .pool_virt = (uint32_t)t->pool_len + (uint32_t)k * pool_span,
 				   .pool_span = pool_span, .alt_virt = (uint32_t)t->alt_len + (uint32_t)k * alt_span,
 				   .alt_span = alt_span };
+		/* room for a lookup per pixel of its rows and some overdraw, as the
+		 * target's own pool starts: few reallocations, none of them copying much */
+		size_t px = (size_t)(bands[k].y_hi - bands[k].y_lo) * (size_t)t->width;
+		bands[k].cap = px + px / 4 + TB_REF_MAX_LOOKUPS;
+		if (k == 0 && t->pool_len == 0) { /* the target's empty pool is band 0's: no copy at the end */
+			bands[0].pool = t->pool;
+			bands[0].cap = t->pool_cap;
+			bands[0].adopted = true;
+			t->pool = NULL;
+			t->pool_cap = 0;
+		} else if (!(bands[k].pool = malloc(bands[k].cap * sizeof *bands[k].pool))) {
+			bands[k].cap = 0;
+		}
 	}
 	for (int k = tb_parallel_bands(nb, raster_band, bands); k < nb; k++) /* bands no thread took */
 		raster_band(bands, k, nb);
