@@ -375,7 +375,7 @@ bool tb__write_html(FILE *f, const tb__report *r, const char *html_path)
 	free(picked);
 	matrix(f, r);
 	tb__embedded embedded = { 0 };
-	tb__html_failures(f, r, &embedded);
+	tb__html_failures(f, r, html_path, &embedded);
 	tb__html_timing(f, r);
 	tb__html_across_apis(f, r, html_path, &embedded);
 	tb__embedded_free(&embedded);

@@ -65,13 +65,15 @@ static void unfinished(FILE *f, const tb__report *r, int *listed)
 		}
 }
 
-void tb__html_failures(FILE *f, const tb__report *r, tb__embedded *e)
+void tb__html_failures(FILE *f, const tb__report *r, const char *html_path, tb__embedded *e)
 {
 	static const char *const kinds[] = { "rendered", "reference", "mask", "flip" };
 	static const char *const captions[] = { "rendered", "reference", "error mask (red: fails, yellow: relaxed only)",
 						"FLIP heat map against the ideal" };
 	fputs("<section id=\"failures\"><h2>Cases that failed, warned or did not finish</h2>\n", f);
 	int shown = 0, listed = 0;
+	char tmp[1100]; /* a reduced copy of a large picture, beside the report while it is embedded */
+	snprintf(tmp, sizeof tmp, "%.1000s.small-%d.png", html_path, (int)getpid());
 	for (int col = 0; col < r->col_count; col++)
 		for (int row = 0; row < r->row_count; row++) {
 			const cJSON *c = tb__cell(r, row, col);
@@ -92,7 +94,9 @@ void tb__html_failures(FILE *f, const tb__report *r, tb__embedded *e)
 				const char *path = tb__image_path(r, col, c, kinds[k], buf, sizeof buf);
 				fputs("<figure>", f);
 				int marked = -1;
-				if (!path || !tb__embed_png(f, e, path, kinds[k]))
+				/* the mask full size: a single flagged pixel must stay one */
+				if (!path || !(k == 2 ? tb__embed_png(f, e, path, kinds[k])
+						      : tb__embed_png_reduced(f, e, path, kinds[k], tmp)))
 					fputs("<p class=\"muted\">not kept</p>", f);
 				else if (k == 2) /* the mask: a few flagged pixels ringed so that they can be found */
 					marked = tb__mark_flagged(f, path);

@@ -12,7 +12,7 @@
 
 void tb__html_tag(FILE *f, const char *t, const char *cls, const char *text);
 void tb__html_column_heads(FILE *f, const tb__report *r, const char *first);
-void tb__html_failures(FILE *f, const tb__report *r, tb__embedded *e);
+void tb__html_failures(FILE *f, const tb__report *r, const char *html_path, tb__embedded *e);
 void tb__html_busy_banner(FILE *f, const tb__report *r);
 void tb__html_timing(FILE *f, const tb__report *r);
 void tb__html_across_apis(FILE *f, const tb__report *r, const char *html_path, tb__embedded *e);

@@ -10,7 +10,13 @@
 
 #include "bench/io/image.h"
 
+#include <unistd.h>
+
 enum { MAX_EMBED = 4 << 20 };
+/* Pictures wider or taller than this are embedded as a box-filtered copy
+ * of at most this side, linked to the full-size file: at 1920x1080 the
+ * report of a decision-suite run was 37 MB of full-size images. */
+enum { EMBED_SIDE = 640 };
 
 static void base64(FILE *f, const unsigned char *p, size_t n)
 {
@@ -59,6 +65,44 @@ static bool number_of(tb__embedded *e, uint64_t h, int *index, bool *fresh)
 	e->hashes[e->count++] = h;
 	*fresh = true;
 	return true;
+}
+
+/* A copy of the PNG at path of at most EMBED_SIDE a side, written to tmp;
+ * false when it cannot be made (the full size is embedded then). */
+static bool reduced_copy(const char *path, const char *tmp)
+{
+	tb_image img = { 0 };
+	char err[512];
+	if (!tb_image_load(path, &img, err, sizeof err))
+		return false;
+	double scale = (double)EMBED_SIDE / (img.width > img.height ? img.width : img.height);
+	int w = (int)(img.width * scale + 0.5), h = (int)(img.height * scale + 0.5);
+	uint8_t *px = malloc((size_t)(w > 0 ? w : 1) * (size_t)(h > 0 ? h : 1) * 4);
+	bool ok = px && w > 0 && h > 0 && tb_image_resize(img.rgba, img.width, img.height, px, w, h, "box", err, sizeof err) &&
+		  tb_image_write_png(tmp, w, h, px, false, err, sizeof err);
+	free(px);
+	tb_image_free(&img);
+	return ok;
+}
+
+bool tb__embed_png_reduced(FILE *f, tb__embedded *e, const char *path, const char *alt, const char *tmp)
+{
+	unsigned char head[24];
+	FILE *in = fopen(path, "rb");
+	size_t n = in ? fread(head, 1, sizeof head, in) : 0;
+	if (in)
+		fclose(in);
+	unsigned w = n == sizeof head ? (unsigned)head[16] << 24 | (unsigned)head[17] << 16 | (unsigned)head[18] << 8 | head[19] : 0;
+	unsigned h = n == sizeof head ? (unsigned)head[20] << 24 | (unsigned)head[21] << 16 | (unsigned)head[22] << 8 | head[23] : 0;
+	if ((w <= EMBED_SIDE && h <= EMBED_SIDE) || !reduced_copy(path, tmp))
+		return tb__embed_png(f, e, path, alt);
+	fputs("<a class=\"full\" href=\"", f);
+	tb__markup_text(f, path);
+	fprintf(f, "\" title=\"%ux%u: the full-size image\">", w, h);
+	bool ok = tb__embed_png(f, e, tmp, alt);
+	fputs("</a>", f);
+	unlink(tmp);
+	return ok;
 }
 
 bool tb__embed_png(FILE *f, tb__embedded *e, const char *path, const char *alt)

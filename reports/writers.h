@@ -142,6 +142,10 @@ void tb__embedded_free(tb__embedded *e);
  * (alt: what it shows); false (and nothing written) when it cannot be read,
  * is not a PNG or is over 4 MB. */
 bool tb__embed_png(FILE *f, tb__embedded *e, const char *path, const char *alt);
+/* The same, a picture larger than 640 pixels a side as a box-filtered copy
+ * of 640 (made at tmp, then removed) inside a link to the full-size file;
+ * the full size where no copy can be made. */
+bool tb__embed_png_reduced(FILE *f, tb__embedded *e, const char *path, const char *alt, const char *tmp);
 /* Over an embedded error mask (path) with at most TB__MARK_MAX flagged
  * pixels: a ring around each, so that one to a few pixels can be found
  * (an SVG laid over the image of the same figure); the count of flagged
