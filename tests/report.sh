@@ -175,5 +175,26 @@ run_cases = json.load(open(out + "/run/results.json"))["cases"]
 none = all(not (c.get("verify") or {}).get("warned_pixels") for c in run_cases if c["status"] in ("PASS", "QUALITY_WARNING"))
 t.check(none == ("every conformant case passed the strict profile everywhere" in main),
         "the run's own list: none, and said so, exactly when no conformant case warned a pixel")
+# A picture larger than 640 a side (1300x700) is embedded as a reduced copy
+# inside a link to the file; the mask beside it stays full size.
+import base64
+big = {(x, y): (x % 256, y % 256, (x * y) % 256) for x in range(1300) for y in range(0, 700, 7)}
+png(out + "/big.rendered.png", 1300, 700, big)
+png(out + "/big.mask.png", 1300, 700, {(5, 5): (255, 0, 0)})
+json.dump({"schema": "texbench-results/1", "backends": [{"name": "gl", "started": True}],
+           "cases": [{"case": "filters.big", "technique": "filters", "backend": "gl", "status": "QUALITY_WARNING",
+                      "reason": "", "params": {}, "verify": {"warned_pixels": 1},
+                      "images": {"rendered": out + "/big.rendered.png", "mask": out + "/big.mask.png"}}]},
+          open(out + "/big.json", "w"))
+p = subprocess.run([tb, "report", out + "/big.json", "--html", out + "/big.html"], capture_output=True, text=True)
+h = open(out + "/big.html").read() if p.returncode == 0 else ""
+sizes = []
+for data in re.findall(r"base64,([A-Za-z0-9+/=]+)\)", h):
+    d = base64.b64decode(data)
+    sizes.append(struct.unpack(">II", d[16:24]))
+t.check(('<a class="full" href="%s/big.rendered.png"' % out) in h and (640, 345) in sizes and (1300, 700) in sizes
+        and not [f for f in os.listdir(out) if ".small-" in f],
+        "a 1300x700 rendering embedded at 640x345 inside a link to the file, its mask at full size, no copy left "
+        "(%s; exit %d %s)" % (sizes, p.returncode, p.stderr[:200]))
 t.finish("report")
 PY
