@@ -397,8 +397,8 @@ static void check_bad_tables(void)
 }
 
 /* The decision suite (--suite choose): every case is comparable on quality
- * (reports/recommend.c's families and scenes, as recommend groups them from
- * the results), and every family scene holds at least 4 variants. */
+ * (its technique's family and its scene options, as recommend groups them
+ * from the results), and every family scene holds at least 4 variants. */
 static void check_choose_suite(void)
 {
 	tb_case_list list;
@@ -424,8 +424,8 @@ static void check_choose_suite(void)
 		}
 		cJSON_Delete(j);
 	}
-	CHECK(nscenes >= 5, "choose: %d family scenes (filtering, the still and the moving reflections, shallow and "
-	      "deep relief)", nscenes);
+	CHECK(nscenes >= 6, "choose: %d family scenes (filtering, mipmaps, the still and the moving reflections, "
+	      "shallow and deep relief)", nscenes);
 	for (int k = 0; k < nscenes; k++)
 		CHECK(count[k] >= 4, "choose: %d variants in '%s' (at least 4)", count[k], scenes[k]);
 	tb_cases_free(&list);
