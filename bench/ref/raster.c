@@ -437,7 +437,8 @@ static bool pool_add(band *b, tb_ref_pixel *px, const tb_ref_lookup *l)
 		b->cap = cap;
 	}
 	px->lookup_at = b->pool_virt + (uint32_t)b->len;
-	memcpy(b->pool + b->len, l, px->lookups * sizeof *l);
+	if (px->lookups)
+		memcpy(b->pool + b->len, l, px->lookups * sizeof *l);
 	b->len += px->lookups;
 	return true;
 }
@@ -855,9 +856,10 @@ static void merge(tb_ref_target *t, band *bands, int nb)
 		/* band k's virtual [virt, virt + len) now lies at [at, at + len) */
 		uint32_t pool_at = (uint32_t)t->pool_len, alt_at = (uint32_t)t->alt_len;
 		if (room) {
-			if (!b->adopted)
+			if (!b->adopted && b->len) /* (an empty band's arrays may be NULL) */
 				memcpy(t->pool + pool_at, b->pool, b->len * sizeof *b->pool);
-			memcpy(t->alts + alt_at, b->alts, b->alt_len * sizeof *b->alts);
+			if (b->alt_len)
+				memcpy(t->alts + alt_at, b->alts, b->alt_len * sizeof *b->alts);
 			t->pool_len += b->len;
 			t->alt_len += b->alt_len;
 		}
