@@ -6,7 +6,7 @@ set -eu
 
 PACKAGES="build-essential cmake pkg-config python3-glad libosmesa6-dev libegl-dev libegl1-mesa-dev libgl-dev \
 mesa-vulkan-drivers libvulkan-dev glslang-dev glslang-tools libopenimageio-dev libcjson-dev python3-skimage \
-chromium vulkan-validationlayers"
+chromium vulkan-validationlayers libsquish-dev"
 
 # `setup.sh fuzz` (make fuzz) instead: clang with its libFuzzer and sanitizer
 # runtimes (libclang-rt-14-dev; libfuzzer-14-dev is not needed for

@@ -161,6 +161,13 @@ add_test(NAME ideal_scene COMMAND test_ideal_scene)
 # the reference's rows cut into bands (threads) give the same target
 tb_test(test_bands)
 add_test(NAME ref_bands COMMAND test_bands)
+# the reference's BC1-BC5 decoders against libsquish's (issue 24), on random
+# blocks; scripts/bc_differential.sh runs millions
+find_library(TB_SQUISH squish REQUIRED)
+tb_test(test_bc)
+target_sources(test_bc PRIVATE squish_shim.cpp)
+target_link_libraries(test_bc PRIVATE ${TB_SQUISH})
+add_test(NAME bc_decoders COMMAND test_bc)
 add_test(NAME quality_order COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/quality.sh ${TB_BIN}
   ${CMAKE_CURRENT_BINARY_DIR}/quality_order ${CMAKE_CURRENT_SOURCE_DIR}/defects)
 set_tests_properties(quality_order PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -11,5 +11,6 @@
 #include "bench/ref/mipgen.h"
 #include "bench/ref/envmap.h"
 #include "bench/ref/ideal.h"
+#include "bench/ref/bc.h"
 
 #endif
